@@ -1,0 +1,39 @@
+"""qcsep: when does a tire lose contact with the road?
+
+A nondimensional 2-DOF quarter car with an in-contact and a free-flight state
+(after the paper "Limitation of the tire-road contact", eqs. 1-5, Figs. 2-6).
+
+>>> import qcsep
+>>> car = qcsep.Suspension(alpha=6, eps=4, xi=0.4)
+>>> qcsep.separation_points(car).round(4)
+array([4.3957])
+"""
+
+from qcsep.linear import (
+    ContactInterval,
+    contact_intervals,
+    critical_damping,
+    damping_invariant_points,
+    is_separated,
+    relative_amplitude,
+    separation_band,
+    separation_boundary,
+    separation_points,
+    separation_points_many,
+)
+from qcsep.suspension import Suspension
+
+__all__ = [
+    "Suspension",
+    "relative_amplitude",
+    "separation_points",
+    "separation_points_many",
+    "separation_boundary",
+    "separation_band",
+    "is_separated",
+    "contact_intervals",
+    "critical_damping",
+    "damping_invariant_points",
+    "ContactInterval",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,66 @@
+"""Input validation shared by every public function.
+
+Bad input must fail early with a ``ValueError`` that names the parameter and the
+allowed range, instead of surfacing later as a numpy warning or a NaN.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+# Typical ranges of Table 1 of the paper; used in messages and as slider ranges.
+TABLE1_RANGES = {
+    "alpha": (1.0, 10.0),
+    "eps": (2.0, 20.0),
+    "xi": (0.0, 2.0),
+    "r": (0.0, 200.0),
+    "y0": (1.0, 1.0),
+}
+
+# What each parameter must satisfy: (lower bound, lower bound allowed?).
+_RULES = {
+    "alpha": (0.0, False),
+    "eps": (0.0, False),
+    "xi": (0.0, True),
+    "y0": (0.0, False),
+    "r": (0.0, True),
+}
+
+
+def _rule_text(name: str) -> str:
+    lower, inclusive = _RULES[name]
+    op = ">=" if inclusive else ">"
+    return f"{name} must be a finite real number {op} {lower:g}"
+
+
+def check_scalar(name: str, value: object) -> float:
+    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{_rule_text(name)}; got {value!r} of type {type(value).__name__}")
+    x = float(value)
+    lower, inclusive = _RULES[name]
+    if not np.isfinite(x) or x < lower or (x == lower and not inclusive):
+        raise ValueError(f"{_rule_text(name)}; got {x!r}")
+    return x
+
+
+def check_array(name: str, value: object) -> np.ndarray:
+    """Return ``value`` as a float array, or raise ``ValueError`` naming ``name``.
+
+    Scalars become 0-d arrays. Complex, string, object and boolean input is rejected
+    rather than silently cast.
+    """
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{_rule_text(name)}; got an array of dtype {arr.dtype}")
+    arr = arr.astype(float, copy=False)
+    lower, inclusive = _RULES[name]
+    # One pass for the common, valid case; the details only when it fails.
+    bad = ~np.isfinite(arr) | (arr < lower) if inclusive else ~(arr > lower) | ~np.isfinite(arr)
+    if bad.any():
+        first = arr[bad].flat[0]
+        count = int(np.count_nonzero(bad))
+        raise ValueError(f"{_rule_text(name)}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
+    return arr
