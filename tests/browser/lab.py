@@ -1,0 +1,478 @@
+"""Drive JupyterLab and Voila in a real Chromium: servers, notebook runs, figure and slider checks.
+
+Shared by the browser tests (``tests/browser``) and ``bench/bench_browser_latency.py``. Nothing here imports
+Playwright at module level, so collecting this file (``--doctest-modules``) works without it.
+
+Servers run on a free loopback port with throw-away Jupyter config/runtime/data directories and on a
+*copy* of the notebooks, so a run never writes outputs, checkpoints or workspaces into the repository.
+
+Selectors relied upon (stable across JupyterLab 4.x / ipywidgets 8 / ipympl 0.10):
+
+- ``.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]``: error and stderr outputs,
+  also inside ipywidgets ``Output`` widgets (where errors in slider callbacks end up);
+- ``.jupyter-matplotlib-canvas-div > canvas:first-child``: the ipympl figure (the second canvas is the
+  transparent overlay for the zoom rectangle);
+- ``.qcsep-slider-<name> .noUi-handle`` and ``.widget-readout``: a slider's handle and its printed value;
+- ``.qcsep-readout``: the separation readout of :mod:`qcsep.widgets`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+import uuid
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Iterator
+
+REPO = Path(__file__).resolve().parents[2]
+NOTEBOOKS = REPO / "notebooks"
+
+CHROMIUM_ENV = "QCSEP_CHROMIUM"
+"""Environment variable naming the Chromium executable (default: /usr/bin/chromium, then ``chromium`` on PATH)."""
+
+# The network here reaches package registries only: Chromium must not try to phone home.
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+# Generous: the nonlinear notebooks integrate for a while, and CI runs on 2 cores.
+RUN_TIMEOUT_S = float(os.environ.get("QCSEP_BROWSER_TIMEOUT", "240"))
+
+SLIDER_CLASS = re.compile(r"qcsep-slider-([A-Za-z0-9_]+)")
+STDERR_SELECTOR = '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]'
+CANVAS_SELECTOR = ".jupyter-matplotlib-canvas-div > canvas:first-child"
+INLINE_IMAGE_SELECTOR = ".jp-OutputArea-output img"
+READOUT_SELECTOR = ".qcsep-readout"
+# What counts as a problem in stderr text: a traceback, an exception or a warning line.
+PROBLEM_TEXT = re.compile(r"Traceback|\b\w*(?:Error|Exception|Warning)\b:")
+
+
+# --------------------------------------------------------------------------------------------- browser
+def chromium_executable() -> str | None:
+    """The Chromium to drive, or None when there is none (the caller skips, or fails under CI)."""
+    wanted = os.environ.get(CHROMIUM_ENV)
+    candidates = [wanted] if wanted else ["/usr/bin/chromium", shutil.which("chromium") or ""]
+    for path in candidates:
+        if path and os.path.isfile(path) and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def launch_chromium(playwright, executable: str):
+    """Launch headless Chromium (Playwright makes a fresh temporary profile for every launch)."""
+    return playwright.chromium.launch(executable_path=executable, args=CHROMIUM_ARGS, headless=True)
+
+
+# --------------------------------------------------------------------------------------------- servers
+@dataclass
+class Server:
+    """A running JupyterLab or Voila: its base URL, the directory it serves and its log."""
+
+    kind: str
+    url: str
+    root: Path
+    log: Path
+    process: subprocess.Popen = field(repr=False)
+
+    def log_tail(self, n: int = 60) -> str:
+        lines = self.log.read_text(errors="replace").splitlines()
+        return "\n".join(lines[-n:])
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def copy_notebooks(dest: Path, source: Path = NOTEBOOKS) -> Path:
+    """Copy the notebooks folder (without checkpoints) so a browser run never writes into the repo."""
+    shutil.copytree(source, dest, ignore=shutil.ignore_patterns(".ipynb_checkpoints"), dirs_exist_ok=True)
+    return dest
+
+
+def _lab_user_settings(config_dir: Path) -> None:
+    """Settings for a predictable page: no news/update toasts, every cell in the DOM (no windowing)."""
+    settings = {
+        "@jupyterlab/apputils-extension/notification": {"fetchNews": "false", "checkForUpdates": False},
+        "@jupyterlab/notebook-extension/tracker": {"windowingMode": "none"},
+    }
+    for name, value in settings.items():
+        path = config_dir / "lab" / "user-settings" / f"{name}.jupyterlab-settings"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(value))
+
+
+def _wait_until_answering(url: str, process: subprocess.Popen, log: Path, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise RuntimeError(f"server exited with {process.returncode}:\n{log.read_text(errors='replace')}")
+        try:
+            with urllib.request.urlopen(url, timeout=2) as response:
+                if response.status == 200:
+                    return
+        except (urllib.error.URLError, ConnectionError, TimeoutError):
+            pass
+        time.sleep(0.2)
+    raise RuntimeError(f"server did not answer {url} within {timeout:.0f} s:\n{log.read_text(errors='replace')}")
+
+
+def _stop(process: subprocess.Popen, grace: float = 10.0) -> None:
+    """SIGTERM the server's process group (it shuts its kernels down), SIGKILL if it lingers."""
+    if process.poll() is not None:
+        return
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(process.pid, signal.SIGTERM)
+    try:
+        process.wait(grace)
+    except subprocess.TimeoutExpired:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, signal.SIGKILL)
+        process.wait(grace)
+
+
+@contextlib.contextmanager
+def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: float = 90.0) -> Iterator[Server]:
+    """Start JupyterLab (``kind="lab"``) or Voila (``kind="voila"``) serving ``root``; stop it on exit.
+
+    ``root`` should be a copy of the notebooks (:func:`copy_notebooks`). Config, runtime and data dirs are
+    fresh directories under ``workdir`` (a temporary directory when None). Lab runs without a token and
+    exposes ``window.jupyterapp``; Voila serves the folder, a notebook is at ``/voila/render/<name>``.
+    Kernels inherit the environment of this Python (the project's venv).
+    """
+    with contextlib.ExitStack() as stack:
+        if workdir is None:
+            workdir = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix=f"qcsep-{kind}-")))
+        env = dict(os.environ)
+        for var, sub in [("JUPYTER_CONFIG_DIR", "config"), ("JUPYTER_RUNTIME_DIR", "runtime"),
+                         ("JUPYTER_DATA_DIR", "data"), ("IPYTHONDIR", "ipython")]:
+            (workdir / sub).mkdir(parents=True, exist_ok=True)
+            env[var] = str(workdir / sub)
+        env["JUPYTER_PLATFORM_DIRS"] = "1"  # silences jupyter_core's deprecation notice in the log
+        port = free_port()
+        if kind == "lab":
+            _lab_user_settings(workdir / "config")
+            cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
+                   "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
+                   "--ServerApp.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
+                   f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
+                   "--LabApp.news_url=None",
+                   "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+            ready = f"http://127.0.0.1:{port}/api/status"
+        elif kind == "voila":
+            cmd = [sys.executable, "-m", "voila", str(root), f"--port={port}", "--no-browser",
+                   "--Voila.ip=127.0.0.1", "--Voila.port_retries=0"]
+            ready = f"http://127.0.0.1:{port}/"
+        else:
+            raise ValueError(f"kind must be 'lab' or 'voila', got {kind!r}")
+        log = workdir / f"{kind}.log"
+        log_file = stack.enter_context(open(log, "wb"))
+        process = subprocess.Popen(cmd, cwd=root, env=env, stdout=log_file, stderr=subprocess.STDOUT,
+                                   stdin=subprocess.DEVNULL, start_new_session=True)
+        stack.callback(_stop, process)
+        _wait_until_answering(ready, process, log, timeout)
+        yield Server(kind, f"http://127.0.0.1:{port}", root, log, process)
+
+
+def shutdown_sessions(server: Server) -> None:
+    """Shut every kernel of a Lab server down (between tests, so kernels do not pile up on 2 cores)."""
+    with contextlib.suppress(OSError, ValueError):
+        with urllib.request.urlopen(f"{server.url}/api/sessions", timeout=5) as response:
+            sessions = json.load(response)
+        for session in sessions:
+            request = urllib.request.Request(f"{server.url}/api/sessions/{session['id']}", method="DELETE")
+            with contextlib.suppress(OSError):
+                urllib.request.urlopen(request, timeout=10).close()
+
+
+# --------------------------------------------------------------------------------------------- polling
+def poll(probe: Callable[[], object], timeout: float, what: str, interval: float = 0.05):
+    """Call ``probe`` until it returns something truthy; AssertionError naming ``what`` on timeout."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = probe()
+        if value:
+            return value
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout:.0f} s waiting for {what}")
+        time.sleep(interval)
+
+
+# --------------------------------------------------------------------------------------------- notebooks
+def notebook_slider_names(path: Path) -> list[str]:
+    """Slider names (``qcsep-slider-<name>``) mentioned in a notebook's source, in order of appearance."""
+    names: list[str] = []
+    for cell in json.loads(path.read_text())["cells"]:
+        for name in SLIDER_CLASS.findall("".join(cell["source"])):
+            if name not in names:
+                names.append(name)
+    return names
+
+
+_NOTEBOOK_STATE_JS = """
+(name) => {
+  const app = window.jupyterapp;
+  if (!app) return {phase: 'loading'};
+  const dialog = document.querySelector('.jp-Dialog');
+  const w = app.shell.currentWidget;
+  if (!w || !w.context || w.context.path !== name || !w.content || !w.content.widgets)
+    return {phase: 'opening', dialog: !!dialog};
+  const kernel = w.sessionContext.session && w.sessionContext.session.kernel;
+  const unexecuted = [], errors = [];
+  w.content.widgets.forEach((cell, i) => {
+    if (cell.model.type !== 'code') return;
+    if (!cell.model.sharedModel.getSource().trim()) return;  // Lab never executes an empty cell
+    if (cell.model.executionCount === null) unexecuted.push(i);
+    for (let j = 0; j < cell.model.outputs.length; j++) {
+      const out = cell.model.outputs.get(j).toJSON();
+      if (out.output_type === 'error') errors.push(`cell ${i}: ${out.ename}: ${out.evalue}`);
+    }
+  });
+  return {phase: 'open', ready: w.context.isReady, kernel: kernel ? kernel.status : null,
+          dialog: !!dialog, run: window.__qcsepRun || null, unexecuted, errors};
+}
+"""
+
+
+def notebook_state(page, name: str) -> dict:
+    """Kernel status, unexecuted code cells and error outputs of the open notebook (from Lab's model)."""
+    return page.evaluate(_NOTEBOOK_STATE_JS, name)
+
+
+def open_notebook(page, server: Server, name: str, timeout: float = 90.0) -> None:
+    """Open ``name`` in a fresh Lab workspace and wait until its kernel is idle.
+
+    A fresh workspace per call means Lab restores nothing from earlier tests. A kernel-selection dialog
+    (a notebook without kernelspec metadata) is accepted with the default kernel.
+    """
+    workspace = f"qcsep-{uuid.uuid4().hex[:8]}"
+    page.goto(f"{server.url}/lab/workspaces/{workspace}/tree/{name}?reset", wait_until="domcontentloaded")
+
+    def ready():
+        state = notebook_state(page, name)
+        if state.get("dialog"):
+            accept = page.locator(".jp-Dialog .jp-mod-accept")
+            if accept.count():
+                accept.first.click()
+        return state.get("phase") == "open" and state["ready"] and state["kernel"] == "idle"
+
+    poll(ready, timeout, f"{name} to open with an idle kernel", interval=0.2)
+
+
+def run_all_and_wait(page, name: str, timeout: float = RUN_TIMEOUT_S) -> dict:
+    """Run all cells (Lab's own command) and wait until the run finished and the kernel is idle.
+
+    Returns the final :func:`notebook_state`. Lab stops a run at the first error, so a run that ends with an
+    error output returns early; :func:`assert_no_errors` then reports it. A finished error-free run with
+    unexecuted cells fails here.
+    """
+    page.evaluate("""() => {
+      window.__qcsepRun = {done: false, ok: null};
+      window.jupyterapp.commands.execute('notebook:run-all-cells').then(
+        ok => { window.__qcsepRun = {done: true, ok: ok}; },
+        err => { window.__qcsepRun = {done: true, ok: false, error: String(err)}; });
+    }""")
+
+    def finished():
+        state = notebook_state(page, name)
+        run = state.get("run") or {}
+        return state if run.get("done") and state.get("kernel") == "idle" else None
+
+    state = poll(finished, timeout, f"all cells of {name} to run", interval=0.25)
+    if not state["errors"] and state["unexecuted"]:
+        raise AssertionError(f"{name}: run finished ({state['run']}) but code cells {state['unexecuted']} "
+                             "never executed")
+    return state
+
+
+def page_errors(page, name: str | None = None) -> list[str]:
+    """Everything that looks like an error on the page: error outputs in the notebook model (Lab),
+    stderr outputs with a traceback, exception or warning (also inside Output widgets), widgets that failed
+    to render."""
+    problems = []
+    if name is not None:
+        problems += notebook_state(page, name).get("errors", [])
+    for text in page.locator(STDERR_SELECTOR).all_inner_texts():
+        if PROBLEM_TEXT.search(text):
+            problems.append("stderr output:\n" + text.strip()[-3000:])
+    for text in page.locator(".jupyter-widgets, .jp-OutputArea-output").all_inner_texts():
+        if text.strip().startswith("Error displaying widget"):
+            problems.append(text.strip())
+    return problems
+
+
+def assert_no_errors(page, name: str | None = None) -> None:
+    problems = page_errors(page, name)
+    assert not problems, f"{len(problems)} error output(s):\n\n" + "\n\n".join(problems)
+
+
+# --------------------------------------------------------------------------------------------- figures
+_INK_JS = """
+(el) => {
+  // Fraction of pixels that are neither transparent nor (near) white: 0 means nothing was drawn.
+  let w, h, source = el;
+  if (el.tagName === 'IMG') {
+    if (!el.complete || !el.naturalWidth) return {w: 0, h: 0, ink: 0, url: ''};
+    w = el.naturalWidth; h = el.naturalHeight;
+  } else { w = el.width; h = el.height; }
+  if (!w || !h) return {w, h, ink: 0, url: ''};
+  const c = document.createElement('canvas'); c.width = w; c.height = h;
+  const ctx = c.getContext('2d'); ctx.drawImage(source, 0, 0);
+  const d = ctx.getImageData(0, 0, w, h).data;
+  let ink = 0;
+  for (let i = 0; i < d.length; i += 4)
+    if (d[i + 3] > 16 && (d[i] < 235 || d[i + 1] < 235 || d[i + 2] < 235)) ink++;
+  return {w, h, ink: ink / (w * h), url: el.tagName === 'CANVAS' ? el.toDataURL() : ''};
+}
+"""
+
+
+def figure_locators(page):
+    """(ipympl canvases, inline images) as Playwright locators."""
+    return page.locator(CANVAS_SELECTOR), page.locator(INLINE_IMAGE_SELECTOR)
+
+
+def canvas_snapshot(page, index: int = 0) -> str:
+    """The PNG data URL of the ``index``-th ipympl canvas: equal strings mean equal pictures."""
+    return page.locator(CANVAS_SELECTOR).nth(index).evaluate("c => c.toDataURL()")
+
+
+def assert_figures_rendered(page, timeout: float = 30.0, min_ink: float = 0.002) -> int:
+    """Wait until every ipympl canvas and inline image shows something (not blank); return their number.
+
+    Also waits for widgets still saying "Loading widget..." to render (a widget that never renders fails).
+    """
+    def settled():
+        loading = [t for t in page.locator(".jp-OutputArea-output").all_inner_texts()
+                   if t.strip() == "Loading widget..."]
+        return not loading
+
+    poll(settled, timeout, "every widget to render (some still say 'Loading widget...')", interval=0.2)
+    canvases, images = figure_locators(page)
+    blank: list[str] = []
+
+    def all_drawn():
+        blank.clear()
+        for kind, loc in (("canvas", canvases), ("image", images)):
+            for i in range(loc.count()):
+                info = loc.nth(i).evaluate(_INK_JS)
+                if info["ink"] < min_ink:
+                    blank.append(f"{kind} {i} ({info['w']}x{info['h']}, ink {info['ink']:.4f})")
+        return not blank
+
+    try:
+        poll(all_drawn, timeout, "every figure to be drawn", interval=0.3)
+    except AssertionError as exc:
+        raise AssertionError(f"{exc}; blank: {', '.join(blank)}") from None
+    return canvases.count() + images.count()
+
+
+# --------------------------------------------------------------------------------------------- sliders
+def slider_names_on_page(page) -> list[str]:
+    """Names of the ``qcsep-slider-<name>`` widgets on the page, in DOM order."""
+    classes = page.locator('[class*="qcsep-slider-"]').evaluate_all("els => els.map(e => e.className)")
+    names: list[str] = []
+    for cls in classes:
+        for name in SLIDER_CLASS.findall(cls):
+            if name not in names:
+                names.append(name)
+    return names
+
+
+def slider_value(page, name: str) -> float:
+    """The value a slider prints in its ipywidgets readout (what the user reads)."""
+    text = page.locator(f".qcsep-slider-{name} .widget-readout").first.inner_text()
+    return float(text.strip().replace("\u2212", "-"))
+
+
+def readout_text(page) -> str:
+    loc = page.locator(READOUT_SELECTOR)
+    return "\n".join(loc.all_inner_texts()) if loc.count() else ""
+
+
+def move_slider(page, name: str, presses: int = 3, key: str = "ArrowRight") -> None:
+    """Focus a slider's handle and press an arrow key ``presses`` times (as a keyboard user would)."""
+    handle = page.locator(f".qcsep-slider-{name} .noUi-handle").first
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    for _ in range(presses):
+        page.keyboard.press(key)
+
+
+def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, what: str = "a change"):
+    """Poll ``probe()`` until it differs from ``before``; return the new value."""
+    result = {}
+
+    def changed():
+        result["value"] = probe()
+        return result["value"] != before
+
+    poll(changed, timeout, what, interval=0.05)
+    return result["value"]
+
+
+# --------------------------------------------------------------------------------------------- eq. (5)
+def eq5_amplitude_squared(r, alpha: float, eps: float, xi: float):
+    """|Xt/Y0|^2 as printed in the paper's eq. (5), typed in independently of :mod:`qcsep`.
+
+    >>> round(float(eq5_amplitude_squared(4.39574, 6, 4, 0.4)), 5)
+    1.0
+    """
+    import numpy as np
+
+    r = np.asarray(r, dtype=float)
+    r2 = r * r
+    z1 = r2 * (r2 - alpha**2) + (alpha**2 - (1 + eps) * r2)
+    z2 = 2 * r * xi * (alpha**2 - (1 + eps) * r2)
+    num = (4 * xi**2 * r2 * (eps + 1) ** 2 + (r2 - 1) ** 2 + eps**2 - 2 * eps * (r2 - 1)) * r2 * r2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return num / (z1 * z1 + z2 * z2)
+
+
+def eq5_separation_points(alpha: float, eps: float, xi: float, y0: float = 1.0,
+                          r_max: float | None = None, n: int = 200_001) -> list[float]:
+    """Separation ratios: sign changes of y0 |Xt/Y0| - 1 on a fine grid, each polished with brentq.
+
+    A brute-force reference for the readout; not the closed-form root finder of :mod:`qcsep.linear`.
+
+    >>> [round(r, 5) for r in eq5_separation_points(2, 4, 0.2)]
+    [0.55108, 1.07009, 2.39817]
+    """
+    import numpy as np
+    from scipy.optimize import brentq
+
+    if r_max is None:  # beyond sqrt(2) alpha + a margin |Xt/Y0| stays above 1 (design notes, sec. 4)
+        r_max = 4 * (alpha + math.sqrt(1 + eps)) + 10
+
+    def f(r):
+        return y0 * np.sqrt(eq5_amplitude_squared(r, alpha, eps, xi)) - 1
+
+    r = np.linspace(1e-6, r_max, n)
+    values = f(r)
+    finite = np.isfinite(values)
+    roots = []
+    for i in np.nonzero(finite[:-1] & finite[1:] & (np.sign(values[:-1]) != np.sign(values[1:])))[0]:
+        root = float(brentq(lambda x: float(f(x)), r[i], r[i + 1], xtol=1e-12))
+        if not roots or root - roots[-1] > 1e-9:  # a grid point exactly on a root brackets it twice
+            roots.append(root)
+    return roots
