@@ -64,3 +64,39 @@ def check_array(name: str, value: object) -> np.ndarray:
         count = int(np.count_nonzero(bad))
         raise ValueError(f"{_rule_text(name)}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
     return arr
+
+
+def _quantity_rule(name: str, unit: str, lower: float, inclusive: bool, upper: float | None) -> str:
+    op = ">=" if inclusive else ">"
+    bound = f"{op} {lower:g}" if upper is None else f"in {'[' if inclusive else '('}{lower:g}, {upper:g}]"
+    return f"{name} must be a finite real number {bound} ({unit})"
+
+
+def check_quantity(
+    name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False, upper: float | None = None
+) -> float:
+    """Return a dimensional scalar as a float, or raise ``ValueError`` naming it, its range and its unit.
+
+    ``"ms must be a finite real number > 0 (kg); got -3.0"``; ``upper`` (inclusive) is optional.
+    """
+    rule = _quantity_rule(name, unit, lower, inclusive, upper)
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"{rule}; got {value!r} of type {type(value).__name__}")
+    x = float(value)
+    if not np.isfinite(x) or x < lower or (x == lower and not inclusive) or (upper is not None and x > upper):
+        raise ValueError(f"{rule}; got {x!r}")
+    return x
+
+
+def check_quantity_array(name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False) -> np.ndarray:
+    """Array form of :func:`check_quantity` (no upper bound); scalars become 0-d arrays."""
+    rule = _quantity_rule(name, unit, lower, inclusive, None)
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "iuf":
+        raise ValueError(f"{rule}; got an array of dtype {arr.dtype}")
+    arr = arr.astype(float, copy=False)
+    bad = ~np.isfinite(arr) | ((arr < lower) if inclusive else (arr <= lower))
+    if bad.any():
+        count = int(np.count_nonzero(bad))
+        raise ValueError(f"{rule}; got {float(arr[bad].flat[0])!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
+    return arr
