@@ -22,6 +22,15 @@ from qcsep.linear import (
     separation_points_many,
 )
 from qcsep.suspension import Suspension
+from qcsep.dimensional import (
+    PRESETS,
+    QuarterCar,
+    Scales,
+    frequency_ratio,
+    preset,
+    road_speed_kmh,
+    separation_speeds,
+)
 
 __all__ = [
     "Suspension",
@@ -35,5 +44,12 @@ __all__ = [
     "critical_damping",
     "damping_invariant_points",
     "ContactInterval",
+    "QuarterCar",
+    "Scales",
+    "PRESETS",
+    "preset",
+    "frequency_ratio",
+    "road_speed_kmh",
+    "separation_speeds",
 ]
 __version__ = "0.1.0"

@@ -1,0 +1,459 @@
+"""From a real quarter car (kg, N/m, N s/m, km/h, mm) to the paper's nondimensional one and back.
+
+The paper works in nondimensional variables (design notes, section 1):
+
+* time tau = omega_s t with omega_s = sqrt(ks / ms), the body natural frequency (rad/s);
+* mass ratio eps = ms / mu;
+* stiffness ratio alpha = omega_u / omega_s with omega_u = sqrt(kt / mu), so alpha^2 = eps kt / ks;
+* damping ratio xi = cs / (2 sqrt(ks ms));
+* displacements in units of delta = (ms + mu) g / kt, the static tire deflection under the
+  whole quarter car, so the road amplitude is Y0 = y0 / delta;
+* frequency ratio r = omega / omega_s (angular frequencies).
+
+A road of wavelength lambda driven over at speed v excites the wheel at
+omega = 2 pi v / lambda, so r = 2 pi v / (lambda omega_s) and, back, v = r omega_s lambda / (2 pi).
+
+Three scales (a mass, a time and a length: ms, 1 / omega_s and delta) turn the three ratios
+back into the five springs, dampers and masses and gravity, so :class:`Scales` holds exactly
+those three; gravity follows from them, g = alpha^2 omega_s^2 delta / (1 + eps).
+
+Examples
+--------
+A compact car on a road of 2 m wavelength and 10 mm amplitude: the linear model says the wheel
+leaves the road between about 74 and 119 km/h and is back in contact above that.
+
+>>> import qcsep
+>>> car = preset("compact")
+>>> suspension, scales = car.nondimensional(amplitude_mm=10.0), car.scales
+>>> round(suspension.alpha, 4), round(suspension.eps, 4), round(suspension.xi, 4), round(suspension.y0, 4)
+(9.4017, 7.8571, 0.3099, 0.592)
+>>> round(scales.frequency_hz, 3), round(scales.delta_mm, 4)  # Hz and mm
+(1.214, 16.895)
+>>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=10.0).round(1)  # km/h
+array([ 74.4, 119.1])
+>>> qcsep.separation_points(suspension).round(3)  # the same points as r = omega / omega_s
+array([ 8.51 , 13.626])
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from qcsep._validate import check_array, check_quantity, check_quantity_array
+from qcsep.linear import separation_points
+from qcsep.suspension import Suspension
+
+__all__ = [
+    "QuarterCar",
+    "Scales",
+    "PRESETS",
+    "preset",
+    "frequency_ratio",
+    "road_speed_kmh",
+    "separation_speeds",
+]
+
+# Physical plausibility, to catch unit mistakes (N/mm or kN/m for N/m, tonnes or grams for kg)
+# with a message instead of a meaningless answer; the ranges are generous on purpose.
+# A tire deflects by roughly 5-40 mm under its static load (race slick to truck tire); more than
+# 300 mm is beyond any tire's section height, less than 0.1 mm is a steel wheel, not a tire.
+STATIC_TIRE_DEFLECTION_RANGE_MM = (0.1, 300.0)
+# Body natural frequencies are about 1-1.5 Hz (passenger cars) to 2-5 Hz (race cars); 0.3 Hz would
+# be a static suspension deflection g / omega_s^2 of 2.8 m, 20 Hz one of 0.6 mm.
+BODY_FREQUENCY_RANGE_HZ = (0.3, 20.0)
+# g in m/s^2 (the Moon's 1.62 is fine; 9810 is g in mm/s^2).
+GRAVITY_MAX = 100.0
+
+_KMH_PER_M_PER_S = 3.6
+
+
+@dataclass(frozen=True)
+class Scales:
+    """The units of the nondimensional model: a mass, a time and a length.
+
+    Parameters
+    ----------
+    omega_s : float
+        Body natural frequency sqrt(ks / ms) in rad/s, > 0: the unit of time is 1 / omega_s
+        and the frequency ratio is r = omega / omega_s.
+    delta : float
+        Static tire deflection (ms + mu) g / kt in m, > 0: the unit of displacement.
+    ms : float
+        Sprung mass in kg, > 0: the unit of mass (needed only to go back to a
+        :class:`QuarterCar`).
+
+    Examples
+    --------
+    >>> scales = preset("sedan").scales
+    >>> scales.omega_s, round(scales.frequency_hz, 4), round(scales.delta_mm, 4)
+    (8.0, 1.2732, 22.0725)
+    """
+
+    omega_s: float
+    delta: float
+    ms: float
+
+    def __post_init__(self) -> None:
+        for name, unit in (("omega_s", "rad/s"), ("delta", "m"), ("ms", "kg")):
+            object.__setattr__(self, name, check_quantity(name, getattr(self, name), unit))
+
+    @property
+    def frequency_hz(self) -> float:
+        """Body natural frequency omega_s / (2 pi) in Hz."""
+        return self.omega_s / (2.0 * math.pi)
+
+    @property
+    def delta_mm(self) -> float:
+        """Static tire deflection in mm (the nondimensional unit of displacement)."""
+        return 1e3 * self.delta
+
+
+@dataclass(frozen=True)
+class QuarterCar:
+    """A dimensional quarter car in SI units.
+
+    Parameters
+    ----------
+    ms : float
+        Sprung mass (the body's share on this wheel), kg, > 0.
+    mu : float
+        Unsprung mass (wheel, tire, brake, part of the suspension), kg, > 0.
+    ks : float
+        Suspension stiffness at the wheel (wheel rate), N/m, > 0.
+    kt : float
+        Tire vertical stiffness, N/m, > 0.
+    cs : float
+        Suspension damping at the wheel, N s/m, >= 0 (0 is an undamped car).
+    g : float, default 9.81
+        Gravitational acceleration, m/s^2, in (0, 100].
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not a finite real number in its range, or the car is not
+        physical, which usually means a unit mistake: the static tire deflection
+        (ms + mu) g / kt must lie in ``STATIC_TIRE_DEFLECTION_RANGE_MM`` (0.1-300 mm) and
+        the body natural frequency sqrt(ks / ms) / (2 pi) in ``BODY_FREQUENCY_RANGE_HZ``
+        (0.3-20 Hz). The message names the parameter, the range and the value.
+
+    Examples
+    --------
+    >>> car = QuarterCar(ms=400, mu=50, ks=25_600, kt=200_000, cs=1920)
+    >>> car.nondimensional()
+    Suspension(alpha=7.905694150420948, eps=8.0, xi=0.3, y0=1.0)
+    >>> round(car.body_frequency_hz, 3), round(car.wheel_hop_frequency_hz, 2)
+    (1.273, 10.69)
+    >>> QuarterCar(ms=-3, mu=50, ks=25_600, kt=200_000, cs=1920)
+    Traceback (most recent call last):
+    ...
+    ValueError: ms must be a finite real number > 0 (kg); got -3.0
+    >>> # kt given in kN/m by mistake:
+    >>> QuarterCar(ms=400, mu=50, ks=25_600, kt=200, cs=1920)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: kt is softer than a tire can be: ... got 22072.5 mm (kt = 200 N/m, ...
+    """
+
+    ms: float
+    mu: float
+    ks: float
+    kt: float
+    cs: float
+    g: float = 9.81
+
+    def __post_init__(self) -> None:
+        for name, unit in (("ms", "kg"), ("mu", "kg"), ("ks", "N/m"), ("kt", "N/m")):
+            object.__setattr__(self, name, check_quantity(name, getattr(self, name), unit))
+        object.__setattr__(self, "cs", check_quantity("cs", self.cs, "N s/m", inclusive=True))
+        object.__setattr__(self, "g", check_quantity("g", self.g, "m/s^2", upper=GRAVITY_MAX))
+        self._check_physical()
+
+    def _check_physical(self) -> None:
+        lo, hi = STATIC_TIRE_DEFLECTION_RANGE_MM
+        delta_mm = 1e3 * (self.ms + self.mu) * self.g / self.kt
+        if not lo <= delta_mm <= hi:
+            kind = "softer" if delta_mm > hi else "stiffer"
+            raise ValueError(
+                f"kt is {kind} than a tire can be: the static tire deflection (ms + mu) g / kt must be in "
+                f"[{lo:g}, {hi:g}] mm; got {delta_mm:.6g} mm (kt = {self.kt:g} N/m, ms + mu = "
+                f"{self.ms + self.mu:g} kg). Stiffnesses are in N/m (200 kN/m = 200000), masses in kg."
+            )
+        lo, hi = BODY_FREQUENCY_RANGE_HZ
+        f_body = self.body_frequency_hz
+        if not lo <= f_body <= hi:
+            raise ValueError(
+                f"ks is too {'soft' if f_body < lo else 'stiff'} for ms: the body natural frequency "
+                f"sqrt(ks / ms) / (2 pi) must be in [{lo:g}, {hi:g}] Hz; got {f_body:.6g} Hz "
+                f"(ks = {self.ks:g} N/m, ms = {self.ms:g} kg). "
+                "Stiffnesses are in N/m (25 kN/m = 25000), masses in kg."
+            )
+
+    @property
+    def scales(self) -> Scales:
+        """The :class:`Scales` (omega_s, delta, ms) of this car."""
+        return Scales(
+            omega_s=math.sqrt(self.ks / self.ms), delta=(self.ms + self.mu) * self.g / self.kt, ms=self.ms
+        )
+
+    @property
+    def body_frequency_hz(self) -> float:
+        """Body natural frequency sqrt(ks / ms) / (2 pi) in Hz (the paper's omega_s, in Hz)."""
+        return math.sqrt(self.ks / self.ms) / (2.0 * math.pi)
+
+    @property
+    def wheel_hop_frequency_hz(self) -> float:
+        """Wheel-hop frequency sqrt((ks + kt) / mu) / (2 pi) in Hz (body held still).
+
+        The textbook estimate; the paper's omega_u = sqrt(kt / mu) = alpha omega_s leaves out ks.
+        """
+        return math.sqrt((self.ks + self.kt) / self.mu) / (2.0 * math.pi)
+
+    def nondimensional(self, amplitude_mm: float | None = None) -> Suspension:
+        """The paper's nondimensional car (alpha, eps, xi, Y0).
+
+        Parameters
+        ----------
+        amplitude_mm : float, optional
+            Road amplitude y0 in mm (half the peak-to-peak height of y = y0 cos(omega t)),
+            > 0. By default Y0 = 1, the paper's choice: y0 equal to the static tire
+            deflection.
+
+        Returns
+        -------
+        Suspension
+            alpha = sqrt(eps kt / ks), eps = ms / mu, xi = cs / (2 sqrt(ks ms)),
+            y0 = amplitude / delta.
+
+        Examples
+        --------
+        >>> preset("sedan").nondimensional(amplitude_mm=22.0725).y0
+        1.0
+        """
+        eps = self.ms / self.mu
+        y0 = 1.0 if amplitude_mm is None else _amplitude_ratio(amplitude_mm, self.scales)
+        return Suspension(
+            alpha=math.sqrt(eps * self.kt / self.ks),
+            eps=eps,
+            xi=self.cs / (2.0 * math.sqrt(self.ks * self.ms)),
+            y0=y0,
+        )
+
+    @classmethod
+    def from_nondimensional(cls, suspension: Suspension, scales: Scales) -> QuarterCar:
+        """The dimensional car of a nondimensional one in given units (the inverse of
+        :meth:`nondimensional` and :attr:`scales`).
+
+        Parameters
+        ----------
+        suspension : Suspension
+            alpha, eps, xi (its y0 is a road property: the amplitude in mm is
+            ``suspension.y0 * scales.delta_mm``).
+        scales : Scales
+
+        Returns
+        -------
+        QuarterCar
+            ms = scales.ms, mu = ms / eps, ks = ms omega_s^2, kt = alpha^2 ks / eps,
+            cs = 2 xi ms omega_s and g = alpha^2 omega_s^2 delta / (1 + eps).
+
+        Raises
+        ------
+        ValueError
+            If the result is not a physical car (see :class:`QuarterCar`), e.g. when
+            ``scales`` were made up and imply a strange g.
+
+        Examples
+        --------
+        >>> car = QuarterCar.from_nondimensional(Suspension(6, 9, 0.15), Scales(10.0, 0.025, 4500))
+        >>> car.mu, car.ks, car.kt, car.cs, car.g
+        (500.0, 450000.0, 1800000.0, 13500.0, 9.0)
+        """
+        a2, eps, xi = suspension.alpha**2, suspension.eps, suspension.xi
+        ws, ms = scales.omega_s, scales.ms
+        ks = ms * ws * ws
+        return cls(
+            ms=ms,
+            mu=ms / eps,
+            ks=ks,
+            kt=a2 * ks / eps,
+            cs=2.0 * xi * ms * ws,
+            g=a2 * ws * ws * scales.delta / (1.0 + eps),
+        )
+
+
+def _amplitude_ratio(amplitude_mm: float, scales: Scales) -> float:
+    return check_quantity("amplitude_mm", amplitude_mm, "mm") / scales.delta_mm
+
+
+# name: (ms kg, mu kg, ks N/m, kt N/m, cs N s/m)
+_PRESET_VALUES = {
+    "compact": (275.0, 35.0, 16_000.0, 180_000.0, 1_300.0),
+    "sedan": (400.0, 50.0, 25_600.0, 200_000.0, 1_920.0),
+    "suv": (550.0, 65.0, 38_000.0, 260_000.0, 2_800.0),
+    "truck_axle": (4_500.0, 500.0, 450_000.0, 1_800_000.0, 13_500.0),
+    "race_car": (150.0, 25.0, 53_000.0, 280_000.0, 2_800.0),
+}
+
+#: Read-only mapping of preset name to :class:`QuarterCar`; see :func:`preset` for the values.
+PRESETS: Mapping[str, QuarterCar] = types.MappingProxyType(
+    {name: QuarterCar(*values) for name, values in _PRESET_VALUES.items()}
+)
+
+
+def preset(name: str) -> QuarterCar:
+    """A representative quarter car of a vehicle class (g = 9.81 m/s^2).
+
+    These are representative textbook values, not measurements of any specific model.
+    Each was chosen inside the ranges commonly quoted in vehicle-dynamics textbooks
+    (e.g. Gillespie, *Fundamentals of Vehicle Dynamics*; Wong, *Theory of Ground
+    Vehicles*; Jazar, *Vehicle Dynamics: Theory and Application*): body natural frequency
+    about 1-1.5 Hz for passenger cars and 2-3 Hz or more for race cars, wheel hop about
+    10-15 Hz, mass ratio ms/mu about 5-10 for cars, tire stiffness about 150-300 kN/m
+    for a car tire, damping ratio about 0.2-0.4 (lower for trucks, higher for race
+    cars). The sedan's numbers were picked to give round nondimensional values.
+
+    ==========  =====  ====  =====  =====  =====  =====  =====  ====  =====  =====  =====
+    name         ms     mu    ks     kt     cs     f_s    f_hop  eps   alpha  xi     delta
+    unit         kg     kg    kN/m   kN/m   N s/m  Hz     Hz                         mm
+    ==========  =====  ====  =====  =====  =====  =====  =====  ====  =====  =====  =====
+    compact       275    35   16      180   1300   1.21   11.9   7.86  9.40   0.310  16.90
+    sedan         400    50   25.6    200   1920   1.27   10.7   8.00  7.91   0.300  22.07
+    suv           550    65   38      260   2800   1.32   10.8   8.46  7.61   0.306  23.20
+    truck_axle   4500   500   450    1800  13500   1.59   10.7   9.00  6.00   0.150  27.25
+    race_car      150    25   53      280   2800   2.99   18.4   6.00  5.63   0.497   6.13
+    ==========  =====  ====  =====  =====  =====  =====  =====  ====  =====  =====  =====
+
+    f_s = sqrt(ks/ms)/(2 pi), f_hop = sqrt((ks + kt)/mu)/(2 pi), delta = (ms + mu) g / kt.
+
+    * compact, sedan, suv: one corner of a passenger car of about 1.2, 1.8 and 2.5 t.
+    * truck_axle: one side of a loaded rear (drive) axle of a heavy truck, about 10 t on
+      the axle, with dual tires (two tires of 900 kN/m each) and leaf or air springs;
+      trucks are damped less than cars (xi about 0.1-0.2).
+    * race_car: one corner of a light single-seater or GT car, static (no downforce):
+      stiff springs (3 Hz), light wheels and a stiff slick give a wheel hop above the
+      passenger-car range, and race dampers run near xi = 0.5.
+
+    Parameters
+    ----------
+    name : str
+        One of ``"compact"``, ``"sedan"``, ``"suv"``, ``"truck_axle"``, ``"race_car"``
+        (the keys of ``PRESETS``).
+
+    Returns
+    -------
+    QuarterCar
+
+    Examples
+    --------
+    >>> preset("truck_axle")
+    QuarterCar(ms=4500.0, mu=500.0, ks=450000.0, kt=1800000.0, cs=13500.0, g=9.81)
+    >>> preset("bus")
+    Traceback (most recent call last):
+    ...
+    ValueError: unknown preset 'bus'; allowed: compact, sedan, suv, truck_axle, race_car
+    """
+    try:
+        return PRESETS[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown preset {name!r}; allowed: {', '.join(PRESETS)}") from None
+
+
+def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarray:
+    """Frequency ratio r = omega / omega_s of a sinusoidal road driven over at a speed.
+
+    The wheel is excited at omega = 2 pi v / lambda (rad/s), v in m/s.
+
+    Parameters
+    ----------
+    speed_kmh : float or array_like
+        Speed in km/h, >= 0.
+    wavelength_m : float
+        Road wavelength lambda in m, > 0.
+    scales : Scales
+        For omega_s (e.g. ``car.scales``).
+
+    Returns
+    -------
+    numpy.ndarray
+        r with the shape of ``speed_kmh``.
+
+    Examples
+    --------
+    >>> scales = preset("sedan").scales  # omega_s = 8 rad/s
+    >>> round(float(frequency_ratio(36.0, 2 * np.pi, scales)), 12)  # 10 m/s: omega = 10 rad/s
+    1.25
+    """
+    speed = check_quantity_array("speed_kmh", speed_kmh, "km/h", inclusive=True)
+    wavelength = check_quantity("wavelength_m", wavelength_m, "m")
+    return 2.0 * np.pi * (speed / _KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
+
+
+def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
+    """Speed in km/h at which a road of a given wavelength excites frequency ratio r.
+
+    The inverse of :func:`frequency_ratio`: v = r omega_s lambda / (2 pi).
+
+    Parameters
+    ----------
+    r : float or array_like
+        Frequency ratio omega / omega_s, >= 0.
+    wavelength_m : float
+        Road wavelength in m, > 0.
+    scales : Scales
+
+    Returns
+    -------
+    numpy.ndarray
+        Speeds in km/h, with the shape of ``r``.
+
+    Examples
+    --------
+    >>> scales = preset("sedan").scales
+    >>> road_speed_kmh([0.0, 1.25], 2 * np.pi, scales).round(12)
+    array([ 0., 36.])
+    """
+    r = check_array("r", r)
+    wavelength = check_quantity("wavelength_m", wavelength_m, "m")
+    return _KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
+
+
+def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> np.ndarray:
+    """Speeds at which the wheel starts or stops separating on a sinusoidal road.
+
+    The linear model's separation points (:func:`qcsep.separation_points`, where
+    Y0 |Xt/Y0| = 1 with Y0 = amplitude / delta) converted to speeds with
+    v = r omega_s lambda / (2 pi). At 0 km/h the wheel is in contact; at each returned
+    speed it starts separating, then stops, and so on alternately.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The dimensional car (for a :class:`Suspension` with :class:`Scales`, pass
+        ``QuarterCar.from_nondimensional(suspension, scales)``).
+    wavelength_m : float
+        Road wavelength lambda in m, > 0.
+    amplitude_mm : float
+        Road amplitude y0 in mm (half the peak-to-peak height), > 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        Ascending speeds in km/h (empty if the wheel never separates).
+
+    Examples
+    --------
+    >>> car = preset("sedan")
+    >>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=22.0725).round(2)  # Y0 = 1
+    array([55.29])
+    >>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=5.0)  # never leaves the road
+    array([], dtype=float64)
+    >>> separation_speeds(preset("truck_axle"), wavelength_m=10.0, amplitude_mm=30.0).round(1)
+    array([ 49.2,  55.3, 286.6])
+    """
+    r = separation_points(car.nondimensional(amplitude_mm=amplitude_mm))
+    return road_speed_kmh(r, wavelength_m, car.scales)
