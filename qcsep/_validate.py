@@ -88,7 +88,9 @@ def check_quantity(
     return x
 
 
-def check_quantity_array(name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False) -> np.ndarray:
+def check_quantity_array(
+    name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False
+) -> np.ndarray:
     """Array form of :func:`check_quantity` (no upper bound); scalars become 0-d arrays."""
     rule = _quantity_rule(name, unit, lower, inclusive, None)
     arr = np.asarray(value)
@@ -98,5 +100,6 @@ def check_quantity_array(name: str, value: object, unit: str, *, lower: float = 
     bad = ~np.isfinite(arr) | ((arr < lower) if inclusive else (arr <= lower))
     if bad.any():
         count = int(np.count_nonzero(bad))
-        raise ValueError(f"{rule}; got {float(arr[bad].flat[0])!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
+        first = float(arr[bad].flat[0])  # a plain float: its repr is "-1.0", not "np.float64(-1.0)"
+        raise ValueError(f"{rule}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
     return arr
