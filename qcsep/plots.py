@@ -1,0 +1,1208 @@
+"""The paper's figures (Figs. 1-6), each built once and then updated in place.
+
+Every figure is built by one function (``model_figure``, ``frequency_response_figure``,
+``stiffness_ratio_figure``, ``separation_boundary_figure``, ``two_branches_figure``,
+``mass_ratio_series_figure``) that returns a :class:`LiveFigure`: the matplotlib
+``Figure`` plus an ``update(**params)`` method that only changes the data of the existing
+artists (``set_data``, ``set_verts``, ``set_position``, ``set_text``). The slider panels of
+:mod:`qcsep.widgets` and the ``python -m qcsep figures`` command share this one drawing path.
+
+Conventions on every figure:
+
+* the frequency ratio r = omega / omega_s is a ratio of *angular* frequencies;
+* displacements are in static tire deflections, so the wheel separates where the linear
+  relative tire displacement |Xt| = Y0 |Xt/Y0| exceeds the line y = 1 (paper, section 2.2);
+* contact and separation zones are shaded in Okabe-Ito blue and orange, the separation zone
+  also hatched, so the two stay distinct in grey scale and for colour-blind readers.
+
+Figures are plain :class:`matplotlib.figure.Figure` objects with an Agg canvas unless a
+figure is passed in (the widgets pass an ipympl one), so nothing here touches pyplot state.
+
+Examples
+--------
+>>> fig = frequency_response_figure(Suspension(alpha=6, eps=4, xi=0.4), nonlinear=False)
+>>> fig.separation_points().round(5)
+array([4.39574])
+>>> fig.update(alpha=4).separation_points().round(5)
+array([3.02689])
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+from typing import Any, Callable, Iterable, Sequence
+
+import matplotlib.colors as mcolors
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Polygon, Rectangle
+
+from qcsep import linear
+from qcsep._validate import check_scalar
+from qcsep.suspension import Suspension
+
+__all__ = [
+    "LiveFigure",
+    "model_figure",
+    "frequency_response_figure",
+    "stiffness_ratio_figure",
+    "separation_boundary_figure",
+    "two_branches_figure",
+    "mass_ratio_series_figure",
+    "PAPER_FIGURES",
+    "paper_figures",
+    "nonlinear_available",
+    "OKABE_ITO",
+    "CONTACT_COLOR",
+    "SEPARATION_COLOR",
+    "SEPARATION_HATCH",
+    "R_LABEL",
+    "XT_LABEL",
+    "ALPHA_LABEL",
+]
+
+# Okabe & Ito (2008), the colour-blind safe qualitative palette.
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky_blue": "#56B4E9",
+    "bluish_green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish_purple": "#CC79A7",
+}
+CONTACT_COLOR = OKABE_ITO["blue"]
+SEPARATION_COLOR = OKABE_ITO["orange"]
+SEPARATION_HATCH = "//"
+
+
+def _tint(color: str, amount: float) -> tuple[float, float, float]:
+    """``color`` mixed with white; opaque tints so overlapping zones never blend into a third colour."""
+    rgb = np.array(mcolors.to_rgb(color))
+    return tuple(1.0 - amount * (1.0 - rgb))
+
+
+CONTACT_FILL = _tint(CONTACT_COLOR, 0.14)
+SEPARATION_FILL = _tint(SEPARATION_COLOR, 0.28)
+# Hatch lines take the edge colour: a mid orange, visible in grey scale yet quiet.
+SEPARATION_EDGE = _tint(SEPARATION_COLOR, 0.75)
+
+R_LABEL = r"frequency ratio $r = \omega/\omega_s$ (angular frequencies)"
+XT_LABEL = "relative tire displacement\n" r"$|X_t| = Y_0\,|X_t/Y_0|$ (static tire deflections)"
+ALPHA_LABEL = r"stiffness ratio $\alpha = \omega_u/\omega_s$"
+CONTACT_LABEL = "contact zone (tire presses on the road)"
+SEPARATION_LABEL = "separation zone SZ (linear model invalid)"
+THRESHOLD_LABEL = r"$y = 1$: tire force reaches zero"
+
+# Parameters of the paper's figures (design notes, section 5).
+FIG2 = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)
+FIG4 = dict(eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0)
+FIG5 = dict(alpha=2.0, eps=4.0, xi=0.2, y0=1.0)
+FIG6 = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
+PAPER_FIG5_POINTS = (0.6, 1.0, 2.6)  # as printed; eq. (5) gives 0.55108, 1.07009, 2.39817
+
+# An undamped resonance gives |Xt| = inf; it is drawn as a value far above any axis.
+_DRAW_CEILING = 1e6
+_MAX_POINTS = linear.MAX_SEPARATION_POINTS
+_SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+
+
+def nonlinear_available() -> bool:
+    """Whether :mod:`qcsep.nonlinear` (the switching simulation) is installed.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> isinstance(nonlinear_available(), bool)
+    True
+    """
+    return importlib.util.find_spec("qcsep.nonlinear") is not None
+
+
+def _new_figure(figure: Figure | None, figsize: tuple[float, float]) -> Figure:
+    if figure is None:
+        figure = Figure(figsize=figsize)
+        FigureCanvasAgg(figure)
+    figure.set_layout_engine("constrained")
+    return figure
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.5f}"
+
+
+def _params_text(**values: float) -> str:
+    symbols = {"alpha": r"\alpha", "alpha_ref": r"\alpha_{ref}", "eps": r"\varepsilon", "xi": r"\xi", "y0": "Y_0"}
+    return ",  ".join(rf"${symbols[k]} = {v:g}$" for k, v in values.items())
+
+
+class LiveFigure:
+    """A figure of the paper whose artists are updated in place.
+
+    Attributes
+    ----------
+    figure : matplotlib.figure.Figure
+    params : dict
+        The current parameter values; :meth:`update` accepts exactly these names.
+    artists : dict
+        Named artists whose data :meth:`update` changes (tests and widgets read them).
+    number : int
+        The paper's figure number.
+    name : str
+        A file-name stem, e.g. ``"fig2_frequency_response"``.
+    """
+
+    number: int = 0
+    name: str = "figure"
+
+    def __init__(self, figure: Figure, params: dict[str, Any]):
+        self.figure = figure
+        self.params: dict[str, Any] = dict(params)
+        self.artists: dict[str, Any] = {}
+
+    @property
+    def ax(self):
+        """The main axes."""
+        return self.figure.axes[0]
+
+    def update(self, **changes: Any) -> LiveFigure:
+        """Change parameters and the artists' data; the figure is not redrawn here.
+
+        Parameters
+        ----------
+        **changes
+            New values for some of :attr:`params`.
+
+        Returns
+        -------
+        LiveFigure
+            ``self``, so calls chain.
+
+        Raises
+        ------
+        ValueError
+            For an unknown parameter name or an invalid value; the artists are then unchanged.
+        """
+        unknown = sorted(set(changes) - set(self.params))
+        if unknown:
+            raise ValueError(f"unknown parameter(s) {unknown} for {self.name}; allowed: {sorted(self.params)}")
+        params = self._checked({**self.params, **changes})
+        self._refresh(params)
+        self.params = params
+        self._sync_legend()
+        return self
+
+    def _legend(self, handles: list, **kwargs) -> None:
+        """Make the legend once; :meth:`update` later only rewrites its texts."""
+        self._legend_handles = list(handles)
+        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
+        self.ax.legend(handles=self._legend_handles, **kwargs)
+
+    def _sync_legend(self) -> None:
+        legend = self.ax.get_legend()
+        if legend is not None:
+            for text, handle in zip(legend.get_texts(), self._legend_handles):
+                text.set_text(handle.get_label())
+
+    def summary(self) -> str:
+        """The key numbers of the current state as plain text (the widgets' readout)."""
+        return ""
+
+    def savefig(self, path, **kwargs) -> None:
+        """Save with :meth:`matplotlib.figure.Figure.savefig` (no tight bounding box: the size stays figsize * dpi)."""
+        self.figure.savefig(path, **kwargs)
+
+    def _repr_png_(self) -> bytes:
+        buffer = io.BytesIO()
+        self.figure.savefig(buffer, format="png")
+        return buffer.getvalue()
+
+    # Subclasses: validate all parameters, then set the artists' data.
+    def _checked(self, params: dict[str, Any]) -> dict[str, Any]:
+        return params
+
+    def _refresh(self, params: dict[str, Any]) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+def _checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
+    return Suspension(params[alpha_key], params["eps"], params["xi"], params["y0"])
+
+
+def _interval_rectangles(intervals: Iterable[linear.ContactInterval], separated: bool) -> list[np.ndarray]:
+    """Rectangles (x in data, y in axes units) over the r-intervals with the given state."""
+    return [
+        np.array([[iv.r_start, 0.0], [iv.r_end, 0.0], [iv.r_end, 1.0], [iv.r_start, 1.0]])
+        for iv in intervals
+        if iv.separated == separated
+    ]
+
+
+def _zone_legend_handles() -> list[Patch]:
+    return [
+        Patch(facecolor=CONTACT_FILL, edgecolor=CONTACT_COLOR, label=CONTACT_LABEL),
+        Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=SEPARATION_LABEL),
+    ]
+
+
+def _separation_collection(ax, transform=None) -> PolyCollection:
+    coll = PolyCollection(
+        [],
+        facecolors=[SEPARATION_FILL],
+        edgecolors=[SEPARATION_EDGE],
+        hatch=SEPARATION_HATCH,
+        linewidths=0.0,
+        zorder=0.5,
+        transform=ax.transData if transform is None else transform,
+    )
+    ax.add_collection(coll, autolim=False)
+    return coll
+
+
+def _contact_background(ax) -> Rectangle:
+    # Contact is everything that is not separated: an opaque background under the separation fill.
+    rect = Rectangle((0, 0), 1, 1, transform=ax.transAxes, facecolor=CONTACT_FILL, edgecolor="none", zorder=0.1)
+    ax.add_patch(rect)
+    return rect
+
+
+def _text_pool(ax, n: int, **kwargs) -> list:
+    return [ax.text(0, 0, "", visible=False, **kwargs) for _ in range(n)]
+
+
+def _set_texts(pool: list, items: Sequence[tuple[float, float, str]]) -> None:
+    for i, text in enumerate(pool):
+        if i < len(items):
+            x, y, label = items[i]
+            text.set_position((x, y))
+            text.set_text(label)
+            text.set_visible(True)
+        else:
+            text.set_visible(False)
+            text.set_text("")
+
+
+# --------------------------------------------------------------------------------------
+# Fig. 1: the model
+
+
+def _spring(x: float, y_bottom: float, y_top: float, width: float = 0.18, coils: int = 6) -> tuple[np.ndarray, np.ndarray]:
+    """A zig-zag spring between two heights, with straight end pieces."""
+    length = y_top - y_bottom
+    lead = 0.15 * length
+    ys = np.linspace(y_bottom + lead, y_top - lead, 2 * coils + 1)
+    xs = x + width / 2 * np.resize([0.0, 1.0, 0.0, -1.0], ys.size)
+    return np.r_[x, xs, x], np.r_[y_bottom, ys, y_top]
+
+
+def _damper(x: float, y_bottom: float, y_top: float, width: float = 0.2) -> tuple[np.ndarray, np.ndarray]:
+    """A dashpot: rod from the bottom into an open cylinder hanging from the top, as one path with NaN breaks."""
+    mid = 0.5 * (y_bottom + y_top)
+    h = 0.22 * (y_top - y_bottom)
+    w = width / 2
+    xs = [x, x, np.nan, x - 0.8 * w, x + 0.8 * w, np.nan, x - w, x - w, x + w, x + w, np.nan, x, x]
+    ys = [y_bottom, mid - 0.3 * h, np.nan, mid - 0.3 * h, mid - 0.3 * h, np.nan, mid - h, mid + h, mid + h, mid - h, np.nan, mid + h, y_top]
+    return np.array(xs), np.array(ys)
+
+
+class ModelFigure(LiveFigure):
+    """Fig. 1: the quarter car in contact (eqs. 1, 2) and in free flight (eqs. 1, 3)."""
+
+    number = 1
+    name = "fig1_model"
+
+    # Drawing heights of the contact panel (arbitrary drawing units).
+    _ROAD, _TIRE_LEN, _WHEEL_H, _SUSP_LEN, _BODY_H = 0.0, 0.9, 0.45, 1.2, 0.6
+
+    def __init__(self, gap: float = 0.35, figure: Figure | None = None, figsize=(8.0, 5.0)):
+        super().__init__(_new_figure(figure, figsize), {"gap": gap})
+        axes = self.figure.subplots(1, 2, sharey=True)
+        self._panels = {}
+        for ax, state in zip(axes, ("contact", "flight")):
+            ax.set_xlim(-1.3, 1.4)
+            ax.set_ylim(-0.5, 4.0)
+            ax.set_aspect("equal")
+            ax.axis("off")
+            self._panels[state] = self._draw_panel(ax, state)
+        axes[0].set_title("in contact: eqs. (1) and (2)\n" r"$X_t = X_u - Y \leq 1$, tire force $\alpha^2(1 - X_t) \geq 0$", fontsize=10)
+        axes[1].set_title("free flight: eqs. (1) and (3)\n" r"$X_t > 1$, tire force $= 0$ (the wheel has left the road)", fontsize=10)
+        self.figure.suptitle("Fig. 1  quarter-car model with in-contact and free-flight states", fontsize=12)
+        self.update(gap=gap)
+
+    def _draw_panel(self, ax, state: str) -> dict:
+        x = np.linspace(-1.2, 1.2, 200)
+        road_y = 0.06 * np.sin(2 * np.pi * x / 1.2)
+        ax.plot(x, road_y, color="0.25", lw=1.5)
+        ax.fill_between(x, road_y, -0.35, facecolor="0.88", edgecolor="0.55", hatch="////", lw=0)
+        ax.text(0.0, -0.42, r"road $Y = Y_0\cos r\tau$", fontsize=9, va="top", ha="center")
+        kw = dict(color="0.1", lw=1.4)
+        parts = {
+            "tire": ax.plot([], [], **kw)[0],
+            "contact_patch": ax.plot([], [], color=CONTACT_COLOR, lw=3, solid_capstyle="butt")[0],
+            "spring": ax.plot([], [], **kw)[0],
+            "damper": ax.plot([], [], **kw)[0],
+            "wheel": Rectangle((-0.45, 0), 0.9, self._WHEEL_H, facecolor="0.75", edgecolor="0.1", lw=1.4),
+            "body": Rectangle((-0.75, 0), 1.5, self._BODY_H, facecolor="0.92", edgecolor="0.1", lw=1.4),
+        }
+        ax.add_patch(parts["wheel"])
+        ax.add_patch(parts["body"])
+        parts["wheel_label"] = ax.text(0, 0, r"$m_u$", ha="center", va="center", fontsize=11)
+        parts["body_label"] = ax.text(0, 0, r"$m_s$", ha="center", va="center", fontsize=11)
+        parts["kt_label"] = ax.text(0, 0, r"$k_t$", ha="left", va="center", fontsize=10)
+        parts["ks_label"] = ax.text(0, 0, r"$k_s$", ha="right", va="center", fontsize=10)
+        parts["cs_label"] = ax.text(0, 0, r"$c_s$", ha="left", va="center", fontsize=10)
+        parts["xs_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
+        parts["xu_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
+        parts["xs_label"] = ax.text(0, 0, r"$X_s$", fontsize=10, va="center")
+        parts["xu_label"] = ax.text(0, 0, r"$X_u$", fontsize=10, va="center")
+        parts["gap_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="<->", lw=1.0, color=SEPARATION_COLOR))
+        parts["gap_label"] = ax.text(0, 0, "", fontsize=8.5, color=OKABE_ITO["vermillion"], va="center", ha="left")
+        return parts
+
+    def _checked(self, params):
+        gap = check_scalar("r", params["gap"])  # same rule as r: finite and >= 0
+        return {"gap": gap}
+
+    def _refresh(self, params):
+        for state, parts in self._panels.items():
+            lift = params["gap"] if state == "flight" else 0.0
+            tire_bottom = self._ROAD + 0.03 + lift
+            wheel_bottom = tire_bottom + self._TIRE_LEN
+            wheel_top = wheel_bottom + self._WHEEL_H
+            body_bottom = wheel_top + self._SUSP_LEN
+            body_top = body_bottom + self._BODY_H
+            parts["tire"].set_data(*_spring(0.0, tire_bottom, wheel_bottom, width=0.22))
+            if state == "contact":
+                parts["contact_patch"].set_data([-0.12, 0.12], [tire_bottom - 0.01, tire_bottom - 0.01])
+            parts["spring"].set_data(*_spring(-0.35, wheel_top, body_bottom))
+            parts["damper"].set_data(*_damper(0.35, wheel_top, body_bottom))
+            parts["wheel"].set_y(wheel_bottom)
+            parts["body"].set_y(body_bottom)
+            parts["wheel_label"].set_position((0.0, wheel_bottom + self._WHEEL_H / 2))
+            parts["body_label"].set_position((0.0, body_bottom + self._BODY_H / 2))
+            parts["kt_label"].set_position((0.18, tire_bottom + self._TIRE_LEN / 2))
+            parts["ks_label"].set_position((-0.5, wheel_top + self._SUSP_LEN / 2))
+            parts["cs_label"].set_position((0.5, wheel_top + self._SUSP_LEN / 2))
+            for key, y in (("xs", body_bottom + self._BODY_H / 2), ("xu", wheel_bottom + self._WHEEL_H / 2)):
+                x0 = 0.9 if key == "xs" else 0.6
+                parts[f"{key}_arrow"].xy = (x0, y + 0.35)
+                parts[f"{key}_arrow"].set_position((x0, y - 0.05))
+                parts[f"{key}_label"].set_position((x0 + 0.06, y + 0.15))
+            if state == "flight":
+                parts["gap_arrow"].xy = (-0.3, self._ROAD + 0.03)
+                parts["gap_arrow"].set_position((-0.3, tire_bottom))
+                parts["gap_arrow"].set_visible(lift > 0)
+                parts["gap_label"].set_position((-1.28, 0.5 * (self._ROAD + tire_bottom) + 0.1))
+                parts["gap_label"].set_text("gap: tire spring\nat free length" if lift > 0 else "")
+
+
+def model_figure(gap: float = 0.35, *, figure: Figure | None = None, figsize=(8.0, 5.0)) -> ModelFigure:
+    """Fig. 1: the quarter car drawn in contact and in free flight.
+
+    Parameters
+    ----------
+    gap : float, default 0.35
+        Clearance between tire and road in the free-flight panel (drawing units, >= 0);
+        ``update(gap=...)`` lifts the wheel assembly.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this (empty) figure, e.g. an ipympl one; default a new Agg figure.
+    figsize : (float, float)
+        Size in inches of a new figure.
+
+    Returns
+    -------
+    ModelFigure
+
+    Examples
+    --------
+    >>> fig = model_figure()
+    >>> [ax.get_title().splitlines()[0] for ax in fig.figure.axes]
+    ['in contact: eqs. (1) and (2)', 'free flight: eqs. (1) and (3)']
+    >>> fig.update(gap=0.5).params
+    {'gap': 0.5}
+    """
+    return ModelFigure(gap, figure=figure, figsize=figsize)
+
+
+# --------------------------------------------------------------------------------------
+# Figs. 2 and 3: frequency responses
+
+
+class FrequencyResponseFigure(LiveFigure):
+    """Fig. 2: linear |Xt| (eq. 5, dotted), nonlinear max Xt (solid), the line y = 1, S and SZ.
+
+    Parameters ``alpha, eps, xi, y0`` define the car; ``r`` (or None) marks a design
+    frequency ratio with a vertical line, as the companion of the boundary figures.
+    """
+
+    number = 2
+    name = "fig2_frequency_response"
+
+    def __init__(
+        self,
+        suspension: Suspension,
+        *,
+        r_max: float = 10.0,
+        n_points: int = 801,
+        nonlinear: bool | str = "auto",
+        nonlinear_points: int = 61,
+        nonlinear_max_periods: int = 2000,
+        r: float | None = None,
+        y_max: float | None = None,
+        figure: Figure | None = None,
+        figsize=(7.5, 4.8),
+        title: bool | str = True,
+    ):
+        self.r_max = check_scalar("r", r_max)
+        if self.r_max == 0:
+            raise ValueError("r_max must be > 0; got 0.0")
+        if nonlinear == "auto":
+            nonlinear = nonlinear_available()
+        if nonlinear and not nonlinear_available():
+            raise ValueError("nonlinear=True needs qcsep.nonlinear, which is not installed")
+        self.nonlinear = bool(nonlinear)
+        self.r_grid = np.linspace(0.0, self.r_max, int(n_points))
+        # The switching simulation needs r > 0 (a finite forcing period).
+        self.r_nonlinear = np.linspace(self.r_max / nonlinear_points, self.r_max, int(nonlinear_points))
+        self.sweep = None
+        self.nonlinear_max_periods = int(nonlinear_max_periods)
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        super().__init__(_new_figure(figure, figsize), params)
+        self._title = "Fig. 2  relative frequency response" if title is True else (title or "")
+        ax = self.figure.add_subplot()
+        ax.set_xlim(0.0, self.r_max)
+        if y_max is None:
+            peak = float(np.nanmax(suspension.y0 * linear.relative_amplitude(self.r_grid, suspension)))
+            y_max = float(np.clip(1.25 * peak, 1.6, 6.0))
+        ax.set_ylim(0.0, y_max)
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel(XT_LABEL)
+        ax.grid(True, color="white", lw=0.8, alpha=0.9, zorder=0.2)
+        ax.set_axisbelow(True)
+        a = self.artists
+        a["contact_zone"] = _contact_background(ax)
+        a["separation_zone"] = _separation_collection(ax, transform=ax.get_xaxis_transform())
+        a["zone_labels"] = _text_pool(
+            ax, _MAX_POINTS, transform=ax.get_xaxis_transform(), ha="center", va="top", fontsize=12,
+            fontweight="bold", color=OKABE_ITO["vermillion"], zorder=4,
+        )
+        a["threshold"] = ax.axhline(1.0, color="0.35", ls="--", lw=1.0, zorder=2, label=THRESHOLD_LABEL)
+        self._add_curves(ax)
+        a["design_line"] = ax.axvline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.2, zorder=2.5)
+        a["design_point"] = ax.plot([], [], "o", color=OKABE_ITO["bluish_green"], ms=6, zorder=5)[0]
+        self._legend([*self._curve_handles(), a["threshold"], *_zone_legend_handles()])
+        self.update()
+
+    # The curves of one car; Fig. 3 overrides these for two.
+    def _add_curves(self, ax) -> None:
+        a = self.artists
+        a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
+        if self.nonlinear:
+            a["nonlinear"] = ax.plot(
+                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2,
+                label=r"nonlinear (switching): $\max X_t$ in steady state",
+            )[0]
+            a["nonlinear_unsettled"] = ax.plot(
+                [], [], ls="none", marker="x", ms=6, mew=1.5, color=OKABE_ITO["reddish_purple"], zorder=3.3,
+                label="nonlinear: no periodic steady state found",
+            )[0]
+        a["separation_points"] = ax.plot([], [], "o", mfc="white", mec="k", mew=1.5, ms=7, zorder=6, label="_S")[0]
+        a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
+        a["points_box"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
+                                  bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
+
+    def _curve_handles(self) -> list:
+        names = ["linear", "nonlinear", "nonlinear_unsettled"] if self.nonlinear else ["linear"]
+        return [self.artists[n] for n in names]
+
+    def _checked(self, params):
+        car = _checked_car(params)
+        r = params.get("r")
+        return {**params, "alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0,
+                "r": None if r is None else check_scalar("r", r)}
+
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return _checked_car(self.params)
+
+    def separation_points(self) -> np.ndarray:
+        """The separation points currently marked (from :func:`qcsep.linear.separation_points`)."""
+        return np.asarray(self.artists["separation_points"].get_xdata(), dtype=float)
+
+    def _amplitude(self, car: Suspension) -> np.ndarray:
+        xt = car.y0 * linear.relative_amplitude(self.r_grid, car)
+        return np.minimum(xt, _DRAW_CEILING)
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        a = self.artists
+        a["linear"].set_data(self.r_grid, self._amplitude(car))
+        points = linear.separation_points(car)
+        points = points[points <= self.r_max]
+        a["separation_points"].set_data(points, np.ones_like(points))
+        for text in a["point_labels"]:
+            text.set_va("bottom")
+        if points.size == 1:
+            _set_texts(a["point_labels"], [(points[0] + 0.01 * self.r_max, 1.04, f"S  r = {_fmt(points[0])}")])
+            a["points_box"].set_text("")
+        else:
+            # Several points can be close together: short names at the markers, values in a box.
+            names = ["S" + f"{k + 1}".translate(_SUBSCRIPTS) for k in range(points.size)]
+            _set_texts(a["point_labels"], [(p, 1.05 if k % 2 == 0 else 0.95, n) for k, (p, n) in enumerate(zip(points, names))])
+            for k, text in enumerate(a["point_labels"]):
+                text.set_va("bottom" if k % 2 == 0 else "top")
+            a["points_box"].set_text("\n".join(f"{n}: r = {_fmt(p)}" for n, p in zip(names, points)))
+        if self.nonlinear:
+            self._refresh_nonlinear(car)
+        self._refresh_zones(car)
+        self._refresh_design(car, params.get("r"))
+        if self._title:
+            self.ax.set_title(self._title + ": " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+
+    def _refresh_nonlinear(self, car: Suspension) -> None:
+        from qcsep import nonlinear  # only when the switching simulation is installed
+
+        sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
+        self.sweep = sweep
+        r, max_xt = np.asarray(sweep.r), np.minimum(np.asarray(sweep.max_xt), _DRAW_CEILING)
+        self.artists["nonlinear"].set_data(r, max_xt)
+        # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
+        unsettled = ~np.asarray(sweep.converged, dtype=bool)
+        self.artists["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
+
+    def _refresh_zones(self, car: Suspension) -> None:
+        intervals = linear.contact_intervals(car, self.r_max)
+        rects = _interval_rectangles(intervals, separated=True)
+        self.artists["separation_zone"].set_verts(rects)
+        labels = [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
+        _set_texts(self.artists["zone_labels"], labels)
+
+    def _refresh_design(self, car: Suspension, r: float | None) -> None:
+        line, point = self.artists["design_line"], self.artists["design_point"]
+        if r is None:
+            line.set_xdata([np.nan, np.nan])
+            point.set_data([], [])
+        else:
+            line.set_xdata([r, r])
+            point.set_data([r], [min(float(car.y0 * linear.relative_amplitude(r, car)), _DRAW_CEILING)])
+
+    def summary(self) -> str:
+        car = self.suspension()
+        points = linear.separation_points(car)
+        text = "separation points S: r = " + (", ".join(_fmt(p) for p in points) if points.size else "none")
+        if self.params.get("r") is not None:
+            r = self.params["r"]
+            xt = float(car.y0 * linear.relative_amplitude(r, car))
+            verdict = "separated" if bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)) else "in contact"
+            text += f"; at r = {r:.3f}: |Xt| = {xt:.4f}, {verdict}"
+        return text
+
+
+def frequency_response_figure(
+    suspension: Suspension | None = None,
+    *,
+    r_max: float = 10.0,
+    nonlinear: bool | str = "auto",
+    r: float | None = None,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+    **options,
+) -> FrequencyResponseFigure:
+    """Fig. 2: the relative frequency response of one car, linear and nonlinear.
+
+    Draws the linear |Xt| = Y0 |Xt/Y0| of eq. (5) dotted, the nonlinear steady-state
+    max Xt of the switching model solid (when :mod:`qcsep.nonlinear` is installed), the
+    line y = 1, every separation point S and the separation zone SZ.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car, (alpha, eps, xi) = (6, 4, 0.4).
+    r_max : float, default 10
+        Right end of the frequency-ratio axis.
+    nonlinear : bool or "auto", default "auto"
+        Draw the switching model's max Xt; "auto" draws it iff :mod:`qcsep.nonlinear` exists.
+    r : float, optional
+        A design frequency ratio to mark (vertical line and its |Xt|).
+    figure : matplotlib.figure.Figure, optional
+        An empty figure to draw into (the widgets pass an ipympl one).
+    figsize : (float, float)
+        Size in inches of a new figure.
+    **options
+        ``n_points``, ``nonlinear_points`` (61), ``nonlinear_max_periods`` (2000, the
+        sweep's limit per frequency ratio), ``y_max``, ``title`` (False for none, or a
+        replacement for "Fig. 2  relative frequency response").
+
+    Returns
+    -------
+    FrequencyResponseFigure
+        ``update(alpha=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = frequency_response_figure(nonlinear=False)
+    >>> print(fig.summary())
+    separation points S: r = 4.39574
+    >>> fig.update(alpha=2, xi=0.2).separation_points().size
+    3
+    """
+    car = Suspension(**FIG2) if suspension is None else suspension
+    return FrequencyResponseFigure(car, r_max=r_max, nonlinear=nonlinear, r=r, figure=figure, figsize=figsize, **options)
+
+
+class StiffnessRatioFigure(FrequencyResponseFigure):
+    """Fig. 3: two stiffness ratios at the same eps, xi: S1 on the reference car, S2 on the softer one.
+
+    ``alpha`` is the car whose separation zone is shaded (S2), ``alpha_ref`` the reference (S1).
+    """
+
+    number = 3
+    name = "fig3_stiffness_ratio"
+
+    def __init__(self, alpha: float, alpha_ref: float, eps: float, xi: float, y0: float = 1.0, **kwargs):
+        self._alpha_ref = check_scalar("alpha", alpha_ref)
+        kwargs.setdefault("r_max", 10.0)
+        car = Suspension(alpha, eps, xi, y0)
+        if kwargs.get("y_max") is None:
+            grid = np.linspace(0.0, kwargs["r_max"], 801)
+            peak = max(float(np.nanmax(y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self._alpha_ref)))
+            kwargs["y_max"] = float(np.clip(1.2 * peak, 1.6, 6.0))
+        super().__init__(car, nonlinear=False, **kwargs)
+
+    def _checked(self, params):
+        params = super()._checked({**params, "alpha_ref": params.get("alpha_ref", self._alpha_ref)})
+        params["alpha_ref"] = _checked_car(params, "alpha_ref").alpha
+        return params
+
+    def _add_curves(self, ax) -> None:
+        a = self.artists
+        self.params.setdefault("alpha_ref", self._alpha_ref)
+        a["linear_ref"] = ax.plot([], [], ls="-", lw=1.8, color="k", zorder=3, label="reference")[0]
+        a["linear"] = ax.plot([], [], ls="--", lw=2.0, color=OKABE_ITO["vermillion"], zorder=3.1, label="softer")[0]
+        a["separation_points_ref"] = ax.plot([], [], "s", mfc="white", mec="k", mew=1.5, ms=7, zorder=6)[0]
+        a["separation_points"] = ax.plot([], [], "o", mfc="white", mec=OKABE_ITO["vermillion"], mew=1.6, ms=7, zorder=6)[0]
+        a["point_labels"] = _text_pool(ax, 2 * _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
+        a["points_box"] = ax.text(0, 0, "", visible=False)
+
+    def _curve_handles(self) -> list:
+        return [self.artists["linear_ref"], self.artists["linear"]]
+
+    def separation_points_ref(self) -> np.ndarray:
+        """The separation points marked on the reference curve (S1)."""
+        return np.asarray(self.artists["separation_points_ref"].get_xdata(), dtype=float)
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        ref = _checked_car(params, "alpha_ref")
+        a = self.artists
+        labels = []
+        for key, c, name in (("_ref", ref, "S1"), ("", car, "S2")):
+            a["linear" + key].set_data(self.r_grid, self._amplitude(c))
+            a["linear" + key].set_label(rf"linear, eq. (5): $\alpha = {c.alpha:g}$" + (" (reference)" if key else ""))
+            points = linear.separation_points(c)
+            points = points[points <= self.r_max]
+            a["separation_points" + key].set_data(points, np.ones_like(points))
+            suffixes = [""] if points.size == 1 else list("abcd")
+            dy = 1.04 if key else 0.90
+            va_name = name.translate(_SUBSCRIPTS)
+            labels += [(p + 0.08, dy, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
+        _set_texts(a["point_labels"], labels)
+        for text, (_, y, _) in zip(a["point_labels"], labels):
+            text.set_va("bottom" if y > 1 else "top")
+        self._refresh_zones(car)
+        self._refresh_design(car, params.get("r"))
+        if self._title:
+            self.ax.set_title(
+                "Fig. 3  two stiffness ratios, zones of the softer car: "
+                + _params_text(alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0),
+                fontsize=10,
+            )
+
+    def summary(self) -> str:
+        s1 = linear.separation_points(_checked_car(self.params, "alpha_ref"))
+        s2 = linear.separation_points(_checked_car(self.params))
+        join = lambda p: ", ".join(_fmt(x) for x in p) or "none"  # noqa: E731
+        return f"S1 (alpha_ref = {self.params['alpha_ref']:g}): r = {join(s1)}; S2 (alpha = {self.params['alpha']:g}): r = {join(s2)}"
+
+
+def stiffness_ratio_figure(
+    alpha: float = 4.0,
+    alpha_ref: float = 6.0,
+    eps: float = 4.0,
+    xi: float = 0.4,
+    y0: float = 1.0,
+    *,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+    **options,
+) -> StiffnessRatioFigure:
+    """Fig. 3: lowering the stiffness ratio moves the separation point to lower r.
+
+    Parameters
+    ----------
+    alpha : float, default 4
+        The softer car (dashed curve, S2, its zones shaded).
+    alpha_ref : float, default 6
+        The reference car (solid curve, S1).
+    eps, xi, y0 : float
+        Mass ratio, damping ratio, road amplitude of both cars.
+    figure, figsize, **options
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    StiffnessRatioFigure
+        ``update(alpha=, alpha_ref=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = stiffness_ratio_figure()
+    >>> fig.separation_points_ref().round(5), fig.separation_points().round(5)
+    (array([4.39574]), array([3.02689]))
+    """
+    return StiffnessRatioFigure(alpha, alpha_ref, eps, xi, y0, figure=figure, figsize=figsize, **options)
+
+
+# --------------------------------------------------------------------------------------
+# Figs. 4-6: the (r, alpha) plane
+
+
+def _band_with_edges(r: np.ndarray, eps: float, xi: float, y0: float, iterations: int = 48):
+    """The separation band on a grid, with the exact ends of every run inserted.
+
+    Where a run of the boundary begins or ends (the gap between the branches of Fig. 5),
+    a uniform grid would stop the curve short of alpha = 0; bisection finds the ends.
+    """
+    low, high = linear.separation_band(r, eps, xi, y0)
+    exists = ~np.isnan(high)
+    edges = np.nonzero(exists[:-1] != exists[1:])[0]
+    if edges.size:
+        lo, hi = r[edges].copy(), r[edges + 1].copy()
+        lo_exists = exists[edges]
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            mid_exists = ~np.isnan(linear.separation_band(mid, eps, xi, y0)[1])
+            same = mid_exists == lo_exists
+            lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+        # The point on the existing side of each edge.
+        r_edge = np.where(lo_exists, lo, hi)
+        e_low, e_high = linear.separation_band(r_edge, eps, xi, y0)
+        order = np.argsort(np.r_[r, r_edge], kind="stable")
+        r = np.r_[r, r_edge][order]
+        low, high = np.r_[low, e_low][order], np.r_[high, e_high][order]
+    return r, low, high
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(start, stop) index pairs of the True runs of a boolean array."""
+    padded = np.r_[False, mask, False].astype(int)
+    changes = np.diff(padded)
+    return list(zip(np.nonzero(changes == 1)[0], np.nonzero(changes == -1)[0]))
+
+
+def _band_polygons(r: np.ndarray, low: np.ndarray, high: np.ndarray, top: float) -> list[np.ndarray]:
+    high = np.minimum(high, top)
+    polys = []
+    for start, stop in _runs(~np.isnan(high)):
+        x, y1, y2 = r[start:stop], low[start:stop], high[start:stop]
+        polys.append(np.column_stack([np.r_[x, x[::-1]], np.r_[y1, y2[::-1]]]))
+    return polys
+
+
+def _boundary_line(r: np.ndarray, low: np.ndarray, high: np.ndarray, top: float) -> tuple[np.ndarray, np.ndarray]:
+    """The upper edge, and (for y0 < 1) the lower edge, as one NaN-separated line."""
+    high = np.where(np.isinf(high), 10 * top, high)
+    if np.all(np.nan_to_num(low) == 0):
+        return r, high
+    low = np.where(low > 0, low, np.nan)
+    return np.r_[r, np.nan, r], np.r_[high, np.nan, low]
+
+
+class _BoundaryPlane(LiveFigure):
+    """Shared drawing of the (r, alpha) plane: zones, boundary, axes."""
+
+    def __init__(self, params, *, r_max, alpha_max, n_points, figure, figsize):
+        self.r_max = check_scalar("r", r_max)
+        self.alpha_max = check_scalar("alpha", alpha_max)
+        self.r_grid = np.linspace(0.0, self.r_max, int(n_points))
+        super().__init__(_new_figure(figure, figsize), params)
+        ax = self.figure.add_subplot()
+        ax.set_xlim(0.0, self.r_max)
+        ax.set_ylim(0.0, self.alpha_max)
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel(ALPHA_LABEL)
+        ax.grid(True, color="white", lw=0.8, alpha=0.9)
+        ax.set_axisbelow(True)
+        self.artists["contact_zone"] = _contact_background(ax)
+        self.artists["separation_zone"] = _separation_collection(ax)
+
+    def _checked(self, params):
+        out = dict(params)
+        for key in ("eps", "xi", "y0", "alpha", "r"):
+            if key in out:
+                out[key] = check_scalar(key, out[key])
+        return out
+
+    def _zones(self, eps, xi, y0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r, low, high = _band_with_edges(self.r_grid, eps, xi, y0)
+        self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
+        return r, low, high
+
+
+class SeparationBoundaryFigure(_BoundaryPlane):
+    """Fig. 4: the separation boundary in the (r, alpha) plane and a design point P."""
+
+    number = 4
+    name = "fig4_separation_boundary"
+
+    def __init__(self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True):
+        super().__init__(dict(eps=eps, xi=xi, y0=y0, r=r, alpha=alpha), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        a["boundary"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label=r"separation boundary $\alpha_b(r)$ (eq. 5 with $|X_t| = 1$)")[0]
+        a["design_point"] = ax.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="design point P")[0]
+        a["design_label"] = ax.text(0, 0, "", fontsize=9, zorder=7, va="bottom",
+                                    bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.5", alpha=0.95))
+        self._paper_note = paper_note
+        self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
+        self.update()
+
+    def verdict(self) -> tuple[float, bool]:
+        """(|Xt| at P, whether P is separated), from eq. (5)."""
+        p = self.params
+        car = Suspension(p["alpha"], p["eps"], p["xi"], p["y0"])
+        xt = float(car.y0 * linear.relative_amplitude(p["r"], car))
+        return xt, bool(linear.is_separated(p["r"], car.alpha, car.eps, car.xi, car.y0))
+
+    def _refresh(self, params):
+        r, low, high = self._zones(params["eps"], params["xi"], params["y0"])
+        self.artists["boundary"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+        pr, pa = params["r"], params["alpha"]
+        self.artists["design_point"].set_data([pr], [pa])
+        car = Suspension(pa, params["eps"], params["xi"], params["y0"])
+        xt = float(car.y0 * linear.relative_amplitude(pr, car))
+        separated = bool(linear.is_separated(pr, pa, params["eps"], params["xi"], params["y0"]))
+        text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {xt:.3f}\n→ {'SEPARATED' if separated else 'in contact'} (eq. 5)"
+        if self._paper_note and (pr, pa, params["eps"]) == (3.0, 2.0, 4.0) and params["y0"] == 1.0:
+            text += "\nthe paper's text calls P in contact"
+        label = self.artists["design_label"]
+        label.set_text(text)
+        # Keep the box inside the axes: to the left of P when P is near the right edge.
+        right = pr > 0.6 * self.r_max
+        label.set_ha("right" if right else "left")
+        label.set_position((pr + (-0.15 if right else 0.15), min(pa + 0.25, 0.82 * self.alpha_max)))
+        self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=params["eps"], xi=params["xi"], y0=params["y0"]), fontsize=10)
+
+    def summary(self) -> str:
+        xt, separated = self.verdict()
+        p = self.params
+        return f"P(r = {p['r']:g}, alpha = {p['alpha']:g}): |Xt| = {xt:.5f}, {'separated' if separated else 'in contact'}"
+
+
+def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> SeparationBoundaryFigure:
+    """Fig. 4: contact and separation zones in the (r, alpha) plane, and a design point P.
+
+    The wheel separates below the boundary alpha_b(r) (low stiffness ratio), as eq. (5)
+    says; the default P(r = 3, alpha = 2), which the paper's text places in the contact
+    zone, is separated (|Xt| = 1.156), and the figure says so.
+
+    Parameters
+    ----------
+    eps, xi, y0 : float
+        Mass ratio, damping ratio and road amplitude (paper: 4, 0.4, 1).
+    r, alpha : float
+        The design point P.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (8), ``alpha_max`` (10), ``n_points``, ``paper_note``.
+
+    Returns
+    -------
+    SeparationBoundaryFigure
+        ``update(eps=, xi=, y0=, r=, alpha=)``.
+
+    Examples
+    --------
+    >>> fig = separation_boundary_figure()
+    >>> print(fig.summary())
+    P(r = 3, alpha = 2): |Xt| = 1.15598, separated
+    >>> fig.update(alpha=5).verdict()[1]
+    False
+    """
+    return SeparationBoundaryFigure(eps, xi, y0, r, alpha, figure=figure, figsize=figsize, **options)
+
+
+class TwoBranchesFigure(_BoundaryPlane):
+    """Fig. 5: below xi_c the boundary has two branches; a line at alpha cuts them at r1, r2, r3."""
+
+    number = 5
+    name = "fig5_two_branches"
+
+    def __init__(self, alpha=2.0, eps=4.0, xi=0.2, y0=1.0, *, r_max=4.0, alpha_max=6.0, n_points=801, figure=None, figsize=(7.5, 4.8), paper_points=PAPER_FIG5_POINTS):
+        super().__init__(dict(alpha=alpha, eps=eps, xi=xi, y0=y0), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        self._paper_points = tuple(paper_points)
+        a["boundary_low"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label='"parabolic" branch (low r)')[0]
+        a["boundary_high"] = ax.plot([], [], "k-.", lw=2.0, zorder=3, label='"exponential" branch (high r)')[0]
+        a["design_line"] = ax.axhline(alpha, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["intersections"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=6, label="separation points (eq. 5)")[0]
+        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label="the paper's r₁, r₂, r₃ (0.6, 1.0, 2.6)")[0]
+        a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7,
+                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+        a["intervals_text"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
+                                      bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
+        self._legend([a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8)
+        self.update()
+
+    def suspension(self) -> Suspension:
+        """The car whose horizontal line is drawn."""
+        return _checked_car(self.params)
+
+    def intersections(self) -> np.ndarray:
+        """The r of the marked intersection points."""
+        return np.asarray(self.artists["intersections"].get_xdata(), dtype=float)
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        r, low, high = self._zones(car.eps, car.xi, car.y0)
+        runs = _runs(~np.isnan(high))
+        a = self.artists
+        # With two runs the first is the low-frequency ("parabolic") branch; one run is one curve.
+        if len(runs) >= 2:
+            (s0, e0), rest = runs[0], runs[1:]
+            a["boundary_low"].set_data(*_boundary_line(r[s0:e0], low[s0:e0], high[s0:e0], self.alpha_max))
+            keep = np.zeros(r.size, bool)
+            for s, e in rest:
+                keep[s:e] = True
+            a["boundary_high"].set_data(*_boundary_line(r, np.where(keep, low, np.nan), np.where(keep, high, np.nan), self.alpha_max))
+        else:
+            a["boundary_low"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+            a["boundary_high"].set_data([], [])
+        a["design_line"].set_ydata([car.alpha, car.alpha])
+        points = linear.separation_points(car)
+        points = points[points <= self.r_max]
+        a["intersections"].set_data(points, np.full_like(points, car.alpha))
+        # Staggered below the line, so neighbouring labels (r1 and r2 are close) do not collide.
+        drop = 0.045 * self.alpha_max
+        _set_texts(a["point_labels"], [(p, car.alpha - drop * (1 + 2.2 * (k % 2)), "r" + f"{k + 1}".translate(_SUBSCRIPTS) + f" = {_fmt(p)}") for k, p in enumerate(points)])
+        is_paper = (car.alpha, car.eps, car.xi, car.y0) == (FIG5["alpha"], FIG5["eps"], FIG5["xi"], FIG5["y0"])
+        paper = np.array(self._paper_points if is_paper else [])
+        a["paper_points"].set_data(paper, np.full_like(paper, car.alpha))
+        a["intervals_text"].set_text(self._intervals_text(car))
+        xi_c = float(linear.critical_damping(car.eps))
+        branches = "two branches" if car.xi < xi_c else "one boundary"
+        self.ax.set_title(f"Fig. 5  {branches} (" + rf"$\xi_c = {xi_c:.5f}$): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+
+    def _intervals_text(self, car: Suspension) -> str:
+        lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
+        for iv in linear.contact_intervals(car, self.r_max):
+            state = "separated " if iv.separated else "in contact"
+            lines.append(f"{state} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}")
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        car = self.suspension()
+        points = linear.separation_points(car)
+        xi_c = float(linear.critical_damping(car.eps))
+        return f"xi_c = {xi_c:.5f}; r = " + (", ".join(_fmt(p) for p in points) or "none")
+
+
+def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> TwoBranchesFigure:
+    """Fig. 5: the two branches of the boundary below xi_c, cut by a line at alpha.
+
+    Marks the separation points of the car (alpha, eps, xi, y0) on the line, prints its
+    contact intervals, and for the paper's car (2, 4, 0.2, 1) also the paper's printed
+    r1, r2, r3 = 0.6, 1.0, 2.6 (eq. 5 gives 0.55108, 1.07009, 2.39817).
+
+    Parameters
+    ----------
+    alpha, eps, xi, y0 : float
+        The car (paper: 2, 4, 0.2, 1).
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (4), ``alpha_max`` (6), ``n_points``, ``paper_points``.
+
+    Returns
+    -------
+    TwoBranchesFigure
+        ``update(alpha=, eps=, xi=, y0=)``.
+
+    Examples
+    --------
+    >>> fig = two_branches_figure()
+    >>> fig.intersections().round(5)
+    array([0.55108, 1.07009, 2.39817])
+    >>> print(fig.summary())
+    xi_c = 0.27639; r = 0.55108, 1.07009, 2.39817
+    """
+    return TwoBranchesFigure(alpha, eps, xi, y0, figure=figure, figsize=figsize, **options)
+
+
+class MassRatioSeriesFigure(_BoundaryPlane):
+    """Fig. 6: boundaries for a series of mass ratios at one xi; the highlighted one's zones shaded."""
+
+    number = 6
+    name = "fig6_mass_ratio_series"
+
+    _STYLES = (
+        (OKABE_ITO["blue"], "-"),
+        (OKABE_ITO["vermillion"], "--"),
+        (OKABE_ITO["bluish_green"], "-."),
+        (OKABE_ITO["reddish_purple"], ":"),
+        (OKABE_ITO["black"], (0, (5, 1.5, 1, 1.5, 1, 1.5))),
+        (OKABE_ITO["sky_blue"], (0, (8, 2))),
+        (OKABE_ITO["yellow"], "-"),
+    )
+
+    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], eps=None, y0=1.0, alpha=None, *, r_max=7.0, alpha_max=10.0, n_points=701, figure=None, figsize=(7.5, 4.8)):
+        eps_values = tuple(check_scalar("eps", e) for e in eps_values)
+        if not 1 <= len(eps_values) <= len(self._STYLES):
+            raise ValueError(f"eps_values must hold 1 to {len(self._STYLES)} mass ratios; got {len(eps_values)}")
+        self.eps_values = eps_values
+        eps = eps_values[len(eps_values) // 2] if eps is None else eps
+        params = dict(xi=xi, eps=eps, y0=y0, alpha=alpha if alpha is not None else np.nan)
+        super().__init__(params, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        a["boundaries"] = [ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3)[0] for (c, ls), _ in zip(self._STYLES, eps_values)]
+        a["highlight"] = ax.plot([], [], color="k", lw=3.2, alpha=0.35, zorder=2.8, solid_capstyle="round")[0]
+        a["design_line"] = ax.axhline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.3, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["intersections"] = ax.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=6)[0]
+        self._refresh(self._checked(self.params))
+        handles = [*a["boundaries"], a["highlight"], *_zone_legend_handles()]
+        if alpha is not None:
+            handles.insert(len(a["boundaries"]) + 1, a["design_line"])
+        self._legend(handles, fontsize=7.5)
+
+    def _checked(self, params):
+        out = dict(params)
+        for key in ("eps", "xi", "y0"):
+            out[key] = check_scalar(key, out[key])
+        alpha = out["alpha"]
+        out["alpha"] = np.nan if alpha is None or (isinstance(alpha, float) and np.isnan(alpha)) else check_scalar("alpha", alpha)
+        return out
+
+    def _refresh(self, params):
+        xi, y0, a = params["xi"], params["y0"], self.artists
+        for line, eps in zip(a["boundaries"], self.eps_values):
+            r, low, high = _band_with_edges(self.r_grid, eps, xi, y0)
+            line.set_data(*_boundary_line(r, low, high, self.alpha_max))
+            xi_c = float(linear.critical_damping(eps))
+            kind = r"two branches, $\xi < \xi_c$" if xi < xi_c else r"one curve, $\xi \geq \xi_c$"
+            line.set_label(rf"$\varepsilon = {eps:g}$: {kind} $= {xi_c:.3f}$")
+        r, low, high = self._zones(params["eps"], xi, y0)
+        a["highlight"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+        a["highlight"].set_label(rf"zones shaded for $\varepsilon = {params['eps']:g}$")
+        alpha = params["alpha"]
+        if np.isnan(alpha):
+            a["design_line"].set_ydata([np.nan, np.nan])
+            a["intersections"].set_data([], [])
+        else:
+            a["design_line"].set_ydata([alpha, alpha])
+            points = linear.separation_points(Suspension(alpha, params["eps"], xi, y0))
+            points = points[points <= self.r_max]
+            a["intersections"].set_data(points, np.full_like(points, alpha))
+        self.ax.set_title("Fig. 6  series of separation boundaries: " + _params_text(xi=xi, y0=y0), fontsize=10)
+
+    def summary(self) -> str:
+        xi = self.params["xi"]
+        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
+        text = f"xi = {xi:g}; " + "; ".join(parts)
+        if not np.isnan(self.params["alpha"]):
+            points = self.artists["intersections"].get_xdata()
+            text += f"; alpha = {self.params['alpha']:g}, eps = {self.params['eps']:g}: r = " + (", ".join(_fmt(p) for p in points) or "none")
+        return text
+
+
+def mass_ratio_series_figure(
+    xi: float = 0.3,
+    eps_values: Sequence[float] = FIG6["eps_values"],
+    eps: float | None = None,
+    y0: float = 1.0,
+    alpha: float | None = None,
+    *,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+    **options,
+) -> MassRatioSeriesFigure:
+    """Fig. 6: separation boundaries for a series of mass ratios at one damping ratio.
+
+    A boundary splits into two branches where xi < xi_c(eps), i.e. for xi = 0.3 where
+    eps > 5.25. The zones of one mass ratio ``eps`` are shaded; ``alpha`` (optional) draws
+    a car's horizontal line and its separation points on that boundary.
+
+    Parameters
+    ----------
+    xi : float, default 0.3
+    eps_values : sequence of float, default (2, 4, 8, 12, 20)
+        The series (1 to 7 values).
+    eps : float, optional
+        The mass ratio whose zones are shaded; default the middle of the series.
+    y0 : float, default 1
+    alpha : float, optional
+        A car's stiffness ratio to draw as a horizontal line.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (7), ``alpha_max`` (10), ``n_points``.
+
+    Returns
+    -------
+    MassRatioSeriesFigure
+        ``update(xi=, eps=, y0=, alpha=)``.
+
+    Examples
+    --------
+    >>> print(mass_ratio_series_figure().summary())
+    xi = 0.3; eps = 2: one curve; eps = 4: one curve; eps = 8: two branches; eps = 12: two branches; eps = 20: two branches
+    """
+    return MassRatioSeriesFigure(xi, eps_values, eps, y0, alpha, figure=figure, figsize=figsize, **options)
+
+
+# --------------------------------------------------------------------------------------
+# All figures of the paper, for the figure command.
+
+PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
+    ModelFigure.name: model_figure,
+    FrequencyResponseFigure.name: frequency_response_figure,
+    StiffnessRatioFigure.name: stiffness_ratio_figure,
+    SeparationBoundaryFigure.name: separation_boundary_figure,
+    TwoBranchesFigure.name: two_branches_figure,
+    MassRatioSeriesFigure.name: mass_ratio_series_figure,
+}
+
+
+def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
+    """Build every figure of the paper with its parameters (design notes, section 5).
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Size in inches of each figure (Fig. 1 keeps its own aspect, scaled to this width).
+
+    Returns
+    -------
+    dict of str to LiveFigure
+        Keyed by file-name stem, in figure order.
+
+    Examples
+    --------
+    >>> list(paper_figures())  # doctest: +NORMALIZE_WHITESPACE
+    ['fig1_model', 'fig2_frequency_response', 'fig3_stiffness_ratio', 'fig4_separation_boundary',
+     'fig5_two_branches', 'fig6_mass_ratio_series']
+    """
+    width = figsize[0]
+    out = {}
+    for name, build in PAPER_FIGURES.items():
+        size = (width, width * 5.0 / 8.0) if build is model_figure else figsize
+        out[name] = build(figsize=size)
+    return out

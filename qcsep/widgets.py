@@ -1,0 +1,481 @@
+"""Slider panels for the notebooks: ipywidgets sliders wired to the figures of :mod:`qcsep.plots`.
+
+The figure is built once; a slider callback only calls the figure's ``update(...)`` (which
+changes the artists' data) and then redraws: ``fig.canvas.draw_idle()`` with the ipympl
+backend (``%matplotlib widget``), or a fresh PNG in an ``Output`` widget with the inline
+backend, so the same notebook runs in JupyterLab, under nbval and where ipympl is missing.
+
+An error inside a callback is not swallowed: its traceback is shown in the panel's error
+area (an ``Output`` widget with CSS class ``qcsep-errors``), kept in
+:attr:`SliderPanel.last_error`, and re-raised, so a cell that sets a slider fails loudly.
+
+Stable CSS classes for browser tests: each slider ``qcsep-slider-<name>`` (``alpha``,
+``alpha-ref``, ``eps``, ``xi``, ``y0``, ``r``), the printed-value readout ``qcsep-readout``,
+the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and the whole
+panel ``qcsep-panel``.
+
+Examples
+--------
+>>> panel = frequency_response_panel(nonlinear=False)
+>>> sorted(panel.sliders)
+['alpha', 'eps', 'xi', 'y0']
+>>> panel.set(alpha=4)
+>>> panel.figures[0].separation_points().round(5)
+array([3.02689])
+>>> 'qcsep-slider-alpha' in panel.sliders['alpha']._dom_classes
+True
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import traceback
+from dataclasses import dataclass
+from typing import Sequence
+
+import ipywidgets as W
+import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from qcsep import plots
+from qcsep._validate import TABLE1_RANGES
+from qcsep.suspension import Suspension
+
+__all__ = [
+    "css_class_for",
+    "SliderSpec",
+    "SLIDER_SPECS",
+    "SliderPanel",
+    "make_slider",
+    "use_widget_backend",
+    "widget_backend_active",
+    "new_figure",
+    "frequency_response_panel",
+    "stiffness_ratio_panel",
+    "separation_boundary_panel",
+    "two_branches_panel",
+    "mass_ratio_series_panel",
+]
+
+
+@dataclass(frozen=True)
+class SliderSpec:
+    """How a parameter is shown as a slider: symbol, meaning, range (Table 1), step, format."""
+
+    symbol: str
+    meaning: str
+    low: float
+    high: float
+    step: float
+    fmt: str
+
+
+def _table1(name: str) -> tuple[float, float]:
+    return TABLE1_RANGES[name]
+
+
+SLIDER_SPECS: dict[str, SliderSpec] = {
+    "alpha": SliderSpec("α", "stiffness ratio ωu/ωs", *_table1("alpha"), 0.01, ".2f"),
+    "alpha_ref": SliderSpec("α_ref", "stiffness ratio of the reference car", *_table1("alpha"), 0.01, ".2f"),
+    "eps": SliderSpec("ε", "mass ratio ms/mu", *_table1("eps"), 0.1, ".1f"),
+    "xi": SliderSpec("ξ", "damping ratio", *_table1("xi"), 0.01, ".2f"),
+    # Table 1 fixes Y0 = 1; the slider lets a class see what a rougher or smoother road does.
+    "y0": SliderSpec("Y₀", "road amplitude (static tire deflections; paper: 1)", 0.2, 2.0, 0.01, ".2f"),
+    # The paper's r range is 0-200; the slider covers the plotted range (set per panel).
+    "r": SliderSpec("r", "frequency ratio ω/ωs (angular)", 0.0, 8.0, 0.01, ".2f"),
+}
+
+_SHORT = {"alpha": "stiffness", "alpha_ref": "ref. stiffness", "eps": "mass ratio", "xi": "damping", "y0": "road ampl.", "r": "freq. ratio"}
+
+
+def css_class_for(name: str) -> str:
+    """The stable CSS class of the slider for ``name``, e.g. ``qcsep-slider-alpha-ref``.
+
+    Examples
+    --------
+    >>> css_class_for("alpha_ref")
+    'qcsep-slider-alpha-ref'
+    """
+    return "qcsep-slider-" + name.replace("_", "-")
+
+
+def make_slider(name: str, value: float, *, low: float | None = None, high: float | None = None, continuous_update: bool = True) -> W.FloatSlider:
+    """A FloatSlider for one parameter, with its symbol, meaning (tooltip), Table 1 range and CSS class.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SLIDER_SPECS`.
+    value : float
+        Initial value; must lie in the range (a slider would silently clamp it).
+    low, high : float, optional
+        Override the range.
+    continuous_update : bool
+        Update while dragging (linear figures) or on release (nonlinear ones).
+
+    Returns
+    -------
+    ipywidgets.FloatSlider
+
+    Examples
+    --------
+    >>> s = make_slider("xi", 0.4)
+    >>> s.description, s.min, s.max, s.value
+    ('ξ damping', 0.0, 2.0, 0.4)
+    >>> make_slider("xi", 3.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: xi = 3.0 is outside the slider range [0, 2]
+    """
+    if name not in SLIDER_SPECS:
+        raise ValueError(f"no slider for parameter {name!r}; known: {sorted(SLIDER_SPECS)}")
+    spec = SLIDER_SPECS[name]
+    low = spec.low if low is None else low
+    high = spec.high if high is None else high
+    _check_in_range(name, value, low, high)
+    slider = W.FloatSlider(
+        value=float(value),
+        min=low,
+        max=high,
+        step=spec.step,
+        description=f"{spec.symbol} {_SHORT[name]}",
+        tooltip=f"{spec.symbol}: {spec.meaning}",
+        readout=True,
+        readout_format=spec.fmt,
+        continuous_update=continuous_update,
+        style={"description_width": "8.5em"},
+        layout=W.Layout(width="26em"),
+    )
+    slider.add_class(css_class_for(name))
+    slider.add_class("qcsep-slider")
+    return slider
+
+
+def _check_in_range(name: str, value: float, low: float, high: float) -> None:
+    if not (low <= float(value) <= high):
+        raise ValueError(f"{name} = {float(value)!r} is outside the slider range [{low:g}, {high:g}]")
+
+
+# --------------------------------------------------------------------------------------
+# Backends
+
+
+def _ipython():
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    return get_ipython()
+
+
+def widget_backend_active() -> bool:
+    """Whether matplotlib's current backend is ipympl (``%matplotlib widget``).
+
+    Examples
+    --------
+    >>> widget_backend_active()  # doctests run with Agg
+    False
+    """
+    backend = matplotlib.get_backend().lower()
+    return "ipympl" in backend or backend in ("widget", "ipympl")
+
+
+def use_widget_backend() -> str:
+    """Switch an IPython kernel to ``%matplotlib widget`` (ipympl), falling back to inline.
+
+    Call it in a notebook's first cell. Outside IPython it changes nothing.
+
+    Returns
+    -------
+    str
+        ``"widget"``, ``"inline"``, or the unchanged backend name outside IPython.
+
+    Examples
+    --------
+    >>> use_widget_backend() == matplotlib.get_backend()  # not in IPython: unchanged
+    True
+    """
+    ip = _ipython()
+    if ip is None:
+        return matplotlib.get_backend()
+    try:
+        import ipympl  # noqa: F401  (the magic fails late and obscurely without it)
+
+        ip.run_line_magic("matplotlib", "widget")
+        return "widget"
+    except Exception:  # no ipympl, or no widget support in this front end
+        ip.run_line_magic("matplotlib", "inline")
+        return "inline"
+
+
+def new_figure(figsize: tuple[float, float] = (7.5, 4.8)) -> Figure:
+    """An empty figure for a panel: an ipympl canvas widget if that backend is active, else Agg.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> type(new_figure().canvas).__name__
+    'FigureCanvasAgg'
+    """
+    if widget_backend_active():
+        import matplotlib.pyplot as plt
+
+        with plt.ioff():  # shown only through the panel, never auto-displayed
+            fig = plt.figure(figsize=figsize)
+        canvas = fig.canvas
+        canvas.header_visible = False
+        canvas.footer_visible = False
+        canvas.toolbar_position = "right"
+        canvas.resizable = False
+        return fig
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _canvas_is_widget(fig: Figure) -> bool:
+    return isinstance(fig.canvas, W.DOMWidget)
+
+
+# --------------------------------------------------------------------------------------
+# The panel
+
+
+class SliderPanel:
+    """Sliders wired to the ``update`` of one or more :class:`qcsep.plots.LiveFigure`.
+
+    Parameters
+    ----------
+    figures : sequence of LiveFigure
+        Every slider value goes to each figure that has a parameter of that name.
+    names : sequence of str
+        The parameters that get sliders (keys of :data:`SLIDER_SPECS`), in display order.
+    ranges : dict, optional
+        ``{name: (low, high)}`` overriding the default ranges.
+    continuous_update : bool
+        Redraw while dragging.
+
+    Attributes
+    ----------
+    sliders : dict of str to ipywidgets.FloatSlider
+    readout : ipywidgets.HTML
+        The printed values (CSS class ``qcsep-readout``).
+    errors : ipywidgets.Output
+        Tracebacks of failed updates (CSS class ``qcsep-errors``).
+    last_error : Exception or None
+    widget : ipywidgets.VBox
+        The whole panel; displaying the panel displays this.
+    updates : int
+        How many redraws have run (a test can check that a slider change redrew).
+    """
+
+    def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True):
+        self.figures = list(figures)
+        ranges = dict(ranges or {})
+        self.sliders: dict[str, W.FloatSlider] = {}
+        for name in names:
+            value = next((fig.params[name] for fig in self.figures if name in fig.params and fig.params[name] is not None), None)
+            if value is None or (isinstance(value, float) and np.isnan(value)):
+                raise ValueError(f"no figure of this panel has a value for {name!r}")
+            low, high = ranges.get(name, (None, None))
+            self.sliders[name] = make_slider(name, value, low=low, high=high, continuous_update=continuous_update)
+        self.readout = W.HTML(layout=W.Layout(margin="0.3em 0 0 0.5em"))
+        self.readout.add_class("qcsep-readout")
+        self.errors = W.Output()
+        self.errors.add_class("qcsep-errors")
+        self.last_error: Exception | None = None
+        self.updates = 0
+        self._holding = False
+        self._views = [self._view(fig) for fig in self.figures]
+        grid = W.GridBox(list(self.sliders.values()), layout=W.Layout(grid_template_columns="repeat(auto-fill, 27em)", grid_gap="0.1em 1em"))
+        figures_box = W.HBox(self._views, layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
+        self.widget = W.VBox([grid, figures_box, self.readout, self.errors])
+        self.widget.add_class("qcsep-panel")
+        for slider in self.sliders.values():
+            slider.observe(self._on_change, names="value")
+        self.refresh()
+
+    def _view(self, fig: plots.LiveFigure) -> W.Widget:
+        if _canvas_is_widget(fig.figure):
+            view = fig.figure.canvas
+        else:
+            view = W.Output()
+        view.add_class("qcsep-figure")
+        return view
+
+    # Displaying the panel displays its widget.
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)
+
+    def values(self) -> dict[str, float]:
+        """The current slider values."""
+        return {name: float(s.value) for name, s in self.sliders.items()}
+
+    def set(self, **values: float) -> None:
+        """Set several sliders at once, then redraw once (as a user would, but in code).
+
+        Raises
+        ------
+        ValueError
+            For an unknown name or a value outside a slider's range (a FloatSlider would
+            clamp it silently).
+        """
+        unknown = sorted(set(values) - set(self.sliders))
+        if unknown:
+            raise ValueError(f"no slider for {unknown}; sliders: {sorted(self.sliders)}")
+        for name, value in values.items():
+            _check_in_range(name, value, self.sliders[name].min, self.sliders[name].max)
+        self._holding = True
+        try:
+            for name, value in values.items():
+                self.sliders[name].value = float(value)
+        finally:
+            self._holding = False
+        self.refresh()
+
+    def _on_change(self, change) -> None:
+        if not self._holding:
+            self.refresh()
+
+    def refresh(self) -> None:
+        """Push the slider values into every figure and redraw; show any error, then re-raise it."""
+        values = self.values()
+        try:
+            for fig, view in zip(self.figures, self._views):
+                fig.update(**{k: v for k, v in values.items() if k in fig.params})
+                self._redraw(fig, view)
+            self.readout.value = self._readout_html(values)
+        except Exception as exc:
+            self.last_error = exc
+            self.errors.outputs = ()
+            self.errors.append_stderr("The figure could not be updated:\n" + "".join(traceback.format_exception(exc)))
+            raise
+        self.last_error = None
+        self.errors.outputs = ()
+        self.updates += 1
+
+    def _redraw(self, fig: plots.LiveFigure, view: W.Widget) -> None:
+        if view is fig.figure.canvas:
+            fig.figure.canvas.draw_idle()
+        else:
+            # Inline backend: a new PNG replaces the old one in the Output widget.
+            png = base64.b64encode(fig._repr_png_()).decode("ascii")
+            view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)
+
+    def _readout_html(self, values: dict[str, float]) -> str:
+        params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
+        lines = [html.escape(fig.summary()) for fig in self.figures if fig.summary()]
+        return f"<b>{params}</b><br>" + "<br>".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# One panel per slider notebook
+
+
+def _companion(figsize, r_max: float, car: Suspension, r: float | None = None) -> plots.FrequencyResponseFigure:
+    """The frequency response of the car on the boundary figure's line or point, same r axis."""
+    return plots.frequency_response_figure(
+        car, r_max=r_max, nonlinear=False, r=r, figure=new_figure(figsize), figsize=figsize,
+        title="frequency response of the car on the line",
+    )
+
+
+def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear: bool | str = "auto", r_max: float = 10.0, figsize=(7.5, 4.8), continuous_update: bool | None = None) -> SliderPanel:
+    """Fig. 2 with sliders for alpha, eps, xi and Y0.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's (6, 4, 0.4).
+    nonlinear : bool or "auto"
+        Draw the switching model's max Xt (see :func:`qcsep.plots.frequency_response_figure`).
+    r_max : float
+    figsize : (float, float)
+    continuous_update : bool, optional
+        Default: while dragging for the linear curve only, on release with the nonlinear one.
+
+    Returns
+    -------
+    SliderPanel
+    """
+    fig = plots.frequency_response_figure(suspension, r_max=r_max, nonlinear=nonlinear, figure=new_figure(figsize), figsize=figsize)
+    if continuous_update is None:
+        continuous_update = not fig.nonlinear
+    return SliderPanel([fig], ["alpha", "eps", "xi", "y0"], continuous_update=continuous_update)
+
+
+def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)) -> SliderPanel:
+    """Fig. 3 with sliders for both stiffness ratios, eps, xi and Y0.
+
+    Examples
+    --------
+    >>> panel = stiffness_ratio_panel()
+    >>> list(panel.sliders)
+    ['alpha', 'alpha_ref', 'eps', 'xi', 'y0']
+    """
+    fig = plots.stiffness_ratio_figure(alpha, alpha_ref, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
+    return SliderPanel([fig], ["alpha", "alpha_ref", "eps", "xi", "y0"])
+
+
+def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 4 with a movable design point P (sliders r, alpha) and sliders eps, xi, Y0.
+
+    With ``companion`` the frequency response of the car at P is drawn beside it, with
+    P's r marked, so the verdict can be read off both figures.
+
+    Examples
+    --------
+    >>> panel = separation_boundary_panel()
+    >>> panel.figures[0].verdict()[1]  # the paper's P(3, 2) is separated
+    True
+    """
+    fig = plots.separation_boundary_figure(eps, xi, y0, r, alpha, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0), r=r))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": (0.0, fig.r_max)})
+
+
+def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 5 with sliders alpha (the horizontal line), eps, xi and Y0.
+
+    Examples
+    --------
+    >>> panel = two_branches_panel(companion=False)
+    >>> panel.figures[0].intersections().round(5)
+    array([0.55108, 1.07009, 2.39817])
+    """
+    fig = plots.two_branches_figure(alpha, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
+
+
+def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = (2.0, 4.0, 8.0, 12.0, 20.0), eps: float = 8.0, y0: float = 1.0, alpha: float = 3.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 6 with sliders xi (all curves), eps (the shaded one), alpha (a car's line) and Y0.
+
+    Examples
+    --------
+    >>> panel = mass_ratio_series_panel(companion=False)
+    >>> panel.set(xi=0.25)
+    >>> panel.figures[0].summary().split("; ")[1:3]
+    ['eps = 2: one curve', 'eps = 4: two branches']
+    """
+    fig = plots.mass_ratio_series_figure(xi, eps_values, eps, y0, alpha, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
+
