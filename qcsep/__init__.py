@@ -21,6 +21,17 @@ from qcsep.linear import (
     separation_points,
     separation_points_many,
 )
+from qcsep.nonlinear import (
+    PoincareSamples,
+    Response,
+    SteadyState,
+    Sweep,
+    SwitchEvent,
+    frequency_sweep,
+    poincare_samples,
+    simulate,
+    steady_state,
+)
 from qcsep.suspension import Suspension
 from qcsep.dimensional import (
     PRESETS,
@@ -51,5 +62,14 @@ __all__ = [
     "frequency_ratio",
     "road_speed_kmh",
     "separation_speeds",
+    "simulate",
+    "steady_state",
+    "frequency_sweep",
+    "poincare_samples",
+    "Response",
+    "SteadyState",
+    "Sweep",
+    "PoincareSamples",
+    "SwitchEvent",
 ]
 __version__ = "0.1.0"

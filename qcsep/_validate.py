@@ -26,6 +26,8 @@ _RULES = {
     "xi": (0.0, True),
     "y0": (0.0, False),
     "r": (0.0, True),
+    "periods": (0.0, False),
+    "tol": (0.0, False),
 }
 
 
