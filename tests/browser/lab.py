@@ -38,7 +38,8 @@ from pathlib import Path
 from typing import Callable, Iterator
 
 REPO = Path(__file__).resolve().parents[2]
-NOTEBOOKS = REPO / "notebooks"
+# QCSEP_NOTEBOOKS points the suite at another folder (e.g. drafts outside the repo, where nbval cannot see them).
+NOTEBOOKS = Path(os.environ.get("QCSEP_NOTEBOOKS", REPO / "notebooks"))
 
 CHROMIUM_ENV = "QCSEP_CHROMIUM"
 """Environment variable naming the Chromium executable (default: /usr/bin/chromium, then ``chromium`` on PATH)."""
@@ -326,6 +327,43 @@ def assert_no_errors(page, name: str | None = None) -> None:
     assert not problems, f"{len(problems)} error output(s):\n\n" + "\n\n".join(problems)
 
 
+def write_notebook(path, *sources: str) -> str:
+    """A minimal nbformat-4 notebook with these code cells; returns its file name."""
+    cells = [{"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [],
+              "source": source} for source in sources]
+    path.write_text(json.dumps({
+        "cells": cells, "nbformat": 4, "nbformat_minor": 5,
+        "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
+    }))
+    return path.name
+
+
+# A stand-in for a qcsep slider notebook (a figure, an alpha slider, a separation readout), for the harness's
+# own tests and the latency benchmark. Written at run time into a server's temporary copy, never into the repo.
+DEMO_SLIDER_NOTEBOOK = [
+    "%matplotlib widget\nimport numpy as np, matplotlib.pyplot as plt, ipywidgets as widgets\nimport qcsep",
+    """\
+r = np.linspace(0, 8, 400)
+fig, ax = plt.subplots(figsize=(5, 3))
+line, = ax.plot(r, qcsep.relative_amplitude(r, qcsep.Suspension(alpha=6, eps=4, xi=0.4)))
+ax.set_ylim(0, 3)
+alpha = widgets.FloatSlider(value=6, min=2, max=12, step=0.1, description="alpha")
+alpha.add_class("qcsep-slider-alpha")
+readout = widgets.HTML()
+readout.add_class("qcsep-readout")
+
+def update(change=None):
+    car = qcsep.Suspension(alpha=alpha.value, eps=4, xi=0.4)
+    line.set_ydata(qcsep.relative_amplitude(r, car))
+    fig.canvas.draw_idle()
+    readout.value = "separation at r = " + ", ".join(f"{x:.3f}" for x in qcsep.separation_points(car))
+
+alpha.observe(update, "value")
+update()
+display(widgets.VBox([alpha, readout]))  # ipympl shows the figure itself (interactive mode)""",
+]
+
+
 # --------------------------------------------------------------------------------------------- figures
 _INK_JS = """
 (el) => {
@@ -347,35 +385,41 @@ _INK_JS = """
 """
 
 
-def figure_locators(page):
-    """(ipympl canvases, inline images) as Playwright locators."""
-    return page.locator(CANVAS_SELECTOR), page.locator(INLINE_IMAGE_SELECTOR)
+def figure_locators(scope):
+    """(ipympl canvases, inline images) in ``scope`` (a page or a locator) as Playwright locators."""
+    return scope.locator(CANVAS_SELECTOR), scope.locator(INLINE_IMAGE_SELECTOR)
 
 
-def canvas_snapshot(page, index: int = 0) -> str:
-    """The PNG data URL of the ``index``-th ipympl canvas: equal strings mean equal pictures."""
-    return page.locator(CANVAS_SELECTOR).nth(index).evaluate("c => c.toDataURL()")
+def canvas_snapshot(scope, index: int = 0) -> str:
+    """The PNG data URL of the ``index``-th ipympl canvas in ``scope``: equal strings mean equal pictures."""
+    return scope.locator(CANVAS_SELECTOR).nth(index).evaluate("c => c.toDataURL()")
 
 
-def assert_figures_rendered(page, timeout: float = 30.0, min_ink: float = 0.002) -> int:
+def figure_snapshots(scope) -> list[str]:
+    """Every figure in ``scope`` as data: canvas PNG data URLs, then inline images' ``src``."""
+    canvases, images = figure_locators(scope)
+    return (canvases.evaluate_all("els => els.map(c => c.toDataURL())")
+            + images.evaluate_all("els => els.map(i => i.src)"))
+
+
+def assert_figures_rendered(scope, timeout: float = 30.0, min_ink: float = 0.002) -> int:
     """Wait until every ipympl canvas and inline image shows something (not blank); return their number.
 
     Also waits for widgets still saying "Loading widget..." to render (a widget that never renders fails).
     """
     def settled():
-        loading = [t for t in page.locator(".jp-OutputArea-output").all_inner_texts()
+        loading = [t for t in scope.locator(".jp-OutputArea-output").all_inner_texts()
                    if t.strip() == "Loading widget..."]
         return not loading
 
     poll(settled, timeout, "every widget to render (some still say 'Loading widget...')", interval=0.2)
-    canvases, images = figure_locators(page)
+    canvases, images = figure_locators(scope)
     blank: list[str] = []
 
     def all_drawn():
         blank.clear()
         for kind, loc in (("canvas", canvases), ("image", images)):
-            for i in range(loc.count()):
-                info = loc.nth(i).evaluate(_INK_JS)
+            for i, info in enumerate(loc.evaluate_all(f"els => els.map({_INK_JS})")):
                 if info["ink"] < min_ink:
                     blank.append(f"{kind} {i} ({info['w']}x{info['h']}, ink {info['ink']:.4f})")
         return not blank
@@ -388,35 +432,53 @@ def assert_figures_rendered(page, timeout: float = 30.0, min_ink: float = 0.002)
 
 
 # --------------------------------------------------------------------------------------------- sliders
-def slider_names_on_page(page) -> list[str]:
-    """Names of the ``qcsep-slider-<name>`` widgets on the page, in DOM order."""
-    classes = page.locator('[class*="qcsep-slider-"]').evaluate_all("els => els.map(e => e.className)")
+def panels(page) -> list:
+    """One scope per :class:`qcsep.widgets.SliderPanel` on the page (``.qcsep-panel``), else the page.
+
+    Sliders, figures and the readout of a panel belong together; checking them per panel keeps two panels
+    in one notebook from being mixed up.
+    """
+    loc = page.locator(".qcsep-panel")
+    return [loc.nth(i) for i in range(loc.count())] or [page]
+
+
+def slider_names(scope) -> list[str]:
+    """Names of the ``qcsep-slider-<name>`` widgets in ``scope`` (``alpha``, ``alpha-ref``...), DOM order."""
+    classes = scope.locator('[class*="qcsep-slider-"]').evaluate_all("els => els.map(e => e.className)")
     names: list[str] = []
     for cls in classes:
-        for name in SLIDER_CLASS.findall(cls):
-            if name not in names:
+        for token in cls.split():
+            name = token.removeprefix("qcsep-slider-")
+            if name != token and name and name not in names:
                 names.append(name)
     return names
 
 
-def slider_value(page, name: str) -> float:
+slider_names_on_page = slider_names
+
+
+def slider_value(scope, name: str) -> float:
     """The value a slider prints in its ipywidgets readout (what the user reads)."""
-    text = page.locator(f".qcsep-slider-{name} .widget-readout").first.inner_text()
+    text = scope.locator(f".qcsep-slider-{name} .widget-readout").first.inner_text()
     return float(text.strip().replace("\u2212", "-"))
 
 
-def readout_text(page) -> str:
-    loc = page.locator(READOUT_SELECTOR)
-    return "\n".join(loc.all_inner_texts()) if loc.count() else ""
+def readout_text(scope) -> str:
+    """The text of the ``.qcsep-readout`` widgets in ``scope`` (empty when there is none)."""
+    return "\n".join(scope.locator(READOUT_SELECTOR).all_inner_texts())
 
 
-def move_slider(page, name: str, presses: int = 3, key: str = "ArrowRight") -> None:
+def _page_of(scope):
+    return getattr(scope, "page", scope)  # a Locator knows its page; a Page is its own
+
+
+def move_slider(scope, name: str, presses: int = 3, key: str = "ArrowRight") -> None:
     """Focus a slider's handle and press an arrow key ``presses`` times (as a keyboard user would)."""
-    handle = page.locator(f".qcsep-slider-{name} .noUi-handle").first
+    handle = scope.locator(f".qcsep-slider-{name} .noUi-handle").first
     handle.scroll_into_view_if_needed()
     handle.focus()
     for _ in range(presses):
-        page.keyboard.press(key)
+        _page_of(scope).keyboard.press(key)
 
 
 def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, what: str = "a change"):
@@ -429,6 +491,59 @@ def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, 
 
     poll(changed, timeout, what, interval=0.05)
     return result["value"]
+
+
+def open_in_voila(page, server: Server, name: str, timeout: float = RUN_TIMEOUT_S) -> None:
+    """Load ``name`` as a Voila app and wait until Voila finished executing it (its spinner is gone)."""
+    page.goto(f"{server.url}/voila/render/{name}", wait_until="domcontentloaded")
+    # Voila 0.5 shows "Running ..." in #loading while it executes cells and removes it when done.
+    poll(lambda: page.evaluate("() => document.readyState === 'complete' && !document.getElementById('loading')"),
+         timeout, f"Voila to render {name}", 0.2)
+
+
+_LATENCY_ARM_JS = """
+(selector) => {
+  // Arm a measurement: t0 = the next keydown, t1 = the first animation frame in which a figure differs.
+  const canvases = [...document.querySelectorAll(selector)];
+  const signature = () => canvases.map(c => {
+    if (!c.width || !c.height) return 0;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i += 4) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
+    return h;
+  }).join(',');
+  const base = signature(), armed = performance.now();
+  const state = window.__qcsepLatency = {t0: null, t1: null, timedOut: false};
+  document.addEventListener('keydown', () => { state.t0 = performance.now(); }, {capture: true, once: true});
+  const tick = () => {
+    if (state.t0 !== null && signature() !== base) { state.t1 = performance.now(); return; }
+    if (performance.now() - armed > 15000) { state.timedOut = true; return; }
+    requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+"""
+
+
+def key_to_figure_latency(scope, name: str, key: str = "ArrowRight", settle: float = 0.3) -> float:
+    """Milliseconds from one arrow-key press on slider ``name`` to the first frame with a changed figure.
+
+    Measured inside the page (``performance.now()`` at the keydown, then every animation frame), so the
+    number is what a user sees, not Playwright's round trips. Waits ``settle`` s afterwards so the next
+    press starts from a quiet kernel.
+    """
+    page = _page_of(scope)
+    handle = scope.locator(f".qcsep-slider-{name} .noUi-handle").first
+    handle.focus()
+    page.evaluate(_LATENCY_ARM_JS, CANVAS_SELECTOR)
+    page.keyboard.press(key)
+    page.wait_for_function("() => window.__qcsepLatency.t1 !== null || window.__qcsepLatency.timedOut",
+                           timeout=20_000, polling=50)
+    state = page.evaluate("() => window.__qcsepLatency")
+    if state["timedOut"]:
+        raise AssertionError(f"no figure changed within 15 s of pressing {key} on slider {name}")
+    time.sleep(settle)
+    return state["t1"] - state["t0"]
 
 
 # --------------------------------------------------------------------------------------------- eq. (5)

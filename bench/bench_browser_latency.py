@@ -1,0 +1,131 @@
+"""Slider latency as a user feels it: from an arrow-key press on a slider to the first changed figure frame.
+
+For each slider notebook (default: every notebooks/*.ipynb with a ``qcsep-slider-*`` on the page, else a
+built-in stand-in) and each server (JupyterLab, Voila): open it in headless Chromium, then press an arrow key
+on the first slider ``--moves`` times (half right, half left) and time each press inside the page
+(``performance.now()`` at keydown to the first animation frame whose canvas pixels differ).
+
+Baseline, measured in the same run and server: a slider whose callback only swaps in a precomputed line
+(``set_ydata`` + ``draw_idle``), i.e. what the browser, the widget protocol and ipympl cost with no qcsep
+computation. The ratio notebook / baseline says how much qcsep adds.
+
+Goal (issue 5): median under 150 ms for linear figures, under 400 ms with the nonlinear curve.
+
+    .venv/bin/python bench/bench_browser_latency.py [--notebook NAME ...] [--moves 20] [--check]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
+import lab  # noqa: E402  (tests/browser/lab.py: servers and page helpers shared with the browser tests)
+
+BASELINE = [
+    "%matplotlib widget\nimport numpy as np, matplotlib.pyplot as plt, ipywidgets as widgets",
+    """\
+r = np.linspace(0, 8, 400)
+shapes = {k: 1 + np.sin(r + k / 10) for k in range(-100, 101)}  # precomputed: no work in the callback
+fig, ax = plt.subplots(figsize=(5, 3))
+line, = ax.plot(r, shapes[0])
+ax.set_ylim(-0.5, 2.5)
+shift = widgets.IntSlider(value=0, min=-100, max=100, description="shift")
+shift.add_class("qcsep-slider-baseline")
+
+def update(change):
+    line.set_ydata(shapes[change["new"]])
+    fig.canvas.draw_idle()
+
+shift.observe(update, "value")
+display(shift)""",
+]
+LINEAR_GOAL_MS, NONLINEAR_GOAL_MS = 150.0, 400.0
+
+
+def measure(page, slider: str, moves: int) -> list[float]:
+    keys = ["ArrowRight"] * (moves // 2) + ["ArrowLeft"] * (moves - moves // 2)
+    lab.key_to_figure_latency(page, slider, keys[0])  # warm-up: first draws pay for imports and caches
+    return [lab.key_to_figure_latency(page, slider, key) for key in keys]
+
+
+def open_page(page, server, name: str) -> None:
+    if server.kind == "lab":
+        lab.open_notebook(page, server, name)
+        lab.run_all_and_wait(page, name)
+        lab.assert_no_errors(page, name)
+    else:
+        lab.open_in_voila(page, server, name)
+    lab.assert_figures_rendered(page)
+
+
+def summary(values: list[float]) -> tuple[float, float]:
+    return statistics.median(values), statistics.quantiles(values, n=10, method="inclusive")[8]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--notebook", action="append", help="notebook in notebooks/ (repeatable)")
+    parser.add_argument("--moves", type=int, default=20)
+    parser.add_argument("--servers", default="lab,voila")
+    parser.add_argument("--nonlinear", action="append", default=[],
+                        help="notebook whose figure includes the nonlinear curve (goal 400 ms, not 150 ms)")
+    parser.add_argument("--check", action="store_true", help="exit 1 when a median misses its goal")
+    args = parser.parse_args()
+
+    executable = lab.chromium_executable()
+    if executable is None:
+        print(f"no Chromium: set {lab.CHROMIUM_ENV} or apt-get install chromium", file=sys.stderr)
+        return 1
+    from playwright.sync_api import sync_playwright
+
+    missed = []
+    with tempfile.TemporaryDirectory(prefix="qcsep-bench-") as tmp, sync_playwright() as playwright:
+        tmp = Path(tmp)
+        root = lab.copy_notebooks(tmp / "notebooks")
+        lab.write_notebook(root / "_bench_baseline.ipynb", *BASELINE)
+        lab.write_notebook(root / "_bench_demo_slider.ipynb", *lab.DEMO_SLIDER_NOTEBOOK)
+        if args.notebook:
+            candidates = args.notebook
+        else:
+            candidates = [p.name for p in sorted(lab.NOTEBOOKS.glob("*.ipynb"))] or ["_bench_demo_slider.ipynb"]
+        browser = lab.launch_chromium(playwright, executable)
+        print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, "
+              f"Chromium {browser.version}, median / p90 in ms")
+        for kind in args.servers.split(","):
+            with lab.jupyter_server(kind, root, tmp / f"jupyter-{kind}") as server:
+                context = browser.new_context(viewport={"width": 1400, "height": 1000})
+                page = context.new_page()
+                open_page(page, server, "_bench_baseline.ipynb")
+                base_median, base_p90 = summary(measure(page, "baseline", args.moves))
+                print(f"  {kind:5s} {'baseline (precomputed line)':40s} {base_median:6.0f} / {base_p90:4.0f}")
+                context.close()
+                for name in candidates:
+                    context = browser.new_context(viewport={"width": 1400, "height": 1000})
+                    page = context.new_page()
+                    open_page(page, server, name)
+                    sliders = [s for s in lab.slider_names_on_page(page) if s != "baseline"]
+                    if not sliders:
+                        context.close()
+                        continue
+                    slider = sliders[0]
+                    median, p90 = summary(measure(page, slider, args.moves))
+                    goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
+                    verdict = "ok" if median < goal else f"MISSES the {goal:.0f} ms goal"
+                    if median >= goal:
+                        missed.append((kind, name))
+                    label = f"{name} [{slider}]"
+                    print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   "
+                          f"x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
+                    context.close()
+                    if kind == "lab":
+                        lab.shutdown_sessions(server)
+        browser.close()
+    return 1 if (missed and args.check) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
