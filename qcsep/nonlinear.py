@@ -73,6 +73,7 @@ _CHUNK = 64  # steps screened by one vectorised product
 _CONTACT, _FLIGHT = 0, 1
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
+_FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _MAX_SWITCHES_PER_STEP = 64
 
 InitialState = Literal["steady", "rest"] | Sequence[float] | np.ndarray
@@ -360,18 +361,17 @@ class _System:
         self.v_period_start = np.array([0, 0, 0, 0, 1.0, 0.0, 1.0]) / scale
         self.chunk = min(_CHUNK, n)
         self.taylor, self.rows, self.e_half, self.powers, self.g = [], [], [], [], []
-        fact = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
         for m in mats:
             mh = m * hh
             s = np.empty((_DEGREE + 1, 7, 7))
             s[0] = np.eye(7)
             for k in range(1, _DEGREE + 1):
                 s[k] = s[k - 1] @ mh
-            s /= fact[:, None, None]
+            s /= _FACTORIALS[:, None, None]
             # ||mh||_1 <= _TAU, so the degree-24 Taylor sum *is* expm(mh) to rounding
             # (remainder < 2e-21); scipy.linalg.expm costs ~8 ms per 7x7 call here.
             e_half = s.sum(axis=0)
-            rows = np.einsum("j,kji->ki", row, s)  # coefficients of Xt - 1 about a midpoint
+            rows = row @ s  # (degree + 1, 7): coefficients of Xt - 1 about a midpoint
             e_step = e_half @ e_half
             p = np.empty((self.chunk + 1, 7, 7))
             p[0] = np.eye(7)
@@ -380,8 +380,8 @@ class _System:
                 take = min(filled, self.chunk + 1 - filled)
                 p[filled : filled + take] = (p[filled - 1] @ e_step) @ p[:take]
                 filled += take
-            g = np.einsum("ki,jil->jkl", rows @ e_half, p[: self.chunk]).reshape(-1, 7)
-            self.taylor.append(s)
+            g = np.matmul(rows @ e_half, p[: self.chunk]).reshape(-1, 7)
+            self.taylor.append(s.reshape(_DEGREE + 1, 49))
             self.rows.append(rows)
             self.e_half.append(e_half)
             self.powers.append(p)
@@ -391,8 +391,7 @@ class _System:
     # -- helpers in balanced coordinates
     def expm_taylor(self, mode: int, x: float) -> np.ndarray:
         """expm(M x) for |x| <= h/2, from the Taylor stack."""
-        u = x / self.hh
-        return np.tensordot(u ** self.kpow, self.taylor[mode], axes=1)
+        return ((x / self.hh) ** self.kpow @ self.taylor[mode]).reshape(7, 7)
 
     def to_balanced(self, z: np.ndarray) -> np.ndarray:
         v = self.v_period_start.copy()
@@ -522,56 +521,51 @@ class _Recorder:
         self.modes.append(np.full(t.size, mode, dtype=np.int8))
 
     def extremes(self) -> tuple[float, float]:
-        """Max and min of Xt - 1 over the recorded polynomials (refined by Newton on p')."""
-        best_hi, best_lo = -math.inf, math.inf
-        cands_hi, cands_lo = [], []
+        """Max and min of Xt - 1 over the recorded polynomials.
+
+        Every segment is sampled at 9 Chebyshev points; the best few samples are refined by
+        Newton steps on p' (vectorised), so the extremes are exact to rounding.
+        """
+        coeffs, vals, highs = [], [], []
         if self.full:
-            coeffs = np.concatenate(self.full)
-            vals = coeffs @ _SAMPLE_POWERS.T
-            for vv, cands in ((vals, cands_hi), (-vals, cands_lo)):
-                flat = np.argsort(vv, axis=None)[-3:]
-                for idx in flat:
-                    i, s = divmod(int(idx), _SAMPLES.size)
-                    cands.append((coeffs[i], 1.0, float(_SAMPLES[s])))
-        for a, hi in self.part:
-            grid = -1.0 + (hi + 1.0) * (_SAMPLES + 1.0) / 2.0
-            vals = (grid[:, None] ** np.arange(a.size)) @ a
-            cands_hi.append((a, hi, float(grid[int(np.argmax(vals))])))
-            cands_lo.append((a, hi, float(grid[int(np.argmin(vals))])))
-        for cands, sign in ((cands_hi, 1.0), (cands_lo, -1.0)):
-            for a, hi, u0 in cands:
-                val = _refine_extremum(a, hi, u0, sign)
-                if sign > 0:
-                    best_hi = max(best_hi, val)
-                else:
-                    best_lo = min(best_lo, val)
-        return best_hi, best_lo
+            full = np.concatenate(self.full)
+            coeffs.append(full)
+            vals.append(full @ _SAMPLE_POWERS.T)
+            highs.append(np.ones(full.shape[0]))
+        if self.part:
+            part = np.array([a for a, _ in self.part])
+            hi = np.array([h for _, h in self.part])
+            grid = -1.0 + (hi[:, None] + 1.0) * (_SAMPLES + 1.0) / 2.0
+            coeffs.append(part)
+            vals.append(np.einsum("sik,sk->si", grid[:, :, None] ** _KPOW, part))
+            highs.append(hi)
+        coeffs, vals, highs = np.concatenate(coeffs), np.concatenate(vals), np.concatenate(highs)
+        n_s = _SAMPLES.size
+        flat = vals.ravel()
+        order = np.argsort(flat)
+        idx = np.concatenate([order[-3:], order[:3]])  # best samples for the max, then the min
+        sign = np.repeat([1.0, -1.0], 3)
+        seg, col = np.divmod(idx, n_s)
+        a, hi = coeffs[seg], highs[seg]
+        u = np.minimum(-1.0 + (hi + 1.0) * (_SAMPLES[col] + 1.0) / 2.0, hi)
+        best = sign * flat[idx]
+        da = a[:, 1:] * _KPOW[1:]
+        dda = da[:, 1:] * _KPOW[1:-1]
+        for _ in range(5):  # Newton on p' = 0 where p is concave (for a max; convex for a min)
+            up = u[:, None] ** _KPOW[:-1]
+            d1 = np.einsum("ij,ij->i", da, up)
+            d2 = np.einsum("ij,ij->i", dda, up[:, :-1])
+            ok = sign * d2 < 0
+            u = np.where(ok, np.minimum(np.maximum(u - d1 / np.where(ok, d2, 1.0), -1.0), hi), u)
+        pts = np.stack([u, hi, -np.ones_like(u)])  # refined point and the segment's ends
+        vals_pts = np.einsum("sk,psk->ps", a, pts[:, :, None] ** _KPOW)
+        best = np.maximum(best, (sign * vals_pts).max(axis=0))
+        return float(best[:3].max()), float(-best[3:].max())
 
 
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))
-_SAMPLE_POWERS = _SAMPLES[:, None] ** np.arange(_DEGREE + 1)
-
-
-def _refine_extremum(a: np.ndarray, hi: float, u0: float, sign: float) -> float:
-    """Local extreme value (max for sign > 0) of the polynomial a on [-1, hi] near u0."""
-    c = _trim(a).tolist()
-    dc = [k * ck for k, ck in enumerate(c)][1:]
-    best = sign * _horner(c, u0)[0]
-    u = u0
-    for _ in range(20):
-        d1, d2 = _horner(dc, u) if dc else (0.0, 0.0)
-        if d2 == 0.0 or sign * d2 > 0:  # not locally concave (for a max): stop
-            break
-        u_new = min(max(u - d1 / d2, -1.0), hi)
-        val = sign * _horner(c, u_new)[0]
-        if val < best - 1e-15:
-            break
-        best, moved, u = max(best, val), abs(u_new - u), u_new
-        if moved < 1e-15:
-            break
-    for end in (-1.0, hi):
-        best = max(best, sign * _horner(c, end)[0])
-    return sign * best
+_KPOW = np.arange(_DEGREE + 1, dtype=float)
+_SAMPLE_POWERS = _SAMPLES[:, None] ** _KPOW
 
 
 def _flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
@@ -770,9 +764,12 @@ def _newton(sys: _System, v, n: int, tol: float, max_iter: int):
     return v, None, None, False, used
 
 
-def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int) -> SteadyState:
+def _steady(
+    sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess: np.ndarray | None = None
+) -> SteadyState:
+    """Steady state reached from the physical start z0; ``guess`` only seeds Newton shooting."""
     v0 = sys.to_balanced(z0)
-    v, rec, phi, ok, used = _newton(sys, v0, 1, tol, 8)
+    v, rec, phi, ok, used = _newton(sys, v0 if guess is None else sys.to_balanced(guess), 1, tol, 8)
     n_found = 1 if ok else None
     mult = np.nan
     if ok:
@@ -951,11 +948,32 @@ def frequency_sweep(
     out = {name: np.empty(r.size) for name in names}
     converged = np.empty(r.size, dtype=bool)
     z = None
+    history: list[tuple[float, np.ndarray]] = []  # recent period-1 orbits, for a predictor
     for i, ri in enumerate(_progress(r, r.size, "frequency sweep", progress)):
-        sys = _System(susp, float(ri))
-        z0 = _linear_steady_start(susp, float(ri)) if z is None else z
-        st = _steady(sys, z0, tol, max_periods, max_multiple)
+        ri = float(ri)
+        sys = _System(susp, ri)
+        guess = None
+        if z is None:
+            z = _linear_steady_start(susp, ri)
+        elif history and history[-1][1] is z:
+            # Newton starts from a prediction along the branch followed so far: the linear
+            # orbit while that branch is in contact, else a secant through the last two
+            # orbits. The transient fallback still starts from the last state z itself.
+            if last.flight_fraction == 0.0:
+                try:
+                    guess = _linear_steady_start(susp, ri)
+                except ValueError:
+                    guess = None
+            elif len(history) >= 2:
+                (r1, z1), (r2, z2) = history[-2:]
+                guess = z2 + (z2 - z1) * (ri - r2) / (r2 - r1)
+        last = _steady(sys, z, tol, max_periods, max_multiple, guess)
+        st = last
         z = st.state
+        if st.period_multiple == 1:
+            history = [*history[-1:], (ri, z)]
+        else:
+            history = []
         for name in names[:-1]:
             out[name][i] = getattr(st, name)
         out["period_multiple"][i] = np.nan if st.period_multiple is None else st.period_multiple
