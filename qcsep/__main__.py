@@ -76,6 +76,8 @@ def write_figures(out: Path, formats: Sequence[str] = ("png",), dpi: float = DEF
     ...     [p.name for p in paths][:2]
     ['fig1_model.svg', 'fig2_frequency_response.svg']
     """
+    import matplotlib
+
     from qcsep import plots
 
     out.mkdir(parents=True, exist_ok=True)
@@ -90,7 +92,9 @@ def write_figures(out: Path, formats: Sequence[str] = ("png",), dpi: float = DEF
             fig = build(figsize=figsize)
         for fmt in formats:
             path = out / f"{name}.{fmt}"
-            fig.savefig(path, dpi=dpi, format=fmt, metadata=_metadata(fmt))
+            # A fixed salt makes the SVG element ids, and so the file, the same on every run.
+            with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
+                fig.savefig(path, dpi=dpi, format=fmt, metadata=_metadata(fmt))
             written.append(path)
     return written
 

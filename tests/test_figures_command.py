@@ -1,0 +1,77 @@
+"""``python -m qcsep figures``: every figure written, non-empty, at the stated size."""
+
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib.image as mimage
+import pytest
+
+from qcsep.__main__ import main
+
+NAMES = [
+    "fig1_model",
+    "fig2_frequency_response",
+    "fig3_stiffness_ratio",
+    "fig4_separation_boundary",
+    "fig5_two_branches",
+    "fig6_mass_ratio_series",
+]
+
+
+def png_size(path: Path) -> tuple[int, int]:
+    """(width, height) from the PNG header's IHDR chunk."""
+    data = path.read_bytes()[:24]
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
+    return struct.unpack(">II", data[16:24])
+
+
+@pytest.fixture(scope="module")
+def written(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures") / "new" / "folder"  # created by the command
+    assert main(["figures", "--out", str(out), "--format", "png,svg,pdf", "--dpi", "60", "--width", "6"]) == 0
+    return out
+
+
+@pytest.mark.parametrize("fmt", ["png", "svg", "pdf"])
+def test_every_figure_is_written_and_not_empty(written, fmt):
+    files = sorted(p.stem for p in written.glob(f"*.{fmt}"))
+    assert files == NAMES
+    for name in NAMES:
+        assert (written / f"{name}.{fmt}").stat().st_size > 2000
+
+
+def test_png_pixel_size_is_figsize_times_dpi(written):
+    for name in NAMES:
+        height_in = 6 * 5 / 8 if name == "fig1_model" else 6 * 4.8 / 7.5
+        expected = (round(6 * 60), round(height_in * 60))
+        assert png_size(written / f"{name}.png") == expected
+        # and the file decodes to that many pixels
+        assert mimage.imread(written / f"{name}.png").shape[:2] == expected[::-1]
+
+
+def test_files_start_like_their_format(written):
+    assert (written / "fig4_separation_boundary.pdf").read_bytes()[:5] == b"%PDF-"
+    assert b"<svg" in (written / "fig4_separation_boundary.svg").read_bytes()[:2000]
+
+
+def test_rerun_gives_identical_vector_files(tmp_path):
+    # No dates, fixed SVG ids: the same command writes the same bytes (reproducible figures).
+    args = ["figures", "--format", "svg", "--dpi", "60", "--width", "6", "--no-nonlinear"]
+    for run in ("a", "b"):
+        assert main([*args, "--out", str(tmp_path / run)]) == 0
+    for name in NAMES:
+        assert (tmp_path / "a" / f"{name}.svg").read_bytes() == (tmp_path / "b" / f"{name}.svg").read_bytes(), name
+
+
+def test_module_entry_point_and_bad_arguments(tmp_path):
+    ok = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--help"], capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0 and "--format" in ok.stdout
+    bad = subprocess.run(
+        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--format", "gif"], capture_output=True, text=True, timeout=120
+    )
+    assert bad.returncode == 2 and "png,svg,pdf" in bad.stderr
+    assert not any(tmp_path.iterdir())
+    with pytest.raises(SystemExit):
+        main(["figures", "--out", str(tmp_path), "--dpi", "-3"])
