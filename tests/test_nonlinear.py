@@ -156,11 +156,16 @@ def test_just_above_separation_a_short_flight_appears():
 
 
 def test_grazing_flight_is_not_missed():
-    """A hair above the separation point the flight is a graze of ~1e-9: still found."""
+    """A hair above the separation point the tire rises ~2.5e-10 above Xt = 1: still found."""
     r_s = float(qcsep.separation_points(FIG2)[0])
-    res = simulate(FIG2, r_s * (1 + 1e-7), periods=1)
+    res = simulate(FIG2, r_s * (1 + 1e-10), periods=1)
     assert [e.kind for e in res.events] == ["lift-off", "touch-down"]
-    res = simulate(FIG2, r_s * (1 - 1e-7), periods=1)
+    # A graze of height d over a parabola Xt'' lasts 2 sqrt(2 d / |Xt''|); here ~1e-5.
+    overshoot = FIG2.y0 * float(qcsep.relative_amplitude(r_s * (1 + 1e-10), FIG2)) - 1
+    duration = res.events[1].time - res.events[0].time
+    curvature = (r_s * (1 + 1e-10)) ** 2  # Xt ~ cos(r t) near its peak: |Xt''| = r^2 |Xt|
+    assert duration == pytest.approx(2 * math.sqrt(2 * overshoot / curvature), rel=1e-3)
+    res = simulate(FIG2, r_s * (1 - 1e-10), periods=1)
     assert res.events == []
 
 
@@ -244,16 +249,22 @@ def test_sweep_up_and_down_and_poincare():
     assert np.allclose(ps.xt[0], st.state[1] - FIG2.y0, atol=1e-8)
 
 
-def test_low_damping_finds_period_multiple_or_reports_none():
-    car = Suspension(alpha=2, eps=10, xi=0.02)
-    st = steady_state(car, 1.9, max_periods=400)
-    if st.converged:
-        assert st.period_multiple >= 1
-        # The orbit really repeats after period_multiple periods.
-        res = simulate(car, 1.9, periods=st.period_multiple, initial=st.state, samples_per_period=16)
-        assert np.allclose(res.final_state, st.state, atol=1e-7)
-    else:
-        assert st.period_multiple is None
+def test_low_damping_period_multiple_is_a_real_repeat():
+    """At low damping the response can repeat only after n > 1 road periods, or never."""
+    car = Suspension(alpha=3, eps=8, xi=0.08)
+    st = steady_state(car, 4.3, max_periods=1000)
+    assert st.converged and st.period_multiple is not None and st.period_multiple > 1
+    n = st.period_multiple
+    # Checked with the independent reference: back after n periods, not after one.
+    period = 2 * math.pi / 4.3
+    ref, _ = reference(car, 4.3, st.state, n * period, np.array([period, n * period]))
+    assert np.abs(ref[:, 1] - st.state).max() < 1e-6
+    assert np.abs(ref[:, 0] - st.state).max() > 1e-3
+    assert st.max_xt > 1 and 0 < st.flight_fraction < 1
+    # No periodic orbit within the limit (r = 4.5, 300 periods): reported as such, not faked.
+    chaotic = steady_state(car, 4.5, max_periods=300)
+    assert chaotic.period_multiple is None and not chaotic.converged
+    assert np.isnan(chaotic.max_multiplier) and chaotic.max_xt > 1
 
 
 # --------------------------------------------------------------------------- bad input
