@@ -833,6 +833,9 @@ def steady_state(
     ``max_periods`` periods until the Poincare samples repeat with some period n <=
     ``max_multiple``, and that orbit is polished by Newton.
 
+    At xi = 0 nothing is damped: an orbit whose multipliers lie on the unit circle (neutrally
+    stable) is accepted, and a start off every such orbit never settles (``converged`` False).
+
     Parameters
     ----------
     suspension : Suspension
@@ -889,7 +892,7 @@ def _progress(iterable, total: int, desc: str, progress: bool | None):
     # tqdm shows nothing for runs shorter than `delay` seconds: a slider redraw stays silent.
     from tqdm.auto import tqdm
 
-    return tqdm(iterable, total=total, desc=desc, delay=2.0, disable=progress is False, leave=False)
+    return tqdm(iterable, total=total, desc=desc, delay=0.0 if progress else 2.0, disable=progress is False, leave=False)
 
 
 def frequency_sweep(
