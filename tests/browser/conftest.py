@@ -74,28 +74,73 @@ def voila_server(tmp_path_factory, browser):
         yield server
 
 
-@pytest.fixture
-def page(request, browser):
-    """A page in a fresh browser context; on failure its screenshot and console log go to test-artifacts/."""
+def _new_page(browser):
     context = browser.new_context(viewport={"width": 1400, "height": 1000})
     context.set_default_timeout(30_000)
     page = context.new_page()
     console: list[str] = []
     page.on("console", lambda msg: console.append(f"[{msg.type}] {msg.text}"))
     page.on("pageerror", lambda exc: console.append(f"[pageerror] {exc}"))
+    return context, page, console
+
+
+def _failed(request) -> bool:
+    return any(getattr(request.node, f"rep_{when}", None) is not None
+               and getattr(request.node, f"rep_{when}").failed for when in ("setup", "call"))
+
+
+def _save_artifacts(request, page, console: list[str]) -> None:
+    """Screenshot, browser console and server log tail of a failed test, in test-artifacts/<test id>/."""
+    folder = ARTIFACTS / re.sub(r"[^A-Za-z0-9_.-]+", "_", request.node.nodeid)
+    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        page.screenshot(path=str(folder / "page.png"), full_page=True)
+    except Exception as exc:  # a crashed page still gets its console log saved
+        console = [*console, f"[qcsep] screenshot failed: {exc}"]
+    (folder / "console.log").write_text("\n".join(console) + "\n")
+    for name in ("lab_server", "voila_server"):
+        if name in request.fixturenames:
+            server = request.getfixturevalue(name)
+            (folder / f"{server.kind}.log").write_text(server.log_tail(200) + "\n")
+
+
+@pytest.fixture
+def page(request, browser):
+    """A page in a fresh browser context; on failure its screenshot and console log go to test-artifacts/."""
+    context, page, console = _new_page(browser)
     yield page
-    failed = any(getattr(request.node, f"rep_{when}", None) is not None
-                 and getattr(request.node, f"rep_{when}").failed for when in ("setup", "call"))
-    if failed:
-        folder = ARTIFACTS / re.sub(r"[^A-Za-z0-9_.-]+", "_", request.node.nodeid)
-        folder.mkdir(parents=True, exist_ok=True)
-        try:
-            page.screenshot(path=str(folder / "page.png"), full_page=True)
-        except Exception as exc:  # a crashed page still gets its console log saved
-            console.append(f"[qcsep] screenshot failed: {exc}")
-        (folder / "console.log").write_text("\n".join(console) + "\n")
-        for name in ("lab_server", "voila_server"):
-            if name in request.fixturenames:
-                server = request.getfixturevalue(name)
-                (folder / f"{server.kind}.log").write_text(server.log_tail(200) + "\n")
+    if _failed(request):
+        _save_artifacts(request, page, console)
     context.close()
+
+
+@pytest.fixture(scope="session")
+def _lab_tab(browser):
+    tab: dict = {}
+    yield tab
+    if tab:
+        tab["context"].close()
+
+
+@pytest.fixture
+def lab_page(request, lab_session, _lab_tab):
+    """A browser tab on the session's JupyterLab, reused from test to test (Lab loads once, ~3 s saved per
+    notebook). Afterwards every document is closed and every kernel shut down; after a failure (artifacts
+    saved, console lines of this test only) the tab is thrown away so the next test starts on a fresh one.
+    """
+    if not _lab_tab:
+        _lab_tab["context"], _lab_tab["page"], _lab_tab["console"] = _new_page(request.getfixturevalue("browser"))
+    page, console = _lab_tab["page"], _lab_tab["console"]
+    first_line = len(console)
+    yield page
+    failed = _failed(request)
+    if failed:
+        _save_artifacts(request, page, console[first_line:])
+    try:
+        if page.url.startswith(lab_session.url):
+            lab.close_all_documents(page)
+    except Exception:
+        failed = True  # a tab that cannot close its documents is not reused
+    if failed:
+        _lab_tab.pop("context").close()
+        _lab_tab.clear()

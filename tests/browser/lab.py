@@ -261,13 +261,18 @@ def notebook_state(page, name: str) -> dict:
 
 
 def open_notebook(page, server: Server, name: str, timeout: float = 90.0) -> None:
-    """Open ``name`` in a fresh Lab workspace and wait until its kernel is idle.
+    """Open ``name`` in JupyterLab and wait until its kernel is idle.
 
-    A fresh workspace per call means Lab restores nothing from earlier tests. A kernel-selection dialog
+    A page that shows this server's Lab already opens the notebook in place (close the previous one with
+    :func:`close_all_documents`); any other page loads Lab in a fresh workspace, so it restores nothing. A kernel-selection dialog
     (a notebook without kernelspec metadata) is accepted with the default kernel.
     """
-    workspace = f"qcsep-{uuid.uuid4().hex[:8]}"
-    page.goto(f"{server.url}/lab/workspaces/{workspace}/tree/{name}?reset", wait_until="domcontentloaded")
+    if page.url.startswith(f"{server.url}/lab") and page.evaluate("() => !!window.jupyterapp"):
+        # Lab is already loaded in this tab (a reused page): open the notebook in place, saving a page load.
+        page.evaluate("name => window.jupyterapp.commands.execute('docmanager:open', {path: name})", name)
+    else:
+        workspace = f"qcsep-{uuid.uuid4().hex[:8]}"
+        page.goto(f"{server.url}/lab/workspaces/{workspace}/tree/{name}?reset", wait_until="domcontentloaded")
 
     def ready():
         state = notebook_state(page, name)
@@ -278,6 +283,16 @@ def open_notebook(page, server: Server, name: str, timeout: float = 90.0) -> Non
         return state.get("phase") == "open" and state["ready"] and state["kernel"] == "idle"
 
     poll(ready, timeout, f"{name} to open with an idle kernel", interval=0.2)
+
+
+def close_all_documents(page) -> None:
+    """Close every document in Lab's main area without "save changes?" dialogs (the files are copies)."""
+    page.evaluate("""() => {
+      for (const w of Array.from(window.jupyterapp.shell.widgets('main'))) {
+        if (w.context && w.context.model) w.context.model.dirty = false;
+        w.dispose();
+      }
+    }""")
 
 
 def run_all_and_wait(page, name: str, timeout: float = RUN_TIMEOUT_S) -> dict:

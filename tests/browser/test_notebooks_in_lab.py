@@ -122,16 +122,16 @@ def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 3, ti
 
 # --------------------------------------------------------------------------------------------- notebooks
 @pytest.mark.parametrize("notebook", NOTEBOOK_PATHS, ids=[p.name for p in NOTEBOOK_PATHS])
-def test_notebook_runs_clean_in_lab(notebook, lab_session, page):
+def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
     name = notebook.name
-    lab.open_notebook(page, lab_session, name)
-    lab.run_all_and_wait(page, name)
-    lab.assert_no_errors(page, name)
-    lab.assert_figures_rendered(page)
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_no_errors(lab_page, name)
+    lab.assert_figures_rendered(lab_page)
     mentioned = lab.notebook_slider_names(notebook)
-    on_page = lab.slider_names(page)
+    on_page = lab.slider_names(lab_page)
     assert set(mentioned) <= set(on_page), f"sliders named in the source but not on the page: {mentioned}"
-    for scope in lab.panels(page) if on_page else []:
+    for scope in lab.panels(lab_page) if on_page else []:
         if scope.locator(lab.READOUT_SELECTOR).count():
             check_readout(scope, {}, "after running all cells")
         for slider in lab.slider_names(scope):
@@ -139,23 +139,23 @@ def test_notebook_runs_clean_in_lab(notebook, lab_session, page):
 
 
 # --------------------------------------------------------------------------------------------- harness
-def test_harness_checks_a_slider_notebook(lab_session, page):
+def test_harness_checks_a_slider_notebook(lab_session, lab_page):
     name = lab.write_notebook(lab_session.root / "_harness_slider.ipynb", *lab.DEMO_SLIDER_NOTEBOOK)
-    lab.open_notebook(page, lab_session, name)
-    lab.run_all_and_wait(page, name)
-    lab.assert_no_errors(page, name)
-    assert lab.assert_figures_rendered(page) == 1
-    assert lab.slider_names_on_page(page) == ["alpha"]
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_no_errors(lab_page, name)
+    assert lab.assert_figures_rendered(lab_page) == 1
+    assert lab.slider_names_on_page(lab_page) == ["alpha"]
     fixed = {"eps": 4.0, "xi": 0.4, "y0": 1.0}
-    check_readout(page, fixed, "after running all cells")
-    check_slider(page, "alpha", fixed)
-    assert lab.slider_value(page, "alpha") == pytest.approx(6.3)
+    check_readout(lab_page, fixed, "after running all cells")
+    check_slider(lab_page, "alpha", fixed)
+    assert lab.slider_value(lab_page, "alpha") == pytest.approx(6.3)
     # The check can fail: the readout for alpha = 6.3 is not the one for alpha = 6.
-    assert readout_problems(lab.readout_text(page), {**fixed, "alpha": 6.0})
-    assert not readout_problems(lab.readout_text(page), {**fixed, "alpha": 6.3})
+    assert readout_problems(lab.readout_text(lab_page), {**fixed, "alpha": 6.0})
+    assert not readout_problems(lab.readout_text(lab_page), {**fixed, "alpha": 6.3})
 
 
-def test_harness_reports_errors_and_blank_figures(lab_session, page):
+def test_harness_reports_errors_and_blank_figures(lab_session, lab_page):
     name = lab.write_notebook(
         lab_session.root / "_harness_broken.ipynb",
         "%matplotlib widget\nimport matplotlib.pyplot as plt\nfig = plt.figure()\nfig.canvas",
@@ -163,14 +163,14 @@ def test_harness_reports_errors_and_blank_figures(lab_session, page):
         "1 / 0",
         "print('never runs')",
     )
-    lab.open_notebook(page, lab_session, name)
-    state = lab.run_all_and_wait(page, name)
+    lab.open_notebook(lab_page, lab_session, name)
+    state = lab.run_all_and_wait(lab_page, name)
     assert state["run"]["ok"] is False and state["unexecuted"] == [3]
-    problems = lab.page_errors(page, name)
+    problems = lab.page_errors(lab_page, name)
     assert any("ZeroDivisionError" in p for p in problems), problems
     assert any("UserWarning" in p for p in problems), problems
     with pytest.raises(AssertionError, match="blank: canvas 0"):
-        lab.assert_figures_rendered(page, timeout=3)
+        lab.assert_figures_rendered(lab_page, timeout=3)
 
 
 def test_harness_drives_voila(voila_server, page):
