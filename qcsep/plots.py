@@ -136,13 +136,26 @@ def _new_figure(figure: Figure | None, figsize: tuple[float, float]) -> Figure:
     return figure
 
 
+def _freeze_layout(figure: Figure) -> None:
+    """Lay the figure out once (constrained layout), then keep those axes positions.
+
+    Constrained layout on every draw costs more than everything an update computes; the
+    positions are figure fractions, so they stay right at any dpi (savefig, HiDPI screens).
+    """
+    engine = figure.get_layout_engine()
+    if engine is not None:
+        engine.execute(figure)
+        figure.set_layout_engine("none")
+
+
 def _fmt(x: float) -> str:
     return f"{x:.5f}"
 
 
 def _params_text(**values: float) -> str:
-    symbols = {"alpha": r"\alpha", "alpha_ref": r"\alpha_{ref}", "eps": r"\varepsilon", "xi": r"\xi", "y0": "Y_0"}
-    return ",  ".join(rf"${symbols[k]} = {v:g}$" for k, v in values.items())
+    # Plain Unicode, not mathtext: texts that change on every slider step would be re-parsed each frame.
+    symbols = {"alpha": "α", "alpha_ref": "α_ref", "eps": "ε", "xi": "ξ", "y0": "Y₀"}
+    return ",  ".join(f"{symbols[k]} = {v:g}" for k, v in values.items())
 
 
 class LiveFigure:
@@ -337,6 +350,7 @@ class ModelFigure(LiveFigure):
         axes[1].set_title("free flight: eqs. (1) and (3)\n" r"$X_t > 1$, tire force $= 0$ (the wheel has left the road)", fontsize=10)
         self.figure.suptitle("Fig. 1  quarter-car model with in-contact and free-flight states", fontsize=12)
         self.update(gap=gap)
+        _freeze_layout(self.figure)
 
     def _draw_panel(self, ax, state: str) -> dict:
         x = np.linspace(-1.2, 1.2, 200)
@@ -501,6 +515,7 @@ class FrequencyResponseFigure(LiveFigure):
         a["design_point"] = ax.plot([], [], "o", color=OKABE_ITO["bluish_green"], ms=6, zorder=5)[0]
         self._legend([*self._curve_handles(), a["threshold"], *_zone_legend_handles()])
         self.update()
+        _freeze_layout(self.figure)
 
     # The curves of one car; Fig. 3 overrides these for two.
     def _add_curves(self, ax) -> None:
@@ -707,7 +722,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
         labels = []
         for key, c, name in (("_ref", ref, "S1"), ("", car, "S2")):
             a["linear" + key].set_data(self.r_grid, self._amplitude(c))
-            a["linear" + key].set_label(rf"linear, eq. (5): $\alpha = {c.alpha:g}$" + (" (reference)" if key else ""))
+            a["linear" + key].set_label(f"linear, eq. (5): α = {c.alpha:g}" + (" (reference)" if key else ""))
             points = linear.separation_points(c)
             points = points[points <= self.r_max]
             a["separation_points" + key].set_data(points, np.ones_like(points))
@@ -776,30 +791,43 @@ def stiffness_ratio_figure(
 # Figs. 4-6: the (r, alpha) plane
 
 
-def _band_with_edges(r: np.ndarray, eps: float, xi: float, y0: float, iterations: int = 48):
-    """The separation band on a grid, with the exact ends of every run inserted.
+def _bands_with_edges(r: np.ndarray, eps_values, xi: float, y0: float, iterations: int = 26):
+    """The separation band of several mass ratios on a grid, with the exact ends of every run inserted.
 
     Where a run of the boundary begins or ends (the gap between the branches of Fig. 5),
-    a uniform grid would stop the curve short of alpha = 0; bisection finds the ends.
+    a uniform grid would stop the curve short of alpha = 0; bisection finds the ends, for
+    all mass ratios at once (26 halvings of a grid step of ~0.01 leave ~1e-10 in r).
+
+    Returns a list of (r, low, high), one per mass ratio.
     """
-    low, high = linear.separation_band(r, eps, xi, y0)
+    eps_values = np.atleast_1d(np.asarray(eps_values, dtype=float))
+    low, high = linear.separation_band(r[None, :], eps_values[:, None], xi, y0)
     exists = ~np.isnan(high)
-    edges = np.nonzero(exists[:-1] != exists[1:])[0]
-    if edges.size:
-        lo, hi = r[edges].copy(), r[edges + 1].copy()
-        lo_exists = exists[edges]
+    rows, cols = np.nonzero(exists[:, :-1] != exists[:, 1:])
+    lo, hi = r[cols].copy(), r[cols + 1].copy()
+    lo_exists = exists[rows, cols]
+    eps_edge = eps_values[rows]
+    if rows.size:
         for _ in range(iterations):
             mid = 0.5 * (lo + hi)
-            mid_exists = ~np.isnan(linear.separation_band(mid, eps, xi, y0)[1])
-            same = mid_exists == lo_exists
+            same = (~np.isnan(linear.separation_band(mid, eps_edge, xi, y0)[1])) == lo_exists
             lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
-        # The point on the existing side of each edge.
-        r_edge = np.where(lo_exists, lo, hi)
-        e_low, e_high = linear.separation_band(r_edge, eps, xi, y0)
-        order = np.argsort(np.r_[r, r_edge], kind="stable")
-        r = np.r_[r, r_edge][order]
-        low, high = np.r_[low, e_low][order], np.r_[high, e_high][order]
-    return r, low, high
+        r_edge = np.where(lo_exists, lo, hi)  # the point on the existing side of each edge
+        e_low, e_high = linear.separation_band(r_edge, eps_edge, xi, y0)
+    out = []
+    for k in range(eps_values.size):
+        mine = rows == k
+        if not mine.any():
+            out.append((r, low[k], high[k]))
+            continue
+        order = np.argsort(np.r_[r, r_edge[mine]], kind="stable")
+        out.append((np.r_[r, r_edge[mine]][order], np.r_[low[k], e_low[mine]][order], np.r_[high[k], e_high[mine]][order]))
+    return out
+
+
+def _band_with_edges(r: np.ndarray, eps: float, xi: float, y0: float):
+    """:func:`_bands_with_edges` for one mass ratio."""
+    return _bands_with_edges(r, [eps], xi, y0)[0]
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -852,8 +880,8 @@ class _BoundaryPlane(LiveFigure):
                 out[key] = check_scalar(key, out[key])
         return out
 
-    def _zones(self, eps, xi, y0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        r, low, high = _band_with_edges(self.r_grid, eps, xi, y0)
+    def _zones(self, eps, xi, y0, band=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r, low, high = _band_with_edges(self.r_grid, eps, xi, y0) if band is None else band
         self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
         return r, low, high
 
@@ -874,6 +902,7 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         self._paper_note = paper_note
         self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
         self.update()
+        _freeze_layout(self.figure)
 
     def verdict(self) -> tuple[float, bool]:
         """(|Xt| at P, whether P is separated), from eq. (5)."""
@@ -962,6 +991,7 @@ class TwoBranchesFigure(_BoundaryPlane):
                                       bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
         self._legend([a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8)
         self.update()
+        _freeze_layout(self.figure)
 
     def suspension(self) -> Suspension:
         """The car whose horizontal line is drawn."""
@@ -1000,7 +1030,7 @@ class TwoBranchesFigure(_BoundaryPlane):
         a["intervals_text"].set_text(self._intervals_text(car))
         xi_c = float(linear.critical_damping(car.eps))
         branches = "two branches" if car.xi < xi_c else "one boundary"
-        self.ax.set_title(f"Fig. 5  {branches} (" + rf"$\xi_c = {xi_c:.5f}$): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+        self.ax.set_title(f"Fig. 5  {branches} (ξc = {xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
     def _intervals_text(self, car: Suspension) -> str:
         lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
@@ -1082,6 +1112,7 @@ class MassRatioSeriesFigure(_BoundaryPlane):
         if alpha is not None:
             handles.insert(len(a["boundaries"]) + 1, a["design_line"])
         self._legend(handles, fontsize=7.5)
+        _freeze_layout(self.figure)
 
     def _checked(self, params):
         out = dict(params)
@@ -1093,15 +1124,16 @@ class MassRatioSeriesFigure(_BoundaryPlane):
 
     def _refresh(self, params):
         xi, y0, a = params["xi"], params["y0"], self.artists
-        for line, eps in zip(a["boundaries"], self.eps_values):
-            r, low, high = _band_with_edges(self.r_grid, eps, xi, y0)
+        # One batched computation for the series and the shaded mass ratio.
+        bands = _bands_with_edges(self.r_grid, [*self.eps_values, params["eps"]], xi, y0)
+        for line, eps, (r, low, high) in zip(a["boundaries"], self.eps_values, bands):
             line.set_data(*_boundary_line(r, low, high, self.alpha_max))
             xi_c = float(linear.critical_damping(eps))
-            kind = r"two branches, $\xi < \xi_c$" if xi < xi_c else r"one curve, $\xi \geq \xi_c$"
-            line.set_label(rf"$\varepsilon = {eps:g}$: {kind} $= {xi_c:.3f}$")
-        r, low, high = self._zones(params["eps"], xi, y0)
+            kind = "two branches, ξ < ξc" if xi < xi_c else "one curve, ξ ≥ ξc"
+            line.set_label(f"ε = {eps:g}: {kind} = {xi_c:.3f}")
+        r, low, high = self._zones(params["eps"], xi, y0, band=bands[-1])
         a["highlight"].set_data(*_boundary_line(r, low, high, self.alpha_max))
-        a["highlight"].set_label(rf"zones shaded for $\varepsilon = {params['eps']:g}$")
+        a["highlight"].set_label(f"zones shaded for ε = {params['eps']:g}")
         alpha = params["alpha"]
         if np.isnan(alpha):
             a["design_line"].set_ydata([np.nan, np.nan])
