@@ -12,6 +12,11 @@ import os
 
 import pytest
 
+# --doctest-modules would import each conftest.py again as a module named "conftest"; with two of them
+# (this one and tests/browser/conftest.py, no __init__.py) the second import fails with "import file
+# mismatch". They hold no doctests, so they are not collected; pytest still loads them as conftests.
+collect_ignore = ["conftest.py", "browser/conftest.py"]
+
 
 def running_in_ci() -> bool:
     """True when the environment says CI (``CI=true``, as ``.ci/run`` exports)."""

@@ -58,7 +58,7 @@ CHROMIUM_ARGS = [
 # Generous: the nonlinear notebooks integrate for a while, and CI runs on 2 cores.
 RUN_TIMEOUT_S = float(os.environ.get("QCSEP_BROWSER_TIMEOUT", "240"))
 
-SLIDER_CLASS = re.compile(r"qcsep-slider-([A-Za-z0-9_]+)")
+SLIDER_CLASS = re.compile(r"qcsep-slider-((?:[A-Za-z0-9_]+-)*[A-Za-z0-9_]+)")  # alpha, alpha-ref, ...
 STDERR_SELECTOR = '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"]'
 CANVAS_SELECTOR = ".jupyter-matplotlib-canvas-div > canvas:first-child"
 INLINE_IMAGE_SELECTOR = ".jp-OutputArea-output img"
@@ -264,8 +264,8 @@ def open_notebook(page, server: Server, name: str, timeout: float = 90.0) -> Non
     """Open ``name`` in JupyterLab and wait until its kernel is idle.
 
     A page that shows this server's Lab already opens the notebook in place (close the previous one with
-    :func:`close_all_documents`); any other page loads Lab in a fresh workspace, so it restores nothing. A kernel-selection dialog
-    (a notebook without kernelspec metadata) is accepted with the default kernel.
+    :func:`close_all_documents`); any other page loads Lab in a fresh workspace, so it restores nothing.
+    A kernel-selection dialog (a notebook without kernelspec metadata) is accepted with the default kernel.
     """
     if page.url.startswith(f"{server.url}/lab") and page.evaluate("() => !!window.jupyterapp"):
         # Lab is already loaded in this tab (a reused page): open the notebook in place, saving a page load.
