@@ -53,6 +53,10 @@ __all__ = [
     "separation_boundary_figure",
     "two_branches_figure",
     "mass_ratio_series_figure",
+    "time_response_figure",
+    "quarter_car_animation",
+    "time_history",
+    "TimeHistory",
     "PAPER_FIGURES",
     "paper_figures",
     "nonlinear_available",
@@ -327,6 +331,64 @@ def _damper(x: float, y_bottom: float, y_top: float, width: float = 0.2) -> tupl
     return np.array(xs), np.array(ys)
 
 
+def _car_parts(ax, wheel_h: float, body_h: float) -> dict:
+    """The artists of one quarter car (tire, wheel m_u, spring, damper, body m_s, labels), not yet placed."""
+    kw = dict(color="0.1", lw=1.4)
+    parts = {
+        "tire": ax.plot([], [], **kw)[0],
+        "contact_patch": ax.plot([], [], color=CONTACT_COLOR, lw=3, solid_capstyle="butt")[0],
+        "spring": ax.plot([], [], **kw)[0],
+        "damper": ax.plot([], [], **kw)[0],
+        "wheel": Rectangle((-0.45, 0), 0.9, wheel_h, facecolor="0.75", edgecolor="0.1", lw=1.4),
+        "body": Rectangle((-0.75, 0), 1.5, body_h, facecolor="0.92", edgecolor="0.1", lw=1.4),
+    }
+    ax.add_patch(parts["wheel"])
+    ax.add_patch(parts["body"])
+    parts["wheel_label"] = ax.text(0, 0, r"$m_u$", ha="center", va="center", fontsize=11)
+    parts["body_label"] = ax.text(0, 0, r"$m_s$", ha="center", va="center", fontsize=11)
+    parts["kt_label"] = ax.text(0, 0, r"$k_t$", ha="left", va="center", fontsize=10)
+    parts["ks_label"] = ax.text(0, 0, r"$k_s$", ha="right", va="center", fontsize=10)
+    parts["cs_label"] = ax.text(0, 0, r"$c_s$", ha="left", va="center", fontsize=10)
+    parts["xs_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
+    parts["xu_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
+    parts["xs_label"] = ax.text(0, 0, r"$X_s$", fontsize=10, va="center")
+    parts["xu_label"] = ax.text(0, 0, r"$X_u$", fontsize=10, va="center")
+    parts["gap_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="<->", lw=1.0, color=SEPARATION_COLOR))
+    parts["gap_label"] = ax.text(0, 0, "", fontsize=8.5, color=OKABE_ITO["vermillion"], va="center", ha="left")
+    return parts
+
+
+def _place_car(parts: dict, road_top: float, tire_bottom: float, wheel_bottom: float, body_bottom: float,
+               wheel_h: float, body_h: float, *, in_contact: bool, show_gap: bool, gap_x: float = -0.3, gap_label_x: float = -1.28) -> None:
+    """Move the artists of :func:`_car_parts`: the tire spans tire_bottom..wheel_bottom, the suspension wheel top..body."""
+    wheel_top = wheel_bottom + wheel_h
+    parts["tire"].set_data(*_spring(0.0, tire_bottom, wheel_bottom, width=0.22))
+    if in_contact:
+        parts["contact_patch"].set_data([-0.12, 0.12], [tire_bottom - 0.01, tire_bottom - 0.01])
+    else:
+        parts["contact_patch"].set_data([], [])
+    parts["spring"].set_data(*_spring(-0.35, wheel_top, body_bottom))
+    parts["damper"].set_data(*_damper(0.35, wheel_top, body_bottom))
+    parts["wheel"].set_y(wheel_bottom)
+    parts["body"].set_y(body_bottom)
+    parts["wheel_label"].set_position((0.0, wheel_bottom + wheel_h / 2))
+    parts["body_label"].set_position((0.0, body_bottom + body_h / 2))
+    parts["kt_label"].set_position((0.18, 0.5 * (tire_bottom + wheel_bottom)))
+    parts["ks_label"].set_position((-0.5, 0.5 * (wheel_top + body_bottom)))
+    parts["cs_label"].set_position((0.5, 0.5 * (wheel_top + body_bottom)))
+    for key, y in (("xs", body_bottom + body_h / 2), ("xu", wheel_bottom + wheel_h / 2)):
+        x0 = 0.9 if key == "xs" else 0.6
+        parts[f"{key}_arrow"].xy = (x0, y + 0.35)
+        parts[f"{key}_arrow"].set_position((x0, y - 0.05))
+        parts[f"{key}_label"].set_position((x0 + 0.06, y + 0.15))
+    gap = show_gap and tire_bottom > road_top
+    parts["gap_arrow"].xy = (gap_x, road_top)
+    parts["gap_arrow"].set_position((gap_x, tire_bottom))
+    parts["gap_arrow"].set_visible(gap)
+    parts["gap_label"].set_position((gap_label_x, 0.5 * (road_top + tire_bottom) + 0.085))
+    parts["gap_label"].set_text("gap: tire spring\nat free length" if gap else "")
+
+
 class ModelFigure(LiveFigure):
     """Fig. 1: the quarter car in contact (eqs. 1, 2) and in free flight (eqs. 1, 3)."""
 
@@ -358,29 +420,7 @@ class ModelFigure(LiveFigure):
         ax.plot(x, road_y, color="0.25", lw=1.5)
         ax.fill_between(x, road_y, -0.35, facecolor="0.88", edgecolor="0.55", hatch="////", lw=0)
         ax.text(0.0, -0.42, r"road $Y = Y_0\cos r\tau$", fontsize=9, va="top", ha="center")
-        kw = dict(color="0.1", lw=1.4)
-        parts = {
-            "tire": ax.plot([], [], **kw)[0],
-            "contact_patch": ax.plot([], [], color=CONTACT_COLOR, lw=3, solid_capstyle="butt")[0],
-            "spring": ax.plot([], [], **kw)[0],
-            "damper": ax.plot([], [], **kw)[0],
-            "wheel": Rectangle((-0.45, 0), 0.9, self._WHEEL_H, facecolor="0.75", edgecolor="0.1", lw=1.4),
-            "body": Rectangle((-0.75, 0), 1.5, self._BODY_H, facecolor="0.92", edgecolor="0.1", lw=1.4),
-        }
-        ax.add_patch(parts["wheel"])
-        ax.add_patch(parts["body"])
-        parts["wheel_label"] = ax.text(0, 0, r"$m_u$", ha="center", va="center", fontsize=11)
-        parts["body_label"] = ax.text(0, 0, r"$m_s$", ha="center", va="center", fontsize=11)
-        parts["kt_label"] = ax.text(0, 0, r"$k_t$", ha="left", va="center", fontsize=10)
-        parts["ks_label"] = ax.text(0, 0, r"$k_s$", ha="right", va="center", fontsize=10)
-        parts["cs_label"] = ax.text(0, 0, r"$c_s$", ha="left", va="center", fontsize=10)
-        parts["xs_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
-        parts["xu_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="->", lw=1.1))
-        parts["xs_label"] = ax.text(0, 0, r"$X_s$", fontsize=10, va="center")
-        parts["xu_label"] = ax.text(0, 0, r"$X_u$", fontsize=10, va="center")
-        parts["gap_arrow"] = ax.annotate("", xy=(0, 0), xytext=(0, 0), arrowprops=dict(arrowstyle="<->", lw=1.0, color=SEPARATION_COLOR))
-        parts["gap_label"] = ax.text(0, 0, "", fontsize=8.5, color=OKABE_ITO["vermillion"], va="center", ha="left")
-        return parts
+        return _car_parts(ax, self._WHEEL_H, self._BODY_H)
 
     def _checked(self, params):
         gap = check_scalar("r", params["gap"])  # same rule as r: finite and >= 0
@@ -391,32 +431,9 @@ class ModelFigure(LiveFigure):
             lift = params["gap"] if state == "flight" else 0.0
             tire_bottom = self._ROAD + 0.03 + lift
             wheel_bottom = tire_bottom + self._TIRE_LEN
-            wheel_top = wheel_bottom + self._WHEEL_H
-            body_bottom = wheel_top + self._SUSP_LEN
-            body_top = body_bottom + self._BODY_H
-            parts["tire"].set_data(*_spring(0.0, tire_bottom, wheel_bottom, width=0.22))
-            if state == "contact":
-                parts["contact_patch"].set_data([-0.12, 0.12], [tire_bottom - 0.01, tire_bottom - 0.01])
-            parts["spring"].set_data(*_spring(-0.35, wheel_top, body_bottom))
-            parts["damper"].set_data(*_damper(0.35, wheel_top, body_bottom))
-            parts["wheel"].set_y(wheel_bottom)
-            parts["body"].set_y(body_bottom)
-            parts["wheel_label"].set_position((0.0, wheel_bottom + self._WHEEL_H / 2))
-            parts["body_label"].set_position((0.0, body_bottom + self._BODY_H / 2))
-            parts["kt_label"].set_position((0.18, tire_bottom + self._TIRE_LEN / 2))
-            parts["ks_label"].set_position((-0.5, wheel_top + self._SUSP_LEN / 2))
-            parts["cs_label"].set_position((0.5, wheel_top + self._SUSP_LEN / 2))
-            for key, y in (("xs", body_bottom + self._BODY_H / 2), ("xu", wheel_bottom + self._WHEEL_H / 2)):
-                x0 = 0.9 if key == "xs" else 0.6
-                parts[f"{key}_arrow"].xy = (x0, y + 0.35)
-                parts[f"{key}_arrow"].set_position((x0, y - 0.05))
-                parts[f"{key}_label"].set_position((x0 + 0.06, y + 0.15))
-            if state == "flight":
-                parts["gap_arrow"].xy = (-0.3, self._ROAD + 0.03)
-                parts["gap_arrow"].set_position((-0.3, tire_bottom))
-                parts["gap_arrow"].set_visible(lift > 0)
-                parts["gap_label"].set_position((-1.28, 0.5 * (self._ROAD + tire_bottom) + 0.1))
-                parts["gap_label"].set_text("gap: tire spring\nat free length" if lift > 0 else "")
+            body_bottom = wheel_bottom + self._WHEEL_H + self._SUSP_LEN
+            _place_car(parts, self._ROAD + 0.03, tire_bottom, wheel_bottom, body_bottom, self._WHEEL_H, self._BODY_H,
+                       in_contact=state == "contact", show_gap=state == "flight")
 
 
 def model_figure(gap: float = 0.35, *, figure: Figure | None = None, figsize=(8.0, 5.0)) -> ModelFigure:
@@ -1238,3 +1255,521 @@ def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFi
         size = (width, width * 5.0 / 8.0) if build is model_figure else figsize
         out[name] = build(figsize=size)
     return out
+
+
+# --------------------------------------------------------------------------------------
+# Time responses of the switching model (qcsep.nonlinear): histories and an animation
+
+TAU_LABEL = r"nondimensional time $\tau = \omega_s t$"
+DISPLACEMENT_LABEL = "displacement\n(static tire deflections δ)"
+TIRE_FORCE_LABEL = "tire force α² max(0, 1 − Xt)\n(nondimensional; static load = α²)"
+FLIGHT_LABEL = "in flight (tire off the road, force 0)"
+TIME_INITIAL = ("steady", "rest", "linear")
+_INITIAL_TEXT = {
+    "steady": "steady state of the switching model",
+    "rest": "from rest (static equilibrium at τ = 0)",
+    "linear": "from the linear steady state at τ = 0",
+}
+
+
+class TimeHistory:
+    """One computed time response and where it came from (shared by the figure and the animation).
+
+    Attributes
+    ----------
+    response : qcsep.nonlinear.Response
+    initial : str
+        What was asked for: ``"steady"``, ``"rest"`` or ``"linear"``.
+    start : str
+        What was simulated; differs from ``initial`` only at an undamped resonance, where no
+        linear steady state exists and the car starts from rest (``note`` says so).
+    steady : qcsep.nonlinear.SteadyState or None
+        The steady state of the switching model at this r (from the linear steady state for
+        ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence.
+    note : str
+        "" or why the history is not what was asked for.
+    """
+
+    def __init__(self, response, initial: str, start: str, steady, note: str):
+        self.response = response
+        self.initial = initial
+        self.start = start
+        self.steady = steady
+        self.note = note
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """(start, end) of every flight in the window, from the response's switch events."""
+        resp = self.response
+        t0, t1 = float(resp.t[0]), float(resp.t[-1])
+        intervals, since = [], (t0 if not bool(resp.contact[0]) else None)
+        for ev in resp.events:
+            if ev.kind == "lift-off":
+                since = ev.time
+            elif since is not None:
+                intervals.append((since, ev.time))
+                since = None
+        if since is not None:
+            intervals.append((since, t1))
+        return intervals
+
+
+def _check_initial(initial) -> str:
+    if not isinstance(initial, str) or initial not in TIME_INITIAL:
+        raise ValueError(f"initial must be one of {TIME_INITIAL}; got {initial!r}")
+    return initial
+
+
+def _check_r_positive(r) -> float:
+    r = check_scalar("r", r)
+    if r == 0:
+        raise ValueError("r must be a finite real number > 0 for a time response (a forcing period 2π/r); got 0.0")
+    return r
+
+
+def _check_count(name: str, value, lower: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lower:
+        raise ValueError(f"{name} must be an integer >= {lower}; got {value!r}")
+    return int(value)
+
+
+def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
+    """The time response that :func:`time_response_figure` and :func:`quarter_car_animation` draw.
+
+    Parameters
+    ----------
+    suspension : Suspension
+    r : float
+        Frequency ratio, > 0.
+    periods : float, default 4
+        Window length in forcing periods T = 2π/r.
+    initial : {"steady", "rest", "linear"}
+        ``"steady"``: the steady (periodic, if found) response of the switching model, from
+        :func:`qcsep.nonlinear.steady_state` started on the linear steady state; the window
+        begins at τ = 0 on that orbit. ``"rest"``: from static equilibrium at τ = 0, the
+        start-up transient included. ``"linear"``: from the linear (always-in-contact)
+        steady state at τ = 0, i.e. ``simulate(initial="steady")``.
+    samples_per_period : int, default 128
+
+    Returns
+    -------
+    TimeHistory
+
+    Examples
+    --------
+    >>> h = time_history(Suspension(6, 4, 0.4), 6.0)
+    >>> h.steady.period_multiple, round(float(h.response.flight_fraction), 4)
+    (1, 0.3845)
+    >>> h.flight_intervals()[0][0] == h.response.events[0].time
+    True
+    """
+    from qcsep import nonlinear  # the switching simulation
+
+    if not isinstance(suspension, Suspension):
+        raise ValueError(f"suspension must be a qcsep.Suspension; got {type(suspension).__name__}")
+    r = _check_r_positive(r)
+    periods = check_scalar("periods", periods)
+    initial = _check_initial(initial)
+    spp = _check_count("samples_per_period", samples_per_period, 8)
+    start, note = initial, ""
+    try:
+        steady = nonlinear.steady_state(suspension, r, initial="rest" if initial == "rest" else "steady")
+    except ValueError as exc:
+        if "resonance" not in str(exc):
+            raise
+        # xi = 0 exactly at a resonance of the in-contact car: no linear steady state exists.
+        start, note = "rest", "no linear steady state at this undamped resonance: shown from rest"
+        steady = nonlinear.steady_state(suspension, r, initial="rest")
+    if start == "steady":
+        if not steady.converged:
+            note = f"no periodic steady state found in {steady.periods_integrated} periods: the window starts where the search ended"
+        state = steady.state
+    else:
+        state = "rest" if start == "rest" else "steady"
+    response = nonlinear.simulate(suspension, r, periods=periods, initial=state, samples_per_period=spp)
+    return TimeHistory(response, initial, start, steady, note)
+
+
+def _flight_rects(intervals: list[tuple[float, float]]) -> list[np.ndarray]:
+    return [np.array([[a, 0.0], [b, 0.0], [b, 1.0], [a, 1.0]]) for a, b in intervals]
+
+
+def _time_params_text(p: dict) -> str:
+    return _params_text(alpha=p["alpha"], eps=p["eps"], xi=p["xi"], y0=p["y0"]) + f",  r = {p['r']:g}"
+
+
+def _first_separation(car: Suspension) -> float | None:
+    points = linear.separation_points(car)
+    return float(points[0]) if points.size else None
+
+
+class TimeResponseFigure(LiveFigure):
+    """Time histories of the switching model: Xs, Xu, Y, Xt (top), tire force (bottom), flights shaded.
+
+    ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates; :attr:`history` holds the result.
+    """
+
+    number = 0  # not a figure of the paper (its section 4 mentions time responses)
+    name = "time_response"
+
+    _STYLE = {
+        "road": dict(color="0.45", lw=1.3, ls="-", label="road Y = Y₀ cos rτ"),
+        "xu": dict(color=OKABE_ITO["vermillion"], lw=1.5, ls="-", label="wheel Xu (unsprung mass)"),
+        "xs": dict(color=OKABE_ITO["blue"], lw=1.5, ls="-.", label="body Xs (sprung mass)"),
+        "xt": dict(color="k", lw=2.0, ls="--", label="relative tire displacement Xt = Xu − Y"),
+    }
+
+    def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady",
+                 samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), title: bool | str = True):
+        self.periods = check_scalar("periods", periods)
+        self.initial = _check_initial(initial)
+        self.samples_per_period = _check_count("samples_per_period", samples_per_period, 8)
+        self.history: TimeHistory | None = None
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        super().__init__(_new_figure(figure, figsize), params)
+        self._title = "time response of the switching quarter car" if title is True else (title or "")
+        top, bottom = self.figure.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2.0, 1.2]))
+        self.ax_force = bottom
+        a = self.artists
+        for ax in (top, bottom):
+            ax.grid(True, color="0.85", lw=0.6)
+            ax.set_axisbelow(True)
+        a["flight_zone"] = _separation_collection(top, transform=top.get_xaxis_transform())
+        a["flight_zone_force"] = _separation_collection(bottom, transform=bottom.get_xaxis_transform())
+        a["threshold"] = top.axhline(1.0, color="0.35", ls=":", lw=1.2, zorder=2, label="Xt = 1: tire force reaches zero")
+        for key in ("road", "xu", "xs", "xt"):
+            a[key] = top.plot([], [], zorder=3, **self._STYLE[key])[0]
+        a["lift_off"] = top.plot([], [], ls="none", marker="^", ms=8, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6, label="lift-off (Xt rises through 1)")[0]
+        a["touch_down"] = top.plot([], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)")[0]
+        a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
+        a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
+        a["static_load"] = bottom.axhline(np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (weight of the quarter car)")
+        a["lift_off_force"] = bottom.plot([], [], ls="none", marker="^", ms=7, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6)[0]
+        a["touch_down_force"] = bottom.plot([], [], ls="none", marker="v", ms=7, mfc="white", mec="k", mew=1.4, zorder=6)[0]
+        a["summary"] = bottom.text(1.02, 1.0, "\n" * 5 + " " * 34, transform=bottom.transAxes, ha="left", va="top", fontsize=8.5,
+                                   family="monospace", bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5"))
+        top.set_ylabel(DISPLACEMENT_LABEL)
+        bottom.set_ylabel(TIRE_FORCE_LABEL, fontsize=9)
+        bottom.set_xlabel(TAU_LABEL)
+        flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
+        self._legend([a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch,
+                      a["lift_off"], a["touch_down"]], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        car = _checked_car(params)
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"])}
+
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return _checked_car(self.params)
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """The (start, end) times of the shaded flight intervals."""
+        return [(float(p.vertices[:, 0].min()), float(p.vertices[:, 0].max())) for p in self.artists["flight_zone"].get_paths()]
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        # Compute everything first: a failing simulation leaves the artists as they were.
+        hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
+        resp, a = hist.response, self.artists
+        t = resp.t
+        a["road"].set_data(t, resp.y)
+        a["xu"].set_data(t, resp.xu)
+        a["xs"].set_data(t, resp.xs)
+        a["xt"].set_data(t, resp.xt)
+        a["tire_force"].set_data(t, resp.tire_force)
+        rects = _flight_rects(hist.flight_intervals())
+        a["flight_zone"].set_verts(rects)
+        a["flight_zone_force"].set_verts(rects)
+        ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
+        downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
+        # At a switch Xt = 1 and the force is 0, by definition of the events.
+        a["lift_off"].set_data(ups, np.ones_like(ups))
+        a["touch_down"].set_data(downs, np.ones_like(downs))
+        a["lift_off_force"].set_data(ups, np.zeros_like(ups))
+        a["touch_down_force"].set_data(downs, np.zeros_like(downs))
+        a2 = car.alpha**2
+        a["static_load"].set_ydata([a2, a2])
+        top, bottom = self.ax, self.ax_force
+        top.set_xlim(float(t[0]), float(t[-1]))
+        lo = float(min(resp.xs.min(), resp.xu.min(), resp.y.min(), resp.xt.min(), 0.0))
+        hi = float(max(resp.xs.max(), resp.xu.max(), resp.y.max(), resp.xt.max(), 1.0))
+        pad = 0.08 * (hi - lo)
+        top.set_ylim(lo - pad, hi + pad)
+        fmax = float(max(resp.tire_force.max(), a2))
+        bottom.set_ylim(-0.06 * fmax, 1.12 * fmax)
+        self.history = hist
+        a["summary"].set_text(self._summary_box(hist, car))
+        if self._title:
+            start = _INITIAL_TEXT[hist.start]
+            top.set_title(f"{self._title}, {start}\n{_time_params_text(params)}", fontsize=10)
+
+    def _summary_box(self, hist: TimeHistory, car: Suspension) -> str:
+        resp = hist.response
+        s = _first_separation(car)
+        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
+        lines = [
+            f"r = {resp.r:.3f}; first S at r = {s:.3f}" if s is not None else f"r = {resp.r:.3f}; no separation point",
+            f"flight fraction   {resp.flight_fraction:.4f}",
+            f"min tire force    {resp.tire_force.min():.3f}",
+            f"  = {resp.tire_force.min() / car.alpha**2:.3f} x static load",
+            "first lift-off    " + (f"τ = {ups[0]:.4f}" if ups else "none"),
+        ]
+        steady = hist.steady
+        if hist.start == "steady":
+            lines.append(f"period {steady.period_multiple} x T (T = 2π/r)" if steady.converged else "no periodic steady state")
+        else:
+            ff = steady.flight_fraction
+            lines.append(f"steady state later: flight {ff:.4f}" if steady.converged else "steady state later: none found")
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        hist = self.history
+        resp = hist.response
+        r = self.params["r"]
+        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
+        if not resp.events and bool(resp.contact.all()):
+            text = f"r = {r:.3f}: in contact (min tire force {resp.tire_force.min():.4f} = {resp.tire_force.min() / self.params['alpha'] ** 2:.3f} × static load)"
+        else:
+            shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
+            text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"
+        if hist.start == "steady" and hist.steady.converged:
+            text += f"; steady orbit of period {hist.steady.period_multiple} T"
+        elif hist.start != "steady":
+            text += f"; {_INITIAL_TEXT[hist.start]}"
+        if hist.note:
+            text += f" ({hist.note})"
+        return text
+
+
+def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
+                         samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), **options) -> TimeResponseFigure:
+    """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
+
+    Top: body Xs, wheel Xu, road Y and the relative tire displacement Xt = Xu − Y with the
+    line Xt = 1; bottom: the tire force α² max(0, 1 − Xt) with 0 and the static load α².
+    Flight intervals (between a lift-off and the next touch-down) are shaded orange and
+    hatched in both panels, lift-offs (▲) and touch-downs (▽) marked; a box gives the flight
+    fraction, the minimum tire force and the period multiple of the steady state.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car, (alpha, eps, xi) = (6, 4, 0.4).
+    r : float, default 6
+        Frequency ratio ω/ω_s (angular), > 0.
+    periods : float, default 4
+        Window in forcing periods T = 2π/r.
+    initial : {"steady", "rest", "linear"}, default "steady"
+        See :func:`time_history`: the switching model's steady state, the start-up from
+        rest, or the start from the linear steady state.
+    samples_per_period : int, default 128
+    figure : matplotlib.figure.Figure, optional
+        An empty figure to draw into (the widgets pass an ipympl one).
+    figsize : (float, float)
+    **options
+        ``title`` (False for none, or a replacement).
+
+    Returns
+    -------
+    TimeResponseFigure
+        ``update(alpha=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = time_response_figure(r=4.0)  # below S = 4.39574: the linear response, in contact
+    >>> fig.flight_intervals()
+    []
+    >>> print(fig.update(r=6.0).summary())  # doctest: +ELLIPSIS
+    r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T
+    """
+    car = Suspension(**FIG2) if suspension is None else suspension
+    return TimeResponseFigure(car, r, periods=periods, initial=initial, samples_per_period=samples_per_period,
+                              figure=figure, figsize=figsize, **options)
+
+
+class QuarterCarAnimation(LiveFigure):
+    """The quarter car of Fig. 1 moving through a time response: ``update(frame=k)`` shows one instant.
+
+    Displacements are drawn to one scale (``scale`` drawing units per static tire
+    deflection δ, shown by a scale bar); sizes of masses and springs are not to scale. The
+    wheel leaves the road exactly when Xt > 1: the tire spring is then at its free length
+    and the gap is (Xt − 1) δ.
+    """
+
+    number = 0
+    name = "quarter_car_animation"
+
+    _ROAD, _TIRE_LEN, _WHEEL_H, _SUSP_LEN, _BODY_H = ModelFigure._ROAD, ModelFigure._TIRE_LEN, ModelFigure._WHEEL_H, ModelFigure._SUSP_LEN, ModelFigure._BODY_H
+    _XLIM = (-1.35, 1.45)
+    _WAVELENGTH = 4.0  # drawing units per road wavelength (longer than the view, so the wave reads as a gentle road)
+
+    def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", frames_per_period: int = 36,
+                 scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)):
+        self.periods = check_scalar("periods", periods)
+        self.initial = _check_initial(initial)
+        self.frames_per_period = _check_count("frames_per_period", frames_per_period, 2)
+        self._fixed_scale = None if scale is None else check_scalar("y0", scale)  # > 0, like y0
+        self.n_frames = int(round(self.periods * self.frames_per_period)) + 1
+        self.history: TimeHistory | None = None
+        self._car_key = None
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r, frame=0)
+        super().__init__(_new_figure(figure, figsize), params)
+        ax = self.figure.add_subplot()
+        ax.set_xlim(*self._XLIM)
+        ax.set_aspect("equal")  # one scale for x and y, so the drawing is not distorted
+        ax.axis("off")
+        a = self.artists
+        a["road_fill"] = Polygon(np.zeros((3, 2)), closed=True, facecolor="0.88", edgecolor="0.55", hatch="////", lw=0)
+        ax.add_patch(a["road_fill"])
+        a["road"] = ax.plot([], [], color="0.25", lw=1.5)[0]
+        a["road_rest"] = ax.axhline(self._ROAD, color="0.6", lw=0.7, ls=":", zorder=0.5)
+        a["car"] = _car_parts(ax, self._WHEEL_H, self._BODY_H)
+        a["scale_bar"] = ax.plot([], [], color="k", lw=2.0, solid_capstyle="butt")[0]
+        a["scale_label"] = ax.text(0, 0, "", fontsize=8, va="center", ha="left")
+        a["clock"] = ax.text(0.0, 1.01, "", transform=ax.transAxes, fontsize=9, va="bottom", ha="left", family="monospace")
+        a["note"] = ax.text(0.0, -0.01, "displacements to scale (bar = 1 δ);\nsizes of masses and springs not to scale",
+                            transform=ax.transAxes, fontsize=7.5, va="top", ha="left", color="0.3")
+        self.update()
+        _freeze_layout(self.figure)
+
+    # -- parameters
+    def _checked(self, params):
+        car = _checked_car(params)
+        frame = params["frame"]
+        if isinstance(frame, bool) or not isinstance(frame, (int, np.integer)) or not 0 <= frame < self.n_frames:
+            raise ValueError(f"frame must be an integer in [0, {self.n_frames - 1}]; got {frame!r}")
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"]), "frame": int(frame)}
+
+    def time_of(self, frame: int) -> float:
+        """Nondimensional time τ of a frame (frames are uniform, ``frames_per_period`` per forcing period)."""
+        return float(self.history.response.t[0]) + frame * (2 * np.pi / self.params["r"]) / self.frames_per_period
+
+    def state_at(self, frame: int) -> dict[str, float]:
+        """Xs, Xu, Y, Xt and the tire force at a frame.
+
+        Between the response's samples, Xs and Xu are cubic Hermite interpolants of the
+        displacements and velocities (error ~1e-8 δ; switch instants are samples, so no
+        interval straddles a kink); the road is exact.
+        """
+        resp = self.history.response
+        tau = min(self.time_of(frame), float(resp.t[-1]))
+        xs, xu = (float(spline(tau)) for spline in self._splines)
+        y = resp.suspension.y0 * float(np.cos(resp.r * tau))
+        xt = xu - y
+        return {"tau": tau, "xs": xs, "xu": xu, "y": y, "xt": xt, "tire_force": resp.suspension.alpha**2 * max(0.0, 1.0 - xt)}
+
+    # -- drawing
+    def _choose_scale(self, resp) -> float:
+        if self._fixed_scale is not None:
+            return self._fixed_scale
+        # As large as possible up to 0.3 units per δ, while the tire keeps >= 0.25 units
+        # and the suspension >= 0.35 units of length at the extremes of this response.
+        limits = [0.3]
+        if resp.xt.min() < 0:
+            limits.append((self._TIRE_LEN - 0.25) / -resp.xt.min())
+        spread = np.abs(resp.xs - resp.xu).max()
+        if spread > 0:
+            limits.append((self._SUSP_LEN - 0.35) / spread)
+        return float(min(limits))
+
+    def _refresh(self, params):
+        key = tuple(params[k] for k in ("alpha", "eps", "xi", "y0", "r"))
+        if key != self._car_key:
+            car = _checked_car(params)
+            hist = time_history(car, params["r"], periods=self.periods, initial=self.initial)
+            self.history, self._car_key = hist, key
+            resp = hist.response
+            from scipy.interpolate import CubicHermiteSpline
+
+            self._splines = [CubicHermiteSpline(resp.t, resp.xs, resp.vs), CubicHermiteSpline(resp.t, resp.xu, resp.vu)]
+            self.scale = self._choose_scale(hist.response)
+            self._set_limits(hist.response)
+        self._draw_frame(params)
+
+    def _set_limits(self, resp) -> None:
+        s = self.scale
+        low = self._ROAD + s * float(resp.y.min()) - 0.45
+        high = self._ROAD + 0.03 + self._TIRE_LEN + self._WHEEL_H + self._SUSP_LEN + self._BODY_H + s * max(float(resp.xs.max()), 0.0) + 0.25
+        self.ax.set_ylim(low, high)
+        self._road_bottom = low + 0.05
+
+    def _draw_frame(self, params) -> None:
+        st = self.state_at(params["frame"])
+        s, a, parts = self.scale, self.artists, self.artists["car"]
+        r, y0 = params["r"], params["y0"]
+        # The road profile passes under the wheel: the point x ahead of it arrives after x / speed.
+        speed = self._WAVELENGTH * r / (2 * np.pi)
+        x = np.linspace(*self._XLIM, 160)
+        road_y = self._ROAD + s * y0 * np.cos(r * (st["tau"] + x / speed))
+        a["road"].set_data(x, road_y)
+        a["road_fill"].set_xy(np.column_stack([np.r_[x, x[::-1]], np.r_[road_y, np.full_like(x, self._road_bottom)]]))
+        road_top = self._ROAD + s * st["y"] + 0.03  # the tire's contact point (0.03: the road line's width, as in Fig. 1)
+        wheel_bottom = self._ROAD + 0.03 + self._TIRE_LEN + s * st["xu"]
+        in_contact = st["xt"] <= 1.0
+        # In contact the tire spring is compressed by (1 - Xt) δ; in flight it has its free length TIRE_LEN + δ.
+        tire_bottom = road_top if in_contact else wheel_bottom - self._TIRE_LEN - s
+        body_bottom = self._ROAD + 0.03 + self._TIRE_LEN + self._WHEEL_H + self._SUSP_LEN + s * st["xs"]
+        _place_car(parts, road_top, tire_bottom, wheel_bottom, body_bottom, self._WHEEL_H, self._BODY_H,
+                   in_contact=in_contact, show_gap=not in_contact, gap_x=0.0, gap_label_x=0.12)
+        if not in_contact:
+            parts["gap_label"].set_text(f"gap {st['xt'] - 1:.2f} δ")
+        x_bar, y_bar = self._XLIM[0] + 0.05, self._road_bottom + 0.12
+        a["scale_bar"].set_data([x_bar, x_bar], [y_bar, y_bar + s])
+        a["scale_label"].set_position((x_bar + 0.06, y_bar + s / 2))
+        a["scale_label"].set_text("1 δ")
+        state = f"IN FLIGHT, gap {st['xt'] - 1:.3f} δ" if not in_contact else f"in contact, force {st['tire_force'] / params['alpha'] ** 2:.2f} × static"
+        a["clock"].set_text(f"τ = {st['tau']:7.3f}  ({st['tau'] * r / (2 * np.pi):5.2f} T)\nr = {r:g}: {state}")
+
+    def to_animation(self, interval: float = 60, frames: Sequence[int] | None = None):
+        """A :class:`matplotlib.animation.FuncAnimation` over the frames (for ``to_jshtml`` or saving).
+
+        Not cheap: ``to_jshtml()`` of the default 145 frames takes seconds and ~5 MB of PNGs;
+        in a notebook the ipywidgets player of :func:`qcsep.widgets.quarter_car_player` is lighter.
+        """
+        from matplotlib.animation import FuncAnimation
+
+        frames = range(self.n_frames) if frames is None else frames
+        return FuncAnimation(self.figure, lambda k: self.update(frame=int(k)) and [], frames=frames, interval=interval, blit=False)
+
+
+
+def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, *, periods: float = 4, initial: str = "steady",
+                          frames_per_period: int = 36, scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)) -> QuarterCarAnimation:
+    """The quarter car (drawn as in Fig. 1) moving through the time response of :func:`time_history`.
+
+    ``update(frame=k)`` moves body, wheel and road to frame k (τ = k T / frames_per_period
+    from the window's start); ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates. All
+    displacements share one scale, shown by a bar of one static tire deflection δ; the
+    wheel is drawn off the road exactly when Xt > 1, with the gap (Xt − 1) δ.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car.
+    r : float, default 6
+    periods : float, default 4
+    initial : {"steady", "rest", "linear"}, default "steady"
+    frames_per_period : int, default 36
+    scale : float, optional
+        Drawing units per δ; default the largest up to 0.3 that keeps springs visible.
+    figure, figsize
+        As for :func:`time_response_figure`.
+
+    Returns
+    -------
+    QuarterCarAnimation
+        ``n_frames``, ``update(frame=, alpha=, eps=, xi=, y0=, r=)``, ``to_animation()``.
+
+    Examples
+    --------
+    >>> anim = quarter_car_animation(r=6.0, periods=1)
+    >>> anim.n_frames
+    37
+    >>> flying = [k for k in range(anim.n_frames) if anim.state_at(k)["xt"] > 1]
+    >>> anim.update(frame=flying[0]).artists["car"]["gap_arrow"].get_visible()
+    True
+    """
+    car = Suspension(**FIG2) if suspension is None else suspension
+    return QuarterCarAnimation(car, r, periods=periods, initial=initial, frames_per_period=frames_per_period, scale=scale, figure=figure, figsize=figsize)

@@ -10,7 +10,8 @@ area (an ``Output`` widget with CSS class ``qcsep-errors``), kept in
 :attr:`SliderPanel.last_error`, and re-raised, so a cell that sets a slider fails loudly.
 
 Stable CSS classes for browser tests: each slider ``qcsep-slider-<name>`` (``alpha``,
-``alpha-ref``, ``eps``, ``xi``, ``y0``, ``r``), the printed-value readout ``qcsep-readout``,
+``alpha-ref``, ``eps``, ``xi``, ``y0``, ``r``, and ``frame`` of an animation player, whose Play
+button is ``qcsep-play``), the printed-value readout ``qcsep-readout``,
 the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and the whole
 panel ``qcsep-panel``.
 
@@ -58,6 +59,10 @@ __all__ = [
     "separation_boundary_panel",
     "two_branches_panel",
     "mass_ratio_series_panel",
+    "time_response_panel",
+    "quarter_car_player",
+    "AnimationPlayer",
+    "TIME_R_RANGE",
 ]
 
 
@@ -479,3 +484,157 @@ def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = (2.0,
         figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
     return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
 
+
+
+# --------------------------------------------------------------------------------------
+# Time responses (notebook 07): sliders for the car and r, a player for the animation
+
+#: Frequency-ratio range of the time-response sliders: a time response needs r > 0.
+TIME_R_RANGE = (0.1, 10.0)
+
+
+class AnimationPlayer:
+    """An ipywidgets ``Play`` button jslinked to a frame ``IntSlider`` that drives ``anim.update(frame=...)``.
+
+    The link runs in the browser (JupyterLab, Voila); each frame change calls the kernel,
+    which moves the artists and redraws (ipympl ``draw_idle``, or a PNG in an ``Output``).
+    No ffmpeg, no pre-rendered frames.
+
+    Attributes
+    ----------
+    anim : qcsep.plots.QuarterCarAnimation
+    play : ipywidgets.Play
+        CSS class ``qcsep-play``.
+    frame : ipywidgets.IntSlider
+        CSS class ``qcsep-slider-frame``.
+    view : ipywidgets.Widget
+        The animation's canvas (ipympl) or ``Output``.
+    controls : ipywidgets.HBox
+        Play button and frame slider.
+    widget : ipywidgets.VBox
+        Controls above the view (when the player owns the view).
+    errors : ipywidgets.Output
+    frames_drawn : int
+    """
+
+    def __init__(self, anim, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
+        self.anim = anim
+        self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
+                           description="play", tooltip="play the animation (frames run in the browser)")
+        self.play.add_class("qcsep-play")
+        self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
+                                 continuous_update=True, layout=W.Layout(width="26em"))
+        self.frame.add_class(css_class_for("frame"))
+        W.jslink((self.play, "value"), (self.frame, "value"))
+        own_view = view is None
+        if own_view:
+            view = anim.figure.canvas if _canvas_is_widget(anim.figure) else W.Output()
+            view.add_class("qcsep-figure")
+        self.view = view
+        self.errors = errors if errors is not None else W.Output()
+        self.frames_drawn = 0
+        self.controls = W.HBox([self.play, self.frame])
+        self.widget = W.VBox([self.controls, self.view, self.errors] if own_view else [self.controls])
+        self.frame.observe(self._on_frame, names="value")
+        self.show(0)
+
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)
+
+    def _on_frame(self, change) -> None:
+        self.show(int(change["new"]))
+
+    def show(self, frame: int) -> None:
+        """Draw one frame; an error is shown in :attr:`errors` and re-raised."""
+        try:
+            self.anim.update(frame=frame)
+            _redraw_view(self.anim, self.view)
+        except Exception as exc:
+            self.errors.outputs = ()
+            self.errors.append_stderr("The animation could not be drawn:\n" + "".join(traceback.format_exception(exc)))
+            raise
+        self.frames_drawn += 1
+
+
+def _redraw_view(fig: plots.LiveFigure, view: W.Widget) -> None:
+    if view is fig.figure.canvas:
+        fig.figure.canvas.draw_idle()
+    else:
+        png = base64.b64encode(fig._repr_png_()).decode("ascii")
+        view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)
+
+
+def quarter_car_player(anim, *, interval: int = 60) -> AnimationPlayer:
+    """A Play button and frame slider for a :func:`qcsep.plots.quarter_car_animation`.
+
+    Parameters
+    ----------
+    anim : qcsep.plots.QuarterCarAnimation
+        Build it with ``figure=new_figure(...)`` to get an ipympl canvas in JupyterLab.
+    interval : int, default 60
+        Milliseconds between frames while playing.
+
+    Returns
+    -------
+    AnimationPlayer
+
+    Examples
+    --------
+    >>> player = quarter_car_player(plots.quarter_car_animation(r=6.0, periods=1, figure=new_figure((4.2, 5.6))))
+    >>> player.frame.value = 10
+    >>> player.anim.params["frame"], player.frames_drawn
+    (10, 2)
+    """
+    return AnimationPlayer(anim, interval=interval)
+
+
+def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
+                        animation: bool = True, figsize=(9.5, 5.6), animation_figsize=(4.2, 5.6),
+                        continuous_update: bool = False) -> SliderPanel:
+    """Time histories (:func:`qcsep.plots.time_response_figure`) with sliders alpha, eps, xi, Y0, r.
+
+    With ``animation`` the quarter car is drawn beside them
+    (:func:`qcsep.plots.quarter_car_animation`), with a Play button and frame slider
+    (:attr:`SliderPanel.player`); the sliders update both. The readout says whether the
+    wheel stays in contact or gives the flight fraction and the lift-off times.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car (6, 4, 0.4).
+    r : float, default 6
+        Initial frequency ratio, in :data:`TIME_R_RANGE`.
+    periods : float, default 4
+        Window in forcing periods.
+    initial : {"steady", "rest", "linear"}
+        See :func:`qcsep.plots.time_history`.
+    animation : bool, default True
+    figsize, animation_figsize : (float, float)
+    continuous_update : bool, default False
+        Each step re-simulates (~0.1 s with the redraws): on release by default.
+
+    Returns
+    -------
+    SliderPanel
+        ``figures`` = [time response] (+ [animation]); ``player`` the AnimationPlayer or None.
+
+    Examples
+    --------
+    >>> panel = time_response_panel(animation=False)
+    >>> list(panel.sliders)
+    ['alpha', 'eps', 'xi', 'y0', 'r']
+    >>> panel.set(r=4.0)
+    >>> panel.figures[0].summary().split(";")[0]
+    'r = 4.000: in contact (min tire force 7.3463 = 0.204 × static load)'
+    """
+    car = Suspension(**plots.FIG2) if suspension is None else suspension
+    figures = [plots.time_response_figure(car, r=r, periods=periods, initial=initial, figure=new_figure(figsize), figsize=figsize)]
+    if animation:
+        figures.append(plots.quarter_car_animation(car, r, periods=periods, initial=initial, figure=new_figure(animation_figsize), figsize=animation_figsize))
+    panel = SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": TIME_R_RANGE}, continuous_update=continuous_update)
+    panel.player = None
+    if animation:
+        panel.player = AnimationPlayer(figures[1], view=panel._views[1], errors=panel.errors)
+        grid, figures_box, *rest = panel.widget.children
+        panel.widget.children = (grid, panel.player.controls, figures_box, *rest)
+    return panel
