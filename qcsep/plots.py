@@ -1773,3 +1773,856 @@ def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, 
     """
     car = Suspension(**FIG2) if suspension is None else suspension
     return QuarterCarAnimation(car, r, periods=periods, initial=initial, frames_per_period=frames_per_period, scale=scale, figure=figure, figsize=figsize)
+
+
+# --------------------------------------------------------------------------------------
+# A real car on a washboard road (notebook 10): the answer in km/h and the car on the map.
+
+from typing import NamedTuple  # noqa: E402  (this section was appended; keep its imports with it)
+
+from qcsep._validate import check_quantity  # noqa: E402
+from qcsep.dimensional import QuarterCar, frequency_ratio, road_speed_kmh, separation_speeds  # noqa: E402
+
+#: The real-car figure's parameters, their units and what they are.
+REAL_CAR_UNITS = {
+    "ms": ("kg", "sprung mass (the body's share on this wheel)"),
+    "mu": ("kg", "unsprung mass (wheel, tire, brake, part of the suspension)"),
+    "ks": ("N/mm", "suspension stiffness at the wheel (wheel rate)"),
+    "kt": ("N/mm", "tire vertical stiffness"),
+    "cs": ("N s/m", "suspension damping at the wheel"),
+    "amplitude": ("mm", "road amplitude y0 (half the peak-to-peak height)"),
+    "wavelength": ("m", "road wavelength lambda"),
+    "speed": ("km/h", "driving speed"),
+}
+SPEED_LABEL = "driving speed $v$ (km/h)"
+
+
+class SpeedInterval(NamedTuple):
+    """A range of driving speeds with one contact state (``v_end`` may be ``inf``)."""
+
+    v_start: float
+    v_end: float
+    separated: bool
+
+    def __str__(self) -> str:
+        state = "wheel leaves the road" if self.separated else "in contact"
+        if np.isinf(self.v_end):
+            return f"above {self.v_start:7.1f} km/h          : {state}"
+        return f"{self.v_start:7.1f} to {self.v_end:7.1f} km/h: {state}"
+
+
+class RealCarFigure(LiveFigure):
+    """A dimensional car on a sinusoidal road: |Xt| against speed, and the car on the (r, alpha) map."""
+
+    number = 0
+    name = "real_car"
+
+    def __init__(self, ms, mu, ks, kt, cs, amplitude, wavelength, speed, *, speed_max=250.0, n_points=801, figure=None, figsize=(7.5, 8.0)):
+        self.speed_max = check_quantity("speed_max", speed_max, "km/h")
+        self.n_points = int(n_points)
+        params = dict(ms=ms, mu=mu, ks=ks, kt=kt, cs=cs, amplitude=amplitude, wavelength=wavelength, speed=speed)
+        super().__init__(_new_figure(figure, figsize), params)
+        fig = self.figure
+        ax_v, ax_m = fig.subplots(2, 1, height_ratios=[1.0, 1.15])
+        a = self.artists
+        # Top: the linear |Xt| over speed, with the contact state of every speed interval.
+        ax_v.set_xlim(0.0, self.speed_max)
+        ax_v.set_xlabel(SPEED_LABEL)
+        ax_v.set_ylabel("relative tire displacement $|X_t|$\n(static tire deflections)")
+        a["speed_contact"] = _contact_background(ax_v)
+        a["speed_separation"] = _separation_collection(ax_v, transform=ax_v.get_xaxis_transform())
+        a["threshold"] = ax_v.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["response"] = ax_v.plot([], [], color=CONTACT_COLOR, lw=2.0, zorder=3, label=r"linear $|X_t| = Y_0 |X_t/Y_0|$ (eq. 5)")[0]
+        a["speed_marker"] = ax_v.axvline(speed, color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
+        a["speed_points"] = ax_v.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5, label="separation speeds")[0]
+        a["speed_labels"] = _text_pool(ax_v, _MAX_POINTS, fontsize=8.5, ha="center", va="bottom", zorder=6,
+                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+        self._legend_handles = [a["response"], a["threshold"], a["speed_marker"], a["speed_points"], *_zone_legend_handles()]
+        ax_v.legend(handles=self._legend_handles, loc="upper right", fontsize=7.5, framealpha=0.92)
+        # Bottom: the separation map of this car's eps, xi and Y0, with the car's line and the car at its speed.
+        ax_m.set_xlabel(R_LABEL)
+        ax_m.set_ylabel(ALPHA_LABEL)
+        a["map_contact"] = _contact_background(ax_m)
+        a["map_separation"] = _separation_collection(ax_m)
+        a["boundary"] = ax_m.plot([], [], "k-", lw=1.8, zorder=3, label="separation boundary (eq. 5, this road)")[0]
+        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=r"this car's $\alpha$, 0 to %g km/h" % self.speed_max)[0]
+        a["map_points"] = ax_m.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=5, label="separation points")[0]
+        a["car"] = ax_m.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="the car at the chosen speed")[0]
+        ax_m.legend(handles=[a["boundary"], a["car_line"], a["map_points"], a["car"]], loc="upper left", fontsize=7.5, framealpha=0.92)
+        # Top axis of the map in km/h; the conversion reads the current road and car at draw time.
+        self._kmh_per_r = 1.0
+        top = ax_m.secondary_xaxis("top", functions=(lambda r: r * self._kmh_per_r, lambda v: v / self._kmh_per_r))
+        top.set_xlabel("driving speed (km/h) on this road", fontsize=9)
+        self.update()
+        _freeze_layout(self.figure)
+
+    @property
+    def ax_speed(self):
+        """The axes of |Xt| against speed."""
+        return self.figure.axes[0]
+
+    @property
+    def ax_map(self):
+        """The axes of the (r, alpha) map."""
+        return self.figure.axes[1]
+
+    def _checked(self, params):
+        out = {}
+        for key, (unit, _) in REAL_CAR_UNITS.items():
+            inclusive = key in ("cs", "speed")
+            out[key] = check_quantity(key, params[key], unit, inclusive=inclusive)
+        # Building the car checks that it is physical (a unit slip gives a clear message).
+        QuarterCar(ms=out["ms"], mu=out["mu"], ks=1e3 * out["ks"], kt=1e3 * out["kt"], cs=out["cs"])
+        return out
+
+    def quarter_car(self):
+        """The current :class:`qcsep.QuarterCar` (SI units)."""
+        p = self.params
+        return QuarterCar(ms=p["ms"], mu=p["mu"], ks=1e3 * p["ks"], kt=1e3 * p["kt"], cs=p["cs"])
+
+    def suspension(self) -> Suspension:
+        """The nondimensional car on this road (its y0 = amplitude / static tire deflection)."""
+        return self.quarter_car().nondimensional(amplitude_mm=self.params["amplitude"])
+
+    def separation_speeds(self) -> np.ndarray:
+        """Speeds (km/h) where the wheel starts or stops separating (:func:`qcsep.separation_speeds`)."""
+        p = self.params
+        return separation_speeds(self.quarter_car(), p["wavelength"], p["amplitude"])
+
+    def speed_intervals(self) -> list[SpeedInterval]:
+        """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5)."""
+        car, p = self.suspension(), self.params
+        edges = np.r_[0.0, self.separation_speeds()]
+        # Beyond the last separation speed the state no longer changes: test at twice that speed.
+        probe = np.r_[0.5 * (edges[:-1] + edges[1:]), 2.0 * edges[-1] + 1.0]
+        r = frequency_ratio(probe, p["wavelength"], self.quarter_car().scales)
+        states = linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)
+        ends = np.r_[edges[1:], np.inf]
+        return [SpeedInterval(float(a), float(b), bool(s)) for a, b, s in zip(edges, ends, states)]
+
+    def verdict(self) -> tuple[float, float, bool]:
+        """(r, |Xt|, separated) of the car at the chosen speed, from eq. (5)."""
+        car, p = self.suspension(), self.params
+        return self._verdict(car, float(frequency_ratio(p["speed"], p["wavelength"], self.quarter_car().scales)))
+
+    @staticmethod
+    def _verdict(car: Suspension, r: float) -> tuple[float, float, bool]:
+        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        return r, xt, bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
+
+    def _refresh(self, params):
+        qc = QuarterCar(ms=params["ms"], mu=params["mu"], ks=1e3 * params["ks"], kt=1e3 * params["kt"], cs=params["cs"])
+        car, scales = qc.nondimensional(amplitude_mm=params["amplitude"]), qc.scales
+        lam, a = params["wavelength"], self.artists
+        self._kmh_per_r = float(road_speed_kmh(1.0, lam, scales))
+        r_max = float(frequency_ratio(self.speed_max, lam, scales))
+        speeds = separation_speeds(qc, lam, params["amplitude"])
+        shown = speeds[speeds <= self.speed_max]
+        # Top: |Xt| over speed.
+        v = np.linspace(0.0, self.speed_max, self.n_points)
+        xt = car.y0 * linear.relative_amplitude(v / self._kmh_per_r, car)
+        xt = np.minimum(xt, _DRAW_CEILING)
+        a["response"].set_data(v, xt)
+        ax_v = self.ax_speed
+        finite_top = float(np.max(xt[np.isfinite(xt)])) if np.isfinite(xt).any() else 2.0
+        ax_v.set_ylim(0.0, max(1.6, min(1.15 * finite_top, 6.0)))
+        edges = np.r_[0.0, shown, self.speed_max]
+        mids = 0.5 * (edges[:-1] + edges[1:])
+        sep = linear.is_separated(mids / self._kmh_per_r, car.alpha, car.eps, car.xi, car.y0)
+        a["speed_separation"].set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi, s in zip(edges[:-1], edges[1:], sep) if s])
+        a["speed_marker"].set_xdata([params["speed"], params["speed"]])
+        a["speed_points"].set_data(shown, np.ones_like(shown))
+        _set_texts(a["speed_labels"], [(s, 1.0 + 0.04 * ax_v.get_ylim()[1], f"{s:.1f}") for s in shown])
+        r_car, _, separated = self._verdict(car, float(frequency_ratio(params["speed"], lam, scales)))
+        ax_v.set_title(
+            f"road λ = {lam:g} m, amplitude {params['amplitude']:g} mm (Y₀ = {car.y0:.3f}): at {params['speed']:g} km/h "
+            + ("the wheel LEAVES the road" if separated else "the wheel stays on the road"),
+            fontsize=9.5,
+        )
+        # Bottom: the map for this eps, xi and Y0.
+        alpha_max = max(10.0, 1.35 * car.alpha)
+        ax_m = self.ax_map
+        ax_m.set_xlim(0.0, r_max)
+        ax_m.set_ylim(0.0, alpha_max)
+        r_grid = np.linspace(0.0, r_max, self.n_points)
+        r, low, high = _band_with_edges(r_grid, car.eps, car.xi, car.y0)
+        a["map_separation"].set_verts(_band_polygons(r, low, high, alpha_max * 1.05))
+        a["boundary"].set_data(*_boundary_line(r, low, high, alpha_max))
+        a["car_line"].set_data([0.0, r_max], [car.alpha, car.alpha])
+        points = linear.separation_points(car)
+        points = points[points <= r_max]
+        a["map_points"].set_data(points, np.full_like(points, car.alpha))
+        a["car"].set_data([r_car], [car.alpha])
+        ax_m.set_title(
+            "separation map: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+            + f";  ωs = {scales.omega_s:.3f} rad/s, δ = {scales.delta_mm:.2f} mm",
+            fontsize=9.5,
+        )
+
+    def summary(self) -> str:
+        p = self.params
+        speeds = self.separation_speeds()
+        head = f"road λ = {p['wavelength']:g} m, amplitude {p['amplitude']:g} mm: "
+        if speeds.size == 0:
+            head += "the wheel never leaves the road (linear model, eq. 5)"
+        else:
+            head += "separation speeds " + ", ".join(f"{s:.1f}" for s in speeds) + " km/h"
+        lines = [head, *(str(iv) for iv in self.speed_intervals())]
+        r, xt, separated = self.verdict()
+        lines.append(f"at {p['speed']:g} km/h: r = {r:.4f}, |Xt| = {xt:.4f} -> " + ("wheel leaves the road" if separated else "in contact"))
+        return "\n".join(lines)
+
+
+
+def real_car_figure(
+    ms: float = 400.0,
+    mu: float = 50.0,
+    ks: float = 25.6,
+    kt: float = 200.0,
+    cs: float = 1920.0,
+    amplitude: float = 20.0,
+    wavelength: float = 1.0,
+    speed: float = 60.0,
+    *,
+    figure: Figure | None = None,
+    figsize=(7.5, 8.0),
+    **options,
+) -> RealCarFigure:
+    """A real car on a sinusoidal (washboard) road: at what speeds does the wheel lose contact?
+
+    Top: the linear relative tire displacement |Xt| = Y0 |Xt/Y0| (eq. 5) against driving
+    speed, the line y = 1, the separation speeds and the shaded speed intervals in which the
+    wheel leaves the road. Bottom: the separation map in the (r, alpha) plane for the car's
+    eps, xi and the road's Y0, the car's horizontal line from 0 to ``speed_max`` and the car
+    at the chosen speed; the top axis of the map is in km/h. The speed of frequency ratio r
+    is v = r omega_s lambda / (2 pi).
+
+    Parameters
+    ----------
+    ms, mu : float
+        Sprung and unsprung mass, kg (default: the "sedan" preset).
+    ks, kt : float
+        Suspension and tire stiffness, **N/mm** (as on a spec sheet; 25.6 N/mm = 25 600 N/m).
+    cs : float
+        Suspension damping, N s/m.
+    amplitude : float
+        Road amplitude y0 in mm (half the peak-to-peak height).
+    wavelength : float
+        Road wavelength lambda in m.
+    speed : float
+        The chosen driving speed, km/h.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``speed_max`` (250 km/h, the plotted range), ``n_points``.
+
+    Returns
+    -------
+    RealCarFigure
+        ``update(ms=, mu=, ks=, kt=, cs=, amplitude=, wavelength=, speed=)``;
+        ``separation_speeds()``, ``speed_intervals()``, ``verdict()``, ``summary()``.
+
+    Examples
+    --------
+    >>> fig = real_car_figure()  # the sedan, lambda = 1 m, y0 = 20 mm
+    >>> fig.separation_speeds().round(1)
+    array([ 28.8, 116.5])
+    >>> print(fig.summary())  # doctest: +NORMALIZE_WHITESPACE
+    road λ = 1 m, amplitude 20 mm: separation speeds 28.8, 116.5 km/h
+        0.0 to    28.8 km/h: in contact
+       28.8 to   116.5 km/h: wheel leaves the road
+    above   116.5 km/h          : in contact
+    at 60 km/h: r = 13.0900, |Xt| = 1.3259 -> wheel leaves the road
+    """
+    return RealCarFigure(ms, mu, ks, kt, cs, amplitude, wavelength, speed, figure=figure, figsize=figsize, **options)
+
+
+# --------------------------------------------------------------------------------------
+# Physics insights (notebook 11)
+
+_XI_LINE_STYLES = ("-", "--", "-.", ":", (0, (5, 1.5, 1, 1.5)), (0, (8, 2)), (0, (2, 1)), "-")
+
+
+def _cividis(n: int) -> list:
+    """n colours of the perceptually uniform, colour-blind safe 'cividis' map (dark = low)."""
+    import matplotlib
+
+    cmap = matplotlib.colormaps["cividis"]
+    return [cmap(x) for x in np.linspace(0.0, 0.9, n)]
+
+
+class DampingInvariantFigure(LiveFigure):
+    """|Xt/Y0| for many damping ratios: every curve passes through the same points."""
+
+    name = "damping_invariant_points"
+
+    def __init__(self, alpha=9.0, eps=8.0, xi_values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, r_max=10.0, y_max=3.0, n_points=2001, figure=None, figsize=(7.5, 4.8)):
+        self.xi_values = tuple(check_scalar("xi", x) for x in xi_values)
+        if not 1 <= len(self.xi_values) <= len(_XI_LINE_STYLES):
+            raise ValueError(f"xi_values must hold 1 to {len(_XI_LINE_STYLES)} damping ratios; got {len(self.xi_values)}")
+        self.r_grid = np.linspace(0.0, check_scalar("r", r_max), int(n_points))
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_xlim(0.0, r_max)
+        ax.set_ylim(0.0, y_max)
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel(r"amplitude ratio $|X_t/Y_0|$ (eq. 5)")
+        ax.grid(True, color="0.9")
+        ax.axhline(1.0, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1, label=r"$|X_t/Y_0| = 1$ (separation at $Y_0 = 1$)")
+        a["curves"] = [ax.plot([], [], color=c, ls=ls, lw=1.5, zorder=2, label=f"ξ = {x:g}")[0]
+                       for c, ls, x in zip(_cividis(len(self.xi_values)), _XI_LINE_STYLES, self.xi_values)]
+        a["points"] = ax.plot([], [], "o", ms=10, mfc="none", mec=OKABE_ITO["vermillion"], mew=2.2, zorder=5, label="damping-invariant points")[0]
+        a["point_labels"] = _text_pool(ax, 4, fontsize=8.5, zorder=6, ha="left", va="bottom",
+                                       bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
+        self._legend([*a["curves"], a["points"], ax.get_lines()[0]], loc="upper right", fontsize=7.5, ncols=2)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def invariant_points(self) -> tuple[np.ndarray, np.ndarray]:
+        """(r, |Xt/Y0|) of the marked points."""
+        line = self.artists["points"]
+        return np.asarray(line.get_xdata(), dtype=float), np.asarray(line.get_ydata(), dtype=float)
+
+    def _refresh(self, params):
+        alpha, eps = params["alpha"], params["eps"]
+        for line, xi in zip(self.artists["curves"], self.xi_values):
+            y = linear.relative_amplitude(self.r_grid, Suspension(alpha, eps, xi))
+            line.set_data(self.r_grid, np.minimum(y, _DRAW_CEILING))
+        r_inv = linear.damping_invariant_points(alpha, eps)
+        # The value there is the same for every xi; xi = 1 avoids any undamped resonance.
+        y_inv = linear.relative_amplitude(r_inv, Suspension(alpha, eps, 1.0))
+        self.artists["points"].set_data(r_inv, y_inv)
+        _set_texts(self.artists["point_labels"], [(r + 0.12, y + 0.08, f"r = {r:.4f}\n|Xt/Y0| = {y:.4f}") for r, y in zip(r_inv, y_inv)])
+        self.ax.set_title("every damping ratio gives a curve through the same points: " + _params_text(alpha=alpha, eps=eps), fontsize=9.5)
+
+    def summary(self) -> str:
+        r, y = self.invariant_points()
+        return "damping-invariant points: " + ", ".join(f"r = {a:.4f} (|Xt/Y0| = {b:.4f})" for a, b in zip(r, y))
+
+
+def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> DampingInvariantFigure:
+    """Eq. (5) for many damping ratios, with the damping-invariant points marked.
+
+    Parameters
+    ----------
+    alpha, eps : float
+        Stiffness and mass ratio.
+    xi_values : sequence of float
+        The damping ratios drawn (1 to 8).
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (10), ``y_max`` (3), ``n_points``.
+
+    Returns
+    -------
+    DampingInvariantFigure
+        ``update(alpha=, eps=)``; ``invariant_points()``.
+
+    Examples
+    --------
+    >>> print(damping_invariant_figure().summary())
+    damping-invariant points: r = 1.2426 (|Xt/Y0| = 0.2071), r = 7.2426 (|Xt/Y0| = 1.2071)
+    """
+    return DampingInvariantFigure(alpha, eps, xi_values, figure=figure, figsize=figsize, **options)
+
+
+class HighFrequencyFigure(LiveFigure):
+    """Why every car separates at high r when Y0 = 1: |Xt/Y0| -> 1 from above, alpha_b ~ sqrt(2) r."""
+
+    name = "high_frequency_limit"
+
+    def __init__(self, alpha=6.0, eps=4.0, xi=0.4, *, r_min=2.0, r_max=200.0, n_points=800, figure=None, figsize=(9.0, 4.2)):
+        self.r_grid = np.geomspace(check_scalar("r", r_min), check_scalar("r", r_max), int(n_points))
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        ax1, ax2 = self.figure.subplots(1, 2)
+        a = self.artists
+        for ax in (ax1, ax2):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(R_LABEL.replace(" (angular frequencies)", "\n(angular frequencies)"))
+            ax.grid(True, which="both", color="0.92")
+        ax1.set_ylabel(r"excess over 1: $|X_t/Y_0| - 1$")
+        a["excess"] = ax1.plot([], [], color=CONTACT_COLOR, lw=2.0, label=r"eq. (5), where $|X_t/Y_0| > 1$")[0]
+        a["excess_asymptote"] = ax1.plot([], [], color="k", ls="--", lw=1.2, label=r"$\alpha^2 / r^2$")[0]
+        a["below_one"] = PolyCollection([], facecolors=[CONTACT_FILL], edgecolors=[CONTACT_COLOR], linewidths=0.8, zorder=0.5,
+                                        transform=ax1.get_xaxis_transform(), label=r"$|X_t/Y_0| < 1$: in contact")
+        ax1.add_collection(a["below_one"], autolim=False)
+        self._legend_handles = [a["excess"], a["excess_asymptote"], a["below_one"]]
+        ax1.legend(handles=self._legend_handles, loc="lower left", fontsize=7.5)
+        ax2.set_ylabel(ALPHA_LABEL + "\n" + r"on the boundary, $\alpha_b(r)$ at $Y_0 = 1$")
+        a["boundary"] = ax2.plot([], [], color="k", lw=2.0, label=r"separation boundary $\alpha_b(r)$")[0]
+        a["boundary_asymptote"] = ax2.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.4, label=r"$\sqrt{2}\, r$")[0]
+        ax2.legend(loc="upper left", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def _refresh(self, params):
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r, a = self.r_grid, self.artists
+        excess = linear.relative_amplitude(r, car) - 1.0
+        above = excess > 0
+        a["excess"].set_data(r[above], excess[above])
+        a["excess_asymptote"].set_data(r, car.alpha**2 / r**2)
+        a["below_one"].set_verts([np.array([[r[s], 0.0], [r[e - 1], 0.0], [r[e - 1], 1.0], [r[s], 1.0]]) for s, e in _runs(~above)])
+        ax1, ax2 = self.figure.axes[:2]
+        ax1.set_xlim(r[0], r[-1])
+        ax1.set_ylim(0.3 * car.alpha**2 / r[-1] ** 2, 3.0 * car.alpha**2 / r[0] ** 2)
+        alpha_b = linear.separation_boundary(r, car.eps, car.xi)
+        finite = np.isfinite(alpha_b)
+        a["boundary"].set_data(r[finite], alpha_b[finite])
+        a["boundary_asymptote"].set_data(r, np.sqrt(2.0) * r)
+        ax2.set_xlim(r[0], r[-1])
+        ax2.set_ylim(0.5 * r[0], 2.0 * np.sqrt(2.0) * r[-1])
+        self.figure.suptitle("Y₀ = 1: at high r the tire force swings more than the static load, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi), fontsize=9.5)
+
+
+def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, *, figure: Figure | None = None, figsize=(9.0, 4.2), **options) -> HighFrequencyFigure:
+    """The high-frequency limit: |Xt/Y0| - 1 ~ alpha^2 / r^2 > 0 and alpha_b(r) ~ sqrt(2) r.
+
+    Left: the excess of eq. (5) over 1 on log axes with its asymptote alpha^2 / r^2 (from
+    |Xt/Y0|^2 = 1 + 2 alpha^2 / r^2 + O(r^-4)). Right: the closed-form boundary at Y0 = 1
+    with its asymptote sqrt(2) r.
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_min`` (2), ``r_max`` (200), ``n_points``.
+
+    Returns
+    -------
+    HighFrequencyFigure
+        ``update(alpha=, eps=, xi=)``.
+
+    Examples
+    --------
+    >>> fig = high_frequency_figure()
+    >>> r, excess = fig.artists["excess"].get_data()
+    >>> bool(abs(excess[-1] * r[-1] ** 2 / 36 - 1) < 0.01)  # alpha^2 / r^2 at r = 200
+    True
+    """
+    return HighFrequencyFigure(alpha, eps, xi, figure=figure, figsize=figsize, **options)
+
+
+class CriticalDampingFigure(LiveFigure):
+    """xi_c(eps): below it the separation boundary splits into two branches (Figs. 5 and 6)."""
+
+    name = "critical_damping"
+
+    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], *, eps_max=25.0, n_points=600, figure=None, figsize=(7.5, 4.6)):
+        self.eps_values = tuple(check_scalar("eps", e) for e in eps_values)
+        self.eps_grid = np.linspace(eps_max / n_points, eps_max, int(n_points))
+        super().__init__(_new_figure(figure, figsize), dict(xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_xlim(0.0, eps_max)
+        ax.set_ylim(0.0, 0.6)
+        ax.set_xlabel(r"mass ratio $\varepsilon = m_s/m_u$")
+        ax.set_ylabel(r"damping ratio $\xi$")
+        ax.grid(True, color="0.92")
+        xi_c = linear.critical_damping(self.eps_grid)
+        a["one_zone"] = ax.fill_between(self.eps_grid, xi_c, 0.6, color=CONTACT_FILL, zorder=0.2, label="ξ ≥ ξc: one boundary curve (Fig. 4)")
+        a["two_zone"] = ax.fill_between(self.eps_grid, 0.0, xi_c, facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, lw=0, zorder=0.2,
+                                        label="ξ < ξc: two branches and a contact gap (Fig. 5)")
+        a["curve"] = ax.plot(self.eps_grid, xi_c, "k-", lw=2.0, zorder=3, label=r"$\xi_c(\varepsilon) = (1 - 1/\sqrt{1+\varepsilon})/2$")[0]
+        ax.axhline(0.5, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1)
+        ax.text(eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
+        a["xi_line"] = ax.axhline(xi, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
+        a["series"] = ax.plot([], [], "o", ms=7, mec="k", mfc="white", zorder=5, label="Fig. 6's mass ratios")[0]
+        a["crossing"] = ax.plot([], [], "v", ms=9, color=OKABE_ITO["vermillion"], mec="k", zorder=6, label="ξc(ε) = ξ")[0]
+        a["crossing_label"] = ax.text(0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top",
+                                      bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
+        self._legend([a["curve"], a["one_zone"], a["two_zone"], a["xi_line"], a["series"], a["crossing"]], loc="upper left", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {"xi": check_scalar("xi", params["xi"])}
+
+    def crossing(self) -> float:
+        """The mass ratio where xi_c(eps) = xi (NaN unless 0 < xi < 1/2: xi_c < 1/2 for every eps)."""
+        return self._crossing(self.params["xi"])
+
+    @staticmethod
+    def _crossing(xi: float) -> float:
+        # xi_c = (1 - 1/sqrt(1 + eps)) / 2 solved for eps.
+        return float(1.0 / (1.0 - 2.0 * xi) ** 2 - 1.0) if 0.0 < xi < 0.5 else float("nan")
+
+    def _refresh(self, params):
+        xi, a = params["xi"], self.artists
+        a["xi_line"].set_ydata([xi, xi])
+        a["xi_line"].set_label(f"ξ = {xi:g}")
+        eps = np.asarray(self.eps_values)
+        a["series"].set_data(eps, np.full_like(eps, xi))
+        e_star = self._crossing(xi)
+        if np.isfinite(e_star):
+            a["crossing"].set_data([e_star], [xi])
+            a["crossing_label"].set_text(f"ε = {e_star:.4g}: two branches for ε > {e_star:.4g}")
+            a["crossing_label"].set_position((min(e_star, 0.6 * self.eps_grid[-1]) + 0.4, xi - 0.02))
+        else:
+            a["crossing"].set_data([], [])
+            a["crossing_label"].set_text("")
+        self.ax.set_title("critical damping ξc(ε): where the separation boundary splits", fontsize=10)
+
+    def summary(self) -> str:
+        xi = self.params["xi"]
+        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
+        return f"xi = {xi:g}: xi_c(eps) = xi at eps = {self.crossing():.4f}; " + "; ".join(parts)
+
+
+def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6["eps_values"], *, figure: Figure | None = None, figsize=(7.5, 4.6), **options) -> CriticalDampingFigure:
+    """xi_c(eps) in the (eps, xi) plane, with Fig. 6's damping ratio and mass ratios on it.
+
+    Parameters
+    ----------
+    xi : float, default 0.3
+        The damping ratio of a horizontal line (Fig. 6's).
+    eps_values : sequence of float
+        Mass ratios marked on the line (Fig. 6's 2, 4, 8, 12, 20).
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``eps_max`` (25), ``n_points``.
+
+    Returns
+    -------
+    CriticalDampingFigure
+        ``update(xi=)``; ``crossing()`` is the mass ratio where xi_c = xi.
+
+    Examples
+    --------
+    >>> fig = critical_damping_figure()
+    >>> round(fig.crossing(), 4)  # Fig. 6: two branches for eps > 5.25 at xi = 0.3
+    5.25
+    """
+    return CriticalDampingFigure(xi, eps_values, figure=figure, figsize=figsize, **options)
+
+
+def _linear_xt(car: Suspension, r: float, t: np.ndarray) -> np.ndarray:
+    """Xt(t) of the in-contact linear steady state under Y = y0 cos(r t) (complex 2x2 solve of eqs. 1-2)."""
+    a2, eps, xi = car.alpha**2, car.eps, car.xi
+    d = 1.0 + 2j * xi * r
+    mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
+    _, zu = np.linalg.solve(mat, np.array([0.0, a2 * car.y0]))
+    return np.real((zu - car.y0) * np.exp(1j * r * t))
+
+
+class TwoWaySpringFigure(LiveFigure):
+    """The misconception of a two-way tire spring: the linear tire force goes negative, the real one stops at 0."""
+
+    name = "two_way_spring"
+
+    def __init__(self, alpha=6.0, eps=4.0, xi=0.4, r=6.0, *, periods=3, figure=None, figsize=(7.5, 6.0)):
+        self.periods = int(periods)
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi, r=r))
+        ax_f, ax_x = self.figure.subplots(2, 1, sharex=True)
+        a = self.artists
+        ax_f.set_ylabel("tire force / static wheel load\n" r"$F_t / (m_s + m_u) g = 1 - X_t$ in contact")
+        ax_x.set_ylabel("relative tire displacement\n" r"$X_t = X_u - Y$ (static tire deflections)")
+        ax_x.set_xlabel(r"time $t / T$ (forcing periods, $T = 2\pi / r$)")
+        for ax in (ax_f, ax_x):
+            ax.grid(True, color="0.92")
+            a.setdefault("flight", []).append(_separation_collection(ax, transform=ax.get_xaxis_transform()))
+        ax_f.axhline(0.0, color="k", lw=1.0, zorder=2)
+        ax_f.axhline(1.0, color="0.5", lw=0.8, ls=(0, (1, 2)), zorder=1)
+        a["force_linear"] = ax_f.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear model): pulls the wheel down")[0]
+        a["force_negative"] = PolyCollection([], facecolors=[_tint(OKABE_ITO["vermillion"], 0.35)], linewidths=0.0, zorder=2.5, label="the pull a real tire cannot give")
+        ax_f.add_collection(a["force_negative"], autolim=False)
+        a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
+        flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="tire in the air (simulated)")
+        self._legend_handles = [a["force_linear"], a["force_negative"], a["force_true"], flight_patch]
+        ax_f.legend(handles=self._legend_handles, loc="upper right", fontsize=7.5, framealpha=0.92)
+        ax_x.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["xt_linear"] = ax_x.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="linear model")[0]
+        a["xt_true"] = ax_x.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="switching model")[0]
+        ax_x.legend(loc="upper right", fontsize=7.5, framealpha=0.92)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        out = {k: check_scalar(k, v) for k, v in params.items()}
+        if out["r"] == 0:
+            raise ValueError("r must be a finite real number > 0 for a time response; got 0.0")
+        return out
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r, a = params["r"], self.artists
+        steady = nonlinear.steady_state(car, r)
+        resp = nonlinear.simulate(car, r, periods=self.periods, initial=steady.state, samples_per_period=256)
+        self.response = resp
+        period = 2.0 * np.pi / r
+        t = resp.t / period
+        lin_xt = _linear_xt(car, r, resp.t)
+        lin_force = 1.0 - lin_xt
+        a["force_linear"].set_data(t, lin_force)
+        a["force_true"].set_data(t, resp.tire_force / car.alpha**2)
+        ax_f, ax_x = self.figure.axes[:2]
+        pulls = []
+        for s, e in _runs(lin_force < 0):
+            x, y = t[s:e], lin_force[s:e]
+            pulls.append(np.column_stack([np.r_[x[0], x, x[-1]], np.r_[0.0, y, 0.0]]))
+        a["force_negative"].set_verts(pulls)
+        a["xt_linear"].set_data(t, lin_xt)
+        a["xt_true"].set_data(t, resp.xt)
+        # Flight intervals from the switch events (state at t = 0 from the contact flag).
+        edges, in_flight, start = [], not bool(resp.contact[0]), 0.0
+        for ev in resp.events:
+            if in_flight:
+                edges.append((start, ev.time / period))
+            in_flight, start = ev.kind == "lift-off", ev.time / period
+        if in_flight:
+            edges.append((start, t[-1]))
+        for coll in a["flight"]:
+            coll.set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi in edges])
+        self.flight_intervals = edges
+        ax_f.set_xlim(0.0, self.periods)
+        lo = min(float(lin_force.min()), 0.0)
+        ax_f.set_ylim(lo - 0.1 * (2.0 - lo), max(2.0, float(lin_force.max()) * 1.05, float(resp.tire_force.max() / car.alpha**2) * 1.05))
+        ax_x.set_ylim(min(float(lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
+        ax_f.set_title(f"steady state at r = {r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+                       + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5)
+
+    def summary(self) -> str:
+        _, lin = self.artists["force_linear"].get_data()
+        return (f"linear tire force min {float(np.min(lin)):.4f} (a pull), unilateral min {float(self.response.tire_force.min()):.4f}; "
+                f"flight fraction {self.response.flight_fraction:.4f}")
+
+
+def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, figure: Figure | None = None, figsize=(7.5, 6.0), **options) -> TwoWaySpringFigure:
+    """A linear (two-way) tire spring against the real, unilateral one, over a few steady periods.
+
+    The linear model's tire force, relative to the static load, is 1 - Xt: beyond a
+    separation point it dips below 0, i.e. the tire would *pull the wheel down* onto the
+    road. The switching model (:func:`qcsep.simulate`, started on its steady orbit) has the
+    force max(0, 1 - Xt): it stops at 0 and the wheel flies (shaded).
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1).
+    r : float
+        Frequency ratio, > 0.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``periods`` (3): forcing periods shown.
+
+    Returns
+    -------
+    TwoWaySpringFigure
+        ``update(alpha=, eps=, xi=, r=)``; ``response`` is the simulated
+        :class:`qcsep.Response`, ``flight_intervals`` the shaded (start, end) in periods.
+
+    Examples
+    --------
+    >>> fig = two_way_spring_figure()
+    >>> bool(fig.artists["force_linear"].get_ydata().min() < 0 <= fig.response.tire_force.min())
+    True
+    """
+    return TwoWaySpringFigure(alpha, eps, xi, r, figure=figure, figsize=figsize, **options)
+
+
+class HysteresisFigure(LiveFigure):
+    """max Xt of an upward and a downward frequency sweep: where they differ, two responses coexist."""
+
+    name = "hysteresis"
+
+    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, figure=None, figsize=(7.5, 4.8)):
+        self.r_values = np.linspace(0.3, 1.1, 33) if r_values is None else np.sort(np.asarray(r_values, dtype=float))
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_yscale("log")
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel("largest relative tire displacement\n" r"$\max X_t$ over the steady orbit (static tire deflections)")
+        ax.grid(True, which="both", color="0.92")
+        a["coexist"] = _separation_collection(ax, transform=ax.get_xaxis_transform())
+        a["threshold"] = ax.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["linear"] = ax.plot([], [], color="0.35", ls=":", lw=1.6, zorder=2.5, label="linear model (eq. 5)")[0]
+        a["up"] = ax.plot([], [], "^-", color=CONTACT_COLOR, ms=5, lw=1.4, zorder=4, label="sweep up (r increasing)")[0]
+        a["down"] = ax.plot([], [], "v--", color=OKABE_ITO["vermillion"], ms=5, lw=1.4, zorder=4.5, label="sweep down (r decreasing)")[0]
+        a["points"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.4, zorder=5, label="linear separation points")[0]
+        coexist = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="up and down sweeps differ")
+        self._legend([a["up"], a["down"], a["linear"], a["threshold"], a["points"], coexist], loc="upper right", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r, a = self.r_values, self.artists
+        self.up = nonlinear.frequency_sweep(car, r, "up", progress=False)
+        self.down = nonlinear.frequency_sweep(car, r, "down", progress=False)
+        down_max = self.down.max_xt[::-1]
+        a["up"].set_data(r, self.up.max_xt)
+        a["down"].set_data(r, down_max)
+        fine = np.linspace(r[0], r[-1], 800)
+        a["linear"].set_data(fine, np.minimum(linear.relative_amplitude(fine, car), _DRAW_CEILING))
+        pts = linear.separation_points(car)
+        pts = pts[(pts >= r[0]) & (pts <= r[-1])]
+        a["points"].set_data(pts, np.ones_like(pts))
+        differ = self.differ()
+        step = 0.5 * (r[1] - r[0]) if r.size > 1 else 0.01
+        a["coexist"].set_verts([np.array([[r[s] - step, 0], [r[e - 1] + step, 0], [r[e - 1] + step, 1], [r[s] - step, 1]]) for s, e in _runs(differ)])
+        top = float(np.nanmax(np.r_[self.up.max_xt, down_max]))
+        self.ax.set_xlim(r[0], r[-1])
+        self.ax.set_ylim(0.5 * min(float(np.nanmin(np.r_[self.up.max_xt, down_max])), 1.0), 2.0 * max(top, 1.0))
+        self.ax.set_title("hysteresis: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+
+    def differ(self, rtol: float = 1e-3) -> np.ndarray:
+        """Where the up and the down sweep reach different steady states (by max Xt), on ``r_values``."""
+        down_max = self.down.max_xt[::-1]
+        return np.abs(self.up.max_xt - down_max) > rtol * np.maximum(1.0, np.abs(down_max))
+
+    def summary(self) -> str:
+        differ = self.differ()
+        if not differ.any():
+            return "up and down sweeps agree everywhere: no hysteresis on this grid"
+        r = self.r_values[differ]
+        return f"up and down sweeps differ for {r.min():.4f} <= r <= {r.max():.4f} ({np.count_nonzero(differ)} of {differ.size} points)"
+
+
+def hysteresis_figure(alpha: float = 3.0, eps: float = 8.0, xi: float = 0.08, *, r_values=None, figure: Figure | None = None, figsize=(7.5, 4.8)) -> HysteresisFigure:
+    """Upward against downward frequency sweep of the switching model (:func:`qcsep.frequency_sweep`).
+
+    Each sweep continues every steady state from the previous one, as a slow physical
+    sweep would, so a response that coexists with another shows up as a difference between
+    the two (shaded). At low damping a downward sweep can keep the wheel hopping below the
+    first separation point of eq. (5), where the upward sweep is still in contact.
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1); default (3, 8, 0.08).
+    r_values : array_like, optional
+        Frequency ratios; default 33 values from 0.3 to 1.1.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    HysteresisFigure
+        ``update(alpha=, eps=, xi=)`` (re-runs both sweeps); ``up``, ``down`` (:class:`qcsep.Sweep`),
+        ``differ()``.
+
+    Examples
+    --------
+    >>> fig = hysteresis_figure()
+    >>> print(fig.summary())
+    up and down sweeps differ for 0.3750 <= r <= 0.5750 (9 of 33 points)
+    """
+    return HysteresisFigure(alpha, eps, xi, r_values=r_values, figure=figure, figsize=figsize)
+
+
+class BifurcationFigure(LiveFigure):
+    """Poincare samples of Xt against r: one dot per period-1 orbit, n dots for period n, a cloud otherwise."""
+
+    name = "bifurcation"
+
+    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, transient=500, samples=32, figure=None, figsize=(7.5, 4.8)):
+        self.r_values = np.linspace(3.4, 5.4, 41) if r_values is None else np.asarray(r_values, dtype=float)
+        self.transient, self.samples = int(transient), int(samples)
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel("Poincaré samples of $X_t$ (static tire deflections)\n" r"once per forcing period, at $t = kT$")
+        ax.grid(True, color="0.92")
+        a["threshold"] = ax.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=r"$X_t = 1$ (a sample above it: the tire is in the air at $t = kT$)")
+        a["sample_dots"] = ax.plot([], [], "o", ms=1.6, color=CONTACT_COLOR, alpha=0.7, zorder=3, label="Xt at t = kT after the transient")[0]
+        a["points"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.4, zorder=5, label="linear separation points (on y = 1)")[0]
+        self._legend([a["sample_dots"], a["threshold"], a["points"]], loc="upper left", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        self.poincare = nonlinear.poincare_samples(car, self.r_values, transient=self.transient, samples=self.samples, progress=False)
+        r = np.repeat(self.poincare.r, self.samples)
+        x = self.poincare.xt.ravel()
+        self.artists["sample_dots"].set_data(r, x)
+        pts = linear.separation_points(car)
+        pts = pts[(pts >= self.r_values.min()) & (pts <= self.r_values.max())]
+        self.artists["points"].set_data(pts, np.ones_like(pts))
+        self.ax.set_xlim(self.r_values.min(), self.r_values.max())
+        lo, hi = float(x.min()), float(max(x.max(), 1.0))
+        pad = 0.08 * (hi - lo)
+        self.ax.set_ylim(lo - pad, hi + 3 * pad)
+        self.ax.set_title(f"bifurcation diagram ({self.transient} periods of transient, {self.samples} samples): "
+                          + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi), fontsize=9)
+
+    def distinct_samples(self, tol: float = 1e-4) -> np.ndarray:
+        """Number of distinct Poincare samples at each r (1: period 1, n: period n, many: not periodic).
+
+        Samples closer than ``tol`` (relative to 1 + |Xt|) count as one: at low damping an orbit is
+        approached slowly, and 1e-4 is far below what the diagram resolves.
+        """
+        out = []
+        for row in self.poincare.xt:
+            s = np.sort(row)
+            out.append(1 + int(np.count_nonzero(np.diff(s) > tol * (1.0 + np.abs(s[1:])))))
+        return np.array(out)
+
+
+def bifurcation_figure(alpha: float = 3.0, eps: float = 8.0, xi: float = 0.08, *, r_values=None, transient: int = 500, samples: int = 32, figure: Figure | None = None, figsize=(7.5, 4.8)) -> BifurcationFigure:
+    """A bifurcation diagram of the switching model from :func:`qcsep.poincare_samples`.
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1); default (3, 8, 0.08), which has a period-7 orbit at r = 4.3.
+    r_values : array_like, optional
+        Frequency ratios in sweep order; default 41 values from 3.4 to 5.4.
+    transient : int, default 500
+        Periods discarded at each r, each r starting from the previous one's last state. At
+        xi ~ 0.08 orbits near a bifurcation are approached slowly: 200 periods leave visible
+        transients; for a clean period count at one r use 1000 or more (as in the example).
+    samples : int, default 32
+        Periods sampled at each r.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    BifurcationFigure
+        ``update(alpha=, eps=, xi=)`` (recomputes); ``poincare`` (:class:`qcsep.PoincareSamples`),
+        ``distinct_samples()``.
+
+    Examples
+    --------
+    >>> fig = bifurcation_figure(r_values=[3.4, 4.3], transient=1000, samples=14)
+    >>> fig.distinct_samples().tolist()  # period 1, then period 7
+    [1, 7]
+    """
+    return BifurcationFigure(alpha, eps, xi, r_values=r_values, transient=transient, samples=samples, figure=figure, figsize=figsize)
+
+
+__all__ += [
+    "SpeedInterval",
+    "REAL_CAR_UNITS",
+    "real_car_figure",
+    "damping_invariant_figure",
+    "high_frequency_figure",
+    "critical_damping_figure",
+    "two_way_spring_figure",
+    "hysteresis_figure",
+    "bifurcation_figure",
+]
