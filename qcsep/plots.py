@@ -1427,6 +1427,8 @@ class TimeResponseFigure(LiveFigure):
         params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
         super().__init__(_new_figure(figure, figsize), params)
         self._title = "time response of the switching quarter car" if title is True else (title or "")
+        # A wider margin: the legend and the box outside the axes must fit at any dpi (glyph widths vary with hinting).
+        self.figure.get_layout_engine().set(w_pad=0.2)
         top, bottom = self.figure.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2.0, 1.2]))
         self.ax_force = bottom
         a = self.artists
@@ -1442,7 +1444,7 @@ class TimeResponseFigure(LiveFigure):
         a["touch_down"] = top.plot([], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)")[0]
         a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
         a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
-        a["static_load"] = bottom.axhline(np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (weight of the quarter car)")
+        a["static_load"] = bottom.axhline(np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (the car's weight)")
         a["lift_off_force"] = bottom.plot([], [], ls="none", marker="^", ms=7, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6)[0]
         a["touch_down_force"] = bottom.plot([], [], ls="none", marker="v", ms=7, mfc="white", mec="k", mew=1.4, zorder=6)[0]
         a["summary"] = bottom.text(1.02, 1.0, "\n" * 5 + " " * 34, transform=bottom.transAxes, ha="left", va="top", fontsize=8.5,
@@ -1505,15 +1507,23 @@ class TimeResponseFigure(LiveFigure):
             start = _INITIAL_TEXT[hist.start]
             top.set_title(f"{self._title}, {start}\n{_time_params_text(params)}", fontsize=10)
 
+    def min_tire_force(self) -> float:
+        """Smallest tire force of the window: exact on a steady orbit (its extremes are solved for), else the sampled minimum."""
+        hist = self.history
+        if hist.start == "steady" and hist.steady.converged:
+            return float(hist.steady.min_tire_force)
+        return float(hist.response.tire_force.min())
+
     def _summary_box(self, hist: TimeHistory, car: Suspension) -> str:
         resp = hist.response
         s = _first_separation(car)
         ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
+        fmin = self.min_tire_force()
         lines = [
             f"r = {resp.r:.3f}; first S at r = {s:.3f}" if s is not None else f"r = {resp.r:.3f}; no separation point",
             f"flight fraction   {resp.flight_fraction:.4f}",
-            f"min tire force    {resp.tire_force.min():.3f}",
-            f"  = {resp.tire_force.min() / car.alpha**2:.3f} x static load",
+            f"min tire force    {fmin:.3f}",
+            f"  = {fmin / car.alpha**2:.3f} x static load",
             "first lift-off    " + (f"τ = {ups[0]:.4f}" if ups else "none"),
         ]
         steady = hist.steady
@@ -1530,7 +1540,8 @@ class TimeResponseFigure(LiveFigure):
         r = self.params["r"]
         ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
         if not resp.events and bool(resp.contact.all()):
-            text = f"r = {r:.3f}: in contact (min tire force {resp.tire_force.min():.4f} = {resp.tire_force.min() / self.params['alpha'] ** 2:.3f} × static load)"
+            fmin = self.min_tire_force()
+            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / self.params['alpha'] ** 2:.3f} × static load)"
         else:
             shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
             text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"

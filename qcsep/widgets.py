@@ -625,7 +625,7 @@ def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0,
     ['alpha', 'eps', 'xi', 'y0', 'r']
     >>> panel.set(r=4.0)
     >>> panel.figures[0].summary().split(";")[0]
-    'r = 4.000: in contact (min tire force 7.3463 = 0.204 × static load)'
+    'r = 4.000: in contact (min tire force 7.3441 = 0.204 × static load)'
     """
     car = Suspension(**plots.FIG2) if suspension is None else suspension
     figures = [plots.time_response_figure(car, r=r, periods=periods, initial=initial, figure=new_figure(figsize), figsize=figsize)]

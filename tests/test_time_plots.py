@@ -247,3 +247,12 @@ def test_time_response_panel_sliders_readout_and_player():
     player.frame.value = 20
     assert anim.params["frame"] == 20 and player.frames_drawn == drawn + 1
     assert panel.player.controls in panel.widget.children
+
+
+def test_min_tire_force_in_contact_is_eq5s():
+    from test_plots import printed_xt
+
+    fig = plots.time_response_figure(Suspension(*CAR), r=4.0)
+    expected = CAR[0] ** 2 * (1.0 - printed_xt(4.0, 6, 4, 0.4))  # the linear response, in contact
+    assert fig.min_tire_force() == pytest.approx(expected, abs=1e-8)
+    assert f"{expected:.3f}" in fig.artists["summary"].get_text()
