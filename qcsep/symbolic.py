@@ -131,7 +131,7 @@ def amplitude_squared() -> sp.Expr:
 
     Examples
     --------
-    >>> sp.simplify(amplitude_squared() - eq5_printed())
+    >>> sp.cancel(amplitude_squared() - eq5_printed())
     0
     """
     num, den = amplitude_squared_parts()

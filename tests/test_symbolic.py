@@ -1,0 +1,84 @@
+"""The sympy derivation agrees with the paper's printed eq. (5) and the design notes."""
+
+import sympy as sp
+
+from qcsep import symbolic as S
+
+
+def test_derived_amplitude_equals_printed_eq5():
+    # Derived from eqs. (1)-(2) by complex amplitudes; printed in the paper as eq. (5).
+    assert sp.cancel(S.amplitude_squared() - S.eq5_printed()) == 0
+
+
+def test_derivation_checks_itself_against_a_wrong_eq5():
+    # The comparison above can fail: flip the sign of one term of the printed numerator.
+    r, a, e, x = S.r, S.alpha, S.eps, S.xi
+    z1 = r**2 * (r**2 - a**2) + (a**2 - (1 + e) * r**2)
+    z2 = 2 * r * x * (a**2 - (1 + e) * r**2)
+    top = 4 * x**2 * r**2 * (e + 1) ** 2 + (r**2 - 1) ** 2 + e**2 + 2 * e * (r**2 - 1)
+    wrong = top / (z1**2 + z2**2) * r**4
+    assert sp.cancel(S.amplitude_squared() - wrong) != 0
+
+
+def test_flight_and_contact_equations_agree_at_the_switch():
+    # Eq. (3) is eq. (2) with the tire force frozen at its value at Xt = Xu - Y = 1:
+    # the vector field is continuous across the switch (design notes, section 1).
+    eqs = S.equations_of_motion()
+    difference = sp.expand(eqs["unsprung_contact"].lhs - eqs["unsprung_flight"].lhs)
+    assert sp.simplify(difference - S.alpha**2 * (S.Xu - S.Y - 1)) == 0
+
+
+def test_transfer_function_matches_design_notes_form():
+    # Design notes section 2: Xt/Y = r^2 ((1 + eps) D - r^2) / ((alpha^2 - r^2)(D - r^2) - eps r^2 D).
+    r, a, e, x = S.r, S.alpha, S.eps, S.xi
+    d = 1 + 2 * sp.I * x * r
+    notes = r**2 * ((1 + e) * d - r**2) / ((a**2 - r**2) * (d - r**2) - e * r**2 * d)
+    num, den = S.transfer_function()
+    assert sp.cancel(sp.expand(num / den - notes)) == 0
+
+
+def test_separation_cubic_matches_design_notes():
+    s, a, e, x = S.s, S.alpha, S.eps, S.xi
+    notes = (
+        2 * s**3
+        + (8 * (1 + e) * x**2 - 2 * e - 4 - a**2) * s**2
+        + (2 * a**2 - 4 * a**2 * x**2 + 2 * (1 + e)) * s
+        - a**2
+    )
+    assert sp.expand(S.separation_polynomial(unit_amplitude=True).as_expr() - notes) == 0
+
+
+def test_separation_quartic_has_leading_coefficient_y0_squared_minus_one():
+    quartic = S.separation_polynomial()
+    assert sp.expand(quartic.LC() - (S.Y0**2 - 1)) == 0
+    # and reduces to alpha^2 times the cubic at Y0 = 1
+    cubic = S.separation_polynomial(unit_amplitude=True).as_expr()
+    assert sp.expand(quartic.as_expr().subs(S.Y0, 1) - S.alpha**2 * cubic) == 0
+
+
+def test_closed_form_boundary_matches_design_notes():
+    s, e, x = S.s, S.eps, S.xi
+    notes = s * (2 * s**2 + (8 * (1 + e) * x**2 - 2 * e - 4) * s + 2 * (1 + e)) / ((s - 1) ** 2 + 4 * x**2 * s)
+    assert sp.cancel(S.boundary_unit_amplitude() - notes) == 0
+
+
+def test_boundary_root_solves_the_cubic():
+    # Substituting alpha^2 = alpha_b^2 into the cubic gives zero identically.
+    cubic = S.separation_polynomial(unit_amplitude=True).as_expr()
+    substituted = cubic.subs(S.alpha, sp.sqrt(S.boundary_unit_amplitude()))
+    assert sp.cancel(sp.expand(substituted)) == 0
+
+
+def test_critical_damping_closed_form():
+    e = S.eps
+    notes = (1 - 1 / sp.sqrt(1 + e)) / 2
+    expr = S.critical_damping_expr()
+    # Compare squares (both sides are positive) so sympy need not denest the radical.
+    assert sp.simplify(sp.expand(expr**2 - notes**2)) == 0
+    assert abs(float(expr.subs(e, 4)) - 0.276393) < 5e-7
+    assert expr.subs(e, 8) == sp.Rational(1, 3)
+
+
+def test_boundary_asymptote_is_sqrt2_r():
+    # alpha_b ~ sqrt(2) r as r -> oo (design notes section 4).
+    assert sp.limit(S.boundary_unit_amplitude() / S.s, S.s, sp.oo) == 2
