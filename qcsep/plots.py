@@ -1943,7 +1943,9 @@ class RealCarFigure(LiveFigure):
         a["speed_separation"].set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi, s in zip(edges[:-1], edges[1:], sep) if s])
         a["speed_marker"].set_xdata([params["speed"], params["speed"]])
         a["speed_points"].set_data(shown, np.ones_like(shown))
-        _set_texts(a["speed_labels"], [(s, 1.0 + 0.04 * ax_v.get_ylim()[1], f"{s:.1f}") for s in shown])
+        # Alternately above and below the line, so labels of close speeds do not collide.
+        y_top = ax_v.get_ylim()[1]
+        _set_texts(a["speed_labels"], [(s, 1.0 + (0.04 if k % 2 == 0 else -0.11) * y_top, f"{s:.1f}") for k, s in enumerate(shown)])
         r_car, _, separated = self._verdict(car, float(frequency_ratio(params["speed"], lam, scales)))
         ax_v.set_title(
             f"road λ = {lam:g} m, amplitude {params['amplitude']:g} mm (Y₀ = {car.y0:.3f}): at {params['speed']:g} km/h "
