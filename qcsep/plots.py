@@ -603,8 +603,11 @@ class FrequencyResponseFigure(LiveFigure):
     def _refresh_nonlinear(self, car: Suspension) -> None:
         from qcsep import nonlinear  # only when the switching simulation is installed
 
+        # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
+        if self.sweep is not None and getattr(self, "_sweep_car", None) == car:
+            return
         sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
-        self.sweep = sweep
+        self.sweep, self._sweep_car = sweep, car
         r, max_xt = np.asarray(sweep.r), np.minimum(np.asarray(sweep.max_xt), _DRAW_CEILING)
         self.artists["nonlinear"].set_data(r, max_xt)
         # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
