@@ -25,8 +25,12 @@ $(STAMP): pyproject.toml | $(PY)
 
 install: $(STAMP)
 
+# JupyterLab refuses to run as root without --allow-root (containers, CI machines).
+ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
+
 lab: $(STAMP)
-	$(VENV)/bin/jupyter lab --notebook-dir=notebooks --ServerApp.port=$(PORT) 00_index.ipynb
+	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=notebooks --ServerApp.port=$(PORT) \
+		--LabApp.default_url=/lab/tree/00_index.ipynb
 
 test: $(STAMP)
 	$(PY) -m pytest
