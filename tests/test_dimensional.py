@@ -15,22 +15,13 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from reference import eq5_printed
 from scipy.optimize import brentq
 
 import qcsep
 from qcsep import PRESETS, QuarterCar, Scales, Suspension, frequency_ratio, preset, road_speed_kmh, separation_speeds
 
 G = 9.81
-
-
-def eq5_printed(r, alpha, eps, xi):
-    """|Xt/Y0|^2 as printed in the paper, eq. (5), with its Z1 and Z2 (not qcsep's code)."""
-    r = np.asarray(r, dtype=float)
-    z1 = r**2 * (r**2 - alpha**2) + (alpha**2 - (1 + eps) * r**2)
-    z2 = 2 * r * xi * (alpha**2 - (1 + eps) * r**2)
-    top = 4 * xi**2 * r**2 * (eps + 1) ** 2 + (r**2 - 1) ** 2 + eps**2 - 2 * eps * (r**2 - 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return top / (z1**2 + z2**2) * r**4
 
 
 def by_hand(ms, mu, ks, kt, cs, g=G):

@@ -7,19 +7,10 @@ search), never from qcsep.linear, so a drawing bug cannot hide behind the code i
 import matplotlib.colors as mcolors
 import numpy as np
 import pytest
+from reference import eq5_printed
 from scipy.optimize import brentq
 
 from qcsep import Suspension, plots
-
-
-def eq5_printed(r, alpha, eps, xi):
-    """|Xt/Y0|^2 exactly as printed in the paper, eq. (5), with its Z1 and Z2."""
-    r = np.asarray(r, dtype=float)
-    z1 = r**2 * (r**2 - alpha**2) + (alpha**2 - (1 + eps) * r**2)
-    z2 = 2 * r * xi * (alpha**2 - (1 + eps) * r**2)
-    top = 4 * xi**2 * r**2 * (eps + 1) ** 2 + (r**2 - 1) ** 2 + eps**2 - 2 * eps * (r**2 - 1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return top / (z1**2 + z2**2) * r**4
 
 
 def brute_points(alpha, eps, xi, y0=1.0, r_max=60.0):
