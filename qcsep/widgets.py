@@ -856,3 +856,223 @@ def real_car_panel(preset: str | None = "sedan", *, amplitude: float = 20.0, wav
 
 
 __all__ += ["real_car_panel", "RealCarPanel", "CrossCheck", "preset_slider_values", "REAL_CAR_SLIDERS"]
+
+
+# --------------------------------------------------------------------------------------
+# The explorer dashboard (notebook 09, ``make app``): one car, three figures, one verdict
+
+#: Frequency-ratio range of the explorer's r slider: the time response needs r > 0.
+EXPLORER_R_RANGE = TIME_R_RANGE
+EXPLORER_SLIDERS = ("alpha", "eps", "xi", "y0", "r")
+
+
+def _fmt_r(x: float) -> str:
+    return "∞" if np.isinf(x) else f"{x:.5f}".rstrip("0").rstrip(".") if x == 0 else f"{x:.5f}"
+
+
+class ExplorerPanel(SliderPanel):
+    """The explorer dashboard: sliders alpha, eps, xi, Y0, r driving three figures and a verdict.
+
+    ``figures`` = [frequency response (linear and nonlinear, r marked), (r, alpha) separation map
+    (the car marked as P), time response at r]; one slider move updates all three. The verdict
+    (:meth:`verdict`, first line of :attr:`readout`) lists the separation intervals of the
+    linear criterion (eq. 5, :func:`qcsep.contact_intervals`) and says whether the wheel is in
+    flight at the chosen r in the switching model's steady state.
+
+    Attributes
+    ----------
+    frequency_response, separation_map, time_response : qcsep.plots.LiveFigure
+        The three figures (also ``figures[0..2]``).
+    status : ipywidgets.HTML
+        "computing ..." while an update runs (CSS class ``qcsep-status``).
+    """
+
+    def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
+        self.status = W.HTML(layout=W.Layout(min_height="1.6em", margin="0.2em 0 0 0.5em"))
+        self.status.add_class("qcsep-status")
+        if len(figures) != 3:
+            raise ValueError(f"an explorer has three figures (response, map, time response); got {len(figures)}")
+        super().__init__(figures, EXPLORER_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
+        self.readout.layout = W.Layout(margin="0 0 0.4em 0.3em")
+        self.errors.layout = W.Layout(max_width="100em")
+        title = W.HTML("<b style='font-size:1.1em'>The car</b><br><span style='font-size:0.9em'>"
+                       "r = ω/ω<sub>s</sub> (angular); displacements in static tire deflections δ</span>")
+        controls = W.VBox([title, *self.sliders.values(), self.status],
+                          layout=W.Layout(flex="0 0 auto", width="27.5em", margin="0 1em 0 0"))
+        controls.add_class("qcsep-controls")
+        # Figures side by side while they fit, each on its own row on a narrow screen.
+        figures_box = W.HBox(self._views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start",
+                                                          grid_gap="0.5em", min_width="0"))
+        body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
+        self.widget.children = (self.readout, self.errors, body)
+        self.widget.layout = W.Layout(width="100%")
+
+    def refresh(self) -> None:
+        status = getattr(self, "status", None)
+        if status is not None:
+            status.value = "<i>computing the switching model ...</i>"
+        try:
+            super().refresh()
+        finally:
+            if status is not None:
+                status.value = ""
+
+    def set(self, **values: float) -> None:
+        """As :meth:`SliderPanel.set`; a rejected value is also shown in :attr:`errors`."""
+        try:
+            super().set(**values)
+        except ValueError as exc:
+            if exc is not self.last_error:  # rejected before any redraw: refresh() did not show it
+                self.last_error = exc
+                self.errors.outputs = ()
+                self.errors.append_stderr(f"Slider value rejected: {exc}\n")
+            raise
+
+    @property
+    def frequency_response(self) -> plots.FrequencyResponseFigure:
+        return self.figures[0]
+
+    @property
+    def separation_map(self) -> plots.SeparationBoundaryFigure:
+        return self.figures[1]
+
+    @property
+    def time_response(self) -> plots.TimeResponseFigure:
+        return self.figures[2]
+
+    # --- the answer
+
+    def suspension(self) -> Suspension:
+        """The car of the sliders."""
+        return self.frequency_response.suspension()
+
+    def separation_points(self) -> np.ndarray:
+        """Every r > 0 where y0 |Xt/Y0| = 1 (eq. 5), not only those on the plotted axis."""
+        return linear.separation_points(self.suspension())
+
+    def separation_intervals(self) -> list[tuple[float, float]]:
+        """The r-intervals where the linear wheel would pull on the road (eq. 5); ``inf`` for open ends.
+
+        From :func:`qcsep.contact_intervals` up to beyond the last separation point, past
+        which the state cannot change.
+        """
+        car = self.suspension()
+        points = self.separation_points()
+        r_end = max(float(EXPLORER_R_RANGE[1]), 2.0 * float(points[-1]) + 1.0 if points.size else 0.0)
+        intervals = linear.contact_intervals(car, r_end)
+        out = [(iv.r_start, iv.r_end) for iv in intervals if iv.separated]
+        if out and intervals[-1].separated:
+            out[-1] = (out[-1][0], np.inf)
+        return out
+
+    def in_flight(self) -> bool:
+        """Whether the wheel leaves the road at the chosen r in the switching model's steady state."""
+        return self.time_response.history.steady.flight_fraction > 0
+
+    def verdict(self) -> str:
+        """One line: where the car separates, and whether the wheel flies at the chosen r.
+
+        ``"separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time"``,
+        ``"in contact for every r; at r = 6.00 the wheel stays on the road"``.
+        """
+        intervals = self.separation_intervals()
+        if intervals:
+            text = "separates for r in " + " and ".join(f"[{_fmt_r(a)}, {_fmt_r(b)}{')' if np.isinf(b) else ']'}" for a, b in intervals)
+        else:
+            text = "in contact for every r"
+        r = self.chosen_r()
+        steady = self.time_response.history.steady
+        if self.in_flight():
+            text += f"; at r = {r:.2f} the wheel is in flight {100 * steady.flight_fraction:.2f} % of the time"
+        else:
+            text += f"; at r = {r:.2f} the wheel stays on the road"
+        if not steady.converged:
+            text += " (no periodic steady state found)"
+        return text
+
+    def chosen_r(self) -> float:
+        """The frequency ratio the figures show (the r slider's value at the last update)."""
+        return float(self.time_response.params["r"])
+
+    def details(self) -> list[str]:
+        """The numbers behind the verdict: separation points, |Xt| at r (eq. 5), the switching model at r."""
+        car, r = self.suspension(), self.chosen_r()
+        points = self.separation_points()
+        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        linear_state = "> 1: the linear wheel would pull on the road" if xt > 1 else "≤ 1: the tire presses on the road"
+        return [
+            "separation points S: r = " + (", ".join(f"{p:.5f}" for p in points) if points.size else "none"),
+            f"at r = {r:.2f}: |Xt| = {xt:.4f} (linear, eq. 5) {linear_state}",
+            "switching model, " + self.time_response.summary(),
+        ]
+
+    def _readout_html(self, values: dict[str, float]) -> str:
+        verdict = html.escape(self.verdict())
+        verdict = verdict[0].upper() + verdict[1:]
+        colour = "#B35C00" if self.separation_intervals() else "#005A8C"
+        params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
+        details = "<br>".join(html.escape(line) for line in self.details())
+        return (f"<div class='qcsep-verdict' style='font-size:1.35em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
+                f"<div style='font-size:0.95em;line-height:1.35'>{params}<br>{details}</div>")
+
+
+def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, r_max: float = 10.0,
+                   response_figsize=(6.3, 4.3), map_figsize=(6.3, 4.3), time_figsize=(12.7, 4.9),
+                   continuous_update: bool = False) -> ExplorerPanel:
+    """Notebook 09 and ``make app``: the whole story of one car on one screen.
+
+    Sliders alpha, eps, xi, Y0 and r (CSS classes ``qcsep-slider-alpha``, ``-eps``, ``-xi``,
+    ``-y0``, ``-r``) in a left column drive three figures: the frequency response (eq. 5
+    dotted, the switching model's max Xt solid, the chosen r marked), the (r, alpha)
+    separation map with the car as the design point P(r, alpha), and the time response of
+    the switching model at r. The verdict heads the readout (``qcsep-readout``)::
+
+        Separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time
+        α = 6.00 · ε = 4.0 · ξ = 0.40 · Y₀ = 1.00 · r = 6.00
+        separation points S: r = 4.39574
+        at r = 6.00: |Xt| = 2.0351 (linear, eq. 5) > 1: the linear wheel would pull on the road
+        switching model, r = 6.000: flight fraction 0.3845, lift-off at τ = ...
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car (6, 4, 0.4), Y0 = 1.
+    r : float, default 6
+        Initial frequency ratio, in :data:`EXPLORER_R_RANGE`.
+    periods : float, default 4
+        Window of the time response, in forcing periods.
+    r_max : float, default 10
+        Right end of the r axes of the frequency response and the map.
+    response_figsize, map_figsize, time_figsize : (float, float)
+        Inches (100 px each): the first two side by side and the time response below them
+        fill a 1920 px projector next to the sliders; on a narrower screen they wrap.
+    continuous_update : bool, default False
+        Each step re-runs the nonlinear sweep (0.2 s, seconds at low damping): on release.
+
+    Returns
+    -------
+    ExplorerPanel
+
+    Examples
+    --------
+    >>> panel = explorer_panel()
+    >>> list(panel.sliders)
+    ['alpha', 'eps', 'xi', 'y0', 'r']
+    >>> panel.verdict()
+    'separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time'
+    >>> panel.set(r=3.0)
+    >>> panel.verdict()
+    'separates for r in [4.39574, ∞); at r = 3.00 the wheel stays on the road'
+    """
+    car = Suspension(**plots.FIG2) if suspension is None else suspension
+    _check_in_range("r", r, *EXPLORER_R_RANGE)
+    figures = [
+        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
+        plots.separation_boundary_figure(car.eps, car.xi, car.y0, r, car.alpha, r_max=r_max, alpha_max=SLIDER_SPECS["alpha"].high,
+                                         paper_note=False, figure=new_figure(map_figsize), figsize=map_figsize),
+        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
+    ]
+    return ExplorerPanel(figures, continuous_update=continuous_update)
+
+
+__all__ += ["explorer_panel", "ExplorerPanel", "EXPLORER_R_RANGE", "EXPLORER_SLIDERS"]
