@@ -152,6 +152,33 @@ def _stop(process: subprocess.Popen, grace: float = 10.0) -> None:
         process.wait(grace)
 
 
+def _die_with_parent() -> None:  # runs in the child between fork and exec
+    """Ask Linux to SIGTERM the server when the process that started it dies, even by SIGKILL."""
+    with contextlib.suppress(Exception):
+        import ctypes
+
+        PR_SET_PDEATHSIG = 1
+        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """While a server runs, SIGTERM (``timeout``, CI cancelling) acts like Ctrl-C: pytest then runs its
+    teardown and stops the server, instead of dying at once and leaving it behind."""
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    try:
+        previous = signal.signal(signal.SIGTERM, interrupt)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 @contextlib.contextmanager
 def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: float = 90.0) -> Iterator[Server]:
     """Start JupyterLab (``kind="lab"``) or Voila (``kind="voila"``) serving ``root``; stop it on exit.
@@ -188,8 +215,12 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
             raise ValueError(f"kind must be 'lab' or 'voila', got {kind!r}")
         log = workdir / f"{kind}.log"
         log_file = stack.enter_context(open(log, "wb"))
+        stack.enter_context(_sigterm_as_interrupt())
+        # Own process group (so _stop reaches the server's children); dies with us even if we are SIGKILLed
+        # (its kernels follow: ipykernel exits when its parent goes).
         process = subprocess.Popen(cmd, cwd=root, env=env, stdout=log_file, stderr=subprocess.STDOUT,
-                                   stdin=subprocess.DEVNULL, start_new_session=True)
+                                   stdin=subprocess.DEVNULL, start_new_session=True,
+                                   preexec_fn=_die_with_parent if sys.platform == "linux" else None)
         stack.callback(_stop, process)
         _wait_until_answering(ready, process, log, timeout)
         yield Server(kind, f"http://127.0.0.1:{port}", root, log, process)
