@@ -893,18 +893,23 @@ class ExplorerPanel(SliderPanel):
         if len(figures) != 3:
             raise ValueError(f"an explorer has three figures (response, map, time response); got {len(figures)}")
         super().__init__(figures, EXPLORER_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
-        self.readout.layout = W.Layout(margin="0 0 0.4em 0.3em")
-        self.errors.layout = W.Layout(max_width="100em")
-        title = W.HTML("<b style='font-size:1.1em'>The car</b><br><span style='font-size:0.9em'>"
-                       "r = ω/ω<sub>s</sub> (angular); displacements in static tire deflections δ</span>")
-        controls = W.VBox([title, *self.sliders.values(), self.status],
-                          layout=W.Layout(flex="0 0 auto", width="27.5em", margin="0 1em 0 0"))
+        # Projector layout: the car (sliders) and the answer (verdict) in a left column, the figures to its
+        # right, side by side while they fit and wrapping on a narrower screen; errors across the top.
+        for slider in self.sliders.values():
+            slider.layout = W.Layout(width="100%")
+            slider.style.description_width = "7.5em"
+        self.readout.layout = W.Layout(margin="0.8em 0 0 0.2em")
+        self.errors.layout = W.Layout(width="100%")
+        title = W.HTML("<b style='font-size:1.15em'>The car and the road</b><br><span style='font-size:0.9em'>"
+                       "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>")
+        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout],
+                          layout=W.Layout(flex="0 0 auto", width="25em", margin="0 1em 0 0"))
         controls.add_class("qcsep-controls")
-        # Figures side by side while they fit, each on its own row on a narrow screen.
-        figures_box = W.HBox(self._views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start",
-                                                          grid_gap="0.5em", min_width="0"))
+        figures_box = W.HBox(self._views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start", min_width="0"))
+        for view in self._views:
+            view.layout.flex = "0 0 auto"  # a figure keeps its size: no stretching to fill a row
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
-        self.widget.children = (self.readout, self.errors, body)
+        self.widget.children = (self.errors, body)
         self.widget.layout = W.Layout(width="100%")
 
     def refresh(self) -> None:
@@ -1009,15 +1014,14 @@ class ExplorerPanel(SliderPanel):
     def _readout_html(self, values: dict[str, float]) -> str:
         verdict = html.escape(self.verdict())
         verdict = verdict[0].upper() + verdict[1:]
-        colour = "#B35C00" if self.separation_intervals() else "#005A8C"
-        params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
-        details = "<br>".join(html.escape(line) for line in self.details())
-        return (f"<div class='qcsep-verdict' style='font-size:1.35em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
-                f"<div style='font-size:0.95em;line-height:1.35'>{params}<br>{details}</div>")
+        colour = "#A64B00" if self.separation_intervals() else "#005A8C"  # dark Okabe-Ito orange / blue
+        details = "".join(f"<li>{html.escape(line)}</li>" for line in self.details())
+        return (f"<div class='qcsep-verdict' style='font-size:1.3em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
+                f"<ul style='font-size:0.92em;line-height:1.35;margin:0.4em 0 0 0;padding-left:1.1em'>{details}</ul>")
 
 
 def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, r_max: float = 10.0,
-                   response_figsize=(6.3, 4.3), map_figsize=(6.3, 4.3), time_figsize=(12.7, 4.9),
+                   response_figsize=(7.0, 4.1), map_figsize=(7.0, 4.1), time_figsize=(14.0, 4.5),
                    continuous_update: bool = False) -> ExplorerPanel:
     """Notebook 09 and ``make app``: the whole story of one car on one screen.
 
@@ -1025,13 +1029,13 @@ def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, peri
     ``-y0``, ``-r``) in a left column drive three figures: the frequency response (eq. 5
     dotted, the switching model's max Xt solid, the chosen r marked), the (r, alpha)
     separation map with the car as the design point P(r, alpha), and the time response of
-    the switching model at r. The verdict heads the readout (``qcsep-readout``)::
+    the switching model at r. The readout (``qcsep-readout``, under the sliders) is the
+    verdict and the numbers behind it, one line each (separation ratios to 5 decimals)::
 
         Separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time
-        α = 6.00 · ε = 4.0 · ξ = 0.40 · Y₀ = 1.00 · r = 6.00
         separation points S: r = 4.39574
-        at r = 6.00: |Xt| = 2.0351 (linear, eq. 5) > 1: the linear wheel would pull on the road
-        switching model, r = 6.000: flight fraction 0.3845, lift-off at τ = ...
+        at r = 6.00: |Xt| = 1.9990 (linear, eq. 5) > 1: the linear wheel would pull on the road
+        switching model, r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, ...; steady orbit of period 1 T
 
     Parameters
     ----------
@@ -1044,8 +1048,8 @@ def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, peri
     r_max : float, default 10
         Right end of the r axes of the frequency response and the map.
     response_figsize, map_figsize, time_figsize : (float, float)
-        Inches (100 px each): the first two side by side and the time response below them
-        fill a 1920 px projector next to the sliders; on a narrower screen they wrap.
+        Inches (100 px each): next to the sliders, the first two side by side and the time
+        response below them fill a 1920 x 1080 projector; on a narrower screen they wrap.
     continuous_update : bool, default False
         Each step re-runs the nonlinear sweep (0.2 s, seconds at low damping): on release.
 
@@ -1072,6 +1076,9 @@ def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, peri
                                          paper_note=False, figure=new_figure(map_figsize), figsize=map_figsize),
         plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
     ]
+    # The full tire-force label is taller than the force axes of a short figure and runs into the
+    # displacement label; the formula stays in the legend.
+    figures[2].ax_force.set_ylabel("tire force\n(static load α²)", fontsize=9)
     return ExplorerPanel(figures, continuous_update=continuous_update)
 
 
