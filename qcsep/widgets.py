@@ -987,7 +987,10 @@ class ExplorerPanel(SliderPanel):
             text = "in contact for every r"
         r = self.chosen_r()
         steady = self.time_response.history.steady
-        if self.in_flight():
+        if self.in_flight() and steady.flight_fraction < 5e-5:
+            # On a separation point the orbit only touches Xt = 1 (grazing): say so rather than "0.00 %".
+            text += f"; at r = {r:.2f} the wheel just grazes the road (in flight < 0.01 % of the time)"
+        elif self.in_flight():
             text += f"; at r = {r:.2f} the wheel is in flight {100 * steady.flight_fraction:.2f} % of the time"
         else:
             text += f"; at r = {r:.2f} the wheel stays on the road"

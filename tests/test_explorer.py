@@ -170,3 +170,13 @@ def test_callback_errors_are_shown_not_swallowed(default_panel, monkeypatch):
 def test_explorer_rejects_a_start_outside_the_sliders():
     with pytest.raises(ValueError, match="r = 0.0 is outside the slider range"):
         widgets.explorer_panel(r=0.0)
+
+
+def test_undamped_car_on_a_separation_point_is_reported_as_grazing(default_panel):
+    # xi = 0 is legal; at r = 1 the undamped car sits exactly on a separation point (eq. 5 gives |Xt| = 1).
+    panel = default_panel
+    panel.set(xi=0.0, r=1.0)
+    assert np.sqrt(eq5_printed(1.0, 6, 4, 0.0)) == pytest.approx(1.0, abs=1e-12)
+    head, _ = expected_verdict_head(6, 4, 0.0, 1.0)
+    assert panel.verdict() in (head + "; at r = 1.00 the wheel just grazes the road (in flight < 0.01 % of the time)",
+                               head + "; at r = 1.00 the wheel stays on the road")
