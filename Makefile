@@ -45,7 +45,7 @@ figures: $(STAMP)
 	$(PY) -m qcsep figures --out figures
 
 app: $(STAMP)
-	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
+	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT) --TagRemovePreprocessor.remove_cell_tags=qcsep-check
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis figures test-artifacts
