@@ -402,7 +402,7 @@ def update(change=None):
     car = qcsep.Suspension(alpha=alpha.value, eps=4, xi=0.4)
     line.set_ydata(qcsep.relative_amplitude(r, car))
     fig.canvas.draw_idle()
-    readout.value = "separation at r = " + ", ".join(f"{x:.3f}" for x in qcsep.separation_points(car))
+    readout.value = "separation points S: r = " + ", ".join(f"{x:.3f}" for x in qcsep.separation_points(car))
 
 alpha.observe(update, "value")
 update()
