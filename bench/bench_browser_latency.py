@@ -11,7 +11,7 @@ computation. The ratio notebook / baseline says how much qcsep adds.
 
 Goal (issue 5): median under 150 ms for linear figures, under 400 ms with the nonlinear curve.
 
-    .venv/bin/python bench/bench_browser_latency.py [--notebook NAME ...] [--moves 20] [--check]
+    .venv/bin/python bench/bench_browser_latency.py [--notebook NAME ...] [--moves 20] [--servers lab,voila] [--check]
 """
 
 from __future__ import annotations
@@ -44,6 +44,8 @@ shift.observe(update, "value")
 display(shift)""",
 ]
 LINEAR_GOAL_MS, NONLINEAR_GOAL_MS = 150.0, 400.0
+# Notebooks whose figures include the switching model's (nonlinear) curve: judged against 400 ms.
+NONLINEAR_NOTEBOOKS = ["02_frequency_response.ipynb", "07_time_response.ipynb", "09_explorer.ipynb"]
 
 
 def measure(page, slider: str, moves: int) -> list[float]:
@@ -71,8 +73,9 @@ def main() -> int:
     parser.add_argument("--notebook", action="append", help="notebook in notebooks/ (repeatable)")
     parser.add_argument("--moves", type=int, default=20)
     parser.add_argument("--servers", default="lab,voila")
-    parser.add_argument("--nonlinear", action="append", default=[],
-                        help="notebook whose figure includes the nonlinear curve (goal 400 ms, not 150 ms)")
+    parser.add_argument("--nonlinear", action="append", default=list(NONLINEAR_NOTEBOOKS),
+                        help="notebook whose figure includes the nonlinear curve (goal 400 ms, not 150 ms); "
+                             f"default {', '.join(NONLINEAR_NOTEBOOKS)}")
     parser.add_argument("--check", action="store_true", help="exit 1 when a median misses its goal")
     args = parser.parse_args()
 
@@ -95,6 +98,8 @@ def main() -> int:
         browser = lab.launch_chromium(playwright, executable)
         print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, "
               f"Chromium {browser.version}, median / p90 in ms")
+        with_sliders: set[str] = set()
+        first_server_done = False
         for kind in args.servers.split(","):
             with lab.jupyter_server(kind, root, tmp / f"jupyter-{kind}") as server:
                 context = browser.new_context(viewport={"width": 1400, "height": 1000})
@@ -104,13 +109,23 @@ def main() -> int:
                 print(f"  {kind:5s} {'baseline (precomputed line)':40s} {base_median:6.0f} / {base_p90:4.0f}")
                 context.close()
                 for name in candidates:
+                    if first_server_done and name not in with_sliders:
+                        continue  # no slider in the first server: no need to open it again
                     context = browser.new_context(viewport={"width": 1400, "height": 1000})
                     page = context.new_page()
                     open_page(page, server, name)
-                    sliders = [s for s in lab.slider_names_on_page(page) if s != "baseline"]
-                    if not sliders:
+                    # Voila renders widgets a moment after it finished executing: wait for them (longer for a
+                    # notebook that showed sliders in the first server, where their absence is an error).
+                    try:
+                        lab.poll(lambda: lab.slider_names(page), 30 if name in with_sliders else 5,
+                                 f"the sliders of {name} in {kind}", 0.2)
+                    except AssertionError:
+                        if name in with_sliders:
+                            raise
                         context.close()
                         continue
+                    sliders = [s for s in lab.slider_names(page) if s != "baseline"]
+                    with_sliders.add(name)
                     slider = sliders[0]
                     median, p90 = summary(measure(page, slider, args.moves))
                     goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
@@ -123,6 +138,7 @@ def main() -> int:
                     context.close()
                     if kind == "lab":
                         lab.shutdown_sessions(server)
+            first_server_done = True
         browser.close()
     return 1 if (missed and args.check) else 0
 

@@ -540,7 +540,11 @@ def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, 
 
 
 def open_in_voila(page, server: Server, name: str, timeout: float = RUN_TIMEOUT_S) -> None:
-    """Load ``name`` as a Voila app and wait until Voila finished executing it (its spinner is gone)."""
+    """Load ``name`` as a Voila app and wait until Voila finished executing it (its spinner is gone).
+
+    Widgets may appear a moment later: poll for what the test needs (:func:`assert_figures_rendered`,
+    :func:`poll` on :func:`slider_names`).
+    """
     page.goto(f"{server.url}/voila/render/{name}", wait_until="domcontentloaded")
     # Voila 0.5 shows "Running ..." in #loading while it executes cells and removes it when done.
     poll(lambda: page.evaluate("() => document.readyState === 'complete' && !document.getElementById('loading')"),

@@ -313,6 +313,7 @@ def test_harness_drives_voila(voila_server, page):
     """The Voila fixture serves a slider notebook as an app the same helpers can drive (for the explorer)."""
     name = lab.write_notebook(voila_server.root / "_harness_voila.ipynb", *lab.DEMO_SLIDER_NOTEBOOK)
     lab.open_in_voila(page, voila_server, name)
+    lab.poll(lambda: lab.slider_names(page) == ["alpha"], 30, "the slider to render in Voila")
     assert lab.assert_figures_rendered(page) == 1
     assert page.locator(".jp-InputArea").count() == 0  # Voila shows outputs, never code
     lab.assert_no_errors(page)
