@@ -62,7 +62,7 @@ def check_array(name: str, value: object) -> np.ndarray:
     # One pass for the common, valid case; the details only when it fails.
     bad = ~np.isfinite(arr) | (arr < lower) if inclusive else ~(arr > lower) | ~np.isfinite(arr)
     if bad.any():
-        first = arr[bad].flat[0]
+        first = float(arr[bad].flat[0])  # a plain float in the message, not np.float64(...)
         count = int(np.count_nonzero(bad))
         raise ValueError(f"{_rule_text(name)}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
     return arr
