@@ -20,6 +20,7 @@ from qcsep.linear import (
     separation_boundary,
     separation_points,
     separation_points_many,
+    steady_state_amplitudes,
 )
 from qcsep.nonlinear import (
     PoincareSamples,
@@ -54,6 +55,7 @@ __all__ = [
     "contact_intervals",
     "critical_damping",
     "damping_invariant_points",
+    "steady_state_amplitudes",
     "ContactInterval",
     "QuarterCar",
     "Scales",

@@ -26,6 +26,7 @@ __all__ = [
     "contact_intervals",
     "critical_damping",
     "damping_invariant_points",
+    "steady_state_amplitudes",
     "ContactInterval",
 ]
 
@@ -331,6 +332,47 @@ def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
     roots = np.roots(coeffs)
     keep = (np.abs(roots.imag) <= _REAL_ROOT_TOL * np.abs(roots)) & (roots.real > 0)
     return np.sqrt(np.sort(roots.real[keep]))
+
+
+def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, complex]:
+    """Complex amplitudes of the in-contact steady state under the road Y = y0 exp(i r tau).
+
+    Solves eqs. (1)-(2) for Xs = Zs exp(i r tau), Xu = Zu exp(i r tau); the real motion under
+    Y = y0 cos(r tau) is Xs = Re(Zs exp(i r tau)), likewise Xu, and Xt = Re((Zu - y0) exp(i r tau)).
+
+    Parameters
+    ----------
+    r : float
+        Frequency ratio, >= 0.
+    suspension : Suspension
+
+    Returns
+    -------
+    zs, zu : complex
+        Amplitudes of the sprung and unsprung displacement (static tire deflections).
+
+    Raises
+    ------
+    ValueError
+        At an undamped resonance (xi = 0), where the linear car has no steady state.
+
+    Examples
+    --------
+    >>> car = Suspension(alpha=6, eps=4, xi=0.4)
+    >>> zs, zu = steady_state_amplitudes(4.39574, car)
+    >>> round(abs(zu - car.y0), 5)  # |Xt| reaches 1 at the separation point of Fig. 2
+    1.0
+    """
+    r = check_scalar("r", r)
+    a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
+    d = 1.0 + 2j * xi * r
+    mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
+    if abs(np.linalg.det(mat)) <= 1e-14 * np.abs(mat).max() ** 2:
+        raise ValueError(
+            f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear steady state"
+        )
+    zs, zu = np.linalg.solve(mat, np.array([0.0, a2 * y0]))
+    return complex(zs), complex(zu)
 
 
 class ContactInterval(NamedTuple):

@@ -39,7 +39,7 @@ import numpy as np
 import scipy.linalg
 
 from qcsep._validate import check_array, check_scalar
-from qcsep.linear import relative_amplitude
+from qcsep.linear import relative_amplitude, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -584,15 +584,10 @@ def _flight_time(events, t_start: float, t_end: float, start_in_flight: bool) ->
 
 def _linear_steady_start(susp: Suspension, r: float) -> np.ndarray:
     """(Xs, Xu, Xs', Xu') of the in-contact linear steady state at tau = 0 (complex amplitudes)."""
-    a2, eps, xi, y0 = susp.alpha**2, susp.eps, susp.xi, susp.y0
-    d = 1.0 + 2j * xi * r
-    mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
-    if abs(np.linalg.det(mat)) <= 1e-14 * np.abs(mat).max() ** 2:
-        raise ValueError(
-            f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear "
-            "steady state; use initial='rest' or a state array"
-        )
-    zs, zu = np.linalg.solve(mat, np.array([0.0, a2 * y0]))
+    try:
+        zs, zu = steady_state_amplitudes(r, susp)
+    except ValueError as exc:
+        raise ValueError(f"{exc}; use initial='rest' or a state array") from None
     return np.array([zs.real, zu.real, -r * zs.imag, -r * zu.imag])
 
 

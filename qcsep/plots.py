@@ -2416,11 +2416,8 @@ def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6[
 
 
 def _linear_xt(car: Suspension, r: float, t: np.ndarray) -> np.ndarray:
-    """Xt(t) of the in-contact linear steady state under Y = y0 cos(r t) (complex 2x2 solve of eqs. 1-2)."""
-    a2, eps, xi = car.alpha**2, car.eps, car.xi
-    d = 1.0 + 2j * xi * r
-    mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
-    _, zu = np.linalg.solve(mat, np.array([0.0, a2 * car.y0]))
+    """Xt(t) of the in-contact linear steady state under Y = y0 cos(r t)."""
+    _, zu = linear.steady_state_amplitudes(r, car)
     return np.real((zu - car.y0) * np.exp(1j * r * t))
 
 

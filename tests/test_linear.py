@@ -63,6 +63,25 @@ def test_undamped_resonance_is_exactly_inf_without_warning():
         assert bool(qcsep.is_separated(0.5, 1.0, 2.25, 0.0))
 
 
+@settings(max_examples=100, deadline=None)
+@given(r=st.floats(0.01, 50.0), **table1, y0=st.floats(0.2, 3.0))
+def test_steady_state_amplitudes_satisfy_eqs_1_2_and_eq5(r, alpha, eps, xi, y0):
+    zs, zu = qcsep.steady_state_amplitudes(r, Suspension(alpha, eps, xi, y0))
+    d = 1 + 2j * xi * r
+    # eq. (1) and eq. (2) with X = Z exp(i r tau), Y = y0 exp(i r tau), residuals relative to the terms
+    res1 = (d - r**2) * zs - d * zu
+    res2 = (eps * d + alpha**2 - r**2) * zu - eps * d * zs - alpha**2 * y0
+    scale = (abs(d) + r**2 + eps * abs(d) + alpha**2) * (abs(zs) + abs(zu) + y0)
+    assert abs(res1) <= 1e-12 * scale and abs(res2) <= 1e-12 * scale
+    assert abs(zu - y0) ** 2 / y0**2 == pytest.approx(eq5_printed(r, alpha, eps, xi), rel=1e-8)
+
+
+def test_steady_state_amplitudes_reject_an_undamped_resonance():
+    # xi = 0, alpha = 1, eps = 2.25: the in-contact car resonates at r = 0.5 (see above)
+    with pytest.raises(ValueError, match="undamped resonance"):
+        qcsep.steady_state_amplitudes(0.5, Suspension(1.0, 2.25, 0.0))
+
+
 # --- separation points ----------------------------------------------------------------
 
 
