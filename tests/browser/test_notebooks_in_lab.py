@@ -11,6 +11,7 @@ For each ``notebooks/*.ipynb``: open it, run all cells, wait for the idle kernel
 - for each ``qcsep-slider-<name>`` slider: two arrow-key presses on its handle change the slider's printed
   value, change a figure, change the readout, and the readout still agrees with eq. (5).
 
+``test_explorer_app_in_voila`` does the same for the explorer dashboard served as a Voila app (``make app``).
 The last tests check the harness itself on throw-away notebooks written at test time into the server's
 temporary copy (never into the repo, where nbval would collect them): a harness that cannot fail is useless.
 """
@@ -321,3 +322,19 @@ def test_harness_drives_voila(voila_server, page):
     check_readout(page, fixed, "after loading")
     check_slider(page, "alpha", fixed, presses=2)
     assert lab.slider_value(page, "alpha") == pytest.approx(6.2)
+
+
+# --------------------------------------------------------------------------------------------- app
+
+
+def test_explorer_app_in_voila(voila_server, page):
+    """What `make app` serves: the explorer dashboard as a Voila app, driven by the keyboard."""
+    lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
+    expected = ["alpha", "eps", "r", "xi", "y0"]
+    lab.poll(lambda: sorted(lab.slider_names(page)) == expected, 60, "the explorer's five sliders in Voila")
+    assert lab.assert_figures_rendered(page) == 3  # frequency response, separation map, time response
+    assert page.locator(".cm-editor, .jp-CodeMirrorEditor").count() == 0  # an app: outputs only, no code
+    lab.assert_no_errors(page)
+    check_readout(page, {}, "after loading the app")
+    for slider in ("r", "alpha"):
+        check_slider(page, slider, {})
