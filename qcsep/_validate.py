@@ -105,3 +105,14 @@ def check_quantity_array(
         first = float(arr[bad].flat[0])  # a plain float: its repr is "-1.0", not "np.float64(-1.0)"
         raise ValueError(f"{rule}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
     return arr
+
+
+def check_integer(name: str, value: object, lower: int) -> int:
+    """Return ``value`` as an int >= ``lower``, or raise ``ValueError`` naming ``name``.
+
+    Booleans and floats are rejected (``periods=2.5`` is a mistake, not a request to round).
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lower:
+        raise ValueError(f"{name} must be an integer >= {lower}; got {value!r}")
+    return int(value)
+

@@ -38,7 +38,7 @@ from typing import Literal, NamedTuple, Sequence
 import numpy as np
 import scipy.linalg
 
-from qcsep._validate import check_array, check_scalar
+from qcsep._validate import check_array, check_integer, check_scalar
 from qcsep.linear import relative_amplitude, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
@@ -604,12 +604,6 @@ def _initial_state(susp: Suspension, r: float, initial) -> np.ndarray:
     return z.astype(float)
 
 
-def _check_int(name: str, value, lower: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lower:
-        raise ValueError(f"{name} must be an integer >= {lower}; got {value!r}")
-    return int(value)
-
-
 def _check_suspension(suspension) -> Suspension:
     if not isinstance(suspension, Suspension):
         raise ValueError(f"suspension must be a qcsep.Suspension; got {type(suspension).__name__}")
@@ -667,7 +661,7 @@ def simulate(
     if r == 0:
         raise ValueError("r must be a finite real number > 0 for a time response; got 0.0")
     periods = check_scalar("periods", periods)
-    spp = _check_int("samples_per_period", samples_per_period, 1)
+    spp = check_integer("samples_per_period", samples_per_period, 1)
     z0 = _initial_state(susp, r, initial)
     if periods > MAX_PERIODS:
         raise ValueError(f"periods must be <= MAX_PERIODS = {MAX_PERIODS}; got {periods:g}")
@@ -864,8 +858,8 @@ def steady_state(
     if r == 0:
         raise ValueError("r must be a finite real number > 0 for a nonlinear steady state; got 0.0")
     tol = check_scalar("tol", tol)
-    max_periods = _check_int("max_periods", max_periods, 1)
-    max_multiple = _check_int("max_multiple", max_multiple, 1)
+    max_periods = check_integer("max_periods", max_periods, 1)
+    max_multiple = check_integer("max_multiple", max_multiple, 1)
     if max_periods > MAX_PERIODS:
         raise ValueError(f"max_periods must be <= MAX_PERIODS = {MAX_PERIODS}; got {max_periods}")
     z0 = _initial_state(susp, r, initial)
@@ -938,8 +932,8 @@ def frequency_sweep(
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
     tol = check_scalar("tol", tol)
-    max_periods = _check_int("max_periods", max_periods, 1)
-    max_multiple = _check_int("max_multiple", max_multiple, 1)
+    max_periods = check_integer("max_periods", max_periods, 1)
+    max_multiple = check_integer("max_multiple", max_multiple, 1)
     if max_periods > MAX_PERIODS:
         raise ValueError(f"max_periods must be <= MAX_PERIODS = {MAX_PERIODS}; got {max_periods}")
     names = ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period_multiple")
@@ -1027,8 +1021,8 @@ def poincare_samples(
     """
     susp = _check_suspension(suspension)
     r = _check_r_values(r_values)
-    transient = _check_int("transient", transient, 0)
-    samples = _check_int("samples", samples, 1)
+    transient = check_integer("transient", transient, 0)
+    samples = check_integer("samples", samples, 1)
     if r.size * samples > MAX_SAMPLES:
         raise ValueError(f"len(r_values) * samples = {r.size * samples} exceeds MAX_SAMPLES = {MAX_SAMPLES}")
     if r.size * (transient + samples) > MAX_PERIODS:

@@ -42,7 +42,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon, Rectangle
 
 from qcsep import linear
-from qcsep._validate import check_scalar
+from qcsep._validate import check_integer, check_scalar
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -1422,12 +1422,6 @@ def _check_r_positive(r) -> float:
     return r
 
 
-def _check_count(name: str, value, lower: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lower:
-        raise ValueError(f"{name} must be an integer >= {lower}; got {value!r}")
-    return int(value)
-
-
 def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
     """The time response that :func:`time_response_figure` and :func:`quarter_car_animation` draw.
 
@@ -1465,7 +1459,7 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
     r = _check_r_positive(r)
     periods = check_scalar("periods", periods)
     initial = _check_initial(initial)
-    spp = _check_count("samples_per_period", samples_per_period, 8)
+    spp = check_integer("samples_per_period", samples_per_period, 8)
     start, note = initial, ""
     try:
         steady = nonlinear.steady_state(suspension, r, initial="rest" if initial == "rest" else "steady")
@@ -1518,7 +1512,7 @@ class TimeResponseFigure(LiveFigure):
                  samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), title: bool | str = True):
         self.periods = check_scalar("periods", periods)
         self.initial = _check_initial(initial)
-        self.samples_per_period = _check_count("samples_per_period", samples_per_period, 8)
+        self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
         self.history: TimeHistory | None = None
         params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
         super().__init__(_new_figure(figure, figsize), params)
@@ -1716,7 +1710,7 @@ class QuarterCarAnimation(LiveFigure):
                  scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)):
         self.periods = check_scalar("periods", periods)
         self.initial = _check_initial(initial)
-        self.frames_per_period = _check_count("frames_per_period", frames_per_period, 2)
+        self.frames_per_period = check_integer("frames_per_period", frames_per_period, 2)
         self._fixed_scale = None if scale is None else check_scalar("y0", scale)  # > 0, like y0
         self.n_frames = int(round(self.periods * self.frames_per_period)) + 1
         self.history: TimeHistory | None = None
