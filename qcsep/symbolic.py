@@ -151,7 +151,7 @@ def eq5_printed() -> sp.Expr:
     >>> float(eq5_printed().subs({r: 0, alpha: 6, eps: 4, xi: 0.4}))
     0.0
     """
-    z1 = r**2 * (r**2 - alpha**2) + (alpha**2 - (1 + eps) * r**2)
+    z1 = eq5_printed_z1()
     z2 = 2 * r * xi * (alpha**2 - (1 + eps) * r**2)
     top = 4 * xi**2 * r**2 * (eps + 1) ** 2 + (r**2 - 1) ** 2 + eps**2 - 2 * eps * (r**2 - 1)
     return top / (z1**2 + z2**2) * r**4
@@ -287,27 +287,6 @@ def _lambdify_broadcast(args: tuple, exprs: list[sp.Expr]) -> Fn:
 
 
 @functools.cache
-def numeric_amplitude_squared_parts() -> tuple[Fn, Fn]:
-    """Numeric |N|^2(s, alpha, eps, xi) and |D|^2(s, alpha, eps, xi).
-
-    Returns
-    -------
-    numerator, denominator : callable
-        numpy functions; |Xt/Y0|^2 = numerator / denominator.
-
-    Examples
-    --------
-    >>> num, den = numeric_amplitude_squared_parts()
-    >>> float(num(0.0, 6.0, 4.0, 0.4))
-    0.0
-    """
-    num, den = amplitude_squared_parts()
-    # Horner form keeps the evaluation short (no s**4 power calls in the hot path).
-    args = (s, alpha, eps, xi)
-    return _lambdify(args, sp.horner(num, wrt=s)), _lambdify(args, sp.horner(den, wrt=s))
-
-
-@functools.cache
 def numeric_separation_coefficients(unit_amplitude: bool) -> Fn:
     """Numeric coefficients of the separation polynomial, highest power first.
 
@@ -349,22 +328,6 @@ def numeric_boundary_quadratic() -> Fn:
     """
     args = (s, eps, xi, Y0)
     return _lambdify_broadcast(args, list(boundary_quadratic()))
-
-
-@functools.cache
-def numeric_boundary_unit_amplitude() -> Fn:
-    """Numeric alpha_b^2(s, eps, xi) at Y0 = 1.
-
-    Returns
-    -------
-    callable
-
-    Examples
-    --------
-    >>> round(float(numeric_boundary_unit_amplitude()(4.0, 4.0, 0.0)), 6)  # r = 2: in contact
-    -2.666667
-    """
-    return _lambdify((s, eps, xi), boundary_unit_amplitude())
 
 
 @functools.cache
