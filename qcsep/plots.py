@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import importlib.util
 import io
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any, Callable, Iterable, NamedTuple, Sequence
 
 import matplotlib.colors as mcolors
 import numpy as np
@@ -42,7 +42,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon, Rectangle
 
 from qcsep import linear
-from qcsep._validate import check_integer, check_scalar
+from qcsep._validate import check_integer, check_quantity, check_scalar
+from qcsep.dimensional import QuarterCar, frequency_ratio, road_speed_kmh, separation_speeds
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -1878,11 +1879,6 @@ def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, 
 
 # --------------------------------------------------------------------------------------
 # A real car on a washboard road (notebook 10): the answer in km/h and the car on the map.
-
-from typing import NamedTuple  # noqa: E402  (this section was appended; keep its imports with it)
-
-from qcsep._validate import check_quantity  # noqa: E402
-from qcsep.dimensional import QuarterCar, frequency_ratio, road_speed_kmh, separation_speeds  # noqa: E402
 
 #: The real-car figure's parameters, their units and what they are.
 REAL_CAR_UNITS = {

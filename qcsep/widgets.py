@@ -33,7 +33,7 @@ import base64
 import html
 import traceback
 from dataclasses import dataclass
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import ipywidgets as W
 import matplotlib
@@ -41,7 +41,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from qcsep import plots
+from qcsep import dimensional, linear, nonlinear, plots
 from qcsep._validate import TABLE1_RANGES
 from qcsep.suspension import Suspension
 
@@ -642,10 +642,6 @@ def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0,
 
 # --------------------------------------------------------------------------------------
 # A real car (notebook 10): sliders in physical units and a preset dropdown
-
-from typing import NamedTuple  # noqa: E402  (this section was appended; keep its imports with it)
-
-from qcsep import dimensional, linear, nonlinear  # noqa: E402
 
 # Slider ranges cover every preset of qcsep.dimensional.PRESETS with room to explore.
 SLIDER_SPECS.update(
