@@ -1,14 +1,39 @@
-"""Input validation shared by every public function.
+"""Input validation shared by every public function: one family of checks.
 
-Bad input must fail early with a ``ValueError`` that names the parameter and the
-allowed range, instead of surfacing later as a numpy warning or a NaN.
+Bad input must fail early with an error that names the *caller's* parameter and the allowed
+range, instead of surfacing later as a numpy warning, an OverflowError or a NaN:
+
+* :func:`check_real` / :func:`check_real_array` for real numbers with bounds and an optional unit,
+* :func:`check_integer` for counts,
+* :func:`check_parameter` / :func:`check_parameter_array` for the model's own symbols
+  (alpha, eps, xi, y0, r), whose rules live in :data:`PARAMETERS`,
+* :func:`check_instance` for objects of the wrong type (a ``TypeError`` saying what was expected).
+
+>>> check_real("gap", 0.5, lower=0.0)
+0.5
+>>> check_real("dpi", 0.5, lower=10, upper=2000)
+Traceback (most recent call last):
+...
+ValueError: dpi must be a finite real number in [10, 2000]; got 0.5
 """
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
+
+__all__ = [
+    "TABLE1_RANGES",
+    "PARAMETERS",
+    "check_real",
+    "check_real_array",
+    "check_integer",
+    "check_parameter",
+    "check_parameter_array",
+    "check_instance",
+]
 
 # Typical ranges of Table 1 of the paper; used in messages and as slider ranges.
 TABLE1_RANGES = {
@@ -19,100 +44,205 @@ TABLE1_RANGES = {
     "y0": (1.0, 1.0),
 }
 
-# What each parameter must satisfy: (lower bound, lower bound allowed?).
-_RULES = {
-    "alpha": (0.0, False),
-    "eps": (0.0, False),
-    "xi": (0.0, True),
-    "y0": (0.0, False),
-    "r": (0.0, True),
-    "periods": (0.0, False),
-    "tol": (0.0, False),
+#: The rule of each model symbol: keyword arguments of :func:`check_real`.
+PARAMETERS: dict[str, dict] = {
+    "alpha": dict(lower=0.0, inclusive=False),
+    "eps": dict(lower=0.0, inclusive=False),
+    "xi": dict(lower=0.0, inclusive=True),
+    "y0": dict(lower=0.0, inclusive=False),
+    "r": dict(lower=0.0, inclusive=True),
 }
 
 
-def _rule_text(name: str) -> str:
-    lower, inclusive = _RULES[name]
-    op = ">=" if inclusive else ">"
-    return f"{name} must be a finite real number {op} {lower:g}"
+def _rule(name: str, lower: float, upper: float, inclusive: bool, unit: str | None) -> str:
+    if upper == math.inf:
+        bound = "" if lower == -math.inf else f" {'>=' if inclusive else '>'} {lower:g}"
+    elif lower == -math.inf:
+        bound = f" <= {upper:g}"
+    else:
+        bound = f" in {'[' if inclusive else '('}{lower:g}, {upper:g}]"
+    return f"{name} must be a finite real number{bound}" + (f" ({unit})" if unit else "")
 
 
-def check_scalar(name: str, value: object) -> float:
-    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{_rule_text(name)}; got {value!r} of type {type(value).__name__}")
-    x = float(value)
-    lower, inclusive = _RULES[name]
-    if not np.isfinite(x) or x < lower or (x == lower and not inclusive):
-        raise ValueError(f"{_rule_text(name)}; got {x!r}")
-    return x
-
-
-def check_array(name: str, value: object) -> np.ndarray:
-    """Return ``value`` as a float array, or raise ``ValueError`` naming ``name``.
-
-    Scalars become 0-d arrays. Complex, string, object and boolean input is rejected
-    rather than silently cast.
-    """
-    arr = np.asarray(value)
-    if arr.dtype.kind not in "iuf":
-        raise ValueError(f"{_rule_text(name)}; got an array of dtype {arr.dtype}")
-    arr = arr.astype(float, copy=False)
-    lower, inclusive = _RULES[name]
-    # One pass for the common, valid case; the details only when it fails.
-    bad = ~np.isfinite(arr) | (arr < lower) if inclusive else ~(arr > lower) | ~np.isfinite(arr)
-    if bad.any():
-        first = float(arr[bad].flat[0])  # a plain float in the message, not np.float64(...)
-        count = int(np.count_nonzero(bad))
-        raise ValueError(f"{_rule_text(name)}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
-    return arr
-
-
-def _quantity_rule(name: str, unit: str, lower: float, inclusive: bool, upper: float | None) -> str:
-    op = ">=" if inclusive else ">"
-    bound = f"{op} {lower:g}" if upper is None else f"in {'[' if inclusive else '('}{lower:g}, {upper:g}]"
-    return f"{name} must be a finite real number {bound} ({unit})"
-
-
-def check_quantity(
-    name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False, upper: float | None = None
+def check_real(
+    name: str,
+    value: object,
+    *,
+    lower: float = -math.inf,
+    upper: float = math.inf,
+    inclusive: bool = True,
+    unit: str | None = None,
 ) -> float:
-    """Return a dimensional scalar as a float, or raise ``ValueError`` naming it, its range and its unit.
+    """Return ``value`` as a float, or raise ``ValueError`` naming ``name``, its range and unit.
 
-    ``"ms must be a finite real number > 0 (kg); got -3.0"``; ``upper`` (inclusive) is optional.
+    Parameters
+    ----------
+    name : str
+        The caller's parameter name, as the user typed it.
+    value : object
+        A real number (int, float, numpy scalar); bool, complex, str and None are rejected.
+    lower, upper : float
+        Bounds; ``upper`` is inclusive, ``lower`` is inclusive when ``inclusive`` is True.
+    inclusive : bool, default True
+        Whether ``value == lower`` is allowed.
+    unit : str, optional
+        Shown in the message, e.g. ``"km/h"``.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> check_real("speed_kmh", 80, lower=0, inclusive=False, unit="km/h")
+    80.0
+    >>> check_real("ms", -3, lower=0, inclusive=False, unit="kg")
+    Traceback (most recent call last):
+    ...
+    ValueError: ms must be a finite real number > 0 (kg); got -3.0
     """
-    rule = _quantity_rule(name, unit, lower, inclusive, upper)
+    rule = _rule(name, lower, upper, inclusive, unit)
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ValueError(f"{rule}; got {value!r} of type {type(value).__name__}")
-    x = float(value)
-    if not np.isfinite(x) or x < lower or (x == lower and not inclusive) or (upper is not None and x > upper):
+    try:
+        x = float(value)
+    except OverflowError:  # an int beyond the float range, e.g. 10**400
+        raise ValueError(f"{rule}; got an integer too large for a float ({len(str(abs(int(value))))} digits)") from None
+    if not math.isfinite(x) or x < lower or (x == lower and not inclusive) or x > upper:
         raise ValueError(f"{rule}; got {x!r}")
     return x
 
 
-def check_quantity_array(
-    name: str, value: object, unit: str, *, lower: float = 0.0, inclusive: bool = False
+def check_real_array(
+    name: str,
+    value: object,
+    *,
+    lower: float = -math.inf,
+    upper: float = math.inf,
+    inclusive: bool = True,
+    unit: str | None = None,
 ) -> np.ndarray:
-    """Array form of :func:`check_quantity` (no upper bound); scalars become 0-d arrays."""
-    rule = _quantity_rule(name, unit, lower, inclusive, None)
-    arr = np.asarray(value)
+    """Array form of :func:`check_real`: a float array (scalars become 0-d arrays).
+
+    Complex, string, object and boolean arrays are rejected rather than silently cast.
+
+    Examples
+    --------
+    >>> check_real_array("r", [0.0, 2.5], lower=0.0)
+    array([0. , 2.5])
+    >>> check_real_array("r", [1.0, -2.0, -3.0], lower=0.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: r must be a finite real number >= 0; got -2.0 (2 invalid entries)
+    """
+    rule = _rule(name, lower, upper, inclusive, unit)
+    try:
+        arr = np.asarray(value)
+    except (OverflowError, ValueError) as exc:  # ragged lists, huge Python ints
+        raise ValueError(f"{rule}; got {value!r} ({exc})") from None
     if arr.dtype.kind not in "iuf":
         raise ValueError(f"{rule}; got an array of dtype {arr.dtype}")
     arr = arr.astype(float, copy=False)
-    bad = ~np.isfinite(arr) | ((arr < lower) if inclusive else (arr <= lower))
-    if bad.any():
+    # One pass for the common, valid case; the details only when it fails.
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(arr) & ((arr >= lower) if inclusive else (arr > lower)) & (arr <= upper)
+    if not ok.all():
+        bad = ~ok
+        first = float(arr[bad].flat[0])  # a plain float in the message, not np.float64(...)
         count = int(np.count_nonzero(bad))
-        first = float(arr[bad].flat[0])  # a plain float: its repr is "-1.0", not "np.float64(-1.0)"
         raise ValueError(f"{rule}; got {first!r} ({count} invalid entr{'y' if count == 1 else 'ies'})")
     return arr
 
 
-def check_integer(name: str, value: object, lower: int) -> int:
-    """Return ``value`` as an int >= ``lower``, or raise ``ValueError`` naming ``name``.
+def check_integer(name: str, value: object, lower: int, upper: int | None = None) -> int:
+    """Return ``value`` as an int in ``[lower, upper]``, or raise ``ValueError`` naming ``name``.
 
     Booleans and floats are rejected (``periods=2.5`` is a mistake, not a request to round).
+
+    Examples
+    --------
+    >>> check_integer("samples", 64, 1)
+    64
+    >>> check_integer("samples", 10**30, 1, 10**6)
+    Traceback (most recent call last):
+    ...
+    ValueError: samples must be an integer in [1, 1000000]; got 1000000000000000000000000000000
     """
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lower:
-        raise ValueError(f"{name} must be an integer >= {lower}; got {value!r}")
+    rule = f"{name} must be an integer >= {lower}" if upper is None else f"{name} must be an integer in [{lower}, {upper}]"
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{rule}; got {value!r}")
+    if value < lower or (upper is not None and value > upper):
+        raise ValueError(f"{rule}; got {value!r}")
     return int(value)
 
+
+def check_parameter(name: str, value: object) -> float:
+    """A model symbol (alpha, eps, xi, y0, r) checked against its rule in :data:`PARAMETERS`.
+
+    Examples
+    --------
+    >>> check_parameter("xi", 0)
+    0.0
+    >>> check_parameter("alpha", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: alpha must be a finite real number > 0; got 0.0
+    """
+    return check_real(name, value, **PARAMETERS[name])
+
+
+def check_parameter_array(name: str, value: object) -> np.ndarray:
+    """Array form of :func:`check_parameter`."""
+    return check_real_array(name, value, **PARAMETERS[name])
+
+
+def check_instance(name: str, value: object, expected: type | tuple[type, ...], hint: str = "") -> object:
+    """Return ``value`` if it is an instance of ``expected``, else raise a ``TypeError`` that says so.
+
+    Parameters
+    ----------
+    name : str
+        The caller's parameter name.
+    value : object
+    expected : type or tuple of types
+    hint : str, optional
+        How to get the expected type from what was given (added to the message).
+
+    Examples
+    --------
+    >>> check_instance("suspension", None, int)
+    Traceback (most recent call last):
+    ...
+    TypeError: suspension must be a int; got None of type NoneType
+    """
+    if isinstance(value, expected):
+        return value
+    types = expected if isinstance(expected, tuple) else (expected,)
+    # qcsep's own classes by their public path (qcsep.Suspension), others by module and name.
+    wanted = " or ".join(
+        t.__qualname__ if t.__module__ == "builtins"
+        else f"qcsep.{t.__qualname__}" if t.__module__.startswith("qcsep")
+        else f"{t.__module__}.{t.__qualname__}"
+        for t in types
+    )
+    shown = repr(value) if len(repr(value)) <= 80 else f"{repr(value)[:77]}..."
+    msg = f"{name} must be a {wanted}; got {shown} of type {type(value).__name__}"
+    raise TypeError(f"{msg}. {hint}" if hint else msg)
+
+
+# ----------------------------------------------------------------------------------------------
+# Transitional names, kept only until qcsep.plots and qcsep.widgets call the family above.
+def check_scalar(name: str, value: object) -> float:  # pragma: no cover - transitional
+    return check_parameter(name, value) if name in PARAMETERS else check_real(name, value, lower=0.0, inclusive=False)
+
+
+def check_array(name: str, value: object) -> np.ndarray:  # pragma: no cover - transitional
+    return check_parameter_array(name, value)
+
+
+def check_quantity(name, value, unit, *, lower=0.0, inclusive=False, upper=None):  # pragma: no cover - transitional
+    return check_real(name, value, lower=lower, inclusive=inclusive, upper=math.inf if upper is None else upper, unit=unit)
+
+
+def check_quantity_array(name, value, unit, *, lower=0.0, inclusive=False):  # pragma: no cover - transitional
+    return check_real_array(name, value, lower=lower, inclusive=inclusive, unit=unit)

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from qcsep._validate import check_array, check_quantity, check_quantity_array
+from qcsep._validate import check_parameter_array, check_real, check_real_array
 from qcsep.linear import separation_points
 from qcsep.suspension import Suspension
 
@@ -100,7 +100,7 @@ class Scales:
 
     def __post_init__(self) -> None:
         for name, unit in (("omega_s", "rad/s"), ("delta", "m"), ("ms", "kg")):
-            object.__setattr__(self, name, check_quantity(name, getattr(self, name), unit))
+            object.__setattr__(self, name, check_real(name, getattr(self, name), lower=0.0, inclusive=False, unit=unit))
 
     @property
     def frequency_hz(self) -> float:
@@ -168,9 +168,9 @@ class QuarterCar:
 
     def __post_init__(self) -> None:
         for name, unit in (("ms", "kg"), ("mu", "kg"), ("ks", "N/m"), ("kt", "N/m")):
-            object.__setattr__(self, name, check_quantity(name, getattr(self, name), unit))
-        object.__setattr__(self, "cs", check_quantity("cs", self.cs, "N s/m", inclusive=True))
-        object.__setattr__(self, "g", check_quantity("g", self.g, "m/s^2", upper=GRAVITY_MAX))
+            object.__setattr__(self, name, check_real(name, getattr(self, name), lower=0.0, inclusive=False, unit=unit))
+        object.__setattr__(self, "cs", check_real("cs", self.cs, lower=0.0, unit="N s/m"))
+        object.__setattr__(self, "g", check_real("g", self.g, lower=0.0, inclusive=False, upper=GRAVITY_MAX, unit="m/s^2"))
         self._check_physical()
 
     def _check_physical(self) -> None:
@@ -287,7 +287,7 @@ class QuarterCar:
 
 
 def _amplitude_ratio(amplitude_mm: float, scales: Scales) -> float:
-    return check_quantity("amplitude_mm", amplitude_mm, "mm") / scales.delta_mm
+    return check_real("amplitude_mm", amplitude_mm, lower=0.0, inclusive=False, unit="mm") / scales.delta_mm
 
 
 # name: (ms kg, mu kg, ks N/m, kt N/m, cs N s/m)
@@ -388,8 +388,8 @@ def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarra
     >>> round(float(frequency_ratio(36.0, 2 * np.pi, scales)), 12)  # 10 m/s: omega = 10 rad/s
     1.25
     """
-    speed = check_quantity_array("speed_kmh", speed_kmh, "km/h", inclusive=True)
-    wavelength = check_quantity("wavelength_m", wavelength_m, "m")
+    speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, unit="km/h")
+    wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
     return 2.0 * np.pi * (speed / _KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
 
 
@@ -417,8 +417,8 @@ def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
     >>> road_speed_kmh([0.0, 1.25], 2 * np.pi, scales).round(12)
     array([ 0., 36.])
     """
-    r = check_array("r", r)
-    wavelength = check_quantity("wavelength_m", wavelength_m, "m")
+    r = check_parameter_array("r", r)
+    wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
     return _KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
 
 

@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from qcsep import symbolic
-from qcsep._validate import check_array, check_scalar
+from qcsep._validate import check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -66,7 +66,7 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     >>> round(float(relative_amplitude(4.39574, car)), 5)
     1.0
     """
-    r = check_array("r", r)
+    r = check_parameter_array("r", r)
     num2, den2 = _moduli(r, suspension.alpha, suspension.eps, suspension.xi)
     # den2 is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore"):
@@ -101,7 +101,7 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
 
 
 def _broadcast_checked(**arrays) -> list[np.ndarray]:
-    return np.broadcast_arrays(*(check_array(name, value) for name, value in arrays.items()))
+    return np.broadcast_arrays(*(check_parameter_array(name, value) for name, value in arrays.items()))
 
 
 def _companion_roots(coeffs: np.ndarray) -> np.ndarray:
@@ -275,7 +275,7 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
     """
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
-        check_array("y0", y0)
+        check_parameter_array("y0", y0)
         num_fn, den_fn = symbolic.numeric_boundary_unit_amplitude_parts()
         s = r * r
         num, den = num_fn(s, eps, xi), den_fn(s, eps, xi)
@@ -306,7 +306,7 @@ def critical_damping(eps) -> np.ndarray:
     >>> round(float(critical_damping(4)), 6), round(float(critical_damping(8)), 6)
     (0.276393, 0.333333)
     """
-    return np.asarray(symbolic.numeric_critical_damping()(check_array("eps", eps)), dtype=float)
+    return np.asarray(symbolic.numeric_critical_damping()(check_parameter_array("eps", eps)), dtype=float)
 
 
 def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
@@ -327,7 +327,7 @@ def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
     >>> damping_invariant_points(9, 8).round(4)
     array([1.2426, 7.2426])
     """
-    alpha, eps = check_scalar("alpha", alpha), check_scalar("eps", eps)
+    alpha, eps = check_parameter("alpha", alpha), check_parameter("eps", eps)
     coeffs = np.array([float(c) for c in symbolic.numeric_damping_invariant_coefficients()(alpha, eps)])
     roots = np.roots(coeffs)
     keep = (np.abs(roots.imag) <= _REAL_ROOT_TOL * np.abs(roots)) & (roots.real > 0)
@@ -363,7 +363,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     >>> round(abs(zu - car.y0), 5)  # |Xt| reaches 1 at the separation point of Fig. 2
     1.0
     """
-    r = check_scalar("r", r)
+    r = check_parameter("r", r)
     a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
     d = 1.0 + 2j * xi * r
     mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
@@ -410,9 +410,7 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
       1.07009 <= r <=   2.39817: in contact
       2.39817 <= r <=   4.00000: separates
     """
-    r_max = check_scalar("r", r_max)
-    if r_max == 0:
-        raise ValueError("r_max must be > 0; got 0.0")
+    r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
     points = separation_points(suspension)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])

@@ -38,7 +38,7 @@ from typing import Literal, NamedTuple, Sequence
 import numpy as np
 import scipy.linalg
 
-from qcsep._validate import check_array, check_integer, check_scalar
+from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
 from qcsep.linear import relative_amplitude, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
@@ -657,10 +657,10 @@ def simulate(
     True
     """
     susp = _check_suspension(suspension)
-    r = check_scalar("r", r)
+    r = check_parameter("r", r)
     if r == 0:
         raise ValueError("r must be a finite real number > 0 for a time response; got 0.0")
-    periods = check_scalar("periods", periods)
+    periods = check_real("periods", periods, lower=0.0, inclusive=False)
     spp = check_integer("samples_per_period", samples_per_period, 1)
     z0 = _initial_state(susp, r, initial)
     if periods > MAX_PERIODS:
@@ -854,10 +854,10 @@ def steady_state(
     (2.0351, 0.3845, 0.0)
     """
     susp = _check_suspension(suspension)
-    r = check_scalar("r", r)
+    r = check_parameter("r", r)
     if r == 0:
         raise ValueError("r must be a finite real number > 0 for a nonlinear steady state; got 0.0")
-    tol = check_scalar("tol", tol)
+    tol = check_real("tol", tol, lower=0.0, inclusive=False)
     max_periods = check_integer("max_periods", max_periods, 1)
     max_multiple = check_integer("max_multiple", max_multiple, 1)
     if max_periods > MAX_PERIODS:
@@ -867,7 +867,7 @@ def steady_state(
 
 
 def _check_r_values(r_values) -> np.ndarray:
-    r = check_array("r", r_values)
+    r = check_parameter_array("r", r_values)
     if r.ndim != 1 or r.size == 0:
         raise ValueError(f"r_values must be a non-empty 1-d array of frequency ratios; got shape {r.shape}")
     if np.any(r == 0):
@@ -931,7 +931,7 @@ def frequency_sweep(
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
-    tol = check_scalar("tol", tol)
+    tol = check_real("tol", tol, lower=0.0, inclusive=False)
     max_periods = check_integer("max_periods", max_periods, 1)
     max_multiple = check_integer("max_multiple", max_multiple, 1)
     if max_periods > MAX_PERIODS:

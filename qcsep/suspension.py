@@ -6,7 +6,7 @@ import dataclasses
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from qcsep._validate import check_scalar
+from qcsep._validate import check_parameter
 
 if TYPE_CHECKING:  # qcsep.dimensional imports this module; import it lazily at run time.
     from qcsep.dimensional import QuarterCar, Scales
@@ -55,7 +55,7 @@ class Suspension:
     def __post_init__(self) -> None:
         # Frozen dataclass: normalise through object.__setattr__ so fields are plain floats.
         for field in dataclasses.fields(self):
-            object.__setattr__(self, field.name, check_scalar(field.name, getattr(self, field.name)))
+            object.__setattr__(self, field.name, check_parameter(field.name, getattr(self, field.name)))
 
     def replace(self, **changes: float) -> Suspension:
         """Return a validated copy with some parameters changed.
