@@ -11,6 +11,7 @@ array([4.3957])
 
 from qcsep.linear import (
     ContactInterval,
+    UndampedResonanceError,
     contact_intervals,
     critical_damping,
     damping_invariant_points,
@@ -57,6 +58,7 @@ __all__ = [
     "damping_invariant_points",
     "steady_state_amplitudes",
     "ContactInterval",
+    "UndampedResonanceError",
     "QuarterCar",
     "Scales",
     "PRESETS",

@@ -353,8 +353,8 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
 
     Raises
     ------
-    ValueError
-        At an undamped resonance (xi = 0), where the linear car has no steady state.
+    UndampedResonanceError
+        (a ValueError) At an undamped resonance (xi = 0), where the linear car has no steady state.
 
     Examples
     --------
@@ -368,11 +368,19 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     d = 1.0 + 2j * xi * r
     mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
     if abs(np.linalg.det(mat)) <= 1e-14 * np.abs(mat).max() ** 2:
-        raise ValueError(
+        raise UndampedResonanceError(
             f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear steady state"
         )
     zs, zu = np.linalg.solve(mat, np.array([0.0, a2 * y0]))
     return complex(zs), complex(zu)
+
+
+class UndampedResonanceError(ValueError):
+    """The in-contact linear car has no steady state: xi = 0 exactly at one of its resonances.
+
+    A ``ValueError``, so callers that only validate input need not know it; callers that can
+    fall back (start from rest instead) catch this class, not a message text.
+    """
 
 
 class ContactInterval(NamedTuple):

@@ -39,7 +39,7 @@ import numpy as np
 import scipy.linalg
 
 from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
-from qcsep.linear import relative_amplitude, steady_state_amplitudes
+from qcsep.linear import UndampedResonanceError, relative_amplitude, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -138,6 +138,30 @@ class Response:
     def flight_fraction(self) -> float:
         """Share of the simulated time spent in flight."""
         return _flight_time(self.events, self.t[0], self.t[-1], not bool(self.contact[0])) / (self.t[-1] - self.t[0])
+
+    @property
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """(start, end) in tau of every flight in the window, from the switch events.
+
+        A flight under way at the first or last sample is cut at the window's edge.
+
+        Examples
+        --------
+        >>> resp = simulate(Suspension(6, 4, 0.4), r=6.0, periods=2)
+        >>> resp.flight_intervals[0][0] == resp.events[0].time
+        True
+        """
+        t0, t1 = float(self.t[0]), float(self.t[-1])
+        intervals, since = [], (t0 if not bool(self.contact[0]) else None)
+        for ev in self.events:
+            if ev.kind == "lift-off":
+                since = ev.time
+            elif since is not None:
+                intervals.append((since, ev.time))
+                since = None
+        if since is not None:
+            intervals.append((since, t1))
+        return intervals
 
 
 @dataclass(frozen=True)
@@ -586,8 +610,8 @@ def _linear_steady_start(susp: Suspension, r: float) -> np.ndarray:
     """(Xs, Xu, Xs', Xu') of the in-contact linear steady state at tau = 0 (complex amplitudes)."""
     try:
         zs, zu = steady_state_amplitudes(r, susp)
-    except ValueError as exc:
-        raise ValueError(f"{exc}; use initial='rest' or a state array") from None
+    except UndampedResonanceError as exc:
+        raise UndampedResonanceError(f"{exc}; use initial='rest' or a state array") from None
     return np.array([zs.real, zu.real, -r * zs.imag, -r * zu.imag])
 
 
