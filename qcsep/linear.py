@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from qcsep import symbolic
-from qcsep._validate import check_parameter, check_parameter_array, check_real
+from qcsep._validate import check_instance, check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -30,16 +30,29 @@ __all__ = [
     "ContactInterval",
 ]
 
-# A root of the separation polynomial counts as real when its imaginary part is this small
-# relative to its modulus; the real part is then polished by Newton steps.
+# damping_invariant_points: a root counts as real when its imaginary part is this small
+# relative to its modulus.
 _REAL_ROOT_TOL = 1e-7
-_NEWTON_STEPS = 3
-MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in r^2
+MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in s = r^2
+# Cars per batch in separation_points_many: large enough that numpy's per-call overhead is
+# negligible, small enough that the working arrays stay bounded (issue 11: 10^7 cars).
+_CHUNK = 1 << 16
+_ULP = np.finfo(float).eps
+_MAX_ITERATIONS = 200  # bracketed Newton: quadratic near a root, bisection (log scale) elsewhere
+# The roots' Cauchy bound is capped so that P(s) (degree 4 in s) cannot overflow.
+_S_CAP = 1e60
 
 
-def _moduli(r: np.ndarray, alpha, eps, xi) -> tuple[np.ndarray, np.ndarray]:
-    """|N|^2 and |D|^2 of Xt/Y0 = N/D."""
-    return symbolic.numeric_transfer_moduli()(r, r * r, alpha, eps, xi)
+def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x = s / m and w = 1 / m with m = max(s, 1), s = r^2, without forming s (no overflow at any r).
+
+    Every polynomial of degree k in s divided by m^k is then a polynomial in x, w with O(1) terms
+    (see :mod:`qcsep.symbolic`, "Forms without cancellation"); at r <= 1, x = s and w = 1 exactly.
+    """
+    m = np.maximum(r, 1.0)
+    t = r / m
+    inv = 1.0 / m
+    return t * t, inv * inv
 
 
 def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
@@ -67,10 +80,21 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     1.0
     """
     r = check_parameter_array("r", r)
-    num2, den2 = _moduli(r, suspension.alpha, suspension.eps, suspension.xi)
+    suspension = _check_suspension(suspension)
+    alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
+    s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
+    x, w = _homogeneous_coordinates(r)
+    num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
     # den2 is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore"):
         return np.sqrt(num2 / den2)
+
+
+def _check_suspension(suspension: object) -> Suspension:
+    from qcsep.dimensional import QuarterCar  # dimensional imports this module
+
+    hint = "convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))"
+    return check_instance("suspension", suspension, Suspension, hint if isinstance(suspension, QuarterCar) else "")
 
 
 def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -95,9 +119,26 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
     True
     """
     r, alpha, eps, xi, y0 = _broadcast_checked(r=r, alpha=alpha, eps=eps, xi=xi, y0=y0)
-    num2, den2 = _moduli(r, alpha, eps, xi)
-    # Compared without division, so an undamped resonance (den2 = 0) needs no special case.
-    return y0 * y0 * num2 > den2
+    return _separation_margin(r, alpha, eps, xi, y0) > 0
+
+
+def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
+    """(y0^2 |N|^2 - |D|^2) / m^4, positive exactly where the wheel separates.
+
+    As -Q b^2 + 2 R b + (y0^2 - 1) M with b = alpha^2 / m (:mod:`qcsep.symbolic`): at y0 = 1 the
+    s^4 terms, which cancel in y0^2 |N|^2 - |D|^2, are not formed at all.
+    """
+    x, w = _homogeneous_coordinates(r)
+    q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    b = alpha * alpha * w
+    y2m = (y0 - 1.0) * (y0 + 1.0) * m
+    margin = b * (2.0 * rr - q * b) + y2m
+    # Far below y0 = 1 (separation only on a resonance) |D|^2 factored at the resonances
+    # is the accurate form: y0^2 |N|^2 - |D|^2 with both terms small there.
+    scale_a = b * (2.0 * np.abs(rr) + q * b) + np.abs(y2m)
+    s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
+    num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    return np.where(scale_a <= y0 * y0 * num2 + den2, margin, y0 * y0 * num2 - den2)
 
 
 def _broadcast_checked(**arrays) -> list[np.ndarray]:
@@ -118,24 +159,111 @@ def _companion_roots(coeffs: np.ndarray) -> np.ndarray:
     return np.linalg.eigvals(comp)
 
 
-def _polish_positive_real(roots: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
-    """Keep positive real roots (NaN elsewhere) and refine them with Newton steps."""
-    real = roots.real
-    keep = (np.abs(roots.imag) <= _REAL_ROOT_TOL * np.abs(roots)) & (real > 0)
-    x = np.where(keep, real, 1.0)
-    deriv = coeffs[:, :-1] * np.arange(coeffs.shape[1] - 1, 0, -1)
-    for _ in range(_NEWTON_STEPS):
-        p = np.zeros_like(x)
-        dp = np.zeros_like(x)
-        for k in range(coeffs.shape[1]):
-            p = p * x + coeffs[:, k : k + 1]
-        for k in range(deriv.shape[1]):
-            dp = dp * x + deriv[:, k : k + 1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(dp != 0, p / dp, 0.0)
-        # A Newton step may only refine: never move a root by more than 1 % of itself.
-        x = x - np.clip(step, -0.01 * np.abs(x), 0.01 * np.abs(x))
-    return np.where(keep & (x > 0), x, np.nan)
+def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, np.ndarray]:
+    """P(s) and dP/ds, evaluated unexpanded (accurate where the expanded coefficients cancel).
+
+    Of the two forms of :func:`qcsep.symbolic.separation_function_forms` the one with the
+    smaller terms, so the smaller rounding error, is kept point by point.
+    """
+    p_a, scale_a, p_b, scale_b, dp = symbolic.numeric_separation_function()(s, alpha, eps, xi, y0, s_1, s_2)
+    return np.where(scale_a <= scale_b, p_a, p_b), dp
+
+
+def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
+    """Positive real critical points of P (roots of dP/ds), polished by Newton on the unexpanded form.
+
+    A nearly real complex pair counts with its real part: a superfluous breakpoint only splits
+    an interval on which P is monotone, a missing one could hide a pair of roots.
+    """
+    degree = coeffs.shape[1] - 1
+    deriv = coeffs[:, :-1] * np.arange(degree, 0, -1)
+    roots = _companion_roots(deriv)
+    keep = (np.abs(roots.imag) <= 1e-3 * np.abs(roots)) & (roots.real > 0)
+    crit = np.where(keep, roots.real, np.nan)
+    slope = symbolic.numeric_separation_slope()
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(2):
+            dp, ddp = slope(crit, *(p[:, None] for p in params))
+            step = dp / ddp
+            # Only small corrections of an already close eigenvalue; elsewhere keep it.
+            crit = np.where(np.abs(step) < 0.1 * crit, crit - step, crit)
+    return crit
+
+
+def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
+    """The root of P in each bracket (lo, hi), P(lo) of sign ``sign_lo``: Newton, bisection as fallback.
+
+    P is monotone in each bracket (between consecutive critical points), so the root is unique
+    and the bracket shrinks every step; a Newton step that leaves it is replaced by a bisection
+    (geometric for wide brackets), so no step is clipped and tangent roots are not pushed off.
+    """
+    active = np.arange(x.size)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for _ in range(_MAX_ITERATIONS):
+            if active.size == 0:
+                break
+            xa = x[active]
+            p, dp = _separation_function(xa, *(v[active] for v in params))
+            left = np.sign(p) == sign_lo[active]
+            la = np.where(left, xa, lo[active])
+            ha = np.where(left, hi[active], xa)
+            lo[active], hi[active] = la, ha
+            newton = xa - p / dp
+            wide = ha > 4.0 * la
+            mid = np.where(wide, np.sqrt(np.maximum(la, 1e-12 * ha) * ha), 0.5 * (la + ha))
+            step = np.where((newton > la) & (newton < ha), newton, mid)
+            done = (p == 0) | (np.abs(step - xa) <= 2 * _ULP * xa) | (ha - la <= 2 * _ULP * ha)
+            x[active] = np.where(p == 0, xa, step)
+            active = active[~done]
+    return x
+
+
+def _separation_points_chunk(alpha, eps, xi, y0) -> np.ndarray:
+    """Squared separation points s = r^2 of n cars, (n, 4), ascending, NaN-padded.
+
+    The eigenvalues of the expanded separation polynomial (one batched LAPACK call) give first
+    guesses and, through its derivative, the critical points; between consecutive critical points
+    (and 0 and a bound on the roots) P is monotone, so each sign change of the accurately
+    evaluated P brackets exactly one root, found by bracketed Newton. Whether a close pair of
+    roots exists near a tangency is decided by the sign of P at the critical point between them,
+    evaluated without cancellation, not by the eigenvalues' tiny imaginary parts.
+    """
+    n = alpha.size
+    params = (alpha, eps, xi, y0, *symbolic.numeric_undamped_resonances_squared()(alpha, eps))
+    guesses = np.full((n, MAX_SEPARATION_POINTS), np.nan)
+    crit = np.full((n, MAX_SEPARATION_POINTS - 1), np.nan)
+    bound = np.empty(n)
+    unit = y0 == 1.0
+    # At Y0 = 1 the s^4 terms cancel: use the cubic (P / alpha^2), whose leading coefficient is 2.
+    for rows, degree, fn, args in (
+        (unit, 3, symbolic.numeric_separation_coefficients(True), (alpha, eps, xi)),
+        (~unit, 4, symbolic.numeric_separation_coefficients(False), (alpha, eps, xi, y0)),
+    ):
+        if not rows.any():
+            continue
+        coeffs = np.stack(fn(*(arg[rows] for arg in args)), axis=-1)
+        roots = _companion_roots(coeffs)
+        guesses[rows, :degree] = np.where(roots.real > 0, roots.real, np.nan)
+        crit[rows, : degree - 1] = _critical_points(coeffs, tuple(p[rows] for p in params[:4]))
+        with np.errstate(divide="ignore", over="ignore"):
+            cauchy = 1.0 + np.max(np.abs(coeffs[:, 1:] / coeffs[:, :1]), axis=1)
+        bound[rows] = np.minimum(2.0 * cauchy, _S_CAP)
+    crit = np.where((crit > 0) & (crit < bound[:, None]), crit, bound[:, None])
+    edges = np.sort(np.column_stack([np.zeros(n), crit, bound]), axis=1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        sign = np.sign(_separation_function(edges, *(p[:, None] for p in params))[0])
+    out = np.full((n, 2 * MAX_SEPARATION_POINTS + 2), np.nan)
+    # A root of P exactly at a critical point is a tangency: a double root, listed twice.
+    car, k = np.nonzero(sign[:, 1:-1] == 0)
+    out[car, MAX_SEPARATION_POINTS + 2 * k] = out[car, MAX_SEPARATION_POINTS + 2 * k + 1] = edges[car, k + 1]
+    car, k = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
+    lo, hi = edges[car, k].copy(), edges[car, k + 1].copy()
+    guess = guesses[car]
+    inside = (guess > lo[:, None]) & (guess < hi[:, None])
+    first = np.argmax(inside, axis=1)
+    start = np.where(inside.any(axis=1), guess[np.arange(car.size), first], 0.5 * (lo + hi))
+    out[car, k] = _bracketed_newton(start, lo, hi, sign[car, k], tuple(p[car] for p in params))
+    return np.sort(out, axis=1)[:, :MAX_SEPARATION_POINTS]
 
 
 def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -160,19 +288,12 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
            [0.55108, 1.07009, 2.39817,     nan]])
     """
     alpha, eps, xi, y0 = (x.ravel() for x in _broadcast_checked(alpha=alpha, eps=eps, xi=xi, y0=y0))
-    n = alpha.size
-    s_roots = np.full((n, MAX_SEPARATION_POINTS), np.nan)
-    unit = y0 == 1.0
-    # At Y0 = 1 the s^4 terms cancel: use the cubic, whose leading coefficient is 2.
-    for rows, degree, fn, args in (
-        (unit, 3, symbolic.numeric_separation_coefficients(True), (alpha, eps, xi)),
-        (~unit, 4, symbolic.numeric_separation_coefficients(False), (alpha, eps, xi, y0)),
-    ):
-        if not rows.any():
-            continue
-        coeffs = np.stack(fn(*(arg[rows] for arg in args)), axis=-1)
-        s_roots[rows, :degree] = _polish_positive_real(_companion_roots(coeffs), coeffs)
-    return np.sqrt(np.sort(s_roots, axis=1))
+    s_roots = np.full((alpha.size, MAX_SEPARATION_POINTS), np.nan)
+    # In chunks, so memory stays bounded for any number of cars (issue 11: 10^7 cars).
+    for start in range(0, alpha.size, _CHUNK):
+        rows = slice(start, start + _CHUNK)
+        s_roots[rows] = _separation_points_chunk(alpha[rows], eps[rows], xi[rows], y0[rows])
+    return np.sqrt(s_roots, out=s_roots)
 
 
 def separation_points(suspension: Suspension) -> np.ndarray:
@@ -197,6 +318,7 @@ def separation_points(suspension: Suspension) -> np.ndarray:
     >>> separation_points(Suspension(alpha=2, eps=4, xi=0.2)).round(5)  # Fig. 5
     array([0.55108, 1.07009, 2.39817])
     """
+    suspension = _check_suspension(suspension)
     row = separation_points_many(suspension.alpha, suspension.eps, suspension.xi, suspension.y0)[0]
     return row[~np.isnan(row)]
 
@@ -225,23 +347,28 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     (0.0, 3.9608)
     """
     r, eps, xi, y0 = _broadcast_checked(r=r, eps=eps, xi=xi, y0=y0)
-    c2, c1, c0 = symbolic.numeric_boundary_quadratic()(r * r, eps, xi, y0)
-    # c2 = -((1 - s)^2 + 4 xi^2 s) <= 0 and c0 = (y0^2 - 1) |N|^2: a downward parabola in a.
-    disc = c1 * c1 - 4.0 * c2 * c0
-    # c2 = 0 only at xi = 0, r = 1, where c1 = 0 too: there y0 * |Xt/Y0| = y0 for every
+    # The condition is -Q b^2 + 2 R b + (y0^2 - 1) M > 0 in b = alpha^2 / m (qcsep.symbolic,
+    # "Forms without cancellation"), m = max(r^2, 1): a downward parabola in b, as Q >= 0.
+    x, w = _homogeneous_coordinates(r)
+    q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    c0 = (y0 - 1.0) * (y0 + 1.0) * m
+    disc = symbolic.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    # Q = 0 only at xi = 0, r = 1, where R = 0 too: there y0 * |Xt/Y0| = y0 for every
     # alpha, so the wheel separates for all alpha iff c0 > 0 (y0 > 1) and never otherwise.
-    degenerate = c2 == 0
+    degenerate = q == 0
     with np.errstate(divide="ignore", invalid="ignore"):
-        # Stable quadratic formula: no cancellation between -c1 and sqrt(disc).
-        q = -0.5 * (c1 + np.copysign(np.sqrt(np.maximum(disc, 0.0)), c1))
-        root_1 = q / np.where(degenerate, 1.0, c2)
-        root_2 = np.where(q != 0, c0 / q, 0.0)
-    a_hi = np.maximum(root_1, root_2)
-    a_lo = np.maximum(np.minimum(root_1, root_2), 0.0)
-    exists = (disc > 0) & (a_hi > 0)
-    a_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, a_hi, np.nan))
-    a_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, a_lo, np.nan))
-    return np.sqrt(a_lo), np.sqrt(a_hi)
+        # Stable quadratic formula: no cancellation between R and sqrt(disc).
+        root = rr + np.copysign(np.sqrt(np.maximum(disc, 0.0)), rr)
+        b_1 = root / np.where(degenerate, 1.0, q)
+        b_2 = np.where(root != 0, -c0 / root, 0.0)
+    b_hi = np.maximum(b_1, b_2)
+    b_lo = np.maximum(np.minimum(b_1, b_2), 0.0)
+    exists = (disc > 0) & (b_hi > 0)
+    b_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, b_hi, np.nan))
+    b_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, b_lo, np.nan))
+    # alpha = sqrt(b m) = sqrt(b) max(r, 1): no overflow however large r is.
+    scale = np.maximum(r, 1.0)
+    return np.sqrt(b_lo) * scale, np.sqrt(b_hi) * scale
 
 
 def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
@@ -276,12 +403,14 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
         check_parameter_array("y0", y0)
-        num_fn, den_fn = symbolic.numeric_boundary_unit_amplitude_parts()
-        s = r * r
-        num, den = num_fn(s, eps, xi), den_fn(s, eps, xi)
+        # alpha_b^2 = 2 R m / Q (qcsep.symbolic.separation_terms_homogeneous): R and Q are
+        # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
+        # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
+        x, w = _homogeneous_coordinates(r)
+        q, rr, _ = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
-            a_b = np.where(den > 0, num / den, np.where(num > 0, np.inf, np.nan))
-        return np.sqrt(np.where(a_b > 0, a_b, np.nan))
+            b = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
+        return np.sqrt(np.where(b > 0, b, np.nan)) * np.maximum(r, 1.0)
     return separation_band(r, eps, xi, y0)[1]
 
 
@@ -306,7 +435,8 @@ def critical_damping(eps) -> np.ndarray:
     >>> round(float(critical_damping(4)), 6), round(float(critical_damping(8)), 6)
     (0.276393, 0.333333)
     """
-    return np.asarray(symbolic.numeric_critical_damping()(check_parameter_array("eps", eps)), dtype=float)
+    # eps / (2 (1 + eps + sqrt(1 + eps))): the printed form cancels for small eps.
+    return np.asarray(symbolic.numeric_critical_damping_stable()(check_parameter_array("eps", eps)), dtype=float)
 
 
 def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:

@@ -1,0 +1,164 @@
+"""Issue 11, numerics at the edges: qcsep.linear against mpmath at 50 digits, far outside Table 1.
+
+The references here use neither qcsep nor its sympy derivation: |Xt/Y0| is a complex 2x2 solve of
+eqs. (1)-(2) by Cramer's rule, the separation points are the roots (mpmath.polyroots) of
+y0^2 * eq. (5) - 1 built from the paper's printed Z1, Z2 and numerator, and the boundary is the
+printed closed form (y0 = 1) or the quadratic in alpha^2 of the printed eq. (5) (other y0).
+Each input is the exact binary value qcsep receives.
+
+Tolerance: 1e-9 relative (the issue's target), widened only by the problem's own condition
+number kappa (how much the answer moves when the inputs move by one rounding, computed in
+mpmath), so a result is accepted when it is as good as the inputs allow: near an undamped
+resonance or at a near-tangency no double-precision method can do better than kappa * 1e-16.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import mpmath as mp
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+
+import qcsep
+from qcsep import Suspension
+
+mp.mp.dps = 50
+RTOL = 1e-9
+ULP = 2.0**-52
+
+
+def log_uniform(lo, hi):
+    return st.floats(math.log10(lo), math.log10(hi)).map(lambda e: float(10.0**e))
+
+
+alphas = log_uniform(1e-3, 1e3)
+epss = log_uniform(1e-3, 1e3)
+xis = st.one_of(st.just(0.0), st.floats(0.0, 10.0), log_uniform(1e-12, 10.0))
+y0s = st.one_of(st.just(1.0), log_uniform(1e-6, 1e3))
+rs = st.one_of(st.just(0.0), st.floats(0.0, 20.0), log_uniform(1e-6, 1e12))
+
+
+# --- mpmath references -------------------------------------------------------------------
+
+
+def amplitude_mp(r, alpha, eps, xi):
+    """|Xt/Y0| of eqs. (1)-(2) under Y = exp(i r tau), by Cramer's rule at 50 digits."""
+    r, a, e, x = (mp.mpf(v) for v in (r, alpha, eps, xi))
+    d = 1 + 2j * x * r
+    m00, m01, m10, m11 = d - r * r, -d, -e * d, e * d + a * a - r * r
+    det = m00 * m11 - m01 * m10
+    if det == 0:
+        return mp.inf
+    zu = m00 * a * a / det
+    return abs(zu - 1)
+
+
+def _polymul(p, q):
+    out = [mp.mpf(0)] * (len(p) + len(q) - 1)
+    for i, pi in enumerate(p):
+        for j, qj in enumerate(q):
+            out[i + j] += pi * qj
+    return out
+
+
+def _polyadd(*ps):
+    n = max(len(p) for p in ps)
+    out = [mp.mpf(0)] * n
+    for p in ps:
+        for i, c in enumerate(p):
+            out[i] += c
+    return out
+
+
+def _scale(p, k):
+    return [k * c for c in p]
+
+
+def separation_polynomial_mp(alpha, eps, xi, y0):
+    """Coefficients (lowest power first) in s = r^2 of y0^2 |N|^2 - |D|^2 from the printed eq. (5)."""
+    a2, e, x, y = (mp.mpf(v) ** p for v, p in ((alpha, 2), (eps, 1), (xi, 1), (y0, 1)))
+    # printed numerator: r^4 (4 xi^2 r^2 (1 + eps)^2 + (r^2 - 1)^2 + eps^2 - 2 eps (r^2 - 1))
+    top = _polyadd([e * e + 1 + 2 * e, 4 * x * x * (1 + e) ** 2 - 2 - 2 * e, 1])
+    num = _polymul([0, 0, 1], top)
+    z1 = [a2, -a2 - (1 + e), 1]  # r^2 (r^2 - alpha^2) + (alpha^2 - (1 + eps) r^2)
+    z2sq = _polymul([0, 4 * x * x], _polymul([a2, -(1 + e)], [a2, -(1 + e)]))  # Z2^2 = 4 xi^2 s (...)^2
+    den = _polyadd(_polymul(z1, z1), z2sq)
+    return _polyadd(_scale(num, y * y), _scale(den, -1))
+
+
+def separation_points_mp(alpha, eps, xi, y0):
+    """Real positive roots r of y0 |Xt/Y0| = 1 (mpmath.polyroots at 50 digits), with their kappa."""
+    params = [mp.mpf(v) for v in (alpha, eps, xi, y0)]
+    coeffs = separation_polynomial_mp(*params)
+    while coeffs and coeffs[-1] == 0:
+        coeffs.pop()
+    roots = mp.polyroots(coeffs[::-1], maxsteps=500, extraprec=400)
+
+    def p_at(s, *args):
+        return sum(c * s**k for k, c in enumerate(separation_polynomial_mp(*args)))
+
+    found = []
+    for root in roots:
+        if abs(mp.im(root)) <= mp.mpf(10) ** -30 * abs(root) and mp.re(root) > 0:
+            s = mp.re(root)
+            # Relative condition of r with respect to the inputs: dr/dp = -(dP/dp) / (2 r dP/ds).
+            slope = sum(k * c * s ** (k - 1) for k, c in enumerate(coeffs) if k)
+            kappa = mp.mpf(0)
+            for i, p in enumerate(params):
+                if p == 0:
+                    continue
+                h = p * mp.mpf(10) ** -20
+                up, down = list(params), list(params)
+                up[i], down[i] = p + h, p - h
+                kappa += abs((p_at(s, *up) - p_at(s, *down)) / (2 * h) * p / (2 * s * slope))
+            found.append((float(mp.sqrt(s)), float(kappa)))
+    return sorted(found)
+
+
+def boundary_mp(r, eps, xi, y0):
+    """Upper root alpha_b of y0^2 * eq. (5) = 1 as a quadratic in alpha^2 (NaN: no separation)."""
+    r, e, x, y = (mp.mpf(v) for v in (r, eps, xi, y0))
+    s = r * r
+
+    def f(a2):  # y0^2 |N|^2 - |D|^2, printed forms
+        top = 4 * x * x * s * (1 + e) ** 2 + (s - 1) ** 2 + e * e - 2 * e * (s - 1)
+        z1 = s * (s - a2) + (a2 - (1 + e) * s)
+        z2 = 2 * r * x * (a2 - (1 + e) * s)
+        return y * y * top * s * s - (z1 * z1 + z2 * z2)
+
+    f0, f1, f2 = f(0), f(1), f(2)
+    c2, c1, c0 = (f2 - 2 * f1 + f0) / 2, (4 * f1 - 3 * f0 - f2) / 2, f0
+    if c2 == 0:
+        return math.inf if c1 == 0 and c0 > 0 else math.nan
+    disc = c1 * c1 - 4 * c2 * c0
+    if disc < 0:
+        return math.nan
+    high = max((-c1 + mp.sqrt(disc)) / (2 * c2), (-c1 - mp.sqrt(disc)) / (2 * c2))
+    return float(mp.sqrt(high)) if high > 0 else math.nan
+
+
+def kappa_of(fn, args):
+    """Relative condition number sum_k |p_k df/dp_k / f| of an mpmath function (finite differences)."""
+    value = fn(*args)
+    if not mp.isfinite(value) or value == 0:
+        return math.inf
+    total = mp.mpf(0)
+    for k, p in enumerate(args):
+        if p == 0:
+            continue
+        h = mp.mpf(p) * mp.mpf(10) ** -20
+        up = list(args)
+        down = list(args)
+        up[k] = mp.mpf(p) + h
+        down[k] = mp.mpf(p) - h
+        total += abs((fn(*up) - fn(*down)) / (2 * h) * p / value)
+    return float(total)
+
+
+def assert_close(got, want, kappa, what):
+    tol = max(RTOL, 64 * ULP * kappa)
+    assert abs(got - want) <= tol * abs(want), f"{what}: got {got!r}, mpmath {want!r}, kappa {kappa:.3g}, tol {tol:.3g}"
