@@ -39,6 +39,8 @@ MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in s
 _CHUNK = 1 << 16
 _ULP = np.finfo(float).eps
 _MAX_ITERATIONS = 200  # bracketed Newton: quadratic near a root, bisection (log scale) elsewhere
+# Below this r, s^4 cannot overflow and relative_amplitude skips the homogeneous coordinates.
+_R_GROUPED_MAX = 1e30
 # The roots' Cauchy bound is capped so that P(s) (degree 4 in s) cannot overflow.
 _S_CAP = 1e60
 
@@ -83,8 +85,14 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     suspension = _check_suspension(suspension)
     alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
     s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
-    x, w = _homogeneous_coordinates(r)
-    num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    if r.size and r.max() > _R_GROUPED_MAX:
+        x, w = _homogeneous_coordinates(r)
+        num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    else:  # the same form at m = 1, scalar coefficients grouped (speed: issue 2's benchmark)
+        k_d = 4.0 * xi * xi
+        num2, den2 = symbolic.numeric_amplitude_squared_grouped()(
+            r * r, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2
+        )
     # den2 is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore"):
         return np.sqrt(num2 / den2)
@@ -159,14 +167,16 @@ def _companion_roots(coeffs: np.ndarray) -> np.ndarray:
     return np.linalg.eigvals(comp)
 
 
-def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, np.ndarray]:
-    """P(s) and dP/ds, evaluated unexpanded (accurate where the expanded coefficients cancel).
+def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """P(s), dP/ds and the size of P's terms, evaluated unexpanded (accurate where the expanded
+    coefficients cancel).
 
     Of the two forms of :func:`qcsep.symbolic.separation_function_forms` the one with the
     smaller terms, so the smaller rounding error, is kept point by point.
     """
     p_a, scale_a, p_b, scale_b, dp = symbolic.numeric_separation_function()(s, alpha, eps, xi, y0, s_1, s_2)
-    return np.where(scale_a <= scale_b, p_a, p_b), dp
+    better_a = scale_a <= scale_b
+    return np.where(better_a, p_a, p_b), dp, np.where(better_a, scale_a, scale_b)
 
 
 def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
@@ -177,7 +187,7 @@ def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
     """
     degree = coeffs.shape[1] - 1
     deriv = coeffs[:, :-1] * np.arange(degree, 0, -1)
-    roots = _companion_roots(deriv)
+    roots = _quadratic_roots(deriv) if degree == 3 else _companion_roots(deriv)
     keep = (np.abs(roots.imag) <= 1e-3 * np.abs(roots)) & (roots.real > 0)
     crit = np.where(keep, roots.real, np.nan)
     slope = symbolic.numeric_separation_slope()
@@ -188,6 +198,16 @@ def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
             # Only small corrections of an already close eigenvalue; elsewhere keep it.
             crit = np.where(np.abs(step) < 0.1 * crit, crit - step, crit)
     return crit
+
+
+def _quadratic_roots(coeffs: np.ndarray) -> np.ndarray:
+    """Both roots of each quadratic (rows of ``coeffs``, highest first), complex; the stable formula."""
+    a, b, c = coeffs.T
+    root = np.sqrt((b * b - 4.0 * a * c).astype(complex))
+    # q = -(b + sign(b) sqrt(disc)) / 2 does not cancel; the roots are q / a and c / q.
+    q = -0.5 * (b + np.where(b >= 0, 1.0, -1.0) * root)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.column_stack([q / a, np.where(q != 0, c / q, 0.0)])
 
 
 def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
@@ -203,7 +223,7 @@ def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
             if active.size == 0:
                 break
             xa = x[active]
-            p, dp = _separation_function(xa, *(v[active] for v in params))
+            p, dp, scale = _separation_function(xa, *(v[active] for v in params))
             left = np.sign(p) == sign_lo[active]
             la = np.where(left, xa, lo[active])
             ha = np.where(left, hi[active], xa)
@@ -211,9 +231,13 @@ def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
             newton = xa - p / dp
             wide = ha > 4.0 * la
             mid = np.where(wide, np.sqrt(np.maximum(la, 1e-12 * ha) * ha), 0.5 * (la + ha))
-            step = np.where((newton > la) & (newton < ha), newton, mid)
-            done = (p == 0) | (np.abs(step - xa) <= 2 * _ULP * xa) | (ha - la <= 2 * _ULP * ha)
-            x[active] = np.where(p == 0, xa, step)
+            # (A Newton step below one ulp lands on xa, which is a bracket end by now.)
+            step = np.where(((newton > la) & (newton < ha)) | (newton == xa), newton, mid)
+            # Done when P is down to its own rounding error (no method can tell points
+            # apart there: keep xa), when converged, or when the bracket is one ulp wide.
+            at_noise = np.abs(p) <= 4 * _ULP * scale
+            done = at_noise | (np.abs(step - xa) <= 2 * _ULP * xa) | (ha - la <= 2 * _ULP * ha)
+            x[active] = np.where(at_noise, xa, step)
             active = active[~done]
     return x
 
@@ -248,10 +272,18 @@ def _separation_points_chunk(alpha, eps, xi, y0) -> np.ndarray:
         with np.errstate(divide="ignore", over="ignore"):
             cauchy = 1.0 + np.max(np.abs(coeffs[:, 1:] / coeffs[:, :1]), axis=1)
         bound[rows] = np.minimum(2.0 * cauchy, _S_CAP)
-    crit = np.where((crit > 0) & (crit < bound[:, None]), crit, bound[:, None])
-    edges = np.sort(np.column_stack([np.zeros(n), crit, bound]), axis=1)
+    # The signs of P at the edges: -alpha^4 < 0 at s = 0, the leading coefficient's beyond the
+    # bound (2 at y0 = 1, y0^2 - 1 otherwise), and evaluated at the critical points.
+    sign_far = np.where(unit, 1.0, np.sign(y0 - 1.0))
+    inner = (crit > 0) & (crit < bound[:, None])
+    car, k = np.nonzero(inner)
+    sign_crit = np.repeat(sign_far[:, None], crit.shape[1], axis=1)
     with np.errstate(over="ignore", invalid="ignore"):
-        sign = np.sign(_separation_function(edges, *(p[:, None] for p in params))[0])
+        sign_crit[car, k] = np.sign(_separation_function(crit[car, k], *(p[car] for p in params))[0])
+    edges = np.column_stack([np.zeros(n), np.where(inner, crit, bound[:, None]), bound])
+    sign = np.column_stack([-np.ones(n), sign_crit, sign_far])
+    order = np.argsort(edges, axis=1)
+    edges, sign = np.take_along_axis(edges, order, axis=1), np.take_along_axis(sign, order, axis=1)
     out = np.full((n, 2 * MAX_SEPARATION_POINTS + 2), np.nan)
     # A root of P exactly at a critical point is a tangency: a double root, listed twice.
     car, k = np.nonzero(sign[:, 1:-1] == 0)

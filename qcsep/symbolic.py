@@ -693,3 +693,33 @@ def numeric_boundary_discriminant_homogeneous() -> Fn:
 def numeric_critical_damping_stable() -> Fn:
     """Numeric xi_c(eps) of :func:`critical_damping_stable`."""
     return _lambdify((eps,), critical_damping_stable())
+
+
+# The hot path of relative_amplitude (10^6 r per call): the same M and D at m = 1 with the
+# scalar coefficients grouped, so numpy does one array operation per term; valid for
+# r <~ 1e38 (s^4 < 1e308), beyond which the homogeneous form is used.
+k_n, k_d, c_1 = sp.symbols("k_n k_d c_1", positive=True)
+
+
+@functools.cache
+def amplitude_squared_grouped() -> tuple[sp.Expr, sp.Expr]:
+    """M, D of :func:`amplitude_squared_homogeneous` at m = 1 in s with k_n = 4 xi^2 (1 + eps)^2,
+    k_d = 4 xi^2, c_1 = 1 + eps and a = alpha^2.
+
+    Examples
+    --------
+    >>> amplitude_squared_grouped()[0]
+    s**2*(k_n*s + (-c_1 + s)**2)
+    """
+    numerator = s**2 * (k_n * s + (s - c_1) ** 2)
+    denominator = k_d * s * (a - c_1 * s) ** 2 + (s - s_1) ** 2 * (s - s_2) ** 2
+    values = {k_n: 4 * xi**2 * (1 + eps) ** 2, k_d: 4 * xi**2, c_1: 1 + eps, a: alpha**2}
+    for grouped, full in zip((numerator, denominator), amplitude_squared_homogeneous()):
+        assert sp.expand(grouped.subs(values) - full.subs({x: s, w: 1})) == 0
+    return numerator, denominator
+
+
+@functools.cache
+def numeric_amplitude_squared_grouped() -> Fn:
+    """Numeric (M, D)(s, k_n, k_d, c_1, a, s_1, s_2) of :func:`amplitude_squared_grouped`."""
+    return _lambdify((s, k_n, k_d, c_1, a, s_1, s_2), list(amplitude_squared_grouped()))
