@@ -87,15 +87,14 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
     if r.size and r.max() > _R_GROUPED_MAX:
         x, w = _homogeneous_coordinates(r)
-        num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+        num, den = symbolic.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
     else:  # the same form at m = 1, scalar coefficients grouped (speed: issue 2's benchmark)
+        x = r * r
         k_d = 4.0 * xi * xi
-        num2, den2 = symbolic.numeric_amplitude_squared_grouped()(
-            r * r, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2
-        )
-    # den2 is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
-    with np.errstate(divide="ignore"):
-        return np.sqrt(num2 / den2)
+        num, den = symbolic.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
+    # den is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return x * np.sqrt(num / den)
 
 
 def _check_suspension(suspension: object) -> Suspension:
@@ -133,13 +132,15 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
 def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
     """(y0^2 |N|^2 - |D|^2) / m^4, positive exactly where the wheel separates.
 
-    As -Q b^2 + 2 R b + (y0^2 - 1) M with b = alpha^2 / m (:mod:`qcsep.symbolic`): at y0 = 1 the
+    As -Q b^2 + 2 x R b + (y0^2 - 1) x^2 M with b = alpha^2 / m (:mod:`qcsep.symbolic`): at y0 = 1 the
     s^4 terms, which cancel in y0^2 |N|^2 - |D|^2, are not formed at all.
     """
     x, w = _homogeneous_coordinates(r)
     q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    # Multiplied by x^2 / m^2 (b = alpha^2 w = beta x): no division by s, so r = 0 is fine.
     b = alpha * alpha * w
-    y2m = (y0 - 1.0) * (y0 + 1.0) * m
+    y2m = (y0 - 1.0) * (y0 + 1.0) * (x * x * m)
+    rr = x * rr
     margin = b * (2.0 * rr - q * b) + y2m
     # Far below y0 = 1 (separation only on a resonance) |D|^2 factored at the resonances
     # is the accurate form: y0^2 |N|^2 - |D|^2 with both terms small there.
@@ -379,8 +380,9 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     (0.0, 3.9608)
     """
     r, eps, xi, y0 = _broadcast_checked(r=r, eps=eps, xi=xi, y0=y0)
-    # The condition is -Q b^2 + 2 R b + (y0^2 - 1) M > 0 in b = alpha^2 / m (qcsep.symbolic,
-    # "Forms without cancellation"), m = max(r^2, 1): a downward parabola in b, as Q >= 0.
+    # The condition is -Q beta^2 + 2 R beta + (y0^2 - 1) M > 0 in beta = (alpha / r)^2
+    # (qcsep.symbolic.separation_terms_homogeneous, all terms O(1) at any r): a downward
+    # parabola in beta, as Q >= 0.
     x, w = _homogeneous_coordinates(r)
     q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
     c0 = (y0 - 1.0) * (y0 + 1.0) * m
@@ -395,12 +397,12 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
         b_2 = np.where(root != 0, -c0 / root, 0.0)
     b_hi = np.maximum(b_1, b_2)
     b_lo = np.maximum(np.minimum(b_1, b_2), 0.0)
-    exists = (disc > 0) & (b_hi > 0)
+    # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
+    exists = (disc > 0) & (b_hi > 0) & (r > 0)
     b_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, b_hi, np.nan))
     b_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, b_lo, np.nan))
-    # alpha = sqrt(b m) = sqrt(b) max(r, 1): no overflow however large r is.
-    scale = np.maximum(r, 1.0)
-    return np.sqrt(b_lo) * scale, np.sqrt(b_hi) * scale
+    # alpha = r sqrt(beta): no overflow however large r is, no underflow however small.
+    return r * np.sqrt(b_lo), r * np.sqrt(b_hi)
 
 
 def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
@@ -435,14 +437,15 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
         check_parameter_array("y0", y0)
-        # alpha_b^2 = 2 R m / Q (qcsep.symbolic.separation_terms_homogeneous): R and Q are
+        # alpha_b^2 = 2 R s / Q (qcsep.symbolic.separation_terms_homogeneous): R and Q are
         # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
         # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
         x, w = _homogeneous_coordinates(r)
         q, rr, _ = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
-            b = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
-        return np.sqrt(np.where(b > 0, b, np.nan)) * np.maximum(r, 1.0)
+            beta = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
+        # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
+        return r * np.sqrt(np.where((beta > 0) & (r > 0), beta, np.nan))
     return separation_band(r, eps, xi, y0)[1]
 
 

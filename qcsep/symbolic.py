@@ -528,12 +528,12 @@ def amplitude_squared_homogeneous() -> tuple[sp.Expr, sp.Expr]:
 
 @functools.cache
 def separation_terms_homogeneous() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Q, R, M with Y0^2 |N|^2 - |D|^2 = m^4 (-Q b^2 + 2 R b + (Y0^2 - 1) M), b = alpha^2 w.
+    """Q, R, M with Y0^2 |N|^2 - |D|^2 = s^2 m^2 (-Q beta^2 + 2 R beta + (Y0^2 - 1) M), beta = alpha^2 / s.
 
-    Q = (x - w)^2 + 4 xi^2 x w,  R = x ((x - w)(x - (1 + eps) w) + 4 xi^2 (1 + eps) x w),
-    M = |N|^2 / m^4 of :func:`amplitude_squared_homogeneous`. The separation condition is a
-    quadratic in b = alpha^2 / m (at Y0 = 1 linear: alpha_b^2 = 2 R m / Q, the closed-form
-    boundary), and it is positive exactly where the wheel separates.
+    Q = (x - w)^2 + 4 xi^2 x w,  R = (x - w)(x - (1 + eps) w) + 4 xi^2 (1 + eps) x w,
+    M = (x - (1 + eps) w)^2 + 4 xi^2 (1 + eps)^2 x w = |N|^2 / (s^2 m^2), all of degree 2 in x, w.
+    The separation condition is a quadratic in beta = (alpha / r)^2, positive exactly where the
+    wheel separates; at Y0 = 1 it is linear: alpha_b^2 = 2 R s / Q, the closed-form boundary.
 
     Returns
     -------
@@ -548,11 +548,12 @@ def separation_terms_homogeneous() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """
     c = 1 + eps
     q = (x - w) ** 2 + 4 * xi**2 * x * w
-    rr = x * ((x - w) * (x - c * w) + 4 * xi**2 * c * x * w)
-    m = amplitude_squared_homogeneous()[0]
-    b = sp.Symbol("b")
-    combined = (-q * b**2 + 2 * rr * b + (Y0**2 - 1) * m).subs(b, alpha**2 * w)
-    _homogeneous(combined, 4, separation_polynomial().as_expr())
+    rr = (x - w) * (x - c * w) + 4 * xi**2 * c * x * w
+    m = (x - c * w) ** 2 + 4 * xi**2 * c**2 * x * w
+    beta = sp.Symbol("beta")
+    bracket = sp.expand((-q * beta**2 + 2 * rr * beta + (Y0**2 - 1) * m).subs(x, s * w) / w**2)
+    assert sp.expand(s**2 * bracket.subs(beta, alpha**2 / s) - separation_polynomial().as_expr()) == 0
+    _homogeneous(x**2 * m, 4, amplitude_squared_parts()[0])
     return q, rr, m
 
 
@@ -560,7 +561,7 @@ def separation_terms_homogeneous() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 def separation_function() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """The separation polynomial P(s) = Y0^2 |N|^2 - |D|^2 and its first two s-derivatives, unexpanded.
 
-    P = -alpha^4 Q + 2 alpha^2 R + (Y0 - 1)(Y0 + 1) M (the terms of
+    P = -alpha^4 Q + 2 alpha^2 s R + (Y0 - 1)(Y0 + 1) s^2 M (the terms of
     :func:`separation_terms_homogeneous` at m = 1), for evaluating P accurately where its
     expanded coefficients cancel (close pairs of roots, tangencies).
 
@@ -576,7 +577,7 @@ def separation_function() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     -1296
     """
     q, rr, m = (e.subs({x: s, w: 1}) for e in separation_terms_homogeneous())
-    p = -(alpha**4) * q + 2 * alpha**2 * rr + (Y0 - 1) * (Y0 + 1) * m
+    p = -(alpha**4) * q + 2 * alpha**2 * s * rr + (Y0 - 1) * (Y0 + 1) * s**2 * m
     assert sp.expand(p - separation_polynomial().as_expr()) == 0
     dp = sp.diff(p, s)
     return p, dp, sp.diff(dp, s)
@@ -606,7 +607,7 @@ def separation_function_forms() -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
     """
     q, rr, m = (e.subs({x: s, w: 1}) for e in separation_terms_homogeneous())
     p_a = separation_function()[0]
-    scale_a = alpha**4 * q + 2 * alpha**2 * sp.Abs(rr) + sp.Abs((Y0 - 1) * (Y0 + 1)) * m
+    scale_a = alpha**4 * q + 2 * alpha**2 * s * sp.Abs(rr) + sp.Abs((Y0 - 1) * (Y0 + 1)) * s**2 * m
     m_b, d_b = (e.subs({x: s, w: 1}) for e in amplitude_squared_homogeneous())
     # (amplitude_squared_homogeneous proved m_b = |N|^2 and d_b = |D|^2.)
     return p_a, scale_a, Y0**2 * m_b - d_b, Y0**2 * m_b + d_b
@@ -614,10 +615,10 @@ def separation_function_forms() -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
 
 @functools.cache
 def boundary_discriminant_homogeneous() -> sp.Expr:
-    """R^2 + Q (Y0^2 - 1) M = Y0^2 Q M - 4 xi^2 eps^2 x^5 w (terms of :func:`separation_terms_homogeneous`).
+    """R^2 + Q (Y0^2 - 1) M = Y0^2 Q M - 4 xi^2 eps^2 x^3 w (terms of :func:`separation_terms_homogeneous`).
 
-    The discriminant of the quadratic in b = alpha^2 w. Lagrange's identity turns R^2 - Q M
-    into -(2 xi eps)^2 x^5 w, so the remaining difference vanishes only where the band of
+    The discriminant of the quadratic in beta = alpha^2 / s. Lagrange's identity turns R^2 - Q M
+    into -(2 xi eps)^2 x^3 w, so the remaining difference vanishes only where the band of
     separating alpha closes (its own zero), not through cancellation elsewhere.
 
     Returns
@@ -626,11 +627,11 @@ def boundary_discriminant_homogeneous() -> sp.Expr:
 
     Examples
     --------
-    >>> sp.factor(boundary_discriminant_homogeneous().subs({xi: 0}) - (Y0 * x * (x - w) * (x - (1 + eps) * w)) ** 2)
+    >>> sp.factor(boundary_discriminant_homogeneous().subs({xi: 0}) - (Y0 * (x - w) * (x - (1 + eps) * w)) ** 2)
     0
     """
     q, rr, m = separation_terms_homogeneous()
-    disc = Y0**2 * q * m - 4 * xi**2 * eps**2 * x**5 * w
+    disc = Y0**2 * q * m - 4 * xi**2 * eps**2 * x**3 * w
     assert sp.expand(disc - (rr**2 + q * (Y0**2 - 1) * m)) == 0
     return disc
 
@@ -697,29 +698,37 @@ def numeric_critical_damping_stable() -> Fn:
 
 # The hot path of relative_amplitude (10^6 r per call): the same M and D at m = 1 with the
 # scalar coefficients grouped, so numpy does one array operation per term; valid for
-# r <~ 1e38 (s^4 < 1e308), beyond which the homogeneous form is used.
+# r <~ 1e38 (s^4 < 1e308), beyond which the homogeneous form is used. Both give |Xt/Y0| as
+# x sqrt(M / (x^2 D)): M = x^2 (...) would underflow for r < 1e-77 although |Xt/Y0| ~ r^2 does not.
 k_n, k_d, c_1 = sp.symbols("k_n k_d c_1", positive=True)
 
 
 @functools.cache
-def amplitude_squared_grouped() -> tuple[sp.Expr, sp.Expr]:
-    """M, D of :func:`amplitude_squared_homogeneous` at m = 1 in s with k_n = 4 xi^2 (1 + eps)^2,
-    k_d = 4 xi^2, c_1 = 1 + eps and a = alpha^2.
+def amplitude_grouped() -> tuple[sp.Expr, sp.Expr]:
+    """M / s^2 and D of :func:`amplitude_squared_homogeneous` at m = 1 (x = s), with
+    k_n = 4 xi^2 (1 + eps)^2, k_d = 4 xi^2, c_1 = 1 + eps and a = alpha^2: |Xt/Y0| = s sqrt(M / (s^2 D)).
 
     Examples
     --------
-    >>> amplitude_squared_grouped()[0]
-    s**2*(k_n*s + (-c_1 + s)**2)
+    >>> amplitude_grouped()[0]
+    k_n*s + (-c_1 + s)**2
     """
-    numerator = s**2 * (k_n * s + (s - c_1) ** 2)
+    numerator = k_n * s + (s - c_1) ** 2
     denominator = k_d * s * (a - c_1 * s) ** 2 + (s - s_1) ** 2 * (s - s_2) ** 2
     values = {k_n: 4 * xi**2 * (1 + eps) ** 2, k_d: 4 * xi**2, c_1: 1 + eps, a: alpha**2}
-    for grouped, full in zip((numerator, denominator), amplitude_squared_homogeneous()):
+    for grouped, full in zip((s**2 * numerator, denominator), amplitude_squared_homogeneous()):
         assert sp.expand(grouped.subs(values) - full.subs({x: s, w: 1})) == 0
     return numerator, denominator
 
 
 @functools.cache
-def numeric_amplitude_squared_grouped() -> Fn:
-    """Numeric (M, D)(s, k_n, k_d, c_1, a, s_1, s_2) of :func:`amplitude_squared_grouped`."""
-    return _lambdify((s, k_n, k_d, c_1, a, s_1, s_2), list(amplitude_squared_grouped()))
+def numeric_amplitude_grouped() -> Fn:
+    """Numeric (M / s^2, D)(s, k_n, k_d, c_1, a, s_1, s_2) of :func:`amplitude_grouped`."""
+    return _lambdify((s, k_n, k_d, c_1, a, s_1, s_2), list(amplitude_grouped()))
+
+
+@functools.cache
+def numeric_amplitude_homogeneous() -> Fn:
+    """Numeric (M / x^2, D)(x, w, alpha, eps, xi, s_1, s_2) of :func:`amplitude_squared_homogeneous`."""
+    numerator, denominator = amplitude_squared_homogeneous()
+    return _lambdify((x, w, alpha, eps, xi, s_1, s_2), [sp.cancel(numerator / x**2), denominator])

@@ -46,15 +46,20 @@ rs = st.one_of(st.just(0.0), st.floats(0.0, 20.0), log_uniform(1e-6, 1e12))
 
 
 def amplitude_mp(r, alpha, eps, xi):
-    """|Xt/Y0| of eqs. (1)-(2) under Y = exp(i r tau), by Cramer's rule at 50 digits."""
-    r, a, e, x = (mp.mpf(v) for v in (r, alpha, eps, xi))
-    d = 1 + 2j * x * r
-    m00, m01, m10, m11 = d - r * r, -d, -e * d, e * d + a * a - r * r
-    det = m00 * m11 - m01 * m10
-    if det == 0:
-        return mp.inf
-    zu = m00 * a * a / det
-    return abs(zu - 1)
+    """|Xt/Y0| of eqs. (1)-(2) under Y = exp(i r tau), by Cramer's rule at 50 digits.
+
+    Xt = Xu - 1 loses about 2 |log10 r| digits as r -> 0 (Xu -> 1), so that many are added.
+    """
+    extra = int(-2 * math.log10(r)) + 10 if 0 < r < 1 else 0
+    with mp.workdps(mp.mp.dps + extra):
+        r, a, e, x = (mp.mpf(v) for v in (r, alpha, eps, xi))
+        d = 1 + 2j * x * r
+        m00, m01, m10, m11 = d - r * r, -d, -e * d, e * d + a * a - r * r
+        det = m00 * m11 - m01 * m10
+        if det == 0:
+            return mp.inf
+        zu = m00 * a * a / det
+        return +abs(zu - 1)
 
 
 def _polymul(p, q):
@@ -120,7 +125,17 @@ def separation_points_mp(alpha, eps, xi, y0):
 
 
 def boundary_mp(r, eps, xi, y0):
-    """Upper root alpha_b of y0^2 * eq. (5) = 1 as a quadratic in alpha^2 (NaN: no separation)."""
+    """Upper root alpha_b of y0^2 * eq. (5) = 1 as a quadratic in alpha^2 (NaN: no separation), mpf.
+
+    The coefficients come from values at alpha^2 = 0, 1, 2, whose terms differ by powers of s:
+    4 |log10 s| digits more keep 50 significant ones.
+    """
+    extra = int(8 * abs(math.log10(r))) + 10 if r > 0 else 0
+    with mp.workdps(mp.mp.dps + extra):
+        return +_boundary_mp(r, eps, xi, y0)
+
+
+def _boundary_mp(r, eps, xi, y0):
     r, e, x, y = (mp.mpf(v) for v in (r, eps, xi, y0))
     s = r * r
 
@@ -133,12 +148,12 @@ def boundary_mp(r, eps, xi, y0):
     f0, f1, f2 = f(0), f(1), f(2)
     c2, c1, c0 = (f2 - 2 * f1 + f0) / 2, (4 * f1 - 3 * f0 - f2) / 2, f0
     if c2 == 0:
-        return math.inf if c1 == 0 and c0 > 0 else math.nan
+        return mp.inf if c1 == 0 and c0 > 0 else mp.nan
     disc = c1 * c1 - 4 * c2 * c0
     if disc < 0:
-        return math.nan
+        return mp.nan
     high = max((-c1 + mp.sqrt(disc)) / (2 * c2), (-c1 - mp.sqrt(disc)) / (2 * c2))
-    return float(mp.sqrt(high)) if high > 0 else math.nan
+    return mp.sqrt(high) if high > 0 else mp.nan
 
 
 def kappa_of(fn, args):
@@ -162,3 +177,52 @@ def kappa_of(fn, args):
 def assert_close(got, want, kappa, what):
     tol = max(RTOL, 64 * ULP * kappa)
     assert abs(got - want) <= tol * abs(want), f"{what}: got {got!r}, mpmath {want!r}, kappa {kappa:.3g}, tol {tol:.3g}"
+
+
+# --- hypothesis: the extended ranges of issue 11 --------------------------------------------
+
+
+@settings(max_examples=400, deadline=None)
+@given(r=rs, alpha=alphas, eps=epss, xi=xis)
+def test_relative_amplitude_equals_mpmath(r, alpha, eps, xi):
+    want = amplitude_mp(r, alpha, eps, xi)
+    got = float(qcsep.relative_amplitude(r, Suspension(alpha, eps, xi)))
+    if not mp.isfinite(want):
+        assert got == math.inf
+        return
+    if abs(want) < 1e-300:  # r in the subnormals: the double answer underflows, as it must
+        assert 0.0 <= got < 1e-300
+        return
+    assert_close(got, float(want), kappa_of(amplitude_mp, (r, alpha, eps, xi)), "relative_amplitude")
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(alpha=alphas, eps=epss, xi=xis, y0=y0s)
+def test_separation_points_equal_mpmath(alpha, eps, xi, y0):
+    want = separation_points_mp(alpha, eps, xi, y0)
+    got = qcsep.separation_points(Suspension(alpha, eps, xi, y0))
+    assert got.size == len(want), (got, want)
+    for value, (root, kappa) in zip(got, want):
+        assert_close(float(value), root, kappa, "separation point")
+
+
+@settings(max_examples=400, deadline=None)
+@given(r=rs, eps=epss, xi=xis, y0=y0s)
+def test_separation_boundary_equals_mpmath(r, eps, xi, y0):
+    want = boundary_mp(r, eps, xi, y0)
+    got = float(qcsep.separation_boundary(r, eps, xi, y0))
+    if mp.isnan(want) or mp.isinf(want):
+        # NaN/inf decided by a sign that is exact only in exact arithmetic: allow the
+        # neighbouring answer where the decision is within rounding (checked at a nudged r).
+        assert (math.isnan(got) and mp.isnan(want)) or (got == math.inf and mp.isinf(want)) or _undecidable(r, eps, xi, y0)
+        return
+    if math.isnan(got):
+        assert _undecidable(r, eps, xi, y0), (got, want)
+        return
+    assert_close(got, float(want), kappa_of(lambda *a: boundary_mp(*a), (r, eps, xi, y0)), "separation_boundary")
+
+
+def _undecidable(r, eps, xi, y0):
+    """Whether moving r by a few ulps changes the boundary's existence (so no method can decide)."""
+    states = {mp.isnan(boundary_mp(r * (1 + k * 4 * ULP), eps, xi, y0)) for k in (-1, 0, 1)}
+    return len(states) > 1
