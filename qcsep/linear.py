@@ -130,24 +130,31 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
 
 
 def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
-    """(y0^2 |N|^2 - |D|^2) / m^4, positive exactly where the wheel separates.
+    """A number with the sign of y0^2 |N|^2 - |D|^2: positive exactly where the wheel separates.
 
-    As -Q b^2 + 2 x R b + (y0^2 - 1) x^2 M with b = alpha^2 / m (:mod:`qcsep.symbolic`): at y0 = 1 the
-    s^4 terms, which cancel in y0^2 |N|^2 - |D|^2, are not formed at all.
+    The bracket -Q beta^2 + 2 R beta + (y0^2 - 1) M of :mod:`qcsep.symbolic`
+    (beta = (alpha / r)^2, all terms O(1) at any r), so the s^4 terms that cancel in
+    y0^2 |N|^2 - |D|^2 at y0 = 1 are never formed; at y0 = 1 its factor beta > 0 is left out,
+    so the sign survives even where beta underflows (r > 1e154). Far below y0 = 1 (separation
+    only on a resonance) y0^2 M - |D|^2 / (x^2 m^2) with |D|^2 factored at the resonances is
+    the accurate form; the one with the smaller terms is used.
     """
     x, w = _homogeneous_coordinates(r)
     q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
-    # Multiplied by x^2 / m^2 (b = alpha^2 w = beta x): no division by s, so r = 0 is fine.
-    b = alpha * alpha * w
-    y2m = (y0 - 1.0) * (y0 + 1.0) * (x * x * m)
-    rr = x * rr
-    margin = b * (2.0 * rr - q * b) + y2m
-    # Far below y0 = 1 (separation only on a resonance) |D|^2 factored at the resonances
-    # is the accurate form: y0^2 |N|^2 - |D|^2 with both terms small there.
-    scale_a = b * (2.0 * np.abs(rr) + q * b) + np.abs(y2m)
     s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
-    num2, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
-    return np.where(scale_a <= y0 * y0 * num2 + den2, margin, y0 * y0 * num2 - den2)
+    _, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    # r = 0 gives beta = inf and a margin of -inf: in contact, as |Xt/Y0| = 0 there.
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        beta = alpha * alpha * w / x
+        linear_part = 2.0 * rr - q * beta
+        y2m = (y0 - 1.0) * (y0 + 1.0) * m
+        margin_a = np.where(y0 == 1.0, linear_part, beta * linear_part + y2m)
+        scale_a = beta * (2.0 * np.abs(rr) + q * beta) + np.abs(y2m)
+        d = den2 / (x * x)
+        margin_b = y0 * y0 * m - d
+        scale_b = y0 * y0 * m + d
+        margin = np.where((y0 == 1.0) | (scale_a <= scale_b), margin_a, margin_b)
+    return np.where(r > 0, margin, -1.0)
 
 
 def _broadcast_checked(**arrays) -> list[np.ndarray]:

@@ -131,6 +131,7 @@ def boundary_mp(r, eps, xi, y0):
     4 |log10 s| digits more keep 50 significant ones.
     """
     extra = int(8 * abs(math.log10(r))) + 10 if r > 0 else 0
+    extra += int(-4 * math.log10(xi)) if 0 < xi < 1 else 0  # at r = 1 only the xi^2 terms survive
     with mp.workdps(mp.mp.dps + extra):
         return +_boundary_mp(r, eps, xi, y0)
 
@@ -147,6 +148,8 @@ def _boundary_mp(r, eps, xi, y0):
 
     f0, f1, f2 = f(0), f(1), f(2)
     c2, c1, c0 = (f2 - 2 * f1 + f0) / 2, (4 * f1 - 3 * f0 - f2) / 2, f0
+    if y == 1:
+        c0 = mp.mpf(0)  # |Xt/Y0| = 1 at alpha = 0 for every r: exactly, not to 50 digits
     if c2 == 0:
         return mp.inf if c1 == 0 and c0 > 0 else mp.nan
     disc = c1 * c1 - 4 * c2 * c0
@@ -226,3 +229,90 @@ def _undecidable(r, eps, xi, y0):
     """Whether moving r by a few ulps changes the boundary's existence (so no method can decide)."""
     states = {mp.isnan(boundary_mp(r * (1 + k * 4 * ULP), eps, xi, y0)) for k in (-1, 0, 1)}
     return len(states) > 1
+
+
+# --- the issue's reproducers, one test each ---------------------------------------------------
+
+TANGENT = (4.1154798477861325, 3.5690771553483867, 0.1352003826226521)
+
+
+def test_double_root_at_a_tangency_is_not_pushed_off():
+    # The clipped Newton polish gave [0.91493, 0.91493, 3.46774]; the tangent pair is at 0.916072.
+    got = qcsep.separation_points(Suspension(*TANGENT))
+    want = separation_points_mp(*TANGENT, 1.0)
+    assert got.size == len(want) == 3
+    np.testing.assert_allclose(got[:2], 0.916072, rtol=1e-6)
+    for value, (root, kappa) in zip(got, want):
+        assert_close(float(value), root, kappa, "tangent pair")
+
+
+@pytest.mark.parametrize("nudge", [-1e-6, -1e-8, 1e-8, 1e-6, 1e-4])
+def test_no_spurious_pair_just_past_a_tangency(nudge):
+    # Moving xi across the tangency opens the pair into a complex one (more damping) or
+    # separates it (less): the count must follow mpmath's on both sides.
+    alpha, eps, xi = TANGENT
+    car = (alpha, eps, xi * (1 + nudge), 1.0)
+    want = separation_points_mp(*car)
+    got = qcsep.separation_points(Suspension(*car))
+    assert got.size == len(want), (got, want)
+    for value, (root, kappa) in zip(got, want):
+        assert_close(float(value), root, kappa, "near the tangency")
+
+
+@pytest.mark.parametrize("eps", [1e-6, 1e-8, 1e-12, 1e-3, 4.0, 1e3])
+def test_critical_damping_without_cancellation(eps):
+    want = (1 - 1 / mp.sqrt(1 + mp.mpf(eps))) / 2  # the design notes' form, at 50 digits
+    got = float(qcsep.critical_damping(eps))
+    assert abs(got - want) <= 4 * ULP * want
+
+
+@pytest.mark.parametrize("xi", [1e-4, 1e-8, 1e-12, 1e-150])
+def test_boundary_at_r_1_tends_to_sqrt_2_1_plus_eps(xi):
+    # At r = 1, alpha_b^2 = 8 (1 + eps) xi^2 / (4 xi^2) = 2 (1 + eps) for every xi > 0 (sqrt(10) at eps = 4).
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = float(qcsep.separation_boundary(1.0, 4, xi))
+    assert got == pytest.approx(math.sqrt(10), rel=1e-12)
+    assert got == pytest.approx(float(boundary_mp(1.0, 4, xi, 1.0)), rel=1e-12)
+
+
+def test_separated_at_every_high_frequency_beyond_the_separation_point():
+    # (6, 4, 0.4) separates for every r > 4.39574 (Fig. 2); |Xt/Y0| -> 1 from above.
+    r = np.concatenate([np.geomspace(4.4, 1e12, 200), [1e9, 1e100, 1e200, 1e300, 1.7e308]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert bool(qcsep.is_separated(1e9, 6, 4, 0.4))
+        assert qcsep.is_separated(r, 6, 4, 0.4).all()
+        assert not qcsep.is_separated(np.geomspace(1e-300, 4.39, 200), 6, 4, 0.4).any()
+    margins = [amplitude_mp(v, 6, 4, 0.4) - 1 for v in r[:200]]
+    assert all(m > 0 for m in margins)  # the reference agrees
+
+
+def test_separation_points_at_a_tiny_road_amplitude():
+    # y0 = 1e-9, undamped: two pairs of roots 1e-10 apart around the two resonances (the old
+    # eigenvalues merged each pair and were off in the 3rd digit).
+    got = qcsep.separation_points(Suspension(6, 4, 0, 1e-9))
+    want = separation_points_mp(6, 4, 0, 1e-9)
+    assert got.size == len(want) == 4
+    for value, (root, kappa) in zip(got, want):
+        assert abs(value - root) <= RTOL * root, (got, want)
+
+
+def test_high_frequency_limit_is_one_exactly_and_without_warning():
+    car = Suspension(6, 4, 0.4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        huge = qcsep.relative_amplitude(np.array([1e100, 1e200, 1e300, 1.7e308]), car)
+        boundary = qcsep.separation_boundary(np.array([1e100, 1e300]), 4, 0.4)
+        band = qcsep.separation_band(1e300, 4, 0.4, 1.5)[1]
+    assert huge.tolist() == [1.0, 1.0, 1.0, 1.0]
+    np.testing.assert_allclose(boundary, math.sqrt(2) * np.array([1e100, 1e300]), rtol=1e-12)
+    # y0 = 1.5: alpha_b / r tends to a constant too (the mpmath quadratic at r = 1e300)
+    assert float(band) == pytest.approx(float(boundary_mp(1e300, 4, 0.4, 1.5)), rel=1e-12)
+    assert float(qcsep.relative_amplitude(1e12, car)) == pytest.approx(float(amplitude_mp(1e12, 6, 4, 0.4)), rel=1e-14)
+
+
+def test_suspension_with_an_integer_beyond_float_range_is_a_value_error():
+    # Fixed in qcsep._validate on main; checked here with the other edges.
+    with pytest.raises(ValueError, match=r"alpha must be a finite real number > 0.*too large"):
+        Suspension(10**400, 4, 0.4)
