@@ -44,7 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from qcsep._validate import check_parameter_array, check_real, check_real_array
+from qcsep._validate import check_instance, check_parameter_array, check_real, check_real_array
 from qcsep.linear import separation_points
 from qcsep.suspension import Suspension
 
@@ -273,6 +273,8 @@ class QuarterCar:
         >>> car.mu, car.ks, car.kt, car.cs, car.g
         (500.0, 450000.0, 1800000.0, 13500.0, 9.0)
         """
+        check_instance("suspension", suspension, Suspension)
+        _check_scales(scales)
         a2, eps, xi = suspension.alpha**2, suspension.eps, suspension.xi
         ws, ms = scales.omega_s, scales.ms
         ks = ms * ws * ws
@@ -390,6 +392,7 @@ def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarra
     """
     speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, unit="km/h")
     wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
+    scales = _check_scales(scales)
     return 2.0 * np.pi * (speed / _KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
 
 
@@ -419,6 +422,7 @@ def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
     """
     r = check_parameter_array("r", r)
     wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
+    scales = _check_scales(scales)
     return _KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
 
 
@@ -455,5 +459,16 @@ def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float)
     >>> separation_speeds(preset("truck_axle"), wavelength_m=10.0, amplitude_mm=30.0).round(1)
     array([ 49.2,  55.3, 286.6])
     """
+    hint = (
+        "For a Suspension with Scales, pass QuarterCar.from_nondimensional(suspension, scales)."
+        if isinstance(car, Suspension)
+        else ""
+    )
+    car = check_instance("car", car, QuarterCar, hint)
     r = separation_points(car.nondimensional(amplitude_mm=amplitude_mm))
     return road_speed_kmh(r, wavelength_m, car.scales)
+
+
+def _check_scales(scales: object) -> Scales:
+    hint = "For a QuarterCar, pass car.scales." if isinstance(scales, QuarterCar) else "A QuarterCar has them as car.scales."
+    return check_instance("scales", scales, Scales, hint)

@@ -100,7 +100,7 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
 def _check_suspension(suspension: object) -> Suspension:
     from qcsep.dimensional import QuarterCar  # dimensional imports this module
 
-    hint = "convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))"
+    hint = "Convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))."
     return check_instance("suspension", suspension, Suspension, hint if isinstance(suspension, QuarterCar) else "")
 
 
@@ -536,6 +536,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     1.0
     """
     r = check_parameter("r", r)
+    suspension = _check_suspension(suspension)
     a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
     d = 1.0 + 2j * xi * r
     mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
@@ -591,6 +592,7 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
       2.39817 <= r <=   4.00000: separates
     """
     r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+    suspension = _check_suspension(suspension)
     points = separation_points(suspension)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])

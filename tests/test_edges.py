@@ -316,3 +316,48 @@ def test_suspension_with_an_integer_beyond_float_range_is_a_value_error():
     # Fixed in qcsep._validate on main; checked here with the other edges.
     with pytest.raises(ValueError, match=r"alpha must be a finite real number > 0.*too large"):
         Suspension(10**400, 4, 0.4)
+
+
+# --- wrong object types: a TypeError that names the expected type (and how to convert) -------
+
+
+def test_separation_speeds_of_a_suspension_says_how_to_build_a_quarter_car():
+    with pytest.raises(TypeError, match=r"car must be a qcsep\.QuarterCar.*QuarterCar\.from_nondimensional"):
+        qcsep.separation_speeds(Suspension(6, 4, 0.4), wavelength_m=2.0, amplitude_mm=10.0)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda car: qcsep.separation_points(car),
+        lambda car: qcsep.relative_amplitude(1.0, car),
+        lambda car: qcsep.contact_intervals(car, 4.0),
+        lambda car: qcsep.steady_state_amplitudes(1.0, car),
+    ],
+    ids=["separation_points", "relative_amplitude", "contact_intervals", "steady_state_amplitudes"],
+)
+def test_a_quarter_car_where_a_suspension_is_wanted_says_nondimensional(call):
+    with pytest.raises(TypeError, match=r"suspension must be a qcsep\.Suspension.*car\.nondimensional\(\)"):
+        call(qcsep.preset("sedan"))
+    with pytest.raises(TypeError, match=r"suspension must be a qcsep\.Suspension; got None"):
+        call(None)
+
+
+@pytest.mark.parametrize("fn", [qcsep.frequency_ratio, qcsep.road_speed_kmh])
+def test_scales_of_the_wrong_type(fn):
+    with pytest.raises(TypeError, match=r"scales must be a qcsep\.Scales; got None"):
+        fn(50.0, 2.0, scales=None)
+    with pytest.raises(TypeError, match=r"scales must be a qcsep\.Scales.*pass car\.scales"):
+        fn(50.0, 2.0, qcsep.preset("sedan"))
+
+
+def test_from_nondimensional_checks_its_arguments():
+    with pytest.raises(TypeError, match=r"scales must be a qcsep\.Scales"):
+        qcsep.QuarterCar.from_nondimensional(Suspension(6, 9, 0.15), None)
+    with pytest.raises(TypeError, match=r"suspension must be a qcsep\.Suspension"):
+        qcsep.QuarterCar.from_nondimensional(qcsep.preset("sedan"), qcsep.preset("sedan").scales)
+
+
+def test_contact_intervals_names_r_max():
+    with pytest.raises(ValueError, match=r"^r_max must be a finite real number > 0; got -1\.0"):
+        qcsep.contact_intervals(Suspension(6, 4, 0.4), -1)
