@@ -1,4 +1,4 @@
-"""The Agg raster cache of static texts (qcsep.plots._RasterCache) must not change what is drawn.
+"""The Agg raster cache of static texts (qcsep.plots._raster) must not change what is drawn.
 
 Reference: the same figure built with the cache switched off, drawn once; the cached figure
 is drawn several times (so every lazy text cache is filled) and after updates.
@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from qcsep import plots
+from qcsep.plots import _raster
 
 
 def pixels(live, draws=1):
@@ -32,7 +33,7 @@ def test_cached_draws_match_uncached_draws(monkeypatch, name, build, changes):
     cached = build()
     before = pixels(cached, draws=3)
     with monkeypatch.context() as m:
-        m.setattr(plots, "_cache_static_rasters", lambda figure: None)
+        m.setattr(_raster, "ENABLED", False)  # the documented switch
         plain = build()
     assert np.abs(before - pixels(plain)).max() <= 2
     cached.update(**changes)
@@ -58,3 +59,20 @@ def test_a_changed_tick_layout_is_redrawn():
     fig.ax.set_xticks([0, 2, 4, 6, 8, 10])
     assert np.abs(pixels(fig) - first).max() <= 2
     assert np.abs(with_fewer_ticks - first).max() > 100
+
+
+def test_the_switch_and_uninstall_leave_no_cached_artist(monkeypatch):
+    def cached_artists(live):
+        fig = live.figure
+        artists = [a for ax in fig.axes for a in (ax.xaxis, ax.yaxis, ax.title, *ax.texts)]
+        return [a for a in artists if "draw" in vars(a)]  # install() shadows the class's draw
+
+    monkeypatch.setattr(_raster, "ENABLED", False)
+    assert cached_artists(plots.two_branches_figure()) == []
+    monkeypatch.setattr(_raster, "ENABLED", True)
+    cached = plots.two_branches_figure()
+    assert len(cached_artists(cached)) > 4
+    before = pixels(cached, draws=3)
+    _raster.uninstall(cached.figure)
+    assert cached_artists(cached) == []
+    assert np.abs(pixels(cached) - before).max() <= 2

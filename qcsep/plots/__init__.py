@@ -1,0 +1,164 @@
+"""The paper's figures (Figs. 1-6) and the notebooks' other figures, each built once and then updated in place.
+
+Every figure is built by one function (``model_figure``, ``frequency_response_figure``,
+``stiffness_ratio_figure``, ``separation_boundary_figure``, ``two_branches_figure``,
+``mass_ratio_series_figure``) that returns a :class:`LiveFigure`: the matplotlib
+``Figure`` plus an ``update(**params)`` method that only changes the data of the existing
+artists (``set_data``, ``set_verts``, ``set_position``, ``set_text``). The slider panels of
+:mod:`qcsep.widgets` and the ``python -m qcsep figures`` command share this one drawing path.
+
+Conventions on every figure:
+
+* the frequency ratio r = omega / omega_s is a ratio of *angular* frequencies;
+* displacements are in static tire deflections, so the wheel separates where the linear
+  relative tire displacement |Xt| = Y0 |Xt/Y0| exceeds the line y = 1 (paper, section 2.2);
+* contact and separation zones are shaded in Okabe-Ito blue and orange, the separation zone
+  also hatched, so the two stay distinct in grey scale and for colour-blind readers.
+
+Figures are plain :class:`matplotlib.figure.Figure` objects with an Agg canvas unless a
+figure is passed in (the widgets pass an ipympl one), so nothing here touches pyplot state.
+
+Examples
+--------
+>>> fig = frequency_response_figure(Suspension(alpha=6, eps=4, xi=0.4), nonlinear=False)
+>>> fig.separation_points().round(5)
+array([4.39574])
+>>> fig.update(alpha=4).separation_points().round(5)
+array([3.02689])
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from qcsep.plots._base import LiveFigure, nonlinear_available
+from qcsep.plots._style import (
+    ALPHA_LABEL,
+    CONTACT_COLOR,
+    FIG2,
+    FIG3,
+    FIG4,
+    FIG5,
+    FIG6,
+    OKABE_ITO,
+    PAPER_FIG5_POINTS,
+    R_LABEL,
+    SEPARATION_COLOR,
+    SEPARATION_HATCH,
+    XT_LABEL,
+)
+from qcsep.plots.boundary import (
+    CriticalDampingFigure,
+    MassRatioSeriesFigure,
+    SeparationBoundaryFigure,
+    TwoBranchesFigure,
+    critical_damping_figure,
+    mass_ratio_series_figure,
+    separation_boundary_figure,
+    two_branches_figure,
+)
+from qcsep.plots.frequency import (
+    DampingInvariantFigure,
+    FrequencyResponseFigure,
+    HighFrequencyFigure,
+    StiffnessRatioFigure,
+    damping_invariant_figure,
+    frequency_response_figure,
+    high_frequency_figure,
+    stiffness_ratio_figure,
+)
+from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
+from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
+from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure
+from qcsep.plots.time import TimeHistory, TimeResponseFigure, TwoWaySpringFigure, time_history, time_response_figure, two_way_spring_figure
+from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
+
+__all__ = [
+    "LiveFigure",
+    "ModelFigure",
+    "FrequencyResponseFigure",
+    "StiffnessRatioFigure",
+    "SeparationBoundaryFigure",
+    "TwoBranchesFigure",
+    "MassRatioSeriesFigure",
+    "TimeResponseFigure",
+    "QuarterCarAnimation",
+    "RealCarFigure",
+    "DampingInvariantFigure",
+    "HighFrequencyFigure",
+    "CriticalDampingFigure",
+    "TwoWaySpringFigure",
+    "HysteresisFigure",
+    "BifurcationFigure",
+    "model_figure",
+    "frequency_response_figure",
+    "stiffness_ratio_figure",
+    "separation_boundary_figure",
+    "two_branches_figure",
+    "mass_ratio_series_figure",
+    "time_response_figure",
+    "quarter_car_animation",
+    "time_history",
+    "TimeHistory",
+    "PAPER_FIGURES",
+    "paper_figures",
+    "nonlinear_available",
+    "OKABE_ITO",
+    "CONTACT_COLOR",
+    "SEPARATION_COLOR",
+    "SEPARATION_HATCH",
+    "R_LABEL",
+    "XT_LABEL",
+    "ALPHA_LABEL",
+]
+
+# --------------------------------------------------------------------------------------
+# All figures of the paper, for the figure command.
+
+PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
+    ModelFigure.name: model_figure,
+    FrequencyResponseFigure.name: frequency_response_figure,
+    StiffnessRatioFigure.name: stiffness_ratio_figure,
+    SeparationBoundaryFigure.name: separation_boundary_figure,
+    TwoBranchesFigure.name: two_branches_figure,
+    MassRatioSeriesFigure.name: mass_ratio_series_figure,
+}
+
+
+def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
+    """Build every figure of the paper with its parameters (design notes, section 5).
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Size in inches of each figure (Fig. 1 keeps its own aspect, scaled to this width).
+
+    Returns
+    -------
+    dict of str to LiveFigure
+        Keyed by file-name stem, in figure order.
+
+    Examples
+    --------
+    >>> list(paper_figures())  # doctest: +NORMALIZE_WHITESPACE
+    ['fig1_model', 'fig2_frequency_response', 'fig3_stiffness_ratio', 'fig4_separation_boundary',
+     'fig5_two_branches', 'fig6_mass_ratio_series']
+    """
+    width = figsize[0]
+    out = {}
+    for name, build in PAPER_FIGURES.items():
+        size = (width, width * 5.0 / 8.0) if build is model_figure else figsize
+        out[name] = build(figsize=size)
+    return out
+
+__all__ += [
+    "SpeedInterval",
+    "REAL_CAR_UNITS",
+    "real_car_figure",
+    "damping_invariant_figure",
+    "high_frequency_figure",
+    "critical_damping_figure",
+    "two_way_spring_figure",
+    "hysteresis_figure",
+    "bifurcation_figure",
+]

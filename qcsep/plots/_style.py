@@ -1,0 +1,83 @@
+"""Look of every figure: the Okabe-Ito palette, zone colours, axis labels, parameter texts, legend handles."""
+
+from __future__ import annotations
+
+import matplotlib
+import matplotlib.colors as mcolors
+import numpy as np
+from matplotlib.patches import Patch
+
+from qcsep import linear
+
+# Okabe & Ito (2008), the colour-blind safe qualitative palette.
+OKABE_ITO = {
+    "black": "#000000",
+    "orange": "#E69F00",
+    "sky_blue": "#56B4E9",
+    "bluish_green": "#009E73",
+    "yellow": "#F0E442",
+    "blue": "#0072B2",
+    "vermillion": "#D55E00",
+    "reddish_purple": "#CC79A7",
+}
+CONTACT_COLOR = OKABE_ITO["blue"]
+SEPARATION_COLOR = OKABE_ITO["orange"]
+SEPARATION_HATCH = "//"
+
+
+def _tint(color: str, amount: float) -> tuple[float, float, float]:
+    """``color`` mixed with white; opaque tints so overlapping zones never blend into a third colour."""
+    rgb = np.array(mcolors.to_rgb(color))
+    return tuple(1.0 - amount * (1.0 - rgb))
+
+
+CONTACT_FILL = _tint(CONTACT_COLOR, 0.14)
+SEPARATION_FILL = _tint(SEPARATION_COLOR, 0.28)
+# Hatch lines take the edge colour: a mid orange, visible in grey scale yet quiet.
+SEPARATION_EDGE = _tint(SEPARATION_COLOR, 0.75)
+
+R_LABEL = r"frequency ratio $r = \omega/\omega_s$ (angular frequencies)"
+XT_LABEL = "relative tire displacement\n" r"$|X_t| = Y_0\,|X_t/Y_0|$ (static tire deflections)"
+ALPHA_LABEL = r"stiffness ratio $\alpha = \omega_u/\omega_s$"
+CONTACT_LABEL = "contact zone (tire presses on the road)"
+SEPARATION_LABEL = "separation zone SZ (linear model invalid)"
+THRESHOLD_LABEL = r"$y = 1$: tire force reaches zero"
+
+# Parameters of the paper's figures (design notes, section 5).
+FIG2 = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)
+FIG4 = dict(eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0)
+FIG5 = dict(alpha=2.0, eps=4.0, xi=0.2, y0=1.0)
+FIG6 = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
+PAPER_FIG5_POINTS = (0.6, 1.0, 2.6)  # as printed; eq. (5) gives 0.55108, 1.07009, 2.39817
+
+# An undamped resonance gives |Xt| = inf; it is drawn as a value far above any axis.
+_DRAW_CEILING = 1e6
+_MAX_POINTS = linear.MAX_SEPARATION_POINTS
+_SUBSCRIPTS = str.maketrans("0123456789", "₀₁₂₃₄₅₆₇₈₉")
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.5f}"
+
+
+def _params_text(**values: float) -> str:
+    # Plain Unicode, not mathtext: texts that change on every slider step would be re-parsed each frame.
+    symbols = {"alpha": "α", "alpha_ref": "α_ref", "eps": "ε", "xi": "ξ", "y0": "Y₀"}
+    return ",  ".join(f"{symbols[k]} = {v:g}" for k, v in values.items())
+
+
+def _zone_legend_handles() -> list[Patch]:
+    return [
+        Patch(facecolor=CONTACT_FILL, edgecolor=CONTACT_COLOR, label=CONTACT_LABEL),
+        Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=SEPARATION_LABEL),
+    ]
+
+
+_XI_LINE_STYLES = ("-", "--", "-.", ":", (0, (5, 1.5, 1, 1.5)), (0, (8, 2)), (0, (2, 1)), "-")
+
+
+def _cividis(n: int) -> list:
+    """n colours of the perceptually uniform, colour-blind safe 'cividis' map (dark = low)."""
+    cmap = matplotlib.colormaps["cividis"]
+    return [cmap(x) for x in np.linspace(0.0, 0.9, n)]

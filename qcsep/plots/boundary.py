@@ -1,0 +1,509 @@
+"""Figs. 4-6 (the separation boundary in the (r, alpha) plane) and xi_c(eps), where it splits."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from qcsep import linear
+from qcsep._validate import check_scalar
+from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _runs, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure
+from qcsep.plots._style import (
+    _MAX_POINTS,
+    _SUBSCRIPTS,
+    ALPHA_LABEL,
+    CONTACT_FILL,
+    FIG5,
+    FIG6,
+    OKABE_ITO,
+    PAPER_FIG5_POINTS,
+    R_LABEL,
+    SEPARATION_EDGE,
+    SEPARATION_FILL,
+    SEPARATION_HATCH,
+    _fmt,
+    _params_text,
+    _zone_legend_handles,
+)
+from qcsep.suspension import Suspension
+
+def _bands_with_edges(r: np.ndarray, eps_values, xi: float, y0: float, iterations: int = 26):
+    """The separation band of several mass ratios on a grid, with the exact ends of every run inserted.
+
+    Where a run of the boundary begins or ends (the gap between the branches of Fig. 5),
+    a uniform grid would stop the curve short of alpha = 0; bisection finds the ends, for
+    all mass ratios at once (26 halvings of a grid step of ~0.01 leave ~1e-10 in r).
+
+    Returns a list of (r, low, high), one per mass ratio.
+    """
+    eps_values = np.atleast_1d(np.asarray(eps_values, dtype=float))
+    low, high = linear.separation_band(r[None, :], eps_values[:, None], xi, y0)
+    exists = ~np.isnan(high)
+    rows, cols = np.nonzero(exists[:, :-1] != exists[:, 1:])
+    lo, hi = r[cols].copy(), r[cols + 1].copy()
+    lo_exists = exists[rows, cols]
+    eps_edge = eps_values[rows]
+    if rows.size:
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            same = (~np.isnan(linear.separation_band(mid, eps_edge, xi, y0)[1])) == lo_exists
+            lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
+        r_edge = np.where(lo_exists, lo, hi)  # the point on the existing side of each edge
+        e_low, e_high = linear.separation_band(r_edge, eps_edge, xi, y0)
+    out = []
+    for k in range(eps_values.size):
+        mine = rows == k
+        if not mine.any():
+            out.append((r, low[k], high[k]))
+            continue
+        order = np.argsort(np.r_[r, r_edge[mine]], kind="stable")
+        out.append((np.r_[r, r_edge[mine]][order], np.r_[low[k], e_low[mine]][order], np.r_[high[k], e_high[mine]][order]))
+    return out
+
+
+def _band_with_edges(r: np.ndarray, eps: float, xi: float, y0: float):
+    """:func:`_bands_with_edges` for one mass ratio."""
+    return _bands_with_edges(r, [eps], xi, y0)[0]
+
+
+
+
+class _BoundaryPlane(LiveFigure):
+    """Shared drawing of the (r, alpha) plane: zones, boundary, axes."""
+
+    def __init__(self, params, *, r_max, alpha_max, n_points, figure, figsize):
+        self.r_max = check_scalar("r", r_max)
+        self.alpha_max = check_scalar("alpha", alpha_max)
+        self.r_grid = np.linspace(0.0, self.r_max, int(n_points))
+        super().__init__(_new_figure(figure, figsize), params)
+        ax = self.figure.add_subplot()
+        ax.set_xlim(0.0, self.r_max)
+        ax.set_ylim(0.0, self.alpha_max)
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel(ALPHA_LABEL)
+        ax.grid(True, color="white", lw=0.8, alpha=0.9)
+        ax.set_axisbelow(True)
+        self.artists["contact_zone"] = _contact_background(ax)
+        self.artists["separation_zone"] = _separation_collection(ax)
+
+    def _checked(self, params):
+        out = dict(params)
+        for key in ("eps", "xi", "y0", "alpha", "r"):
+            if key in out:
+                out[key] = check_scalar(key, out[key])
+        return out
+
+    def _zones(self, eps, xi, y0, band=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        r, low, high = _band_with_edges(self.r_grid, eps, xi, y0) if band is None else band
+        self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
+        return r, low, high
+
+
+class SeparationBoundaryFigure(_BoundaryPlane):
+    """Fig. 4: the separation boundary in the (r, alpha) plane and a design point P."""
+
+    number = 4
+    name = "fig4_separation_boundary"
+
+    def __init__(self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True):
+        super().__init__(dict(eps=eps, xi=xi, y0=y0, r=r, alpha=alpha), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        a["boundary"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label=r"separation boundary $\alpha_b(r)$ (eq. 5 with $|X_t| = 1$)")[0]
+        a["design_point"] = ax.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="design point P")[0]
+        a["design_label"] = ax.text(0, 0, "", fontsize=9, zorder=7, va="bottom",
+                                    bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.5", alpha=0.95))
+        self._paper_note = paper_note
+        self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
+        self.update()
+        _freeze_layout(self.figure)
+
+    def verdict(self) -> tuple[float, bool]:
+        """(|Xt| at P, whether P is separated), from eq. (5)."""
+        p = self.params
+        car = Suspension(p["alpha"], p["eps"], p["xi"], p["y0"])
+        xt = float(car.y0 * linear.relative_amplitude(p["r"], car))
+        return xt, bool(linear.is_separated(p["r"], car.alpha, car.eps, car.xi, car.y0))
+
+    def _refresh(self, params):
+        r, low, high = self._zones(params["eps"], params["xi"], params["y0"])
+        self.artists["boundary"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+        pr, pa = params["r"], params["alpha"]
+        self.artists["design_point"].set_data([pr], [pa])
+        car = Suspension(pa, params["eps"], params["xi"], params["y0"])
+        xt = float(car.y0 * linear.relative_amplitude(pr, car))
+        separated = bool(linear.is_separated(pr, pa, params["eps"], params["xi"], params["y0"]))
+        text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {xt:.3f}\n→ {'SEPARATED' if separated else 'in contact'} (eq. 5)"
+        if self._paper_note and (pr, pa, params["eps"]) == (3.0, 2.0, 4.0) and params["y0"] == 1.0:
+            text += "\nthe paper's text calls P in contact"
+        label = self.artists["design_label"]
+        label.set_text(text)
+        # Keep the box inside the axes: to the left of P when P is near the right edge.
+        right = pr > 0.6 * self.r_max
+        label.set_ha("right" if right else "left")
+        label.set_position((pr + (-0.15 if right else 0.15), min(pa + 0.25, 0.82 * self.alpha_max)))
+        self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=params["eps"], xi=params["xi"], y0=params["y0"]), fontsize=10)
+
+    def summary(self) -> str:
+        xt, separated = self.verdict()
+        p = self.params
+        return f"P(r = {p['r']:g}, alpha = {p['alpha']:g}): |Xt| = {xt:.5f}, {'separated' if separated else 'in contact'}"
+
+
+def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> SeparationBoundaryFigure:
+    """Fig. 4: contact and separation zones in the (r, alpha) plane, and a design point P.
+
+    The wheel separates below the boundary alpha_b(r) (low stiffness ratio), as eq. (5)
+    says; the default P(r = 3, alpha = 2), which the paper's text places in the contact
+    zone, is separated (|Xt| = 1.156), and the figure says so.
+
+    Parameters
+    ----------
+    eps, xi, y0 : float
+        Mass ratio, damping ratio and road amplitude (paper: 4, 0.4, 1).
+    r, alpha : float
+        The design point P.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (8), ``alpha_max`` (10), ``n_points``, ``paper_note``.
+
+    Returns
+    -------
+    SeparationBoundaryFigure
+        ``update(eps=, xi=, y0=, r=, alpha=)``.
+
+    Examples
+    --------
+    >>> fig = separation_boundary_figure()
+    >>> print(fig.summary())
+    P(r = 3, alpha = 2): |Xt| = 1.15598, separated
+    >>> fig.update(alpha=5).verdict()[1]
+    False
+    """
+    return SeparationBoundaryFigure(eps, xi, y0, r, alpha, figure=figure, figsize=figsize, **options)
+
+
+class TwoBranchesFigure(_BoundaryPlane):
+    """Fig. 5: below xi_c the boundary has two branches; a line at alpha cuts them at r1, r2, r3."""
+
+    number = 5
+    name = "fig5_two_branches"
+
+    def __init__(self, alpha=2.0, eps=4.0, xi=0.2, y0=1.0, *, r_max=4.0, alpha_max=6.0, n_points=801, figure=None, figsize=(7.5, 4.8), paper_points=PAPER_FIG5_POINTS):
+        super().__init__(dict(alpha=alpha, eps=eps, xi=xi, y0=y0), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        self._paper_points = tuple(paper_points)
+        a["boundary_low"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label='"parabolic" branch (low r)')[0]
+        a["boundary_high"] = ax.plot([], [], "k-.", lw=2.0, zorder=3, label='"exponential" branch (high r)')[0]
+        a["design_line"] = ax.axhline(alpha, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["intersections"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=6, label="separation points (eq. 5)")[0]
+        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label="the paper's r₁, r₂, r₃ (0.6, 1.0, 2.6)")[0]
+        a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7,
+                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+        a["intervals_text"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
+                                      bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
+        self._legend([a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def suspension(self) -> Suspension:
+        """The car whose horizontal line is drawn."""
+        return _checked_car(self.params)
+
+    def intersections(self) -> np.ndarray:
+        """The r of the marked intersection points."""
+        return np.asarray(self.artists["intersections"].get_xdata(), dtype=float)
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        r, low, high = self._zones(car.eps, car.xi, car.y0)
+        runs = _runs(~np.isnan(high))
+        a = self.artists
+        # With two runs the first is the low-frequency ("parabolic") branch; one run is one curve.
+        if len(runs) >= 2:
+            (s0, e0), rest = runs[0], runs[1:]
+            a["boundary_low"].set_data(*_boundary_line(r[s0:e0], low[s0:e0], high[s0:e0], self.alpha_max))
+            keep = np.zeros(r.size, bool)
+            for s, e in rest:
+                keep[s:e] = True
+            a["boundary_high"].set_data(*_boundary_line(r, np.where(keep, low, np.nan), np.where(keep, high, np.nan), self.alpha_max))
+        else:
+            a["boundary_low"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+            a["boundary_high"].set_data([], [])
+        a["design_line"].set_ydata([car.alpha, car.alpha])
+        points = linear.separation_points(car)
+        points = points[points <= self.r_max]
+        a["intersections"].set_data(points, np.full_like(points, car.alpha))
+        # Staggered below the line, so neighbouring labels (r1 and r2 are close) do not collide.
+        drop = 0.045 * self.alpha_max
+        _set_texts(a["point_labels"], [(p, car.alpha - drop * (1 + 2.2 * (k % 2)), "r" + f"{k + 1}".translate(_SUBSCRIPTS) + f" = {_fmt(p)}") for k, p in enumerate(points)])
+        is_paper = (car.alpha, car.eps, car.xi, car.y0) == (FIG5["alpha"], FIG5["eps"], FIG5["xi"], FIG5["y0"])
+        paper = np.array(self._paper_points if is_paper else [])
+        a["paper_points"].set_data(paper, np.full_like(paper, car.alpha))
+        a["intervals_text"].set_text(self._intervals_text(car))
+        xi_c = float(linear.critical_damping(car.eps))
+        branches = "two branches" if car.xi < xi_c else "one boundary"
+        self.ax.set_title(f"Fig. 5  {branches} (ξc = {xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+
+    def _intervals_text(self, car: Suspension) -> str:
+        lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
+        for iv in linear.contact_intervals(car, self.r_max):
+            state = "separated " if iv.separated else "in contact"
+            lines.append(f"{state} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}")
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        car = self.suspension()
+        points = linear.separation_points(car)
+        xi_c = float(linear.critical_damping(car.eps))
+        return f"xi_c = {xi_c:.5f}; r = " + (", ".join(_fmt(p) for p in points) or "none")
+
+
+def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> TwoBranchesFigure:
+    """Fig. 5: the two branches of the boundary below xi_c, cut by a line at alpha.
+
+    Marks the separation points of the car (alpha, eps, xi, y0) on the line, prints its
+    contact intervals, and for the paper's car (2, 4, 0.2, 1) also the paper's printed
+    r1, r2, r3 = 0.6, 1.0, 2.6 (eq. 5 gives 0.55108, 1.07009, 2.39817).
+
+    Parameters
+    ----------
+    alpha, eps, xi, y0 : float
+        The car (paper: 2, 4, 0.2, 1).
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (4), ``alpha_max`` (6), ``n_points``, ``paper_points``.
+
+    Returns
+    -------
+    TwoBranchesFigure
+        ``update(alpha=, eps=, xi=, y0=)``.
+
+    Examples
+    --------
+    >>> fig = two_branches_figure()
+    >>> fig.intersections().round(5)
+    array([0.55108, 1.07009, 2.39817])
+    >>> print(fig.summary())
+    xi_c = 0.27639; r = 0.55108, 1.07009, 2.39817
+    """
+    return TwoBranchesFigure(alpha, eps, xi, y0, figure=figure, figsize=figsize, **options)
+
+
+class MassRatioSeriesFigure(_BoundaryPlane):
+    """Fig. 6: boundaries for a series of mass ratios at one xi; the highlighted one's zones shaded."""
+
+    number = 6
+    name = "fig6_mass_ratio_series"
+
+    _STYLES = (
+        (OKABE_ITO["blue"], "-"),
+        (OKABE_ITO["vermillion"], "--"),
+        (OKABE_ITO["bluish_green"], "-."),
+        (OKABE_ITO["reddish_purple"], ":"),
+        (OKABE_ITO["black"], (0, (5, 1.5, 1, 1.5, 1, 1.5))),
+        (OKABE_ITO["sky_blue"], (0, (8, 2))),
+        (OKABE_ITO["yellow"], "-"),
+    )
+
+    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], eps=None, y0=1.0, alpha=None, *, r_max=7.0, alpha_max=10.0, n_points=701, figure=None, figsize=(7.5, 4.8)):
+        eps_values = tuple(check_scalar("eps", e) for e in eps_values)
+        if not 1 <= len(eps_values) <= len(self._STYLES):
+            raise ValueError(f"eps_values must hold 1 to {len(self._STYLES)} mass ratios; got {len(eps_values)}")
+        self.eps_values = eps_values
+        eps = eps_values[len(eps_values) // 2] if eps is None else eps
+        params = dict(xi=xi, eps=eps, y0=y0, alpha=alpha if alpha is not None else np.nan)
+        super().__init__(params, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        ax, a = self.ax, self.artists
+        a["boundaries"] = [ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3)[0] for (c, ls), _ in zip(self._STYLES, eps_values)]
+        a["highlight"] = ax.plot([], [], color="k", lw=3.2, alpha=0.35, zorder=2.8, solid_capstyle="round")[0]
+        a["design_line"] = ax.axhline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.3, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["intersections"] = ax.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=6)[0]
+        self._refresh(self._checked(self.params))
+        handles = [*a["boundaries"], a["highlight"], *_zone_legend_handles()]
+        if alpha is not None:
+            handles.insert(len(a["boundaries"]) + 1, a["design_line"])
+        self._legend(handles, fontsize=7.5)
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        out = dict(params)
+        for key in ("eps", "xi", "y0"):
+            out[key] = check_scalar(key, out[key])
+        alpha = out["alpha"]
+        out["alpha"] = np.nan if alpha is None or (isinstance(alpha, float) and np.isnan(alpha)) else check_scalar("alpha", alpha)
+        return out
+
+    def _refresh(self, params):
+        xi, y0, a = params["xi"], params["y0"], self.artists
+        # One batched computation for the series and the shaded mass ratio.
+        bands = _bands_with_edges(self.r_grid, [*self.eps_values, params["eps"]], xi, y0)
+        for line, eps, (r, low, high) in zip(a["boundaries"], self.eps_values, bands):
+            line.set_data(*_boundary_line(r, low, high, self.alpha_max))
+            xi_c = float(linear.critical_damping(eps))
+            kind = "two branches, ξ < ξc" if xi < xi_c else "one curve, ξ ≥ ξc"
+            line.set_label(f"ε = {eps:g}: {kind} = {xi_c:.3f}")
+        r, low, high = self._zones(params["eps"], xi, y0, band=bands[-1])
+        a["highlight"].set_data(*_boundary_line(r, low, high, self.alpha_max))
+        a["highlight"].set_label(f"zones shaded for ε = {params['eps']:g}")
+        alpha = params["alpha"]
+        if np.isnan(alpha):
+            a["design_line"].set_ydata([np.nan, np.nan])
+            a["intersections"].set_data([], [])
+        else:
+            a["design_line"].set_ydata([alpha, alpha])
+            points = linear.separation_points(Suspension(alpha, params["eps"], xi, y0))
+            points = points[points <= self.r_max]
+            a["intersections"].set_data(points, np.full_like(points, alpha))
+        self.ax.set_title("Fig. 6  series of separation boundaries: " + _params_text(xi=xi, y0=y0), fontsize=10)
+
+    def summary(self) -> str:
+        xi = self.params["xi"]
+        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
+        text = f"xi = {xi:g}; " + "; ".join(parts)
+        if not np.isnan(self.params["alpha"]):
+            points = self.artists["intersections"].get_xdata()
+            text += f"; alpha = {self.params['alpha']:g}, eps = {self.params['eps']:g}: r = " + (", ".join(_fmt(p) for p in points) or "none")
+        return text
+
+
+def mass_ratio_series_figure(
+    xi: float = 0.3,
+    eps_values: Sequence[float] = FIG6["eps_values"],
+    eps: float | None = None,
+    y0: float = 1.0,
+    alpha: float | None = None,
+    *,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+    **options,
+) -> MassRatioSeriesFigure:
+    """Fig. 6: separation boundaries for a series of mass ratios at one damping ratio.
+
+    A boundary splits into two branches where xi < xi_c(eps), i.e. for xi = 0.3 where
+    eps > 5.25. The zones of one mass ratio ``eps`` are shaded; ``alpha`` (optional) draws
+    a car's horizontal line and its separation points on that boundary.
+
+    Parameters
+    ----------
+    xi : float, default 0.3
+    eps_values : sequence of float, default (2, 4, 8, 12, 20)
+        The series (1 to 7 values).
+    eps : float, optional
+        The mass ratio whose zones are shaded; default the middle of the series.
+    y0 : float, default 1
+    alpha : float, optional
+        A car's stiffness ratio to draw as a horizontal line.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``r_max`` (7), ``alpha_max`` (10), ``n_points``.
+
+    Returns
+    -------
+    MassRatioSeriesFigure
+        ``update(xi=, eps=, y0=, alpha=)``.
+
+    Examples
+    --------
+    >>> print(mass_ratio_series_figure().summary())
+    xi = 0.3; eps = 2: one curve; eps = 4: one curve; eps = 8: two branches; eps = 12: two branches; eps = 20: two branches
+    """
+    return MassRatioSeriesFigure(xi, eps_values, eps, y0, alpha, figure=figure, figsize=figsize, **options)
+
+
+class CriticalDampingFigure(LiveFigure):
+    """xi_c(eps): below it the separation boundary splits into two branches (Figs. 5 and 6)."""
+
+    name = "critical_damping"
+
+    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], *, eps_max=25.0, n_points=600, figure=None, figsize=(7.5, 4.6)):
+        self.eps_values = tuple(check_scalar("eps", e) for e in eps_values)
+        self.eps_grid = np.linspace(eps_max / n_points, eps_max, int(n_points))
+        super().__init__(_new_figure(figure, figsize), dict(xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_xlim(0.0, eps_max)
+        ax.set_ylim(0.0, 0.6)
+        ax.set_xlabel(r"mass ratio $\varepsilon = m_s/m_u$")
+        ax.set_ylabel(r"damping ratio $\xi$")
+        ax.grid(True, color="0.92")
+        xi_c = linear.critical_damping(self.eps_grid)
+        a["one_zone"] = ax.fill_between(self.eps_grid, xi_c, 0.6, color=CONTACT_FILL, zorder=0.2, label="ξ ≥ ξc: one boundary curve (Fig. 4)")
+        a["two_zone"] = ax.fill_between(self.eps_grid, 0.0, xi_c, facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, lw=0, zorder=0.2,
+                                        label="ξ < ξc: two branches and a contact gap (Fig. 5)")
+        a["curve"] = ax.plot(self.eps_grid, xi_c, "k-", lw=2.0, zorder=3, label=r"$\xi_c(\varepsilon) = (1 - 1/\sqrt{1+\varepsilon})/2$")[0]
+        ax.axhline(0.5, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1)
+        ax.text(eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
+        a["xi_line"] = ax.axhline(xi, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
+        a["series"] = ax.plot([], [], "o", ms=7, mec="k", mfc="white", zorder=5, label="Fig. 6's mass ratios")[0]
+        a["crossing"] = ax.plot([], [], "v", ms=9, color=OKABE_ITO["vermillion"], mec="k", zorder=6, label="ξc(ε) = ξ")[0]
+        a["crossing_label"] = ax.text(0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top",
+                                      bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
+        self._legend([a["curve"], a["one_zone"], a["two_zone"], a["xi_line"], a["series"], a["crossing"]], loc="upper left", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {"xi": check_scalar("xi", params["xi"])}
+
+    def crossing(self) -> float:
+        """The mass ratio where xi_c(eps) = xi (NaN unless 0 < xi < 1/2: xi_c < 1/2 for every eps)."""
+        return self._crossing(self.params["xi"])
+
+    @staticmethod
+    def _crossing(xi: float) -> float:
+        # xi_c = (1 - 1/sqrt(1 + eps)) / 2 solved for eps.
+        return float(1.0 / (1.0 - 2.0 * xi) ** 2 - 1.0) if 0.0 < xi < 0.5 else float("nan")
+
+    def _refresh(self, params):
+        xi, a = params["xi"], self.artists
+        a["xi_line"].set_ydata([xi, xi])
+        a["xi_line"].set_label(f"ξ = {xi:g}")
+        eps = np.asarray(self.eps_values)
+        a["series"].set_data(eps, np.full_like(eps, xi))
+        e_star = self._crossing(xi)
+        if np.isfinite(e_star):
+            a["crossing"].set_data([e_star], [xi])
+            a["crossing_label"].set_text(f"ε = {e_star:.4g}: two branches for ε > {e_star:.4g}")
+            a["crossing_label"].set_position((min(e_star, 0.6 * self.eps_grid[-1]) + 0.4, xi - 0.02))
+        else:
+            a["crossing"].set_data([], [])
+            a["crossing_label"].set_text("")
+        self.ax.set_title("critical damping ξc(ε): where the separation boundary splits", fontsize=10)
+
+    def summary(self) -> str:
+        xi = self.params["xi"]
+        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
+        return f"xi = {xi:g}: xi_c(eps) = xi at eps = {self.crossing():.4f}; " + "; ".join(parts)
+
+
+def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6["eps_values"], *, figure: Figure | None = None, figsize=(7.5, 4.6), **options) -> CriticalDampingFigure:
+    """xi_c(eps) in the (eps, xi) plane, with Fig. 6's damping ratio and mass ratios on it.
+
+    Parameters
+    ----------
+    xi : float, default 0.3
+        The damping ratio of a horizontal line (Fig. 6's).
+    eps_values : sequence of float
+        Mass ratios marked on the line (Fig. 6's 2, 4, 8, 12, 20).
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``eps_max`` (25), ``n_points``.
+
+    Returns
+    -------
+    CriticalDampingFigure
+        ``update(xi=)``; ``crossing()`` is the mass ratio where xi_c = xi.
+
+    Examples
+    --------
+    >>> fig = critical_damping_figure()
+    >>> round(fig.crossing(), 4)  # Fig. 6: two branches for eps > 5.25 at xi = 0.3
+    5.25
+    """
+    return CriticalDampingFigure(xi, eps_values, figure=figure, figsize=figsize, **options)

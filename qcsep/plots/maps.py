@@ -1,0 +1,205 @@
+"""Maps of the switching model over r: hysteresis of up and down sweeps, the bifurcation diagram."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from qcsep import linear
+from qcsep._validate import check_scalar
+from qcsep.plots._artists import _runs, _separation_collection
+from qcsep.plots._base import LiveFigure, _freeze_layout, _new_figure
+from qcsep.plots._style import (
+    _DRAW_CEILING,
+    CONTACT_COLOR,
+    OKABE_ITO,
+    R_LABEL,
+    SEPARATION_EDGE,
+    SEPARATION_FILL,
+    SEPARATION_HATCH,
+    THRESHOLD_LABEL,
+    _params_text,
+)
+from qcsep.suspension import Suspension
+
+class HysteresisFigure(LiveFigure):
+    """max Xt of an upward and a downward frequency sweep: where they differ, two responses coexist."""
+
+    name = "hysteresis"
+
+    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, figure=None, figsize=(7.5, 4.8)):
+        self.r_values = np.linspace(0.3, 1.1, 33) if r_values is None else np.sort(np.asarray(r_values, dtype=float))
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_yscale("log")
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel("largest relative tire displacement\n" r"$\max X_t$ over the steady orbit (static tire deflections)")
+        ax.grid(True, which="both", color="0.92")
+        a["coexist"] = _separation_collection(ax, transform=ax.get_xaxis_transform())
+        a["threshold"] = ax.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["linear"] = ax.plot([], [], color="0.35", ls=":", lw=1.6, zorder=2.5, label="linear model (eq. 5)")[0]
+        a["up"] = ax.plot([], [], "^-", color=CONTACT_COLOR, ms=5, lw=1.4, zorder=4, label="sweep up (r increasing)")[0]
+        a["down"] = ax.plot([], [], "v--", color=OKABE_ITO["vermillion"], ms=5, lw=1.4, zorder=4.5, label="sweep down (r decreasing)")[0]
+        a["points"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.4, zorder=5, label="linear separation points")[0]
+        coexist = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="up and down sweeps differ")
+        self._legend([a["up"], a["down"], a["linear"], a["threshold"], a["points"], coexist], loc="upper right", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r, a = self.r_values, self.artists
+        self.up = nonlinear.frequency_sweep(car, r, "up", progress=False)
+        self.down = nonlinear.frequency_sweep(car, r, "down", progress=False)
+        down_max = self.down.max_xt[::-1]
+        a["up"].set_data(r, self.up.max_xt)
+        a["down"].set_data(r, down_max)
+        fine = np.linspace(r[0], r[-1], 800)
+        a["linear"].set_data(fine, np.minimum(linear.relative_amplitude(fine, car), _DRAW_CEILING))
+        pts = linear.separation_points(car)
+        pts = pts[(pts >= r[0]) & (pts <= r[-1])]
+        a["points"].set_data(pts, np.ones_like(pts))
+        differ = self.differ()
+        step = 0.5 * (r[1] - r[0]) if r.size > 1 else 0.01
+        a["coexist"].set_verts([np.array([[r[s] - step, 0], [r[e - 1] + step, 0], [r[e - 1] + step, 1], [r[s] - step, 1]]) for s, e in _runs(differ)])
+        top = float(np.nanmax(np.r_[self.up.max_xt, down_max]))
+        self.ax.set_xlim(r[0], r[-1])
+        self.ax.set_ylim(0.5 * min(float(np.nanmin(np.r_[self.up.max_xt, down_max])), 1.0), 2.0 * max(top, 1.0))
+        self.ax.set_title("hysteresis: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+
+    def differ(self, rtol: float = 1e-3) -> np.ndarray:
+        """Where the up and the down sweep reach different steady states (by max Xt), on ``r_values``."""
+        down_max = self.down.max_xt[::-1]
+        return np.abs(self.up.max_xt - down_max) > rtol * np.maximum(1.0, np.abs(down_max))
+
+    def summary(self) -> str:
+        differ = self.differ()
+        if not differ.any():
+            return "up and down sweeps agree everywhere: no hysteresis on this grid"
+        r = self.r_values[differ]
+        return f"up and down sweeps differ for {r.min():.4f} <= r <= {r.max():.4f} ({np.count_nonzero(differ)} of {differ.size} points)"
+
+
+def hysteresis_figure(alpha: float = 3.0, eps: float = 8.0, xi: float = 0.08, *, r_values=None, figure: Figure | None = None, figsize=(7.5, 4.8)) -> HysteresisFigure:
+    """Upward against downward frequency sweep of the switching model (:func:`qcsep.frequency_sweep`).
+
+    Each sweep continues every steady state from the previous one, as a slow physical
+    sweep would, so a response that coexists with another shows up as a difference between
+    the two (shaded). At low damping a downward sweep can keep the wheel hopping below the
+    first separation point of eq. (5), where the upward sweep is still in contact.
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1); default (3, 8, 0.08).
+    r_values : array_like, optional
+        Frequency ratios; default 33 values from 0.3 to 1.1.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    HysteresisFigure
+        ``update(alpha=, eps=, xi=)`` (re-runs both sweeps); ``up``, ``down`` (:class:`qcsep.Sweep`),
+        ``differ()``.
+
+    Examples
+    --------
+    >>> fig = hysteresis_figure()
+    >>> print(fig.summary())
+    up and down sweeps differ for 0.3750 <= r <= 0.5750 (9 of 33 points)
+    """
+    return HysteresisFigure(alpha, eps, xi, r_values=r_values, figure=figure, figsize=figsize)
+
+
+class BifurcationFigure(LiveFigure):
+    """Poincare samples of Xt against r: one dot per period-1 orbit, n dots for period n, a cloud otherwise."""
+
+    name = "bifurcation"
+
+    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, transient=500, samples=32, figure=None, figsize=(7.5, 4.8)):
+        self.r_values = np.linspace(3.4, 5.4, 41) if r_values is None else np.asarray(r_values, dtype=float)
+        self.transient, self.samples = int(transient), int(samples)
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        ax, a = self.figure.add_subplot(), self.artists
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel("Poincaré samples of $X_t$ (static tire deflections)\n" r"once per forcing period, at $t = kT$")
+        ax.grid(True, color="0.92")
+        a["threshold"] = ax.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=r"$X_t = 1$ (a sample above it: the tire is in the air at $t = kT$)")
+        a["sample_dots"] = ax.plot([], [], "o", ms=1.6, color=CONTACT_COLOR, alpha=0.7, zorder=3, label="Xt at t = kT after the transient")[0]
+        a["points"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.4, zorder=5, label="linear separation points (on y = 1)")[0]
+        self._legend([a["sample_dots"], a["threshold"], a["points"]], loc="upper left", fontsize=7.5)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        return {k: check_scalar(k, v) for k, v in params.items()}
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        self.poincare = nonlinear.poincare_samples(car, self.r_values, transient=self.transient, samples=self.samples, progress=False)
+        r = np.repeat(self.poincare.r, self.samples)
+        x = self.poincare.xt.ravel()
+        self.artists["sample_dots"].set_data(r, x)
+        pts = linear.separation_points(car)
+        pts = pts[(pts >= self.r_values.min()) & (pts <= self.r_values.max())]
+        self.artists["points"].set_data(pts, np.ones_like(pts))
+        self.ax.set_xlim(self.r_values.min(), self.r_values.max())
+        lo, hi = float(x.min()), float(max(x.max(), 1.0))
+        pad = 0.08 * (hi - lo)
+        self.ax.set_ylim(lo - pad, hi + 3 * pad)
+        self.ax.set_title(f"bifurcation diagram ({self.transient} periods of transient, {self.samples} samples): "
+                          + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi), fontsize=9)
+
+    def distinct_samples(self, tol: float = 1e-4) -> np.ndarray:
+        """Number of distinct Poincare samples at each r (1: period 1, n: period n, many: not periodic).
+
+        Samples closer than ``tol`` (relative to 1 + |Xt|) count as one: at low damping an orbit is
+        approached slowly, and 1e-4 is far below what the diagram resolves.
+        """
+        out = []
+        for row in self.poincare.xt:
+            s = np.sort(row)
+            out.append(1 + int(np.count_nonzero(np.diff(s) > tol * (1.0 + np.abs(s[1:])))))
+        return np.array(out)
+
+
+def bifurcation_figure(alpha: float = 3.0, eps: float = 8.0, xi: float = 0.08, *, r_values=None, transient: int = 500, samples: int = 32, figure: Figure | None = None, figsize=(7.5, 4.8)) -> BifurcationFigure:
+    """A bifurcation diagram of the switching model from :func:`qcsep.poincare_samples`.
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1); default (3, 8, 0.08), which has a period-7 orbit at r = 4.3.
+    r_values : array_like, optional
+        Frequency ratios in sweep order; default 41 values from 3.4 to 5.4.
+    transient : int, default 500
+        Periods discarded at each r, each r starting from the previous one's last state. At
+        xi ~ 0.08 orbits near a bifurcation are approached slowly: 200 periods leave visible
+        transients; for a clean period count at one r use 1000 or more (as in the example).
+    samples : int, default 32
+        Periods sampled at each r.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    BifurcationFigure
+        ``update(alpha=, eps=, xi=)`` (recomputes); ``poincare`` (:class:`qcsep.PoincareSamples`),
+        ``distinct_samples()``.
+
+    Examples
+    --------
+    >>> fig = bifurcation_figure(r_values=[3.4, 4.3], transient=1000, samples=14)
+    >>> fig.distinct_samples().tolist()  # period 1, then period 7
+    [1, 7]
+    """
+    return BifurcationFigure(alpha, eps, xi, r_values=r_values, transient=transient, samples=samples, figure=figure, figsize=figsize)

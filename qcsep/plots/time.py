@@ -1,0 +1,481 @@
+"""Time responses of the switching model (qcsep.nonlinear): histories, and the two-way-spring misconception."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.collections import PolyCollection
+from matplotlib.figure import Figure
+from matplotlib.patches import Patch
+
+from qcsep import linear
+from qcsep._validate import check_integer, check_scalar
+from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
+from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure
+from qcsep.plots._style import (
+    CONTACT_COLOR,
+    FIG2,
+    OKABE_ITO,
+    SEPARATION_EDGE,
+    SEPARATION_FILL,
+    SEPARATION_HATCH,
+    THRESHOLD_LABEL,
+    _params_text,
+    _tint,
+)
+from qcsep.suspension import Suspension
+
+TAU_LABEL = r"nondimensional time $\tau = \omega_s t$"
+DISPLACEMENT_LABEL = "displacement\n(static tire deflections δ)"
+TIRE_FORCE_LABEL = "tire force α² max(0, 1 − Xt)\n(nondimensional; static load = α²)"
+FLIGHT_LABEL = "in flight (tire off the road, force 0)"
+TIME_INITIAL = ("steady", "rest", "linear")
+_INITIAL_TEXT = {
+    "steady": "steady state of the switching model",
+    "rest": "from rest (static equilibrium at τ = 0)",
+    "linear": "from the linear steady state at τ = 0",
+}
+
+
+class TimeHistory:
+    """One computed time response and where it came from (shared by the figure and the animation).
+
+    Attributes
+    ----------
+    response : qcsep.nonlinear.Response
+    initial : str
+        What was asked for: ``"steady"``, ``"rest"`` or ``"linear"``.
+    start : str
+        What was simulated; differs from ``initial`` only at an undamped resonance, where no
+        linear steady state exists and the car starts from rest (``note`` says so).
+    steady : qcsep.nonlinear.SteadyState or None
+        The steady state of the switching model at this r (from the linear steady state for
+        ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence.
+    note : str
+        "" or why the history is not what was asked for.
+    """
+
+    def __init__(self, response, initial: str, start: str, steady, note: str):
+        self.response = response
+        self.initial = initial
+        self.start = start
+        self.steady = steady
+        self.note = note
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """(start, end) of every flight in the window, from the response's switch events."""
+        resp = self.response
+        t0, t1 = float(resp.t[0]), float(resp.t[-1])
+        intervals, since = [], (t0 if not bool(resp.contact[0]) else None)
+        for ev in resp.events:
+            if ev.kind == "lift-off":
+                since = ev.time
+            elif since is not None:
+                intervals.append((since, ev.time))
+                since = None
+        if since is not None:
+            intervals.append((since, t1))
+        return intervals
+
+
+def _check_initial(initial) -> str:
+    if not isinstance(initial, str) or initial not in TIME_INITIAL:
+        raise ValueError(f"initial must be one of {TIME_INITIAL}; got {initial!r}")
+    return initial
+
+
+def _check_r_positive(r) -> float:
+    r = check_scalar("r", r)
+    if r == 0:
+        raise ValueError("r must be a finite real number > 0 for a time response (a forcing period 2π/r); got 0.0")
+    return r
+
+
+def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
+    """The time response that :func:`time_response_figure` and :func:`quarter_car_animation` draw.
+
+    Parameters
+    ----------
+    suspension : Suspension
+    r : float
+        Frequency ratio, > 0.
+    periods : float, default 4
+        Window length in forcing periods T = 2π/r.
+    initial : {"steady", "rest", "linear"}
+        ``"steady"``: the steady (periodic, if found) response of the switching model, from
+        :func:`qcsep.nonlinear.steady_state` started on the linear steady state; the window
+        begins at τ = 0 on that orbit. ``"rest"``: from static equilibrium at τ = 0, the
+        start-up transient included. ``"linear"``: from the linear (always-in-contact)
+        steady state at τ = 0, i.e. ``simulate(initial="steady")``.
+    samples_per_period : int, default 128
+
+    Returns
+    -------
+    TimeHistory
+
+    Examples
+    --------
+    >>> h = time_history(Suspension(6, 4, 0.4), 6.0)
+    >>> h.steady.period_multiple, round(float(h.response.flight_fraction), 4)
+    (1, 0.3845)
+    >>> h.flight_intervals()[0][0] == h.response.events[0].time
+    True
+    """
+    from qcsep import nonlinear  # the switching simulation
+
+    if not isinstance(suspension, Suspension):
+        raise ValueError(f"suspension must be a qcsep.Suspension; got {type(suspension).__name__}")
+    r = _check_r_positive(r)
+    periods = check_scalar("periods", periods)
+    initial = _check_initial(initial)
+    spp = check_integer("samples_per_period", samples_per_period, 8)
+    start, note = initial, ""
+    try:
+        steady = nonlinear.steady_state(suspension, r, initial="rest" if initial == "rest" else "steady")
+    except ValueError as exc:
+        if "resonance" not in str(exc):
+            raise
+        # xi = 0 exactly at a resonance of the in-contact car: no linear steady state exists.
+        start, note = "rest", "no linear steady state at this undamped resonance: shown from rest"
+        steady = nonlinear.steady_state(suspension, r, initial="rest")
+    if start == "steady":
+        if not steady.converged:
+            note = f"no periodic steady state found in {steady.periods_integrated} periods: the window starts where the search ended"
+        state = steady.state
+    else:
+        state = "rest" if start == "rest" else "steady"
+    response = nonlinear.simulate(suspension, r, periods=periods, initial=state, samples_per_period=spp)
+    return TimeHistory(response, initial, start, steady, note)
+
+
+
+
+def _time_params_text(p: dict) -> str:
+    return _params_text(alpha=p["alpha"], eps=p["eps"], xi=p["xi"], y0=p["y0"]) + f",  r = {p['r']:g}"
+
+
+def _first_separation(car: Suspension) -> float | None:
+    points = linear.separation_points(car)
+    return float(points[0]) if points.size else None
+
+
+class TimeResponseFigure(LiveFigure):
+    """Time histories of the switching model: Xs, Xu, Y, Xt (top), tire force (bottom), flights shaded.
+
+    ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates; :attr:`history` holds the result.
+    """
+
+    number = 0  # not a figure of the paper (its section 4 mentions time responses)
+    name = "time_response"
+
+    _STYLE = {
+        "road": dict(color="0.45", lw=1.3, ls="-", label="road Y = Y₀ cos rτ"),
+        "xu": dict(color=OKABE_ITO["vermillion"], lw=1.5, ls="-", label="wheel Xu (unsprung mass)"),
+        "xs": dict(color=OKABE_ITO["blue"], lw=1.5, ls="-.", label="body Xs (sprung mass)"),
+        "xt": dict(color="k", lw=2.0, ls="--", label="relative tire displacement Xt = Xu − Y"),
+    }
+
+    def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady",
+                 samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), title: bool | str = True):
+        self.periods = check_scalar("periods", periods)
+        self.initial = _check_initial(initial)
+        self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
+        self.history: TimeHistory | None = None
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        super().__init__(_new_figure(figure, figsize), params)
+        self._title = "time response of the switching quarter car" if title is True else (title or "")
+        # A wider margin: the legend and the box outside the axes must fit at any dpi (glyph widths vary with hinting).
+        self.figure.get_layout_engine().set(w_pad=0.2)
+        top, bottom = self.figure.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2.0, 1.2]))
+        self.ax_force = bottom
+        a = self.artists
+        for ax in (top, bottom):
+            ax.grid(True, color="0.85", lw=0.6)
+            ax.set_axisbelow(True)
+        a["flight_zone"] = _separation_collection(top, transform=top.get_xaxis_transform())
+        a["flight_zone_force"] = _separation_collection(bottom, transform=bottom.get_xaxis_transform())
+        a["threshold"] = top.axhline(1.0, color="0.35", ls=":", lw=1.2, zorder=2, label="Xt = 1: tire force reaches zero")
+        for key in ("road", "xu", "xs", "xt"):
+            a[key] = top.plot([], [], zorder=3, **self._STYLE[key])[0]
+        a["lift_off"] = top.plot([], [], ls="none", marker="^", ms=8, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6, label="lift-off (Xt rises through 1)")[0]
+        a["touch_down"] = top.plot([], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)")[0]
+        a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
+        a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
+        a["static_load"] = bottom.axhline(np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (the car's weight)")
+        a["lift_off_force"] = bottom.plot([], [], ls="none", marker="^", ms=7, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6)[0]
+        a["touch_down_force"] = bottom.plot([], [], ls="none", marker="v", ms=7, mfc="white", mec="k", mew=1.4, zorder=6)[0]
+        a["summary"] = bottom.text(1.02, 1.0, "\n" * 5 + " " * 34, transform=bottom.transAxes, ha="left", va="top", fontsize=8.5,
+                                   family="monospace", bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5"))
+        top.set_ylabel(DISPLACEMENT_LABEL)
+        bottom.set_ylabel(TIRE_FORCE_LABEL, fontsize=9)
+        bottom.set_xlabel(TAU_LABEL)
+        flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
+        self._legend([a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch,
+                      a["lift_off"], a["touch_down"]], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        car = _checked_car(params)
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"])}
+
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return _checked_car(self.params)
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """The (start, end) times of the shaded flight intervals."""
+        return [(float(p.vertices[:, 0].min()), float(p.vertices[:, 0].max())) for p in self.artists["flight_zone"].get_paths()]
+
+    def _refresh(self, params):
+        car = _checked_car(params)
+        # Compute everything first: a failing simulation leaves the artists as they were.
+        hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
+        resp, a = hist.response, self.artists
+        t = resp.t
+        a["road"].set_data(t, resp.y)
+        a["xu"].set_data(t, resp.xu)
+        a["xs"].set_data(t, resp.xs)
+        a["xt"].set_data(t, resp.xt)
+        a["tire_force"].set_data(t, resp.tire_force)
+        rects = _flight_rects(hist.flight_intervals())
+        a["flight_zone"].set_verts(rects)
+        a["flight_zone_force"].set_verts(rects)
+        ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
+        downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
+        # At a switch Xt = 1 and the force is 0, by definition of the events.
+        a["lift_off"].set_data(ups, np.ones_like(ups))
+        a["touch_down"].set_data(downs, np.ones_like(downs))
+        a["lift_off_force"].set_data(ups, np.zeros_like(ups))
+        a["touch_down_force"].set_data(downs, np.zeros_like(downs))
+        a2 = car.alpha**2
+        a["static_load"].set_ydata([a2, a2])
+        top, bottom = self.ax, self.ax_force
+        top.set_xlim(float(t[0]), float(t[-1]))
+        lo = float(min(resp.xs.min(), resp.xu.min(), resp.y.min(), resp.xt.min(), 0.0))
+        hi = float(max(resp.xs.max(), resp.xu.max(), resp.y.max(), resp.xt.max(), 1.0))
+        pad = 0.08 * (hi - lo)
+        top.set_ylim(lo - pad, hi + pad)
+        fmax = float(max(resp.tire_force.max(), a2))
+        bottom.set_ylim(-0.06 * fmax, 1.12 * fmax)
+        self.history = hist
+        a["summary"].set_text(self._summary_box(hist, car))
+        if self._title:
+            start = _INITIAL_TEXT[hist.start]
+            top.set_title(f"{self._title}, {start}\n{_time_params_text(params)}", fontsize=10)
+
+    def min_tire_force(self) -> float:
+        """Smallest tire force of the window: exact on a steady orbit (its extremes are solved for), else the sampled minimum."""
+        hist = self.history
+        if hist.start == "steady" and hist.steady.converged:
+            return float(hist.steady.min_tire_force)
+        return float(hist.response.tire_force.min())
+
+    def _summary_box(self, hist: TimeHistory, car: Suspension) -> str:
+        resp = hist.response
+        s = _first_separation(car)
+        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
+        fmin = self.min_tire_force()
+        lines = [
+            f"r = {resp.r:.3f}; first S at r = {s:.3f}" if s is not None else f"r = {resp.r:.3f}; no separation point",
+            f"flight fraction   {resp.flight_fraction:.4f}",
+            f"min tire force    {fmin:.3f}",
+            f"  = {fmin / car.alpha**2:.3f} x static load",
+            "first lift-off    " + (f"τ = {ups[0]:.4f}" if ups else "none"),
+        ]
+        steady = hist.steady
+        if hist.start == "steady":
+            lines.append(f"period {steady.period_multiple} x T (T = 2π/r)" if steady.converged else "no periodic steady state")
+        else:
+            ff = steady.flight_fraction
+            lines.append(f"steady state later: flight {ff:.4f}" if steady.converged else "steady state later: none found")
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        hist = self.history
+        resp = hist.response
+        r = self.params["r"]
+        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
+        if not resp.events and bool(resp.contact.all()):
+            fmin = self.min_tire_force()
+            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / self.params['alpha'] ** 2:.3f} × static load)"
+        else:
+            shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
+            text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"
+        if hist.start == "steady" and hist.steady.converged:
+            text += f"; steady orbit of period {hist.steady.period_multiple} T"
+        elif hist.start != "steady":
+            text += f"; {_INITIAL_TEXT[hist.start]}"
+        if hist.note:
+            text += f" ({hist.note})"
+        return text
+
+
+def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
+                         samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), **options) -> TimeResponseFigure:
+    """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
+
+    Top: body Xs, wheel Xu, road Y and the relative tire displacement Xt = Xu − Y with the
+    line Xt = 1; bottom: the tire force α² max(0, 1 − Xt) with 0 and the static load α².
+    Flight intervals (between a lift-off and the next touch-down) are shaded orange and
+    hatched in both panels, lift-offs (▲) and touch-downs (▽) marked; a box gives the flight
+    fraction, the minimum tire force and the period multiple of the steady state.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car, (alpha, eps, xi) = (6, 4, 0.4).
+    r : float, default 6
+        Frequency ratio ω/ω_s (angular), > 0.
+    periods : float, default 4
+        Window in forcing periods T = 2π/r.
+    initial : {"steady", "rest", "linear"}, default "steady"
+        See :func:`time_history`: the switching model's steady state, the start-up from
+        rest, or the start from the linear steady state.
+    samples_per_period : int, default 128
+    figure : matplotlib.figure.Figure, optional
+        An empty figure to draw into (the widgets pass an ipympl one).
+    figsize : (float, float)
+    **options
+        ``title`` (False for none, or a replacement).
+
+    Returns
+    -------
+    TimeResponseFigure
+        ``update(alpha=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = time_response_figure(r=4.0)  # below S = 4.39574: the linear response, in contact
+    >>> fig.flight_intervals()
+    []
+    >>> print(fig.update(r=6.0).summary())  # doctest: +ELLIPSIS
+    r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T
+    """
+    car = Suspension(**FIG2) if suspension is None else suspension
+    return TimeResponseFigure(car, r, periods=periods, initial=initial, samples_per_period=samples_per_period,
+                              figure=figure, figsize=figsize, **options)
+
+
+
+def _linear_xt(car: Suspension, r: float, t: np.ndarray) -> np.ndarray:
+    """Xt(t) of the in-contact linear steady state under Y = y0 cos(r t)."""
+    _, zu = linear.steady_state_amplitudes(r, car)
+    return np.real((zu - car.y0) * np.exp(1j * r * t))
+
+
+class TwoWaySpringFigure(LiveFigure):
+    """The misconception of a two-way tire spring: the linear tire force goes negative, the real one stops at 0."""
+
+    name = "two_way_spring"
+
+    def __init__(self, alpha=6.0, eps=4.0, xi=0.4, r=6.0, *, periods=3, figure=None, figsize=(7.5, 6.0)):
+        self.periods = int(periods)
+        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi, r=r))
+        ax_f, ax_x = self.figure.subplots(2, 1, sharex=True)
+        a = self.artists
+        ax_f.set_ylabel("tire force / static wheel load\n" r"$F_t / (m_s + m_u) g = 1 - X_t$ in contact")
+        ax_x.set_ylabel("relative tire displacement\n" r"$X_t = X_u - Y$ (static tire deflections)")
+        ax_x.set_xlabel(r"time $t / T$ (forcing periods, $T = 2\pi / r$)")
+        for ax in (ax_f, ax_x):
+            ax.grid(True, color="0.92")
+            a.setdefault("flight", []).append(_separation_collection(ax, transform=ax.get_xaxis_transform()))
+        ax_f.axhline(0.0, color="k", lw=1.0, zorder=2)
+        ax_f.axhline(1.0, color="0.5", lw=0.8, ls=(0, (1, 2)), zorder=1)
+        a["force_linear"] = ax_f.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear model): pulls the wheel down")[0]
+        a["force_negative"] = PolyCollection([], facecolors=[_tint(OKABE_ITO["vermillion"], 0.35)], linewidths=0.0, zorder=2.5, label="the pull a real tire cannot give")
+        ax_f.add_collection(a["force_negative"], autolim=False)
+        a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
+        flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="tire in the air (simulated)")
+        self._legend_handles = [a["force_linear"], a["force_negative"], a["force_true"], flight_patch]
+        ax_f.legend(handles=self._legend_handles, loc="upper right", fontsize=7.5, framealpha=0.92)
+        ax_x.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["xt_linear"] = ax_x.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="linear model")[0]
+        a["xt_true"] = ax_x.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="switching model")[0]
+        ax_x.legend(loc="upper right", fontsize=7.5, framealpha=0.92)
+        self.update()
+        _freeze_layout(self.figure)
+
+    def _checked(self, params):
+        out = {k: check_scalar(k, v) for k, v in params.items()}
+        if out["r"] == 0:
+            raise ValueError("r must be a finite real number > 0 for a time response; got 0.0")
+        return out
+
+    def _refresh(self, params):
+        from qcsep import nonlinear
+
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r, a = params["r"], self.artists
+        steady = nonlinear.steady_state(car, r)
+        resp = nonlinear.simulate(car, r, periods=self.periods, initial=steady.state, samples_per_period=256)
+        self.response = resp
+        period = 2.0 * np.pi / r
+        t = resp.t / period
+        lin_xt = _linear_xt(car, r, resp.t)
+        lin_force = 1.0 - lin_xt
+        a["force_linear"].set_data(t, lin_force)
+        a["force_true"].set_data(t, resp.tire_force / car.alpha**2)
+        ax_f, ax_x = self.figure.axes[:2]
+        pulls = []
+        for s, e in _runs(lin_force < 0):
+            x, y = t[s:e], lin_force[s:e]
+            pulls.append(np.column_stack([np.r_[x[0], x, x[-1]], np.r_[0.0, y, 0.0]]))
+        a["force_negative"].set_verts(pulls)
+        a["xt_linear"].set_data(t, lin_xt)
+        a["xt_true"].set_data(t, resp.xt)
+        # Flight intervals from the switch events (state at t = 0 from the contact flag).
+        edges, in_flight, start = [], not bool(resp.contact[0]), 0.0
+        for ev in resp.events:
+            if in_flight:
+                edges.append((start, ev.time / period))
+            in_flight, start = ev.kind == "lift-off", ev.time / period
+        if in_flight:
+            edges.append((start, t[-1]))
+        for coll in a["flight"]:
+            coll.set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi in edges])
+        self.flight_intervals = edges
+        ax_f.set_xlim(0.0, self.periods)
+        lo = min(float(lin_force.min()), 0.0)
+        ax_f.set_ylim(lo - 0.1 * (2.0 - lo), max(2.0, float(lin_force.max()) * 1.05, float(resp.tire_force.max() / car.alpha**2) * 1.05))
+        ax_x.set_ylim(min(float(lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
+        ax_f.set_title(f"steady state at r = {r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+                       + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5)
+
+    def summary(self) -> str:
+        _, lin = self.artists["force_linear"].get_data()
+        return (f"linear tire force min {float(np.min(lin)):.4f} (a pull), unilateral min {float(self.response.tire_force.min()):.4f}; "
+                f"flight fraction {self.response.flight_fraction:.4f}")
+
+
+def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, figure: Figure | None = None, figsize=(7.5, 6.0), **options) -> TwoWaySpringFigure:
+    """A linear (two-way) tire spring against the real, unilateral one, over a few steady periods.
+
+    The linear model's tire force, relative to the static load, is 1 - Xt: beyond a
+    separation point it dips below 0, i.e. the tire would *pull the wheel down* onto the
+    road. The switching model (:func:`qcsep.simulate`, started on its steady orbit) has the
+    force max(0, 1 - Xt): it stops at 0 and the wheel flies (shaded).
+
+    Parameters
+    ----------
+    alpha, eps, xi : float
+        The car (Y0 = 1).
+    r : float
+        Frequency ratio, > 0.
+    figure, figsize
+        As for :func:`frequency_response_figure`.
+    **options
+        ``periods`` (3): forcing periods shown.
+
+    Returns
+    -------
+    TwoWaySpringFigure
+        ``update(alpha=, eps=, xi=, r=)``; ``response`` is the simulated
+        :class:`qcsep.Response`, ``flight_intervals`` the shaded (start, end) in periods.
+
+    Examples
+    --------
+    >>> fig = two_way_spring_figure()
+    >>> bool(fig.artists["force_linear"].get_ydata().min() < 0 <= fig.response.tire_force.min())
+    True
+    """
+    return TwoWaySpringFigure(alpha, eps, xi, r, figure=figure, figsize=figsize, **options)

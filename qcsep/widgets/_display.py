@@ -1,0 +1,105 @@
+"""Where a panel's figures are shown: the backend choice (ipympl or inline) and one redraw path."""
+
+from __future__ import annotations
+
+import base64
+
+import ipywidgets as W
+import matplotlib
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from qcsep import plots
+
+def _ipython():
+    try:
+        from IPython import get_ipython
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    return get_ipython()
+
+
+def widget_backend_active() -> bool:
+    """Whether matplotlib's current backend is ipympl (``%matplotlib widget``).
+
+    Examples
+    --------
+    >>> widget_backend_active()  # doctests run with Agg
+    False
+    """
+    backend = matplotlib.get_backend().lower()
+    return "ipympl" in backend or backend in ("widget", "ipympl")
+
+
+def use_widget_backend() -> str:
+    """Switch an IPython kernel to ``%matplotlib widget`` (ipympl), falling back to inline.
+
+    Call it in a notebook's first cell. Outside IPython it changes nothing.
+
+    Returns
+    -------
+    str
+        ``"widget"``, ``"inline"``, or the unchanged backend name outside IPython.
+
+    Examples
+    --------
+    >>> use_widget_backend() == matplotlib.get_backend()  # not in IPython: unchanged
+    True
+    """
+    ip = _ipython()
+    if ip is None:
+        return matplotlib.get_backend()
+    try:
+        import ipympl  # noqa: F401  (the magic fails late and obscurely without it)
+
+        ip.run_line_magic("matplotlib", "widget")
+        return "widget"
+    except Exception:  # no ipympl, or no widget support in this front end
+        ip.run_line_magic("matplotlib", "inline")
+        return "inline"
+
+
+def new_figure(figsize: tuple[float, float] = (7.5, 4.8)) -> Figure:
+    """An empty figure for a panel: an ipympl canvas widget if that backend is active, else Agg.
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> type(new_figure().canvas).__name__
+    'FigureCanvasAgg'
+    """
+    if widget_backend_active():
+        import matplotlib.pyplot as plt
+
+        with plt.ioff():  # shown only through the panel, never auto-displayed
+            fig = plt.figure(figsize=figsize)
+        canvas = fig.canvas
+        canvas.header_visible = False
+        canvas.footer_visible = False
+        canvas.toolbar_position = "right"
+        canvas.resizable = False
+        return fig
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _canvas_is_widget(fig: Figure) -> bool:
+    return isinstance(fig.canvas, W.DOMWidget)
+
+
+def redraw(fig: plots.LiveFigure, view: W.Widget) -> None:
+    """Show the figure's current state: ``draw_idle`` on an ipympl canvas, else a fresh PNG in the ``Output`` view."""
+    if view is fig.figure.canvas:
+        fig.figure.canvas.draw_idle()
+    else:
+        png = base64.b64encode(fig._repr_png_()).decode("ascii")
+        view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)

@@ -1,0 +1,239 @@
+"""The explorer dashboard (notebook 09, ``make app``): one car, three figures, one verdict."""
+
+from __future__ import annotations
+
+import html
+from typing import Sequence
+
+import ipywidgets as W
+import numpy as np
+
+from qcsep import linear, plots
+from qcsep.suspension import Suspension
+from qcsep.widgets._display import new_figure
+from qcsep.widgets.panel import SliderPanel
+from qcsep.widgets.paper_panels import TIME_R_RANGE
+from qcsep.widgets.sliders import SLIDER_SPECS, _check_in_range
+
+#: Frequency-ratio range of the explorer's r slider: the time response needs r > 0.
+EXPLORER_R_RANGE = TIME_R_RANGE
+EXPLORER_SLIDERS = ("alpha", "eps", "xi", "y0", "r")
+
+
+def _fmt_r(x: float) -> str:
+    return "∞" if np.isinf(x) else f"{x:.5f}".rstrip("0").rstrip(".") if x == 0 else f"{x:.5f}"
+
+
+class ExplorerPanel(SliderPanel):
+    """The explorer dashboard: sliders alpha, eps, xi, Y0, r driving three figures and a verdict.
+
+    ``figures`` = [frequency response (linear and nonlinear, r marked), (r, alpha) separation map
+    (the car marked as P), time response at r]; one slider move updates all three. The verdict
+    (:meth:`verdict`, first line of :attr:`readout`) lists the separation intervals of the
+    linear criterion (eq. 5, :func:`qcsep.contact_intervals`) and says whether the wheel is in
+    flight at the chosen r in the switching model's steady state.
+
+    Attributes
+    ----------
+    frequency_response, separation_map, time_response : qcsep.plots.LiveFigure
+        The three figures (also ``figures[0..2]``).
+    status : ipywidgets.HTML
+        "computing ..." while an update runs (CSS class ``qcsep-status``).
+    """
+
+    def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
+        self.status = W.HTML(layout=W.Layout(min_height="1.6em", margin="0.2em 0 0 0.5em"))
+        self.status.add_class("qcsep-status")
+        if len(figures) != 3:
+            raise ValueError(f"an explorer has three figures (response, map, time response); got {len(figures)}")
+        super().__init__(figures, EXPLORER_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
+        # Projector layout: the car (sliders) and the answer (verdict) in a left column, the figures to its
+        # right, side by side while they fit and wrapping on a narrower screen; errors across the top.
+        for slider in self.sliders.values():
+            slider.layout = W.Layout(width="100%")
+            slider.style.description_width = "7.5em"
+        self.readout.layout = W.Layout(margin="0.8em 0 0 0.2em")
+        self.errors.layout = W.Layout(width="100%")
+        title = W.HTML("<b style='font-size:1.15em'>The car and the road</b><br><span style='font-size:0.9em'>"
+                       "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>")
+        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout],
+                          layout=W.Layout(flex="0 0 auto", width="25em", margin="0 1em 0 0"))
+        controls.add_class("qcsep-controls")
+        figures_box = W.HBox(self._views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start", min_width="0"))
+        for view in self._views:
+            view.layout.flex = "0 0 auto"  # a figure keeps its size: no stretching to fill a row
+        body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
+        self.widget.children = (self.errors, body)
+        self.widget.layout = W.Layout(width="100%")
+
+    def refresh(self) -> None:
+        status = getattr(self, "status", None)
+        if status is not None:
+            status.value = "<i>computing the switching model ...</i>"
+        try:
+            super().refresh()
+        finally:
+            if status is not None:
+                status.value = ""
+
+    def set(self, **values: float) -> None:
+        """As :meth:`SliderPanel.set`; a rejected value is also shown in :attr:`errors`."""
+        try:
+            super().set(**values)
+        except ValueError as exc:
+            if exc is not self.last_error:  # rejected before any redraw: refresh() did not show it
+                self.last_error = exc
+                self.errors.outputs = ()
+                self.errors.append_stderr(f"Slider value rejected: {exc}\n")
+            raise
+
+    @property
+    def frequency_response(self) -> plots.FrequencyResponseFigure:
+        return self.figures[0]
+
+    @property
+    def separation_map(self) -> plots.SeparationBoundaryFigure:
+        return self.figures[1]
+
+    @property
+    def time_response(self) -> plots.TimeResponseFigure:
+        return self.figures[2]
+
+    # --- the answer
+
+    def suspension(self) -> Suspension:
+        """The car of the sliders."""
+        return self.frequency_response.suspension()
+
+    def separation_points(self) -> np.ndarray:
+        """Every r > 0 where y0 |Xt/Y0| = 1 (eq. 5), not only those on the plotted axis."""
+        return linear.separation_points(self.suspension())
+
+    def separation_intervals(self) -> list[tuple[float, float]]:
+        """The r-intervals where the linear wheel would pull on the road (eq. 5); ``inf`` for open ends.
+
+        From :func:`qcsep.contact_intervals` up to beyond the last separation point, past
+        which the state cannot change.
+        """
+        car = self.suspension()
+        points = self.separation_points()
+        r_end = max(float(EXPLORER_R_RANGE[1]), 2.0 * float(points[-1]) + 1.0 if points.size else 0.0)
+        intervals = linear.contact_intervals(car, r_end)
+        out = [(iv.r_start, iv.r_end) for iv in intervals if iv.separated]
+        if out and intervals[-1].separated:
+            out[-1] = (out[-1][0], np.inf)
+        return out
+
+    def in_flight(self) -> bool:
+        """Whether the wheel leaves the road at the chosen r in the switching model's steady state."""
+        return self.time_response.history.steady.flight_fraction > 0
+
+    def verdict(self) -> str:
+        """One line: where the car separates, and whether the wheel flies at the chosen r.
+
+        ``"separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time"``,
+        ``"in contact for every r; at r = 6.00 the wheel stays on the road"``.
+        """
+        intervals = self.separation_intervals()
+        if intervals:
+            text = "separates for r in " + " and ".join(f"[{_fmt_r(a)}, {_fmt_r(b)}{')' if np.isinf(b) else ']'}" for a, b in intervals)
+        else:
+            text = "in contact for every r"
+        r = self.chosen_r()
+        steady = self.time_response.history.steady
+        if self.in_flight() and steady.flight_fraction < 5e-5:
+            # On a separation point the orbit only touches Xt = 1 (grazing): say so rather than "0.00 %".
+            text += f"; at r = {r:.2f} the wheel just grazes the road (in flight < 0.01 % of the time)"
+        elif self.in_flight():
+            text += f"; at r = {r:.2f} the wheel is in flight {100 * steady.flight_fraction:.2f} % of the time"
+        else:
+            text += f"; at r = {r:.2f} the wheel stays on the road"
+        if not steady.converged:
+            text += " (no periodic steady state found)"
+        return text
+
+    def chosen_r(self) -> float:
+        """The frequency ratio the figures show (the r slider's value at the last update)."""
+        return float(self.time_response.params["r"])
+
+    def details(self) -> list[str]:
+        """The numbers behind the verdict: separation points, |Xt| at r (eq. 5), the switching model at r."""
+        car, r = self.suspension(), self.chosen_r()
+        points = self.separation_points()
+        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        linear_state = "> 1: the linear wheel would pull on the road" if xt > 1 else "≤ 1: the tire presses on the road"
+        return [
+            "separation points S: r = " + (", ".join(f"{p:.5f}" for p in points) if points.size else "none"),
+            f"at r = {r:.2f}: |Xt| = {xt:.4f} (linear, eq. 5) {linear_state}",
+            "switching model, " + self.time_response.summary(),
+        ]
+
+    def _readout_html(self, values: dict[str, float]) -> str:
+        verdict = html.escape(self.verdict())
+        verdict = verdict[0].upper() + verdict[1:]
+        colour = "#A64B00" if self.separation_intervals() else "#005A8C"  # dark Okabe-Ito orange / blue
+        details = "".join(f"<li>{html.escape(line)}</li>" for line in self.details())
+        return (f"<div class='qcsep-verdict' style='font-size:1.3em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
+                f"<ul style='font-size:0.92em;line-height:1.35;margin:0.4em 0 0 0;padding-left:1.1em'>{details}</ul>")
+
+
+def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, r_max: float = 10.0,
+                   response_figsize=(7.0, 4.1), map_figsize=(7.0, 4.1), time_figsize=(14.0, 4.5),
+                   continuous_update: bool = False) -> ExplorerPanel:
+    """Notebook 09 and ``make app``: the whole story of one car on one screen.
+
+    Sliders alpha, eps, xi, Y0 and r (CSS classes ``qcsep-slider-alpha``, ``-eps``, ``-xi``,
+    ``-y0``, ``-r``) in a left column drive three figures: the frequency response (eq. 5
+    dotted, the switching model's max Xt solid, the chosen r marked), the (r, alpha)
+    separation map with the car as the design point P(r, alpha), and the time response of
+    the switching model at r. The readout (``qcsep-readout``, under the sliders) is the
+    verdict and the numbers behind it, one line each (separation ratios to 5 decimals)::
+
+        Separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time
+        separation points S: r = 4.39574
+        at r = 6.00: |Xt| = 1.9990 (linear, eq. 5) > 1: the linear wheel would pull on the road
+        switching model, r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, ...; steady orbit of period 1 T
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car (6, 4, 0.4), Y0 = 1.
+    r : float, default 6
+        Initial frequency ratio, in :data:`EXPLORER_R_RANGE`.
+    periods : float, default 4
+        Window of the time response, in forcing periods.
+    r_max : float, default 10
+        Right end of the r axes of the frequency response and the map.
+    response_figsize, map_figsize, time_figsize : (float, float)
+        Inches (100 px each): next to the sliders, the first two side by side and the time
+        response below them fill a 1920 x 1080 projector; on a narrower screen they wrap.
+    continuous_update : bool, default False
+        Each step re-runs the nonlinear sweep (0.2 s, seconds at low damping): on release.
+
+    Returns
+    -------
+    ExplorerPanel
+
+    Examples
+    --------
+    >>> panel = explorer_panel()
+    >>> list(panel.sliders)
+    ['alpha', 'eps', 'xi', 'y0', 'r']
+    >>> panel.verdict()
+    'separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time'
+    >>> panel.set(r=3.0)
+    >>> panel.verdict()
+    'separates for r in [4.39574, ∞); at r = 3.00 the wheel stays on the road'
+    """
+    car = Suspension(**plots.FIG2) if suspension is None else suspension
+    _check_in_range("r", r, *EXPLORER_R_RANGE)
+    figures = [
+        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
+        plots.separation_boundary_figure(car.eps, car.xi, car.y0, r, car.alpha, r_max=r_max, alpha_max=SLIDER_SPECS["alpha"].high,
+                                         paper_note=False, figure=new_figure(map_figsize), figsize=map_figsize),
+        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
+    ]
+    # The full tire-force label is taller than the force axes of a short figure and runs into the
+    # displacement label; the formula stays in the legend.
+    figures[2].ax_force.set_ylabel("tire force\n(static load α²)", fontsize=9)
+    return ExplorerPanel(figures, continuous_update=continuous_update)

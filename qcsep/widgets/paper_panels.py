@@ -1,0 +1,163 @@
+"""One slider panel per notebook of the paper's figures (02-07)."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from qcsep import plots
+from qcsep.suspension import Suspension
+from qcsep.widgets._display import new_figure
+from qcsep.widgets.panel import AnimationPlayer, SliderPanel
+
+#: Frequency-ratio range of the time-response sliders: a time response needs r > 0.
+TIME_R_RANGE = (0.1, 10.0)
+
+
+def _companion(figsize, r_max: float, car: Suspension, r: float | None = None) -> plots.FrequencyResponseFigure:
+    """The frequency response of the car on the boundary figure's line or point, same r axis."""
+    return plots.frequency_response_figure(
+        car, r_max=r_max, nonlinear=False, r=r, figure=new_figure(figsize), figsize=figsize,
+        title="frequency response of the car on the line",
+    )
+
+
+def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear: bool | str = "auto", r_max: float = 10.0, figsize=(7.5, 4.8), continuous_update: bool | None = None) -> SliderPanel:
+    """Fig. 2 with sliders for alpha, eps, xi and Y0.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's (6, 4, 0.4).
+    nonlinear : bool or "auto"
+        Draw the switching model's max Xt (see :func:`qcsep.plots.frequency_response_figure`).
+    r_max : float
+    figsize : (float, float)
+    continuous_update : bool, optional
+        Default: while dragging for the linear curve only, on release with the nonlinear one.
+
+    Returns
+    -------
+    SliderPanel
+    """
+    fig = plots.frequency_response_figure(suspension, r_max=r_max, nonlinear=nonlinear, figure=new_figure(figsize), figsize=figsize)
+    if continuous_update is None:
+        continuous_update = not fig.nonlinear
+    return SliderPanel([fig], ["alpha", "eps", "xi", "y0"], continuous_update=continuous_update)
+
+
+def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)) -> SliderPanel:
+    """Fig. 3 with sliders for both stiffness ratios, eps, xi and Y0.
+
+    Examples
+    --------
+    >>> panel = stiffness_ratio_panel()
+    >>> list(panel.sliders)
+    ['alpha', 'alpha_ref', 'eps', 'xi', 'y0']
+    """
+    fig = plots.stiffness_ratio_figure(alpha, alpha_ref, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
+    return SliderPanel([fig], ["alpha", "alpha_ref", "eps", "xi", "y0"])
+
+
+def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 4 with a movable design point P (sliders r, alpha) and sliders eps, xi, Y0.
+
+    With ``companion`` the frequency response of the car at P is drawn beside it, with
+    P's r marked, so the verdict can be read off both figures.
+
+    Examples
+    --------
+    >>> panel = separation_boundary_panel()
+    >>> panel.figures[0].verdict()[1]  # the paper's P(3, 2) is separated
+    True
+    """
+    fig = plots.separation_boundary_figure(eps, xi, y0, r, alpha, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0), r=r))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": (0.0, fig.r_max)})
+
+
+def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 5 with sliders alpha (the horizontal line), eps, xi and Y0.
+
+    Examples
+    --------
+    >>> panel = two_branches_panel(companion=False)
+    >>> panel.figures[0].intersections().round(5)
+    array([0.55108, 1.07009, 2.39817])
+    """
+    fig = plots.two_branches_figure(alpha, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
+
+
+def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = (2.0, 4.0, 8.0, 12.0, 20.0), eps: float = 8.0, y0: float = 1.0, alpha: float = 3.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+    """Fig. 6 with sliders xi (all curves), eps (the shaded one), alpha (a car's line) and Y0.
+
+    Examples
+    --------
+    >>> panel = mass_ratio_series_panel(companion=False)
+    >>> panel.set(xi=0.25)
+    >>> panel.figures[0].summary().split("; ")[1:3]
+    ['eps = 2: one curve', 'eps = 4: two branches']
+    """
+    fig = plots.mass_ratio_series_figure(xi, eps_values, eps, y0, alpha, figure=new_figure(figsize), figsize=figsize)
+    figures = [fig]
+    if companion:
+        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
+    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
+
+
+
+def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
+                        animation: bool = True, figsize=(9.5, 5.6), animation_figsize=(4.2, 5.6),
+                        continuous_update: bool = False) -> SliderPanel:
+    """Time histories (:func:`qcsep.plots.time_response_figure`) with sliders alpha, eps, xi, Y0, r.
+
+    With ``animation`` the quarter car is drawn beside them
+    (:func:`qcsep.plots.quarter_car_animation`), with a Play button and frame slider
+    (:attr:`SliderPanel.player`); the sliders update both. The readout says whether the
+    wheel stays in contact or gives the flight fraction and the lift-off times.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car (6, 4, 0.4).
+    r : float, default 6
+        Initial frequency ratio, in :data:`TIME_R_RANGE`.
+    periods : float, default 4
+        Window in forcing periods.
+    initial : {"steady", "rest", "linear"}
+        See :func:`qcsep.plots.time_history`.
+    animation : bool, default True
+    figsize, animation_figsize : (float, float)
+    continuous_update : bool, default False
+        Each step re-simulates (~0.1 s with the redraws): on release by default.
+
+    Returns
+    -------
+    SliderPanel
+        ``figures`` = [time response] (+ [animation]); ``player`` the AnimationPlayer or None.
+
+    Examples
+    --------
+    >>> panel = time_response_panel(animation=False)
+    >>> list(panel.sliders)
+    ['alpha', 'eps', 'xi', 'y0', 'r']
+    >>> panel.set(r=4.0)
+    >>> panel.figures[0].summary().split(";")[0]
+    'r = 4.000: in contact (min tire force 7.3441 = 0.204 × static load)'
+    """
+    car = Suspension(**plots.FIG2) if suspension is None else suspension
+    figures = [plots.time_response_figure(car, r=r, periods=periods, initial=initial, figure=new_figure(figsize), figsize=figsize)]
+    if animation:
+        figures.append(plots.quarter_car_animation(car, r, periods=periods, initial=initial, figure=new_figure(animation_figsize), figsize=animation_figsize))
+    panel = SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": TIME_R_RANGE}, continuous_update=continuous_update)
+    panel.player = None
+    if animation:
+        panel.player = AnimationPlayer(figures[1], view=panel._views[1], errors=panel.errors)
+        grid, figures_box, *rest = panel.widget.children
+        panel.widget.children = (grid, panel.player.controls, figures_box, *rest)
+    return panel

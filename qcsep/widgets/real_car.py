@@ -1,0 +1,196 @@
+"""A real car (notebook 10): sliders in physical units and a preset dropdown."""
+
+from __future__ import annotations
+
+import html
+from typing import NamedTuple
+
+import ipywidgets as W
+import numpy as np
+
+from qcsep import dimensional, linear, nonlinear, plots
+from qcsep.widgets._display import new_figure
+from qcsep.widgets.panel import SliderPanel
+from qcsep.widgets.sliders import SLIDER_SPECS
+
+REAL_CAR_SLIDERS = ("ms", "mu", "ks", "kt", "cs", "amplitude", "wavelength", "speed")
+CUSTOM = "custom"
+
+
+def preset_slider_values(name: str) -> dict[str, float]:
+    """The car sliders' values (kg, N/mm, N s/m) of a preset of :data:`qcsep.PRESETS`.
+
+    Examples
+    --------
+    >>> preset_slider_values("sedan")
+    {'ms': 400.0, 'mu': 50.0, 'ks': 25.6, 'kt': 200.0, 'cs': 1920.0}
+    """
+    car = dimensional.preset(name)
+    return {"ms": car.ms, "mu": car.mu, "ks": car.ks / 1e3, "kt": car.kt / 1e3, "cs": car.cs}
+
+
+class CrossCheck(NamedTuple):
+    """The switching model's steady state just below or just above a separation speed."""
+
+    speed_kmh: float
+    r: float
+    side: str  # "below" or "above" the separation speed
+    linear_separated: bool
+    flight_fraction: float
+    max_xt: float
+
+    def __str__(self) -> str:
+        state = f"in the air {100 * self.flight_fraction:.2f} % of the time" if self.flight_fraction > 0 else "always in contact"
+        return f"{self.speed_kmh:7.2f} km/h (r = {self.r:.4f}), just {self.side:5s}: max Xt = {self.max_xt:.4f}, {state}"
+
+
+class RealCarPanel(SliderPanel):
+    """:class:`SliderPanel` of :func:`qcsep.plots.real_car_figure` plus a preset dropdown.
+
+    Attributes
+    ----------
+    preset : ipywidgets.Dropdown
+        The names of :data:`qcsep.PRESETS` and ``"custom"``; choosing a preset sets the five
+        car sliders at once. It shows ``"custom"`` as soon as the sliders leave every preset.
+    answer : ipywidgets.HTML
+        The answer in km/h (CSS class ``qcsep-answer``): the separation speeds and the
+        contact state of each speed interval.
+    """
+
+    def __init__(self, figure: plots.RealCarFigure, preset: str | None):
+        self.preset = W.Dropdown(options=[*dimensional.PRESETS, CUSTOM], value=preset or CUSTOM, description="preset car",
+                                 style={"description_width": "8.5em"}, layout=W.Layout(width="26em"))
+        self.preset.add_class("qcsep-preset")
+        self._following = False
+        super().__init__([figure], REAL_CAR_SLIDERS, continuous_update=True)
+        self.preset.observe(self._on_preset, names="value")
+        self.widget.children = (self.preset, *self.widget.children)
+
+    @property
+    def figure(self) -> plots.RealCarFigure:
+        return self.figures[0]
+
+    def _on_preset(self, change) -> None:
+        if change["new"] != CUSTOM and not self._following:
+            self.set(**preset_slider_values(change["new"]))
+
+    def choose(self, name: str, **road_and_speed: float) -> None:
+        """Pick a preset and optionally the road and speed, with one redraw (``amplitude=``, ``wavelength=``, ``speed=``)."""
+        unknown = sorted(set(road_and_speed) - {"amplitude", "wavelength", "speed"})
+        if unknown:
+            raise ValueError(f"choose() sets the road and speed only; got {unknown}")
+        values = {**preset_slider_values(name), **road_and_speed}
+        self._following = True
+        try:
+            self.preset.value = name
+        finally:
+            self._following = False
+        self.set(**values)
+
+    def refresh(self) -> None:
+        super().refresh()
+        # The dropdown follows the sliders: a preset's name while they match it, else "custom".
+        values = self.values()
+        match = next((n for n in dimensional.PRESETS if all(np.isclose(values[k], v, rtol=1e-9) for k, v in preset_slider_values(n).items())), CUSTOM)
+        if hasattr(self, "preset") and self.preset.value != match:
+            self._following = True
+            try:
+                self.preset.value = match
+            finally:
+                self._following = False
+
+    def separation_speeds(self) -> np.ndarray:
+        """The answer: speeds (km/h) where the wheel starts or stops leaving the road."""
+        return self.figure.separation_speeds()
+
+    def speed_intervals(self) -> list:
+        """0 km/h to infinity split at the separation speeds, with the contact state of each interval."""
+        return self.figure.speed_intervals()
+
+    def answer_text(self) -> str:
+        """The printed answer (the panel's readout), in km/h."""
+        return self.figure.summary()
+
+    def cross_check(self, relative_margin: float = 0.01) -> list[CrossCheck]:
+        """The switching model just below and just above every separation speed.
+
+        Each steady state starts from the linear (in-contact) one, so below a speed where the
+        linear wheel starts to separate it stays in contact (flight fraction 0), and just
+        above it the wheel flies (flight fraction > 0); at a speed where separation ends it
+        is the other way round.
+
+        Parameters
+        ----------
+        relative_margin : float, default 0.01
+            "Just below/above" is this fraction of the speed away (capped at a quarter of
+            the distance to the neighbouring separation speed).
+
+        Returns
+        -------
+        list of CrossCheck
+            Two per separation speed, in speed order.
+        """
+        car, p = self.figure.suspension(), self.figure.params
+        scales = self.figure.quarter_car().scales
+        speeds = self.separation_speeds()
+        out = []
+        for i, v in enumerate(speeds):
+            gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
+            dv = min(relative_margin * v, 0.25 * float(gaps.min()))
+            for side, speed in (("below", v - dv), ("above", v + dv)):
+                r = float(dimensional.frequency_ratio(speed, p["wavelength"], scales))
+                st = nonlinear.steady_state(car, r)
+                sep = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
+                out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
+        return out
+
+    def _readout_html(self, values: dict[str, float]) -> str:
+        params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
+        car = self.figure.suspension()
+        nondim = html.escape(f"α = {car.alpha:.4f}, ε = {car.eps:.4f}, ξ = {car.xi:.4f}, Y₀ = {car.y0:.4f}")
+        return f"<b>{params}</b><br>{nondim}<pre class='qcsep-answer' style='margin:0.3em 0'>{html.escape(self.answer_text())}</pre>"
+
+
+def real_car_panel(preset: str | None = "sedan", *, amplitude: float = 20.0, wavelength: float = 1.0, speed: float = 60.0, figsize=(7.5, 8.0), **car) -> RealCarPanel:
+    """Notebook 10: a real car on a washboard road, with sliders in physical units.
+
+    Parameters
+    ----------
+    preset : str or None, default "sedan"
+        A name of :data:`qcsep.PRESETS` for the starting car; None to give the car in ``car``.
+    amplitude, wavelength, speed : float
+        Road amplitude (mm), wavelength (m) and driving speed (km/h).
+    figsize : (float, float)
+    **car : float
+        ``ms``, ``mu`` (kg), ``ks``, ``kt`` (N/mm), ``cs`` (N s/m), overriding the preset.
+
+    Returns
+    -------
+    RealCarPanel
+        Sliders ``ms mu ks kt cs amplitude wavelength speed`` (CSS classes
+        ``qcsep-slider-<name>``), the dropdown ``preset`` (``qcsep-preset``) and the answer in
+        the readout (``qcsep-readout``, the speeds in ``qcsep-answer``).
+
+    Examples
+    --------
+    >>> panel = real_car_panel()
+    >>> panel.separation_speeds().round(1)
+    array([ 28.8, 116.5])
+    >>> panel.choose("truck_axle", amplitude=30.0, wavelength=10.0, speed=50.0)
+    >>> panel.separation_speeds().round(1), panel.preset.value
+    (array([ 49.2,  55.3, 286.6]), 'truck_axle')
+    >>> panel.set(cs=12000.0)  # no longer the preset
+    >>> panel.preset.value
+    'custom'
+    """
+    values = preset_slider_values(preset) if preset is not None else {}
+    unknown = sorted(set(car) - set(REAL_CAR_SLIDERS[:5]))
+    if unknown:
+        raise ValueError(f"unknown car parameter(s) {unknown}; allowed: ms, mu, ks, kt, cs")
+    values.update(car)
+    missing = sorted(set(REAL_CAR_SLIDERS[:5]) - set(values))
+    if missing:
+        raise ValueError(f"preset=None needs every car parameter; missing {missing}")
+    fig = plots.real_car_figure(**values, amplitude=amplitude, wavelength=wavelength, speed=speed, figure=new_figure(figsize), figsize=figsize)
+    matching = preset if preset is not None and not car else None
+    return RealCarPanel(fig, matching)
