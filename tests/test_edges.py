@@ -15,6 +15,7 @@ resonance or at a near-tangency no double-precision method can do better than ka
 from __future__ import annotations
 
 import math
+import os
 import warnings
 
 import mpmath as mp
@@ -361,3 +362,36 @@ def test_from_nondimensional_checks_its_arguments():
 def test_contact_intervals_names_r_max():
     with pytest.raises(ValueError, match=r"^r_max must be a finite real number > 0; got -1\.0"):
         qcsep.contact_intervals(Suspension(6, 4, 0.4), -1)
+
+
+# --- resources ------------------------------------------------------------------------------
+
+MEMORY_SCRIPT = """
+import resource
+import numpy as np
+import qcsep
+rng = np.random.default_rng(1)
+n = 1_000_000
+alpha, eps, xi = rng.uniform(1, 10, n), rng.uniform(2, 20, n), rng.uniform(0, 2, n)
+out = qcsep.separation_points_many(alpha, eps, xi)
+assert out.shape == (n, 4) and np.isfinite(out[:, 0]).mean() > 0.5
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
+"""
+
+
+@pytest.mark.slow
+def test_separation_points_many_memory_is_bounded():
+    # Issue 11: 10^7 cars peaked at 3.4-4.3 GB (10^6 at about 430 MB). In chunks, 10^6 cars
+    # stay under 300 MB peak RSS for the whole process, imports (numpy, scipy, sympy) included.
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    result = subprocess.run(
+        [sys.executable, "-c", MEMORY_SCRIPT], capture_output=True, text=True, timeout=600,
+        env={**os.environ, "PYTHONPATH": str(root)},
+    )
+    assert result.returncode == 0, result.stderr
+    peak_mb = int(result.stdout.split()[-1]) / 1024
+    assert peak_mb < 300, f"peak RSS {peak_mb:.0f} MB"
