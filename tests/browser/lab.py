@@ -5,6 +5,10 @@ Playwright at module level, so collecting this file (``--doctest-modules``) work
 
 Servers run on a free loopback port with throw-away Jupyter config/runtime/data directories and on a
 *copy* of the notebooks, so a run never writes outputs, checkpoints or workspaces into the repository.
+Each server gets a random token (any local user could otherwise run code in its kernels while the tests
+run) and keeps Jupyter's XSRF checks on: pages are opened with ``?token=`` (the server then sets its login
+cookie and the page's own API calls carry the XSRF cookie), REST calls send ``Authorization: token ...``
+(:meth:`Server.request`), which Jupyter exempts from the XSRF check as it cannot come from a foreign page.
 
 Selectors relied upon (stable across JupyterLab 4.x / ipywidgets 8 / ipympl 0.10):
 
@@ -23,6 +27,7 @@ import json
 import math
 import os
 import re
+import secrets
 import shutil
 import signal
 import socket
@@ -93,6 +98,17 @@ class Server:
     root: Path
     log: Path
     process: subprocess.Popen = field(repr=False)
+    token: str = field(default="", repr=False)
+
+    def page_url(self, path: str) -> str:
+        """``url + path`` with the token as a query parameter (for the browser's first request)."""
+        return f"{self.url}{path}{'&' if '?' in path else '?'}token={self.token}"
+
+    def request(self, path: str, method: str = "GET", timeout: float = 10.0):
+        """A REST call authenticated by the token header; returns the open response."""
+        request = urllib.request.Request(f"{self.url}{path}", method=method,
+                                         headers={"Authorization": f"token {self.token}"})
+        return urllib.request.urlopen(request, timeout=timeout)
 
     def log_tail(self, n: int = 60) -> str:
         lines = self.log.read_text(errors="replace").splitlines()
@@ -123,13 +139,14 @@ def _lab_user_settings(config_dir: Path) -> None:
         path.write_text(json.dumps(value))
 
 
-def _wait_until_answering(url: str, process: subprocess.Popen, log: Path, timeout: float) -> None:
+def _wait_until_answering(url: str, process: subprocess.Popen, log: Path, timeout: float, token: str) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if process.poll() is not None:
             raise RuntimeError(f"server exited with {process.returncode}:\n{log.read_text(errors='replace')}")
         try:
-            with urllib.request.urlopen(url, timeout=2) as response:
+            request = urllib.request.Request(url, headers={"Authorization": f"token {token}"})
+            with urllib.request.urlopen(request, timeout=2) as response:
                 if response.status == 200:
                     return
         except (urllib.error.URLError, ConnectionError, TimeoutError):
@@ -184,8 +201,9 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
     """Start JupyterLab (``kind="lab"``) or Voila (``kind="voila"``) serving ``root``; stop it on exit.
 
     ``root`` should be a copy of the notebooks (:func:`copy_notebooks`). Config, runtime and data dirs are
-    fresh directories under ``workdir`` (a temporary directory when None). Lab runs without a token and
-    exposes ``window.jupyterapp``; Voila serves the folder, a notebook is at ``/voila/render/<name>``.
+    fresh directories under ``workdir`` (a temporary directory when None). Both require a random token
+    (:attr:`Server.token`; open pages with :meth:`Server.page_url`) and keep XSRF checks on. Lab exposes
+    ``window.jupyterapp``; Voila serves the folder, a notebook is at ``/voila/render/<name>``.
     Kernels inherit the environment of this Python (the project's venv).
     """
     with contextlib.ExitStack() as stack:
@@ -198,18 +216,21 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
             env[var] = str(workdir / sub)
         env["JUPYTER_PLATFORM_DIRS"] = "1"  # silences jupyter_core's deprecation notice in the log
         port = free_port()
+        token = secrets.token_urlsafe(24)
         if kind == "lab":
             _lab_user_settings(workdir / "config")
-            cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", "--allow-root",
+            # JupyterLab refuses to start as root without --allow-root (containers, CI): pass it only then.
+            as_root = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
+            cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", *as_root,
                    "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-                   "--ServerApp.token=", "--ServerApp.password=", "--ServerApp.disable_check_xsrf=True",
+                   f"--IdentityProvider.token={token}", "--ServerApp.password=",
                    f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
                    "--LabApp.news_url=None",
                    "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
             ready = f"http://127.0.0.1:{port}/api/status"
         elif kind == "voila":
             cmd = [sys.executable, "-m", "voila", str(root), f"--port={port}", "--no-browser",
-                   "--Voila.ip=127.0.0.1", "--Voila.port_retries=0"]
+                   "--Voila.ip=127.0.0.1", "--Voila.port_retries=0", f"--Voila.token={token}"]
             ready = f"http://127.0.0.1:{port}/"
         else:
             raise ValueError(f"kind must be 'lab' or 'voila', got {kind!r}")
@@ -222,19 +243,18 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
                                    stdin=subprocess.DEVNULL, start_new_session=True,
                                    preexec_fn=_die_with_parent if sys.platform == "linux" else None)
         stack.callback(_stop, process)
-        _wait_until_answering(ready, process, log, timeout)
-        yield Server(kind, f"http://127.0.0.1:{port}", root, log, process)
+        _wait_until_answering(ready, process, log, timeout, token)
+        yield Server(kind, f"http://127.0.0.1:{port}", root, log, process, token)
 
 
 def shutdown_sessions(server: Server) -> None:
     """Shut every kernel of a Lab server down (between tests, so kernels do not pile up on 2 cores)."""
     with contextlib.suppress(OSError, ValueError):
-        with urllib.request.urlopen(f"{server.url}/api/sessions", timeout=5) as response:
+        with server.request("/api/sessions", timeout=5) as response:
             sessions = json.load(response)
         for session in sessions:
-            request = urllib.request.Request(f"{server.url}/api/sessions/{session['id']}", method="DELETE")
             with contextlib.suppress(OSError):
-                urllib.request.urlopen(request, timeout=10).close()
+                server.request(f"/api/sessions/{session['id']}", method="DELETE").close()
 
 
 # --------------------------------------------------------------------------------------------- polling
@@ -303,7 +323,7 @@ def open_notebook(page, server: Server, name: str, timeout: float = 90.0) -> Non
         page.evaluate("name => window.jupyterapp.commands.execute('docmanager:open', {path: name})", name)
     else:
         workspace = f"qcsep-{uuid.uuid4().hex[:8]}"
-        page.goto(f"{server.url}/lab/workspaces/{workspace}/tree/{name}?reset", wait_until="domcontentloaded")
+        page.goto(server.page_url(f"/lab/workspaces/{workspace}/tree/{name}?reset"), wait_until="domcontentloaded")
 
     def ready():
         state = notebook_state(page, name)
@@ -545,7 +565,7 @@ def open_in_voila(page, server: Server, name: str, timeout: float = RUN_TIMEOUT_
     Widgets may appear a moment later: poll for what the test needs (:func:`assert_figures_rendered`,
     :func:`poll` on :func:`slider_names`).
     """
-    page.goto(f"{server.url}/voila/render/{name}", wait_until="domcontentloaded")
+    page.goto(server.page_url(f"/voila/render/{name}"), wait_until="domcontentloaded")
     # Voila 0.5 shows "Running ..." in #loading while it executes cells and removes it when done.
     poll(lambda: page.evaluate("() => document.readyState === 'complete' && !document.getElementById('loading')"),
          timeout, f"Voila to render {name}", 0.2)
