@@ -396,16 +396,29 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     disc = symbolic.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
     # Q = 0 only at xi = 0, r = 1, where R = 0 too: there y0 * |Xt/Y0| = y0 for every
     # alpha, so the wheel separates for all alpha iff c0 > 0 (y0 > 1) and never otherwise.
-    degenerate = q == 0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    at_one = (x == w) & (xi > 0)  # r = 1 exactly, damped: see below
+    degenerate = (q == 0) & ~at_one
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # Stable quadratic formula: no cancellation between R and sqrt(disc).
-        root = rr + np.copysign(np.sqrt(np.maximum(disc, 0.0)), rr)
+        sqrt_disc = np.sqrt(disc)  # NaN where disc < 0: no band
+        root = rr + np.copysign(sqrt_disc, rr)
         b_1 = root / np.where(degenerate, 1.0, q)
         b_2 = np.where(root != 0, -c0 / root, 0.0)
-    b_hi = np.maximum(b_1, b_2)
-    b_lo = np.maximum(np.minimum(b_1, b_2), 0.0)
+        # At r = 1 exactly, Q = 4 xi^2 and R = 4 xi^2 (1 + eps) underflow for xi < 1e-154: there,
+        # divided by Q, beta = c +- sqrt(c^2 + C / (4 xi^2)) with c = 1 + eps, C = c0, and
+        # t = sqrt(|C|) / (2 xi) keeps the squares from overflowing.
+        if np.any(at_one):
+            c = 1.0 + eps
+            t = np.sqrt(np.abs(c0)) / (2.0 * xi)
+            sqrt_hat = np.where(c0 >= 0, np.hypot(c, t), np.sqrt((c - t) * (c + t)))
+            root_hat = c + sqrt_hat
+            sqrt_disc = np.where(at_one, sqrt_hat, sqrt_disc)
+            b_1 = np.where(at_one, root_hat, b_1)
+            b_2 = np.where(at_one, -np.sign(c0) * t * (t / root_hat), b_2)
+    b_hi = np.fmax(b_1, b_2)
+    b_lo = np.maximum(np.fmin(b_1, b_2), 0.0)
     # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
-    exists = (disc > 0) & (b_hi > 0) & (r > 0)
+    exists = (sqrt_disc > 0) & (b_hi > 0) & (r > 0)
     b_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, b_hi, np.nan))
     b_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, b_lo, np.nan))
     # alpha = r sqrt(beta): no overflow however large r is, no underflow however small.
@@ -451,6 +464,8 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
         q, rr, _ = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
             beta = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
+        # At r = 1 exactly 2 R / Q = 2 (1 + eps) for every xi > 0, also where xi^2 underflows.
+        beta = np.where((x == w) & (xi > 0), 2.0 * (1.0 + eps), beta)
         # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
         return r * np.sqrt(np.where((beta > 0) & (r > 0), beta, np.nan))
     return separation_band(r, eps, xi, y0)[1]

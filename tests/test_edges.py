@@ -260,6 +260,23 @@ def test_no_spurious_pair_just_past_a_tangency(nudge):
         assert_close(float(value), root, kappa, "near the tangency")
 
 
+@pytest.mark.parametrize(
+    "alpha, eps, xi",
+    [  # 1e-13 (relative, in xi) past a tangency found by bisection on xi in mpmath: one root
+        (3.706757407324264, 3.094448833245009, 0.15079893955743814),
+        (4.518604693339689, 3.1558598716194384, 0.09315283174434015),
+        (4.48878187209734, 2.3333099180637937, 0.06819879239072679),
+        (3.8299822693487093, 2.0215943045629157, 0.08559226159231359),
+    ],
+)
+def test_no_spurious_pair_1e13_past_a_tangency(alpha, eps, xi):
+    # The old eigenvalue test (imaginary part < 1e-7 |root|) reported a close real pair here.
+    want = separation_points_mp(alpha, eps, xi, 1.0)
+    got = qcsep.separation_points(Suspension(alpha, eps, xi))
+    assert len(want) == 1 and got.size == 1, (got, want)
+    assert_close(float(got[0]), *want[0], "the one root")
+
+
 @pytest.mark.parametrize("eps", [1e-6, 1e-8, 1e-12, 1e-3, 4.0, 1e3])
 def test_critical_damping_without_cancellation(eps):
     want = (1 - 1 / mp.sqrt(1 + mp.mpf(eps))) / 2  # the design notes' form, at 50 digits
