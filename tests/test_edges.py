@@ -405,8 +405,12 @@ def test_separation_points_many_memory_is_bounded():
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
+    # Linux keeps ru_maxrss across fork + exec: a child of this (large) pytest process would report
+    # at least pytest's own peak. So a small Python process starts the measured one: that grandchild
+    # inherits only the small process's few MB.
+    launcher = "import subprocess, sys; sys.exit(subprocess.run([sys.executable, '-c', sys.argv[1]]).returncode)"
     result = subprocess.run(
-        [sys.executable, "-c", MEMORY_SCRIPT], capture_output=True, text=True, timeout=600,
+        [sys.executable, "-c", launcher, MEMORY_SCRIPT], capture_output=True, text=True, timeout=600,
         env={**os.environ, "PYTHONPATH": str(root)},
     )
     assert result.returncode == 0, result.stderr
