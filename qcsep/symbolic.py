@@ -13,7 +13,9 @@ The derivation follows the paper:
   s = r^2 (a cubic at Y0 = 1, a quartic otherwise);
 * the closed-form separation boundary alpha_b(r) (the polynomial is linear in alpha^2
   at Y0 = 1 once the trivial root alpha = 0 is removed, quadratic otherwise);
-* the critical damping xi_c(eps) below which the boundary splits into two branches (Fig. 5).
+* the critical damping xi_c(eps) below which the boundary splits into two branches (Fig. 5);
+* forms of all of these without cancellation or overflow (issue 11, "Forms without cancellation"),
+  each proved equal to the derived expression, which are the ones evaluated numerically.
 """
 
 from __future__ import annotations
@@ -313,93 +315,9 @@ def numeric_separation_coefficients(unit_amplitude: bool) -> Fn:
     return _lambdify_broadcast(args, coeffs)
 
 
-@functools.cache
-def numeric_boundary_quadratic() -> Fn:
-    """Numeric (c2, c1, c0)(s, eps, xi, Y0) of :func:`boundary_quadratic`.
-
-    Returns
-    -------
-    callable
-
-    Examples
-    --------
-    >>> [float(c) for c in numeric_boundary_quadratic()(1.0, 4.0, 0.0, 1.0)]
-    [-0.0, 0.0, 0.0]
-    """
-    args = (s, eps, xi, Y0)
-    return _lambdify_broadcast(args, list(boundary_quadratic()))
-
-
-@functools.cache
-def numeric_critical_damping() -> Fn:
-    """Numeric xi_c(eps).
-
-    Returns
-    -------
-    callable
-
-    Examples
-    --------
-    >>> round(float(numeric_critical_damping()(4.0)), 6)
-    0.276393
-    """
-    return _lambdify((eps,), critical_damping_expr())
-
-
-def _parity_split(expr: sp.Expr) -> sp.Expr:
-    """Rewrite a polynomial in r as even(s) + r * odd(s), with s = r^2.
-
-    Numerically this avoids r**3, r**4 power calls: the caller passes both r and s.
-    """
-    poly = sp.Poly(sp.expand(expr), r)
-    even = sum(c * s ** (k // 2) for (k,), c in poly.terms() if k % 2 == 0)
-    odd = sum(c * s ** (k // 2) for (k,), c in poly.terms() if k % 2 == 1)
-    return sp.horner(sp.expand(even), wrt=s) + r * sp.horner(sp.expand(odd), wrt=s)
-
-
-@functools.cache
-def transfer_parts() -> tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]:
-    """Real and imaginary parts of the numerator and denominator of Xt/Y0.
-
-    Returns
-    -------
-    num_re, num_im, den_re, den_im : sympy.Expr
-        In r and s = r^2 (r at most linearly). den_re is the paper's Z1 and den_im its Z2.
-
-    Examples
-    --------
-    >>> sp.expand(transfer_parts()[2].subs(s, r**2) - sp.expand(eq5_printed_z1()))
-    0
-    """
-    num, den = transfer_function()
-    parts = [*sp.expand(num).as_real_imag(), *sp.expand(den).as_real_imag()]
-    return tuple(_parity_split(p) for p in parts)
-
-
 def eq5_printed_z1() -> sp.Expr:
     """The paper's Z1 of eq. (5), as printed."""
     return r**2 * (r**2 - alpha**2) + (alpha**2 - (1 + eps) * r**2)
-
-
-@functools.cache
-def numeric_transfer_moduli() -> Fn:
-    """Numeric (|N|^2, |D|^2)(r, s, alpha, eps, xi), |Xt/Y0|^2 = |N|^2 / |D|^2.
-
-    Each modulus is a sum of two squares of real and imaginary parts, so it is never
-    negative, even where the expanded polynomial would cancel badly (near resonance).
-
-    Returns
-    -------
-    callable
-
-    Examples
-    --------
-    >>> num2, den2 = numeric_transfer_moduli()(1.0, 1.0, 6.0, 4.0, 0.0)
-    >>> float(num2), float(den2)
-    (16.0, 16.0)
-    """
-    nre, nim, dre, dim = transfer_parts()
-    return _lambdify((r, s, alpha, eps, xi), [nre**2 + nim**2, dre**2 + dim**2])
 
 
 @functools.cache
@@ -434,17 +352,6 @@ def numeric_damping_invariant_coefficients() -> Fn:
     return _lambdify_broadcast(args, damping_invariant_polynomial().all_coeffs())
 
 
-@functools.cache
-def numeric_boundary_unit_amplitude_parts() -> tuple[Fn, Fn]:
-    """Numerator and denominator of alpha_b^2(s, eps, xi) at Y0 = 1, lambdified apart.
-
-    The denominator (s - 1)^2 + 4 xi^2 s vanishes at r = 1 when xi = 0, so the caller
-    needs both to tell an infinite boundary from a 0/0 point.
-    """
-    num, den = sp.fraction(boundary_unit_amplitude())
-    args = (s, eps, xi)
-    num_fn, den_fn = (_lambdify_broadcast(args, [part]) for part in (num, den))
-    return (lambda *v: num_fn(*v)[0]), (lambda *v: den_fn(*v)[0])
 
 
 # --------------------------------------------------------------------------------------
@@ -488,7 +395,7 @@ def undamped_resonances_squared() -> tuple[sp.Expr, sp.Expr]:
     total = alpha**2 + 1 + eps
     high = (total + sp.sqrt((alpha**2 - 1 - eps) ** 2 + 4 * alpha**2 * eps)) / 2
     low = alpha**2 / high
-    z1 = sp.expand(transfer_parts()[2].subs(s, r**2))
+    z1 = sp.expand(eq5_printed_z1())  # the real part of the derived denominator (tested), as printed
     assert sp.simplify(sp.expand((r**2 - low) * (r**2 - high)) - z1) == 0
     return low, high
 

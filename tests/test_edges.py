@@ -416,3 +416,13 @@ def test_separation_points_many_memory_is_bounded():
     assert result.returncode == 0, result.stderr
     peak_mb = int(result.stdout.split()[-1]) / 1024
     assert peak_mb < 300, f"peak RSS {peak_mb:.0f} MB"
+
+
+@settings(max_examples=300, deadline=None)
+@given(r=rs, alpha=alphas, eps=epss, xi=xis, y0=y0s)
+def test_is_separated_equals_mpmath(r, alpha, eps, xi, y0):
+    amplitude = amplitude_mp(r, alpha, eps, xi)
+    margin = y0 * amplitude - 1 if mp.isfinite(amplitude) else mp.inf
+    # Decidable in double precision only where the margin exceeds the rounding the inputs carry.
+    assume(abs(margin) > 1e-9 * max(1, kappa_of(amplitude_mp, (r, alpha, eps, xi))))
+    assert bool(qcsep.is_separated(r, alpha, eps, xi, y0)) == (margin > 0)
