@@ -340,7 +340,10 @@ def separation_points(suspension: Suspension) -> np.ndarray:
     """Every frequency ratio r > 0 where the wheel reaches separation, y0 * |Xt/Y0| = 1.
 
     They are the positive roots of the separation polynomial in s = r^2 (a cubic at
-    y0 = 1, a quartic otherwise), found as eigenvalues and polished; no grid search.
+    y0 = 1, a quartic otherwise): each bracketed between critical points of the polynomial,
+    evaluated in a form without cancellation, and found by Newton; no grid search. A close
+    pair of roots near a tangency is reported exactly when the polynomial, evaluated that way,
+    changes sign between them (a double root twice).
 
     Parameters
     ----------
