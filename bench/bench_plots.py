@@ -95,9 +95,8 @@ def baseline_step():
 def cases():
     yield "baseline: set_ydata + draw, no qcsep", baseline_step(), sweep_values(0, 1), None
     yield "Fig. 2 linear (alpha)", figure_step(plots.frequency_response_figure(nonlinear=False, figsize=FIGSIZE), "alpha"), sweep_values(5, 7), LINEAR_TARGET_MS
-    if plots.nonlinear_available():
-        fig2 = plots.frequency_response_figure(nonlinear=True, figsize=FIGSIZE)
-        yield "Fig. 2 with nonlinear curve, 61 r (alpha)", figure_step(fig2, "alpha"), sweep_values(5, 7), NONLINEAR_TARGET_MS
+    fig2 = plots.frequency_response_figure(nonlinear=True, figsize=FIGSIZE)
+    yield "Fig. 2 with nonlinear curve, 61 r (alpha)", figure_step(fig2, "alpha"), sweep_values(5, 7), NONLINEAR_TARGET_MS
     yield "Fig. 3 (alpha)", figure_step(plots.stiffness_ratio_figure(figsize=FIGSIZE), "alpha"), sweep_values(3, 5), LINEAR_TARGET_MS
     yield "Fig. 4 (alpha of P)", figure_step(plots.separation_boundary_figure(figsize=FIGSIZE), "alpha"), sweep_values(1.5, 5), LINEAR_TARGET_MS
     yield "Fig. 4 (xi: boundary recomputed)", figure_step(plots.separation_boundary_figure(figsize=FIGSIZE), "xi"), sweep_values(0.2, 0.6), LINEAR_TARGET_MS

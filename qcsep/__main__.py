@@ -61,7 +61,7 @@ def write_figures(out: Path, formats: Sequence[str] = ("png",), dpi: float = DEF
     width : float
         Width of each figure in inches; the height keeps the default aspect.
     nonlinear : bool
-        Draw the nonlinear curve of Fig. 2 (needs :mod:`qcsep.nonlinear`).
+        Draw the nonlinear curve of Fig. 2 (the switching model; slower).
 
     Returns
     -------
@@ -87,7 +87,7 @@ def write_figures(out: Path, formats: Sequence[str] = ("png",), dpi: float = DEF
         if build is plots.model_figure:
             fig = build(figsize=(width, width * 5.0 / 8.0))
         elif build is plots.frequency_response_figure:
-            fig = build(figsize=figsize, nonlinear="auto" if nonlinear else False, nonlinear_points=121)
+            fig = build(figsize=figsize, nonlinear=nonlinear, nonlinear_points=121)
         else:
             fig = build(figsize=figsize)
         for fmt in formats:

@@ -424,3 +424,63 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
     mids = 0.5 * (edges[:-1] + edges[1:])
     states = is_separated(mids, suspension.alpha, suspension.eps, suspension.xi, suspension.y0)
     return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges[:-1], edges[1:], states)]
+
+
+def critical_mass_ratio(xi) -> np.ndarray:
+    """The mass ratio where xi_c(eps) = xi: the inverse of :func:`critical_damping`.
+
+    xi_c = (1 - 1/sqrt(1 + eps)) / 2 grows from 0 to 1/2 with eps, so the separation boundary
+    of a car with damping xi has two branches exactly for eps > critical_mass_ratio(xi) =
+    1 / (1 - 2 xi)^2 - 1 (Fig. 6). ``inf`` for xi >= 1/2 (one boundary curve for every eps);
+    0 at xi = 0 (two branches for every eps > 0).
+
+    Parameters
+    ----------
+    xi : float or array_like
+        Damping ratio, >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+
+    Examples
+    --------
+    >>> float(critical_mass_ratio(0.3))  # Fig. 6: two branches for eps > 5.25 at xi = 0.3
+    5.25
+    >>> round(float(critical_damping(critical_mass_ratio(0.2))), 12)
+    0.2
+    """
+    xi = check_parameter_array("xi", xi)
+    with np.errstate(divide="ignore"):
+        return np.where(xi < 0.5, 1.0 / np.square(1.0 - 2.0 * np.minimum(xi, 0.5)) - 1.0, np.inf)
+
+
+def all_contact_intervals(suspension: Suspension) -> list[ContactInterval]:
+    """Split 0 <= r < inf at every separation point into contact and separation intervals.
+
+    As :func:`contact_intervals`, without an upper end: the last interval, beyond the last
+    separation point, ends at ``inf`` (its state no longer changes there).
+
+    Parameters
+    ----------
+    suspension : Suspension
+
+    Returns
+    -------
+    list of ContactInterval
+        Consecutive intervals from r = 0; the last has ``r_end = inf``.
+
+    Examples
+    --------
+    >>> for interval in all_contact_intervals(Suspension(alpha=6, eps=4, xi=0.4)):
+    ...     print(interval)
+      0.00000 <= r <=   4.39574: in contact
+      4.39574 <= r <=       inf: separates
+    """
+    points = separation_points(suspension)
+    edges = np.concatenate([[0.0], points])
+    # Any r beyond the last edge has the final state; 2 r_last + 1 is safely past it.
+    probes = np.concatenate([0.5 * (edges[:-1] + edges[1:]), [2.0 * edges[-1] + 1.0]])
+    states = is_separated(probes, suspension.alpha, suspension.eps, suspension.xi, suspension.y0)
+    ends = np.concatenate([points, [np.inf]])
+    return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges, ends, states)]

@@ -68,7 +68,7 @@ def test_sliders_classes_and_layout(panel):
     controls, figures_box = body.children
     # The car and the answer in the left column, the three figure views to the right.
     assert set(panel.sliders.values()) < set(controls.children) and panel.readout in controls.children
-    assert list(figures_box.children) == panel._views and len(panel._views) == 3
+    assert list(figures_box.children) == panel.views and len(panel.views) == 3
     assert errors is panel.errors
     assert isinstance(panel.widget, W.VBox)
 

@@ -94,7 +94,7 @@ def test_two_way_spring_linear_force_pulls_and_the_true_one_matches_solve_ivp():
     assert true.min() == 0.0 and np.all(true >= 0)
     assert fig.response.flight_fraction > 0.3
     # The flight intervals are where the true force is zero.
-    for lo, hi in fig.flight_intervals:
+    for lo, hi in fig.flight_intervals():
         inside = (t > lo + 1e-3) & (t < hi - 1e-3)
         assert np.all(true[inside] == 0.0)
     # solve_ivp from the same start gives the same force (independent integrator).

@@ -146,7 +146,6 @@ def test_r_zero_is_legal_and_gives_zero():
     assert fig.artists["design_point"].get_ydata()[0] == 0.0
 
 
-@pytest.mark.skipif(not plots.nonlinear_available(), reason="qcsep.nonlinear not installed")
 def test_fig2_nonlinear_curve_follows_linear_below_S_and_leaves_it_above():
     fig = plots.frequency_response_figure(nonlinear=True, nonlinear_points=25)
     r, y = fig.artists["nonlinear"].get_data()

@@ -53,7 +53,7 @@ def test_set_changes_several_sliders_with_one_redraw(panel):
 
 
 def test_inline_fallback_shows_a_png_per_update(panel):
-    view = panel._views[0]
+    view = panel.views[0]
     assert isinstance(view, W.Output)  # Agg here: no ipympl canvas
     first = view.outputs[0]["data"]["image/png"]
     panel.set(xi=0.8)
@@ -134,7 +134,7 @@ def test_with_ipympl_the_canvas_is_the_view():
         assert widgets.widget_backend_active()
         panel = widgets.frequency_response_panel(nonlinear=False)
         fig = panel.figures[0].figure
-        assert panel._views[0] is fig.canvas and isinstance(fig.canvas, W.DOMWidget)
+        assert panel.views[0] is fig.canvas and isinstance(fig.canvas, W.DOMWidget)
         assert fig.canvas in panel.widget.children[1].children
         panel.sliders["alpha"].value = 4.0
         print(round(float(panel.figures[0].separation_points()[0]), 5))

@@ -18,6 +18,14 @@ Conventions on every figure:
 Figures are plain :class:`matplotlib.figure.Figure` objects with an Agg canvas unless a
 figure is passed in (the widgets pass an ipympl one), so nothing here touches pyplot state.
 
+Where things are: ``_base`` (the :class:`LiveFigure` lifecycle every figure follows),
+``_raster`` (the Agg raster cache of static texts; ``qcsep.plots._raster.ENABLED = False``
+before building a figure switches it off), ``_style`` (palette, labels), ``_artists``
+(drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
+``frequency`` (Figs. 2-3), ``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
+``maps`` (hysteresis, bifurcation), ``real_car``. The paper's parameters come from
+:mod:`qcsep.paper`.
+
 Examples
 --------
 >>> fig = frequency_response_figure(Suspension(alpha=6, eps=4, xi=0.4), nonlinear=False)
@@ -31,22 +39,8 @@ from __future__ import annotations
 
 from typing import Callable
 
-from qcsep.plots._base import LiveFigure, nonlinear_available
-from qcsep.plots._style import (
-    ALPHA_LABEL,
-    CONTACT_COLOR,
-    FIG2,
-    FIG3,
-    FIG4,
-    FIG5,
-    FIG6,
-    OKABE_ITO,
-    PAPER_FIG5_POINTS,
-    R_LABEL,
-    SEPARATION_COLOR,
-    SEPARATION_HATCH,
-    XT_LABEL,
-)
+from qcsep.plots._base import LiveFigure
+from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
 from qcsep.plots.boundary import (
     CriticalDampingFigure,
     MassRatioSeriesFigure,
@@ -69,40 +63,41 @@ from qcsep.plots.frequency import (
 )
 from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
-from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure
+from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure, speed_intervals
 from qcsep.plots.time import TimeHistory, TimeResponseFigure, TwoWaySpringFigure, time_history, time_response_figure, two_way_spring_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 
+#: Every public figure: its class and the function that builds it (tests loop over this).
+FIGURES: dict[type, Callable[..., LiveFigure]] = {
+    ModelFigure: model_figure,
+    FrequencyResponseFigure: frequency_response_figure,
+    StiffnessRatioFigure: stiffness_ratio_figure,
+    SeparationBoundaryFigure: separation_boundary_figure,
+    TwoBranchesFigure: two_branches_figure,
+    MassRatioSeriesFigure: mass_ratio_series_figure,
+    TimeResponseFigure: time_response_figure,
+    QuarterCarAnimation: quarter_car_animation,
+    RealCarFigure: real_car_figure,
+    DampingInvariantFigure: damping_invariant_figure,
+    HighFrequencyFigure: high_frequency_figure,
+    CriticalDampingFigure: critical_damping_figure,
+    TwoWaySpringFigure: two_way_spring_figure,
+    HysteresisFigure: hysteresis_figure,
+    BifurcationFigure: bifurcation_figure,
+}
+
 __all__ = [
     "LiveFigure",
-    "ModelFigure",
-    "FrequencyResponseFigure",
-    "StiffnessRatioFigure",
-    "SeparationBoundaryFigure",
-    "TwoBranchesFigure",
-    "MassRatioSeriesFigure",
-    "TimeResponseFigure",
-    "QuarterCarAnimation",
-    "RealCarFigure",
-    "DampingInvariantFigure",
-    "HighFrequencyFigure",
-    "CriticalDampingFigure",
-    "TwoWaySpringFigure",
-    "HysteresisFigure",
-    "BifurcationFigure",
-    "model_figure",
-    "frequency_response_figure",
-    "stiffness_ratio_figure",
-    "separation_boundary_figure",
-    "two_branches_figure",
-    "mass_ratio_series_figure",
-    "time_response_figure",
-    "quarter_car_animation",
+    "FIGURES",
+    *(cls.__name__ for cls in FIGURES),
+    *(build.__name__ for build in FIGURES.values()),
     "time_history",
     "TimeHistory",
+    "speed_intervals",
+    "SpeedInterval",
+    "REAL_CAR_UNITS",
     "PAPER_FIGURES",
     "paper_figures",
-    "nonlinear_available",
     "OKABE_ITO",
     "CONTACT_COLOR",
     "SEPARATION_COLOR",
@@ -150,15 +145,3 @@ def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFi
         size = (width, width * 5.0 / 8.0) if build is model_figure else figsize
         out[name] = build(figsize=size)
     return out
-
-__all__ += [
-    "SpeedInterval",
-    "REAL_CAR_UNITS",
-    "real_car_figure",
-    "damping_invariant_figure",
-    "high_frequency_figure",
-    "critical_damping_figure",
-    "two_way_spring_figure",
-    "hysteresis_figure",
-    "bifurcation_figure",
-]

@@ -1,42 +1,68 @@
-"""The :class:`LiveFigure` lifecycle shared by every figure, and the helpers that build a figure."""
+"""The :class:`LiveFigure` lifecycle shared by every figure, and the helpers that build a figure.
+
+Every figure of :mod:`qcsep.plots` takes the same steps, written once here:
+
+1. ``__init__`` checks every parameter (:meth:`LiveFigure._checked`), makes the figure
+   (:func:`new_figure`), builds the axes and empty artists (``_build``), runs :meth:`update`
+   once and freezes the layout (:func:`freeze_layout`, which also installs the raster cache).
+   A subclass only stores its validated options before it calls ``LiveFigure.__init__``.
+2. ``update(**changes)`` = ``data = self._compute(params)`` (calls the model and returns a small
+   data object; touches no artist), then ``self._draw(data)`` (only ``set_data``, ``set_text``,
+   ``set_verts`` and the like). A failing ``_compute`` leaves the figure as it was.
+3. Queries (``separation_points()``, ``summary()``, ...) read :attr:`LiveFigure.data`, never
+   the artists.
+"""
 
 from __future__ import annotations
 
-import importlib.util
 import io
 from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
 from qcsep.suspension import Suspension
 
-def nonlinear_available() -> bool:
-    """Whether :mod:`qcsep.nonlinear` (the switching simulation) is installed.
 
-    Returns
-    -------
-    bool
+def check_figsize(figsize) -> tuple[float, float]:
+    """``(width, height)`` in inches, each a finite real number > 0.
 
     Examples
     --------
-    >>> isinstance(nonlinear_available(), bool)
-    True
+    >>> check_figsize((7.5, 4.8))
+    (7.5, 4.8)
+    >>> check_figsize((0, 0))
+    Traceback (most recent call last):
+    ...
+    ValueError: figsize width must be a finite real number > 0 (inches); got 0.0
     """
-    return importlib.util.find_spec("qcsep.nonlinear") is not None
+    if isinstance(figsize, (str, bytes)) or not hasattr(figsize, "__len__") or len(figsize) != 2:
+        raise ValueError(f"figsize must be a pair (width, height) of inches; got {figsize!r}")
+    return tuple(check_real(f"figsize {part}", value, lower=0.0, inclusive=False, unit="inches") for part, value in zip(("width", "height"), figsize))
 
 
-def _new_figure(figure: Figure | None, figsize: tuple[float, float]) -> Figure:
+def new_figure(figure: Figure | None, figsize: tuple[float, float]) -> Figure:
+    """``figure`` (an empty one, e.g. ipympl's) or a new Agg figure of ``figsize``, with constrained layout.
+
+    Examples
+    --------
+    >>> type(new_figure(None, (4, 3)).canvas).__name__
+    'FigureCanvasAgg'
+    """
+    figsize = check_figsize(figsize)
     if figure is None:
         figure = Figure(figsize=figsize)
         FigureCanvasAgg(figure)
+    else:
+        check_instance("figure", figure, Figure, "pass an empty matplotlib Figure, or None for a new one")
     figure.set_layout_engine("constrained")
     return figure
 
 
-def _freeze_layout(figure: Figure) -> None:
-    """Lay the figure out once (constrained layout), then keep those axes positions.
+def freeze_layout(figure: Figure) -> None:
+    """Lay the figure out once (constrained layout), keep those axes positions, install the raster cache.
 
     Constrained layout on every draw costs more than everything an update computes; the
     positions are figure fractions, so they stay right at any dpi (savefig, HiDPI screens).
@@ -49,17 +75,19 @@ def _freeze_layout(figure: Figure) -> None:
 
 
 class LiveFigure:
-    """A figure of the paper whose artists are updated in place.
+    """A figure whose artists are updated in place (the lifecycle of the module docstring).
 
     Attributes
     ----------
     figure : matplotlib.figure.Figure
     params : dict
         The current parameter values; :meth:`update` accepts exactly these names.
+    data : object
+        What the last :meth:`update` computed (each figure's own small data class).
     artists : dict
         Named artists whose data :meth:`update` changes (tests and widgets read them).
     number : int
-        The paper's figure number.
+        The paper's figure number (0: not a figure of the paper).
     name : str
         A file-name stem, e.g. ``"fig2_frequency_response"``.
     """
@@ -67,10 +95,15 @@ class LiveFigure:
     number: int = 0
     name: str = "figure"
 
-    def __init__(self, figure: Figure, params: dict[str, Any]):
-        self.figure = figure
-        self.params: dict[str, Any] = dict(params)
+    def __init__(self, params: dict[str, Any], *, figure: Figure | None = None, figsize=(7.5, 4.8)):
+        self.params: dict[str, Any] = self._checked(dict(params))
+        self.figure = new_figure(figure, figsize)
         self.artists: dict[str, Any] = {}
+        self.data: Any = None
+        self._legend_handles: list = []
+        self._build()
+        self.update()
+        freeze_layout(self.figure)
 
     @property
     def ax(self):
@@ -99,22 +132,11 @@ class LiveFigure:
         if unknown:
             raise ValueError(f"unknown parameter(s) {unknown} for {self.name}; allowed: {sorted(self.params)}")
         params = self._checked({**self.params, **changes})
-        self._refresh(params)
-        self.params = params
+        data = self._compute(params)
+        self._draw(data)
+        self.params, self.data = params, data
         self._sync_legend()
         return self
-
-    def _legend(self, handles: list, **kwargs) -> None:
-        """Make the legend once; :meth:`update` later only rewrites its texts."""
-        self._legend_handles = list(handles)
-        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
-        self.ax.legend(handles=self._legend_handles, **kwargs)
-
-    def _sync_legend(self) -> None:
-        legend = self.ax.get_legend()
-        if legend is not None:
-            for text, handle in zip(legend.get_texts(), self._legend_handles):
-                text.set_text(handle.get_label())
 
     def summary(self) -> str:
         """The key numbers of the current state as plain text (the widgets' readout)."""
@@ -129,13 +151,38 @@ class LiveFigure:
         self.figure.savefig(buffer, format="png")
         return buffer.getvalue()
 
-    # Subclasses: validate all parameters, then set the artists' data.
+    # --- the steps every figure implements
     def _checked(self, params: dict[str, Any]) -> dict[str, Any]:
+        """All parameters validated (a ValueError names the bad one); default: unchanged."""
         return params
 
-    def _refresh(self, params: dict[str, Any]) -> None:  # pragma: no cover - abstract
+    def _build(self) -> None:  # pragma: no cover - abstract
+        """Make the axes and every artist, with no data yet."""
         raise NotImplementedError
 
+    def _compute(self, params: dict[str, Any]) -> Any:  # pragma: no cover - abstract
+        """Call the model for ``params``; return the data to draw. Touches no artist."""
+        raise NotImplementedError
 
-def _checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
-    return Suspension(params[alpha_key], params["eps"], params["xi"], params["y0"])
+    def _draw(self, data: Any) -> None:  # pragma: no cover - abstract
+        """Put ``data`` into the artists (``set_data``, ``set_text``, ...)."""
+        raise NotImplementedError
+
+    # --- helpers
+    def _legend(self, handles: list, ax=None, **kwargs) -> None:
+        """Make a legend once; :meth:`update` later only rewrites its texts (labels may carry values)."""
+        ax = self.ax if ax is None else ax
+        self._legend_handles = list(handles)
+        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
+        ax.legend(handles=self._legend_handles, **kwargs)
+
+    def _sync_legend(self) -> None:
+        legend = self.ax.get_legend()
+        if legend is not None:
+            for text, handle in zip(legend.get_texts(), self._legend_handles):
+                text.set_text(handle.get_label())
+
+
+def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
+    """The :class:`Suspension` of ``params`` (its constructor checks alpha, eps, xi, y0)."""
+    return Suspension(params[alpha_key], params["eps"], params["xi"], params.get("y0", 1.0))

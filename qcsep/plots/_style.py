@@ -43,14 +43,6 @@ CONTACT_LABEL = "contact zone (tire presses on the road)"
 SEPARATION_LABEL = "separation zone SZ (linear model invalid)"
 THRESHOLD_LABEL = r"$y = 1$: tire force reaches zero"
 
-# Parameters of the paper's figures (design notes, section 5).
-FIG2 = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
-FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)
-FIG4 = dict(eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0)
-FIG5 = dict(alpha=2.0, eps=4.0, xi=0.2, y0=1.0)
-FIG6 = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
-PAPER_FIG5_POINTS = (0.6, 1.0, 2.6)  # as printed; eq. (5) gives 0.55108, 1.07009, 2.39817
-
 # An undamped resonance gives |Xt| = inf; it is drawn as a value far above any axis.
 _DRAW_CEILING = 1e6
 _MAX_POINTS = linear.MAX_SEPARATION_POINTS

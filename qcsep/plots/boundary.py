@@ -2,24 +2,22 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from qcsep import linear
-from qcsep._validate import check_scalar
+from qcsep import linear, paper
+from qcsep._validate import check_instance, check_integer, check_parameter, check_real, check_real_array
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _runs, _separation_collection, _set_texts, _text_pool
-from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure
+from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     _MAX_POINTS,
     _SUBSCRIPTS,
     ALPHA_LABEL,
     CONTACT_FILL,
-    FIG5,
-    FIG6,
     OKABE_ITO,
-    PAPER_FIG5_POINTS,
     R_LABEL,
     SEPARATION_EDGE,
     SEPARATION_FILL,
@@ -29,6 +27,7 @@ from qcsep.plots._style import (
     _zone_legend_handles,
 )
 from qcsep.suspension import Suspension
+
 
 def _bands_with_edges(r: np.ndarray, eps_values, xi: float, y0: float, iterations: int = 26):
     """The separation band of several mass ratios on a grid, with the exact ends of every run inserted.
@@ -69,16 +68,19 @@ def _band_with_edges(r: np.ndarray, eps: float, xi: float, y0: float):
     return _bands_with_edges(r, [eps], xi, y0)[0]
 
 
-
-
 class _BoundaryPlane(LiveFigure):
     """Shared drawing of the (r, alpha) plane: zones, boundary, axes."""
 
     def __init__(self, params, *, r_max, alpha_max, n_points, figure, figsize):
-        self.r_max = check_scalar("r", r_max)
-        self.alpha_max = check_scalar("alpha", alpha_max)
-        self.r_grid = np.linspace(0.0, self.r_max, int(n_points))
-        super().__init__(_new_figure(figure, figsize), params)
+        self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+        self.alpha_max = check_real("alpha_max", alpha_max, lower=0.0, inclusive=False)
+        self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
+        super().__init__(params, figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        return {key: check_parameter(key, value) for key, value in params.items()}
+
+    def _build_plane(self):
         ax = self.figure.add_subplot()
         ax.set_xlim(0.0, self.r_max)
         ax.set_ylim(0.0, self.alpha_max)
@@ -88,55 +90,72 @@ class _BoundaryPlane(LiveFigure):
         ax.set_axisbelow(True)
         self.artists["contact_zone"] = _contact_background(ax)
         self.artists["separation_zone"] = _separation_collection(ax)
+        return ax, self.artists
 
-    def _checked(self, params):
-        out = dict(params)
-        for key in ("eps", "xi", "y0", "alpha", "r"):
-            if key in out:
-                out[key] = check_scalar(key, out[key])
-        return out
-
-    def _zones(self, eps, xi, y0, band=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        r, low, high = _band_with_edges(self.r_grid, eps, xi, y0) if band is None else band
+    def _draw_zones(self, band) -> None:
+        r, low, high = band
         self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
-        return r, low, high
+
+    def _points_on_axis(self, car: Suspension) -> np.ndarray:
+        points = linear.separation_points(car)
+        return points[points <= self.r_max]
+
+
+@dataclass(frozen=True)
+class BoundaryData:
+    """Fig. 4: the band (r, low, high) and the verdict at the design point P."""
+
+    band: tuple
+    car: Suspension  # the car at P
+    r: float
+    xt: float  # y0 |Xt/Y0| at P (eq. 5)
+    separated: bool
 
 
 class SeparationBoundaryFigure(_BoundaryPlane):
-    """Fig. 4: the separation boundary in the (r, alpha) plane and a design point P."""
+    """Fig. 4: the separation boundary in the (r, alpha) plane and a design point P.
+
+    ``update(eps=, xi=, y0=, r=, alpha=)``; the parameters are those of :func:`separation_boundary_figure`.
+    """
 
     number = 4
     name = "fig4_separation_boundary"
 
     def __init__(self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True):
+        self._paper_note = bool(check_instance("paper_note", paper_note, (bool, np.bool_)))
         super().__init__(dict(eps=eps, xi=xi, y0=y0, r=r, alpha=alpha), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
-        ax, a = self.ax, self.artists
+
+    def _compute(self, params) -> BoundaryData:
+        car = checked_car(params)
+        r = params["r"]
+        band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
+        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        return BoundaryData(band, car, r, xt, bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)))
+
+    def verdict(self) -> tuple[float, bool]:
+        """(|Xt| at P, whether P is separated), from eq. (5)."""
+        return self.data.xt, self.data.separated
+
+    def summary(self) -> str:
+        d = self.data
+        return f"P(r = {d.r:g}, alpha = {d.car.alpha:g}): |Xt| = {d.xt:.5f}, {'separated' if d.separated else 'in contact'}"
+
+    def _build(self) -> None:
+        ax, a = self._build_plane()
         a["boundary"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label=r"separation boundary $\alpha_b(r)$ (eq. 5 with $|X_t| = 1$)")[0]
         a["design_point"] = ax.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="design point P")[0]
         a["design_label"] = ax.text(0, 0, "", fontsize=9, zorder=7, va="bottom",
                                     bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.5", alpha=0.95))
-        self._paper_note = paper_note
         self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
-        self.update()
-        _freeze_layout(self.figure)
 
-    def verdict(self) -> tuple[float, bool]:
-        """(|Xt| at P, whether P is separated), from eq. (5)."""
-        p = self.params
-        car = Suspension(p["alpha"], p["eps"], p["xi"], p["y0"])
-        xt = float(car.y0 * linear.relative_amplitude(p["r"], car))
-        return xt, bool(linear.is_separated(p["r"], car.alpha, car.eps, car.xi, car.y0))
-
-    def _refresh(self, params):
-        r, low, high = self._zones(params["eps"], params["xi"], params["y0"])
-        self.artists["boundary"].set_data(*_boundary_line(r, low, high, self.alpha_max))
-        pr, pa = params["r"], params["alpha"]
+    def _draw(self, d: BoundaryData) -> None:
+        self._draw_zones(d.band)
+        self.artists["boundary"].set_data(*_boundary_line(*d.band, self.alpha_max))
+        pr, pa, car = d.r, d.car.alpha, d.car
         self.artists["design_point"].set_data([pr], [pa])
-        car = Suspension(pa, params["eps"], params["xi"], params["y0"])
-        xt = float(car.y0 * linear.relative_amplitude(pr, car))
-        separated = bool(linear.is_separated(pr, pa, params["eps"], params["xi"], params["y0"]))
-        text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {xt:.3f}\n→ {'SEPARATED' if separated else 'in contact'} (eq. 5)"
-        if self._paper_note and (pr, pa, params["eps"]) == (3.0, 2.0, 4.0) and params["y0"] == 1.0:
+        text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {d.xt:.3f}\n→ {'SEPARATED' if d.separated else 'in contact'} (eq. 5)"
+        fig4 = paper.FIG4
+        if self._paper_note and (pr, pa, car.eps, car.y0) == (fig4["r"], fig4["alpha"], fig4["eps"], fig4["y0"]):
             text += "\nthe paper's text calls P in contact"
         label = self.artists["design_label"]
         label.set_text(text)
@@ -144,15 +163,12 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         right = pr > 0.6 * self.r_max
         label.set_ha("right" if right else "left")
         label.set_position((pr + (-0.15 if right else 0.15), min(pa + 0.25, 0.82 * self.alpha_max)))
-        self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=params["eps"], xi=params["xi"], y0=params["y0"]), fontsize=10)
-
-    def summary(self) -> str:
-        xt, separated = self.verdict()
-        p = self.params
-        return f"P(r = {p['r']:g}, alpha = {p['alpha']:g}): |Xt| = {xt:.5f}, {'separated' if separated else 'in contact'}"
+        self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
 
-def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> SeparationBoundaryFigure:
+def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, r_max: float = 8.0,
+                               alpha_max: float = 10.0, n_points: int = 601, paper_note: bool = True, figure: Figure | None = None,
+                               figsize=(7.5, 4.8)) -> SeparationBoundaryFigure:
     """Fig. 4: contact and separation zones in the (r, alpha) plane, and a design point P.
 
     The wheel separates below the boundary alpha_b(r) (low stiffness ratio), as eq. (5)
@@ -165,10 +181,16 @@ def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.
         Mass ratio, damping ratio and road amplitude (paper: 4, 0.4, 1).
     r, alpha : float
         The design point P.
+    r_max : float, default 8
+        Right end of the r axis, > 0.
+    alpha_max : float, default 10
+        Top of the alpha axis, > 0.
+    n_points : int, default 601
+        Grid points of the boundary.
+    paper_note : bool, default True
+        At the paper's P, say that its text calls P in contact.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``r_max`` (8), ``alpha_max`` (10), ``n_points``, ``paper_note``.
 
     Returns
     -------
@@ -183,45 +205,74 @@ def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.
     >>> fig.update(alpha=5).verdict()[1]
     False
     """
-    return SeparationBoundaryFigure(eps, xi, y0, r, alpha, figure=figure, figsize=figsize, **options)
+    return SeparationBoundaryFigure(eps, xi, y0, r, alpha, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure,
+                                    figsize=figsize, paper_note=paper_note)
+
+
+@dataclass(frozen=True)
+class TwoBranchesData:
+    band: tuple
+    car: Suspension
+    points: np.ndarray  # separation points on the axis
+    all_points: np.ndarray  # every separation point
+    intervals: list  # linear.ContactInterval over [0, r_max]
+    xi_c: float
+    paper_points: tuple  # the paper's printed r1, r2, r3 for its own car, else ()
 
 
 class TwoBranchesFigure(_BoundaryPlane):
-    """Fig. 5: below xi_c the boundary has two branches; a line at alpha cuts them at r1, r2, r3."""
+    """Fig. 5: below xi_c the boundary has two branches; a line at alpha cuts them at r1, r2, r3.
+
+    ``update(alpha=, eps=, xi=, y0=)``; the parameters are those of :func:`two_branches_figure`.
+    """
 
     number = 5
     name = "fig5_two_branches"
 
-    def __init__(self, alpha=2.0, eps=4.0, xi=0.2, y0=1.0, *, r_max=4.0, alpha_max=6.0, n_points=801, figure=None, figsize=(7.5, 4.8), paper_points=PAPER_FIG5_POINTS):
+    def __init__(self, alpha=2.0, eps=4.0, xi=0.2, y0=1.0, *, r_max=4.0, alpha_max=6.0, n_points=801, figure=None, figsize=(7.5, 4.8),
+                 paper_points=paper.PAPER_FIG5_POINTS):
+        self._paper_points = tuple(float(p) for p in check_real_array("paper_points", paper_points, lower=0.0).ravel())
         super().__init__(dict(alpha=alpha, eps=eps, xi=xi, y0=y0), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
-        ax, a = self.ax, self.artists
-        self._paper_points = tuple(paper_points)
+
+    def _compute(self, params) -> TwoBranchesData:
+        car = checked_car(params)
+        band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
+        is_paper = (car.alpha, car.eps, car.xi, car.y0) == tuple(paper.FIG5[k] for k in ("alpha", "eps", "xi", "y0"))
+        points = linear.separation_points(car)
+        return TwoBranchesData(band, car, points[points <= self.r_max], points, linear.contact_intervals(car, self.r_max),
+                               float(linear.critical_damping(car.eps)), self._paper_points if is_paper else ())
+
+    def suspension(self) -> Suspension:
+        """The car whose horizontal line is drawn."""
+        return self.data.car
+
+    def intersections(self) -> np.ndarray:
+        """The r of the marked intersection points."""
+        return self.data.points
+
+    def summary(self) -> str:
+        d = self.data
+        return f"xi_c = {d.xi_c:.5f}; r = " + (", ".join(_fmt(p) for p in d.all_points) or "none")
+
+    def _build(self) -> None:
+        ax, a = self._build_plane()
         a["boundary_low"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label='"parabolic" branch (low r)')[0]
         a["boundary_high"] = ax.plot([], [], "k-.", lw=2.0, zorder=3, label='"exponential" branch (high r)')[0]
-        a["design_line"] = ax.axhline(alpha, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["design_line"] = ax.axhline(self.params["alpha"], color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label=r"line at the car's $\alpha$")
         a["intersections"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=6, label="separation points (eq. 5)")[0]
-        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label="the paper's r₁, r₂, r₃ (0.6, 1.0, 2.6)")[0]
+        printed = ", ".join(f"{p:.1f}" for p in self._paper_points)
+        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label=f"the paper's r₁, r₂, r₃ ({printed})")[0]
         a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7,
                                        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
         a["intervals_text"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
                                       bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
         self._legend([a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def suspension(self) -> Suspension:
-        """The car whose horizontal line is drawn."""
-        return _checked_car(self.params)
-
-    def intersections(self) -> np.ndarray:
-        """The r of the marked intersection points."""
-        return np.asarray(self.artists["intersections"].get_xdata(), dtype=float)
-
-    def _refresh(self, params):
-        car = _checked_car(params)
-        r, low, high = self._zones(car.eps, car.xi, car.y0)
+    def _draw(self, d: TwoBranchesData) -> None:
+        self._draw_zones(d.band)
+        r, low, high = d.band
+        car, a = d.car, self.artists
         runs = _runs(~np.isnan(high))
-        a = self.artists
         # With two runs the first is the low-frequency ("parabolic") branch; one run is one curve.
         if len(runs) >= 2:
             (s0, e0), rest = runs[0], runs[1:]
@@ -234,35 +285,23 @@ class TwoBranchesFigure(_BoundaryPlane):
             a["boundary_low"].set_data(*_boundary_line(r, low, high, self.alpha_max))
             a["boundary_high"].set_data([], [])
         a["design_line"].set_ydata([car.alpha, car.alpha])
-        points = linear.separation_points(car)
-        points = points[points <= self.r_max]
-        a["intersections"].set_data(points, np.full_like(points, car.alpha))
+        a["intersections"].set_data(d.points, np.full_like(d.points, car.alpha))
         # Staggered below the line, so neighbouring labels (r1 and r2 are close) do not collide.
         drop = 0.045 * self.alpha_max
-        _set_texts(a["point_labels"], [(p, car.alpha - drop * (1 + 2.2 * (k % 2)), "r" + f"{k + 1}".translate(_SUBSCRIPTS) + f" = {_fmt(p)}") for k, p in enumerate(points)])
-        is_paper = (car.alpha, car.eps, car.xi, car.y0) == (FIG5["alpha"], FIG5["eps"], FIG5["xi"], FIG5["y0"])
-        paper = np.array(self._paper_points if is_paper else [])
-        a["paper_points"].set_data(paper, np.full_like(paper, car.alpha))
-        a["intervals_text"].set_text(self._intervals_text(car))
-        xi_c = float(linear.critical_damping(car.eps))
-        branches = "two branches" if car.xi < xi_c else "one boundary"
-        self.ax.set_title(f"Fig. 5  {branches} (ξc = {xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
-
-    def _intervals_text(self, car: Suspension) -> str:
+        _set_texts(a["point_labels"], [(p, car.alpha - drop * (1 + 2.2 * (k % 2)), "r" + f"{k + 1}".translate(_SUBSCRIPTS) + f" = {_fmt(p)}")
+                                       for k, p in enumerate(d.points)])
+        printed = np.array(d.paper_points)
+        a["paper_points"].set_data(printed, np.full_like(printed, car.alpha))
         lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
-        for iv in linear.contact_intervals(car, self.r_max):
-            state = "separated " if iv.separated else "in contact"
-            lines.append(f"{state} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}")
-        return "\n".join(lines)
-
-    def summary(self) -> str:
-        car = self.suspension()
-        points = linear.separation_points(car)
-        xi_c = float(linear.critical_damping(car.eps))
-        return f"xi_c = {xi_c:.5f}; r = " + (", ".join(_fmt(p) for p in points) or "none")
+        lines += [f"{'separated ' if iv.separated else 'in contact'} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}" for iv in d.intervals]
+        a["intervals_text"].set_text("\n".join(lines))
+        branches = "two branches" if car.xi < d.xi_c else "one boundary"
+        self.ax.set_title(f"Fig. 5  {branches} (ξc = {d.xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
 
-def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> TwoBranchesFigure:
+def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, r_max: float = 4.0, alpha_max: float = 6.0,
+                        n_points: int = 801, paper_points: Sequence[float] = paper.PAPER_FIG5_POINTS, figure: Figure | None = None,
+                        figsize=(7.5, 4.8)) -> TwoBranchesFigure:
     """Fig. 5: the two branches of the boundary below xi_c, cut by a line at alpha.
 
     Marks the separation points of the car (alpha, eps, xi, y0) on the line, prints its
@@ -273,10 +312,16 @@ def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y
     ----------
     alpha, eps, xi, y0 : float
         The car (paper: 2, 4, 0.2, 1).
+    r_max : float, default 4
+        Right end of the r axis, > 0.
+    alpha_max : float, default 6
+        Top of the alpha axis, > 0.
+    n_points : int, default 801
+        Grid points of the boundary.
+    paper_points : sequence of float
+        The printed r1, r2, r3 marked on the paper's car (:data:`qcsep.paper.PAPER_FIG5_POINTS`).
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``r_max`` (4), ``alpha_max`` (6), ``n_points``, ``paper_points``.
 
     Returns
     -------
@@ -291,11 +336,27 @@ def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y
     >>> print(fig.summary())
     xi_c = 0.27639; r = 0.55108, 1.07009, 2.39817
     """
-    return TwoBranchesFigure(alpha, eps, xi, y0, figure=figure, figsize=figsize, **options)
+    return TwoBranchesFigure(alpha, eps, xi, y0, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize,
+                             paper_points=paper_points)
+
+
+@dataclass(frozen=True)
+class MassRatioSeriesData:
+    xi: float
+    y0: float
+    eps: float  # the shaded mass ratio
+    bands: list  # (r, low, high) per mass ratio of the series
+    xi_c: list  # critical damping per mass ratio of the series
+    highlight: tuple  # the band of the shaded mass ratio
+    alpha: float  # NaN: no car line
+    points: np.ndarray  # the car's separation points on the axis
 
 
 class MassRatioSeriesFigure(_BoundaryPlane):
-    """Fig. 6: boundaries for a series of mass ratios at one xi; the highlighted one's zones shaded."""
+    """Fig. 6: boundaries for a series of mass ratios at one xi; the highlighted one's zones shaded.
+
+    ``update(xi=, eps=, y0=, alpha=)``; the parameters are those of :func:`mass_ratio_series_figure`.
+    """
 
     number = 6
     name = "fig6_mass_ratio_series"
@@ -310,77 +371,80 @@ class MassRatioSeriesFigure(_BoundaryPlane):
         (OKABE_ITO["yellow"], "-"),
     )
 
-    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], eps=None, y0=1.0, alpha=None, *, r_max=7.0, alpha_max=10.0, n_points=701, figure=None, figsize=(7.5, 4.8)):
-        eps_values = tuple(check_scalar("eps", e) for e in eps_values)
+    def __init__(self, xi=0.3, eps_values=paper.FIG6["eps_values"], eps=None, y0=1.0, alpha=None, *, r_max=7.0, alpha_max=10.0, n_points=701,
+                 figure=None, figsize=(7.5, 4.8)):
+        eps_values = tuple(float(e) for e in check_real_array("eps_values", eps_values, lower=0.0, inclusive=False).ravel())
         if not 1 <= len(eps_values) <= len(self._STYLES):
             raise ValueError(f"eps_values must hold 1 to {len(self._STYLES)} mass ratios; got {len(eps_values)}")
         self.eps_values = eps_values
+        self._with_car_line = alpha is not None
         eps = eps_values[len(eps_values) // 2] if eps is None else eps
         params = dict(xi=xi, eps=eps, y0=y0, alpha=alpha if alpha is not None else np.nan)
         super().__init__(params, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
-        ax, a = self.ax, self.artists
-        a["boundaries"] = [ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3)[0] for (c, ls), _ in zip(self._STYLES, eps_values)]
-        a["highlight"] = ax.plot([], [], color="k", lw=3.2, alpha=0.35, zorder=2.8, solid_capstyle="round")[0]
-        a["design_line"] = ax.axhline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.3, zorder=2.5, label=r"line at the car's $\alpha$")
-        a["intersections"] = ax.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=6)[0]
-        self._refresh(self._checked(self.params))
-        handles = [*a["boundaries"], a["highlight"], *_zone_legend_handles()]
-        if alpha is not None:
-            handles.insert(len(a["boundaries"]) + 1, a["design_line"])
-        self._legend(handles, fontsize=7.5)
-        _freeze_layout(self.figure)
 
     def _checked(self, params):
-        out = dict(params)
-        for key in ("eps", "xi", "y0"):
-            out[key] = check_scalar(key, out[key])
-        alpha = out["alpha"]
-        out["alpha"] = np.nan if alpha is None or (isinstance(alpha, float) and np.isnan(alpha)) else check_scalar("alpha", alpha)
+        out = {key: check_parameter(key, params[key]) for key in ("eps", "xi", "y0")}
+        alpha = params["alpha"]
+        out["alpha"] = np.nan if alpha is None or (isinstance(alpha, float) and np.isnan(alpha)) else check_parameter("alpha", alpha)
         return out
 
-    def _refresh(self, params):
-        xi, y0, a = params["xi"], params["y0"], self.artists
+    def _compute(self, params) -> MassRatioSeriesData:
+        xi, y0, eps, alpha = params["xi"], params["y0"], params["eps"], params["alpha"]
         # One batched computation for the series and the shaded mass ratio.
-        bands = _bands_with_edges(self.r_grid, [*self.eps_values, params["eps"]], xi, y0)
-        for line, eps, (r, low, high) in zip(a["boundaries"], self.eps_values, bands):
-            line.set_data(*_boundary_line(r, low, high, self.alpha_max))
-            xi_c = float(linear.critical_damping(eps))
-            kind = "two branches, ξ < ξc" if xi < xi_c else "one curve, ξ ≥ ξc"
+        bands = _bands_with_edges(self.r_grid, [*self.eps_values, eps], xi, y0)
+        xi_c = [float(linear.critical_damping(e)) for e in self.eps_values]
+        points = np.array([]) if np.isnan(alpha) else self._points_on_axis(Suspension(alpha, eps, xi, y0))
+        return MassRatioSeriesData(xi, y0, eps, bands[:-1], xi_c, bands[-1], alpha, points)
+
+    def summary(self) -> str:
+        d = self.data
+        parts = [f"eps = {e:g}: " + ("two branches" if d.xi < xi_c else "one curve") for e, xi_c in zip(self.eps_values, d.xi_c)]
+        text = f"xi = {d.xi:g}; " + "; ".join(parts)
+        if not np.isnan(d.alpha):
+            text += f"; alpha = {d.alpha:g}, eps = {d.eps:g}: r = " + (", ".join(_fmt(p) for p in d.points) or "none")
+        return text
+
+    def _build(self) -> None:
+        ax, a = self._build_plane()
+        a["boundaries"] = [ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3, label=f"ε = {e:g}")[0] for (c, ls), e in zip(self._STYLES, self.eps_values)]
+        a["highlight"] = ax.plot([], [], color="k", lw=3.2, alpha=0.35, zorder=2.8, solid_capstyle="round", label="zones shaded")[0]
+        a["design_line"] = ax.axhline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.3, zorder=2.5, label=r"line at the car's $\alpha$")
+        a["intersections"] = ax.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=6)[0]
+        handles = [*a["boundaries"], a["highlight"], *_zone_legend_handles()]
+        if self._with_car_line:
+            handles.insert(len(a["boundaries"]) + 1, a["design_line"])
+        self._legend(handles, fontsize=7.5)
+
+    def _draw(self, d: MassRatioSeriesData) -> None:
+        a = self.artists
+        for line, eps, xi_c, band in zip(a["boundaries"], self.eps_values, d.xi_c, d.bands):
+            line.set_data(*_boundary_line(*band, self.alpha_max))
+            kind = "two branches, ξ < ξc" if d.xi < xi_c else "one curve, ξ ≥ ξc"
             line.set_label(f"ε = {eps:g}: {kind} = {xi_c:.3f}")
-        r, low, high = self._zones(params["eps"], xi, y0, band=bands[-1])
-        a["highlight"].set_data(*_boundary_line(r, low, high, self.alpha_max))
-        a["highlight"].set_label(f"zones shaded for ε = {params['eps']:g}")
-        alpha = params["alpha"]
-        if np.isnan(alpha):
+        self._draw_zones(d.highlight)
+        a["highlight"].set_data(*_boundary_line(*d.highlight, self.alpha_max))
+        a["highlight"].set_label(f"zones shaded for ε = {d.eps:g}")
+        if np.isnan(d.alpha):
             a["design_line"].set_ydata([np.nan, np.nan])
             a["intersections"].set_data([], [])
         else:
-            a["design_line"].set_ydata([alpha, alpha])
-            points = linear.separation_points(Suspension(alpha, params["eps"], xi, y0))
-            points = points[points <= self.r_max]
-            a["intersections"].set_data(points, np.full_like(points, alpha))
-        self.ax.set_title("Fig. 6  series of separation boundaries: " + _params_text(xi=xi, y0=y0), fontsize=10)
-
-    def summary(self) -> str:
-        xi = self.params["xi"]
-        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
-        text = f"xi = {xi:g}; " + "; ".join(parts)
-        if not np.isnan(self.params["alpha"]):
-            points = self.artists["intersections"].get_xdata()
-            text += f"; alpha = {self.params['alpha']:g}, eps = {self.params['eps']:g}: r = " + (", ".join(_fmt(p) for p in points) or "none")
-        return text
+            a["design_line"].set_ydata([d.alpha, d.alpha])
+            a["intersections"].set_data(d.points, np.full_like(d.points, d.alpha))
+        self.ax.set_title("Fig. 6  series of separation boundaries: " + _params_text(xi=d.xi, y0=d.y0), fontsize=10)
 
 
 def mass_ratio_series_figure(
     xi: float = 0.3,
-    eps_values: Sequence[float] = FIG6["eps_values"],
+    eps_values: Sequence[float] = paper.FIG6["eps_values"],
     eps: float | None = None,
     y0: float = 1.0,
     alpha: float | None = None,
     *,
+    r_max: float = 7.0,
+    alpha_max: float = 10.0,
+    n_points: int = 701,
     figure: Figure | None = None,
     figsize=(7.5, 4.8),
-    **options,
 ) -> MassRatioSeriesFigure:
     """Fig. 6: separation boundaries for a series of mass ratios at one damping ratio.
 
@@ -391,17 +455,23 @@ def mass_ratio_series_figure(
     Parameters
     ----------
     xi : float, default 0.3
+        Damping ratio of every boundary.
     eps_values : sequence of float, default (2, 4, 8, 12, 20)
         The series (1 to 7 values).
     eps : float, optional
         The mass ratio whose zones are shaded; default the middle of the series.
     y0 : float, default 1
+        Road amplitude.
     alpha : float, optional
         A car's stiffness ratio to draw as a horizontal line.
+    r_max : float, default 7
+        Right end of the r axis, > 0.
+    alpha_max : float, default 10
+        Top of the alpha axis, > 0.
+    n_points : int, default 701
+        Grid points of each boundary.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``r_max`` (7), ``alpha_max`` (10), ``n_points``.
 
     Returns
     -------
@@ -413,20 +483,54 @@ def mass_ratio_series_figure(
     >>> print(mass_ratio_series_figure().summary())
     xi = 0.3; eps = 2: one curve; eps = 4: one curve; eps = 8: two branches; eps = 12: two branches; eps = 20: two branches
     """
-    return MassRatioSeriesFigure(xi, eps_values, eps, y0, alpha, figure=figure, figsize=figsize, **options)
+    return MassRatioSeriesFigure(xi, eps_values, eps, y0, alpha, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+
+
+# --------------------------------------------------------------------------------------
+# xi_c(eps) (notebook 11)
+
+
+@dataclass(frozen=True)
+class CriticalDampingData:
+    xi: float
+    crossing: float  # the mass ratio where xi_c(eps) = xi (linear.critical_mass_ratio)
+    xi_c: list  # xi_c of each marked mass ratio
 
 
 class CriticalDampingFigure(LiveFigure):
-    """xi_c(eps): below it the separation boundary splits into two branches (Figs. 5 and 6)."""
+    """xi_c(eps): below it the separation boundary splits into two branches (Figs. 5 and 6).
+
+    ``update(xi=)``; the parameters are those of :func:`critical_damping_figure`.
+    """
 
     name = "critical_damping"
 
-    def __init__(self, xi=0.3, eps_values=FIG6["eps_values"], *, eps_max=25.0, n_points=600, figure=None, figsize=(7.5, 4.6)):
-        self.eps_values = tuple(check_scalar("eps", e) for e in eps_values)
-        self.eps_grid = np.linspace(eps_max / n_points, eps_max, int(n_points))
-        super().__init__(_new_figure(figure, figsize), dict(xi=xi))
+    def __init__(self, xi=0.3, eps_values=paper.FIG6["eps_values"], *, eps_max=25.0, n_points=600, figure=None, figsize=(7.5, 4.6)):
+        self.eps_values = tuple(float(e) for e in check_real_array("eps_values", eps_values, lower=0.0, inclusive=False).ravel())
+        self.eps_max = check_real("eps_max", eps_max, lower=0.0, inclusive=False)
+        n_points = check_integer("n_points", n_points, 2)
+        self.eps_grid = np.linspace(self.eps_max / n_points, self.eps_max, n_points)
+        super().__init__(dict(xi=xi), figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        return {"xi": check_parameter("xi", params["xi"])}
+
+    def _compute(self, params) -> CriticalDampingData:
+        xi = params["xi"]
+        return CriticalDampingData(xi, float(linear.critical_mass_ratio(xi)), [float(linear.critical_damping(e)) for e in self.eps_values])
+
+    def crossing(self) -> float:
+        """The mass ratio where xi_c(eps) = xi (:func:`qcsep.linear.critical_mass_ratio`; inf for xi >= 1/2)."""
+        return self.data.crossing
+
+    def summary(self) -> str:
+        d = self.data
+        parts = [f"eps = {e:g}: " + ("two branches" if d.xi < xi_c else "one curve") for e, xi_c in zip(self.eps_values, d.xi_c)]
+        return f"xi = {d.xi:g}: xi_c(eps) = xi at eps = {d.crossing:.4f}; " + "; ".join(parts)
+
+    def _build(self) -> None:
         ax, a = self.figure.add_subplot(), self.artists
-        ax.set_xlim(0.0, eps_max)
+        ax.set_xlim(0.0, self.eps_max)
         ax.set_ylim(0.0, 0.6)
         ax.set_xlabel(r"mass ratio $\varepsilon = m_s/m_u$")
         ax.set_ylabel(r"damping ratio $\xi$")
@@ -437,51 +541,32 @@ class CriticalDampingFigure(LiveFigure):
                                         label="ξ < ξc: two branches and a contact gap (Fig. 5)")
         a["curve"] = ax.plot(self.eps_grid, xi_c, "k-", lw=2.0, zorder=3, label=r"$\xi_c(\varepsilon) = (1 - 1/\sqrt{1+\varepsilon})/2$")[0]
         ax.axhline(0.5, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1)
-        ax.text(eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
-        a["xi_line"] = ax.axhline(xi, color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
+        ax.text(self.eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
+        a["xi_line"] = ax.axhline(self.params["xi"], color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
         a["series"] = ax.plot([], [], "o", ms=7, mec="k", mfc="white", zorder=5, label="Fig. 6's mass ratios")[0]
         a["crossing"] = ax.plot([], [], "v", ms=9, color=OKABE_ITO["vermillion"], mec="k", zorder=6, label="ξc(ε) = ξ")[0]
         a["crossing_label"] = ax.text(0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top",
                                       bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
         self._legend([a["curve"], a["one_zone"], a["two_zone"], a["xi_line"], a["series"], a["crossing"]], loc="upper left", fontsize=7.5)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def _checked(self, params):
-        return {"xi": check_scalar("xi", params["xi"])}
-
-    def crossing(self) -> float:
-        """The mass ratio where xi_c(eps) = xi (NaN unless 0 < xi < 1/2: xi_c < 1/2 for every eps)."""
-        return self._crossing(self.params["xi"])
-
-    @staticmethod
-    def _crossing(xi: float) -> float:
-        # xi_c = (1 - 1/sqrt(1 + eps)) / 2 solved for eps.
-        return float(1.0 / (1.0 - 2.0 * xi) ** 2 - 1.0) if 0.0 < xi < 0.5 else float("nan")
-
-    def _refresh(self, params):
-        xi, a = params["xi"], self.artists
+    def _draw(self, d: CriticalDampingData) -> None:
+        xi, a = d.xi, self.artists
         a["xi_line"].set_ydata([xi, xi])
         a["xi_line"].set_label(f"ξ = {xi:g}")
         eps = np.asarray(self.eps_values)
         a["series"].set_data(eps, np.full_like(eps, xi))
-        e_star = self._crossing(xi)
-        if np.isfinite(e_star):
-            a["crossing"].set_data([e_star], [xi])
-            a["crossing_label"].set_text(f"ε = {e_star:.4g}: two branches for ε > {e_star:.4g}")
-            a["crossing_label"].set_position((min(e_star, 0.6 * self.eps_grid[-1]) + 0.4, xi - 0.02))
+        if np.isfinite(d.crossing):
+            a["crossing"].set_data([d.crossing], [xi])
+            a["crossing_label"].set_text(f"ε = {d.crossing:.4g}: two branches for ε > {d.crossing:.4g}")
+            a["crossing_label"].set_position((min(d.crossing, 0.6 * self.eps_grid[-1]) + 0.4, xi - 0.02))
         else:
             a["crossing"].set_data([], [])
             a["crossing_label"].set_text("")
         self.ax.set_title("critical damping ξc(ε): where the separation boundary splits", fontsize=10)
 
-    def summary(self) -> str:
-        xi = self.params["xi"]
-        parts = [f"eps = {e:g}: " + ("two branches" if xi < float(linear.critical_damping(e)) else "one curve") for e in self.eps_values]
-        return f"xi = {xi:g}: xi_c(eps) = xi at eps = {self.crossing():.4f}; " + "; ".join(parts)
 
-
-def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6["eps_values"], *, figure: Figure | None = None, figsize=(7.5, 4.6), **options) -> CriticalDampingFigure:
+def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = paper.FIG6["eps_values"], *, eps_max: float = 25.0, n_points: int = 600,
+                            figure: Figure | None = None, figsize=(7.5, 4.6)) -> CriticalDampingFigure:
     """xi_c(eps) in the (eps, xi) plane, with Fig. 6's damping ratio and mass ratios on it.
 
     Parameters
@@ -490,10 +575,12 @@ def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6[
         The damping ratio of a horizontal line (Fig. 6's).
     eps_values : sequence of float
         Mass ratios marked on the line (Fig. 6's 2, 4, 8, 12, 20).
+    eps_max : float, default 25
+        Right end of the eps axis, > 0.
+    n_points : int, default 600
+        Points of the xi_c curve.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``eps_max`` (25), ``n_points``.
 
     Returns
     -------
@@ -506,4 +593,4 @@ def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = FIG6[
     >>> round(fig.crossing(), 4)  # Fig. 6: two branches for eps > 5.25 at xi = 0.3
     5.25
     """
-    return CriticalDampingFigure(xi, eps_values, figure=figure, figsize=figsize, **options)
+    return CriticalDampingFigure(xi, eps_values, eps_max=eps_max, n_points=n_points, figure=figure, figsize=figsize)

@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 
-from qcsep import linear
-from qcsep._validate import check_scalar
+from qcsep import linear, nonlinear, paper
+from qcsep._validate import check_instance, check_integer, check_parameter, check_real, check_real_array
+from qcsep.nonlinear import Sweep
 from qcsep.plots._artists import _contact_background, _interval_rectangles, _runs, _separation_collection, _set_texts, _text_pool
-from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure, nonlinear_available
+from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     _DRAW_CEILING,
     _MAX_POINTS,
@@ -20,7 +22,6 @@ from qcsep.plots._style import (
     ALPHA_LABEL,
     CONTACT_COLOR,
     CONTACT_FILL,
-    FIG2,
     OKABE_ITO,
     R_LABEL,
     THRESHOLD_LABEL,
@@ -32,53 +33,122 @@ from qcsep.plots._style import (
 )
 from qcsep.suspension import Suspension
 
+
+def _check_title(title) -> bool | str:
+    return check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
+
+
+def _y_max(value) -> float | None:
+    return None if value is None else check_real("y_max", value, lower=0.0, inclusive=False)
+
+
+@dataclass(frozen=True)
+class ResponseCurve:
+    """One car's linear response on the figure's r grid, and its separation points."""
+
+    car: Suspension
+    amplitude: np.ndarray  # y0 |Xt/Y0| (eq. 5), capped for drawing
+    points: np.ndarray  # every separation point (r > 0)
+    shown: np.ndarray  # those on the axis (r <= r_max)
+
+    @classmethod
+    def of(cls, car: Suspension, r_grid: np.ndarray) -> ResponseCurve:
+        points = linear.separation_points(car)
+        amplitude = np.minimum(car.y0 * linear.relative_amplitude(r_grid, car), _DRAW_CEILING)
+        return cls(car, amplitude, points, points[points <= r_grid[-1]])
+
+
+@dataclass(frozen=True)
+class FrequencyResponseData:
+    """What Figs. 2 and 3 draw: the curve(s), the contact intervals of the shaded car, the design ratio."""
+
+    curve: ResponseCurve
+    intervals: list  # linear.ContactInterval over [0, r_max]
+    r: float | None
+    design_xt: float | None  # y0 |Xt/Y0| at r (eq. 5)
+    design_separated: bool | None
+    sweep: Sweep | None = None  # the switching model's max Xt (Fig. 2 with nonlinear=True)
+    reference: ResponseCurve | None = None  # Fig. 3's reference car
+
+
 class FrequencyResponseFigure(LiveFigure):
     """Fig. 2: linear |Xt| (eq. 5, dotted), nonlinear max Xt (solid), the line y = 1, S and SZ.
 
-    Parameters ``alpha, eps, xi, y0`` define the car; ``r`` (or None) marks a design
-    frequency ratio with a vertical line, as the companion of the boundary figures.
+    ``update(alpha=, eps=, xi=, y0=, r=)``; the parameters are those of
+    :func:`frequency_response_figure`.
     """
 
     number = 2
     name = "fig2_frequency_response"
 
-    def __init__(
-        self,
-        suspension: Suspension,
-        *,
-        r_max: float = 10.0,
-        n_points: int = 801,
-        nonlinear: bool | str = "auto",
-        nonlinear_points: int = 61,
-        nonlinear_max_periods: int = 2000,
-        r: float | None = None,
-        y_max: float | None = None,
-        figure: Figure | None = None,
-        figsize=(7.5, 4.8),
-        title: bool | str = True,
-    ):
-        self.r_max = check_scalar("r", r_max)
-        if self.r_max == 0:
-            raise ValueError("r_max must be > 0; got 0.0")
-        if nonlinear == "auto":
-            nonlinear = nonlinear_available()
-        if nonlinear and not nonlinear_available():
-            raise ValueError("nonlinear=True needs qcsep.nonlinear, which is not installed")
-        self.nonlinear = bool(nonlinear)
-        self.r_grid = np.linspace(0.0, self.r_max, int(n_points))
+    def __init__(self, suspension: Suspension, *, r_max: float = 10.0, n_points: int = 801, nonlinear: bool = True,
+                 nonlinear_points: int = 61, nonlinear_max_periods: int = 2000, r: float | None = None, y_max: float | None = None,
+                 figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+        check_instance("suspension", suspension, Suspension)
+        self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+        self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
+        self.nonlinear = bool(check_instance("nonlinear", nonlinear, (bool, np.bool_)))
+        points = check_integer("nonlinear_points", nonlinear_points, 1)
         # The switching simulation needs r > 0 (a finite forcing period).
-        self.r_nonlinear = np.linspace(self.r_max / nonlinear_points, self.r_max, int(nonlinear_points))
-        self.sweep = None
-        self.nonlinear_max_periods = int(nonlinear_max_periods)
+        self.r_nonlinear = np.linspace(self.r_max / points, self.r_max, points)
+        self.nonlinear_max_periods = check_integer("nonlinear_max_periods", nonlinear_max_periods, 1)
+        self._y_max = _y_max(y_max)
+        self._title = "Fig. 2  relative frequency response" if title is True else (_check_title(title) or "")
         params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
-        super().__init__(_new_figure(figure, figsize), params)
-        self._title = "Fig. 2  relative frequency response" if title is True else (title or "")
+        super().__init__(params, figure=figure, figsize=figsize)
+
+    # --- parameters and data
+    def _checked(self, params):
+        car = checked_car(params)
+        r = params["r"]
+        return {**params, "alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": None if r is None else check_parameter("r", r)}
+
+    def _compute(self, params) -> FrequencyResponseData:
+        car = checked_car(params)
+        sweep = None
+        if self.nonlinear:
+            # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
+            previous = self.data
+            if previous is not None and previous.curve.car == car:
+                sweep = previous.sweep
+            else:
+                sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
+        return self._response_data(car, params["r"], sweep=sweep)
+
+    def _response_data(self, car: Suspension, r: float | None, **extra) -> FrequencyResponseData:
+        xt = separated = None
+        if r is not None:
+            xt = float(car.y0 * linear.relative_amplitude(r, car))
+            separated = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
+        return FrequencyResponseData(ResponseCurve.of(car, self.r_grid), linear.contact_intervals(car, self.r_max), r, xt, separated, **extra)
+
+    # --- queries
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return self.data.curve.car
+
+    def separation_points(self) -> np.ndarray:
+        """The separation points marked on the axis (from :func:`qcsep.linear.separation_points`)."""
+        return self.data.curve.shown
+
+    @property
+    def sweep(self) -> Sweep | None:
+        """The switching model's frequency sweep drawn (None without the nonlinear curve)."""
+        return self.data.sweep
+
+    def summary(self) -> str:
+        d = self.data
+        points = d.curve.points
+        text = "separation points S: r = " + (", ".join(_fmt(p) for p in points) if points.size else "none")
+        if d.r is not None:
+            text += f"; at r = {d.r:.3f}: |Xt| = {d.design_xt:.4f}, {'separated' if d.design_separated else 'in contact'}"
+        return text
+
+    # --- drawing
+    def _build(self) -> None:
         ax = self.figure.add_subplot()
         ax.set_xlim(0.0, self.r_max)
-        if y_max is None:
-            peak = float(np.nanmax(suspension.y0 * linear.relative_amplitude(self.r_grid, suspension)))
-            y_max = float(np.clip(1.25 * peak, 1.6, 6.0))
-        ax.set_ylim(0.0, y_max)
+        ax.set_ylim(0.0, self._default_y_max() if self._y_max is None else self._y_max)
         ax.set_xlabel(R_LABEL)
         ax.set_ylabel(XT_LABEL)
         ax.grid(True, color="white", lw=0.8, alpha=0.9, zorder=0.2)
@@ -91,15 +161,18 @@ class FrequencyResponseFigure(LiveFigure):
             fontweight="bold", color=OKABE_ITO["vermillion"], zorder=4,
         )
         a["threshold"] = ax.axhline(1.0, color="0.35", ls="--", lw=1.0, zorder=2, label=THRESHOLD_LABEL)
-        self._add_curves(ax)
+        self._build_curves(ax)
         a["design_line"] = ax.axvline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.2, zorder=2.5)
         a["design_point"] = ax.plot([], [], "o", color=OKABE_ITO["bluish_green"], ms=6, zorder=5)[0]
         self._legend([*self._curve_handles(), a["threshold"], *_zone_legend_handles()])
-        self.update()
-        _freeze_layout(self.figure)
+
+    def _default_y_max(self) -> float:
+        car = checked_car(self.params)
+        peak = float(np.nanmax(car.y0 * linear.relative_amplitude(self.r_grid, car)))
+        return float(np.clip(1.25 * peak, 1.6, 6.0))
 
     # The curves of one car; Fig. 3 overrides these for two.
-    def _add_curves(self, ax) -> None:
+    def _build_curves(self, ax) -> None:
         a = self.artists
         a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
         if self.nonlinear:
@@ -120,30 +193,16 @@ class FrequencyResponseFigure(LiveFigure):
         names = ["linear", "nonlinear", "nonlinear_unsettled"] if self.nonlinear else ["linear"]
         return [self.artists[n] for n in names]
 
-    def _checked(self, params):
-        car = _checked_car(params)
-        r = params.get("r")
-        return {**params, "alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0,
-                "r": None if r is None else check_scalar("r", r)}
+    def _draw(self, d: FrequencyResponseData) -> None:
+        self._draw_curves(d)
+        self._draw_zones(d)
+        self._draw_design(d)
+        if self._title:
+            self.ax.set_title(self._title_text(d), fontsize=10)
 
-    def suspension(self) -> Suspension:
-        """The car currently drawn."""
-        return _checked_car(self.params)
-
-    def separation_points(self) -> np.ndarray:
-        """The separation points currently marked (from :func:`qcsep.linear.separation_points`)."""
-        return np.asarray(self.artists["separation_points"].get_xdata(), dtype=float)
-
-    def _amplitude(self, car: Suspension) -> np.ndarray:
-        xt = car.y0 * linear.relative_amplitude(self.r_grid, car)
-        return np.minimum(xt, _DRAW_CEILING)
-
-    def _refresh(self, params):
-        car = _checked_car(params)
-        a = self.artists
-        a["linear"].set_data(self.r_grid, self._amplitude(car))
-        points = linear.separation_points(car)
-        points = points[points <= self.r_max]
+    def _draw_curves(self, d: FrequencyResponseData) -> None:
+        a, points = self.artists, d.curve.shown
+        a["linear"].set_data(self.r_grid, d.curve.amplitude)
         a["separation_points"].set_data(points, np.ones_like(points))
         for text in a["point_labels"]:
             text.set_va("bottom")
@@ -157,89 +216,76 @@ class FrequencyResponseFigure(LiveFigure):
             for k, text in enumerate(a["point_labels"]):
                 text.set_va("bottom" if k % 2 == 0 else "top")
             a["points_box"].set_text("\n".join(f"{n}: r = {_fmt(p)}" for n, p in zip(names, points)))
-        if self.nonlinear:
-            self._refresh_nonlinear(car)
-        self._refresh_zones(car)
-        self._refresh_design(car, params.get("r"))
-        if self._title:
-            self.ax.set_title(self._title + ": " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
+        if d.sweep is not None:
+            r, max_xt = np.asarray(d.sweep.r), np.minimum(np.asarray(d.sweep.max_xt), _DRAW_CEILING)
+            a["nonlinear"].set_data(r, max_xt)
+            # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
+            unsettled = ~np.asarray(d.sweep.converged, dtype=bool)
+            a["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
 
-    def _refresh_nonlinear(self, car: Suspension) -> None:
-        from qcsep import nonlinear  # only when the switching simulation is installed
-
-        # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
-        if self.sweep is not None and getattr(self, "_sweep_car", None) == car:
-            return
-        sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
-        self.sweep, self._sweep_car = sweep, car
-        r, max_xt = np.asarray(sweep.r), np.minimum(np.asarray(sweep.max_xt), _DRAW_CEILING)
-        self.artists["nonlinear"].set_data(r, max_xt)
-        # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
-        unsettled = ~np.asarray(sweep.converged, dtype=bool)
-        self.artists["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
-
-    def _refresh_zones(self, car: Suspension) -> None:
-        intervals = linear.contact_intervals(car, self.r_max)
-        rects = _interval_rectangles(intervals, separated=True)
-        self.artists["separation_zone"].set_verts(rects)
-        labels = [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
+    def _draw_zones(self, d: FrequencyResponseData) -> None:
+        self.artists["separation_zone"].set_verts(_interval_rectangles(d.intervals, separated=True))
+        labels = [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
         _set_texts(self.artists["zone_labels"], labels)
 
-    def _refresh_design(self, car: Suspension, r: float | None) -> None:
+    def _draw_design(self, d: FrequencyResponseData) -> None:
         line, point = self.artists["design_line"], self.artists["design_point"]
-        if r is None:
+        if d.r is None:
             line.set_xdata([np.nan, np.nan])
             point.set_data([], [])
         else:
-            line.set_xdata([r, r])
-            point.set_data([r], [min(float(car.y0 * linear.relative_amplitude(r, car)), _DRAW_CEILING)])
+            line.set_xdata([d.r, d.r])
+            point.set_data([d.r], [min(d.design_xt, _DRAW_CEILING)])
 
-    def summary(self) -> str:
-        car = self.suspension()
-        points = linear.separation_points(car)
-        text = "separation points S: r = " + (", ".join(_fmt(p) for p in points) if points.size else "none")
-        if self.params.get("r") is not None:
-            r = self.params["r"]
-            xt = float(car.y0 * linear.relative_amplitude(r, car))
-            verdict = "separated" if bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)) else "in contact"
-            text += f"; at r = {r:.3f}: |Xt| = {xt:.4f}, {verdict}"
-        return text
+    def _title_text(self, d: FrequencyResponseData) -> str:
+        car = d.curve.car
+        return self._title + ": " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
 
 
 def frequency_response_figure(
     suspension: Suspension | None = None,
     *,
     r_max: float = 10.0,
-    nonlinear: bool | str = "auto",
+    nonlinear: bool = True,
     r: float | None = None,
+    n_points: int = 801,
+    nonlinear_points: int = 61,
+    nonlinear_max_periods: int = 2000,
+    y_max: float | None = None,
+    title: bool | str = True,
     figure: Figure | None = None,
     figsize=(7.5, 4.8),
-    **options,
 ) -> FrequencyResponseFigure:
     """Fig. 2: the relative frequency response of one car, linear and nonlinear.
 
     Draws the linear |Xt| = Y0 |Xt/Y0| of eq. (5) dotted, the nonlinear steady-state
-    max Xt of the switching model solid (when :mod:`qcsep.nonlinear` is installed), the
-    line y = 1, every separation point S and the separation zone SZ.
+    max Xt of the switching model solid, the line y = 1, every separation point S and the
+    separation zone SZ.
 
     Parameters
     ----------
     suspension : Suspension, optional
         Default the paper's Fig. 2 car, (alpha, eps, xi) = (6, 4, 0.4).
     r_max : float, default 10
-        Right end of the frequency-ratio axis.
-    nonlinear : bool or "auto", default "auto"
-        Draw the switching model's max Xt; "auto" draws it iff :mod:`qcsep.nonlinear` exists.
+        Right end of the frequency-ratio axis, > 0.
+    nonlinear : bool, default True
+        Draw the switching model's max Xt (:func:`qcsep.frequency_sweep`; about 0.1 s per update).
     r : float, optional
         A design frequency ratio to mark (vertical line and its |Xt|).
+    n_points : int, default 801
+        Points of the linear curve.
+    nonlinear_points : int, default 61
+        Frequency ratios of the nonlinear sweep.
+    nonlinear_max_periods : int, default 2000
+        The sweep's limit of forcing periods per frequency ratio.
+    y_max : float, optional
+        Top of the y axis, > 0; default from the curve's peak (1.6 to 6).
+    title : bool or str, default True
+        False for none, or a replacement for "Fig. 2  relative frequency response".
     figure : matplotlib.figure.Figure, optional
         An empty figure to draw into (the widgets pass an ipympl one).
     figsize : (float, float)
         Size in inches of a new figure.
-    **options
-        ``n_points``, ``nonlinear_points`` (61), ``nonlinear_max_periods`` (2000, the
-        sweep's limit per frequency ratio), ``y_max``, ``title`` (False for none, or a
-        replacement for "Fig. 2  relative frequency response").
 
     Returns
     -------
@@ -254,37 +300,53 @@ def frequency_response_figure(
     >>> fig.update(alpha=2, xi=0.2).separation_points().size
     3
     """
-    car = Suspension(**FIG2) if suspension is None else suspension
-    return FrequencyResponseFigure(car, r_max=r_max, nonlinear=nonlinear, r=r, figure=figure, figsize=figsize, **options)
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
+    return FrequencyResponseFigure(car, r_max=r_max, n_points=n_points, nonlinear=nonlinear, nonlinear_points=nonlinear_points,
+                                   nonlinear_max_periods=nonlinear_max_periods, r=r, y_max=y_max, figure=figure, figsize=figsize, title=title)
 
 
 class StiffnessRatioFigure(FrequencyResponseFigure):
     """Fig. 3: two stiffness ratios at the same eps, xi: S1 on the reference car, S2 on the softer one.
 
-    ``alpha`` is the car whose separation zone is shaded (S2), ``alpha_ref`` the reference (S1).
+    ``alpha`` is the car whose separation zone is shaded (S2), ``alpha_ref`` the reference (S1);
+    the parameters are those of :func:`stiffness_ratio_figure`.
     """
 
     number = 3
     name = "fig3_stiffness_ratio"
 
-    def __init__(self, alpha: float, alpha_ref: float, eps: float, xi: float, y0: float = 1.0, **kwargs):
-        self._alpha_ref = check_scalar("alpha", alpha_ref)
-        kwargs.setdefault("r_max", 10.0)
-        car = Suspension(alpha, eps, xi, y0)
-        if kwargs.get("y_max") is None:
-            grid = np.linspace(0.0, kwargs["r_max"], 801)
-            peak = max(float(np.nanmax(y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self._alpha_ref)))
-            kwargs["y_max"] = float(np.clip(1.2 * peak, 1.6, 6.0))
-        super().__init__(car, nonlinear=False, **kwargs)
+    def __init__(self, alpha: float, alpha_ref: float, eps: float, xi: float, y0: float = 1.0, *, r_max: float = 10.0, n_points: int = 801,
+                 r: float | None = None, y_max: float | None = None, figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+        self._alpha_ref = alpha_ref
+        super().__init__(Suspension(alpha, eps, xi, y0), r_max=r_max, n_points=n_points, nonlinear=False, r=r, y_max=y_max,
+                         figure=figure, figsize=figsize, title=title)
 
     def _checked(self, params):
         params = super()._checked({**params, "alpha_ref": params.get("alpha_ref", self._alpha_ref)})
-        params["alpha_ref"] = _checked_car(params, "alpha_ref").alpha
+        params["alpha_ref"] = checked_car(params, "alpha_ref").alpha
         return params
 
-    def _add_curves(self, ax) -> None:
+    def _compute(self, params) -> FrequencyResponseData:
+        ref = ResponseCurve.of(checked_car(params, "alpha_ref"), self.r_grid)
+        return self._response_data(checked_car(params), params["r"], reference=ref)
+
+    def separation_points_ref(self) -> np.ndarray:
+        """The separation points marked on the reference curve (S1)."""
+        return self.data.reference.shown
+
+    def summary(self) -> str:
+        join = lambda p: ", ".join(_fmt(x) for x in p) or "none"  # noqa: E731
+        d = self.data
+        return f"S1 (alpha_ref = {d.reference.car.alpha:g}): r = {join(d.reference.points)}; S2 (alpha = {d.curve.car.alpha:g}): r = {join(d.curve.points)}"
+
+    def _default_y_max(self) -> float:
+        car = checked_car(self.params)
+        grid = np.linspace(0.0, self.r_max, 801)
+        peak = max(float(np.nanmax(car.y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self.params["alpha_ref"])))
+        return float(np.clip(1.2 * peak, 1.6, 6.0))
+
+    def _build_curves(self, ax) -> None:
         a = self.artists
-        self.params.setdefault("alpha_ref", self._alpha_ref)
         a["linear_ref"] = ax.plot([], [], ls="-", lw=1.8, color="k", zorder=3, label="reference")[0]
         a["linear"] = ax.plot([], [], ls="--", lw=2.0, color=OKABE_ITO["vermillion"], zorder=3.1, label="softer")[0]
         a["separation_points_ref"] = ax.plot([], [], "s", mfc="white", mec="k", mew=1.5, ms=7, zorder=6)[0]
@@ -295,20 +357,13 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
     def _curve_handles(self) -> list:
         return [self.artists["linear_ref"], self.artists["linear"]]
 
-    def separation_points_ref(self) -> np.ndarray:
-        """The separation points marked on the reference curve (S1)."""
-        return np.asarray(self.artists["separation_points_ref"].get_xdata(), dtype=float)
-
-    def _refresh(self, params):
-        car = _checked_car(params)
-        ref = _checked_car(params, "alpha_ref")
+    def _draw_curves(self, d: FrequencyResponseData) -> None:
         a = self.artists
         labels = []
-        for key, c, name in (("_ref", ref, "S1"), ("", car, "S2")):
-            a["linear" + key].set_data(self.r_grid, self._amplitude(c))
-            a["linear" + key].set_label(f"linear, eq. (5): α = {c.alpha:g}" + (" (reference)" if key else ""))
-            points = linear.separation_points(c)
-            points = points[points <= self.r_max]
+        for key, curve, name in (("_ref", d.reference, "S1"), ("", d.curve, "S2")):
+            points = curve.shown
+            a["linear" + key].set_data(self.r_grid, curve.amplitude)
+            a["linear" + key].set_label(f"linear, eq. (5): α = {curve.car.alpha:g}" + (" (reference)" if key else ""))
             a["separation_points" + key].set_data(points, np.ones_like(points))
             suffixes = [""] if points.size == 1 else list("abcd")
             dy = 1.04 if key else 0.90
@@ -317,20 +372,11 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
         _set_texts(a["point_labels"], labels)
         for text, (_, y, _) in zip(a["point_labels"], labels):
             text.set_va("bottom" if y > 1 else "top")
-        self._refresh_zones(car)
-        self._refresh_design(car, params.get("r"))
-        if self._title:
-            self.ax.set_title(
-                "Fig. 3  two stiffness ratios, zones of the softer car: "
-                + _params_text(alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0),
-                fontsize=10,
-            )
 
-    def summary(self) -> str:
-        s1 = linear.separation_points(_checked_car(self.params, "alpha_ref"))
-        s2 = linear.separation_points(_checked_car(self.params))
-        join = lambda p: ", ".join(_fmt(x) for x in p) or "none"  # noqa: E731
-        return f"S1 (alpha_ref = {self.params['alpha_ref']:g}): r = {join(s1)}; S2 (alpha = {self.params['alpha']:g}): r = {join(s2)}"
+    def _title_text(self, d: FrequencyResponseData) -> str:
+        car, ref = d.curve.car, d.reference.car
+        return ("Fig. 3  two stiffness ratios, zones of the softer car: "
+                + _params_text(alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
 
 
 def stiffness_ratio_figure(
@@ -340,9 +386,13 @@ def stiffness_ratio_figure(
     xi: float = 0.4,
     y0: float = 1.0,
     *,
+    r_max: float = 10.0,
+    r: float | None = None,
+    n_points: int = 801,
+    y_max: float | None = None,
+    title: bool | str = True,
     figure: Figure | None = None,
     figsize=(7.5, 4.8),
-    **options,
 ) -> StiffnessRatioFigure:
     """Fig. 3: lowering the stiffness ratio moves the separation point to lower r.
 
@@ -354,7 +404,7 @@ def stiffness_ratio_figure(
         The reference car (solid curve, S1).
     eps, xi, y0 : float
         Mass ratio, damping ratio, road amplitude of both cars.
-    figure, figsize, **options
+    r_max, r, n_points, y_max, title, figure, figsize
         As for :func:`frequency_response_figure`.
 
     Returns
@@ -368,24 +418,63 @@ def stiffness_ratio_figure(
     >>> fig.separation_points_ref().round(5), fig.separation_points().round(5)
     (array([4.39574]), array([3.02689]))
     """
-    return StiffnessRatioFigure(alpha, alpha_ref, eps, xi, y0, figure=figure, figsize=figsize, **options)
+    return StiffnessRatioFigure(alpha, alpha_ref, eps, xi, y0, r_max=r_max, n_points=n_points, r=r, y_max=y_max, figure=figure,
+                                figsize=figsize, title=title)
 
+
+# --------------------------------------------------------------------------------------
+# Insights on eq. (5) (notebook 11)
+
+
+@dataclass(frozen=True)
+class DampingInvariantData:
+    alpha: float
+    eps: float
+    curves: list  # |Xt/Y0| on the r grid, one per xi
+    r: np.ndarray  # the damping-invariant points
+    value: np.ndarray  # |Xt/Y0| there (the same for every xi)
 
 
 class DampingInvariantFigure(LiveFigure):
-    """|Xt/Y0| for many damping ratios: every curve passes through the same points."""
+    """|Xt/Y0| for many damping ratios: every curve passes through the same points.
+
+    ``update(alpha=, eps=)``; the parameters are those of :func:`damping_invariant_figure`.
+    """
 
     name = "damping_invariant_points"
 
-    def __init__(self, alpha=9.0, eps=8.0, xi_values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, r_max=10.0, y_max=3.0, n_points=2001, figure=None, figsize=(7.5, 4.8)):
-        self.xi_values = tuple(check_scalar("xi", x) for x in xi_values)
+    def __init__(self, alpha=9.0, eps=8.0, xi_values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, r_max=10.0, y_max=3.0, n_points=2001,
+                 figure=None, figsize=(7.5, 4.8)):
+        self.xi_values = tuple(float(x) for x in check_real_array("xi_values", xi_values, lower=0.0).ravel())
         if not 1 <= len(self.xi_values) <= len(_XI_LINE_STYLES):
             raise ValueError(f"xi_values must hold 1 to {len(_XI_LINE_STYLES)} damping ratios; got {len(self.xi_values)}")
-        self.r_grid = np.linspace(0.0, check_scalar("r", r_max), int(n_points))
-        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps))
+        self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+        self.y_max = check_real("y_max", y_max, lower=0.0, inclusive=False)
+        self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
+        super().__init__(dict(alpha=alpha, eps=eps), figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        return {k: check_parameter(k, v) for k, v in params.items()}
+
+    def _compute(self, params) -> DampingInvariantData:
+        alpha, eps = params["alpha"], params["eps"]
+        curves = [np.minimum(linear.relative_amplitude(self.r_grid, Suspension(alpha, eps, xi)), _DRAW_CEILING) for xi in self.xi_values]
+        r_inv = linear.damping_invariant_points(alpha, eps)
+        # The value there is the same for every xi; xi = 1 avoids any undamped resonance.
+        return DampingInvariantData(alpha, eps, curves, r_inv, linear.relative_amplitude(r_inv, Suspension(alpha, eps, 1.0)))
+
+    def invariant_points(self) -> tuple[np.ndarray, np.ndarray]:
+        """(r, |Xt/Y0|) of the marked points."""
+        return self.data.r, self.data.value
+
+    def summary(self) -> str:
+        r, y = self.invariant_points()
+        return "damping-invariant points: " + ", ".join(f"r = {a:.4f} (|Xt/Y0| = {b:.4f})" for a, b in zip(r, y))
+
+    def _build(self) -> None:
         ax, a = self.figure.add_subplot(), self.artists
-        ax.set_xlim(0.0, r_max)
-        ax.set_ylim(0.0, y_max)
+        ax.set_xlim(0.0, self.r_max)
+        ax.set_ylim(0.0, self.y_max)
         ax.set_xlabel(R_LABEL)
         ax.set_ylabel(r"amplitude ratio $|X_t/Y_0|$ (eq. 5)")
         ax.grid(True, color="0.9")
@@ -396,35 +485,18 @@ class DampingInvariantFigure(LiveFigure):
         a["point_labels"] = _text_pool(ax, 4, fontsize=8.5, zorder=6, ha="left", va="bottom",
                                        bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
         self._legend([*a["curves"], a["points"], ax.get_lines()[0]], loc="upper right", fontsize=7.5, ncols=2)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def _checked(self, params):
-        return {k: check_scalar(k, v) for k, v in params.items()}
-
-    def invariant_points(self) -> tuple[np.ndarray, np.ndarray]:
-        """(r, |Xt/Y0|) of the marked points."""
-        line = self.artists["points"]
-        return np.asarray(line.get_xdata(), dtype=float), np.asarray(line.get_ydata(), dtype=float)
-
-    def _refresh(self, params):
-        alpha, eps = params["alpha"], params["eps"]
-        for line, xi in zip(self.artists["curves"], self.xi_values):
-            y = linear.relative_amplitude(self.r_grid, Suspension(alpha, eps, xi))
-            line.set_data(self.r_grid, np.minimum(y, _DRAW_CEILING))
-        r_inv = linear.damping_invariant_points(alpha, eps)
-        # The value there is the same for every xi; xi = 1 avoids any undamped resonance.
-        y_inv = linear.relative_amplitude(r_inv, Suspension(alpha, eps, 1.0))
-        self.artists["points"].set_data(r_inv, y_inv)
-        _set_texts(self.artists["point_labels"], [(r + 0.12, y + 0.08, f"r = {r:.4f}\n|Xt/Y0| = {y:.4f}") for r, y in zip(r_inv, y_inv)])
-        self.ax.set_title("every damping ratio gives a curve through the same points: " + _params_text(alpha=alpha, eps=eps), fontsize=9.5)
-
-    def summary(self) -> str:
-        r, y = self.invariant_points()
-        return "damping-invariant points: " + ", ".join(f"r = {a:.4f} (|Xt/Y0| = {b:.4f})" for a, b in zip(r, y))
+    def _draw(self, d: DampingInvariantData) -> None:
+        for line, y in zip(self.artists["curves"], d.curves):
+            line.set_data(self.r_grid, y)
+        self.artists["points"].set_data(d.r, d.value)
+        _set_texts(self.artists["point_labels"], [(r + 0.12, y + 0.08, f"r = {r:.4f}\n|Xt/Y0| = {y:.4f}") for r, y in zip(d.r, d.value)])
+        self.ax.set_title("every damping ratio gives a curve through the same points: " + _params_text(alpha=d.alpha, eps=d.eps), fontsize=9.5)
 
 
-def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, figure: Figure | None = None, figsize=(7.5, 4.8), **options) -> DampingInvariantFigure:
+def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *,
+                             r_max: float = 10.0, y_max: float = 3.0, n_points: int = 2001, figure: Figure | None = None,
+                             figsize=(7.5, 4.8)) -> DampingInvariantFigure:
     """Eq. (5) for many damping ratios, with the damping-invariant points marked.
 
     Parameters
@@ -433,10 +505,14 @@ def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Se
         Stiffness and mass ratio.
     xi_values : sequence of float
         The damping ratios drawn (1 to 8).
+    r_max : float, default 10
+        Right end of the r axis, > 0.
+    y_max : float, default 3
+        Top of the y axis, > 0.
+    n_points : int, default 2001
+        Points per curve.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``r_max`` (10), ``y_max`` (3), ``n_points``.
 
     Returns
     -------
@@ -448,17 +524,38 @@ def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Se
     >>> print(damping_invariant_figure().summary())
     damping-invariant points: r = 1.2426 (|Xt/Y0| = 0.2071), r = 7.2426 (|Xt/Y0| = 1.2071)
     """
-    return DampingInvariantFigure(alpha, eps, xi_values, figure=figure, figsize=figsize, **options)
+    return DampingInvariantFigure(alpha, eps, xi_values, r_max=r_max, y_max=y_max, n_points=n_points, figure=figure, figsize=figsize)
+
+
+@dataclass(frozen=True)
+class HighFrequencyData:
+    car: Suspension
+    excess: np.ndarray  # |Xt/Y0| - 1 on the r grid (eq. 5)
+    boundary: np.ndarray  # alpha_b(r) at Y0 = 1
 
 
 class HighFrequencyFigure(LiveFigure):
-    """Why every car separates at high r when Y0 = 1: |Xt/Y0| -> 1 from above, alpha_b ~ sqrt(2) r."""
+    """Why every car separates at high r when Y0 = 1: |Xt/Y0| -> 1 from above, alpha_b ~ sqrt(2) r.
+
+    ``update(alpha=, eps=, xi=)``; the parameters are those of :func:`high_frequency_figure`.
+    """
 
     name = "high_frequency_limit"
 
     def __init__(self, alpha=6.0, eps=4.0, xi=0.4, *, r_min=2.0, r_max=200.0, n_points=800, figure=None, figsize=(9.0, 4.2)):
-        self.r_grid = np.geomspace(check_scalar("r", r_min), check_scalar("r", r_max), int(n_points))
-        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi))
+        r_min = check_real("r_min", r_min, lower=0.0, inclusive=False)
+        r_max = check_real("r_max", r_max, lower=r_min, inclusive=False)
+        self.r_grid = np.geomspace(r_min, r_max, check_integer("n_points", n_points, 2))
+        super().__init__(dict(alpha=alpha, eps=eps, xi=xi), figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        return {k: check_parameter(k, v) for k, v in params.items()}
+
+    def _compute(self, params) -> HighFrequencyData:
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        return HighFrequencyData(car, linear.relative_amplitude(self.r_grid, car) - 1.0, linear.separation_boundary(self.r_grid, car.eps, car.xi))
+
+    def _build(self) -> None:
         ax1, ax2 = self.figure.subplots(1, 2)
         a = self.artists
         for ax in (ax1, ax2):
@@ -472,39 +569,31 @@ class HighFrequencyFigure(LiveFigure):
         a["below_one"] = PolyCollection([], facecolors=[CONTACT_FILL], edgecolors=[CONTACT_COLOR], linewidths=0.8, zorder=0.5,
                                         transform=ax1.get_xaxis_transform(), label=r"$|X_t/Y_0| < 1$: in contact")
         ax1.add_collection(a["below_one"], autolim=False)
-        self._legend_handles = [a["excess"], a["excess_asymptote"], a["below_one"]]
-        ax1.legend(handles=self._legend_handles, loc="lower left", fontsize=7.5)
+        self._legend([a["excess"], a["excess_asymptote"], a["below_one"]], loc="lower left", fontsize=7.5, framealpha=None)
         ax2.set_ylabel(ALPHA_LABEL + "\n" + r"on the boundary, $\alpha_b(r)$ at $Y_0 = 1$")
         a["boundary"] = ax2.plot([], [], color="k", lw=2.0, label=r"separation boundary $\alpha_b(r)$")[0]
         a["boundary_asymptote"] = ax2.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.4, label=r"$\sqrt{2}\, r$")[0]
         ax2.legend(loc="upper left", fontsize=7.5)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def _checked(self, params):
-        return {k: check_scalar(k, v) for k, v in params.items()}
-
-    def _refresh(self, params):
-        car = Suspension(params["alpha"], params["eps"], params["xi"])
-        r, a = self.r_grid, self.artists
-        excess = linear.relative_amplitude(r, car) - 1.0
-        above = excess > 0
-        a["excess"].set_data(r[above], excess[above])
+    def _draw(self, d: HighFrequencyData) -> None:
+        r, a, car = self.r_grid, self.artists, d.car
+        above = d.excess > 0
+        a["excess"].set_data(r[above], d.excess[above])
         a["excess_asymptote"].set_data(r, car.alpha**2 / r**2)
         a["below_one"].set_verts([np.array([[r[s], 0.0], [r[e - 1], 0.0], [r[e - 1], 1.0], [r[s], 1.0]]) for s, e in _runs(~above)])
         ax1, ax2 = self.figure.axes[:2]
         ax1.set_xlim(r[0], r[-1])
         ax1.set_ylim(0.3 * car.alpha**2 / r[-1] ** 2, 3.0 * car.alpha**2 / r[0] ** 2)
-        alpha_b = linear.separation_boundary(r, car.eps, car.xi)
-        finite = np.isfinite(alpha_b)
-        a["boundary"].set_data(r[finite], alpha_b[finite])
+        finite = np.isfinite(d.boundary)
+        a["boundary"].set_data(r[finite], d.boundary[finite])
         a["boundary_asymptote"].set_data(r, np.sqrt(2.0) * r)
         ax2.set_xlim(r[0], r[-1])
         ax2.set_ylim(0.5 * r[0], 2.0 * np.sqrt(2.0) * r[-1])
         self.figure.suptitle("Y₀ = 1: at high r the tire force swings more than the static load, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi), fontsize=9.5)
 
 
-def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, *, figure: Figure | None = None, figsize=(9.0, 4.2), **options) -> HighFrequencyFigure:
+def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, *, r_min: float = 2.0, r_max: float = 200.0, n_points: int = 800,
+                          figure: Figure | None = None, figsize=(9.0, 4.2)) -> HighFrequencyFigure:
     """The high-frequency limit: |Xt/Y0| - 1 ~ alpha^2 / r^2 > 0 and alpha_b(r) ~ sqrt(2) r.
 
     Left: the excess of eq. (5) over 1 on log axes with its asymptote alpha^2 / r^2 (from
@@ -514,10 +603,13 @@ def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4,
     Parameters
     ----------
     alpha, eps, xi : float
+        The car (Y0 = 1).
+    r_min, r_max : float, default 2 and 200
+        The r range (log axis), 0 < r_min < r_max.
+    n_points : int, default 800
+        Points per curve.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``r_min`` (2), ``r_max`` (200), ``n_points``.
 
     Returns
     -------
@@ -531,4 +623,4 @@ def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4,
     >>> bool(abs(excess[-1] * r[-1] ** 2 / 36 - 1) < 0.01)  # alpha^2 / r^2 at r = 200
     True
     """
-    return HighFrequencyFigure(alpha, eps, xi, figure=figure, figsize=figsize, **options)
+    return HighFrequencyFigure(alpha, eps, xi, r_min=r_min, r_max=r_max, n_points=n_points, figure=figure, figsize=figsize)

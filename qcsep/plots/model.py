@@ -2,21 +2,32 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
+from scipy.interpolate import CubicHermiteSpline
 
-from qcsep._validate import check_integer, check_scalar
+from qcsep import paper
+from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.plots._artists import _car_parts, _place_car
-from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure
-from qcsep.plots._style import FIG2
-from qcsep.plots.time import TimeHistory, _check_initial, _check_r_positive, time_history
+from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots.time import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
 from qcsep.suspension import Suspension
 
+
+@dataclass(frozen=True)
+class ModelData:
+    gap: float  # tire-road clearance of the flight panel, drawing units
+
+
 class ModelFigure(LiveFigure):
-    """Fig. 1: the quarter car in contact (eqs. 1, 2) and in free flight (eqs. 1, 3)."""
+    """Fig. 1: the quarter car in contact (eqs. 1, 2) and in free flight (eqs. 1, 3).
+
+    ``update(gap=)``; the parameters are those of :func:`model_figure`.
+    """
 
     number = 1
     name = "fig1_model"
@@ -25,7 +36,15 @@ class ModelFigure(LiveFigure):
     _ROAD, _TIRE_LEN, _WHEEL_H, _SUSP_LEN, _BODY_H = 0.0, 0.9, 0.45, 1.2, 0.6
 
     def __init__(self, gap: float = 0.35, figure: Figure | None = None, figsize=(8.0, 5.0)):
-        super().__init__(_new_figure(figure, figsize), {"gap": gap})
+        super().__init__({"gap": gap}, figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        return {"gap": check_real("gap", params["gap"], lower=0.0)}
+
+    def _compute(self, params) -> ModelData:
+        return ModelData(params["gap"])
+
+    def _build(self) -> None:
         axes = self.figure.subplots(1, 2, sharey=True)
         self._panels = {}
         for ax, state in zip(axes, ("contact", "flight")):
@@ -33,14 +52,12 @@ class ModelFigure(LiveFigure):
             ax.set_ylim(-0.5, 4.0)
             ax.set_aspect("equal")
             ax.axis("off")
-            self._panels[state] = self._draw_panel(ax, state)
+            self._panels[state] = self._build_panel(ax)
         axes[0].set_title("in contact: eqs. (1) and (2)\n" r"$X_t = X_u - Y \leq 1$, tire force $\alpha^2(1 - X_t) \geq 0$", fontsize=10)
         axes[1].set_title("free flight: eqs. (1) and (3)\n" r"$X_t > 1$, tire force $= 0$ (the wheel has left the road)", fontsize=10)
         self.figure.suptitle("Fig. 1  quarter-car model with in-contact and free-flight states", fontsize=12)
-        self.update(gap=gap)
-        _freeze_layout(self.figure)
 
-    def _draw_panel(self, ax, state: str) -> dict:
+    def _build_panel(self, ax) -> dict:
         x = np.linspace(-1.2, 1.2, 200)
         road_y = 0.06 * np.sin(2 * np.pi * x / 1.2)
         ax.plot(x, road_y, color="0.25", lw=1.5)
@@ -48,13 +65,9 @@ class ModelFigure(LiveFigure):
         ax.text(0.0, -0.42, r"road $Y = Y_0\cos r\tau$", fontsize=9, va="top", ha="center")
         return _car_parts(ax, self._WHEEL_H, self._BODY_H)
 
-    def _checked(self, params):
-        gap = check_scalar("r", params["gap"])  # same rule as r: finite and >= 0
-        return {"gap": gap}
-
-    def _refresh(self, params):
+    def _draw(self, d: ModelData) -> None:
         for state, parts in self._panels.items():
-            lift = params["gap"] if state == "flight" else 0.0
+            lift = d.gap if state == "flight" else 0.0
             tire_bottom = self._ROAD + 0.03 + lift
             wheel_bottom = tire_bottom + self._TIRE_LEN
             body_bottom = wheel_bottom + self._WHEEL_H + self._SUSP_LEN
@@ -90,13 +103,34 @@ def model_figure(gap: float = 0.35, *, figure: Figure | None = None, figsize=(8.
     return ModelFigure(gap, figure=figure, figsize=figsize)
 
 
+@dataclass(frozen=True)
+class Motion:
+    """A simulated time response ready to animate: the history, interpolants of Xs and Xu, the drawing scale."""
+
+    history: TimeHistory
+    splines: tuple  # CubicHermiteSpline of Xs and Xu
+    scale: float  # drawing units per static tire deflection
+    ylim: tuple  # (low, high) of the axes
+    road_bottom: float
+
+
+@dataclass(frozen=True)
+class AnimationFrame:
+    motion: Motion
+    r: float
+    y0: float
+    alpha: float
+    frame: int
+    state: dict  # :meth:`QuarterCarAnimation.state_at` of the frame
+
+
 class QuarterCarAnimation(LiveFigure):
     """The quarter car of Fig. 1 moving through a time response: ``update(frame=k)`` shows one instant.
 
     Displacements are drawn to one scale (``scale`` drawing units per static tire
     deflection δ, shown by a scale bar); sizes of masses and springs are not to scale. The
     wheel leaves the road exactly when Xt > 1: the tire spring is then at its free length
-    and the gap is (Xt − 1) δ.
+    and the gap is (Xt − 1) δ. The parameters are those of :func:`quarter_car_animation`.
     """
 
     number = 0
@@ -108,15 +142,89 @@ class QuarterCarAnimation(LiveFigure):
 
     def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", frames_per_period: int = 36,
                  scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)):
-        self.periods = check_scalar("periods", periods)
+        check_instance("suspension", suspension, Suspension)
+        self.periods = _check_periods(periods)
         self.initial = _check_initial(initial)
         self.frames_per_period = check_integer("frames_per_period", frames_per_period, 2)
-        self._fixed_scale = None if scale is None else check_scalar("y0", scale)  # > 0, like y0
+        self._fixed_scale = None if scale is None else check_real("scale", scale, lower=0.0, inclusive=False)
         self.n_frames = int(round(self.periods * self.frames_per_period)) + 1
-        self.history: TimeHistory | None = None
-        self._car_key = None
         params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r, frame=0)
-        super().__init__(_new_figure(figure, figsize), params)
+        super().__init__(params, figure=figure, figsize=figsize)
+
+    # -- parameters and data
+    def _checked(self, params):
+        car = checked_car(params)
+        frame = check_integer("frame", params["frame"], 0, self.n_frames - 1)
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"]), "frame": frame}
+
+    def _compute(self, params) -> AnimationFrame:
+        previous = self.data
+        car = checked_car(params)
+        # Moving only the frame reuses the simulation.
+        if previous is not None and previous.motion.history.response.suspension == car and previous.r == params["r"]:
+            motion = previous.motion
+        else:
+            motion = self._motion(time_history(car, params["r"], periods=self.periods, initial=self.initial))
+        return AnimationFrame(motion, params["r"], car.y0, car.alpha, params["frame"], self._state(motion, params["r"], params["frame"]))
+
+    def _motion(self, hist: TimeHistory) -> Motion:
+        resp = hist.response
+        splines = (CubicHermiteSpline(resp.t, resp.xs, resp.vs), CubicHermiteSpline(resp.t, resp.xu, resp.vu))
+        s = self._choose_scale(resp)
+        low = self._ROAD + s * float(resp.y.min()) - 0.45
+        high = self._ROAD + 0.03 + self._TIRE_LEN + self._WHEEL_H + self._SUSP_LEN + self._BODY_H + s * max(float(resp.xs.max()), 0.0) + 0.25
+        return Motion(hist, splines, s, (low, high), low + 0.05)
+
+    def _choose_scale(self, resp) -> float:
+        if self._fixed_scale is not None:
+            return self._fixed_scale
+        # As large as possible up to 0.3 units per δ, while the tire keeps >= 0.25 units
+        # and the suspension >= 0.35 units of length at the extremes of this response.
+        limits = [0.3]
+        if resp.xt.min() < 0:
+            limits.append((self._TIRE_LEN - 0.25) / -resp.xt.min())
+        spread = np.abs(resp.xs - resp.xu).max()
+        if spread > 0:
+            limits.append((self._SUSP_LEN - 0.35) / spread)
+        return float(min(limits))
+
+    def _time(self, motion: Motion, r: float, frame: int) -> float:
+        return float(motion.history.response.t[0]) + frame * (2 * np.pi / r) / self.frames_per_period
+
+    def _state(self, motion: Motion, r: float, frame: int) -> dict[str, float]:
+        resp = motion.history.response
+        tau = min(self._time(motion, r, frame), float(resp.t[-1]))
+        xs, xu = (float(spline(tau)) for spline in motion.splines)
+        y = resp.suspension.y0 * float(np.cos(resp.r * tau))
+        xt = xu - y
+        return {"tau": tau, "xs": xs, "xu": xu, "y": y, "xt": xt, "tire_force": resp.suspension.alpha**2 * max(0.0, 1.0 - xt)}
+
+    # -- queries
+    @property
+    def history(self) -> TimeHistory:
+        """The time response being animated."""
+        return self.data.motion.history
+
+    @property
+    def scale(self) -> float:
+        """Drawing units per static tire deflection δ."""
+        return self.data.motion.scale
+
+    def time_of(self, frame: int) -> float:
+        """Nondimensional time τ of a frame (frames are uniform, ``frames_per_period`` per forcing period)."""
+        return self._time(self.data.motion, self.data.r, frame)
+
+    def state_at(self, frame: int) -> dict[str, float]:
+        """Xs, Xu, Y, Xt and the tire force at a frame.
+
+        Between the response's samples, Xs and Xu are cubic Hermite interpolants of the
+        displacements and velocities (error ~1e-8 δ; switch instants are samples, so no
+        interval straddles a kink); the road is exact.
+        """
+        return self._state(self.data.motion, self.data.r, frame)
+
+    # -- drawing
+    def _build(self) -> None:
         ax = self.figure.add_subplot()
         ax.set_xlim(*self._XLIM)
         ax.set_aspect("equal")  # one scale for x and y, so the drawing is not distorted
@@ -132,80 +240,18 @@ class QuarterCarAnimation(LiveFigure):
         a["clock"] = ax.text(0.0, 1.01, "", transform=ax.transAxes, fontsize=9, va="bottom", ha="left", family="monospace")
         a["note"] = ax.text(0.0, -0.01, "displacements to scale (bar = 1 δ);\nsizes of masses and springs not to scale",
                             transform=ax.transAxes, fontsize=7.5, va="top", ha="left", color="0.3")
-        self.update()
-        _freeze_layout(self.figure)
 
-    # -- parameters
-    def _checked(self, params):
-        car = _checked_car(params)
-        frame = params["frame"]
-        if isinstance(frame, bool) or not isinstance(frame, (int, np.integer)) or not 0 <= frame < self.n_frames:
-            raise ValueError(f"frame must be an integer in [0, {self.n_frames - 1}]; got {frame!r}")
-        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"]), "frame": int(frame)}
-
-    def time_of(self, frame: int) -> float:
-        """Nondimensional time τ of a frame (frames are uniform, ``frames_per_period`` per forcing period)."""
-        return float(self.history.response.t[0]) + frame * (2 * np.pi / self.params["r"]) / self.frames_per_period
-
-    def state_at(self, frame: int) -> dict[str, float]:
-        """Xs, Xu, Y, Xt and the tire force at a frame.
-
-        Between the response's samples, Xs and Xu are cubic Hermite interpolants of the
-        displacements and velocities (error ~1e-8 δ; switch instants are samples, so no
-        interval straddles a kink); the road is exact.
-        """
-        resp = self.history.response
-        tau = min(self.time_of(frame), float(resp.t[-1]))
-        xs, xu = (float(spline(tau)) for spline in self._splines)
-        y = resp.suspension.y0 * float(np.cos(resp.r * tau))
-        xt = xu - y
-        return {"tau": tau, "xs": xs, "xu": xu, "y": y, "xt": xt, "tire_force": resp.suspension.alpha**2 * max(0.0, 1.0 - xt)}
-
-    # -- drawing
-    def _choose_scale(self, resp) -> float:
-        if self._fixed_scale is not None:
-            return self._fixed_scale
-        # As large as possible up to 0.3 units per δ, while the tire keeps >= 0.25 units
-        # and the suspension >= 0.35 units of length at the extremes of this response.
-        limits = [0.3]
-        if resp.xt.min() < 0:
-            limits.append((self._TIRE_LEN - 0.25) / -resp.xt.min())
-        spread = np.abs(resp.xs - resp.xu).max()
-        if spread > 0:
-            limits.append((self._SUSP_LEN - 0.35) / spread)
-        return float(min(limits))
-
-    def _refresh(self, params):
-        key = tuple(params[k] for k in ("alpha", "eps", "xi", "y0", "r"))
-        if key != self._car_key:
-            car = _checked_car(params)
-            hist = time_history(car, params["r"], periods=self.periods, initial=self.initial)
-            self.history, self._car_key = hist, key
-            resp = hist.response
-            from scipy.interpolate import CubicHermiteSpline
-
-            self._splines = [CubicHermiteSpline(resp.t, resp.xs, resp.vs), CubicHermiteSpline(resp.t, resp.xu, resp.vu)]
-            self.scale = self._choose_scale(hist.response)
-            self._set_limits(hist.response)
-        self._draw_frame(params)
-
-    def _set_limits(self, resp) -> None:
-        s = self.scale
-        low = self._ROAD + s * float(resp.y.min()) - 0.45
-        high = self._ROAD + 0.03 + self._TIRE_LEN + self._WHEEL_H + self._SUSP_LEN + self._BODY_H + s * max(float(resp.xs.max()), 0.0) + 0.25
-        self.ax.set_ylim(low, high)
-        self._road_bottom = low + 0.05
-
-    def _draw_frame(self, params) -> None:
-        st = self.state_at(params["frame"])
-        s, a, parts = self.scale, self.artists, self.artists["car"]
-        r, y0 = params["r"], params["y0"]
+    def _draw(self, d: AnimationFrame) -> None:
+        st, m = d.state, d.motion
+        s, a, parts = m.scale, self.artists, self.artists["car"]
+        r, y0 = d.r, d.y0
+        self.ax.set_ylim(*m.ylim)
         # The road profile passes under the wheel: the point x ahead of it arrives after x / speed.
         speed = self._WAVELENGTH * r / (2 * np.pi)
         x = np.linspace(*self._XLIM, 160)
         road_y = self._ROAD + s * y0 * np.cos(r * (st["tau"] + x / speed))
         a["road"].set_data(x, road_y)
-        a["road_fill"].set_xy(np.column_stack([np.r_[x, x[::-1]], np.r_[road_y, np.full_like(x, self._road_bottom)]]))
+        a["road_fill"].set_xy(np.column_stack([np.r_[x, x[::-1]], np.r_[road_y, np.full_like(x, m.road_bottom)]]))
         road_top = self._ROAD + s * st["y"] + 0.03  # the tire's contact point (0.03: the road line's width, as in Fig. 1)
         wheel_bottom = self._ROAD + 0.03 + self._TIRE_LEN + s * st["xu"]
         in_contact = st["xt"] <= 1.0
@@ -216,11 +262,11 @@ class QuarterCarAnimation(LiveFigure):
                    in_contact=in_contact, show_gap=not in_contact, gap_x=0.0, gap_label_x=0.12)
         if not in_contact:
             parts["gap_label"].set_text(f"gap {st['xt'] - 1:.2f} δ")
-        x_bar, y_bar = self._XLIM[0] + 0.05, self._road_bottom + 0.12
+        x_bar, y_bar = self._XLIM[0] + 0.05, m.road_bottom + 0.12
         a["scale_bar"].set_data([x_bar, x_bar], [y_bar, y_bar + s])
         a["scale_label"].set_position((x_bar + 0.06, y_bar + s / 2))
         a["scale_label"].set_text("1 δ")
-        state = f"IN FLIGHT, gap {st['xt'] - 1:.3f} δ" if not in_contact else f"in contact, force {st['tire_force'] / params['alpha'] ** 2:.2f} × static"
+        state = f"IN FLIGHT, gap {st['xt'] - 1:.3f} δ" if not in_contact else f"in contact, force {st['tire_force'] / d.alpha ** 2:.2f} × static"
         a["clock"].set_text(f"τ = {st['tau']:7.3f}  ({st['tau'] * r / (2 * np.pi):5.2f} T)\nr = {r:g}: {state}")
 
     def to_animation(self, interval: float = 60, frames: Sequence[int] | None = None):
@@ -233,7 +279,6 @@ class QuarterCarAnimation(LiveFigure):
 
         frames = range(self.n_frames) if frames is None else frames
         return FuncAnimation(self.figure, lambda k: self.update(frame=int(k)) and [], frames=frames, interval=interval, blit=False)
-
 
 
 def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, *, periods: float = 4, initial: str = "steady",
@@ -250,9 +295,13 @@ def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, 
     suspension : Suspension, optional
         Default the paper's Fig. 2 car.
     r : float, default 6
+        Frequency ratio, > 0.
     periods : float, default 4
+        Window in forcing periods, > 0.
     initial : {"steady", "rest", "linear"}, default "steady"
+        As for :func:`time_history`.
     frames_per_period : int, default 36
+        Frames per forcing period, >= 2.
     scale : float, optional
         Drawing units per δ; default the largest up to 0.3 that keeps springs visible.
     figure, figsize
@@ -272,5 +321,5 @@ def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, 
     >>> anim.update(frame=flying[0]).artists["car"]["gap_arrow"].get_visible()
     True
     """
-    car = Suspension(**FIG2) if suspension is None else suspension
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
     return QuarterCarAnimation(car, r, periods=periods, initial=initial, frames_per_period=frames_per_period, scale=scale, figure=figure, figsize=figsize)

@@ -2,16 +2,17 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from qcsep import linear
-from qcsep._validate import check_quantity
-from qcsep.dimensional import QuarterCar, frequency_ratio, road_speed_kmh, separation_speeds
+from qcsep._validate import check_integer, check_real
+from qcsep.dimensional import QuarterCar, Scales, frequency_ratio, road_speed_kmh
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _separation_collection, _set_texts, _text_pool
-from qcsep.plots._base import LiveFigure, _freeze_layout, _new_figure
+from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import _DRAW_CEILING, _MAX_POINTS, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, THRESHOLD_LABEL, _params_text, _zone_legend_handles
 from qcsep.plots.boundary import _band_with_edges
 from qcsep.suspension import Suspension
@@ -44,50 +45,63 @@ class SpeedInterval(NamedTuple):
         return f"{self.v_start:7.1f} to {self.v_end:7.1f} km/h: {state}"
 
 
+# TODO(issue 10): move to qcsep.dimensional (a model function; this layer may not edit that module yet).
+def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> list[SpeedInterval]:
+    """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5).
+
+    :func:`qcsep.linear.all_contact_intervals` of the car on this road, in km/h.
+
+    Examples
+    --------
+    >>> from qcsep import preset
+    >>> for interval in speed_intervals(preset("sedan"), 1.0, 20.0):
+    ...     print(interval)
+        0.0 to    28.8 km/h: in contact
+       28.8 to   116.5 km/h: wheel leaves the road
+    above   116.5 km/h          : in contact
+    """
+    intervals = linear.all_contact_intervals(car.nondimensional(amplitude_mm=amplitude_mm))
+
+    def kmh(r: float) -> float:
+        return float(road_speed_kmh(r, wavelength_m, car.scales)) if np.isfinite(r) else np.inf
+
+    return [SpeedInterval(kmh(iv.r_start), kmh(iv.r_end), iv.separated) for iv in intervals]
+
+
+@dataclass(frozen=True)
+class RealCarData:
+    params: dict  # in the figure's units (REAL_CAR_UNITS)
+    quarter_car: QuarterCar
+    car: Suspension  # nondimensional, y0 of this road
+    scales: Scales
+    kmh_per_r: float
+    r_max: float  # r at speed_max
+    speeds: np.ndarray  # every separation speed, km/h
+    intervals: list  # SpeedInterval from 0 to inf
+    xt: np.ndarray  # y0 |Xt/Y0| over the speed grid (capped for drawing)
+    r_car: float  # r at the chosen speed
+    xt_car: float
+    separated: bool
+    band: tuple  # (r, low, high) of the map
+    points: np.ndarray  # separation points on the map's r axis
+    alpha_max: float
+
+
 class RealCarFigure(LiveFigure):
-    """A dimensional car on a sinusoidal road: |Xt| against speed, and the car on the (r, alpha) map."""
+    """A dimensional car on a sinusoidal road: |Xt| against speed, and the car on the (r, alpha) map.
+
+    ``update(ms=, mu=, ks=, kt=, cs=, amplitude=, wavelength=, speed=)``; the parameters are those
+    of :func:`real_car_figure`.
+    """
 
     number = 0
     name = "real_car"
 
     def __init__(self, ms, mu, ks, kt, cs, amplitude, wavelength, speed, *, speed_max=250.0, n_points=801, figure=None, figsize=(7.5, 8.0)):
-        self.speed_max = check_quantity("speed_max", speed_max, "km/h")
-        self.n_points = int(n_points)
+        self.speed_max = check_real("speed_max", speed_max, lower=0.0, inclusive=False, unit="km/h")
+        self.n_points = check_integer("n_points", n_points, 2)
         params = dict(ms=ms, mu=mu, ks=ks, kt=kt, cs=cs, amplitude=amplitude, wavelength=wavelength, speed=speed)
-        super().__init__(_new_figure(figure, figsize), params)
-        fig = self.figure
-        ax_v, ax_m = fig.subplots(2, 1, height_ratios=[1.0, 1.15])
-        a = self.artists
-        # Top: the linear |Xt| over speed, with the contact state of every speed interval.
-        ax_v.set_xlim(0.0, self.speed_max)
-        ax_v.set_xlabel(SPEED_LABEL)
-        ax_v.set_ylabel("relative tire displacement $|X_t|$\n(static tire deflections)")
-        a["speed_contact"] = _contact_background(ax_v)
-        a["speed_separation"] = _separation_collection(ax_v, transform=ax_v.get_xaxis_transform())
-        a["threshold"] = ax_v.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
-        a["response"] = ax_v.plot([], [], color=CONTACT_COLOR, lw=2.0, zorder=3, label=r"linear $|X_t| = Y_0 |X_t/Y_0|$ (eq. 5)")[0]
-        a["speed_marker"] = ax_v.axvline(speed, color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
-        a["speed_points"] = ax_v.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5, label="separation speeds")[0]
-        a["speed_labels"] = _text_pool(ax_v, _MAX_POINTS, fontsize=8.5, ha="center", va="bottom", zorder=6,
-                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
-        self._legend_handles = [a["response"], a["threshold"], a["speed_marker"], a["speed_points"], *_zone_legend_handles()]
-        ax_v.legend(handles=self._legend_handles, loc="upper right", fontsize=7.5, framealpha=0.92)
-        # Bottom: the separation map of this car's eps, xi and Y0, with the car's line and the car at its speed.
-        ax_m.set_xlabel(R_LABEL)
-        ax_m.set_ylabel(ALPHA_LABEL)
-        a["map_contact"] = _contact_background(ax_m)
-        a["map_separation"] = _separation_collection(ax_m)
-        a["boundary"] = ax_m.plot([], [], "k-", lw=1.8, zorder=3, label="separation boundary (eq. 5, this road)")[0]
-        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=r"this car's $\alpha$, 0 to %g km/h" % self.speed_max)[0]
-        a["map_points"] = ax_m.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=5, label="separation points")[0]
-        a["car"] = ax_m.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="the car at the chosen speed")[0]
-        ax_m.legend(handles=[a["boundary"], a["car_line"], a["map_points"], a["car"]], loc="upper left", fontsize=7.5, framealpha=0.92)
-        # Top axis of the map in km/h; the conversion reads the current road and car at draw time.
-        self._kmh_per_r = 1.0
-        top = ax_m.secondary_xaxis("top", functions=(lambda r: r * self._kmh_per_r, lambda v: v / self._kmh_per_r))
-        top.set_xlabel("driving speed (km/h) on this road", fontsize=9)
-        self.update()
-        _freeze_layout(self.figure)
+        super().__init__(params, figure=figure, figsize=figsize)
 
     @property
     def ax_speed(self):
@@ -102,100 +116,52 @@ class RealCarFigure(LiveFigure):
     def _checked(self, params):
         out = {}
         for key, (unit, _) in REAL_CAR_UNITS.items():
-            inclusive = key in ("cs", "speed")
-            out[key] = check_quantity(key, params[key], unit, inclusive=inclusive)
+            out[key] = check_real(key, params[key], lower=0.0, inclusive=key in ("cs", "speed"), unit=unit)
         # Building the car checks that it is physical (a unit slip gives a clear message).
-        QuarterCar(ms=out["ms"], mu=out["mu"], ks=1e3 * out["ks"], kt=1e3 * out["kt"], cs=out["cs"])
+        _quarter_car(out)
         return out
 
-    def quarter_car(self):
+    def _compute(self, params) -> RealCarData:
+        qc = _quarter_car(params)
+        car, scales = qc.nondimensional(amplitude_mm=params["amplitude"]), qc.scales
+        lam = params["wavelength"]
+        kmh_per_r = float(road_speed_kmh(1.0, lam, scales))
+        r_max = float(frequency_ratio(self.speed_max, lam, scales))
+        intervals = speed_intervals(qc, lam, params["amplitude"])
+        speeds = np.array([iv.v_start for iv in intervals[1:]])
+        v = np.linspace(0.0, self.speed_max, self.n_points)
+        xt = np.minimum(car.y0 * linear.relative_amplitude(v / kmh_per_r, car), _DRAW_CEILING)
+        r_car = float(frequency_ratio(params["speed"], lam, scales))
+        xt_car = float(car.y0 * linear.relative_amplitude(r_car, car))
+        separated = bool(linear.is_separated(r_car, car.alpha, car.eps, car.xi, car.y0))
+        points = linear.separation_points(car)
+        band = _band_with_edges(np.linspace(0.0, r_max, self.n_points), car.eps, car.xi, car.y0)
+        return RealCarData(dict(params), qc, car, scales, kmh_per_r, r_max, speeds, intervals, xt, r_car, xt_car, separated, band,
+                           points[points <= r_max], max(10.0, 1.35 * car.alpha))
+
+    # --- queries
+    def quarter_car(self) -> QuarterCar:
         """The current :class:`qcsep.QuarterCar` (SI units)."""
-        p = self.params
-        return QuarterCar(ms=p["ms"], mu=p["mu"], ks=1e3 * p["ks"], kt=1e3 * p["kt"], cs=p["cs"])
+        return self.data.quarter_car
 
     def suspension(self) -> Suspension:
         """The nondimensional car on this road (its y0 = amplitude / static tire deflection)."""
-        return self.quarter_car().nondimensional(amplitude_mm=self.params["amplitude"])
+        return self.data.car
 
     def separation_speeds(self) -> np.ndarray:
         """Speeds (km/h) where the wheel starts or stops separating (:func:`qcsep.separation_speeds`)."""
-        p = self.params
-        return separation_speeds(self.quarter_car(), p["wavelength"], p["amplitude"])
+        return self.data.speeds
 
     def speed_intervals(self) -> list[SpeedInterval]:
         """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5)."""
-        car, p = self.suspension(), self.params
-        edges = np.r_[0.0, self.separation_speeds()]
-        # Beyond the last separation speed the state no longer changes: test at twice that speed.
-        probe = np.r_[0.5 * (edges[:-1] + edges[1:]), 2.0 * edges[-1] + 1.0]
-        r = frequency_ratio(probe, p["wavelength"], self.quarter_car().scales)
-        states = linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)
-        ends = np.r_[edges[1:], np.inf]
-        return [SpeedInterval(float(a), float(b), bool(s)) for a, b, s in zip(edges, ends, states)]
+        return self.data.intervals
 
     def verdict(self) -> tuple[float, float, bool]:
         """(r, |Xt|, separated) of the car at the chosen speed, from eq. (5)."""
-        car, p = self.suspension(), self.params
-        return self._verdict(car, float(frequency_ratio(p["speed"], p["wavelength"], self.quarter_car().scales)))
-
-    @staticmethod
-    def _verdict(car: Suspension, r: float) -> tuple[float, float, bool]:
-        xt = float(car.y0 * linear.relative_amplitude(r, car))
-        return r, xt, bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
-
-    def _refresh(self, params):
-        qc = QuarterCar(ms=params["ms"], mu=params["mu"], ks=1e3 * params["ks"], kt=1e3 * params["kt"], cs=params["cs"])
-        car, scales = qc.nondimensional(amplitude_mm=params["amplitude"]), qc.scales
-        lam, a = params["wavelength"], self.artists
-        self._kmh_per_r = float(road_speed_kmh(1.0, lam, scales))
-        r_max = float(frequency_ratio(self.speed_max, lam, scales))
-        speeds = separation_speeds(qc, lam, params["amplitude"])
-        shown = speeds[speeds <= self.speed_max]
-        # Top: |Xt| over speed.
-        v = np.linspace(0.0, self.speed_max, self.n_points)
-        xt = car.y0 * linear.relative_amplitude(v / self._kmh_per_r, car)
-        xt = np.minimum(xt, _DRAW_CEILING)
-        a["response"].set_data(v, xt)
-        ax_v = self.ax_speed
-        finite_top = float(np.max(xt[np.isfinite(xt)])) if np.isfinite(xt).any() else 2.0
-        ax_v.set_ylim(0.0, max(1.6, min(1.15 * finite_top, 6.0)))
-        edges = np.r_[0.0, shown, self.speed_max]
-        mids = 0.5 * (edges[:-1] + edges[1:])
-        sep = linear.is_separated(mids / self._kmh_per_r, car.alpha, car.eps, car.xi, car.y0)
-        a["speed_separation"].set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi, s in zip(edges[:-1], edges[1:], sep) if s])
-        a["speed_marker"].set_xdata([params["speed"], params["speed"]])
-        a["speed_points"].set_data(shown, np.ones_like(shown))
-        # Alternately above and below the line, so labels of close speeds do not collide.
-        y_top = ax_v.get_ylim()[1]
-        _set_texts(a["speed_labels"], [(s, 1.0 + (0.04 if k % 2 == 0 else -0.11) * y_top, f"{s:.1f}") for k, s in enumerate(shown)])
-        r_car, _, separated = self._verdict(car, float(frequency_ratio(params["speed"], lam, scales)))
-        ax_v.set_title(
-            f"road λ = {lam:g} m, amplitude {params['amplitude']:g} mm (Y₀ = {car.y0:.3f}): at {params['speed']:g} km/h "
-            + ("the wheel LEAVES the road" if separated else "the wheel stays on the road"),
-            fontsize=9.5,
-        )
-        # Bottom: the map for this eps, xi and Y0.
-        alpha_max = max(10.0, 1.35 * car.alpha)
-        ax_m = self.ax_map
-        ax_m.set_xlim(0.0, r_max)
-        ax_m.set_ylim(0.0, alpha_max)
-        r_grid = np.linspace(0.0, r_max, self.n_points)
-        r, low, high = _band_with_edges(r_grid, car.eps, car.xi, car.y0)
-        a["map_separation"].set_verts(_band_polygons(r, low, high, alpha_max * 1.05))
-        a["boundary"].set_data(*_boundary_line(r, low, high, alpha_max))
-        a["car_line"].set_data([0.0, r_max], [car.alpha, car.alpha])
-        points = linear.separation_points(car)
-        points = points[points <= r_max]
-        a["map_points"].set_data(points, np.full_like(points, car.alpha))
-        a["car"].set_data([r_car], [car.alpha])
-        ax_m.set_title(
-            "separation map: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
-            + f";  ωs = {scales.omega_s:.3f} rad/s, δ = {scales.delta_mm:.2f} mm",
-            fontsize=9.5,
-        )
+        return self.data.r_car, self.data.xt_car, self.data.separated
 
     def summary(self) -> str:
-        p = self.params
+        p = self.data.params
         speeds = self.separation_speeds()
         head = f"road λ = {p['wavelength']:g} m, amplitude {p['amplitude']:g} mm: "
         if speeds.size == 0:
@@ -207,6 +173,80 @@ class RealCarFigure(LiveFigure):
         lines.append(f"at {p['speed']:g} km/h: r = {r:.4f}, |Xt| = {xt:.4f} -> " + ("wheel leaves the road" if separated else "in contact"))
         return "\n".join(lines)
 
+    # --- drawing
+    def _build(self) -> None:
+        fig = self.figure
+        ax_v, ax_m = fig.subplots(2, 1, height_ratios=[1.0, 1.15])
+        a = self.artists
+        # Top: the linear |Xt| over speed, with the contact state of every speed interval.
+        ax_v.set_xlim(0.0, self.speed_max)
+        ax_v.set_xlabel(SPEED_LABEL)
+        ax_v.set_ylabel("relative tire displacement $|X_t|$\n(static tire deflections)")
+        a["speed_contact"] = _contact_background(ax_v)
+        a["speed_separation"] = _separation_collection(ax_v, transform=ax_v.get_xaxis_transform())
+        a["threshold"] = ax_v.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
+        a["response"] = ax_v.plot([], [], color=CONTACT_COLOR, lw=2.0, zorder=3, label=r"linear $|X_t| = Y_0 |X_t/Y_0|$ (eq. 5)")[0]
+        a["speed_marker"] = ax_v.axvline(self.params["speed"], color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
+        a["speed_points"] = ax_v.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5, label="separation speeds")[0]
+        a["speed_labels"] = _text_pool(ax_v, _MAX_POINTS, fontsize=8.5, ha="center", va="bottom", zorder=6,
+                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+        self._legend([a["response"], a["threshold"], a["speed_marker"], a["speed_points"], *_zone_legend_handles()], loc="upper right", fontsize=7.5)
+        # Bottom: the separation map of this car's eps, xi and Y0, with the car's line and the car at its speed.
+        ax_m.set_xlabel(R_LABEL)
+        ax_m.set_ylabel(ALPHA_LABEL)
+        a["map_contact"] = _contact_background(ax_m)
+        a["map_separation"] = _separation_collection(ax_m)
+        a["boundary"] = ax_m.plot([], [], "k-", lw=1.8, zorder=3, label="separation boundary (eq. 5, this road)")[0]
+        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=r"this car's $\alpha$, 0 to %g km/h" % self.speed_max)[0]
+        a["map_points"] = ax_m.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=5, label="separation points")[0]
+        a["car"] = ax_m.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="the car at the chosen speed")[0]
+        ax_m.legend(handles=[a["boundary"], a["car_line"], a["map_points"], a["car"]], loc="upper left", fontsize=7.5, framealpha=0.92)
+        # Top axis of the map in km/h; the conversion reads the current road and car at draw time.
+        self._kmh_per_r = 1.0
+        top = ax_m.secondary_xaxis("top", functions=(lambda r: r * self._kmh_per_r, lambda v: v / self._kmh_per_r))
+        top.set_xlabel("driving speed (km/h) on this road", fontsize=9)
+
+    def _draw(self, d: RealCarData) -> None:
+        a, p, car = self.artists, d.params, d.car
+        self._kmh_per_r = d.kmh_per_r
+        # Top: |Xt| over speed.
+        v = np.linspace(0.0, self.speed_max, self.n_points)
+        a["response"].set_data(v, d.xt)
+        ax_v = self.ax_speed
+        finite_top = float(np.max(d.xt[np.isfinite(d.xt)])) if np.isfinite(d.xt).any() else 2.0
+        ax_v.set_ylim(0.0, max(1.6, min(1.15 * finite_top, 6.0)))
+        a["speed_separation"].set_verts([np.array([[iv.v_start, 0.0], [min(iv.v_end, self.speed_max), 0.0], [min(iv.v_end, self.speed_max), 1.0], [iv.v_start, 1.0]])
+                                         for iv in d.intervals if iv.separated and iv.v_start < self.speed_max])
+        shown = d.speeds[d.speeds <= self.speed_max]
+        a["speed_marker"].set_xdata([p["speed"], p["speed"]])
+        a["speed_points"].set_data(shown, np.ones_like(shown))
+        # Alternately above and below the line, so labels of close speeds do not collide.
+        y_top = ax_v.get_ylim()[1]
+        _set_texts(a["speed_labels"], [(s, 1.0 + (0.04 if k % 2 == 0 else -0.11) * y_top, f"{s:.1f}") for k, s in enumerate(shown)])
+        ax_v.set_title(
+            f"road λ = {p['wavelength']:g} m, amplitude {p['amplitude']:g} mm (Y₀ = {car.y0:.3f}): at {p['speed']:g} km/h "
+            + ("the wheel LEAVES the road" if d.separated else "the wheel stays on the road"),
+            fontsize=9.5,
+        )
+        # Bottom: the map for this eps, xi and Y0.
+        ax_m = self.ax_map
+        ax_m.set_xlim(0.0, d.r_max)
+        ax_m.set_ylim(0.0, d.alpha_max)
+        a["map_separation"].set_verts(_band_polygons(*d.band, d.alpha_max * 1.05))
+        a["boundary"].set_data(*_boundary_line(*d.band, d.alpha_max))
+        a["car_line"].set_data([0.0, d.r_max], [car.alpha, car.alpha])
+        a["map_points"].set_data(d.points, np.full_like(d.points, car.alpha))
+        a["car"].set_data([d.r_car], [car.alpha])
+        ax_m.set_title(
+            "separation map: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+            + f";  ωs = {d.scales.omega_s:.3f} rad/s, δ = {d.scales.delta_mm:.2f} mm",
+            fontsize=9.5,
+        )
+
+
+def _quarter_car(params) -> QuarterCar:
+    # The figure takes stiffnesses in N/mm, as on a spec sheet; QuarterCar takes SI units.
+    return QuarterCar(ms=params["ms"], mu=params["mu"], ks=1e3 * params["ks"], kt=1e3 * params["kt"], cs=params["cs"])
 
 
 def real_car_figure(
@@ -219,9 +259,10 @@ def real_car_figure(
     wavelength: float = 1.0,
     speed: float = 60.0,
     *,
+    speed_max: float = 250.0,
+    n_points: int = 801,
     figure: Figure | None = None,
     figsize=(7.5, 8.0),
-    **options,
 ) -> RealCarFigure:
     """A real car on a sinusoidal (washboard) road: at what speeds does the wheel lose contact?
 
@@ -246,10 +287,12 @@ def real_car_figure(
         Road wavelength lambda in m.
     speed : float
         The chosen driving speed, km/h.
+    speed_max : float, default 250
+        The plotted range of speeds, km/h, > 0.
+    n_points : int, default 801
+        Points of the speed axis and of the map's r axis.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``speed_max`` (250 km/h, the plotted range), ``n_points``.
 
     Returns
     -------
@@ -269,4 +312,4 @@ def real_car_figure(
     above   116.5 km/h          : in contact
     at 60 km/h: r = 13.0900, |Xt| = 1.3259 -> wheel leaves the road
     """
-    return RealCarFigure(ms, mu, ks, kt, cs, amplitude, wavelength, speed, figure=figure, figsize=figsize, **options)
+    return RealCarFigure(ms, mu, ks, kt, cs, amplitude, wavelength, speed, speed_max=speed_max, n_points=n_points, figure=figure, figsize=figsize)

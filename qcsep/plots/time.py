@@ -2,18 +2,20 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from qcsep import linear
-from qcsep._validate import check_integer, check_scalar
+from qcsep import linear, nonlinear, paper
+from qcsep._validate import check_instance, check_integer, check_parameter, check_real
+from qcsep.nonlinear import Response, SteadyState
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
-from qcsep.plots._base import LiveFigure, _checked_car, _freeze_layout, _new_figure
+from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     CONTACT_COLOR,
-    FIG2,
     OKABE_ITO,
     SEPARATION_EDGE,
     SEPARATION_FILL,
@@ -36,6 +38,8 @@ _INITIAL_TEXT = {
 }
 
 
+
+@dataclass(frozen=True)
 class TimeHistory:
     """One computed time response and where it came from (shared by the figure and the animation).
 
@@ -47,34 +51,22 @@ class TimeHistory:
     start : str
         What was simulated; differs from ``initial`` only at an undamped resonance, where no
         linear steady state exists and the car starts from rest (``note`` says so).
-    steady : qcsep.nonlinear.SteadyState or None
+    steady : qcsep.nonlinear.SteadyState
         The steady state of the switching model at this r (from the linear steady state for
         ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence.
     note : str
         "" or why the history is not what was asked for.
     """
 
-    def __init__(self, response, initial: str, start: str, steady, note: str):
-        self.response = response
-        self.initial = initial
-        self.start = start
-        self.steady = steady
-        self.note = note
+    response: Response
+    initial: str
+    start: str
+    steady: SteadyState
+    note: str
 
     def flight_intervals(self) -> list[tuple[float, float]]:
-        """(start, end) of every flight in the window, from the response's switch events."""
-        resp = self.response
-        t0, t1 = float(resp.t[0]), float(resp.t[-1])
-        intervals, since = [], (t0 if not bool(resp.contact[0]) else None)
-        for ev in resp.events:
-            if ev.kind == "lift-off":
-                since = ev.time
-            elif since is not None:
-                intervals.append((since, ev.time))
-                since = None
-        if since is not None:
-            intervals.append((since, t1))
-        return intervals
+        """(start, end) of every flight in the window (:attr:`qcsep.Response.flight_intervals`)."""
+        return self.response.flight_intervals
 
 
 def _check_initial(initial) -> str:
@@ -84,10 +76,12 @@ def _check_initial(initial) -> str:
 
 
 def _check_r_positive(r) -> float:
-    r = check_scalar("r", r)
-    if r == 0:
-        raise ValueError("r must be a finite real number > 0 for a time response (a forcing period 2π/r); got 0.0")
-    return r
+    # A time response needs a finite forcing period 2 pi / r.
+    return check_real("r", r, lower=0.0, inclusive=False)
+
+
+def _check_periods(periods) -> float:
+    return check_real("periods", periods, lower=0.0, inclusive=False)
 
 
 def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
@@ -96,10 +90,11 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
     Parameters
     ----------
     suspension : Suspension
+        The car.
     r : float
         Frequency ratio, > 0.
     periods : float, default 4
-        Window length in forcing periods T = 2π/r.
+        Window length in forcing periods T = 2π/r, > 0.
     initial : {"steady", "rest", "linear"}
         ``"steady"``: the steady (periodic, if found) response of the switching model, from
         :func:`qcsep.nonlinear.steady_state` started on the linear steady state; the window
@@ -107,6 +102,7 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
         start-up transient included. ``"linear"``: from the linear (always-in-contact)
         steady state at τ = 0, i.e. ``simulate(initial="steady")``.
     samples_per_period : int, default 128
+        Output samples per forcing period, >= 8.
 
     Returns
     -------
@@ -120,20 +116,15 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
     >>> h.flight_intervals()[0][0] == h.response.events[0].time
     True
     """
-    from qcsep import nonlinear  # the switching simulation
-
-    if not isinstance(suspension, Suspension):
-        raise ValueError(f"suspension must be a qcsep.Suspension; got {type(suspension).__name__}")
+    check_instance("suspension", suspension, Suspension)
     r = _check_r_positive(r)
-    periods = check_scalar("periods", periods)
+    periods = _check_periods(periods)
     initial = _check_initial(initial)
     spp = check_integer("samples_per_period", samples_per_period, 8)
     start, note = initial, ""
     try:
         steady = nonlinear.steady_state(suspension, r, initial="rest" if initial == "rest" else "steady")
-    except ValueError as exc:
-        if "resonance" not in str(exc):
-            raise
+    except linear.UndampedResonanceError:
         # xi = 0 exactly at a resonance of the in-contact car: no linear steady state exists.
         start, note = "rest", "no linear steady state at this undamped resonance: shown from rest"
         steady = nonlinear.steady_state(suspension, r, initial="rest")
@@ -147,21 +138,26 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
     return TimeHistory(response, initial, start, steady, note)
 
 
+def _time_params_text(car: Suspension, r: float) -> str:
+    return _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0) + f",  r = {r:g}"
 
 
-def _time_params_text(p: dict) -> str:
-    return _params_text(alpha=p["alpha"], eps=p["eps"], xi=p["xi"], y0=p["y0"]) + f",  r = {p['r']:g}"
-
-
-def _first_separation(car: Suspension) -> float | None:
-    points = linear.separation_points(car)
-    return float(points[0]) if points.size else None
+@dataclass(frozen=True)
+class TimeResponseData:
+    car: Suspension
+    r: float
+    history: TimeHistory
+    first_separation: float | None  # the first separation point of eq. (5), if any
+    min_tire_force: float
+    lift_offs: np.ndarray
+    touch_downs: np.ndarray
 
 
 class TimeResponseFigure(LiveFigure):
     """Time histories of the switching model: Xs, Xu, Y, Xt (top), tire force (bottom), flights shaded.
 
-    ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates; :attr:`history` holds the result.
+    ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates; :attr:`history` holds the result. The
+    parameters are those of :func:`time_response_figure`.
     """
 
     number = 0  # not a figure of the paper (its section 4 mentions time responses)
@@ -176,13 +172,84 @@ class TimeResponseFigure(LiveFigure):
 
     def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady",
                  samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), title: bool | str = True):
-        self.periods = check_scalar("periods", periods)
+        check_instance("suspension", suspension, Suspension)
+        self.periods = _check_periods(periods)
         self.initial = _check_initial(initial)
         self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
-        self.history: TimeHistory | None = None
-        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
-        super().__init__(_new_figure(figure, figsize), params)
+        title = check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
         self._title = "time response of the switching quarter car" if title is True else (title or "")
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        super().__init__(params, figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        car = checked_car(params)
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"])}
+
+    def _compute(self, params) -> TimeResponseData:
+        car = checked_car(params)
+        hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
+        resp = hist.response
+        points = linear.separation_points(car)
+        # Exact on a steady orbit (its extremes are solved for), else the sampled minimum.
+        exact = hist.start == "steady" and hist.steady.converged
+        fmin = float(hist.steady.min_tire_force) if exact else float(resp.tire_force.min())
+        ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
+        downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
+        return TimeResponseData(car, params["r"], hist, float(points[0]) if points.size else None, fmin, ups, downs)
+
+    # --- queries
+    @property
+    def history(self) -> TimeHistory:
+        """The time response drawn."""
+        return self.data.history
+
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return self.data.car
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """The (start, end) times of the shaded flight intervals."""
+        return self.data.history.flight_intervals()
+
+    def min_tire_force(self) -> float:
+        """Smallest tire force of the window: exact on a steady orbit (its extremes are solved for), else the sampled minimum."""
+        return self.data.min_tire_force
+
+    def summary(self) -> str:
+        d = self.data
+        hist, resp, r = d.history, d.history.response, d.r
+        if not resp.events and bool(resp.contact.all()):
+            fmin = d.min_tire_force
+            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / d.car.alpha ** 2:.3f} × static load)"
+        else:
+            ups = d.lift_offs
+            shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
+            text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"
+        if hist.start == "steady" and hist.steady.converged:
+            text += f"; steady orbit of period {hist.steady.period_multiple} T"
+        elif hist.start != "steady":
+            text += f"; {_INITIAL_TEXT[hist.start]}"
+        if hist.note:
+            text += f" ({hist.note})"
+        return text
+
+    def _summary_box(self, d: TimeResponseData) -> str:
+        resp, s, fmin, steady = d.history.response, d.first_separation, d.min_tire_force, d.history.steady
+        lines = [
+            f"r = {resp.r:.3f}; first S at r = {s:.3f}" if s is not None else f"r = {resp.r:.3f}; no separation point",
+            f"flight fraction   {resp.flight_fraction:.4f}",
+            f"min tire force    {fmin:.3f}",
+            f"  = {fmin / d.car.alpha**2:.3f} x static load",
+            "first lift-off    " + (f"τ = {d.lift_offs[0]:.4f}" if d.lift_offs.size else "none"),
+        ]
+        if d.history.start == "steady":
+            lines.append(f"period {steady.period_multiple} x T (T = 2π/r)" if steady.converged else "no periodic steady state")
+        else:
+            lines.append(f"steady state later: flight {steady.flight_fraction:.4f}" if steady.converged else "steady state later: none found")
+        return "\n".join(lines)
+
+    # --- drawing
+    def _build(self) -> None:
         # A wider margin: the legend and the box outside the axes must fit at any dpi (glyph widths vary with hinting).
         self.figure.get_layout_engine().set(w_pad=0.2)
         top, bottom = self.figure.subplots(2, 1, sharex=True, gridspec_kw=dict(height_ratios=[2.0, 1.2]))
@@ -211,43 +278,24 @@ class TimeResponseFigure(LiveFigure):
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
         self._legend([a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch,
                       a["lift_off"], a["touch_down"]], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def _checked(self, params):
-        car = _checked_car(params)
-        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"])}
-
-    def suspension(self) -> Suspension:
-        """The car currently drawn."""
-        return _checked_car(self.params)
-
-    def flight_intervals(self) -> list[tuple[float, float]]:
-        """The (start, end) times of the shaded flight intervals."""
-        return [(float(p.vertices[:, 0].min()), float(p.vertices[:, 0].max())) for p in self.artists["flight_zone"].get_paths()]
-
-    def _refresh(self, params):
-        car = _checked_car(params)
-        # Compute everything first: a failing simulation leaves the artists as they were.
-        hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
-        resp, a = hist.response, self.artists
+    def _draw(self, d: TimeResponseData) -> None:
+        resp, a = d.history.response, self.artists
         t = resp.t
         a["road"].set_data(t, resp.y)
         a["xu"].set_data(t, resp.xu)
         a["xs"].set_data(t, resp.xs)
         a["xt"].set_data(t, resp.xt)
         a["tire_force"].set_data(t, resp.tire_force)
-        rects = _flight_rects(hist.flight_intervals())
+        rects = _flight_rects(d.history.flight_intervals())
         a["flight_zone"].set_verts(rects)
         a["flight_zone_force"].set_verts(rects)
-        ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
-        downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
         # At a switch Xt = 1 and the force is 0, by definition of the events.
-        a["lift_off"].set_data(ups, np.ones_like(ups))
-        a["touch_down"].set_data(downs, np.ones_like(downs))
-        a["lift_off_force"].set_data(ups, np.zeros_like(ups))
-        a["touch_down_force"].set_data(downs, np.zeros_like(downs))
-        a2 = car.alpha**2
+        a["lift_off"].set_data(d.lift_offs, np.ones_like(d.lift_offs))
+        a["touch_down"].set_data(d.touch_downs, np.ones_like(d.touch_downs))
+        a["lift_off_force"].set_data(d.lift_offs, np.zeros_like(d.lift_offs))
+        a["touch_down_force"].set_data(d.touch_downs, np.zeros_like(d.touch_downs))
+        a2 = d.car.alpha**2
         a["static_load"].set_ydata([a2, a2])
         top, bottom = self.ax, self.ax_force
         top.set_xlim(float(t[0]), float(t[-1]))
@@ -257,61 +305,14 @@ class TimeResponseFigure(LiveFigure):
         top.set_ylim(lo - pad, hi + pad)
         fmax = float(max(resp.tire_force.max(), a2))
         bottom.set_ylim(-0.06 * fmax, 1.12 * fmax)
-        self.history = hist
-        a["summary"].set_text(self._summary_box(hist, car))
+        a["summary"].set_text(self._summary_box(d))
         if self._title:
-            start = _INITIAL_TEXT[hist.start]
-            top.set_title(f"{self._title}, {start}\n{_time_params_text(params)}", fontsize=10)
-
-    def min_tire_force(self) -> float:
-        """Smallest tire force of the window: exact on a steady orbit (its extremes are solved for), else the sampled minimum."""
-        hist = self.history
-        if hist.start == "steady" and hist.steady.converged:
-            return float(hist.steady.min_tire_force)
-        return float(hist.response.tire_force.min())
-
-    def _summary_box(self, hist: TimeHistory, car: Suspension) -> str:
-        resp = hist.response
-        s = _first_separation(car)
-        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
-        fmin = self.min_tire_force()
-        lines = [
-            f"r = {resp.r:.3f}; first S at r = {s:.3f}" if s is not None else f"r = {resp.r:.3f}; no separation point",
-            f"flight fraction   {resp.flight_fraction:.4f}",
-            f"min tire force    {fmin:.3f}",
-            f"  = {fmin / car.alpha**2:.3f} x static load",
-            "first lift-off    " + (f"τ = {ups[0]:.4f}" if ups else "none"),
-        ]
-        steady = hist.steady
-        if hist.start == "steady":
-            lines.append(f"period {steady.period_multiple} x T (T = 2π/r)" if steady.converged else "no periodic steady state")
-        else:
-            ff = steady.flight_fraction
-            lines.append(f"steady state later: flight {ff:.4f}" if steady.converged else "steady state later: none found")
-        return "\n".join(lines)
-
-    def summary(self) -> str:
-        hist = self.history
-        resp = hist.response
-        r = self.params["r"]
-        ups = [ev.time for ev in resp.events if ev.kind == "lift-off"]
-        if not resp.events and bool(resp.contact.all()):
-            fmin = self.min_tire_force()
-            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / self.params['alpha'] ** 2:.3f} × static load)"
-        else:
-            shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
-            text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"
-        if hist.start == "steady" and hist.steady.converged:
-            text += f"; steady orbit of period {hist.steady.period_multiple} T"
-        elif hist.start != "steady":
-            text += f"; {_INITIAL_TEXT[hist.start]}"
-        if hist.note:
-            text += f" ({hist.note})"
-        return text
+            top.set_title(f"{self._title}, {_INITIAL_TEXT[d.history.start]}\n{_time_params_text(d.car, d.r)}", fontsize=10)
 
 
 def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
-                         samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), **options) -> TimeResponseFigure:
+                         samples_per_period: int = 128, title: bool | str = True, figure: Figure | None = None,
+                         figsize=(9.5, 5.6)) -> TimeResponseFigure:
     """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
 
     Top: body Xs, wheel Xu, road Y and the relative tire displacement Xt = Xu − Y with the
@@ -332,11 +333,13 @@ def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0
         See :func:`time_history`: the switching model's steady state, the start-up from
         rest, or the start from the linear steady state.
     samples_per_period : int, default 128
+        Output samples per forcing period, >= 8.
+    title : bool or str, default True
+        False for none, or a replacement for "time response of the switching quarter car".
     figure : matplotlib.figure.Figure, optional
         An empty figure to draw into (the widgets pass an ipympl one).
     figsize : (float, float)
-    **options
-        ``title`` (False for none, or a replacement).
+        Size in inches of a new figure.
 
     Returns
     -------
@@ -351,26 +354,69 @@ def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0
     >>> print(fig.update(r=6.0).summary())  # doctest: +ELLIPSIS
     r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T
     """
-    car = Suspension(**FIG2) if suspension is None else suspension
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
     return TimeResponseFigure(car, r, periods=periods, initial=initial, samples_per_period=samples_per_period,
-                              figure=figure, figsize=figsize, **options)
+                              figure=figure, figsize=figsize, title=title)
 
 
+# --------------------------------------------------------------------------------------
+# The two-way-spring misconception (notebook 11)
 
-def _linear_xt(car: Suspension, r: float, t: np.ndarray) -> np.ndarray:
-    """Xt(t) of the in-contact linear steady state under Y = y0 cos(r t)."""
-    _, zu = linear.steady_state_amplitudes(r, car)
-    return np.real((zu - car.y0) * np.exp(1j * r * t))
+
+@dataclass(frozen=True)
+class TwoWaySpringData:
+    car: Suspension
+    r: float
+    response: Response  # the switching model on its steady orbit
+    t: np.ndarray  # time in forcing periods
+    lin_xt: np.ndarray  # Xt of the in-contact linear steady state
+    flights: list  # (start, end) of each flight, in forcing periods
 
 
 class TwoWaySpringFigure(LiveFigure):
-    """The misconception of a two-way tire spring: the linear tire force goes negative, the real one stops at 0."""
+    """The misconception of a two-way tire spring: the linear tire force goes negative, the real one stops at 0.
+
+    ``update(alpha=, eps=, xi=, r=)``; the parameters are those of :func:`two_way_spring_figure`.
+    """
 
     name = "two_way_spring"
 
     def __init__(self, alpha=6.0, eps=4.0, xi=0.4, r=6.0, *, periods=3, figure=None, figsize=(7.5, 6.0)):
-        self.periods = int(periods)
-        super().__init__(_new_figure(figure, figsize), dict(alpha=alpha, eps=eps, xi=xi, r=r))
+        self.periods = check_integer("periods", periods, 1)
+        super().__init__(dict(alpha=alpha, eps=eps, xi=xi, r=r), figure=figure, figsize=figsize)
+
+    def _checked(self, params):
+        out = {k: check_parameter(k, v) for k, v in params.items() if k != "r"}
+        out["r"] = _check_r_positive(params["r"])
+        return out
+
+    def _compute(self, params) -> TwoWaySpringData:
+        car = Suspension(params["alpha"], params["eps"], params["xi"])
+        r = params["r"]
+        steady = nonlinear.steady_state(car, r)
+        resp = nonlinear.simulate(car, r, periods=self.periods, initial=steady.state, samples_per_period=256)
+        period = 2.0 * np.pi / r
+        # Xt(t) of the in-contact linear steady state under Y = y0 cos(r t).
+        _, zu = linear.steady_state_amplitudes(r, car)
+        lin_xt = np.real((zu - car.y0) * np.exp(1j * r * resp.t))
+        flights = [(lo / period, hi / period) for lo, hi in resp.flight_intervals]
+        return TwoWaySpringData(car, r, resp, resp.t / period, lin_xt, flights)
+
+    @property
+    def response(self) -> Response:
+        """The simulated :class:`qcsep.Response` drawn."""
+        return self.data.response
+
+    def flight_intervals(self) -> list[tuple[float, float]]:
+        """The shaded (start, end) of each flight, in forcing periods."""
+        return self.data.flights
+
+    def summary(self) -> str:
+        d = self.data
+        return (f"linear tire force min {float(np.min(1.0 - d.lin_xt)):.4f} (a pull), unilateral min {float(d.response.tire_force.min()):.4f}; "
+                f"flight fraction {d.response.flight_fraction:.4f}")
+
+    def _build(self) -> None:
         ax_f, ax_x = self.figure.subplots(2, 1, sharex=True)
         a = self.artists
         ax_f.set_ylabel("tire force / static wheel load\n" r"$F_t / (m_s + m_u) g = 1 - X_t$ in contact")
@@ -386,33 +432,15 @@ class TwoWaySpringFigure(LiveFigure):
         ax_f.add_collection(a["force_negative"], autolim=False)
         a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="tire in the air (simulated)")
-        self._legend_handles = [a["force_linear"], a["force_negative"], a["force_true"], flight_patch]
-        ax_f.legend(handles=self._legend_handles, loc="upper right", fontsize=7.5, framealpha=0.92)
+        self._legend([a["force_linear"], a["force_negative"], a["force_true"], flight_patch], loc="upper right", fontsize=7.5, framealpha=0.92)
         ax_x.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
         a["xt_linear"] = ax_x.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="linear model")[0]
         a["xt_true"] = ax_x.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="switching model")[0]
         ax_x.legend(loc="upper right", fontsize=7.5, framealpha=0.92)
-        self.update()
-        _freeze_layout(self.figure)
 
-    def _checked(self, params):
-        out = {k: check_scalar(k, v) for k, v in params.items()}
-        if out["r"] == 0:
-            raise ValueError("r must be a finite real number > 0 for a time response; got 0.0")
-        return out
-
-    def _refresh(self, params):
-        from qcsep import nonlinear
-
-        car = Suspension(params["alpha"], params["eps"], params["xi"])
-        r, a = params["r"], self.artists
-        steady = nonlinear.steady_state(car, r)
-        resp = nonlinear.simulate(car, r, periods=self.periods, initial=steady.state, samples_per_period=256)
-        self.response = resp
-        period = 2.0 * np.pi / r
-        t = resp.t / period
-        lin_xt = _linear_xt(car, r, resp.t)
-        lin_force = 1.0 - lin_xt
+    def _draw(self, d: TwoWaySpringData) -> None:
+        car, resp, t, a = d.car, d.response, d.t, self.artists
+        lin_force = 1.0 - d.lin_xt
         a["force_linear"].set_data(t, lin_force)
         a["force_true"].set_data(t, resp.tire_force / car.alpha**2)
         ax_f, ax_x = self.figure.axes[:2]
@@ -421,33 +449,20 @@ class TwoWaySpringFigure(LiveFigure):
             x, y = t[s:e], lin_force[s:e]
             pulls.append(np.column_stack([np.r_[x[0], x, x[-1]], np.r_[0.0, y, 0.0]]))
         a["force_negative"].set_verts(pulls)
-        a["xt_linear"].set_data(t, lin_xt)
+        a["xt_linear"].set_data(t, d.lin_xt)
         a["xt_true"].set_data(t, resp.xt)
-        # Flight intervals from the switch events (state at t = 0 from the contact flag).
-        edges, in_flight, start = [], not bool(resp.contact[0]), 0.0
-        for ev in resp.events:
-            if in_flight:
-                edges.append((start, ev.time / period))
-            in_flight, start = ev.kind == "lift-off", ev.time / period
-        if in_flight:
-            edges.append((start, t[-1]))
         for coll in a["flight"]:
-            coll.set_verts([np.array([[lo, 0.0], [hi, 0.0], [hi, 1.0], [lo, 1.0]]) for lo, hi in edges])
-        self.flight_intervals = edges
+            coll.set_verts(_flight_rects(d.flights))
         ax_f.set_xlim(0.0, self.periods)
         lo = min(float(lin_force.min()), 0.0)
         ax_f.set_ylim(lo - 0.1 * (2.0 - lo), max(2.0, float(lin_force.max()) * 1.05, float(resp.tire_force.max() / car.alpha**2) * 1.05))
-        ax_x.set_ylim(min(float(lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
-        ax_f.set_title(f"steady state at r = {r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+        ax_x.set_ylim(min(float(d.lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(d.lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
+        ax_f.set_title(f"steady state at r = {d.r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
                        + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5)
 
-    def summary(self) -> str:
-        _, lin = self.artists["force_linear"].get_data()
-        return (f"linear tire force min {float(np.min(lin)):.4f} (a pull), unilateral min {float(self.response.tire_force.min()):.4f}; "
-                f"flight fraction {self.response.flight_fraction:.4f}")
 
-
-def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, figure: Figure | None = None, figsize=(7.5, 6.0), **options) -> TwoWaySpringFigure:
+def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, periods: int = 3, figure: Figure | None = None,
+                          figsize=(7.5, 6.0)) -> TwoWaySpringFigure:
     """A linear (two-way) tire spring against the real, unilateral one, over a few steady periods.
 
     The linear model's tire force, relative to the static load, is 1 - Xt: beyond a
@@ -461,16 +476,16 @@ def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4,
         The car (Y0 = 1).
     r : float
         Frequency ratio, > 0.
+    periods : int, default 3
+        Forcing periods shown.
     figure, figsize
         As for :func:`frequency_response_figure`.
-    **options
-        ``periods`` (3): forcing periods shown.
 
     Returns
     -------
     TwoWaySpringFigure
         ``update(alpha=, eps=, xi=, r=)``; ``response`` is the simulated
-        :class:`qcsep.Response`, ``flight_intervals`` the shaded (start, end) in periods.
+        :class:`qcsep.Response`, ``flight_intervals()`` the shaded (start, end) in periods.
 
     Examples
     --------
@@ -478,4 +493,4 @@ def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4,
     >>> bool(fig.artists["force_linear"].get_ydata().min() < 0 <= fig.response.tire_force.min())
     True
     """
-    return TwoWaySpringFigure(alpha, eps, xi, r, figure=figure, figsize=figsize, **options)
+    return TwoWaySpringFigure(alpha, eps, xi, r, periods=periods, figure=figure, figsize=figsize)

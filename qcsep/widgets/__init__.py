@@ -33,6 +33,7 @@ from qcsep.widgets._display import new_figure, use_widget_backend, widget_backen
 from qcsep.widgets.explorer import EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
 from qcsep.widgets.panel import AnimationPlayer, SliderPanel, quarter_car_player
 from qcsep.widgets.paper_panels import (
+    PAPER_PANELS,
     TIME_R_RANGE,
     frequency_response_panel,
     mass_ratio_series_panel,
@@ -41,7 +42,7 @@ from qcsep.widgets.paper_panels import (
     time_response_panel,
     two_branches_panel,
 )
-from qcsep.widgets.real_car import REAL_CAR_SLIDERS, CrossCheck, RealCarPanel, preset_slider_values, real_car_panel
+from qcsep.widgets.real_car import REAL_CAR_SLIDERS, CrossCheck, RealCarPanel, cross_check, preset_slider_values, real_car_panel
 from qcsep.widgets.sliders import SLIDER_SPECS, SliderSpec, css_class_for, make_slider
 
 __all__ = [
@@ -62,9 +63,11 @@ __all__ = [
     "quarter_car_player",
     "AnimationPlayer",
     "TIME_R_RANGE",
+    "PAPER_PANELS",
     "real_car_panel",
     "RealCarPanel",
     "CrossCheck",
+    "cross_check",
     "preset_slider_values",
     "REAL_CAR_SLIDERS",
     "explorer_panel",

@@ -1,8 +1,11 @@
-"""Where a panel's figures are shown: the backend choice (ipympl or inline) and one redraw path."""
+"""Where a panel's figures are shown: the backend choice (ipympl or inline), one redraw path, one error display."""
 
 from __future__ import annotations
 
 import base64
+import traceback
+from contextlib import contextmanager
+from typing import Callable, Iterator
 
 import ipywidgets as W
 import matplotlib
@@ -103,3 +106,49 @@ def redraw(fig: plots.LiveFigure, view: W.Widget) -> None:
     else:
         png = base64.b64encode(fig._repr_png_()).decode("ascii")
         view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)
+
+
+def view_for(fig: plots.LiveFigure) -> W.Widget:
+    """The widget that shows ``fig``: its ipympl canvas, or an ``Output`` for PNGs (CSS class ``qcsep-figure``)."""
+    view = fig.figure.canvas if _canvas_is_widget(fig.figure) else W.Output()
+    view.add_class("qcsep-figure")
+    return view
+
+
+@contextmanager
+def report_errors(errors: W.Output, what: str, *, on_error: Callable[[Exception], None] | None = None, brief: bool = False) -> Iterator[None]:
+    """Show an exception raised in the block in ``errors``, then re-raise it: callbacks never swallow errors.
+
+    Parameters
+    ----------
+    errors : ipywidgets.Output
+        The panel's error area (CSS class ``qcsep-errors``); cleared first.
+    what : str
+        What failed, e.g. ``"The figure could not be updated"``.
+    on_error : callable, optional
+        Called with the exception before it is re-raised (a panel records it).
+    brief : bool, default False
+        Only the message (a rejected value), not the traceback (a failure inside qcsep).
+
+    Examples
+    --------
+    >>> out = W.Output()
+    >>> try:
+    ...     with report_errors(out, "Slider value rejected", brief=True):
+    ...         raise ValueError("alpha = 0.5 is outside the slider range [1, 10]")
+    ... except ValueError:
+    ...     pass
+    >>> print(out.outputs[0]["text"], end="")
+    Slider value rejected: alpha = 0.5 is outside the slider range [1, 10]
+    """
+    try:
+        yield
+    except Exception as exc:
+        errors.outputs = ()
+        if brief:
+            errors.append_stderr(f"{what}: {exc}\n")
+        else:
+            errors.append_stderr(f"{what}:\n" + "".join(traceback.format_exception(exc)))
+        if on_error is not None:
+            on_error(exc)
+        raise

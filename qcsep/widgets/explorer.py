@@ -8,12 +8,12 @@ from typing import Sequence
 import ipywidgets as W
 import numpy as np
 
-from qcsep import linear, plots
+from qcsep import linear, paper, plots
 from qcsep.suspension import Suspension
 from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.paper_panels import TIME_R_RANGE
-from qcsep.widgets.sliders import SLIDER_SPECS, _check_in_range
+from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value
 
 #: Frequency-ratio range of the explorer's r slider: the time response needs r > 0.
 EXPLORER_R_RANGE = TIME_R_RANGE
@@ -59,33 +59,19 @@ class ExplorerPanel(SliderPanel):
         controls = W.VBox([title, *self.sliders.values(), self.status, self.readout],
                           layout=W.Layout(flex="0 0 auto", width="25em", margin="0 1em 0 0"))
         controls.add_class("qcsep-controls")
-        figures_box = W.HBox(self._views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start", min_width="0"))
-        for view in self._views:
+        figures_box = W.HBox(self.views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start", min_width="0"))
+        for view in self.views:
             view.layout.flex = "0 0 auto"  # a figure keeps its size: no stretching to fill a row
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
         self.widget.children = (self.errors, body)
         self.widget.layout = W.Layout(width="100%")
 
     def refresh(self) -> None:
-        status = getattr(self, "status", None)
-        if status is not None:
-            status.value = "<i>computing the switching model ...</i>"
+        self.status.value = "<i>computing the switching model ...</i>"
         try:
             super().refresh()
         finally:
-            if status is not None:
-                status.value = ""
-
-    def set(self, **values: float) -> None:
-        """As :meth:`SliderPanel.set`; a rejected value is also shown in :attr:`errors`."""
-        try:
-            super().set(**values)
-        except ValueError as exc:
-            if exc is not self.last_error:  # rejected before any redraw: refresh() did not show it
-                self.last_error = exc
-                self.errors.outputs = ()
-                self.errors.append_stderr(f"Slider value rejected: {exc}\n")
-            raise
+            self.status.value = ""
 
     @property
     def frequency_response(self) -> plots.FrequencyResponseFigure:
@@ -110,19 +96,11 @@ class ExplorerPanel(SliderPanel):
         return linear.separation_points(self.suspension())
 
     def separation_intervals(self) -> list[tuple[float, float]]:
-        """The r-intervals where the linear wheel would pull on the road (eq. 5); ``inf`` for open ends.
+        """The r-intervals where the linear wheel would pull on the road (eq. 5); ``inf`` for an open end.
 
-        From :func:`qcsep.contact_intervals` up to beyond the last separation point, past
-        which the state cannot change.
+        From :func:`qcsep.linear.all_contact_intervals`.
         """
-        car = self.suspension()
-        points = self.separation_points()
-        r_end = max(float(EXPLORER_R_RANGE[1]), 2.0 * float(points[-1]) + 1.0 if points.size else 0.0)
-        intervals = linear.contact_intervals(car, r_end)
-        out = [(iv.r_start, iv.r_end) for iv in intervals if iv.separated]
-        if out and intervals[-1].separated:
-            out[-1] = (out[-1][0], np.inf)
-        return out
+        return [(iv.r_start, iv.r_end) for iv in linear.all_contact_intervals(self.suspension()) if iv.separated]
 
     def in_flight(self) -> bool:
         """Whether the wheel leaves the road at the chosen r in the switching model's steady state."""
@@ -225,8 +203,8 @@ def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, peri
     >>> panel.verdict()
     'separates for r in [4.39574, ∞); at r = 3.00 the wheel stays on the road'
     """
-    car = Suspension(**plots.FIG2) if suspension is None else suspension
-    _check_in_range("r", r, *EXPLORER_R_RANGE)
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
+    check_slider_value("r", r, *EXPLORER_R_RANGE)
     figures = [
         plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
         plots.separation_boundary_figure(car.eps, car.xi, car.y0, r, car.alpha, r_max=r_max, alpha_max=SLIDER_SPECS["alpha"].high,

@@ -1,17 +1,24 @@
-"""The slider panel (:class:`SliderPanel`) and the animation player (:class:`AnimationPlayer`)."""
+"""The slider panel (:class:`SliderPanel`) and the animation player (:class:`AnimationPlayer`).
+
+The wiring is written once here: a slider change calls :meth:`SliderPanel.refresh` unless the
+panel is held (:meth:`SliderPanel.hold`, the one guard against re-entrant updates), which pushes
+the values into each figure's ``update`` and redraws it (:func:`qcsep.widgets._display.redraw`);
+any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised.
+"""
 
 from __future__ import annotations
 
 import html
-import traceback
-from typing import Sequence
+from contextlib import contextmanager
+from typing import Iterator, Sequence
 
 import ipywidgets as W
 import numpy as np
 
 from qcsep import plots
-from qcsep.widgets._display import _canvas_is_widget, redraw
-from qcsep.widgets.sliders import SLIDER_SPECS, _check_in_range, css_class_for, make_slider
+from qcsep.widgets._display import redraw, report_errors, view_for
+from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_for, make_slider
+
 
 class SliderPanel:
     """Sliders wired to the ``update`` of one or more :class:`qcsep.plots.LiveFigure`.
@@ -26,22 +33,29 @@ class SliderPanel:
         ``{name: (low, high)}`` overriding the default ranges.
     continuous_update : bool
         Redraw while dragging.
+    header : sequence of ipywidgets.Widget, optional
+        Widgets shown above the sliders (e.g. a preset dropdown).
 
     Attributes
     ----------
     sliders : dict of str to ipywidgets.FloatSlider
+    views : list of ipywidgets.Widget
+        The widget showing each figure (its ipympl canvas, or an ``Output`` of PNGs).
     readout : ipywidgets.HTML
         The printed values (CSS class ``qcsep-readout``).
     errors : ipywidgets.Output
-        Tracebacks of failed updates (CSS class ``qcsep-errors``).
+        Tracebacks of failed updates and rejected values (CSS class ``qcsep-errors``).
     last_error : Exception or None
     widget : ipywidgets.VBox
         The whole panel; displaying the panel displays this.
     updates : int
         How many redraws have run (a test can check that a slider change redrew).
+    player : AnimationPlayer or None
+        The Play button and frame slider of an animated figure (:meth:`add_player`).
     """
 
-    def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True):
+    def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True,
+                 header: Sequence[W.Widget] = ()):
         self.figures = list(figures)
         ranges = dict(ranges or {})
         self.sliders: dict[str, W.FloatSlider] = {}
@@ -57,31 +71,51 @@ class SliderPanel:
         self.errors.add_class("qcsep-errors")
         self.last_error: Exception | None = None
         self.updates = 0
-        self._holding = False
-        self._views = [self._view(fig) for fig in self.figures]
-        grid = W.GridBox(list(self.sliders.values()), layout=W.Layout(grid_template_columns="repeat(auto-fill, 27em)", grid_gap="0.1em 1em"))
-        figures_box = W.HBox(self._views, layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
-        self.widget = W.VBox([grid, figures_box, self.readout, self.errors])
+        self._held = 0
+        self.player: AnimationPlayer | None = None
+        self.views = [view_for(fig) for fig in self.figures]
+        self._grid = W.GridBox(list(self.sliders.values()), layout=W.Layout(grid_template_columns="repeat(auto-fill, 27em)", grid_gap="0.1em 1em"))
+        figures_box = W.HBox(self.views, layout=W.Layout(flex_flow="row wrap", align_items="flex-start"))
+        self.widget = W.VBox([*header, self._grid, figures_box, self.readout, self.errors])
         self.widget.add_class("qcsep-panel")
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         self.refresh()
 
-    def _view(self, fig: plots.LiveFigure) -> W.Widget:
-        if _canvas_is_widget(fig.figure):
-            view = fig.figure.canvas
-        else:
-            view = W.Output()
-        view.add_class("qcsep-figure")
-        return view
-
     # Displaying the panel displays its widget.
     def _repr_mimebundle_(self, **kwargs):
         return self.widget._repr_mimebundle_(**kwargs)
 
+    def add_controls(self, *controls: W.Widget) -> None:
+        """Show more controls (e.g. an animation player's) right under the sliders."""
+        children = list(self.widget.children)
+        at = children.index(self._grid) + 1
+        self.widget.children = (*children[:at], *controls, *children[at:])
+
+    def add_player(self, anim: plots.QuarterCarAnimation, *, interval: int = 60) -> AnimationPlayer:
+        """Give one of :attr:`figures`, an animation, a Play button and frame slider under the sliders."""
+        self.player = AnimationPlayer(anim, view=self.views[self.figures.index(anim)], errors=self.errors, interval=interval)
+        self.add_controls(self.player.controls)
+        return self.player
+
     def values(self) -> dict[str, float]:
         """The current slider values."""
         return {name: float(s.value) for name, s in self.sliders.items()}
+
+    @contextmanager
+    def hold(self, refresh_after: bool = True) -> Iterator[None]:
+        """Change sliders (or other controls) inside the block without a redraw per change.
+
+        Slider callbacks are ignored while held; when the outermost block ends (without an
+        error) the panel refreshes once, unless ``refresh_after`` is False.
+        """
+        self._held += 1
+        try:
+            yield
+        finally:
+            self._held -= 1
+        if refresh_after and self._held == 0:
+            self.refresh()
 
     def set(self, **values: float) -> None:
         """Set several sliders at once, then redraw once (as a user would, but in code).
@@ -89,39 +123,33 @@ class SliderPanel:
         Raises
         ------
         ValueError
-            For an unknown name or a value outside a slider's range (a FloatSlider would
-            clamp it silently).
+            For an unknown name or a value outside a slider's range, naming the slider and its
+            range (a FloatSlider would clamp it silently); also shown in :attr:`errors`.
         """
-        unknown = sorted(set(values) - set(self.sliders))
-        if unknown:
-            raise ValueError(f"no slider for {unknown}; sliders: {sorted(self.sliders)}")
-        for name, value in values.items():
-            _check_in_range(name, value, self.sliders[name].min, self.sliders[name].max)
-        self._holding = True
-        try:
-            for name, value in values.items():
-                self.sliders[name].value = float(value)
-        finally:
-            self._holding = False
-        self.refresh()
+        with report_errors(self.errors, "Slider value rejected", on_error=self._failed, brief=True):
+            unknown = sorted(set(values) - set(self.sliders))
+            if unknown:
+                raise ValueError(f"no slider for {unknown}; sliders: {sorted(self.sliders)}")
+            checked = {name: check_slider_value(name, value, self.sliders[name].min, self.sliders[name].max) for name, value in values.items()}
+        with self.hold():
+            for name, value in checked.items():
+                self.sliders[name].value = value
 
     def _on_change(self, change) -> None:
-        if not self._holding:
+        if not self._held:
             self.refresh()
+
+    def _failed(self, exc: Exception) -> None:
+        self.last_error = exc
 
     def refresh(self) -> None:
         """Push the slider values into every figure and redraw; show any error, then re-raise it."""
         values = self.values()
-        try:
-            for fig, view in zip(self.figures, self._views):
+        with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
+            for fig, view in zip(self.figures, self.views):
                 fig.update(**{k: v for k, v in values.items() if k in fig.params})
                 redraw(fig, view)
             self.readout.value = self._readout_html(values)
-        except Exception as exc:
-            self.last_error = exc
-            self.errors.outputs = ()
-            self.errors.append_stderr("The figure could not be updated:\n" + "".join(traceback.format_exception(exc)))
-            raise
         self.last_error = None
         self.errors.outputs = ()
         self.updates += 1
@@ -130,7 +158,6 @@ class SliderPanel:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
         lines = [html.escape(fig.summary()) for fig in self.figures if fig.summary()]
         return f"<b>{params}</b><br>" + "<br>".join(lines)
-
 
 
 class AnimationPlayer:
@@ -157,7 +184,7 @@ class AnimationPlayer:
     frames_drawn : int
     """
 
-    def __init__(self, anim, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
+    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
         self.anim = anim
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
                            description="play", tooltip="play the animation (frames run in the browser)")
@@ -167,10 +194,7 @@ class AnimationPlayer:
         self.frame.add_class(css_class_for("frame"))
         W.jslink((self.play, "value"), (self.frame, "value"))
         own_view = view is None
-        if own_view:
-            view = anim.figure.canvas if _canvas_is_widget(anim.figure) else W.Output()
-            view.add_class("qcsep-figure")
-        self.view = view
+        self.view = view_for(anim) if own_view else view
         self.errors = errors if errors is not None else W.Output()
         self.frames_drawn = 0
         self.controls = W.HBox([self.play, self.frame])
@@ -186,15 +210,10 @@ class AnimationPlayer:
 
     def show(self, frame: int) -> None:
         """Draw one frame; an error is shown in :attr:`errors` and re-raised."""
-        try:
+        with report_errors(self.errors, "The animation could not be drawn"):
             self.anim.update(frame=frame)
             redraw(self.anim, self.view)
-        except Exception as exc:
-            self.errors.outputs = ()
-            self.errors.append_stderr("The animation could not be drawn:\n" + "".join(traceback.format_exception(exc)))
-            raise
         self.frames_drawn += 1
-
 
 
 def quarter_car_player(anim, *, interval: int = 60) -> AnimationPlayer:

@@ -1,37 +1,59 @@
-"""One slider panel per notebook of the paper's figures (02-07)."""
+"""One slider panel per notebook of the paper's figures (02-07), from one table."""
 
 from __future__ import annotations
 
 from typing import Sequence
 
-from qcsep import plots
+from qcsep import paper, plots
+from qcsep._validate import check_instance
 from qcsep.suspension import Suspension
 from qcsep.widgets._display import new_figure
-from qcsep.widgets.panel import AnimationPlayer, SliderPanel
+from qcsep.widgets.panel import SliderPanel
 
 #: Frequency-ratio range of the time-response sliders: a time response needs r > 0.
 TIME_R_RANGE = (0.1, 10.0)
 
+#: Each panel, by its figure's name: the sliders in display order, and the companion drawn
+#: beside the figure: the frequency response of the car on the figure's horizontal line
+#: ("line"), or at its design point P with P's r marked ("point"), or none.
+PAPER_PANELS: dict[str, tuple[tuple[str, ...], str | None]] = {
+    plots.FrequencyResponseFigure.name: (("alpha", "eps", "xi", "y0"), None),
+    plots.StiffnessRatioFigure.name: (("alpha", "alpha_ref", "eps", "xi", "y0"), None),
+    plots.SeparationBoundaryFigure.name: (("alpha", "eps", "xi", "y0", "r"), "point"),
+    plots.TwoBranchesFigure.name: (("alpha", "eps", "xi", "y0"), "line"),
+    plots.MassRatioSeriesFigure.name: (("alpha", "eps", "xi", "y0"), "line"),
+    plots.TimeResponseFigure.name: (("alpha", "eps", "xi", "y0", "r"), None),
+}
 
-def _companion(figsize, r_max: float, car: Suspension, r: float | None = None) -> plots.FrequencyResponseFigure:
-    """The frequency response of the car on the boundary figure's line or point, same r axis."""
-    return plots.frequency_response_figure(
-        car, r_max=r_max, nonlinear=False, r=r, figure=new_figure(figsize), figsize=figsize,
-        title="frequency response of the car on the line",
-    )
+
+def _panel(fig: plots.LiveFigure, *, companion: bool = True, figsize=(6.4, 4.3), ranges: dict | None = None, **options) -> SliderPanel:
+    names, kind = PAPER_PANELS[fig.name]
+    figures = [fig]
+    if kind is not None and check_instance("companion", companion, bool):
+        p = fig.params
+        figures.append(plots.frequency_response_figure(
+            Suspension(p["alpha"], p["eps"], p["xi"], p["y0"]), r_max=fig.r_max, nonlinear=False, r=p["r"] if kind == "point" else None,
+            figure=new_figure(figsize), figsize=figsize, title="frequency response of the car on the line",
+        ))
+    if kind == "point":
+        ranges = {"r": (0.0, fig.r_max), **(ranges or {})}
+    return SliderPanel(figures, names, ranges=ranges, **options)
 
 
-def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear: bool | str = "auto", r_max: float = 10.0, figsize=(7.5, 4.8), continuous_update: bool | None = None) -> SliderPanel:
+def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear: bool = True, r_max: float = 10.0, figsize=(7.5, 4.8),
+                             continuous_update: bool | None = None) -> SliderPanel:
     """Fig. 2 with sliders for alpha, eps, xi and Y0.
 
     Parameters
     ----------
     suspension : Suspension, optional
         Default the paper's (6, 4, 0.4).
-    nonlinear : bool or "auto"
+    nonlinear : bool, default True
         Draw the switching model's max Xt (see :func:`qcsep.plots.frequency_response_figure`).
-    r_max : float
+    r_max : float, default 10
+        Right end of the r axis.
     figsize : (float, float)
+        Inches.
     continuous_update : bool, optional
         Default: while dragging for the linear curve only, on release with the nonlinear one.
 
@@ -40,13 +62,22 @@ def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear:
     SliderPanel
     """
     fig = plots.frequency_response_figure(suspension, r_max=r_max, nonlinear=nonlinear, figure=new_figure(figsize), figsize=figsize)
-    if continuous_update is None:
-        continuous_update = not fig.nonlinear
-    return SliderPanel([fig], ["alpha", "eps", "xi", "y0"], continuous_update=continuous_update)
+    return _panel(fig, continuous_update=not fig.nonlinear if continuous_update is None else continuous_update)
 
 
 def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)) -> SliderPanel:
     """Fig. 3 with sliders for both stiffness ratios, eps, xi and Y0.
+
+    Parameters
+    ----------
+    alpha, alpha_ref, eps, xi, y0 : float
+        As for :func:`qcsep.plots.stiffness_ratio_figure`.
+    figsize : (float, float)
+        Inches.
+
+    Returns
+    -------
+    SliderPanel
 
     Examples
     --------
@@ -54,15 +85,26 @@ def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float
     >>> list(panel.sliders)
     ['alpha', 'alpha_ref', 'eps', 'xi', 'y0']
     """
-    fig = plots.stiffness_ratio_figure(alpha, alpha_ref, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
-    return SliderPanel([fig], ["alpha", "alpha_ref", "eps", "xi", "y0"])
+    return _panel(plots.stiffness_ratio_figure(alpha, alpha_ref, eps, xi, y0, figure=new_figure(figsize), figsize=figsize))
 
 
-def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3),
+                              companion: bool = True) -> SliderPanel:
     """Fig. 4 with a movable design point P (sliders r, alpha) and sliders eps, xi, Y0.
 
-    With ``companion`` the frequency response of the car at P is drawn beside it, with
-    P's r marked, so the verdict can be read off both figures.
+    Parameters
+    ----------
+    eps, xi, y0, r, alpha : float
+        As for :func:`qcsep.plots.separation_boundary_figure`.
+    figsize : (float, float)
+        Inches, of each figure.
+    companion : bool, default True
+        Draw the frequency response of the car at P beside it, with P's r marked, so the
+        verdict can be read off both figures.
+
+    Returns
+    -------
+    SliderPanel
 
     Examples
     --------
@@ -71,14 +113,24 @@ def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0
     True
     """
     fig = plots.separation_boundary_figure(eps, xi, y0, r, alpha, figure=new_figure(figsize), figsize=figsize)
-    figures = [fig]
-    if companion:
-        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0), r=r))
-    return SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": (0.0, fig.r_max)})
+    return _panel(fig, companion=companion, figsize=figsize)
 
 
 def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
     """Fig. 5 with sliders alpha (the horizontal line), eps, xi and Y0.
+
+    Parameters
+    ----------
+    alpha, eps, xi, y0 : float
+        As for :func:`qcsep.plots.two_branches_figure`.
+    figsize : (float, float)
+        Inches, of each figure.
+    companion : bool, default True
+        Draw the frequency response of the car on the line beside it.
+
+    Returns
+    -------
+    SliderPanel
 
     Examples
     --------
@@ -86,15 +138,25 @@ def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0
     >>> panel.figures[0].intersections().round(5)
     array([0.55108, 1.07009, 2.39817])
     """
-    fig = plots.two_branches_figure(alpha, eps, xi, y0, figure=new_figure(figsize), figsize=figsize)
-    figures = [fig]
-    if companion:
-        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
-    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
+    return _panel(plots.two_branches_figure(alpha, eps, xi, y0, figure=new_figure(figsize), figsize=figsize), companion=companion, figsize=figsize)
 
 
-def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = (2.0, 4.0, 8.0, 12.0, 20.0), eps: float = 8.0, y0: float = 1.0, alpha: float = 3.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = paper.FIG6["eps_values"], eps: float = 8.0, y0: float = 1.0,
+                            alpha: float = 3.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
     """Fig. 6 with sliders xi (all curves), eps (the shaded one), alpha (a car's line) and Y0.
+
+    Parameters
+    ----------
+    xi, eps_values, eps, y0, alpha
+        As for :func:`qcsep.plots.mass_ratio_series_figure`.
+    figsize : (float, float)
+        Inches, of each figure.
+    companion : bool, default True
+        Draw the frequency response of the car on the line beside it.
+
+    Returns
+    -------
+    SliderPanel
 
     Examples
     --------
@@ -104,11 +166,7 @@ def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = (2.0,
     ['eps = 2: one curve', 'eps = 4: two branches']
     """
     fig = plots.mass_ratio_series_figure(xi, eps_values, eps, y0, alpha, figure=new_figure(figsize), figsize=figsize)
-    figures = [fig]
-    if companion:
-        figures.append(_companion(figsize, fig.r_max, Suspension(alpha, eps, xi, y0)))
-    return SliderPanel(figures, ["alpha", "eps", "xi", "y0"])
-
+    return _panel(fig, companion=companion, figsize=figsize)
 
 
 def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
@@ -132,7 +190,9 @@ def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0,
     initial : {"steady", "rest", "linear"}
         See :func:`qcsep.plots.time_history`.
     animation : bool, default True
+        Add the animated quarter car and its player.
     figsize, animation_figsize : (float, float)
+        Inches, of the time response and of the animation.
     continuous_update : bool, default False
         Each step re-simulates (~0.1 s with the redraws): on release by default.
 
@@ -150,14 +210,12 @@ def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0,
     >>> panel.figures[0].summary().split(";")[0]
     'r = 4.000: in contact (min tire force 7.3441 = 0.204 × static load)'
     """
-    car = Suspension(**plots.FIG2) if suspension is None else suspension
-    figures = [plots.time_response_figure(car, r=r, periods=periods, initial=initial, figure=new_figure(figsize), figsize=figsize)]
-    if animation:
-        figures.append(plots.quarter_car_animation(car, r, periods=periods, initial=initial, figure=new_figure(animation_figsize), figsize=animation_figsize))
-    panel = SliderPanel(figures, ["alpha", "eps", "xi", "y0", "r"], ranges={"r": TIME_R_RANGE}, continuous_update=continuous_update)
-    panel.player = None
-    if animation:
-        panel.player = AnimationPlayer(figures[1], view=panel._views[1], errors=panel.errors)
-        grid, figures_box, *rest = panel.widget.children
-        panel.widget.children = (grid, panel.player.controls, figures_box, *rest)
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
+    fig = plots.time_response_figure(car, r=r, periods=periods, initial=initial, figure=new_figure(figsize), figsize=figsize)
+    if not check_instance("animation", animation, bool):
+        return _panel(fig, ranges={"r": TIME_R_RANGE}, continuous_update=continuous_update)
+    anim = plots.quarter_car_animation(car, r, periods=periods, initial=initial, figure=new_figure(animation_figsize), figsize=animation_figsize)
+    names, _ = PAPER_PANELS[fig.name]
+    panel = SliderPanel([fig, anim], names, ranges={"r": TIME_R_RANGE}, continuous_update=continuous_update)
+    panel.add_player(anim)
     return panel

@@ -9,6 +9,7 @@ import ipywidgets as W
 import numpy as np
 
 from qcsep import dimensional, linear, nonlinear, plots
+from qcsep._validate import check_real
 from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.sliders import SLIDER_SPECS
@@ -44,6 +45,50 @@ class CrossCheck(NamedTuple):
         return f"{self.speed_kmh:7.2f} km/h (r = {self.r:.4f}), just {self.side:5s}: max Xt = {self.max_xt:.4f}, {state}"
 
 
+# TODO(issue 10): move to qcsep.dimensional (model logic; this layer may not edit that module yet).
+def cross_check(car: dimensional.QuarterCar, wavelength_m: float, amplitude_mm: float, relative_margin: float = 0.01) -> list[CrossCheck]:
+    """The switching model just below and just above every separation speed of ``car`` on this road.
+
+    Each steady state starts from the linear (in-contact) one, so below a speed where the
+    linear wheel starts to separate it stays in contact (flight fraction 0), and just
+    above it the wheel flies (flight fraction > 0); at a speed where separation ends it
+    is the other way round.
+
+    Parameters
+    ----------
+    car : qcsep.QuarterCar
+        The car (SI units).
+    wavelength_m, amplitude_mm : float
+        The road: wavelength in m, amplitude in mm.
+    relative_margin : float, default 0.01
+        "Just below/above" is this fraction of the speed away (capped at a quarter of
+        the distance to the neighbouring separation speed), in (0, 1).
+
+    Returns
+    -------
+    list of CrossCheck
+        Two per separation speed, in speed order.
+
+    Examples
+    --------
+    >>> [c.flight_fraction > 0 for c in cross_check(dimensional.preset("sedan"), 1.0, 20.0)]
+    [False, True, True, False]
+    """
+    relative_margin = check_real("relative_margin", relative_margin, lower=0.0, upper=1.0, inclusive=False)
+    suspension = car.nondimensional(amplitude_mm=amplitude_mm)
+    speeds = dimensional.separation_speeds(car, wavelength_m, amplitude_mm)
+    out = []
+    for i, v in enumerate(speeds):
+        gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
+        dv = min(relative_margin * v, 0.25 * float(gaps.min()))
+        for side, speed in (("below", v - dv), ("above", v + dv)):
+            r = float(dimensional.frequency_ratio(speed, wavelength_m, car.scales))
+            st = nonlinear.steady_state(suspension, r)
+            sep = bool(linear.is_separated(r, suspension.alpha, suspension.eps, suspension.xi, suspension.y0))
+            out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
+    return out
+
+
 class RealCarPanel(SliderPanel):
     """:class:`SliderPanel` of :func:`qcsep.plots.real_car_figure` plus a preset dropdown.
 
@@ -61,17 +106,16 @@ class RealCarPanel(SliderPanel):
         self.preset = W.Dropdown(options=[*dimensional.PRESETS, CUSTOM], value=preset or CUSTOM, description="preset car",
                                  style={"description_width": "8.5em"}, layout=W.Layout(width="26em"))
         self.preset.add_class("qcsep-preset")
-        self._following = False
-        super().__init__([figure], REAL_CAR_SLIDERS, continuous_update=True)
+        super().__init__([figure], REAL_CAR_SLIDERS, continuous_update=True, header=[self.preset])
         self.preset.observe(self._on_preset, names="value")
-        self.widget.children = (self.preset, *self.widget.children)
 
     @property
     def figure(self) -> plots.RealCarFigure:
         return self.figures[0]
 
     def _on_preset(self, change) -> None:
-        if change["new"] != CUSTOM and not self._following:
+        # Ignored while the panel moves the dropdown itself (it follows the sliders, see refresh).
+        if change["new"] != CUSTOM and not self._held:
             self.set(**preset_slider_values(change["new"]))
 
     def choose(self, name: str, **road_and_speed: float) -> None:
@@ -80,24 +124,17 @@ class RealCarPanel(SliderPanel):
         if unknown:
             raise ValueError(f"choose() sets the road and speed only; got {unknown}")
         values = {**preset_slider_values(name), **road_and_speed}
-        self._following = True
-        try:
+        with self.hold():
             self.preset.value = name
-        finally:
-            self._following = False
-        self.set(**values)
+            self.set(**values)
 
     def refresh(self) -> None:
         super().refresh()
         # The dropdown follows the sliders: a preset's name while they match it, else "custom".
         values = self.values()
         match = next((n for n in dimensional.PRESETS if all(np.isclose(values[k], v, rtol=1e-9) for k, v in preset_slider_values(n).items())), CUSTOM)
-        if hasattr(self, "preset") and self.preset.value != match:
-            self._following = True
-            try:
-                self.preset.value = match
-            finally:
-                self._following = False
+        with self.hold(refresh_after=False):
+            self.preset.value = match
 
     def separation_speeds(self) -> np.ndarray:
         """The answer: speeds (km/h) where the wheel starts or stops leaving the road."""
@@ -112,37 +149,9 @@ class RealCarPanel(SliderPanel):
         return self.figure.summary()
 
     def cross_check(self, relative_margin: float = 0.01) -> list[CrossCheck]:
-        """The switching model just below and just above every separation speed.
-
-        Each steady state starts from the linear (in-contact) one, so below a speed where the
-        linear wheel starts to separate it stays in contact (flight fraction 0), and just
-        above it the wheel flies (flight fraction > 0); at a speed where separation ends it
-        is the other way round.
-
-        Parameters
-        ----------
-        relative_margin : float, default 0.01
-            "Just below/above" is this fraction of the speed away (capped at a quarter of
-            the distance to the neighbouring separation speed).
-
-        Returns
-        -------
-        list of CrossCheck
-            Two per separation speed, in speed order.
-        """
-        car, p = self.figure.suspension(), self.figure.params
-        scales = self.figure.quarter_car().scales
-        speeds = self.separation_speeds()
-        out = []
-        for i, v in enumerate(speeds):
-            gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
-            dv = min(relative_margin * v, 0.25 * float(gaps.min()))
-            for side, speed in (("below", v - dv), ("above", v + dv)):
-                r = float(dimensional.frequency_ratio(speed, p["wavelength"], scales))
-                st = nonlinear.steady_state(car, r)
-                sep = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
-                out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
-        return out
+        """The switching model just below and just above every separation speed (:func:`cross_check`)."""
+        p = self.figure.params
+        return cross_check(self.figure.quarter_car(), p["wavelength"], p["amplitude"], relative_margin)
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass
 
 import ipywidgets as W
 
-from qcsep._validate import TABLE1_RANGES
+from qcsep._validate import TABLE1_RANGES, check_real
 
 @dataclass(frozen=True)
 class SliderSpec:
@@ -90,7 +92,7 @@ def make_slider(name: str, value: float, *, low: float | None = None, high: floa
     spec = SLIDER_SPECS[name]
     low = spec.low if low is None else low
     high = spec.high if high is None else high
-    _check_in_range(name, value, low, high)
+    value = check_slider_value(name, value, low, high)
     slider = W.FloatSlider(
         value=float(value),
         min=low,
@@ -109,6 +111,20 @@ def make_slider(name: str, value: float, *, low: float | None = None, high: floa
     return slider
 
 
-def _check_in_range(name: str, value: float, low: float, high: float) -> None:
-    if not (low <= float(value) <= high):
+def check_slider_value(name: str, value: object, low: float, high: float) -> float:
+    """``value`` as a float inside the slider range, or a ``ValueError`` naming the slider and its range.
+
+    A ``FloatSlider`` would clamp an out-of-range value silently, and turn ``"3"`` into 3.
+
+    Examples
+    --------
+    >>> check_slider_value("alpha", 3, 1.0, 10.0)
+    3.0
+    >>> check_slider_value("alpha", "3", 1.0, 10.0)
+    Traceback (most recent call last):
+    ...
+    ValueError: alpha must be a finite real number in [1, 10] (the slider's range); got '3' of type str
+    """
+    if isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(float(value)) and not low <= float(value) <= high:
         raise ValueError(f"{name} = {float(value)!r} is outside the slider range [{low:g}, {high:g}]")
+    return check_real(name, value, lower=low, upper=high, unit="the slider's range")
