@@ -228,21 +228,3 @@ def check_instance(name: str, value: object, expected: type | tuple[type, ...], 
     shown = repr(value) if len(repr(value)) <= 80 else f"{repr(value)[:77]}..."
     msg = f"{name} must be a {wanted}; got {shown} of type {type(value).__name__}"
     raise TypeError(f"{msg}. {hint}" if hint else msg)
-
-
-# ----------------------------------------------------------------------------------------------
-# Transitional names, kept only until qcsep.plots and qcsep.widgets call the family above.
-def check_scalar(name: str, value: object) -> float:  # pragma: no cover - transitional
-    return check_parameter(name, value) if name in PARAMETERS else check_real(name, value, lower=0.0, inclusive=False)
-
-
-def check_array(name: str, value: object) -> np.ndarray:  # pragma: no cover - transitional
-    return check_parameter_array(name, value)
-
-
-def check_quantity(name, value, unit, *, lower=0.0, inclusive=False, upper=None):  # pragma: no cover - transitional
-    return check_real(name, value, lower=lower, inclusive=inclusive, upper=math.inf if upper is None else upper, unit=unit)
-
-
-def check_quantity_array(name, value, unit, *, lower=0.0, inclusive=False):  # pragma: no cover - transitional
-    return check_real_array(name, value, lower=lower, inclusive=inclusive, unit=unit)

@@ -152,8 +152,8 @@ def printed_eq5(r, alpha: float, eps: float, xi: float) -> np.ndarray:
     ----------
     r : float or array_like
         Frequency ratio, >= 0.
-    alpha, eps, xi : float
-        Stiffness ratio (> 0), mass ratio (> 0), damping ratio (>= 0).
+    alpha, eps, xi : float or array_like
+        Stiffness ratio (> 0), mass ratio (> 0), damping ratio (>= 0); all four broadcast.
 
     Returns
     -------
@@ -165,8 +165,7 @@ def printed_eq5(r, alpha: float, eps: float, xi: float) -> np.ndarray:
     >>> round(float(np.sqrt(printed_eq5(3.0, 2, 4, 0.4))), 5)  # |Xt| at the paper's P
     1.15598
     """
-    r = check_parameter_array("r", r)
-    alpha, eps, xi = check_parameter("alpha", alpha), check_parameter("eps", eps), check_parameter("xi", xi)
+    r, alpha, eps, xi = (check_parameter_array(name, value) for name, value in (("r", r), ("alpha", alpha), ("eps", eps), ("xi", xi)))
     z1 = r**2 * (r**2 - alpha**2) + (alpha**2 - (1 + eps) * r**2)
     z2 = 2 * r * xi * (alpha**2 - (1 + eps) * r**2)
     top = 4 * xi**2 * r**2 * (eps + 1) ** 2 + (r**2 - 1) ** 2 + eps**2 - 2 * eps * (r**2 - 1)

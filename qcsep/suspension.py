@@ -1,15 +1,15 @@
-"""The nondimensional quarter car of the paper: stiffness, mass and damping ratios and road amplitude."""
+"""The nondimensional quarter car of the paper: stiffness, mass and damping ratios and road amplitude.
+
+It knows nothing of SI units: :class:`qcsep.QuarterCar` converts (``QuarterCar(...).nondimensional()``,
+``QuarterCar.from_nondimensional(suspension, scales)``).
+"""
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 from qcsep._validate import check_parameter
-
-if TYPE_CHECKING:  # qcsep.dimensional imports this module; import it lazily at run time.
-    from qcsep.dimensional import QuarterCar, Scales
 
 
 @dataclass(frozen=True)
@@ -79,80 +79,3 @@ class Suspension:
         if unknown:
             raise ValueError(f"unknown Suspension parameter(s) {sorted(unknown)}; allowed: alpha, eps, xi, y0")
         return dataclasses.replace(self, **changes)
-
-    @classmethod
-    def from_dimensional(
-        cls,
-        ms: float,
-        mu: float,
-        ks: float,
-        kt: float,
-        cs: float,
-        g: float = 9.81,
-        *,
-        amplitude_mm: float | None = None,
-    ) -> tuple[Suspension, Scales]:
-        """The nondimensional car and its units from SI values (see :mod:`qcsep.dimensional`).
-
-        Parameters
-        ----------
-        ms, mu : float
-            Sprung and unsprung mass, kg, > 0.
-        ks, kt : float
-            Suspension (wheel rate) and tire stiffness, N/m, > 0.
-        cs : float
-            Suspension damping, N s/m, >= 0.
-        g : float, default 9.81
-            Gravitational acceleration, m/s^2.
-        amplitude_mm : float, optional
-            Road amplitude in mm, giving y0 = amplitude / delta; by default y0 = 1.
-
-        Returns
-        -------
-        suspension : Suspension
-            alpha = sqrt(eps kt / ks), eps = ms / mu, xi = cs / (2 sqrt(ks ms)).
-        scales : qcsep.dimensional.Scales
-            omega_s = sqrt(ks / ms) (rad/s; ``.frequency_hz`` in Hz), delta = (ms + mu) g / kt
-            (m; ``.delta_mm`` in mm) and ms.
-
-        Raises
-        ------
-        ValueError
-            For a value out of its range or a car that is not physical (a unit mistake),
-            naming the parameter and the range.
-
-        Examples
-        --------
-        >>> car, scales = Suspension.from_dimensional(ms=400, mu=50, ks=25_600, kt=200_000, cs=1920)
-        >>> car
-        Suspension(alpha=7.905694150420948, eps=8.0, xi=0.3, y0=1.0)
-        >>> scales.omega_s, round(scales.frequency_hz, 4), round(scales.delta_mm, 4)
-        (8.0, 1.2732, 22.0725)
-        """
-        from qcsep.dimensional import QuarterCar
-
-        quarter_car = QuarterCar(ms=ms, mu=mu, ks=ks, kt=kt, cs=cs, g=g)
-        return quarter_car.nondimensional(amplitude_mm=amplitude_mm), quarter_car.scales
-
-    def to_dimensional(self, scales: Scales) -> QuarterCar:
-        """The dimensional quarter car in the units ``scales`` (inverse of :meth:`from_dimensional`).
-
-        Parameters
-        ----------
-        scales : qcsep.dimensional.Scales
-            omega_s (rad/s), delta (m) and ms (kg).
-
-        Returns
-        -------
-        qcsep.dimensional.QuarterCar
-            Its y0 is not part of the car: the road amplitude is ``self.y0 * scales.delta_mm`` mm.
-
-        Examples
-        --------
-        >>> car, scales = Suspension.from_dimensional(ms=400, mu=50, ks=25_600, kt=200_000, cs=1920)
-        >>> car.to_dimensional(scales)
-        QuarterCar(ms=400.0, mu=50.0, ks=25600.0, kt=200000.0, cs=1920.0, g=9.81)
-        """
-        from qcsep.dimensional import QuarterCar
-
-        return QuarterCar.from_nondimensional(self, scales)

@@ -68,11 +68,17 @@ def plausible(c):
 # --- round trips -------------------------------------------------------------------------
 
 
+def from_si(ms, mu, ks, kt, cs, g=G, *, amplitude_mm=None):
+    """The nondimensional car and its units from SI values, through QuarterCar."""
+    car = QuarterCar(ms=ms, mu=mu, ks=ks, kt=kt, cs=cs, g=g)
+    return car.nondimensional(amplitude_mm=amplitude_mm), car.scales
+
+
 @pytest.mark.parametrize("name", list(PRESETS))
 def test_preset_round_trip_dimensional_nondimensional_dimensional(name):
     car = preset(name)
     suspension, scales = car.nondimensional(), car.scales
-    back = suspension.to_dimensional(scales)
+    back = QuarterCar.from_nondimensional(suspension, scales)
     for field in dataclasses.fields(QuarterCar):
         assert getattr(back, field.name) == pytest.approx(getattr(car, field.name), rel=1e-12, abs=0)
 
@@ -82,8 +88,8 @@ def test_preset_round_trip_dimensional_nondimensional_dimensional(name):
 def test_round_trip_dimensional_nondimensional_dimensional(c):
     values = build(c)
     assume(plausible(values))
-    suspension, scales = Suspension.from_dimensional(**values)
-    back = suspension.to_dimensional(scales)
+    suspension, scales = from_si(**values)
+    back = QuarterCar.from_nondimensional(suspension, scales)
     for name, value in values.items():
         assert getattr(back, name) == pytest.approx(value, rel=1e-12, abs=1e-300 if value == 0 else 0)
 
@@ -101,7 +107,7 @@ def test_round_trip_nondimensional_dimensional_nondimensional(alpha, eps, xi, ms
     delta = (1 + eps) * G / (alpha * omega_s) ** 2
     assume(1e-4 <= delta <= 0.3)
     scales = Scales(omega_s=omega_s, delta=delta, ms=ms)
-    car = Suspension(alpha, eps, xi).to_dimensional(scales)
+    car = QuarterCar.from_nondimensional(Suspension(alpha, eps, xi), scales)
     assert car.g == pytest.approx(G, rel=1e-12)
     again, scales_again = car.nondimensional(), car.scales
     assert again.alpha == pytest.approx(alpha, rel=1e-12)
@@ -111,7 +117,7 @@ def test_round_trip_nondimensional_dimensional_nondimensional(alpha, eps, xi, ms
         assert getattr(scales_again, name) == pytest.approx(getattr(scales, name), rel=1e-12)
 
 
-def test_from_dimensional_agrees_with_the_definitions_for_random_cars():
+def test_nondimensional_agrees_with_the_definitions_for_random_cars():
     rng = np.random.default_rng(6)
     for _ in range(200):
         values = dict(
@@ -121,7 +127,7 @@ def test_from_dimensional_agrees_with_the_definitions_for_random_cars():
         if not plausible({**values, "g": G}):
             continue
         expected = by_hand(**values)
-        suspension, scales = Suspension.from_dimensional(**values)
+        suspension, scales = from_si(**values)
         assert suspension.alpha == pytest.approx(expected["alpha"], rel=1e-13)
         assert suspension.eps == pytest.approx(expected["eps"], rel=1e-13)
         assert suspension.xi == pytest.approx(expected["xi"], rel=1e-13)
@@ -144,7 +150,7 @@ def test_sedan_preset_by_hand():
     #   a 10 mm road: Y0 = 10 / 22.0725 = 0.4530524
     car = preset("sedan")
     assert (car.ms, car.mu, car.ks, car.kt, car.cs, car.g) == (400.0, 50.0, 25_600.0, 200_000.0, 1_920.0, 9.81)
-    suspension, scales = Suspension.from_dimensional(400, 50, 25_600, 200_000, 1_920, amplitude_mm=10.0)
+    suspension, scales = from_si(400, 50, 25_600, 200_000, 1_920, amplitude_mm=10.0)
     assert suspension.alpha == pytest.approx(7.9056942, abs=1e-7)
     assert suspension.alpha**2 == pytest.approx(62.5, rel=1e-14)
     assert suspension.eps == 8.0
@@ -269,7 +275,7 @@ def test_bad_dimensional_input_is_rejected_with_a_clear_message(changes, message
     with pytest.raises(ValueError, match=message):
         QuarterCar(**{**SEDAN, **changes})
     with pytest.raises(ValueError, match=message):
-        Suspension.from_dimensional(**{**SEDAN, **changes})
+        from_si(**{**SEDAN, **changes})
 
 
 def test_zero_damping_is_legal():
@@ -324,7 +330,7 @@ def test_bad_road_and_scale_input_is_rejected_with_a_clear_message(call, message
 def test_made_up_scales_that_imply_a_strange_gravity_are_rejected():
     # alpha = 6, eps = 9, omega_s = 10: g = 36 * 100 * delta / 10 = 360 delta, so delta = 1 m gives g = 360.
     with pytest.raises(ValueError, match=r"^g must be a finite real number in \(0, 100\] \(m/s\^2\); got 360\.0"):
-        Suspension(6, 9, 0.15).to_dimensional(Scales(omega_s=10.0, delta=1.0, ms=4500.0))
+        QuarterCar.from_nondimensional(Suspension(6, 9, 0.15), Scales(omega_s=10.0, delta=1.0, ms=4500.0))
 
 
 # --- road speed <-> frequency ratio ------------------------------------------------------
@@ -423,8 +429,8 @@ def test_separation_speeds_are_where_the_contact_state_changes(name, wavelength,
 
 
 def test_separation_speeds_of_a_suspension_with_scales_use_the_inverse():
-    suspension, scales = Suspension.from_dimensional(**SEDAN, amplitude_mm=10.0)
-    car = suspension.to_dimensional(scales)
+    suspension, scales = from_si(**SEDAN, amplitude_mm=10.0)
+    car = QuarterCar.from_nondimensional(suspension, scales)
     np.testing.assert_allclose(
         separation_speeds(car, 5.0, 20.0), separation_speeds(preset("sedan"), 5.0, 20.0), rtol=1e-12
     )

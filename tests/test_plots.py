@@ -274,3 +274,42 @@ def test_paper_figures_numbered_and_drawable():
         live.figure.canvas.draw()
         png = live._repr_png_()
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# --- bad options: each error names the option the caller gave (issue 11) ------------
+
+
+@pytest.mark.parametrize(
+    "build, kwargs, match",
+    [
+        (plots.frequency_response_figure, dict(r_max=-1.0), r"^r_max must be a finite real number > 0; got -1.0"),
+        (plots.frequency_response_figure, dict(r_max=0), r"^r_max must be"),
+        (plots.stiffness_ratio_figure, dict(r_max=0), r"^r_max must be"),
+        (plots.separation_boundary_figure, dict(r_max=0), r"^r_max must be"),
+        (plots.separation_boundary_figure, dict(alpha_max=-2), r"^alpha_max must be"),
+        (plots.two_branches_figure, dict(r_max=float("nan")), r"^r_max must be"),
+        (plots.mass_ratio_series_figure, dict(r_max=0), r"^r_max must be"),
+        (plots.damping_invariant_figure, dict(r_max=0), r"^r_max must be"),
+        (plots.high_frequency_figure, dict(r_max=1.0), r"^r_max must be a finite real number > 2"),  # below r_min
+        (plots.frequency_response_figure, dict(nonlinear_points=0), r"^nonlinear_points must be an integer >= 1; got 0"),
+        (plots.frequency_response_figure, dict(n_points=2.5), r"^n_points must be an integer"),
+        (plots.frequency_response_figure, dict(figsize=(0, 0)), r"^figsize width must be a finite real number > 0 \(inches\); got 0.0"),
+        (plots.two_branches_figure, dict(figsize=(5, -1)), r"^figsize height must be"),
+        (plots.model_figure, dict(figsize=7.5), r"^figsize must be a pair"),
+        (plots.frequency_response_figure, dict(y_max=-1), r"^y_max must be a finite real number > 0; got -1.0"),
+        (plots.model_figure, dict(gap=-1.0), r"^gap must be a finite real number >= 0; got -1.0"),
+        (plots.quarter_car_animation, dict(scale=0.0), r"^scale must be"),
+    ],
+)
+def test_bad_options_raise_value_errors_naming_the_option(build, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        build(**kwargs)
+
+
+def test_wrong_object_types_raise_type_errors():
+    with pytest.raises(TypeError, match="suspension must be a qcsep.Suspension"):
+        plots.frequency_response_figure((6, 4, 0.4))
+    with pytest.raises(TypeError, match="nonlinear must be"):
+        plots.frequency_response_figure(nonlinear="auto")  # there is no optional nonlinear module any more
+    with pytest.raises(TypeError, match="figure must be"):
+        plots.two_branches_figure(figure="fig")

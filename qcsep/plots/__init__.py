@@ -22,7 +22,8 @@ Where things are: ``_base`` (the :class:`LiveFigure` lifecycle every figure foll
 ``_raster`` (the Agg raster cache of static texts; ``qcsep.plots._raster.ENABLED = False``
 before building a figure switches it off), ``_style`` (palette, labels), ``_artists``
 (drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
-``frequency`` (Figs. 2-3), ``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
+``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit),
+``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
 ``maps`` (hysteresis, bifurcation), ``real_car``. The paper's parameters come from
 :mod:`qcsep.paper`.
 
@@ -51,16 +52,8 @@ from qcsep.plots.boundary import (
     separation_boundary_figure,
     two_branches_figure,
 )
-from qcsep.plots.frequency import (
-    DampingInvariantFigure,
-    FrequencyResponseFigure,
-    HighFrequencyFigure,
-    StiffnessRatioFigure,
-    damping_invariant_figure,
-    frequency_response_figure,
-    high_frequency_figure,
-    stiffness_ratio_figure,
-)
+from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure, frequency_response_figure, stiffness_ratio_figure
+from qcsep.plots.insights import DampingInvariantFigure, HighFrequencyFigure, damping_invariant_figure, high_frequency_figure
 from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
 from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure, speed_intervals
