@@ -15,6 +15,11 @@ button is ``qcsep-play``), the printed-value readout ``qcsep-readout``,
 the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and the whole
 panel ``qcsep-panel``.
 
+Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
+(:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
+``hold()``, :class:`AnimationPlayer`), ``paper_panels`` (one panel per paper notebook, from
+:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``).
+
 Examples
 --------
 >>> panel = frequency_response_panel(nonlinear=False)
