@@ -84,6 +84,8 @@ def _check_periods(periods) -> float:
     return check_real("periods", periods, lower=0.0, inclusive=False)
 
 
+# TODO(issue 10): move to qcsep.nonlinear (it only orchestrates steady_state and simulate; nonlinear.py
+# belongs to the attractors helper while it splits that module).
 def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
     """The time response that :func:`time_response_figure` and :func:`quarter_car_animation` draw.
 
