@@ -12,7 +12,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from qcsep import symbolic
+from qcsep import stable_forms, symbolic
+from qcsep._separation_roots import MAX_SEPARATION_POINTS, squared_separation_points
 from qcsep._validate import check_instance, check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension
 
@@ -33,23 +34,18 @@ __all__ = [
 # damping_invariant_points: a root counts as real when its imaginary part is this small
 # relative to its modulus.
 _REAL_ROOT_TOL = 1e-7
-MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in s = r^2
 # Cars per batch in separation_points_many: large enough that numpy's per-call overhead is
 # negligible, small enough that the working arrays stay bounded (issue 11: 10^7 cars).
 _CHUNK = 1 << 16
-_ULP = np.finfo(float).eps
-_MAX_ITERATIONS = 200  # bracketed Newton: quadratic near a root, bisection (log scale) elsewhere
 # Below this r, s^4 cannot overflow and relative_amplitude skips the homogeneous coordinates.
 _R_GROUPED_MAX = 1e30
-# The roots' Cauchy bound is capped so that P(s) (degree 4 in s) cannot overflow.
-_S_CAP = 1e60
 
 
 def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """x = s / m and w = 1 / m with m = max(s, 1), s = r^2, without forming s (no overflow at any r).
 
     Every polynomial of degree k in s divided by m^k is then a polynomial in x, w with O(1) terms
-    (see :mod:`qcsep.symbolic`, "Forms without cancellation"); at r <= 1, x = s and w = 1 exactly.
+    (see :mod:`qcsep.stable_forms`); at r <= 1, x = s and w = 1 exactly.
     """
     m = np.maximum(r, 1.0)
     t = r / m
@@ -84,24 +80,24 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     r = check_parameter_array("r", r)
     suspension = _check_suspension(suspension)
     alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
-    s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
+    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
     if r.size and r.max() > _R_GROUPED_MAX:
         x, w = _homogeneous_coordinates(r)
-        num, den = symbolic.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+        num, den = stable_forms.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
     else:  # the same form at m = 1, scalar coefficients grouped (speed: issue 2's benchmark)
         x = r * r
         k_d = 4.0 * xi * xi
-        num, den = symbolic.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
+        num, den = stable_forms.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
     # den is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore", invalid="ignore"):
         return x * np.sqrt(num / den)
 
 
 def _check_suspension(suspension: object) -> Suspension:
-    from qcsep.dimensional import QuarterCar  # dimensional imports this module
-
+    # A QuarterCar (qcsep.dimensional, which imports this module) is recognised by its method.
+    is_quarter_car = type(suspension).__name__ == "QuarterCar" and hasattr(suspension, "nondimensional")
     hint = "Convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))."
-    return check_instance("suspension", suspension, Suspension, hint if isinstance(suspension, QuarterCar) else "")
+    return check_instance("suspension", suspension, Suspension, hint if is_quarter_car else "")
 
 
 def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -140,9 +136,9 @@ def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
     the accurate form; the one with the smaller terms is used.
     """
     x, w = _homogeneous_coordinates(r)
-    q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
-    s_1, s_2 = symbolic.numeric_undamped_resonances_squared()(alpha, eps)
-    _, den2 = symbolic.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
+    _, den2 = stable_forms.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
     # r = 0 gives beta = inf and a margin of -inf: in contact, as |Xt/Y0| = 0 there.
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         beta = alpha * alpha * w / x
@@ -159,151 +155,6 @@ def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
 
 def _broadcast_checked(**arrays) -> list[np.ndarray]:
     return np.broadcast_arrays(*(check_parameter_array(name, value) for name, value in arrays.items()))
-
-
-def _companion_roots(coeffs: np.ndarray) -> np.ndarray:
-    """Roots of many polynomials at once; ``coeffs`` is (n, degree + 1), highest first.
-
-    ``numpy.roots`` takes one polynomial; stacking companion matrices lets one batched
-    LAPACK eigenvalue call serve 10^4 suspensions.
-    """
-    n, deg1 = coeffs.shape
-    deg = deg1 - 1
-    comp = np.zeros((n, deg, deg))
-    comp[:, 0, :] = -coeffs[:, 1:] / coeffs[:, :1]
-    comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
-    return np.linalg.eigvals(comp)
-
-
-def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """P(s), dP/ds and the size of P's terms, evaluated unexpanded (accurate where the expanded
-    coefficients cancel).
-
-    Of the two forms of :func:`qcsep.symbolic.separation_function_forms` the one with the
-    smaller terms, so the smaller rounding error, is kept point by point.
-    """
-    p_a, scale_a, p_b, scale_b, dp = symbolic.numeric_separation_function()(s, alpha, eps, xi, y0, s_1, s_2)
-    better_a = scale_a <= scale_b
-    return np.where(better_a, p_a, p_b), dp, np.where(better_a, scale_a, scale_b)
-
-
-def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
-    """Positive real critical points of P (roots of dP/ds), polished by Newton on the unexpanded form.
-
-    A nearly real complex pair counts with its real part: a superfluous breakpoint only splits
-    an interval on which P is monotone, a missing one could hide a pair of roots.
-    """
-    degree = coeffs.shape[1] - 1
-    deriv = coeffs[:, :-1] * np.arange(degree, 0, -1)
-    roots = _quadratic_roots(deriv) if degree == 3 else _companion_roots(deriv)
-    keep = (np.abs(roots.imag) <= 1e-3 * np.abs(roots)) & (roots.real > 0)
-    crit = np.where(keep, roots.real, np.nan)
-    slope = symbolic.numeric_separation_slope()
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for _ in range(2):
-            dp, ddp = slope(crit, *(p[:, None] for p in params))
-            step = dp / ddp
-            # Only small corrections of an already close eigenvalue; elsewhere keep it.
-            crit = np.where(np.abs(step) < 0.1 * crit, crit - step, crit)
-    return crit
-
-
-def _quadratic_roots(coeffs: np.ndarray) -> np.ndarray:
-    """Both roots of each quadratic (rows of ``coeffs``, highest first), complex; the stable formula."""
-    a, b, c = coeffs.T
-    root = np.sqrt((b * b - 4.0 * a * c).astype(complex))
-    # q = -(b + sign(b) sqrt(disc)) / 2 does not cancel; the roots are q / a and c / q.
-    q = -0.5 * (b + np.where(b >= 0, 1.0, -1.0) * root)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.column_stack([q / a, np.where(q != 0, c / q, 0.0)])
-
-
-def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
-    """The root of P in each bracket (lo, hi), P(lo) of sign ``sign_lo``: Newton, bisection as fallback.
-
-    P is monotone in each bracket (between consecutive critical points), so the root is unique
-    and the bracket shrinks every step; a Newton step that leaves it is replaced by a bisection
-    (geometric for wide brackets), so no step is clipped and tangent roots are not pushed off.
-    """
-    active = np.arange(x.size)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for _ in range(_MAX_ITERATIONS):
-            if active.size == 0:
-                break
-            xa = x[active]
-            p, dp, scale = _separation_function(xa, *(v[active] for v in params))
-            left = np.sign(p) == sign_lo[active]
-            la = np.where(left, xa, lo[active])
-            ha = np.where(left, hi[active], xa)
-            lo[active], hi[active] = la, ha
-            newton = xa - p / dp
-            wide = ha > 4.0 * la
-            mid = np.where(wide, np.sqrt(np.maximum(la, 1e-12 * ha) * ha), 0.5 * (la + ha))
-            # (A Newton step below one ulp lands on xa, which is a bracket end by now.)
-            step = np.where(((newton > la) & (newton < ha)) | (newton == xa), newton, mid)
-            # Done when P is down to its own rounding error (no method can tell points
-            # apart there: keep xa), when converged, or when the bracket is one ulp wide.
-            at_noise = np.abs(p) <= 4 * _ULP * scale
-            done = at_noise | (np.abs(step - xa) <= 2 * _ULP * xa) | (ha - la <= 2 * _ULP * ha)
-            x[active] = np.where(at_noise, xa, step)
-            active = active[~done]
-    return x
-
-
-def _separation_points_chunk(alpha, eps, xi, y0) -> np.ndarray:
-    """Squared separation points s = r^2 of n cars, (n, 4), ascending, NaN-padded.
-
-    The eigenvalues of the expanded separation polynomial (one batched LAPACK call) give first
-    guesses and, through its derivative, the critical points; between consecutive critical points
-    (and 0 and a bound on the roots) P is monotone, so each sign change of the accurately
-    evaluated P brackets exactly one root, found by bracketed Newton. Whether a close pair of
-    roots exists near a tangency is decided by the sign of P at the critical point between them,
-    evaluated without cancellation, not by the eigenvalues' tiny imaginary parts.
-    """
-    n = alpha.size
-    params = (alpha, eps, xi, y0, *symbolic.numeric_undamped_resonances_squared()(alpha, eps))
-    guesses = np.full((n, MAX_SEPARATION_POINTS), np.nan)
-    crit = np.full((n, MAX_SEPARATION_POINTS - 1), np.nan)
-    bound = np.empty(n)
-    unit = y0 == 1.0
-    # At Y0 = 1 the s^4 terms cancel: use the cubic (P / alpha^2), whose leading coefficient is 2.
-    for rows, degree, fn, args in (
-        (unit, 3, symbolic.numeric_separation_coefficients(True), (alpha, eps, xi)),
-        (~unit, 4, symbolic.numeric_separation_coefficients(False), (alpha, eps, xi, y0)),
-    ):
-        if not rows.any():
-            continue
-        coeffs = np.stack(fn(*(arg[rows] for arg in args)), axis=-1)
-        roots = _companion_roots(coeffs)
-        guesses[rows, :degree] = np.where(roots.real > 0, roots.real, np.nan)
-        crit[rows, : degree - 1] = _critical_points(coeffs, tuple(p[rows] for p in params[:4]))
-        with np.errstate(divide="ignore", over="ignore"):
-            cauchy = 1.0 + np.max(np.abs(coeffs[:, 1:] / coeffs[:, :1]), axis=1)
-        bound[rows] = np.minimum(2.0 * cauchy, _S_CAP)
-    # The signs of P at the edges: -alpha^4 < 0 at s = 0, the leading coefficient's beyond the
-    # bound (2 at y0 = 1, y0^2 - 1 otherwise), and evaluated at the critical points.
-    sign_far = np.where(unit, 1.0, np.sign(y0 - 1.0))
-    inner = (crit > 0) & (crit < bound[:, None])
-    car, k = np.nonzero(inner)
-    sign_crit = np.repeat(sign_far[:, None], crit.shape[1], axis=1)
-    with np.errstate(over="ignore", invalid="ignore"):
-        sign_crit[car, k] = np.sign(_separation_function(crit[car, k], *(p[car] for p in params))[0])
-    edges = np.column_stack([np.zeros(n), np.where(inner, crit, bound[:, None]), bound])
-    sign = np.column_stack([-np.ones(n), sign_crit, sign_far])
-    order = np.argsort(edges, axis=1)
-    edges, sign = np.take_along_axis(edges, order, axis=1), np.take_along_axis(sign, order, axis=1)
-    out = np.full((n, 2 * MAX_SEPARATION_POINTS + 2), np.nan)
-    # A root of P exactly at a critical point is a tangency: a double root, listed twice.
-    car, k = np.nonzero(sign[:, 1:-1] == 0)
-    out[car, MAX_SEPARATION_POINTS + 2 * k] = out[car, MAX_SEPARATION_POINTS + 2 * k + 1] = edges[car, k + 1]
-    car, k = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
-    lo, hi = edges[car, k].copy(), edges[car, k + 1].copy()
-    guess = guesses[car]
-    inside = (guess > lo[:, None]) & (guess < hi[:, None])
-    first = np.argmax(inside, axis=1)
-    start = np.where(inside.any(axis=1), guess[np.arange(car.size), first], 0.5 * (lo + hi))
-    out[car, k] = _bracketed_newton(start, lo, hi, sign[car, k], tuple(p[car] for p in params))
-    return np.sort(out, axis=1)[:, :MAX_SEPARATION_POINTS]
 
 
 def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -332,7 +183,7 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
     # In chunks, so memory stays bounded for any number of cars (issue 11: 10^7 cars).
     for start in range(0, alpha.size, _CHUNK):
         rows = slice(start, start + _CHUNK)
-        s_roots[rows] = _separation_points_chunk(alpha[rows], eps[rows], xi[rows], y0[rows])
+        s_roots[rows] = squared_separation_points(alpha[rows], eps[rows], xi[rows], y0[rows])
     return np.sqrt(s_roots, out=s_roots)
 
 
@@ -391,12 +242,12 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     """
     r, eps, xi, y0 = _broadcast_checked(r=r, eps=eps, xi=xi, y0=y0)
     # The condition is -Q beta^2 + 2 R beta + (y0^2 - 1) M > 0 in beta = (alpha / r)^2
-    # (qcsep.symbolic.separation_terms_homogeneous, all terms O(1) at any r): a downward
+    # (qcsep.stable_forms.separation_terms_homogeneous, all terms O(1) at any r): a downward
     # parabola in beta, as Q >= 0.
     x, w = _homogeneous_coordinates(r)
-    q, rr, m = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
     c0 = (y0 - 1.0) * (y0 + 1.0) * m
-    disc = symbolic.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    disc = stable_forms.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
     # Q = 0 only at xi = 0, r = 1, where R = 0 too: there y0 * |Xt/Y0| = y0 for every
     # alpha, so the wheel separates for all alpha iff c0 > 0 (y0 > 1) and never otherwise.
     at_one = (x == w) & (xi > 0)  # r = 1 exactly, damped: see below
@@ -460,11 +311,11 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
         check_parameter_array("y0", y0)
-        # alpha_b^2 = 2 R s / Q (qcsep.symbolic.separation_terms_homogeneous): R and Q are
+        # alpha_b^2 = 2 R s / Q (qcsep.stable_forms.separation_terms_homogeneous): R and Q are
         # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
         # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
         x, w = _homogeneous_coordinates(r)
-        q, rr, _ = symbolic.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+        q, rr, _ = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
             beta = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
         # At r = 1 exactly 2 R / Q = 2 (1 + eps) for every xi > 0, also where xi^2 underflows.
@@ -496,7 +347,7 @@ def critical_damping(eps) -> np.ndarray:
     (0.276393, 0.333333)
     """
     # eps / (2 (1 + eps + sqrt(1 + eps))): the printed form cancels for small eps.
-    return np.asarray(symbolic.numeric_critical_damping_stable()(check_parameter_array("eps", eps)), dtype=float)
+    return np.asarray(stable_forms.numeric_critical_damping_stable()(check_parameter_array("eps", eps)), dtype=float)
 
 
 def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:

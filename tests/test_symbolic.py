@@ -2,6 +2,7 @@
 
 import sympy as sp
 
+from qcsep import stable_forms as F
 from qcsep import symbolic as S
 
 
@@ -90,21 +91,21 @@ def test_boundary_asymptote_is_sqrt2_r():
 def test_high_frequency_limit_of_eq5_is_one():
     # |Xt/Y0| -> 1 as r -> oo, analytically: the forms evaluated numerically give it exactly at w = 0.
     assert sp.limit(S.eq5_printed(), S.r, sp.oo) == 1
-    m, d = S.amplitude_squared_homogeneous()
-    assert m.subs({S.x: 1, S.w: 0}) == 1 and d.subs({S.x: 1, S.w: 0}) == 1
+    m, d = F.amplitude_squared_homogeneous()
+    assert m.subs({F.x: 1, F.w: 0}) == 1 and d.subs({F.x: 1, F.w: 0}) == 1
 
 
 def test_factored_forms_equal_printed_eq5_at_exact_points():
     # Independent of the assertions inside the derivation: exact rational arithmetic at a few points.
-    low, high = S.undamped_resonances_squared()
-    m, d = S.amplitude_squared_homogeneous()
+    low, high = F.undamped_resonances_squared()
+    m, d = F.amplitude_squared_homogeneous()
     for r_, a_, e_, x_ in [(sp.Rational(3, 2), 6, 4, sp.Rational(2, 5)), (7, 2, sp.Rational(1, 3), 3), (sp.Rational(1, 9), 9, 8, 0)]:
         s_ = sp.Rational(r_) ** 2
         point = {S.alpha: a_, S.eps: e_, S.xi: x_}
         w_ = 1 / sp.Max(s_, 1)
-        ratio = (m / d).subs({S.s_1: low, S.s_2: high}).subs(point).subs({S.x: s_ * w_, S.w: w_})
+        ratio = (m / d).subs({F.s_1: low, F.s_2: high}).subs(point).subs({F.x: s_ * w_, F.w: w_})
         assert sp.simplify(ratio - S.eq5_printed().subs(point).subs(S.r, r_)) == 0
-        q, rr, mm = (e.subs({S.x: s_ * w_, S.w: w_, **point}) for e in S.separation_terms_homogeneous())
+        q, rr, mm = (e.subs({F.x: s_ * w_, F.w: w_, **point}) for e in F.separation_terms_homogeneous())
         # At Y0 = 1 the closed-form boundary is alpha_b^2 = 2 R s / Q.
         assert sp.simplify(2 * rr * s_ / q - S.boundary_unit_amplitude().subs(point).subs(S.s, s_)) == 0
 
@@ -112,4 +113,4 @@ def test_factored_forms_equal_printed_eq5_at_exact_points():
 def test_stable_critical_damping_equals_the_notes_form():
     notes = (1 - 1 / sp.sqrt(1 + S.eps)) / 2
     for value in [sp.Rational(1, 10**8), 4, 1000]:
-        assert abs(sp.N(S.critical_damping_stable().subs(S.eps, value) - notes.subs(S.eps, value), 60)) < 1e-55
+        assert abs(sp.N(F.critical_damping_stable().subs(S.eps, value) - notes.subs(S.eps, value), 60)) < 1e-55
