@@ -7,16 +7,18 @@ section 5) through the same :mod:`qcsep.plots` builders the notebooks use. A PNG
 Safe to run over an existing folder: every option is checked before anything is drawn (exit
 code 2 and one line naming the option), each file is written to a temporary name in the output
 folder and renamed into place (atomic, and a symlink planted at a figure's name is replaced,
-never written through), each file is printed as it is written, and Ctrl-C leaves only whole
-files and says which were written (exit code 130).
+never written through), each file is printed as it is written, and Ctrl-C stops after the file
+being written, so only whole files are left, and says how many were written (exit code 130).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
 import tempfile
+import threading
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -156,8 +158,15 @@ def _save_atomically(fig, path: Path, fmt: str, dpi: float) -> None:
     """
     import matplotlib
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    tmp = None
     try:
+        # No Ctrl-C between creating the temporary file and knowing its name (it would be left).
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if hasattr(signal, "pthread_sigmask") else None
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+        finally:
+            if blocked is not None:
+                signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         with os.fdopen(fd, "wb") as handle:
             # A fixed salt makes the SVG element ids, and so the file, the same on every run.
             with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
@@ -165,7 +174,8 @@ def _save_atomically(fig, path: Path, fmt: str, dpi: float) -> None:
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a figure is an ordinary file
         os.replace(tmp, path)
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
         raise
 
 
@@ -218,12 +228,25 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{prog}: error: {problem}", file=sys.stderr)
         return EXIT_USAGE
     written: list[Path] = []
+    # Ctrl-C asks to stop after the file being written (so no write is cut short); a second
+    # Ctrl-C interrupts at once, and the temporary file is removed then too.
+    stop_requested = []
+
+    def request_stop(signum, frame):
+        if stop_requested:
+            raise KeyboardInterrupt
+        stop_requested.append(signum)
+        print(f"{prog}: stopping after the current file (Ctrl-C again to stop now)", file=sys.stderr, flush=True)
 
     def report(path: Path) -> None:
         written.append(path)
         print(f"wrote {path} ({path.stat().st_size} bytes)", flush=True)
+        if stop_requested:
+            raise KeyboardInterrupt
 
     total = len(_figure_names()) * len(args.format)
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, request_stop) if in_main_thread else None
     try:
         write_figures(args.out, args.format, args.dpi, args.width, nonlinear=not args.no_nonlinear, on_written=report)
     except KeyboardInterrupt:
@@ -235,6 +258,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{prog}: error: {exc.strerror or exc}{where}; {len(written)} of {total} files written, "
               "each complete", file=sys.stderr)
         return 1
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGINT, previous)
     return 0
 
 

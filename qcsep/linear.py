@@ -247,7 +247,15 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     x, w = _homogeneous_coordinates(r)
     q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
     c0 = (y0 - 1.0) * (y0 + 1.0) * m
-    disc = stable_forms.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    # Two forms of the discriminant: R^2 + Q c0 adds positive terms for y0 >= 1 (and is R^2,
+    # exactly, at y0 = 1, so the gap's edges where R = 0 stay sharp); for y0 < 1 it cancels
+    # where the band closes, and so does the Lagrange form y0^2 Q M - 4 xi^2 eps^2 x^3 w
+    # (qcsep.stable_forms): of the two, the one with the smaller terms is kept.
+    disc_direct = rr * rr + q * c0
+    disc_lagrange = stable_forms.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    y2qm = y0 * y0 * q * m
+    lagrange_smaller = (y0 < 1.0) & (y2qm + np.abs(disc_lagrange - y2qm) < rr * rr + q * np.abs(c0))
+    disc = np.where(lagrange_smaller, disc_lagrange, disc_direct)
     # Q = 0 only at xi = 0, r = 1, where R = 0 too: there y0 * |Xt/Y0| = y0 for every
     # alpha, so the wheel separates for all alpha iff c0 > 0 (y0 > 1) and never otherwise.
     at_one = (x == w) & (xi > 0)  # r = 1 exactly, damped: see below

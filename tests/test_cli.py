@@ -130,12 +130,13 @@ def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
         listed.append(line)
     assert len(listed) == 2, "the command did not start writing"
     proc.send_signal(signal.SIGINT)
-    rest, err = proc.communicate(timeout=120)
+    rest, err = proc.communicate(timeout=240)
     listed += rest.splitlines(keepends=True)
     assert proc.returncode == 130, (proc.returncode, err)
     assert "Traceback" not in err and "interrupted" in err
     assert f"{len(listed)} of 18 files written" in err
-    assert len(listed) < 18  # it really stopped early
+    assert len(listed) < 18  # it really stopped early (after the file being written when Ctrl-C came)
+    assert "stopping after the current file" in err
     names = {Path(line.split()[1]).name: int(line.split("(")[1].split()[0]) for line in listed}
     # Only the listed files exist (no temporary file), each whole at its listed size.
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(names)
@@ -148,6 +149,20 @@ def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
             assert data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF")
         else:
             assert data.rstrip().endswith(b"</svg>")
+
+
+def test_a_second_ctrl_c_stops_at_once_and_removes_the_temporary_file(tmp_path):
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--format", "png,svg,pdf", "--dpi", "80"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
+    )
+    assert proc.stdout.readline().startswith("wrote ")
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=240)
+    assert proc.returncode == 130 and "Traceback" not in err, err
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part")]
 
 
 def test_version():

@@ -426,3 +426,16 @@ def test_is_separated_equals_mpmath(r, alpha, eps, xi, y0):
     # Decidable in double precision only where the margin exceeds the rounding the inputs carry.
     assume(abs(margin) > 1e-9 * max(1, kappa_of(amplitude_mp, (r, alpha, eps, xi))))
     assert bool(qcsep.is_separated(r, alpha, eps, xi, y0)) == (margin > 0)
+
+
+@pytest.mark.parametrize("eps, xi", [(8.0, 0.3), (4.0, 0.2), (20.0, 0.3), (2.0, 0.05)])
+def test_gap_edges_are_sharp(eps, xi):
+    # At y0 = 1 the gap between the branches (Fig. 5) is where R = (s - 1)(s - c) + 4 xi^2 c s < 0,
+    # c = 1 + eps: its edges are the roots of s^2 - (1 + c - 4 xi^2 c) s + c (mpmath). A discriminant
+    # formed as a difference of O(1) terms would blur them by 1e-8; they must hold to 1e-9.
+    c, x = mp.mpf(1 + eps), mp.mpf(xi)
+    b = 1 + c - 4 * x * x * c
+    edges = [float(mp.sqrt((b + sign * mp.sqrt(b * b - 4 * c)) / 2)) for sign in (-1, 1)]
+    just = np.array([edges[0] * (1 - 1e-9), edges[0] * (1 + 1e-9), edges[1] * (1 - 1e-9), edges[1] * (1 + 1e-9)])
+    for values in (qcsep.separation_boundary(just, eps, xi), qcsep.separation_band(just, eps, xi, 1.0)[1]):
+        assert np.isnan(values).tolist() == [False, True, True, False], values
