@@ -232,7 +232,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     # Ctrl-C interrupts at once, and the temporary file is removed then too.
     stop_requested = []
 
+    finished = []
+
     def request_stop(signum, frame):
+        if finished:
+            return  # a late Ctrl-C while the process exits: nothing left to stop
         if stop_requested:
             raise KeyboardInterrupt
         stop_requested.append(signum)
@@ -259,7 +263,10 @@ def main(argv: Sequence[str] | None = None) -> int:
               "each complete", file=sys.stderr)
         return 1
     finally:
-        if in_main_thread:
+        finished.append(True)
+        # After a Ctrl-C the process is about to exit: keep the handler (now a no-op), so a second,
+        # late Ctrl-C cannot turn the clean exit into a traceback. Otherwise give SIGINT back.
+        if in_main_thread and not stop_requested:
             signal.signal(signal.SIGINT, previous)
     return 0
 

@@ -161,7 +161,10 @@ def test_a_second_ctrl_c_stops_at_once_and_removes_the_temporary_file(tmp_path):
     time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=240)
-    assert proc.returncode == 130 and "Traceback" not in err, err
+    # Exit code 130, or (Python's own convention after a KeyboardInterrupt) death by SIGINT, which a
+    # shell reports as 130 too.
+    assert proc.returncode in (130, -signal.SIGINT) and "Traceback" not in err, err
+    assert "interrupted" in err
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".part")]
 
 
