@@ -149,6 +149,8 @@ def _wait_until_answering(url: str, process: subprocess.Popen, log: Path, timeou
             with urllib.request.urlopen(request, timeout=2) as response:
                 if response.status == 200:
                     return
+        except urllib.error.HTTPError as exc:  # answering, not yet ready: close the response it holds
+            exc.close()
         except (urllib.error.URLError, ConnectionError, TimeoutError):
             pass
         time.sleep(0.2)

@@ -29,7 +29,8 @@ def _status_without_token(url: str) -> tuple[int, str]:
         with opener.open(url, timeout=10) as response:
             return response.status, ""
     except urllib.error.HTTPError as exc:
-        return exc.code, exc.headers.get("Location", "")
+        with exc:  # an HTTPError holds the response (its socket) open until closed
+            return exc.code, exc.headers.get("Location", "")
 
 
 def test_lab_rest_api_needs_the_token(lab_session):
@@ -40,7 +41,8 @@ def test_lab_rest_api_needs_the_token(lab_session):
     bad = lab.Server(lab_session.kind, lab_session.url, lab_session.root, lab_session.log, lab_session.process, "wrong")
     with pytest.raises(urllib.error.HTTPError) as refused:
         bad.request("/api/sessions")
-    assert refused.value.code == 403
+    with refused.value:
+        assert refused.value.code == 403
     with lab_session.request("/api/sessions") as response:
         assert response.status == 200 and isinstance(json.load(response), list)
 
