@@ -439,3 +439,20 @@ def test_gap_edges_are_sharp(eps, xi):
     just = np.array([edges[0] * (1 - 1e-9), edges[0] * (1 + 1e-9), edges[1] * (1 - 1e-9), edges[1] * (1 + 1e-9)])
     for values in (qcsep.separation_boundary(just, eps, xi), qcsep.separation_band(just, eps, xi, 1.0)[1]):
         assert np.isnan(values).tolist() == [False, True, True, False], values
+
+
+# --- hygiene: warnings are errors, except ipympl's one (pyproject.toml) -----------------------
+
+
+def test_ipympl_canvas_warns_exactly_the_filtered_deprecation():
+    # What a notebook's kernel does on every figure (%matplotlib widget): only this one warning,
+    # matched by the single ignore in pyproject.toml (https://github.com/matplotlib/ipympl/issues/611).
+    from ipympl.backend_nbagg import new_figure_manager
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        new_figure_manager(9001)
+    assert [(w.category, str(w.message).split("\n")[0]) for w in caught] == [
+        (DeprecationWarning, "Passing unrecognized arguments to super(Toolbar).__init__().")
+    ]
+    new_figure_manager(9002)  # under pytest's own filters: ignored, not an error
