@@ -12,8 +12,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from qcsep import symbolic
-from qcsep._validate import check_parameter, check_parameter_array, check_real
+from qcsep import stable_forms, symbolic
+from qcsep._separation_roots import MAX_SEPARATION_POINTS, squared_separation_points
+from qcsep._validate import check_instance, check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension
 
 __all__ = [
@@ -30,16 +31,26 @@ __all__ = [
     "ContactInterval",
 ]
 
-# A root of the separation polynomial counts as real when its imaginary part is this small
-# relative to its modulus; the real part is then polished by Newton steps.
+# damping_invariant_points: a root counts as real when its imaginary part is this small
+# relative to its modulus.
 _REAL_ROOT_TOL = 1e-7
-_NEWTON_STEPS = 3
-MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in r^2
+# Cars per batch in separation_points_many: large enough that numpy's per-call overhead is
+# negligible, small enough that the working arrays stay bounded (issue 11: 10^7 cars).
+_CHUNK = 1 << 16
+# Below this r, s^4 cannot overflow and relative_amplitude skips the homogeneous coordinates.
+_R_GROUPED_MAX = 1e30
 
 
-def _moduli(r: np.ndarray, alpha, eps, xi) -> tuple[np.ndarray, np.ndarray]:
-    """|N|^2 and |D|^2 of Xt/Y0 = N/D."""
-    return symbolic.numeric_transfer_moduli()(r, r * r, alpha, eps, xi)
+def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x = s / m and w = 1 / m with m = max(s, 1), s = r^2, without forming s (no overflow at any r).
+
+    Every polynomial of degree k in s divided by m^k is then a polynomial in x, w with O(1) terms
+    (see :mod:`qcsep.stable_forms`); at r <= 1, x = s and w = 1 exactly.
+    """
+    m = np.maximum(r, 1.0)
+    t = r / m
+    inv = 1.0 / m
+    return t * t, inv * inv
 
 
 def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
@@ -67,10 +78,26 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     1.0
     """
     r = check_parameter_array("r", r)
-    num2, den2 = _moduli(r, suspension.alpha, suspension.eps, suspension.xi)
-    # den2 is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
-    with np.errstate(divide="ignore"):
-        return np.sqrt(num2 / den2)
+    suspension = _check_suspension(suspension)
+    alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
+    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
+    if r.size and r.max() > _R_GROUPED_MAX:
+        x, w = _homogeneous_coordinates(r)
+        num, den = stable_forms.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    else:  # the same form at m = 1, scalar coefficients grouped (speed: issue 2's benchmark)
+        x = r * r
+        k_d = 4.0 * xi * xi
+        num, den = stable_forms.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
+    # den is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return x * np.sqrt(num / den)
+
+
+def _check_suspension(suspension: object) -> Suspension:
+    # A QuarterCar (qcsep.dimensional, which imports this module) is recognised by its method.
+    is_quarter_car = type(suspension).__name__ == "QuarterCar" and hasattr(suspension, "nondimensional")
+    hint = "Convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))."
+    return check_instance("suspension", suspension, Suspension, hint if is_quarter_car else "")
 
 
 def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -95,47 +122,39 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
     True
     """
     r, alpha, eps, xi, y0 = _broadcast_checked(r=r, alpha=alpha, eps=eps, xi=xi, y0=y0)
-    num2, den2 = _moduli(r, alpha, eps, xi)
-    # Compared without division, so an undamped resonance (den2 = 0) needs no special case.
-    return y0 * y0 * num2 > den2
+    return _separation_margin(r, alpha, eps, xi, y0) > 0
+
+
+def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
+    """A number with the sign of y0^2 |N|^2 - |D|^2: positive exactly where the wheel separates.
+
+    The bracket -Q beta^2 + 2 R beta + (y0^2 - 1) M of :mod:`qcsep.symbolic`
+    (beta = (alpha / r)^2, all terms O(1) at any r), so the s^4 terms that cancel in
+    y0^2 |N|^2 - |D|^2 at y0 = 1 are never formed; at y0 = 1 its factor beta > 0 is left out,
+    so the sign survives even where beta underflows (r > 1e154). Far below y0 = 1 (separation
+    only on a resonance) y0^2 M - |D|^2 / (x^2 m^2) with |D|^2 factored at the resonances is
+    the accurate form; the one with the smaller terms is used.
+    """
+    x, w = _homogeneous_coordinates(r)
+    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
+    _, den2 = stable_forms.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    # r = 0 gives beta = inf and a margin of -inf: in contact, as |Xt/Y0| = 0 there.
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        beta = alpha * alpha * w / x
+        linear_part = 2.0 * rr - q * beta
+        y2m = (y0 - 1.0) * (y0 + 1.0) * m
+        margin_a = np.where(y0 == 1.0, linear_part, beta * linear_part + y2m)
+        scale_a = beta * (2.0 * np.abs(rr) + q * beta) + np.abs(y2m)
+        d = den2 / (x * x)
+        margin_b = y0 * y0 * m - d
+        scale_b = y0 * y0 * m + d
+        margin = np.where((y0 == 1.0) | (scale_a <= scale_b), margin_a, margin_b)
+    return np.where(r > 0, margin, -1.0)
 
 
 def _broadcast_checked(**arrays) -> list[np.ndarray]:
     return np.broadcast_arrays(*(check_parameter_array(name, value) for name, value in arrays.items()))
-
-
-def _companion_roots(coeffs: np.ndarray) -> np.ndarray:
-    """Roots of many polynomials at once; ``coeffs`` is (n, degree + 1), highest first.
-
-    ``numpy.roots`` takes one polynomial; stacking companion matrices lets one batched
-    LAPACK eigenvalue call serve 10^4 suspensions.
-    """
-    n, deg1 = coeffs.shape
-    deg = deg1 - 1
-    comp = np.zeros((n, deg, deg))
-    comp[:, 0, :] = -coeffs[:, 1:] / coeffs[:, :1]
-    comp[:, np.arange(1, deg), np.arange(deg - 1)] = 1.0
-    return np.linalg.eigvals(comp)
-
-
-def _polish_positive_real(roots: np.ndarray, coeffs: np.ndarray) -> np.ndarray:
-    """Keep positive real roots (NaN elsewhere) and refine them with Newton steps."""
-    real = roots.real
-    keep = (np.abs(roots.imag) <= _REAL_ROOT_TOL * np.abs(roots)) & (real > 0)
-    x = np.where(keep, real, 1.0)
-    deriv = coeffs[:, :-1] * np.arange(coeffs.shape[1] - 1, 0, -1)
-    for _ in range(_NEWTON_STEPS):
-        p = np.zeros_like(x)
-        dp = np.zeros_like(x)
-        for k in range(coeffs.shape[1]):
-            p = p * x + coeffs[:, k : k + 1]
-        for k in range(deriv.shape[1]):
-            dp = dp * x + deriv[:, k : k + 1]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = np.where(dp != 0, p / dp, 0.0)
-        # A Newton step may only refine: never move a root by more than 1 % of itself.
-        x = x - np.clip(step, -0.01 * np.abs(x), 0.01 * np.abs(x))
-    return np.where(keep & (x > 0), x, np.nan)
 
 
 def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -160,26 +179,22 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
            [0.55108, 1.07009, 2.39817,     nan]])
     """
     alpha, eps, xi, y0 = (x.ravel() for x in _broadcast_checked(alpha=alpha, eps=eps, xi=xi, y0=y0))
-    n = alpha.size
-    s_roots = np.full((n, MAX_SEPARATION_POINTS), np.nan)
-    unit = y0 == 1.0
-    # At Y0 = 1 the s^4 terms cancel: use the cubic, whose leading coefficient is 2.
-    for rows, degree, fn, args in (
-        (unit, 3, symbolic.numeric_separation_coefficients(True), (alpha, eps, xi)),
-        (~unit, 4, symbolic.numeric_separation_coefficients(False), (alpha, eps, xi, y0)),
-    ):
-        if not rows.any():
-            continue
-        coeffs = np.stack(fn(*(arg[rows] for arg in args)), axis=-1)
-        s_roots[rows, :degree] = _polish_positive_real(_companion_roots(coeffs), coeffs)
-    return np.sqrt(np.sort(s_roots, axis=1))
+    s_roots = np.full((alpha.size, MAX_SEPARATION_POINTS), np.nan)
+    # In chunks, so memory stays bounded for any number of cars (issue 11: 10^7 cars).
+    for start in range(0, alpha.size, _CHUNK):
+        rows = slice(start, start + _CHUNK)
+        s_roots[rows] = squared_separation_points(alpha[rows], eps[rows], xi[rows], y0[rows])
+    return np.sqrt(s_roots, out=s_roots)
 
 
 def separation_points(suspension: Suspension) -> np.ndarray:
     """Every frequency ratio r > 0 where the wheel reaches separation, y0 * |Xt/Y0| = 1.
 
     They are the positive roots of the separation polynomial in s = r^2 (a cubic at
-    y0 = 1, a quartic otherwise), found as eigenvalues and polished; no grid search.
+    y0 = 1, a quartic otherwise): each bracketed between critical points of the polynomial,
+    evaluated in a form without cancellation, and found by Newton; no grid search. A close
+    pair of roots near a tangency is reported exactly when the polynomial, evaluated that way,
+    changes sign between them (a double root twice).
 
     Parameters
     ----------
@@ -197,6 +212,7 @@ def separation_points(suspension: Suspension) -> np.ndarray:
     >>> separation_points(Suspension(alpha=2, eps=4, xi=0.2)).round(5)  # Fig. 5
     array([0.55108, 1.07009, 2.39817])
     """
+    suspension = _check_suspension(suspension)
     row = separation_points_many(suspension.alpha, suspension.eps, suspension.xi, suspension.y0)[0]
     return row[~np.isnan(row)]
 
@@ -225,23 +241,50 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     (0.0, 3.9608)
     """
     r, eps, xi, y0 = _broadcast_checked(r=r, eps=eps, xi=xi, y0=y0)
-    c2, c1, c0 = symbolic.numeric_boundary_quadratic()(r * r, eps, xi, y0)
-    # c2 = -((1 - s)^2 + 4 xi^2 s) <= 0 and c0 = (y0^2 - 1) |N|^2: a downward parabola in a.
-    disc = c1 * c1 - 4.0 * c2 * c0
-    # c2 = 0 only at xi = 0, r = 1, where c1 = 0 too: there y0 * |Xt/Y0| = y0 for every
+    # The condition is -Q beta^2 + 2 R beta + (y0^2 - 1) M > 0 in beta = (alpha / r)^2
+    # (qcsep.stable_forms.separation_terms_homogeneous, all terms O(1) at any r): a downward
+    # parabola in beta, as Q >= 0.
+    x, w = _homogeneous_coordinates(r)
+    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    c0 = (y0 - 1.0) * (y0 + 1.0) * m
+    # Two forms of the discriminant: R^2 + Q c0 adds positive terms for y0 >= 1 (and is R^2,
+    # exactly, at y0 = 1, so the gap's edges where R = 0 stay sharp); for y0 < 1 it cancels
+    # where the band closes, and so does the Lagrange form y0^2 Q M - 4 xi^2 eps^2 x^3 w
+    # (qcsep.stable_forms): of the two, the one with the smaller terms is kept.
+    disc_direct = rr * rr + q * c0
+    disc_lagrange = stable_forms.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    y2qm = y0 * y0 * q * m
+    lagrange_smaller = (y0 < 1.0) & (y2qm + np.abs(disc_lagrange - y2qm) < rr * rr + q * np.abs(c0))
+    disc = np.where(lagrange_smaller, disc_lagrange, disc_direct)
+    # Q = 0 only at xi = 0, r = 1, where R = 0 too: there y0 * |Xt/Y0| = y0 for every
     # alpha, so the wheel separates for all alpha iff c0 > 0 (y0 > 1) and never otherwise.
-    degenerate = c2 == 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # Stable quadratic formula: no cancellation between -c1 and sqrt(disc).
-        q = -0.5 * (c1 + np.copysign(np.sqrt(np.maximum(disc, 0.0)), c1))
-        root_1 = q / np.where(degenerate, 1.0, c2)
-        root_2 = np.where(q != 0, c0 / q, 0.0)
-    a_hi = np.maximum(root_1, root_2)
-    a_lo = np.maximum(np.minimum(root_1, root_2), 0.0)
-    exists = (disc > 0) & (a_hi > 0)
-    a_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, a_hi, np.nan))
-    a_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, a_lo, np.nan))
-    return np.sqrt(a_lo), np.sqrt(a_hi)
+    at_one = (x == w) & (xi > 0)  # r = 1 exactly, damped: see below
+    degenerate = (q == 0) & ~at_one
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # Stable quadratic formula: no cancellation between R and sqrt(disc).
+        sqrt_disc = np.sqrt(disc)  # NaN where disc < 0: no band
+        root = rr + np.copysign(sqrt_disc, rr)
+        b_1 = root / np.where(degenerate, 1.0, q)
+        b_2 = np.where(root != 0, -c0 / root, 0.0)
+        # At r = 1 exactly, Q = 4 xi^2 and R = 4 xi^2 (1 + eps) underflow for xi < 1e-154: there,
+        # divided by Q, beta = c +- sqrt(c^2 + C / (4 xi^2)) with c = 1 + eps, C = c0, and
+        # t = sqrt(|C|) / (2 xi) keeps the squares from overflowing.
+        if np.any(at_one):
+            c = 1.0 + eps
+            t = np.sqrt(np.abs(c0)) / (2.0 * xi)
+            sqrt_hat = np.where(c0 >= 0, np.hypot(c, t), np.sqrt((c - t) * (c + t)))
+            root_hat = c + sqrt_hat
+            sqrt_disc = np.where(at_one, sqrt_hat, sqrt_disc)
+            b_1 = np.where(at_one, root_hat, b_1)
+            b_2 = np.where(at_one, -np.sign(c0) * t * (t / root_hat), b_2)
+    b_hi = np.fmax(b_1, b_2)
+    b_lo = np.maximum(np.fmin(b_1, b_2), 0.0)
+    # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
+    exists = (sqrt_disc > 0) & (b_hi > 0) & (r > 0)
+    b_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, b_hi, np.nan))
+    b_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, b_lo, np.nan))
+    # alpha = r sqrt(beta): no overflow however large r is, no underflow however small.
+    return r * np.sqrt(b_lo), r * np.sqrt(b_hi)
 
 
 def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
@@ -276,12 +319,17 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
         check_parameter_array("y0", y0)
-        num_fn, den_fn = symbolic.numeric_boundary_unit_amplitude_parts()
-        s = r * r
-        num, den = num_fn(s, eps, xi), den_fn(s, eps, xi)
+        # alpha_b^2 = 2 R s / Q (qcsep.stable_forms.separation_terms_homogeneous): R and Q are
+        # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
+        # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
+        x, w = _homogeneous_coordinates(r)
+        q, rr, _ = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
-            a_b = np.where(den > 0, num / den, np.where(num > 0, np.inf, np.nan))
-        return np.sqrt(np.where(a_b > 0, a_b, np.nan))
+            beta = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
+        # At r = 1 exactly 2 R / Q = 2 (1 + eps) for every xi > 0, also where xi^2 underflows.
+        beta = np.where((x == w) & (xi > 0), 2.0 * (1.0 + eps), beta)
+        # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
+        return r * np.sqrt(np.where((beta > 0) & (r > 0), beta, np.nan))
     return separation_band(r, eps, xi, y0)[1]
 
 
@@ -306,7 +354,8 @@ def critical_damping(eps) -> np.ndarray:
     >>> round(float(critical_damping(4)), 6), round(float(critical_damping(8)), 6)
     (0.276393, 0.333333)
     """
-    return np.asarray(symbolic.numeric_critical_damping()(check_parameter_array("eps", eps)), dtype=float)
+    # eps / (2 (1 + eps + sqrt(1 + eps))): the printed form cancels for small eps.
+    return np.asarray(stable_forms.numeric_critical_damping_stable()(check_parameter_array("eps", eps)), dtype=float)
 
 
 def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
@@ -364,6 +413,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     1.0
     """
     r = check_parameter("r", r)
+    suspension = _check_suspension(suspension)
     a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
     d = 1.0 + 2j * xi * r
     mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
@@ -419,6 +469,7 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
       2.39817 <= r <=   4.00000: separates
     """
     r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+    suspension = _check_suspension(suspension)
     points = separation_points(suspension)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])
