@@ -35,6 +35,8 @@ from qcsep.nonlinear import (
     steady_state,
 )
 from qcsep.suspension import Suspension
+# The atlas needs the optional extra "atlas" (xarray, dask, zarr) only when it is called.
+from qcsep.atlas import atlas, atlas_to_zarr
 from qcsep.dimensional import (
     PRESETS,
     QuarterCar,
@@ -75,5 +77,7 @@ __all__ = [
     "Sweep",
     "PoincareSamples",
     "SwitchEvent",
+    "atlas",
+    "atlas_to_zarr",
 ]
 __version__ = "0.1.0"

@@ -1,0 +1,450 @@
+"""The nonlinear separation atlas: steady states of the switching car over (eps, xi, alpha, r).
+
+The paper's separation boundary (eq. 5, Figs. 4-6) is the *linear* limit: where the in-contact
+solution first needs the tire to pull. :func:`atlas` maps what the switching car (eqs. 1-3,
+:mod:`qcsep.nonlinear`) really does on a grid of designs and frequency ratios: for every
+(eps, xi, alpha) a sweep up and a sweep down in r, each steady state continued from the
+previous r (:func:`qcsep.frequency_sweep`), so coexisting responses show up as a ``bistable``
+band where the two sweeps land on different orbits.
+
+How it runs
+-----------
+One task is a block of whole r-rows (a few alpha values at one (eps, xi)): the continuation
+along r stays inside a task, so the numbers do not depend on where a task runs.
+
+* ``client=None`` (default): no server. The tasks go to a pool of local processes, one per
+  core (``workers=`` sets how many; ``workers=1`` computes in this process). The pool is
+  started on first use and kept for later calls. Threads would not help: the work is
+  Python-bound. As with every process pool, a *script* that calls :func:`atlas` must do so
+  under ``if __name__ == "__main__":``.
+* ``client=dask.distributed.Client(...)``: the same tasks go to the cluster's workers with
+  ``client.map``; the results are identical to the local ones (same tasks, same code).
+
+Running on a cluster
+--------------------
+Any Dask deployment works; qcsep (with its ``atlas`` extra) must be installed on the workers.
+On an HPC system with a batch scheduler, `dask-jobqueue <https://jobqueue.dask.org>`_ starts
+the workers as batch jobs::
+
+    from dask_jobqueue import SLURMCluster        # or PBSCluster, SGECluster, ...
+    from dask.distributed import Client
+    import numpy as np, qcsep
+
+    cluster = SLURMCluster(cores=32, processes=32, memory="64GB", walltime="04:00:00")
+    cluster.scale(jobs=10)                        # 320 worker processes
+    client = Client(cluster)
+    qcsep.atlas_to_zarr("atlas.zarr", alpha=np.linspace(1, 10, 200), r=np.linspace(0.1, 10, 400),
+                        eps=np.linspace(2, 20, 50), xi=np.linspace(0.01, 0.4, 20), client=client)
+
+or, with a scheduler already running (``dask scheduler`` on one host, ``dask worker
+tcp://host:8786 --nworkers auto`` on the others)::
+
+    python -m qcsep atlas --alpha 1:10:200 --r 0.1:10:400 --eps 2:20:50 --xi 0.01:0.4:20 \\
+        --out atlas.zarr --scheduler tcp://host:8786
+
+:func:`atlas_to_zarr` writes each block to the store from the client as soon as it arrives
+(the workers need no shared file system) and marks its rows in ``row_complete`` only after the
+block's data are written, so a killed run loses at most the blocks in flight; calling it again
+with the same grid resumes (finished blocks are skipped). A worker that dies mid-run has its
+tasks retried by Dask.
+
+This module needs the optional dependencies ``pip install "qcsep[atlas]"`` (xarray, dask,
+zarr); ``import qcsep`` works without them.
+"""
+
+from __future__ import annotations
+
+import atexit
+import concurrent.futures
+import math
+import multiprocessing
+import os
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Iterator
+
+import numpy as np
+
+from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array
+from qcsep.linear import is_separated, relative_amplitude
+from qcsep.nonlinear import frequency_sweep
+from qcsep.suspension import Suspension
+
+if TYPE_CHECKING:  # pragma: no cover
+    import xarray
+
+__all__ = ["atlas", "atlas_to_zarr", "BISTABLE_RTOL", "DIMS"]
+
+#: Dimensions of every atlas, in this order (scalar inputs become length-1 dimensions).
+DIMS = ("eps", "xi", "alpha", "r")
+#: Up and down steady states count as different orbits (``bistable``) when their max Xt differ
+#: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
+BISTABLE_RTOL = 1e-6
+#: Default number of alpha values (r-rows) per task.
+DEFAULT_CHUNK = 16
+
+# Format 2 with consolidated metadata: read by every zarr implementation, and xarray.open_zarr
+# opens it without a fallback warning (format 3 has no consolidated metadata in its spec yet).
+_ZARR_FORMAT = 2
+_EXTRA_HINT = 'qcsep.atlas needs the optional dependencies xarray, dask[distributed] and zarr: pip install "qcsep[atlas]"'
+
+_VARIABLES = {
+    # name: (dtype, fill, long name)
+    "linear_max_xt": ("f8", math.nan, "y0 |Xt/Y0| of the in-contact linear model (eq. 5)"),
+    "linear_separated": ("bool", False, "the linear model needs the tire to pull: y0 |Xt/Y0| > 1 (is_separated)"),
+    "up_max_xt": ("f8", math.nan, "max Xt of the steady state, sweep in increasing r"),
+    "up_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in increasing r"),
+    "up_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in increasing r"),
+    "up_converged": ("bool", False, "a periodic attracting orbit was found, sweep in increasing r"),
+    "down_max_xt": ("f8", math.nan, "max Xt of the steady state, sweep in decreasing r"),
+    "down_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in decreasing r"),
+    "down_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in decreasing r"),
+    "down_converged": ("bool", False, "a periodic attracting orbit was found, sweep in decreasing r"),
+    "bistable": ("bool", False, "both sweeps converged to different orbits (max Xt differ by > BISTABLE_RTOL)"),
+}
+_UNITS = {"linear_max_xt": "static tire deflections", "up_max_xt": "static tire deflections", "down_max_xt": "static tire deflections"}
+
+
+def _require():
+    """Import the optional dependencies, or say which extra provides them."""
+    try:
+        import dask  # noqa: F401
+        import xarray
+        import zarr  # noqa: F401
+    except ImportError as exc:
+        raise ImportError(f"{_EXTRA_HINT} ({exc})") from exc
+    return xarray
+
+
+# --------------------------------------------------------------------------- the row engine
+
+
+def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
+    """Up and down sweeps of every row (one alpha, all r); arrays of shape (alpha.size, r.size), r ascending.
+
+    The one seam of the nonlinear work: a batched engine (qcsep._batch) replaces the loop over
+    rows here, with the same results.
+    """
+    shape = (alpha.size, r.size)
+    out = {f"{d}_{name}": np.empty(shape, dtype=bool if name == "converged" else float)
+           for d in ("up", "down") for name in ("max_xt", "flight_fraction", "period", "converged")}
+    for i, a in enumerate(alpha):
+        car = Suspension(float(a), eps, xi, y0)
+        for direction in ("up", "down"):
+            sweep = frequency_sweep(car, r, direction, progress=False)
+            order = slice(None) if direction == "up" else slice(None, None, -1)  # back to ascending r
+            out[f"{direction}_max_xt"][i] = sweep.max_xt[order]
+            out[f"{direction}_flight_fraction"][i] = sweep.flight_fraction[order]
+            out[f"{direction}_period"][i] = sweep.period_multiple[order]
+            out[f"{direction}_converged"][i] = sweep.converged[order]
+    return out
+
+
+def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
+    """Every atlas variable on one block of rows, shape (alpha.size, r.size). Runs on a worker."""
+    out = _sweep_rows(eps, xi, alpha, r, y0)
+    out["linear_max_xt"] = np.stack([y0 * relative_amplitude(r, Suspension(float(a), eps, xi, y0)) for a in alpha])
+    out["linear_separated"] = is_separated(r[None, :], alpha[:, None], eps, xi, y0)
+    up, down = out["up_max_xt"], out["down_max_xt"]
+    with np.errstate(invalid="ignore"):  # NaN or inf of an unconverged state: compared as not bistable
+        differ = np.abs(up - down) > BISTABLE_RTOL * np.maximum(1.0, np.maximum(np.abs(up), np.abs(down)))
+    out["bistable"] = out["up_converged"] & out["down_converged"] & differ
+    return out
+
+
+# --------------------------------------------------------------------------- the grid and its tasks
+
+
+@dataclass(frozen=True)
+class _Grid:
+    alpha: np.ndarray
+    r: np.ndarray
+    eps: np.ndarray
+    xi: np.ndarray
+    y0: float
+    chunk: int
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        return (self.eps.size, self.xi.size, self.alpha.size, self.r.size)
+
+    def tasks(self) -> list[tuple[int, int, int, int]]:
+        """(eps index, xi index, first alpha index, end alpha index) of every block."""
+        return [(ie, ix, a0, min(a0 + self.chunk, self.alpha.size))
+                for ie in range(self.eps.size) for ix in range(self.xi.size)
+                for a0 in range(0, self.alpha.size, self.chunk)]
+
+    def payload(self, task) -> tuple:
+        ie, ix, a0, a1 = task
+        return (float(self.eps[ie]), float(self.xi[ix]), self.alpha[a0:a1], self.r, self.y0)
+
+
+def _axis(name: str, values) -> np.ndarray:
+    arr = check_parameter_array(name, values)
+    if arr.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or a 1-d array; got shape {arr.shape}")
+    arr = arr.reshape(-1)
+    if arr.size == 0:
+        raise ValueError(f"{name} must not be empty")
+    if name == "r" and arr[0] == 0.0:
+        raise ValueError("r must be a finite real number > 0 for a nonlinear steady state; got 0.0")
+    steps = np.diff(arr)
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0])
+        kind = "duplicate" if steps[i] == 0 else "decreasing"
+        raise ValueError(f"{name} must be strictly increasing; got {kind} values {arr[i]!r}, {arr[i + 1]!r} at index {i}")
+    return arr
+
+
+def _grid(alpha, r, eps, xi, y0, chunk) -> _Grid:
+    grid_alpha = _axis("alpha", alpha)
+    if chunk is None:
+        chunk = min(DEFAULT_CHUNK, grid_alpha.size)
+    return _Grid(
+        alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
+        y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
+    )
+
+
+# --------------------------------------------------------------------------- execution
+
+_POOL: concurrent.futures.ProcessPoolExecutor | None = None
+_POOL_WORKERS = 0
+
+
+def _shutdown_pool() -> None:
+    global _POOL
+    if _POOL is not None:
+        _POOL.shutdown(wait=True, cancel_futures=True)
+        _POOL = None
+
+
+# Before the interpreter tears modules down (a pool collected later prints a traceback on 3.11).
+atexit.register(_shutdown_pool)
+
+
+def _local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
+    """The module's process pool, started on first use and kept (its start-up imports numpy and qcsep)."""
+    global _POOL, _POOL_WORKERS
+    if _POOL is None or _POOL_WORKERS != workers:
+        _shutdown_pool()
+        # forkserver (spawn elsewhere): no fork of a process that runs threads (Jupyter, zarr's event loop).
+        methods = multiprocessing.get_all_start_methods()
+        context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+        _POOL, _POOL_WORKERS = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context), workers
+    return _POOL
+
+
+def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Iterator[tuple[tuple, dict]]:
+    """Yield (task, block result) in completion order, locally or on a Dask cluster."""
+    from tqdm.auto import tqdm
+
+    bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas",
+               disable=not progress, leave=False)
+    try:
+        if client is not None:
+            from distributed import as_completed
+
+            futures = client.map(_compute_block, *zip(*(grid.payload(t) for t in tasks)), pure=False)
+            index = {f.key: t for f, t in zip(futures, tasks)}
+            for future, result in as_completed(futures, with_results=True):
+                task = index[future.key]
+                bar.update((task[3] - task[2]) * grid.r.size)
+                yield task, result
+            return
+        workers = (os.cpu_count() or 1) if workers is None else workers
+        if workers == 1 or len(tasks) == 1:
+            for task in tasks:
+                result = _compute_block(*grid.payload(task))
+                bar.update((task[3] - task[2]) * grid.r.size)
+                yield task, result
+            return
+        pool = _local_pool(workers)
+        futures = {pool.submit(_compute_block, *grid.payload(t)): t for t in tasks}
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                task = futures[future]
+                result = future.result()
+                bar.update((task[3] - task[2]) * grid.r.size)
+                yield task, result
+        finally:
+            for future in futures:
+                future.cancel()
+    finally:
+        bar.close()
+
+
+def _check_execution(client, workers, progress):
+    if client is not None:
+        from distributed import Client
+
+        check_instance("client", client, Client, "a dask.distributed.Client, or None for local processes")
+    if workers is not None:
+        workers = check_integer("workers", workers, 1)
+    check_instance("progress", progress, bool)
+    return workers
+
+
+def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
+    import qcsep
+
+    coords = {"eps": grid.eps, "xi": grid.xi, "alpha": grid.alpha, "r": grid.r}
+    ds = xarray.Dataset(
+        {name: (DIMS, values, {"long_name": _VARIABLES[name][2], **({"units": _UNITS[name]} if name in _UNITS else {})})
+         for name, values in data.items()},
+        coords=coords,
+        attrs={
+            "title": "qcsep nonlinear separation atlas",
+            "y0": grid.y0,
+            "qcsep_version": qcsep.__version__,
+            "alpha_chunk": grid.chunk,
+            "bistable_rtol": BISTABLE_RTOL,
+        },
+    )
+    for name, text in (("eps", "mass ratio"), ("xi", "damping ratio"), ("alpha", "stiffness ratio"), ("r", "frequency ratio")):
+        ds[name].attrs["long_name"] = text
+    return ds
+
+
+def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None,
+          progress: bool = True) -> "xarray.Dataset":
+    """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
+
+    For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
+    steady state continued from the previous r: ``up_*`` in increasing r, equal to
+    ``frequency_sweep(car, r, "up")``, and ``down_*`` in decreasing r (stored in increasing r),
+    equal to ``frequency_sweep(car, r, "down")``. Where they differ the car is bistable: which
+    response it shows depends on its history (hysteresis).
+
+    Parameters
+    ----------
+    alpha, r, eps, xi : float or array_like
+        Stiffness ratio (> 0), frequency ratio (> 0), mass ratio (> 0), damping ratio (>= 0);
+        each a scalar or a strictly increasing 1-d array.
+    y0 : float, default 1.0
+        Road amplitude in static tire deflections (> 0).
+    client : dask.distributed.Client or None
+        Run the tasks on this Dask cluster; None runs them in local processes.
+    chunk : int, optional
+        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, alpha.size)``.
+    workers : int, optional
+        Local processes when ``client`` is None (default: one per core; 1 = this process).
+    progress : bool, default True
+        Show a progress bar (tqdm), counting cells.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions ``("eps", "xi", "alpha", "r")`` with the inputs as coordinates; attrs
+        ``y0`` and ``qcsep_version``. Variables (all of that shape): ``linear_max_xt`` (y0
+        |Xt/Y0|, eq. 5), ``linear_separated`` (:func:`qcsep.is_separated`); ``up_max_xt``,
+        ``up_flight_fraction``, ``up_period`` (forcing periods, NaN where none was found),
+        ``up_converged``; the same with ``down_``; ``bistable`` (both converged, max Xt differ
+        by more than ``BISTABLE_RTOL``).
+
+    Raises
+    ------
+    ImportError
+        Without the optional dependencies (``pip install "qcsep[atlas]"``).
+
+    Examples
+    --------
+    >>> ds = atlas(alpha=3, r=[0.3, 0.45, 0.7], eps=8, xi=0.08, progress=False)
+    >>> dict(ds.sizes)
+    {'eps': 1, 'xi': 1, 'alpha': 1, 'r': 3}
+    >>> at = ds.sel(r=0.45).squeeze()  # swept up the wheel stays on the road, swept down it hops
+    >>> round(float(at.up_max_xt), 3), round(float(at.down_max_xt), 3), bool(at.bistable)
+    (0.33, 12.122, True)
+    """
+    xarray = _require()
+    grid = _grid(alpha, r, eps, xi, y0, chunk)
+    workers = _check_execution(client, workers, progress)
+    data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in _VARIABLES.items()}
+    for (ie, ix, a0, a1), block in _run(grid, grid.tasks(), client, workers, progress):
+        for name, values in block.items():
+            data[name][ie, ix, a0:a1] = values
+    return _empty_dataset(grid, xarray, data)
+
+
+# --------------------------------------------------------------------------- storage
+
+
+def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None,
+                  workers: int | None = None, progress: bool = True) -> "xarray.Dataset":
+    """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
+
+    Each block's variables are written as soon as it is computed, then its rows are marked in
+    the extra variable ``row_complete`` (dims eps, xi, alpha). Called again on a store of the
+    same grid, only the blocks not yet complete are computed. A store of a different grid is
+    refused rather than overwritten.
+
+    Parameters
+    ----------
+    store : str or os.PathLike or zarr store
+        Where to write (a directory ``*.zarr`` for a path), in zarr format 2 with consolidated
+        metadata.
+    alpha, r, eps, xi, y0, client, chunk, workers, progress
+        As in :func:`atlas`; ``chunk`` is also the zarr chunk along alpha. On resume it
+        defaults to the store's.
+
+    Returns
+    -------
+    xarray.Dataset
+        The store, opened lazily (:func:`xarray.open_zarr`).
+
+    Examples
+    --------
+    >>> import tempfile, xarray
+    >>> with tempfile.TemporaryDirectory() as tmp:
+    ...     ds = atlas_to_zarr(tmp + "/a.zarr", alpha=[2, 3], r=[0.3, 0.45], eps=8, xi=0.08, progress=False)
+    ...     dict(ds.sizes), bool(ds.row_complete.all())
+    ({'eps': 1, 'xi': 1, 'alpha': 2, 'r': 2}, True)
+    """
+    xarray = _require()
+    import dask.array
+
+    existing = _open_existing(xarray, store)
+    if chunk is None and existing is not None:
+        chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
+    grid = _grid(alpha, r, eps, xi, y0, chunk)
+    workers = _check_execution(client, workers, progress)
+    if existing is None:
+        chunks = (1, 1, grid.chunk, grid.r.size)
+        template = _empty_dataset(grid, xarray, {
+            name: dask.array.full(grid.shape, fill, dtype=dtype, chunks=chunks) for name, (dtype, fill, _) in _VARIABLES.items()
+        })
+        template["row_complete"] = (DIMS[:3], dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
+                                    {"long_name": "the row's variables are written (a resumed run skips complete blocks)"})
+        template.to_zarr(store, mode="w", compute=False, zarr_format=_ZARR_FORMAT)
+        done = np.zeros(grid.shape[:3], dtype=bool)
+    else:
+        _check_same_grid(existing, grid)
+        done = existing["row_complete"].values
+    todo = [t for t in grid.tasks() if not done[t[0], t[1], t[2]:t[3]].all()]
+    for (ie, ix, a0, a1), block in _run(grid, todo, client, workers, progress):
+        region = {"eps": slice(ie, ie + 1), "xi": slice(ix, ix + 1), "alpha": slice(a0, a1), "r": slice(None)}
+        part = xarray.Dataset({name: (DIMS, values[None, None]) for name, values in block.items()})
+        part.to_zarr(store, region=region)
+        # Marked only after the data are in the store: a crash in between recomputes the block.
+        flag = xarray.Dataset({"row_complete": (DIMS[:3], np.ones((1, 1, a1 - a0), dtype=bool))})
+        flag.to_zarr(store, region={k: region[k] for k in DIMS[:3]})
+    return xarray.open_zarr(store)
+
+
+def _open_existing(xarray, store):
+    try:
+        ds = xarray.open_zarr(store)
+    except (FileNotFoundError, KeyError, ValueError, OSError):
+        return None
+    if "row_complete" not in ds:
+        raise ValueError(f"store {store!r} holds something other than a partly written qcsep atlas; use a new path")
+    return ds
+
+
+def _check_same_grid(existing, grid: _Grid) -> None:
+    for name in DIMS:
+        if not np.array_equal(existing[name].values, getattr(grid, name)):
+            raise ValueError(f"store holds an atlas with other {name} values; use a new path to compute this grid")
+    if existing.attrs.get("y0") != grid.y0:
+        raise ValueError(f"store holds an atlas with y0 = {existing.attrs.get('y0')!r}, not {grid.y0!r}; use a new path")
+    if int(existing.attrs.get("alpha_chunk", -1)) != grid.chunk:
+        raise ValueError(f"store is chunked with chunk = {existing.attrs.get('alpha_chunk')!r}; resume with that chunk")

@@ -1,0 +1,236 @@
+"""qcsep.atlas: the nonlinear separation atlas equals row-by-row sweeps, runs alike everywhere, stores and resumes."""
+
+from __future__ import annotations
+
+import importlib
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import qcsep
+from reference import eq5_printed
+
+xr = pytest.importorskip("xarray")
+atlas_module = importlib.import_module("qcsep.atlas")  # qcsep.atlas itself is the function
+cli = importlib.import_module("qcsep._atlas_cli")
+
+ROOT = Path(__file__).resolve().parents[1]
+GRID = dict(alpha=[2.5, 3.5], r=np.linspace(0.3, 3.0, 10), eps=[4.0, 8.0], xi=[0.08, 0.3])
+SMALL = dict(alpha=[2.0, 2.5, 3.0], r=[0.3, 0.45, 0.8, 1.5], eps=8.0, xi=[0.08, 0.2])
+
+
+@pytest.fixture(scope="module")
+def grid_atlas():
+    return qcsep.atlas(**GRID, chunk=1, workers=1, progress=False)
+
+
+def test_dims_coords_and_attrs(grid_atlas):
+    ds = grid_atlas
+    assert ds.sizes == {"eps": 2, "xi": 2, "alpha": 2, "r": 10}
+    assert all(ds[name].dims == ("eps", "xi", "alpha", "r") for name in ds.data_vars)
+    for name, values in GRID.items():
+        np.testing.assert_array_equal(ds[name].values, values)
+    assert ds.attrs["y0"] == 1.0 and ds.attrs["qcsep_version"] == qcsep.__version__
+    expected = {"linear_max_xt", "linear_separated", "bistable"} | {
+        f"{d}_{v}" for d in ("up", "down") for v in ("max_xt", "flight_fraction", "period", "converged")
+    }
+    assert set(ds.data_vars) == expected
+
+
+def test_scalars_become_length_one_dimensions():
+    ds = qcsep.atlas(3.0, [0.5, 1.0], 8.0, 0.2, progress=False)
+    assert ds.sizes == {"eps": 1, "xi": 1, "alpha": 1, "r": 2}
+
+
+def test_every_row_equals_its_frequency_sweeps(grid_atlas):
+    ds, r = grid_atlas, GRID["r"]
+    for eps in GRID["eps"]:
+        for xi in GRID["xi"]:
+            for alpha in GRID["alpha"]:
+                cell = ds.sel(eps=eps, xi=xi, alpha=alpha)
+                car = qcsep.Suspension(alpha, eps, xi)
+                for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
+                    sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
+                    np.testing.assert_allclose(cell[f"{direction}_max_xt"], sweep.max_xt[order], rtol=1e-9, atol=1e-12)
+                    np.testing.assert_allclose(cell[f"{direction}_flight_fraction"], sweep.flight_fraction[order], atol=1e-9)
+                    np.testing.assert_array_equal(cell[f"{direction}_period"], sweep.period_multiple[order])
+                    np.testing.assert_array_equal(cell[f"{direction}_converged"], sweep.converged[order])
+
+
+def test_linear_variables_follow_the_printed_eq5(grid_atlas):
+    ds = grid_atlas
+    r = ds.r.values
+    for eps in GRID["eps"]:
+        for xi in GRID["xi"]:
+            for alpha in GRID["alpha"]:
+                cell = ds.sel(eps=eps, xi=xi, alpha=alpha)
+                printed = np.sqrt(eq5_printed(r, alpha, eps, xi))  # eq. 5 prints |Xt/Y0|^2
+                np.testing.assert_allclose(cell.linear_max_xt, printed, rtol=1e-12)
+                np.testing.assert_array_equal(cell.linear_separated, qcsep.is_separated(r, alpha, eps, xi))
+                np.testing.assert_array_equal(cell.linear_separated, printed > 1.0)
+    assert ds.linear_separated.any() and not ds.linear_separated.all()  # the grid straddles the boundary
+
+
+def test_contact_cells_are_the_linear_response(grid_atlas):
+    # Where the wheel never leaves the road the switching model is the linear one (eq. 5).
+    ds = grid_atlas
+    contact = (ds.up_flight_fraction == 0) & ds.up_converged
+    assert int(contact.sum()) >= 10
+    np.testing.assert_allclose(ds.up_max_xt.values[contact.values], ds.linear_max_xt.values[contact.values], rtol=1e-8)
+
+
+def test_bistable_band_of_the_hopping_wheel():
+    # (alpha, eps, xi) = (3, 8, 0.08): swept down, the wheel keeps hopping to r ~ 0.356, below the
+    # linear separation point 0.586, while swept up it stays on the road (issues 9 and 13).
+    r = np.round(np.arange(0.30, 0.625, 0.01), 10)
+    ds = qcsep.atlas(3.0, r, 8.0, 0.08, progress=False)
+    band = ds.bistable.values.ravel()
+    assert band[(r > 0.40) & (r < 0.57)].all()
+    assert not band[r < 0.35].any()
+    hop = ds.down_flight_fraction.values.ravel()
+    assert (hop[(r > 0.40) & (r < 0.57)] > 0.3).all() and (ds.up_flight_fraction.values.ravel()[r < 0.57] == 0).all()
+
+
+def test_local_processes_give_the_same_numbers(grid_atlas):
+    pooled = qcsep.atlas(**GRID, chunk=1, workers=2, progress=False)
+    xr.testing.assert_identical(pooled, grid_atlas)
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_gives_the_same_numbers(grid_atlas):
+    from distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            remote = qcsep.atlas(**GRID, chunk=1, client=client, progress=False)
+            assert len(client.scheduler_info()["workers"]) == 2
+    xr.testing.assert_identical(remote, grid_atlas)
+
+
+def test_zarr_round_trip_is_exact(tmp_path):
+    ds = qcsep.atlas(**SMALL, workers=1, progress=False)
+    ds.to_zarr(tmp_path / "a.zarr", zarr_format=2)
+    xr.testing.assert_identical(xr.open_zarr(tmp_path / "a.zarr").load(), ds)
+
+
+def test_atlas_to_zarr_equals_atlas(tmp_path):
+    ds = qcsep.atlas(**SMALL, chunk=2, workers=1, progress=False)
+    stored = qcsep.atlas_to_zarr(tmp_path / "b.zarr", **SMALL, chunk=2, workers=1, progress=False)
+    assert bool(stored.row_complete.all())
+    xr.testing.assert_identical(stored.drop_vars("row_complete").load(), ds)
+
+
+def test_cli_writes_a_store_that_open_zarr_reads(tmp_path, capsys):
+    out = tmp_path / "cli.zarr"
+    assert cli.main(["atlas", "--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
+                     "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    assert "6 of 6 rows complete" in capsys.readouterr().out
+    ds = xr.open_zarr(out)
+    xr.testing.assert_identical(ds.drop_vars("row_complete").load(), qcsep.atlas(**SMALL, workers=1, progress=False))
+
+
+def test_cli_rejects_a_malformed_range(tmp_path):
+    with pytest.raises(SystemExit):
+        cli.main(["--alpha", "1:2", "--r", "1", "--eps", "4", "--xi", "0.1", "--out", str(tmp_path / "x.zarr")])
+
+
+def test_resume_computes_only_the_missing_blocks(tmp_path, monkeypatch):
+    real = atlas_module._sweep_rows
+    calls = []
+
+    def interrupted(eps, xi, alpha, r, y0):
+        if len(calls) == 3:
+            raise KeyboardInterrupt("killed after 3 blocks")
+        calls.append((xi, tuple(alpha)))
+        return real(eps, xi, alpha, r, y0)
+
+    store = tmp_path / "resume.zarr"
+    monkeypatch.setattr(atlas_module, "_sweep_rows", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        qcsep.atlas_to_zarr(store, **SMALL, chunk=1, workers=1, progress=False)
+    done = xr.open_zarr(store).row_complete.values
+    assert int(done.sum()) == 3  # the three finished blocks, nothing of the interrupted one
+    first = list(calls)
+
+    calls.clear()
+    monkeypatch.setattr(atlas_module, "_sweep_rows", lambda *a: (calls.append((a[1], tuple(a[2]))), real(*a))[1])
+    stored = qcsep.atlas_to_zarr(store, **SMALL, workers=1, progress=False)  # chunk read from the store
+    assert len(calls) == 6 - 3 and not set(calls) & set(first)
+    xr.testing.assert_identical(stored.drop_vars("row_complete").load(), qcsep.atlas(**SMALL, chunk=1, workers=1, progress=False))
+
+    calls.clear()
+    qcsep.atlas_to_zarr(store, **SMALL, workers=1, progress=False)
+    assert calls == []  # complete: nothing recomputed
+
+
+def test_resume_refuses_a_store_of_another_grid(tmp_path):
+    store = tmp_path / "other.zarr"
+    qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.0], eps=8.0, xi=0.2, progress=False)
+    with pytest.raises(ValueError, match="other r values"):
+        qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.1], eps=8.0, xi=0.2, progress=False)
+    qcsep.atlas(3.0, [0.5], 8.0, 0.2, progress=False).to_zarr(tmp_path / "plain.zarr", zarr_format=2)
+    with pytest.raises(ValueError, match="other than a partly written"):
+        qcsep.atlas_to_zarr(tmp_path / "plain.zarr", alpha=3.0, r=[0.5], eps=8.0, xi=0.2, progress=False)
+
+
+@pytest.mark.parametrize(
+    "change, name",
+    [
+        (dict(alpha=[3.0, 2.0]), "alpha"),
+        (dict(alpha=[2.0, 2.0]), "alpha"),
+        (dict(r=[1.0, 0.5, 2.0]), "r"),
+        (dict(r=[0.5, 0.5]), "r"),
+        (dict(r=[]), "r"),
+        (dict(alpha=[]), "alpha"),
+        (dict(r=[0.5, np.nan]), "r"),
+        (dict(eps=np.inf), "eps"),
+        (dict(xi=-0.1), "xi"),
+        (dict(r=[0.0, 1.0]), "r"),
+        (dict(alpha=[[1.0, 2.0]]), "alpha"),
+        (dict(y0=0.0), "y0"),
+        (dict(chunk=0), "chunk"),
+        (dict(workers=0), "workers"),
+    ],
+)
+def test_bad_input_names_the_argument(change, name):
+    kwargs = dict(alpha=[2.0, 3.0], r=[0.5, 1.0], eps=8.0, xi=0.2, progress=False) | change
+    with pytest.raises(ValueError, match=rf"^{name} "):
+        qcsep.atlas(**kwargs)
+
+
+def test_a_wrong_client_is_a_type_error():
+    with pytest.raises(TypeError, match="client"):
+        qcsep.atlas(3.0, 1.0, 8.0, 0.2, client="tcp://localhost:8786", progress=False)
+
+
+def test_xi_zero_is_accepted():
+    ds = qcsep.atlas(3.0, [0.5, 2.0], 8.0, 0.0, progress=False)
+    np.testing.assert_allclose(ds.linear_max_xt.values.ravel(), np.sqrt(eq5_printed(np.array([0.5, 2.0]), 3.0, 8.0, 0.0)), rtol=1e-12)
+
+
+def test_core_imports_without_the_atlas_extra():
+    # Block xarray, dask and zarr: qcsep imports, and qcsep.atlas says which extra to install.
+    code = textwrap.dedent(
+        """
+        import sys
+        for name in ("xarray", "dask", "zarr", "distributed"):
+            sys.modules[name] = None
+        import qcsep
+        car = qcsep.Suspension(6, 4, 0.4)
+        assert qcsep.separation_points(car).size == 1
+        try:
+            qcsep.atlas(3.0, [0.5, 1.0], 8.0, 0.2)
+        except ImportError as exc:
+            print(exc)
+        else:
+            raise SystemExit("no ImportError")
+        """
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
+                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert 'pip install "qcsep[atlas]"' in done.stdout
