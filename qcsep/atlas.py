@@ -56,6 +56,7 @@ from __future__ import annotations
 
 import atexit
 import concurrent.futures
+import concurrent.futures.process
 import math
 import multiprocessing
 import os
@@ -79,7 +80,9 @@ DIMS = ("eps", "xi", "alpha", "r")
 #: Up and down steady states count as different orbits (``bistable``) when their max Xt differ
 #: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
 BISTABLE_RTOL = 1e-6
-#: Default number of alpha values (r-rows) per task.
+#: Largest default number of alpha values (r-rows) per task; smaller alpha axes are cut into
+#: about 8 tasks per (eps, xi), so small atlases use every core. It depends on the grid only,
+#: never on the machine, so a cluster and a laptop compute the same blocks.
 DEFAULT_CHUNK = 16
 
 # Format 2 with consolidated metadata: read by every zarr implementation, and xarray.open_zarr
@@ -198,7 +201,7 @@ def _axis(name: str, values) -> np.ndarray:
 def _grid(alpha, r, eps, xi, y0, chunk) -> _Grid:
     grid_alpha = _axis("alpha", alpha)
     if chunk is None:
-        chunk = min(DEFAULT_CHUNK, grid_alpha.size)
+        chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 8))
     return _Grid(
         alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
         y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
@@ -263,7 +266,11 @@ def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Ite
         try:
             for future in concurrent.futures.as_completed(futures):
                 task = futures[future]
-                result = future.result()
+                try:
+                    result = future.result()
+                except concurrent.futures.process.BrokenProcessPool:
+                    _shutdown_pool()  # a worker died (killed, out of memory): the next call starts a new pool
+                    raise
                 bar.update((task[3] - task[2]) * grid.r.size)
                 yield task, result
         finally:
@@ -325,7 +332,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     client : dask.distributed.Client or None
         Run the tasks on this Dask cluster; None runs them in local processes.
     chunk : int, optional
-        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, alpha.size)``.
+        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, ceil(alpha.size / 8))``.
     workers : int, optional
         Local processes when ``client`` is None (default: one per core; 1 = this process).
     progress : bool, default True

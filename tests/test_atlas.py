@@ -101,14 +101,20 @@ def test_local_processes_give_the_same_numbers(grid_atlas):
 
 
 @pytest.mark.slow
-def test_a_dask_cluster_gives_the_same_numbers(grid_atlas):
+def test_a_dask_cluster_gives_the_same_numbers(grid_atlas, tmp_path):
     from distributed import Client, LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with Client(cluster) as client:
             remote = qcsep.atlas(**GRID, chunk=1, client=client, progress=False)
             assert len(client.scheduler_info()["workers"]) == 2
+        # The command line's --scheduler reaches the same cluster.
+        out = tmp_path / "cluster.zarr"
+        assert cli.main(["--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
+                         "--out", str(out), "--scheduler", cluster.scheduler_address, "--no-progress"]) == 0
     xr.testing.assert_identical(remote, grid_atlas)
+    stored = xr.open_zarr(out).drop_vars("row_complete").load()
+    xr.testing.assert_identical(stored, qcsep.atlas(**SMALL, workers=1, progress=False))
 
 
 def test_zarr_round_trip_is_exact(tmp_path):
