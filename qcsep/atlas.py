@@ -241,6 +241,8 @@ def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Ite
     """Yield (task, block result) in completion order, locally or on a Dask cluster."""
     from tqdm.auto import tqdm
 
+    if not tasks:
+        return
     bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas",
                disable=not progress, leave=False)
     try:
@@ -441,6 +443,10 @@ def _open_existing(xarray, store):
     try:
         ds = xarray.open_zarr(store)
     except (FileNotFoundError, KeyError, ValueError, OSError):
+        if isinstance(store, (str, os.PathLike)) and os.path.exists(store):
+            if os.path.isfile(store) or os.listdir(store):
+                # Writing a new store would delete what is there.
+                raise ValueError(f"store {os.fspath(store)!r} exists and is not a zarr store; use a new path") from None
         return None
     if "row_complete" not in ds:
         raise ValueError(f"store {store!r} holds something other than a partly written qcsep atlas; use a new path")

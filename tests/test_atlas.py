@@ -181,6 +181,12 @@ def test_resume_refuses_a_store_of_another_grid(tmp_path):
     qcsep.atlas(3.0, [0.5], 8.0, 0.2, progress=False).to_zarr(tmp_path / "plain.zarr", zarr_format=2)
     with pytest.raises(ValueError, match="other than a partly written"):
         qcsep.atlas_to_zarr(tmp_path / "plain.zarr", alpha=3.0, r=[0.5], eps=8.0, xi=0.2, progress=False)
+    # A folder with other files is never overwritten.
+    (tmp_path / "notes").mkdir()
+    (tmp_path / "notes" / "keep.txt").write_text("mine")
+    with pytest.raises(ValueError, match="is not a zarr store"):
+        qcsep.atlas_to_zarr(tmp_path / "notes", alpha=3.0, r=[0.5], eps=8.0, xi=0.2, progress=False)
+    assert (tmp_path / "notes" / "keep.txt").read_text() == "mine"
 
 
 @pytest.mark.parametrize(
