@@ -117,6 +117,14 @@ def test_a_dask_cluster_gives_the_same_numbers(grid_atlas, tmp_path):
     xr.testing.assert_identical(stored, qcsep.atlas(**SMALL, workers=1, progress=False))
 
 
+def test_the_blocks_do_not_change_the_numbers(grid_atlas):
+    # One task per row or several rows per task: the same atlas (a batched engine must keep this).
+    chunked = qcsep.atlas(**GRID, chunk=2, workers=1, progress=False)
+    assert chunked.attrs.pop("alpha_chunk") == 2
+    chunked.attrs["alpha_chunk"] = grid_atlas.attrs["alpha_chunk"]
+    xr.testing.assert_identical(chunked, grid_atlas)
+
+
 def test_zarr_round_trip_is_exact(tmp_path):
     ds = qcsep.atlas(**SMALL, workers=1, progress=False)
     ds.to_zarr(tmp_path / "a.zarr", zarr_format=2)
@@ -178,6 +186,8 @@ def test_resume_refuses_a_store_of_another_grid(tmp_path):
     qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.0], eps=8.0, xi=0.2, progress=False)
     with pytest.raises(ValueError, match="other r values"):
         qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.1], eps=8.0, xi=0.2, progress=False)
+    with pytest.raises(ValueError, match="chunk"):
+        qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.0], eps=8.0, xi=0.2, chunk=2, progress=False)
     qcsep.atlas(3.0, [0.5], 8.0, 0.2, progress=False).to_zarr(tmp_path / "plain.zarr", zarr_format=2)
     with pytest.raises(ValueError, match="other than a partly written"):
         qcsep.atlas_to_zarr(tmp_path / "plain.zarr", alpha=3.0, r=[0.5], eps=8.0, xi=0.2, progress=False)
