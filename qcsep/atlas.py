@@ -37,7 +37,8 @@ the workers as batch jobs::
                         eps=np.linspace(2, 20, 50), xi=np.linspace(0.01, 0.4, 20), client=client)
 
 or, with a scheduler already running (``dask scheduler`` on one host, ``dask worker
-tcp://host:8786 --nworkers auto`` on the others)::
+tcp://host:8786 --nworkers auto --nthreads 1`` on the others: one single-threaded process per
+core, as the work is Python-bound)::
 
     python -m qcsep atlas --alpha 1:10:200 --r 0.1:10:400 --eps 2:20:50 --xi 0.01:0.4:20 \\
         --out atlas.zarr --scheduler tcp://host:8786
@@ -354,6 +355,12 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     ------
     ImportError
         Without the optional dependencies (``pip install "qcsep[atlas]"``).
+
+    Notes
+    -----
+    The steady states are those of :func:`qcsep.frequency_sweep` and share its limits (issue 9):
+    its ``converged`` and ``period`` labels are what the sweep reports. Counting the coexisting
+    attractors of each cell (with ``qcsep.attractors``) is not offered yet.
 
     Examples
     --------
