@@ -229,7 +229,8 @@ atexit.register(_shutdown_pool)
 def _local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
     """The module's process pool, started on first use and kept (its start-up imports numpy and qcsep)."""
     global _POOL, _POOL_WORKERS
-    if _POOL is None or _POOL_WORKERS != workers:
+    # A pool whose worker died (killed, out of memory) cannot take tasks any more: replace it.
+    if _POOL is None or _POOL_WORKERS != workers or getattr(_POOL, "_broken", False):
         _shutdown_pool()
         # forkserver (spawn elsewhere): no fork of a process that runs threads (Jupyter, zarr's event loop).
         methods = multiprocessing.get_all_start_methods()

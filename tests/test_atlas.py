@@ -256,3 +256,55 @@ def test_core_imports_without_the_atlas_extra():
                           env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120)
     assert done.returncode == 0, done.stderr
     assert 'pip install "qcsep[atlas]"' in done.stdout
+
+
+@pytest.mark.slow
+def test_a_killed_local_worker_leaves_only_finished_blocks_marked(tmp_path):
+    # Kill one process of the local pool mid-run: the run stops (BrokenProcessPool), every row
+    # marked complete holds its final numbers, and the next call (a new pool) finishes the store.
+    import concurrent.futures.process
+    import os
+    import signal
+    import threading
+    import time
+
+    import zarr
+
+    grid = dict(alpha=np.linspace(2.0, 4.0, 6), r=np.linspace(0.3, 3.0, 40), eps=8.0, xi=0.08)
+    reference = qcsep.atlas(**grid, chunk=1, workers=1, progress=False)
+    store = tmp_path / "killed.zarr"
+    killed = []
+
+    def kill_one_worker():
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            pool = atlas_module._POOL
+            procs = list(getattr(pool, "_processes", None) or {})
+            try:  # zarr directly: the store may still be half created
+                complete = int(zarr.open_group(store, mode="r")["row_complete"][:].sum())
+            except Exception:
+                complete = 0
+            if procs and complete >= 2:  # some blocks are written
+                os.kill(procs[0], signal.SIGKILL)  # a process this test's pool started
+                killed.append(procs[0])
+                return
+            time.sleep(0.02)
+
+    atlas_module._shutdown_pool()
+    killer = threading.Thread(target=kill_one_worker)
+    killer.start()
+    try:
+        qcsep.atlas_to_zarr(store, **grid, chunk=1, workers=2, progress=False)
+        broke = False
+    except concurrent.futures.process.BrokenProcessPool:
+        broke = True
+    killer.join()
+    assert killed
+    partial = xr.open_zarr(store).load()
+    done = partial.row_complete.values[0, 0]
+    assert broke or done.all()
+    assert done.sum() >= 2
+    for i in np.flatnonzero(done):
+        xr.testing.assert_identical(partial.drop_vars("row_complete").isel(alpha=[i]), reference.isel(alpha=[i]))
+    finished = qcsep.atlas_to_zarr(store, **grid, chunk=1, workers=2, progress=False)
+    xr.testing.assert_identical(finished.drop_vars("row_complete").load(), reference)
