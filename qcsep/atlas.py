@@ -61,6 +61,7 @@ import concurrent.futures.process
 import math
 import multiprocessing
 import os
+import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Iterator
 
@@ -296,8 +297,8 @@ def _check_execution(client, workers, progress):
 
 
 def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
-    import qcsep
-
+    # The package is imported before any of its modules; reading it here keeps qcsep -> atlas one way.
+    version = sys.modules["qcsep"].__version__
     coords = {"eps": grid.eps, "xi": grid.xi, "alpha": grid.alpha, "r": grid.r}
     ds = xarray.Dataset(
         {name: (DIMS, values, {"long_name": _VARIABLES[name][2], **({"units": _UNITS[name]} if name in _UNITS else {})})
@@ -306,7 +307,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
         attrs={
             "title": "qcsep nonlinear separation atlas",
             "y0": grid.y0,
-            "qcsep_version": qcsep.__version__,
+            "qcsep_version": version,
             "alpha_chunk": grid.chunk,
             "bistable_rtol": BISTABLE_RTOL,
         },
