@@ -22,6 +22,8 @@ import threading
 from pathlib import Path
 from typing import Callable, Sequence
 
+from qcsep import _atlas_cli
+
 FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGSIZE = (7.5, 4.8)
 DEFAULT_DPI = 150
@@ -81,6 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"figure width in inches, {WIDTH_RANGE[0]:g}-{WIDTH_RANGE[1]:g} (default {DEFAULT_FIGSIZE[0]})",
     )
     fig.add_argument("--no-nonlinear", action="store_true", help="leave the switching model's curve out of Fig. 2 (faster)")
+    _atlas_cli.add_subcommand(sub)
     return parser
 
 
@@ -216,8 +219,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m qcsep`` and the ``qcsep`` script."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command != "figures":  # pragma: no cover - argparse allows only "figures"
-        return EXIT_USAGE
+    if args.command == "atlas":
+        return _atlas_cli.run(args)
     prog = f"{parser.prog} figures"
     if args.width * args.dpi > MAX_PIXELS_WIDE:
         print(f"{prog}: error: --width {args.width:g} at --dpi {args.dpi:g} is {args.width * args.dpi:.0f} pixels wide; "

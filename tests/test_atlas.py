@@ -139,8 +139,11 @@ def test_atlas_to_zarr_equals_atlas(tmp_path):
 
 
 def test_cli_writes_a_store_that_open_zarr_reads(tmp_path, capsys):
+    # Through the package's own entry point (python -m qcsep atlas ...), not only the atlas module.
+    from qcsep.__main__ import main as qcsep_main
+
     out = tmp_path / "cli.zarr"
-    assert cli.main(["atlas", "--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
+    assert qcsep_main(["atlas", "--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
                      "--out", str(out), "--workers", "1", "--no-progress"]) == 0
     assert "6 of 6 rows complete" in capsys.readouterr().out
     ds = xr.open_zarr(out)
