@@ -34,6 +34,7 @@ from qcsep.nonlinear import (
     simulate,
     steady_state,
 )
+from qcsep.attractors import Attractor, attractors
 from qcsep.suspension import Suspension
 from qcsep.dimensional import (
     PRESETS,
@@ -75,5 +76,7 @@ __all__ = [
     "Sweep",
     "PoincareSamples",
     "SwitchEvent",
+    "attractors",
+    "Attractor",
 ]
 __version__ = "0.1.0"

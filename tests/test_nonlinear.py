@@ -8,6 +8,7 @@ are integrated separately, each stopped by an event on Xt = 1 (rtol 1e-11).
 from __future__ import annotations
 
 import math
+import os
 import warnings
 
 import numpy as np
@@ -16,6 +17,7 @@ from scipy.integrate import solve_ivp
 
 import qcsep
 from qcsep import Suspension
+from qcsep import nonlinear
 from qcsep.nonlinear import MAX_SAMPLES, frequency_sweep, poincare_samples, simulate, steady_state
 
 FIG2 = Suspension(alpha=6, eps=4, xi=0.4)
@@ -281,19 +283,126 @@ def test_low_damping_period_multiple_is_a_real_repeat():
         (lambda: simulate(FIG2, 2.0, initial="moving"), "initial must be"),
         (lambda: simulate(FIG2, 2.0, initial=[1, 2, 3]), "initial state"),
         (lambda: simulate(FIG2, 2.0, periods=20_000), "MAX_SAMPLES"),
-        (lambda: simulate(FIG2, 2.0, periods=1e7), "MAX_PERIODS"),
+        (lambda: simulate(FIG2, 2.0, periods=1e7), r"periods must be a finite real number in \(0, 1e\+06\]"),
         (lambda: simulate(FIG2, 1e-9), "MAX_STEPS_PER_PERIOD"),
+        # issue 11: an OverflowError from ceil(inf) before; now the range of r.
+        (lambda: simulate(FIG2, 5e-324), r"r must be >= \d"),
+        # issue 11: samples_per_period=10**30 blamed r.
+        (lambda: simulate(FIG2, 2.0, samples_per_period=10**30), r"samples_per_period must be an integer in \[1, 1000000\]"),
+        # issue 11: tol=1.0 was accepted and "converged" to a wrong orbit.
+        (lambda: steady_state(FIG2, 2.0, tol=1.0), r"tol must be a finite real number in \(0, 1e-06\]"),
+        (lambda: steady_state(FIG2, 2.0, tol=0.0), r"tol must be"),
+        (lambda: frequency_sweep(FIG2, [1.0], tol=1e-3), r"tol must be"),
         (lambda: steady_state(FIG2, 2.0, max_periods=0), "max_periods"),
         (lambda: frequency_sweep(FIG2, [1.0, -2.0]), "r must be"),
         (lambda: frequency_sweep(FIG2, [1.0, 2.0], direction="sideways"), "direction"),
         (lambda: frequency_sweep(FIG2, []), "non-empty"),
         (lambda: poincare_samples(FIG2, [1.0], samples=MAX_SAMPLES + 1), "MAX_SAMPLES"),
-        (lambda: simulate("car", 2.0), "Suspension"),
     ],
 )
 def test_bad_input_raises_clear_value_error(call, match):
     with pytest.raises(ValueError, match=match):
         call()
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: simulate("car", 2.0),
+        lambda: steady_state(None, 2.0),
+        lambda: frequency_sweep(qcsep.preset("sedan"), [1.0]),
+        lambda: poincare_samples(3.0, [1.0]),
+    ],
+)
+def test_wrong_suspension_type_is_a_type_error_naming_suspension(call):
+    with pytest.raises(TypeError, match=r"suspension must be a qcsep\.Suspension"):
+        call()
+
+
+def test_quarter_car_instead_of_suspension_says_how_to_convert():
+    with pytest.raises(TypeError, match=r"nondimensional\(\)"):
+        simulate(qcsep.preset("sedan"), 2.0)
+
+
+def test_sweep_at_an_undamped_resonance_gives_advice_that_fits_the_sweep():
+    """issue 11: frequency_sweep advised initial='rest', a parameter it does not have."""
+    car = Suspension(1, 2.25, 0)
+    # The in-contact natural frequencies of (1, 2.25, 0) by hand: det(K - r^2 M) = 0 with
+    # K = [[1, -1], [-eps, eps + a2]] is r^4 - 4.25 r^2 + 1 = 0, so r^2 = 0.25 or 4: r = 0.5 is one.
+    with pytest.raises(qcsep.UndampedResonanceError) as info:
+        frequency_sweep(car, [0.5, 1.0])
+    message = str(info.value)
+    assert "initial=" not in message and "frequency_sweep" in message and "xi > 0" in message
+    assert frequency_sweep(car, [0.6, 1.0]).r.size == 2  # off the resonance it runs
+
+
+@pytest.mark.parametrize("periods", [0.003, 0.004, 0.5, 1.37, 2.0])
+def test_any_positive_span_is_honoured_exactly(periods):
+    """issue 11: periods=0.003 covered no time (NaN flight fraction), 0.004 twice the time asked."""
+    r = 6.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = simulate(FIG2, r, periods=periods)
+        fraction = res.flight_fraction
+    span = periods * 2 * math.pi / r
+    assert res.t[0] == 0.0 and res.t[-1] == pytest.approx(span, rel=1e-15, abs=0)
+    assert np.all(np.diff(res.t) >= 0) and 0.0 <= fraction <= 1.0
+    z0 = linear_start(FIG2, r)
+    ref, events = reference(FIG2, r, z0, span, np.array([span]))
+    assert np.abs(res.final_state - ref[:, 0]).max() < 1e-8
+    assert len(events) == len(res.events)
+
+
+def test_simulate_output_never_exceeds_max_samples(monkeypatch):
+    """issue 11: at the limit simulate returned 2,031,251 samples: the switch instants came on top.
+
+    Checked with the limit lowered to 4,000 (the same code path as 2,000,000, in milliseconds).
+    """
+    monkeypatch.setattr(nonlinear, "MAX_SAMPLES", 4_000)
+    n = nonlinear._System(FIG2, 6.0, min_steps=16).n
+    periods = (4_000 - 2) // n  # the grid alone fits; with two switch instants a period it does not
+    with pytest.raises(ValueError, match="MAX_SAMPLES = 4000"):
+        simulate(FIG2, 6.0, periods=periods, samples_per_period=16)
+    fits = simulate(FIG2, 6.0, periods=periods - 40, samples_per_period=16)  # 2 switches a period
+    assert 3_000 < fits.t.size <= 4_000 and len(fits.events) >= 2 * (periods - 41)
+
+
+# Peak memory of the run alone: VmHWM of the child's own address space. (ru_maxrss would not do in a
+# subprocess: Linux carries the parent's high-water mark over fork and exec, so under pytest the
+# child starts "at" pytest's size and a 160 MB run does not raise it.)
+MEMORY_SCRIPT = """
+import qcsep
+from qcsep.nonlinear import simulate
+
+def peak_mb():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024.0
+
+car = qcsep.Suspension(6, 4, 0.4)
+simulate(car, 6.0, periods=2)  # warm: every import and cache
+before = peak_mb()
+res = simulate(car, 6.0, periods=15_000)  # 1.92 million grid points + 30,000 switch instants
+print(res.t.size, peak_mb() - before)
+"""
+
+
+@pytest.mark.slow
+def test_simulate_memory_at_the_limit_is_what_the_docs_say():
+    """issue 11: simulate near MAX_SAMPLES peaked at 520 MB; the docs now give the measured figure."""
+    import re
+    import subprocess
+    import sys as _sys
+
+    if not os.path.exists("/proc/self/status"):
+        pytest.skip("needs Linux /proc to read the peak memory of a process")
+    out = subprocess.run([_sys.executable, "-c", MEMORY_SCRIPT], capture_output=True, text=True, check=True)
+    samples, grown_mb = out.stdout.split()
+    assert MAX_SAMPLES >= int(samples) > 0.97 * MAX_SAMPLES
+    # The documented figure (next to MAX_SAMPLES in qcsep/nonlinear.py) is the measured one.
+    documented = float(re.search(r"peaks ~(\d+) MB above the imports", open(nonlinear.__file__).read()).group(1))
+    assert float(grown_mb) <= documented * 1.1
+    assert float(grown_mb) >= documented * 0.6  # and not a stale overestimate
 
 
 def test_public_names_are_reexported():

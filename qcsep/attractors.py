@@ -1,0 +1,309 @@
+"""Every steady response at one frequency ratio: coexisting orbits, quasi-periodic and chaotic motion.
+
+At low damping the switching quarter car (eqs. 1-3) can settle on different responses depending on
+where it starts: a contact orbit and a hopping orbit, orbits of period 2 and 3, a quasi-periodic
+motion (a closed invariant curve on the Poincare section) or chaos. :func:`attractors` starts the
+motion from many states, follows each one until it reaches a verified periodic orbit (see
+:mod:`qcsep._orbits`) or, failing that, measures its largest Lyapunov exponent from the exact
+Jacobians of the propagator (the vector field is continuous at ``Xt = 1``, so the saltation matrix
+of a switch is the identity and the Jacobian of a period is a plain product of matrix exponentials).
+
+Classification of a motion that does not become periodic, from ``lyapunov`` (largest exponent per
+forcing period, over ``window`` periods after the transient):
+
+* ``lyapunov > LYAPUNOV_CHAOS`` (0.02): **chaotic**;
+* ``|lyapunov| <= LYAPUNOV_CHAOS`` and the Poincare samples lie on a curve (locally one-dimensional:
+  the median ratio of the second to the first singular value of sampled neighbourhoods is
+  under 0.2): **quasi-periodic**;
+* anything else, and any window whose two halves cover visibly different regions (a transient still
+  under way, such as a high bounce decaying), is a motion that has not settled within the limits.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from qcsep._orbits import check_suspension, check_tol, linear_steady_start, measures, settle
+from qcsep._propagator import _Recorder, _System
+from qcsep._validate import check_integer, check_parameter
+
+__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window"]
+
+#: Largest Lyapunov exponent per forcing period above which a motion counts as chaotic.
+LYAPUNOV_CHAOS = 0.02
+
+Kind = Literal["periodic", "quasi-periodic", "chaotic"]
+
+
+@dataclass(frozen=True)
+class Attractor:
+    """One steady response that motions from a share of the starts settle on.
+
+    Attributes
+    ----------
+    kind : {"periodic", "quasi-periodic", "chaotic"}
+    period : int or None
+        Minimal period in forcing periods T = 2 pi / r (None unless periodic).
+    max_xt, min_xt : float
+        Largest and smallest relative tire displacement Xt on it (over the orbit, or over the
+        sampled window of a non-periodic motion); max_xt > 1 means the wheel leaves the road.
+    flight_fraction : float
+        Share of the time with the tire off the road.
+    max_multiplier : float
+        Largest Floquet multiplier modulus (< 1) of a periodic orbit; NaN otherwise.
+    lyapunov : float
+        Largest Lyapunov exponent per forcing period: log(max_multiplier) / period for an orbit
+        (negative), ~0 for quasi-periodic motion, > 0 for chaos.
+    state : numpy.ndarray
+        (Xs, Xu, Xs', Xu') at tau = 0 (mod T) on the attractor.
+    basin_share : float
+        Share of the starts whose motion reached it (the shares of the result sum to 1).
+    samples : numpy.ndarray
+        (k, 4) states at tau = 0 (mod T) on it: the orbit's k = period points, or the sampled window.
+    """
+
+    kind: Kind
+    period: int | None
+    max_xt: float
+    min_xt: float
+    flight_fraction: float
+    max_multiplier: float
+    lyapunov: float
+    state: np.ndarray = field(repr=False)
+    basin_share: float = 0.0
+    samples: np.ndarray = field(repr=False, default=None)  # Poincare samples (k, 4): its points
+
+
+def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
+    """Integrate ``periods`` forcing periods with the exact Jacobian of each.
+
+    Returns (largest Lyapunov exponent per period, recorder with the Xt polynomials, Poincare samples
+    (periods, 4), v, mode). The tangent vector is renormalised every period; its log growth over
+    the second half of the window (the first half aligns it with the most unstable direction),
+    averaged, is the largest exponent. On an invariant curve a tangent vector grows only linearly
+    (shear), which this estimate reads as at most 2 log(2) / periods ~ 0.005 for 256 periods.
+    The balanced coordinates are a fixed diagonal rescaling, which does not change exponents.
+    """
+    rec = _Recorder(polys=True)
+    u = np.full(4, 0.5)
+    total = 0.0
+    samples = np.empty((periods, 4))
+    settle_in = periods // 2
+    for i in range(periods):
+        v, mode, phi = sys.period_map(v, mode, rec, np.eye(7))
+        u = phi[:4, :4] @ u
+        norm = float(np.linalg.norm(u))
+        if i >= settle_in:
+            total += math.log(norm)
+        u /= norm
+        samples[i] = sys.to_physical(v)
+    return total / (periods - settle_in), rec, samples, v, mode
+
+
+def _is_curve(samples: np.ndarray) -> bool:
+    """Poincare samples that fill a closed curve: locally 1-d, and not shrinking onto a point."""
+    n = samples.shape[0]
+    spread = np.ptp(samples, axis=0)
+    if n < 32 or spread.max() <= 1e-9:
+        return False
+    x = samples / np.maximum(spread, 1e-12 * spread.max())
+    tree = cKDTree(x)
+    picks = np.linspace(0, n - 1, 24).astype(int)
+    _, idx = tree.query(x[picks], k=min(10, n))
+    ratios = []
+    for row in idx:
+        nb = x[row] - x[row].mean(axis=0)
+        s = np.linalg.svd(nb, compute_uv=False)
+        ratios.append(s[1] / s[0] if s[0] > 0 else 1.0)
+    return float(np.median(ratios)) < 0.2
+
+
+def _stationary(samples: np.ndarray) -> bool:
+    """Both halves of the window cover the same region: the motion is on its attractor, not in a transient."""
+    half = samples.shape[0] // 2
+    a, b = samples[:half], samples[half:]
+    pa, pb = float(np.ptp(a, axis=0).max()), float(np.ptp(b, axis=0).max())
+    shift = float(np.abs(a.mean(axis=0) - b.mean(axis=0)).max())
+    return pb >= 0.75 * pa and pa >= 0.75 * pb and shift <= 0.25 * max(pa, pb)
+
+
+def classify_motion(lyapunov: float, samples: np.ndarray) -> str | None:
+    """"chaotic", "quasi-periodic" or None (not settled) for a motion that did not become periodic.
+
+    A window whose two halves cover visibly different regions (a long transient, e.g. a high
+    bounce still decaying) is not classified.
+    """
+    if not _stationary(samples):
+        return None
+    if lyapunov > LYAPUNOV_CHAOS:
+        return "chaotic"
+    if lyapunov >= -LYAPUNOV_CHAOS and _is_curve(samples):
+        return "quasi-periodic"
+    return None
+
+
+START_BOX_SPAN = 10.0  # the largest box is this many times the smallest
+
+
+def _default_starts(susp, r: float, count: int, seed: int) -> np.ndarray:
+    """The linear steady state, rest, and ``count`` seeded draws from nested boxes (see :func:`attractors`)."""
+    zlin = linear_steady_start(susp, r)
+    c = 1.5 * max(1.0, susp.y0, float(np.abs(zlin[:2]).max()))
+    half = np.array([c, c, c * max(1.0, r), c * max(1.0, r)])
+    rng = np.random.default_rng(seed)
+    # Hopping orbits fly tens of static deflections high: the box size is log-uniform, so starts
+    # near the road and far above it are both represented.
+    size = START_BOX_SPAN ** rng.uniform(0.0, 1.0, size=(count, 1))
+    return np.vstack([zlin, np.zeros(4), size * rng.uniform(-half, half, size=(count, 4))])
+
+
+def attractors(
+    suspension,
+    r: float,
+    *,
+    starts: int | np.ndarray = 24,
+    seed: int = 0,
+    tol: float = 1e-10,
+    max_periods: int = 1000,
+    max_multiple: int = 12,
+    window: int = 400,
+) -> tuple[Attractor, ...]:
+    """Every attractor the motion from a spread of starts settles on, sorted by basin share.
+
+    Each start is followed (integrated, then Newton-polished, see :func:`qcsep.steady_state`) until
+    it reaches a verified periodic orbit of period <= ``max_multiple``; a motion that does not within
+    ``max_periods`` is integrated ``window`` more periods with the exact Jacobians and classified as
+    quasi-periodic or chaotic by its largest Lyapunov exponent (module docstring). A motion that
+    meets an attractor already found (its Floquet neighbourhood, or for 16 periods in a row the
+    point cloud of a non-periodic one) is counted for it without being followed further.
+
+    Parameters
+    ----------
+    suspension : Suspension
+        Must be damped (xi > 0): undamped motion never settles, so nothing attracts.
+    r : float
+        Frequency ratio, > 0.
+    starts : int or array_like (k, 4), default 24
+        An int: the linear steady state, rest (static equilibrium), and that many seeded draws.
+        Each draw is uniform in the box ``|Xs|, |Xu| <= s c``, ``|Xs'|, |Xu'| <= s c max(1, r)``
+        with ``c = 1.5 max(1, y0, |Xs_lin|, |Xu_lin|)`` (the linear steady state's displacements at
+        tau = 0) and a size ``s`` drawn log-uniform in [1, 10]: states near the road and states high
+        in the air (hopping orbits fly tens of static deflections at low damping) are both covered.
+        Basin shares are shares of this set. Or an array: the starts themselves.
+    seed : int, default 0
+        Seed of the draws (numpy's default_rng): the same seed gives the same result.
+    tol : float, default 1e-10
+        Absolute shooting tolerance, in (0, 1e-6] (see :func:`qcsep.steady_state`).
+    max_periods : int, default 1000
+        Periods a start is followed before it is classified as non-periodic.
+    max_multiple : int, default 12
+        Longest period searched for.
+    window : int, default 400
+        Periods over which a non-periodic motion's Lyapunov exponent and measures are taken.
+
+    Returns
+    -------
+    tuple of Attractor
+        Largest basin share first; empty only if no start settled within the limits.
+
+    Raises
+    ------
+    ValueError
+        For xi = 0, and for invalid parameters.
+
+    Examples
+    --------
+    >>> from qcsep import Suspension
+    >>> car = Suspension(alpha=3, eps=8, xi=0.08)
+    >>> found = attractors(car, 0.45)  # below r1 = 0.586: contact and hopping coexist
+    >>> sorted((a.kind, a.period, a.flight_fraction > 0) for a in found)
+    [('periodic', 1, False), ('periodic', 1, True)]
+    """
+    susp = check_suspension(suspension)
+    if susp.xi == 0:
+        raise ValueError(
+            "attractors needs xi > 0: undamped motion (xi = 0) never settles, so nothing attracts; "
+            "use qcsep.simulate or qcsep.poincare_samples to look at undamped motion"
+        )
+    r = check_parameter("r", r)
+    if r == 0:
+        raise ValueError("r must be a finite real number > 0 for a nonlinear response; got 0.0")
+    tol = check_tol(tol)
+    max_periods = check_integer("max_periods", max_periods, 1, 1_000_000)
+    max_multiple = check_integer("max_multiple", max_multiple, 1, 64)
+    window = check_integer("window", window, 32, 1_000_000)
+    if isinstance(starts, (int, np.integer)) and not isinstance(starts, bool):
+        count = check_integer("starts", starts, 0, 10_000)
+        seed = check_integer("seed", seed, 0)
+        z_starts = _default_starts(susp, r, count, seed)
+    else:
+        z_starts = np.asarray(starts, dtype=float)
+        if z_starts.ndim != 2 or z_starts.shape[1] != 4 or z_starts.shape[0] == 0 or not np.all(np.isfinite(z_starts)):
+            raise ValueError(f"starts must be an int or a (k, 4) array of finite states; got shape {z_starts.shape}")
+    sys = _System(susp, r)
+    found: list[dict] = []
+    for z0 in z_starts:
+        j = _follow_start(sys, z0, found, tol, max_periods, max_multiple, window)
+        if j is not None:
+            found[j]["count"] += 1
+    total = sum(a["count"] for a in found)
+    result = [
+        Attractor(**{k: v for k, v in a.items() if k not in ("count", "orbit", "tree", "delta", "scale")}, basin_share=a["count"] / total)
+        for a in found
+    ]
+    return tuple(sorted(result, key=lambda a: -a.basin_share))
+
+
+def _add_orbit(sys: _System, orbit, found: list[dict], orbits: list) -> int:
+    """Index of ``orbit`` in ``found``: an earlier one it duplicates, or itself appended."""
+    if isinstance(orbit, int):  # met an attractor found before
+        return orbit
+    for j, a in orbits:
+        if a.n == orbit.n and float(np.abs(a.points - orbit.z).max(axis=1).min()) <= 1e-6:
+            return j
+    m = measures(sys, orbit.rec, orbit.n)
+    found.append(
+        dict(kind="periodic", period=orbit.n, max_xt=m["max_xt"], min_xt=m["min_xt"], flight_fraction=m["flight_fraction"],
+             max_multiplier=orbit.max_multiplier, lyapunov=orbit.lyapunov, state=orbit.z, samples=orbit.points,
+             count=0, orbit=orbit, tree=None, delta=None, scale=None)
+    )
+    return len(found) - 1
+
+
+def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_multiple, window) -> int | None:
+    """Index in ``found`` of the attractor the motion from z0 reaches (appended if new), or None."""
+    clouds = [(j, a["tree"], a["delta"], a["scale"]) for j, a in enumerate(found) if a["tree"] is not None]
+    orbits = [(j, a["orbit"]) for j, a in enumerate(found) if a["orbit"] is not None]
+    orbit, v, mode, _, _, _ = settle(sys, z0, tol, max_periods, max_multiple, known=orbits, clouds=clouds)
+    if orbit is not None:
+        return _add_orbit(sys, orbit, found, orbits)
+    for attempt in range(3):  # a transient still under way gets two more chances to settle
+        lyap, rec, samples, v, mode = lyapunov_window(sys, v, mode, window)
+        kind = classify_motion(lyap, samples)
+        if kind is not None or attempt == 2:
+            break
+        orbit, v, mode, _, _, _ = settle(sys, sys.to_physical(v), tol, max_periods, max_multiple, known=orbits, clouds=clouds)
+        if orbit is not None:
+            return _add_orbit(sys, orbit, found, orbits)
+    if kind is None:
+        return None
+    scale = np.maximum(np.ptp(samples, axis=0), 1e-12)
+    for j, tree, delta, cloud_scale in clouds:
+        d, _ = tree.query(samples / cloud_scale)
+        if np.mean(d <= delta) >= 0.9:
+            return j
+    tree = cKDTree(samples / scale)
+    d, _ = tree.query(samples / scale, k=2)
+    delta = 3.0 * float(np.quantile(d[:, 1], 0.9))  # a few point spacings: "on the cloud"
+    m = measures(sys, rec, window)
+    found.append(
+        dict(kind=kind, period=None, max_xt=m["max_xt"], min_xt=m["min_xt"], flight_fraction=m["flight_fraction"],
+             max_multiplier=math.nan, lyapunov=lyap, state=samples[-1], samples=samples,
+             count=0, orbit=None, tree=tree, delta=delta, scale=scale)
+    )
+    return len(found) - 1
