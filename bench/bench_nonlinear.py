@@ -12,8 +12,16 @@ Measured in one run, on the same machine:
 * the same fixed-period measure done with qcsep's exact propagator (no Newton shooting),
   to separate the propagator's speed from the shooting's.
 
+Issue 9, at low damping, in the same run:
+
+* ``frequency_sweep`` of 61 r values in [0.1, 10] for (6, 4, 0.05), against the baseline of the
+  issue: solve_ivp (RK45, rtol 1e-8, the same events), 200 periods *from rest*, timed on every 6th r;
+* ``qcsep.attractors`` with the default starts at four r of (3, 8, 0.08) (contact and hopping,
+  coexisting periods 1-3, the period-7 window, the quasi-periodic band).
+
 Targets (exit status 1 if one is missed): at least 100x faster per frequency than the
-baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak memory under 200 MB.
+baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak memory under 200 MB;
+issue 9: the low-damping sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
 
 Run: ``make bench`` or ``.venv/bin/python bench/bench_nonlinear.py``.
 """
@@ -30,7 +38,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import qcsep
-from qcsep.nonlinear import _linear_steady_start, _Recorder, _System, frequency_sweep
+from qcsep._propagator import _Recorder, _System
+from qcsep.nonlinear import _linear_steady_start, frequency_sweep
 
 CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.4)
 R_VALUES = np.linspace(0.1, 10.0, 200)
@@ -39,9 +48,15 @@ TARGET_RATIO = 100.0
 TARGET_SWEEP_S = 0.5
 TARGET_AGREEMENT = 1e-6
 TARGET_MEMORY_MB = 200.0
+LOW_CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.05)
+LOW_R = np.linspace(0.1, 10.0, 61)
+TARGET_LOW_RATIO = 500.0
+ATTRACTOR_CAR = qcsep.Suspension(alpha=3, eps=8, xi=0.08)
+ATTRACTOR_R = (0.45, 1.0, 4.3, 4.5)
+TARGET_ATTRACTORS_S = 10.0
 
 
-def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int) -> float:
+def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int, start: np.ndarray | None = None) -> float:
     """solve_ivp, contact/flight switched by events, max Xt over the last forcing period."""
     a2, eps, xi, y0 = car.alpha**2, car.eps, car.xi, car.y0
     period = 2 * math.pi / r
@@ -64,7 +79,7 @@ def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int) -> float:
 
     gap.terminal = True
     gap_rate.direction = -1.0  # a maximum of Xt
-    t, z = 0.0, _linear_steady_start(car, r)
+    t, z = 0.0, (_linear_steady_start(car, r) if start is None else start)
     contact = gap(0.0, z) < 0
     best = -math.inf
     while t < t_end:
@@ -143,9 +158,44 @@ def main() -> int:
         f"sweep < {TARGET_SWEEP_S} s": sweep_s < TARGET_SWEEP_S,
         f"peak memory < {TARGET_MEMORY_MB:g} MB": peak_mb < TARGET_MEMORY_MB,
     }
+    checks.update(low_damping())
     for name, ok in checks.items():
         print(f"  {'PASS' if ok else 'FAIL'}: {name}")
     return 0 if all(checks.values()) else 1
+
+
+def low_damping() -> dict[str, bool]:
+    """Issue 9: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08)."""
+    frequency_sweep(LOW_CAR, LOW_R[:2], progress=False)
+    times = []
+    for _ in range(3):
+        start = time.perf_counter()
+        sweep = frequency_sweep(LOW_CAR, LOW_R, progress=False)
+        times.append(time.perf_counter() - start)
+    sweep_s = statistics.median(times)
+    kinds = {k: int((sweep.kind == k).sum()) for k in ("periodic", "quasi-periodic", "chaotic", "unconverged")}
+    base = []
+    for r in LOW_R[::6]:
+        start = time.perf_counter()
+        baseline_max_xt(LOW_CAR, float(r), BASELINE_PERIODS, start=np.zeros(4))
+        base.append(time.perf_counter() - start)
+    per_r_base = float(np.mean(base))
+    ratio = per_r_base / (sweep_s / LOW_R.size)
+    print(f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep median {sweep_s:.3f} s of 3 "
+          f"(min {min(times):.3f}), {1e3 * sweep_s / LOW_R.size:.1f} ms per r; kinds {kinds}")
+    print(f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s per r; "
+          f"ratio per r {ratio:.0f}x")
+    attractor_s = []
+    for r in ATTRACTOR_R:
+        start = time.perf_counter()
+        found = qcsep.attractors(ATTRACTOR_CAR, r)
+        attractor_s.append(time.perf_counter() - start)
+        summary = ", ".join(f"{a.kind} {a.period or ''} ({a.basin_share:.0%})".replace(" (", "(") for a in found)
+        print(f"attractors (3, 8, 0.08), r = {r}: {attractor_s[-1]:.2f} s, {len(found)} found: {summary}")
+    return {
+        f"low-damping sweep ratio >= {TARGET_LOW_RATIO:g}x": ratio >= TARGET_LOW_RATIO,
+        f"attractors < {TARGET_ATTRACTORS_S:g} s at each r": max(attractor_s) < TARGET_ATTRACTORS_S,
+    }
 
 
 if __name__ == "__main__":
