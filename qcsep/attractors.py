@@ -32,7 +32,7 @@ from qcsep._orbits import check_suspension, check_tol, linear_steady_start, meas
 from qcsep._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_parameter
 
-__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window"]
+__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window", "follow_motion"]
 
 #: Largest Lyapunov exponent per forcing period above which a motion counts as chaotic.
 LYAPUNOV_CHAOS = 0.02
@@ -103,6 +103,55 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
         u /= norm
         samples[i] = sys.to_physical(v)
     return total / (periods - settle_in), rec, samples, v, mode
+
+
+def _first_look(sys: _System, max_periods: int) -> int:
+    """Periods followed before a motion is first checked for being non-periodic.
+
+    The time a damped transient needs to decay by e^8: 8 / xi in tau (the modes' decay rates are
+    of order xi), i.e. 8 r / (2 pi xi) forcing periods; at least 64. Looking earlier would call
+    a long transient chaotic.
+    """
+    xi = sys.susp.xi
+    if xi == 0:
+        return max_periods
+    return int(min(max_periods, max(64, math.ceil(8 * sys.r / (2 * math.pi * xi)))))
+
+
+def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256) -> dict:
+    """The fields of a :class:`qcsep.SteadyState`: the response the motion from z0 reaches.
+
+    A verified orbit (:func:`qcsep._orbits.settle`) if the motion reaches one. Otherwise the motion
+    is looked at (Lyapunov exponent, stationarity) once a damped transient would have decayed
+    (:func:`_first_look`), and again after every doubling; the search stops early when two
+    windows in a row classify it alike (a transient can look chaotic for a window or so), else at
+    ``max_periods``.
+    """
+    first = _first_look(sys, max_periods)
+    orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess)
+    followed, previous = first, None
+    while orbit is None:
+        lyap, rec, samples, v, mode = lyapunov_window(sys, v, mode, window)
+        used += window
+        followed += window
+        kind = classify_motion(lyap, samples)
+        if (kind is not None and kind == previous) or followed >= max_periods:
+            return dict(
+                r=sys.r, period_multiple=None, converged=False, state=sys.to_physical(v), periods_integrated=used,
+                max_multiplier=math.nan, kind=kind or "unconverged", stability=None, lyapunov=lyap,
+                **measures(sys, rec, window),
+            )
+        previous = kind
+        if kind is not None:
+            continue  # look again at once
+        orbit, v, mode, _, k, cost = settle(sys, sys.to_physical(v), tol, min(max_periods - followed, followed), max_multiple)
+        used += cost
+        followed += k
+    return dict(
+        r=sys.r, period_multiple=orbit.n, converged=True, state=orbit.z, periods_integrated=used,
+        max_multiplier=orbit.max_multiplier, kind="periodic", stability=orbit.stability, lyapunov=orbit.lyapunov,
+        **measures(sys, orbit.rec, orbit.n),
+    )
 
 
 def _is_curve(samples: np.ndarray) -> bool:

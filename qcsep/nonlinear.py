@@ -28,10 +28,10 @@ from typing import Literal, NamedTuple, Sequence
 import numpy as np
 
 from qcsep import _orbits
-from qcsep._orbits import check_suspension, check_tol, initial_state, linear_steady_start, measures, settle
+from qcsep._orbits import check_suspension, check_tol, initial_state, linear_steady_start
 from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System
 from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
-from qcsep.attractors import classify_motion, lyapunov_window
+from qcsep.attractors import follow_motion
 from qcsep.linear import relative_amplitude
 from qcsep.suspension import Suspension
 
@@ -64,18 +64,6 @@ TOL_MAX = _orbits.TOL_MAX
 #: Periods over which a response that is not periodic is measured and classified.
 WINDOW = 256
 
-
-def _first_look(sys: _System, max_periods: int) -> int:
-    """Periods followed before a motion is first checked for being non-periodic.
-
-    The time a damped transient needs to decay by e^8: 8 / xi in tau (the modes' decay rates are
-    of order xi), i.e. 8 r / (2 pi xi) forcing periods; at least 64. Looking earlier would call
-    a long transient chaotic.
-    """
-    xi = sys.susp.xi
-    if xi == 0:
-        return max_periods
-    return int(min(max_periods, max(64, math.ceil(8 * sys.r / (2 * math.pi * xi)))))
 
 InitialState = Literal["steady", "rest"] | Sequence[float] | np.ndarray
 
@@ -412,58 +400,9 @@ def simulate(
     )
 
 
-def _steady_orbit(sys: _System, orbit, used: int) -> SteadyState:
-    return SteadyState(
-        r=sys.r,
-        period_multiple=orbit.n,
-        converged=True,
-        state=orbit.z,
-        periods_integrated=used,
-        max_multiplier=orbit.max_multiplier,
-        kind="periodic",
-        stability=orbit.stability,
-        lyapunov=orbit.lyapunov,
-        **measures(sys, orbit.rec, orbit.n),
-    )
-
-
 def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None) -> SteadyState:
     """The steady state the motion from the physical start z0 reaches; ``guess`` only seeds shooting."""
-    orbit, v, mode, _, _, used = settle(sys, z0, tol, _first_look(sys, max_periods), max_multiple, guess)
-    if orbit is not None:
-        return _steady_orbit(sys, orbit, used)
-    # Not periodic yet: look at the motion (Lyapunov exponent, stationarity) every so often, and
-    # stop early once it is classified quasi-periodic or chaotic; else go on up to max_periods.
-    # Two windows in a row must agree: a transient can look chaotic for a window or so.
-    followed, previous = _first_look(sys, max_periods), None
-    while True:
-        lyap, rec, samples, v, mode = lyapunov_window(sys, v, mode, WINDOW)
-        used += WINDOW
-        followed += WINDOW
-        kind = classify_motion(lyap, samples)
-        if (kind is not None and kind == previous) or followed >= max_periods:
-            break
-        previous = kind
-        if kind is not None:
-            continue  # look again at once
-        more = min(max_periods - followed, followed)
-        orbit, v, mode, _, k, cost = settle(sys, sys.to_physical(v), tol, more, max_multiple)
-        used += cost
-        followed += k
-        if orbit is not None:
-            return _steady_orbit(sys, orbit, used)
-    return SteadyState(
-        r=sys.r,
-        period_multiple=None,
-        converged=False,
-        state=sys.to_physical(v),
-        periods_integrated=used + WINDOW,
-        max_multiplier=math.nan,
-        kind=kind or "unconverged",
-        stability=None,
-        lyapunov=lyap,
-        **measures(sys, rec, WINDOW),
-    )
+    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, WINDOW))
 
 
 def _check_limits(tol, max_periods, max_multiple) -> tuple[float, int, int]:
