@@ -180,7 +180,8 @@ def polish(sys: _System, v: np.ndarray, n: int, tol: float) -> tuple[_Orbit | No
 def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float):
     """Does the motion from ``v`` (phase 0) reach ``orbit``? It is integrated to find out.
 
-    Accepted at once when the start is on the orbit (within 100 tol). Otherwise, for an attracting
+    Never for an unstable orbit. Accepted at once when the start is on the orbit (within 100 tol:
+    the only way to reach a neutral orbit of an undamped car). Otherwise, for an attracting
     orbit, the motion is watched for m orbit periods, with m the smallest count (<= 8) after which
     the linear (Floquet) prediction ``J^m e0`` of the deviation has halved (or 8): it must follow
     that prediction to within ``theta |e0|`` at every step and end contracted, where
@@ -189,6 +190,8 @@ def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float):
     """
     e0 = sys.to_physical(v) - orbit.z
     d0 = float(np.abs(e0).max())
+    if orbit.stability == "unstable":
+        return False, v, mode, np.empty((0, 4)), 0  # rounding alone carries any motion off it
     if d0 <= 100 * tol:
         return True, v, mode, np.empty((0, 4)), 0
     if orbit.stability != "attracting":

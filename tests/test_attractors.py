@@ -266,3 +266,19 @@ def test_every_converged_low_damping_orbit_is_a_true_orbit(alpha, eps, xi, r_sha
         n = found.period_multiple
         assert float(np.abs(poincare(car, r, found.state, n)[-1] - found.state).max()) <= 1e-7
         assert abs(max_xt(car, r, found.state, n) - found.max_xt) <= 1e-6
+
+
+def test_a_start_on_an_unstable_orbit_is_not_its_steady_state():
+    """Inside the quasi-periodic band the period-1 orbit still exists, unstable: it is not reported."""
+    r = 4.5
+    sys = _System(LOW, r)
+    start = qcsep.nonlinear.linear_steady_start(LOW, r)
+    orbit, _ = _orbits.polish(sys, sys.to_balanced(start), 1, 1e-10)
+    assert orbit is not None and orbit.stability == "unstable"
+    # Independent: the reference's finite-difference monodromy has a multiplier outside the unit circle.
+    assert float(np.abs(np.linalg.eigvals(monodromy_reference(LOW, r, orbit.z, 1))).max()) > 1.0
+    assert recloses(LOW, r, orbit.z, 1)
+    found = steady_state(LOW, r, initial=orbit.z)
+    assert not found.converged and found.period_multiple is None
+    # Rounding carries the motion off it, spiralling out slowly towards the invariant curve.
+    assert found.kind in ("quasi-periodic", "unconverged")
