@@ -114,7 +114,7 @@ def _first_look(sys: _System, max_periods: int) -> int:
     """
     xi = sys.susp.xi
     if xi == 0:
-        return max_periods
+        return max_periods  # (follow_motion does not wait for an undamped transient)
     return int(min(max_periods, max(64, math.ceil(8 * sys.r / (2 * math.pi * xi)))))
 
 
@@ -125,9 +125,14 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
     is looked at (Lyapunov exponent, stationarity) once a damped transient would have decayed
     (:func:`_first_look`), and again after every doubling; the search stops early when two
     windows in a row classify it alike (a transient can look chaotic for a window or so), else at
-    ``max_periods``.
+    ``max_periods``. At xi = 0 after the start and one window: undamped motion reaches no orbit
+    it did not start on.
     """
     first = _first_look(sys, max_periods)
+    if sys.susp.xi == 0:
+        # Nothing attracts: a start on a (neutral) orbit is recognised at once, any other motion
+        # never settles, so one window classifies it and the search ends.
+        first, max_periods = 0, window
     orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess)
     followed, previous = first, None
     while orbit is None:
@@ -184,10 +189,10 @@ def _stationary(samples: np.ndarray) -> bool:
 def classify_motion(lyapunov: float, samples: np.ndarray) -> str | None:
     """"chaotic", "quasi-periodic" or None (not settled) for a motion that did not become periodic.
 
-    A window whose two halves cover visibly different regions (a long transient, e.g. a high
-    bounce still decaying) is not classified.
+    A window shorter than 32 periods, or whose two halves cover visibly different regions (a long
+    transient, e.g. a high bounce still decaying), is not classified.
     """
-    if not _stationary(samples):
+    if samples.shape[0] < 32 or not _stationary(samples):
         return None
     if lyapunov > LYAPUNOV_CHAOS:
         return "chaotic"

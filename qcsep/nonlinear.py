@@ -400,9 +400,9 @@ def simulate(
     )
 
 
-def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None) -> SteadyState:
+def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None, window=WINDOW) -> SteadyState:
     """The steady state the motion from the physical start z0 reaches; ``guess`` only seeds shooting."""
-    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, WINDOW))
+    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window))
 
 
 def _check_limits(tol, max_periods, max_multiple) -> tuple[float, int, int]:
@@ -431,7 +431,8 @@ def steady_state(
     contracts), so a start on one of several coexisting orbits stays on its own.
 
     At xi = 0 nothing is damped: an orbit whose multipliers lie on the unit circle (neutral) is
-    reported when the start lies on it; any other start never settles (``converged`` False).
+    reported when the start lies on it; any other start never settles (``converged`` False,
+    after one classification window, not ``max_periods``).
 
     Parameters
     ----------
@@ -515,6 +516,10 @@ def frequency_sweep(
     only on that condition.) Coexisting responses therefore show up as a difference between an
     ``"up"`` and a ``"down"`` sweep (hysteresis); :func:`qcsep.attractors` lists them all at one r.
 
+    At xi = 0 a point whose start is not on an (undamped, neutral) orbit is ``"unconverged"``,
+    measured over ``max_multiple`` periods without classification (that costs seconds per r for
+    undamped chattering flight; :func:`steady_state` classifies one r).
+
     Parameters
     ----------
     suspension : Suspension
@@ -553,6 +558,9 @@ def frequency_sweep(
     converged = np.empty(r.size, dtype=bool)
     kind = np.empty(r.size, dtype="<U14")
     states = np.empty((r.size, 4))
+    # Undamped motion that did not start on an orbit never settles; classifying it costs a
+    # 256-period window of chattering flights per r (seconds): a sweep only measures it.
+    window = WINDOW if susp.xi > 0 else max_multiple
     z = None
     history: list[tuple[float, np.ndarray]] = []  # recent period-1 orbits, for a predictor
     last = None
@@ -573,7 +581,7 @@ def frequency_sweep(
             elif len(history) >= 2:
                 (r1, z1), (r2, z2) = history[-2:]
                 guess = z2 + (z2 - z1) * (ri - r2) / (r2 - r1)
-        last = _steady(sys, z, tol, max_periods, max_multiple, guess)
+        last = _steady(sys, z, tol, max_periods, max_multiple, guess, window)
         z = last.state
         history = [*history[-1:], (ri, z)] if last.period_multiple == 1 else []
         for name in names[:-1]:

@@ -116,6 +116,11 @@ def test_undamped_motion_from_rest_never_converges():
     on = steady_state(Suspension(3, 5, 0.0), 0.5)
     assert on.converged and on.stability == "neutral" and on.flight_fraction == 0.0
     assert abs(on.max_multiplier - 1.0) < 1e-7
+    # A sweep starts on the first r's linear orbit; each later r starts off its own orbit, and
+    # undamped motion never settles there.
+    sweep = frequency_sweep(car, [0.5, 1.0, 2.0])
+    assert sweep.kind.tolist() == ["periodic", "unconverged", "unconverged"]
+    assert sweep.converged.tolist() == [True, False, False]
 
 
 # --------------------------------------------------------------------------- minimal period
