@@ -125,14 +125,15 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
     is looked at (Lyapunov exponent, stationarity) once a damped transient would have decayed
     (:func:`_first_look`), and again after every doubling; the search stops early when two
     windows in a row classify it alike (a transient can look chaotic for a window or so), else at
-    ``max_periods``. At xi = 0 after the start and one window: undamped motion reaches no orbit
-    it did not start on.
+    ``max_periods``. At xi = 0 after ``window`` periods and one window: undamped motion reaches no
+    orbit it did not start on.
     """
     first = _first_look(sys, max_periods)
     if sys.susp.xi == 0:
         # Nothing attracts: a start on a (neutral) orbit is recognised at once, any other motion
         # never settles, so one window classifies it and the search ends.
-        first, max_periods = 0, window
+        first = 0 if window < 32 else min(max_periods, window)  # (no window to classify in: no wait either)
+        max_periods = first + window
     orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess)
     followed, previous = first, None
     while orbit is None:
@@ -181,9 +182,11 @@ def _stationary(samples: np.ndarray) -> bool:
     """Both halves of the window cover the same region: the motion is on its attractor, not in a transient."""
     half = samples.shape[0] // 2
     a, b = samples[:half], samples[half:]
-    pa, pb = float(np.ptp(a, axis=0).max()), float(np.ptp(b, axis=0).max())
-    shift = float(np.abs(a.mean(axis=0) - b.mean(axis=0)).max())
-    return pb >= 0.75 * pa and pa >= 0.75 * pb and shift <= 0.25 * max(pa, pb)
+    # 5-95 % ranges, not extremes: chaos with rare large excursions is still stationary.
+    qa, qb = np.quantile(a, [0.05, 0.95], axis=0), np.quantile(b, [0.05, 0.95], axis=0)
+    ra, rb = float((qa[1] - qa[0]).max()), float((qb[1] - qb[0]).max())
+    shift = float(np.abs(np.median(a, axis=0) - np.median(b, axis=0)).max())
+    return rb >= 0.7 * ra and ra >= 0.7 * rb and shift <= 0.25 * max(ra, rb)
 
 
 def classify_motion(lyapunov: float, samples: np.ndarray) -> str | None:

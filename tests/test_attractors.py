@@ -110,8 +110,11 @@ def test_undamped_motion_from_rest_never_converges():
         found = steady_state(car, float(r), initial="rest", max_periods=300)
         assert not found.converged and found.period_multiple is None
     # (6, 4, 0) at r = 7.5 is chaotic: Xt from -25 to 262 in the issue.
-    chaotic = steady_state(car, 7.5, initial="rest", max_periods=300)
-    assert chaotic.kind in ("chaotic", "unconverged") and chaotic.max_xt > 10
+    chaotic = steady_state(car, 7.5, initial="rest")
+    assert chaotic.kind == "chaotic" and chaotic.lyapunov > 0.05 and chaotic.max_xt > 10
+    a = poincare(car, 7.5, chaotic.state, 80)[-1]  # independent: nearby motions separate (> 1000x)
+    b = poincare(car, 7.5, chaotic.state + 1e-9, 80)[-1]
+    assert float(np.abs(a - b).max()) > 1e-6
     # A start *on* an undamped orbit (the linear one, in contact) is reported, as neutral.
     on = steady_state(Suspension(3, 5, 0.0), 0.5)
     assert on.converged and on.stability == "neutral" and on.flight_fraction == 0.0
