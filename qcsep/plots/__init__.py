@@ -1,0 +1,140 @@
+"""The paper's figures (Figs. 1-6) and the notebooks' other figures, each built once and then updated in place.
+
+Every figure is built by one function (``model_figure``, ``frequency_response_figure``,
+``stiffness_ratio_figure``, ``separation_boundary_figure``, ``two_branches_figure``,
+``mass_ratio_series_figure``) that returns a :class:`LiveFigure`: the matplotlib
+``Figure`` plus an ``update(**params)`` method that only changes the data of the existing
+artists (``set_data``, ``set_verts``, ``set_position``, ``set_text``). The slider panels of
+:mod:`qcsep.widgets` and the ``python -m qcsep figures`` command share this one drawing path.
+
+Conventions on every figure:
+
+* the frequency ratio r = omega / omega_s is a ratio of *angular* frequencies;
+* displacements are in static tire deflections, so the wheel separates where the linear
+  relative tire displacement |Xt| = Y0 |Xt/Y0| exceeds the line y = 1 (paper, section 2.2);
+* contact and separation zones are shaded in Okabe-Ito blue and orange, the separation zone
+  also hatched, so the two stay distinct in grey scale and for colour-blind readers.
+
+Figures are plain :class:`matplotlib.figure.Figure` objects with an Agg canvas unless a
+figure is passed in (the widgets pass an ipympl one), so nothing here touches pyplot state.
+
+Where things are: ``_base`` (the :class:`LiveFigure` lifecycle every figure follows),
+``_raster`` (the Agg raster cache of static texts; ``qcsep.plots._raster.ENABLED = False``
+before building a figure switches it off), ``_style`` (palette, labels), ``_artists``
+(drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
+``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit),
+``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
+``maps`` (hysteresis, bifurcation), ``real_car``. The paper's parameters come from
+:mod:`qcsep.paper`.
+
+Examples
+--------
+>>> fig = frequency_response_figure(Suspension(alpha=6, eps=4, xi=0.4), nonlinear=False)
+>>> fig.separation_points().round(5)
+array([4.39574])
+>>> fig.update(alpha=4).separation_points().round(5)
+array([3.02689])
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+from qcsep.plots._base import LiveFigure
+from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
+from qcsep.plots.boundary import (
+    CriticalDampingFigure,
+    MassRatioSeriesFigure,
+    SeparationBoundaryFigure,
+    TwoBranchesFigure,
+    critical_damping_figure,
+    mass_ratio_series_figure,
+    separation_boundary_figure,
+    two_branches_figure,
+)
+from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure, frequency_response_figure, stiffness_ratio_figure
+from qcsep.plots.insights import DampingInvariantFigure, HighFrequencyFigure, damping_invariant_figure, high_frequency_figure
+from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
+from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
+from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure, speed_intervals
+from qcsep.plots.time import TimeHistory, TimeResponseFigure, TwoWaySpringFigure, time_history, time_response_figure, two_way_spring_figure
+from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
+
+#: Every public figure: its class and the function that builds it (tests loop over this).
+FIGURES: dict[type, Callable[..., LiveFigure]] = {
+    ModelFigure: model_figure,
+    FrequencyResponseFigure: frequency_response_figure,
+    StiffnessRatioFigure: stiffness_ratio_figure,
+    SeparationBoundaryFigure: separation_boundary_figure,
+    TwoBranchesFigure: two_branches_figure,
+    MassRatioSeriesFigure: mass_ratio_series_figure,
+    TimeResponseFigure: time_response_figure,
+    QuarterCarAnimation: quarter_car_animation,
+    RealCarFigure: real_car_figure,
+    DampingInvariantFigure: damping_invariant_figure,
+    HighFrequencyFigure: high_frequency_figure,
+    CriticalDampingFigure: critical_damping_figure,
+    TwoWaySpringFigure: two_way_spring_figure,
+    HysteresisFigure: hysteresis_figure,
+    BifurcationFigure: bifurcation_figure,
+}
+
+__all__ = [
+    "LiveFigure",
+    "FIGURES",
+    *(cls.__name__ for cls in FIGURES),
+    *(build.__name__ for build in FIGURES.values()),
+    "time_history",
+    "TimeHistory",
+    "speed_intervals",
+    "SpeedInterval",
+    "REAL_CAR_UNITS",
+    "PAPER_FIGURES",
+    "paper_figures",
+    "OKABE_ITO",
+    "CONTACT_COLOR",
+    "SEPARATION_COLOR",
+    "SEPARATION_HATCH",
+    "R_LABEL",
+    "XT_LABEL",
+    "ALPHA_LABEL",
+]
+
+# --------------------------------------------------------------------------------------
+# All figures of the paper, for the figure command.
+
+PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
+    ModelFigure.name: model_figure,
+    FrequencyResponseFigure.name: frequency_response_figure,
+    StiffnessRatioFigure.name: stiffness_ratio_figure,
+    SeparationBoundaryFigure.name: separation_boundary_figure,
+    TwoBranchesFigure.name: two_branches_figure,
+    MassRatioSeriesFigure.name: mass_ratio_series_figure,
+}
+
+
+def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
+    """Build every figure of the paper with its parameters (design notes, section 5).
+
+    Parameters
+    ----------
+    figsize : (float, float)
+        Size in inches of each figure (Fig. 1 keeps its own aspect, scaled to this width).
+
+    Returns
+    -------
+    dict of str to LiveFigure
+        Keyed by file-name stem, in figure order.
+
+    Examples
+    --------
+    >>> list(paper_figures())  # doctest: +NORMALIZE_WHITESPACE
+    ['fig1_model', 'fig2_frequency_response', 'fig3_stiffness_ratio', 'fig4_separation_boundary',
+     'fig5_two_branches', 'fig6_mass_ratio_series']
+    """
+    width = figsize[0]
+    out = {}
+    for name, build in PAPER_FIGURES.items():
+        size = (width, width * 5.0 / 8.0) if build is model_figure else figsize
+        out[name] = build(figsize=size)
+    return out

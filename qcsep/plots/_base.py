@@ -1,0 +1,188 @@
+"""The :class:`LiveFigure` lifecycle shared by every figure, and the helpers that build a figure.
+
+Every figure of :mod:`qcsep.plots` takes the same steps, written once here:
+
+1. ``__init__`` checks every parameter (:meth:`LiveFigure._checked`), makes the figure
+   (:func:`new_figure`), builds the axes and empty artists (``_build``), runs :meth:`update`
+   once and freezes the layout (:func:`freeze_layout`, which also installs the raster cache).
+   A subclass only stores its validated options before it calls ``LiveFigure.__init__``.
+2. ``update(**changes)`` = ``data = self._compute(params)`` (calls the model and returns a small
+   data object; touches no artist), then ``self._draw(data)`` (only ``set_data``, ``set_text``,
+   ``set_verts`` and the like). A failing ``_compute`` leaves the figure as it was.
+3. Queries (``separation_points()``, ``summary()``, ...) read :attr:`LiveFigure.data`, never
+   the artists.
+"""
+
+from __future__ import annotations
+
+import io
+from typing import Any
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from qcsep._validate import check_instance, check_real
+from qcsep.plots import _raster
+from qcsep.suspension import Suspension
+
+
+def check_figsize(figsize) -> tuple[float, float]:
+    """``(width, height)`` in inches, each a finite real number > 0.
+
+    Examples
+    --------
+    >>> check_figsize((7.5, 4.8))
+    (7.5, 4.8)
+    >>> check_figsize((0, 0))
+    Traceback (most recent call last):
+    ...
+    ValueError: figsize width must be a finite real number > 0 (inches); got 0.0
+    """
+    if isinstance(figsize, (str, bytes)) or not hasattr(figsize, "__len__") or len(figsize) != 2:
+        raise ValueError(f"figsize must be a pair (width, height) of inches; got {figsize!r}")
+    return tuple(check_real(f"figsize {part}", value, lower=0.0, inclusive=False, unit="inches") for part, value in zip(("width", "height"), figsize))
+
+
+def new_figure(figure: Figure | None, figsize: tuple[float, float]) -> Figure:
+    """``figure`` (an empty one, e.g. ipympl's) or a new Agg figure of ``figsize``, with constrained layout.
+
+    Examples
+    --------
+    >>> type(new_figure(None, (4, 3)).canvas).__name__
+    'FigureCanvasAgg'
+    """
+    figsize = check_figsize(figsize)
+    if figure is None:
+        figure = Figure(figsize=figsize)
+        FigureCanvasAgg(figure)
+    else:
+        check_instance("figure", figure, Figure, "pass an empty matplotlib Figure, or None for a new one")
+    figure.set_layout_engine("constrained")
+    return figure
+
+
+def freeze_layout(figure: Figure) -> None:
+    """Lay the figure out once (constrained layout), keep those axes positions, install the raster cache.
+
+    Constrained layout on every draw costs more than everything an update computes; the
+    positions are figure fractions, so they stay right at any dpi (savefig, HiDPI screens).
+    """
+    engine = figure.get_layout_engine()
+    if engine is not None:
+        engine.execute(figure)
+        figure.set_layout_engine("none")
+    _raster.install(figure)
+
+
+class LiveFigure:
+    """A figure whose artists are updated in place (the lifecycle of the module docstring).
+
+    Attributes
+    ----------
+    figure : matplotlib.figure.Figure
+    params : dict
+        The current parameter values; :meth:`update` accepts exactly these names.
+    data : object
+        What the last :meth:`update` computed (each figure's own small data class).
+    artists : dict
+        Named artists whose data :meth:`update` changes (tests and widgets read them).
+    number : int
+        The paper's figure number (0: not a figure of the paper).
+    name : str
+        A file-name stem, e.g. ``"fig2_frequency_response"``.
+    """
+
+    number: int = 0
+    name: str = "figure"
+
+    def __init__(self, params: dict[str, Any], *, figure: Figure | None = None, figsize=(7.5, 4.8)):
+        self.params: dict[str, Any] = self._checked(dict(params))
+        self.figure = new_figure(figure, figsize)
+        self.artists: dict[str, Any] = {}
+        self.data: Any = None
+        self._legend_handles: list = []
+        self._build()
+        self.update()
+        freeze_layout(self.figure)
+
+    @property
+    def ax(self):
+        """The main axes."""
+        return self.figure.axes[0]
+
+    def update(self, **changes: Any) -> LiveFigure:
+        """Change parameters and the artists' data; the figure is not redrawn here.
+
+        Parameters
+        ----------
+        **changes
+            New values for some of :attr:`params`.
+
+        Returns
+        -------
+        LiveFigure
+            ``self``, so calls chain.
+
+        Raises
+        ------
+        ValueError
+            For an unknown parameter name or an invalid value; the artists are then unchanged.
+        """
+        unknown = sorted(set(changes) - set(self.params))
+        if unknown:
+            raise ValueError(f"unknown parameter(s) {unknown} for {self.name}; allowed: {sorted(self.params)}")
+        params = self._checked({**self.params, **changes})
+        data = self._compute(params)
+        self._draw(data)
+        self.params, self.data = params, data
+        self._sync_legend()
+        return self
+
+    def summary(self) -> str:
+        """The key numbers of the current state as plain text (the widgets' readout)."""
+        return ""
+
+    def savefig(self, path, **kwargs) -> None:
+        """Save with :meth:`matplotlib.figure.Figure.savefig` (no tight bounding box: the size stays figsize * dpi)."""
+        self.figure.savefig(path, **kwargs)
+
+    def _repr_png_(self) -> bytes:
+        buffer = io.BytesIO()
+        self.figure.savefig(buffer, format="png")
+        return buffer.getvalue()
+
+    # --- the steps every figure implements
+    def _checked(self, params: dict[str, Any]) -> dict[str, Any]:
+        """All parameters validated (a ValueError names the bad one); default: unchanged."""
+        return params
+
+    def _build(self) -> None:  # pragma: no cover - abstract
+        """Make the axes and every artist, with no data yet."""
+        raise NotImplementedError
+
+    def _compute(self, params: dict[str, Any]) -> Any:  # pragma: no cover - abstract
+        """Call the model for ``params``; return the data to draw. Touches no artist."""
+        raise NotImplementedError
+
+    def _draw(self, data: Any) -> None:  # pragma: no cover - abstract
+        """Put ``data`` into the artists (``set_data``, ``set_text``, ...)."""
+        raise NotImplementedError
+
+    # --- helpers
+    def _legend(self, handles: list, ax=None, **kwargs) -> None:
+        """Make a legend once; :meth:`update` later only rewrites its texts (labels may carry values)."""
+        ax = self.ax if ax is None else ax
+        self._legend_handles = list(handles)
+        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
+        ax.legend(handles=self._legend_handles, **kwargs)
+
+    def _sync_legend(self) -> None:
+        legend = self.ax.get_legend()
+        if legend is not None:
+            for text, handle in zip(legend.get_texts(), self._legend_handles):
+                text.set_text(handle.get_label())
+
+
+def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
+    """The :class:`Suspension` of ``params`` (its constructor checks alpha, eps, xi, y0)."""
+    return Suspension(params[alpha_key], params["eps"], params["xi"], params.get("y0", 1.0))
