@@ -39,7 +39,8 @@ from scipy.integrate import solve_ivp
 
 import qcsep
 from qcsep._propagator import _Recorder, _System
-from qcsep.nonlinear import _linear_steady_start, frequency_sweep
+from qcsep._orbits import linear_steady_start as _linear_steady_start
+from qcsep.nonlinear import frequency_sweep
 
 CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.4)
 R_VALUES = np.linspace(0.1, 10.0, 200)

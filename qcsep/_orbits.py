@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from qcsep._propagator import _CONTACT, _FLIGHT, _Recorder, _System
-from qcsep._validate import check_instance, check_real
+from qcsep._propagator import _FLIGHT, _Recorder, _System
+from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array, check_real
 from qcsep.linear import UndampedResonanceError, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
@@ -357,3 +357,40 @@ def check_suspension(suspension) -> Suspension:
 
     hint = "convert a QuarterCar with car.nondimensional()" if isinstance(suspension, QuarterCar) else ""
     return check_instance("suspension", suspension, Suspension, hint)
+
+
+def check_r(r, what: str) -> float:
+    """A frequency ratio r > 0 (r = 0 is legal in the linear model, not for a periodic forcing)."""
+    r = check_parameter("r", r)
+    if r == 0:
+        raise ValueError(f"r must be a finite real number > 0 for {what}; got 0.0")
+    return r
+
+
+def check_limits(tol, max_periods, max_multiple, periods_limit: int) -> tuple[float, int, int]:
+    """The search limits of steady_state and frequency_sweep, each checked against its range."""
+    return (
+        check_tol(tol),
+        check_integer("max_periods", max_periods, 1, periods_limit),
+        check_integer("max_multiple", max_multiple, 1, 64),
+    )
+
+
+def check_r_values(r_values, max_count: int) -> np.ndarray:
+    """A non-empty 1-d array of frequency ratios > 0, at most ``max_count`` of them."""
+    r = check_parameter_array("r", r_values)
+    if r.ndim != 1 or r.size == 0:
+        raise ValueError(f"r_values must be a non-empty 1-d array of frequency ratios; got shape {r.shape}")
+    if np.any(r == 0):
+        raise ValueError("r must be a finite real number > 0 for a nonlinear response; got 0.0")
+    if r.size > max_count:
+        raise ValueError(f"at most MAX_SAMPLES = {max_count} frequency ratios; got {r.size}")
+    return r
+
+
+def progress_bar(iterable, total: int, desc: str, progress: bool | None):
+    """tqdm over ``iterable`` (``progress``: True shows it at once, None after 2 s, False never)."""
+    # tqdm shows nothing for runs shorter than `delay` seconds: a slider redraw stays silent.
+    from tqdm.auto import tqdm
+
+    return tqdm(iterable, total=total, desc=desc, delay=0.0 if progress else 2.0, disable=progress is False, leave=False)

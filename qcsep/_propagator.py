@@ -322,6 +322,43 @@ class _System:
                 return v_end, mode, phi
         raise RuntimeError(f"more than {_MAX_SWITCHES_PER_STEP} switches in one step at r = {self.r:g}")
 
+    def record(self, z0: np.ndarray, periods: float, limit: int):
+        """Every grid point and switch instant over exactly ``periods`` forcing periods from z0.
+
+        Returns (t, states (4, k), contact (k,) bool, events [(time, old mode)], v at the end);
+        at most ``limit`` samples, or ``ValueError``.
+        """
+        span = periods * self.period
+        n_steps = periods * self.n
+        full_periods = int(math.floor(periods))
+        rest_steps = int(math.floor((periods - full_periods) * self.n))
+        t_grid = full_periods * self.period + rest_steps * self.h
+        last = span - t_grid  # the exact remainder, shorter than one step
+        if not span > 0.0 or not last > -1e-9 * self.h:
+            raise ValueError(f"periods = {periods!r} spans no time that floats can resolve at r = {self.r:g}; use a larger periods")
+        # The grid plus a margin for switch instants (pages never written cost nothing).
+        capacity = min(limit, int(n_steps) + 2 + 4 * (full_periods + 1))
+        rec = _Recorder(states=True, capacity=capacity, limit=limit, scale=self.scale[:4])
+        v = self.to_balanced(z0)
+        mode = self.mode_of(v)
+        t = 0.0
+        for _ in range(full_periods):
+            v, mode, _ = self.period_map(v, mode, rec, None, t0=t)
+            t += self.period
+        if rest_steps:
+            v, mode, _ = self.run(v, mode, rest_steps, t, rec, None)
+            t += rest_steps * self.h
+        if last > 1e-12 * self.h:
+            rec.add_grid(np.array([t]), v[None, :], mode)
+            v, mode, _ = self.partial_step(v, mode, t, last, rec, None)
+        t = span
+        rec.add_grid(np.array([t]), v[None, :], mode)
+        count = rec.count
+        tt = rec.t[:count].copy() if count < rec.t.size else rec.t
+        zs = rec.z[:, :count].copy() if count < rec.z.shape[1] else rec.z
+        contact = rec.modes[:count] == _CONTACT
+        return tt, zs, contact, rec.events, v
+
     def period_map(self, v: np.ndarray, mode: int, rec: _Recorder, phi: np.ndarray | None, t0: float = 0.0):
         """One forcing period from phase 0; the forcing states are reset exactly at the end."""
         v, mode, phi = self.run(v, mode, self.n, t0, rec, phi)
@@ -440,3 +477,13 @@ _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _SAMPLE_POWERS = _SAMPLES[:, None] ** _KPOW
 
+
+def flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
+    total, since, flying = 0.0, t_start, start_in_flight
+    for ev in events:
+        if flying:
+            total += ev.time - since
+        since, flying = ev.time, not flying
+    if flying:
+        total += t_end - since
+    return total

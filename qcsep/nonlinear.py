@@ -28,9 +28,9 @@ from typing import Literal, NamedTuple, Sequence
 import numpy as np
 
 from qcsep import _orbits
-from qcsep._orbits import check_suspension, check_tol, initial_state, linear_steady_start
-from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System
-from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
+from qcsep._orbits import check_limits, check_r, check_r_values, check_suspension, initial_state, linear_steady_start, progress_bar
+from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
+from qcsep._validate import check_integer, check_real
 from qcsep.attractors import follow_motion
 from qcsep.linear import relative_amplitude
 from qcsep.suspension import Suspension
@@ -126,7 +126,7 @@ class Response:
     @property
     def flight_fraction(self) -> float:
         """Share of the simulated time spent in flight."""
-        return _flight_time(self.events, self.t[0], self.t[-1], not bool(self.contact[0])) / (self.t[-1] - self.t[0])
+        return flight_time(self.events, self.t[0], self.t[-1], not bool(self.contact[0])) / (self.t[-1] - self.t[0])
 
     @property
     def flight_intervals(self) -> list[tuple[float, float]]:
@@ -264,30 +264,6 @@ class PoincareSamples(NamedTuple):
     xt: np.ndarray
 
 
-def _flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
-    total, since, flying = 0.0, t_start, start_in_flight
-    for ev in events:
-        if flying:
-            total += ev.time - since
-        since, flying = ev.time, not flying
-    if flying:
-        total += t_end - since
-    return total
-
-
-# Kept under their old names: qcsep.plots and the benchmarks call them.
-_linear_steady_start = linear_steady_start
-_initial_state = initial_state
-_check_suspension = check_suspension
-
-
-def _check_r(r, what: str) -> float:
-    r = check_parameter("r", r)
-    if r == 0:
-        raise ValueError(f"r must be a finite real number > 0 for {what}; got 0.0")
-    return r
-
-
 def simulate(
     suspension: Suspension,
     r: float,
@@ -339,7 +315,7 @@ def simulate(
     True
     """
     susp = check_suspension(suspension)
-    r = _check_r(r, "a time response")
+    r = check_r(r, "a time response")
     periods = check_real("periods", periods, lower=0.0, upper=MAX_PERIODS, inclusive=False)
     spp = check_integer("samples_per_period", samples_per_period, 1, MAX_STEPS_PER_PERIOD)
     z0 = initial_state(susp, r, initial)
@@ -351,35 +327,8 @@ def simulate(
             f"periods * steps per period = {periods:g} * {sys.n} = {n_steps:.3g} samples exceeds "
             f"MAX_SAMPLES = {MAX_SAMPLES}; use fewer periods or samples_per_period"
         )
-    full_periods = int(math.floor(periods))
-    rest_steps = int(math.floor((periods - full_periods) * sys.n))
-    t_grid = full_periods * sys.period + rest_steps * sys.h
-    last = span - t_grid  # the exact remainder, shorter than one step
-    if not span > 0.0 or not last > -1e-9 * sys.h:
-        raise ValueError(f"periods = {periods!r} spans no time that floats can resolve at r = {r:g}; use a larger periods")
-    # The grid plus a margin for switch instants (pages never written cost nothing).
-    capacity = min(MAX_SAMPLES, int(n_steps) + 2 + 4 * (full_periods + 1))
-    rec = _Recorder(states=True, capacity=capacity, limit=MAX_SAMPLES, scale=sys.scale[:4])
-    v = sys.to_balanced(z0)
-    mode = sys.mode_of(v)
-    t = 0.0
-    for _ in range(full_periods):
-        v, mode, _ = sys.period_map(v, mode, rec, None, t0=t)
-        t += sys.period
-    if rest_steps:
-        v, mode, _ = sys.run(v, mode, rest_steps, t, rec, None)
-        t += rest_steps * sys.h
-    if last > 1e-12 * sys.h:
-        rec.add_grid(np.array([t]), v[None, :], mode)
-        v, mode, _ = sys.partial_step(v, mode, t, last, rec, None)
-    t = span
-    rec.add_grid(np.array([t]), v[None, :], mode)
-    count = rec.count
-    tt = rec.t[:count].copy() if count < rec.t.size else rec.t
-    zs = rec.z[:, :count].copy() if count < rec.z.shape[1] else rec.z
-    contact = rec.modes[:count] == _CONTACT
-    events = [SwitchEvent(ts, "lift-off" if old == _CONTACT else "touch-down") for ts, old in rec.events]
-    del rec  # the buffers, before the derived arrays are made
+    tt, zs, contact, raw_events, v = sys.record(z0, periods, MAX_SAMPLES)
+    events = [SwitchEvent(ts, "lift-off" if old == _CONTACT else "touch-down") for ts, old in raw_events]
     y = susp.y0 * np.cos(r * tt)  # exact road, not the propagated cos state
     xt = zs[1] - y
     force = susp.alpha**2 * np.maximum(0.0, 1.0 - xt)
@@ -403,14 +352,6 @@ def simulate(
 def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None, window=WINDOW) -> SteadyState:
     """The steady state the motion from the physical start z0 reaches; ``guess`` only seeds shooting."""
     return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window))
-
-
-def _check_limits(tol, max_periods, max_multiple) -> tuple[float, int, int]:
-    return (
-        check_tol(tol),
-        check_integer("max_periods", max_periods, 1, MAX_PERIODS),
-        check_integer("max_multiple", max_multiple, 1, 64),
-    )
 
 
 def steady_state(
@@ -468,28 +409,10 @@ def steady_state(
     (2.0351, 0.3845, 0.0)
     """
     susp = check_suspension(suspension)
-    r = _check_r(r, "a nonlinear steady state")
-    tol, max_periods, max_multiple = _check_limits(tol, max_periods, max_multiple)
+    r = check_r(r, "a nonlinear steady state")
+    tol, max_periods, max_multiple = check_limits(tol, max_periods, max_multiple, MAX_PERIODS)
     z0 = initial_state(susp, r, initial)
     return _steady(_System(susp, r), z0, tol, max_periods, max_multiple)
-
-
-def _check_r_values(r_values) -> np.ndarray:
-    r = check_parameter_array("r", r_values)
-    if r.ndim != 1 or r.size == 0:
-        raise ValueError(f"r_values must be a non-empty 1-d array of frequency ratios; got shape {r.shape}")
-    if np.any(r == 0):
-        raise ValueError("r must be a finite real number > 0 for a nonlinear response; got 0.0")
-    if r.size > MAX_SAMPLES:
-        raise ValueError(f"at most MAX_SAMPLES = {MAX_SAMPLES} frequency ratios; got {r.size}")
-    return r
-
-
-def _progress(iterable, total: int, desc: str, progress: bool | None):
-    # tqdm shows nothing for runs shorter than `delay` seconds: a slider redraw stays silent.
-    from tqdm.auto import tqdm
-
-    return tqdm(iterable, total=total, desc=desc, delay=0.0 if progress else 2.0, disable=progress is False, leave=False)
 
 
 _SWEEP_START_ADVICE = (
@@ -548,11 +471,11 @@ def frequency_sweep(
     ([0.45, 0.796, 1.621, 2.035], ['periodic', 'periodic', 'periodic', 'periodic'])
     """
     susp = check_suspension(suspension)
-    r = _check_r_values(r_values)
+    r = check_r_values(r_values, MAX_SAMPLES)
     if direction not in ("up", "down"):
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
-    tol, max_periods, max_multiple = _check_limits(tol, max_periods, max_multiple)
+    tol, max_periods, max_multiple = check_limits(tol, max_periods, max_multiple, MAX_PERIODS)
     names = ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period_multiple")
     out = {name: np.empty(r.size) for name in names}
     converged = np.empty(r.size, dtype=bool)
@@ -564,7 +487,7 @@ def frequency_sweep(
     z = None
     history: list[tuple[float, np.ndarray]] = []  # recent period-1 orbits, for a predictor
     last = None
-    for i, ri in enumerate(_progress(r, r.size, "frequency sweep", progress)):
+    for i, ri in enumerate(progress_bar(r, r.size, "frequency sweep", progress)):
         ri = float(ri)
         sys = _System(susp, ri)
         guess = None
@@ -642,7 +565,7 @@ def poincare_samples(
     True
     """
     susp = check_suspension(suspension)
-    r = _check_r_values(r_values)
+    r = check_r_values(r_values, MAX_SAMPLES)
     transient = check_integer("transient", transient, 0)
     samples = check_integer("samples", samples, 1)
     if r.size * samples > MAX_SAMPLES:
@@ -654,7 +577,7 @@ def poincare_samples(
         )
     xt = np.empty((r.size, samples))
     z = initial_state(susp, float(r[0]), initial)
-    for i, ri in enumerate(_progress(r, r.size, "Poincare samples", progress)):
+    for i, ri in enumerate(progress_bar(r, r.size, "Poincare samples", progress)):
         sys = _System(susp, float(ri))
         v = sys.to_balanced(z)
         mode = sys.mode_of(v)

@@ -21,7 +21,7 @@ from qcsep import Suspension, attractors, frequency_sweep, steady_state
 from qcsep import _orbits
 from qcsep._propagator import _System
 from qcsep.attractors import LYAPUNOV_CHAOS
-from switching_reference import max_xt, poincare, reference
+from switching_reference import linear_start, max_xt, poincare, reference
 
 LOW = Suspension(alpha=3, eps=8, xi=0.08)  # the low-damping car of notebook 11
 
@@ -280,7 +280,7 @@ def test_a_start_on_an_unstable_orbit_is_not_its_steady_state():
     """Inside the quasi-periodic band the period-1 orbit still exists, unstable: it is not reported."""
     r = 4.5
     sys = _System(LOW, r)
-    start = qcsep.nonlinear.linear_steady_start(LOW, r)
+    start = linear_start(LOW, r)
     orbit, _ = _orbits.polish(sys, sys.to_balanced(start), 1, 1e-10)
     assert orbit is not None and orbit.stability == "unstable"
     # Independent: the reference's finite-difference monodromy has a multiplier outside the unit circle.

@@ -15,9 +15,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "qcsep"
 MAX_LINES = 600
 #: Modules known to be over the limit, with who removes them from this list. Each entry must
 #: still be over the limit (test below), so the list only shrinks.
-OVERSIZE = {
-    "nonlinear": "split into a propagator and the steady-state/attractor logic by the attractors helper (issue 10)",
-}
+OVERSIZE: dict[str, str] = {}
 
 PRESENTATION = ("matplotlib", "ipywidgets", "ipympl", "IPython", "qcsep.plots", "qcsep.widgets")
 
