@@ -26,6 +26,16 @@ from qcsep.plots._style import (
 from qcsep.suspension import Suspension
 
 
+#: Artist name -> the Sweep.kind it marks, and its marker, colour and legend label.
+_MOTION_KINDS = {"nonlinear_quasi": "quasi-periodic", "nonlinear_chaotic": "chaotic", "nonlinear_unsettled": "unconverged"}
+_MOTION_MARKERS = {
+    "nonlinear_quasi": ("o", OKABE_ITO["blue"], "nonlinear: quasi-periodic, no steady max $X_t$"),
+    "nonlinear_chaotic": ("x", OKABE_ITO["vermillion"], "nonlinear: chaotic"),
+    "nonlinear_unsettled": ("|", OKABE_ITO["reddish_purple"], "nonlinear: not settled (no steady state found)"),
+}
+_FOOT = 0.03  # height of those marks, in axes units
+
+
 def _check_title(title) -> bool | str:
     return check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
 
@@ -172,21 +182,28 @@ class FrequencyResponseFigure(LiveFigure):
                 [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2,
                 label=r"nonlinear (switching): $\max X_t$ in steady state",
             )[0]
-            a["nonlinear_unsettled"] = ax.plot(
-                [], [], ls="none", marker="x", ms=6, mew=1.5, color=OKABE_ITO["reddish_purple"], zorder=3.3,
-                label="nonlinear: no periodic steady state found",
-            )[0]
+            # r values with no steady orbit have no steady max Xt to draw: they are marked by kind
+            # along the foot of the axes (x in data, y in axes units) instead.
+            foot = dict(ls="none", ms=7, mew=1.5, zorder=3.3, transform=ax.get_xaxis_transform())
+            for name, (marker, colour, label) in _MOTION_MARKERS.items():
+                face = "none" if marker == "o" else colour
+                a[name] = ax.plot([], [], marker=marker, color=colour, mfc=face, label=label, **foot)[0]
         a["separation_points"] = ax.plot([], [], "o", mfc="white", mec="k", mew=1.5, ms=7, zorder=6, label="_S")[0]
         a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
         a["points_box"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
                                   bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
 
     def _curve_handles(self) -> list:
-        names = ["linear", "nonlinear", "nonlinear_unsettled"] if self.nonlinear else ["linear"]
-        return [self.artists[n] for n in names]
+        names = ["linear", "nonlinear", *_MOTION_MARKERS] if self.nonlinear else ["linear"]
+        # The legend lists only what is drawn: a kind of motion absent from the sweep has no entry.
+        return [self.artists[n] for n in names if n == "linear" or len(self.artists[n].get_xdata())]
 
     def _draw(self, d: FrequencyResponseData) -> None:
         self._draw_curves(d)
+        if self.nonlinear:
+            handles = [*self._curve_handles(), self.artists["threshold"], *_zone_legend_handles()]
+            if [h.get_label() for h in handles] != [h.get_label() for h in self._legend_handles]:
+                self._legend(handles)  # only when the kinds drawn change, not on every update
         self._draw_zones(d)
         self._draw_design(d)
         if self._title:
@@ -210,10 +227,12 @@ class FrequencyResponseFigure(LiveFigure):
             a["points_box"].set_text("\n".join(f"{n}: r = {_fmt(p)}" for n, p in zip(names, points)))
         if d.sweep is not None:
             r, max_xt = np.asarray(d.sweep.r), np.minimum(np.asarray(d.sweep.max_xt), _DRAW_CEILING)
-            a["nonlinear"].set_data(r, max_xt)
-            # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
-            unsettled = ~np.asarray(d.sweep.converged, dtype=bool)
-            a["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
+            kind = np.asarray(d.sweep.kind)
+            # The curve only through verified steady orbits; a gap where there is none.
+            a["nonlinear"].set_data(r, np.where(kind == "periodic", max_xt, np.nan))
+            for name, motion in _MOTION_KINDS.items():
+                at = r[kind == motion]
+                a[name].set_data(at, np.full(at.size, _FOOT))
 
     def _draw_zones(self, d: FrequencyResponseData) -> None:
         self.artists["separation_zone"].set_verts(_interval_rectangles(d.intervals, separated=True))
@@ -252,7 +271,11 @@ def frequency_response_figure(
 
     Draws the linear |Xt| = Y0 |Xt/Y0| of eq. (5) dotted, the nonlinear steady-state
     max Xt of the switching model solid, the line y = 1, every separation point S and the
-    separation zone SZ.
+    separation zone SZ. The solid curve passes only through verified steady orbits
+    (``Sweep.kind == "periodic"``); an r where the motion is quasi-periodic, chaotic or did not
+    settle has no steady max Xt, and is marked by its kind along the foot of the axes instead
+    (the legend lists only the kinds present). Coexisting responses at one r:
+    :func:`qcsep.attractors`.
 
     Parameters
     ----------
