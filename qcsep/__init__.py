@@ -34,6 +34,7 @@ from qcsep.nonlinear import (
     simulate,
     steady_state,
 )
+from qcsep.attractors import Attractor, attractors
 from qcsep.suspension import Suspension
 # The atlas needs the optional extra "atlas" (xarray, dask, zarr) only when it is called.
 from qcsep.atlas import atlas, atlas_to_zarr
@@ -77,6 +78,8 @@ __all__ = [
     "Sweep",
     "PoincareSamples",
     "SwitchEvent",
+    "attractors",
+    "Attractor",
     "atlas",
     "atlas_to_zarr",
 ]
