@@ -77,3 +77,38 @@ __all__ = [
     "SwitchEvent",
 ]
 __version__ = "0.1.0"
+
+# Random roads (issue 14): ISO 8608 profiles, linear dynamic load, exact switching response.
+from qcsep.road import (
+    ISO_BAND,
+    ROAD_CLASSES,
+    LiftOffComparison,
+    LiftOffRate,
+    RoadEvent,
+    RoadProfile,
+    RoadResponse,
+    dynamic_load_coefficient,
+    iso8608_profile,
+    iso8608_psd,
+    lift_off_probability,
+    lift_off_monte_carlo,
+    lift_off_rate,
+    simulate_road,
+)
+
+__all__ += [
+    "ISO_BAND",
+    "ROAD_CLASSES",
+    "LiftOffComparison",
+    "LiftOffRate",
+    "RoadEvent",
+    "RoadProfile",
+    "RoadResponse",
+    "dynamic_load_coefficient",
+    "iso8608_profile",
+    "iso8608_psd",
+    "lift_off_probability",
+    "lift_off_monte_carlo",
+    "lift_off_rate",
+    "simulate_road",
+]
