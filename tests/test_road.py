@@ -184,14 +184,23 @@ def _solve_ivp_reference(car, profile, speed_kmh):
     return flight_time, len(ups), float(t_road[-1])
 
 
+# The heavily damped light wheel needs 3 exact sub-steps per road interval at 25 km/h.
+HEAVY_DAMPER = qcsep.QuarterCar(ms=400, mu=20, ks=25_600, kt=200_000, cs=12_000)
+
+
 @pytest.mark.slow
-def test_simulate_road_matches_solve_ivp_on_a_rough_road():
-    car = qcsep.preset("sedan")
-    profile = iso8608_profile("E", length_m=250.0, seed=11)
-    speed = 80.0
+@pytest.mark.parametrize(
+    "car, road_class, length_m, speed, seed",
+    [(qcsep.preset("sedan"), "E", 250.0, 80.0, 11), (HEAVY_DAMPER, "F", 60.0, 25.0, 4)],
+    ids=["sedan-E-80", "heavy-damper-F-25"],
+)
+def test_simulate_road_matches_solve_ivp_on_a_rough_road(car, road_class, length_m, speed, seed):
+    profile = iso8608_profile(road_class, length_m=length_m, seed=seed)
     response = simulate_road(car, profile, speed, transient_s=0.0)
     flight_ref, lift_offs_ref, duration = _solve_ivp_reference(car, profile, speed)
     assert lift_offs_ref >= 20  # a rough test: many flights of every length
+    if car is HEAVY_DAMPER:  # the output holds every sub-step
+        assert response.t_s.size >= 3 * (profile.x_m.size - 1)
     assert response.flight_fraction == pytest.approx(flight_ref / duration, abs=2e-3)
     assert abs(response.lift_offs - lift_offs_ref) <= 1
     assert response.tire_force_n.min() >= 0.0
