@@ -8,8 +8,9 @@ Why it is exact: on each road interval the road is Y_k + S_k (tau - tau_k), so t
 ``(Xs, Xu, Xs', Xu', Y, S, 1)`` obeys ``w' = M w`` in either contact state, and one step is
 ``expm(M h)``, the same matrix on every interval (uniform sampling). Only the slope S changes
 from one interval to the next. Hence a run of ``c`` steps in one contact state is a linear map
-of the start state and of the road samples, evaluated for a whole chunk by one matrix product
-(a block lower-triangular Toeplitz matrix of the impulse responses).
+of the start state and of the road samples: block starts follow one 4x4 recursion, and the
+states inside all blocks of a window come from one matrix product (a block lower-triangular
+Toeplitz matrix of the impulse responses).
 
 Why no switch is missed: within a step the gap ``Xt - 1 = Xu - Y - 1`` is a Taylor polynomial
 (degree 24, about the step's midpoint) whose coefficients are a fixed linear map of the step's
@@ -47,7 +48,8 @@ _DEGREE = 24
 _TAU = 1.5  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! ~ 1e-21
 _FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
-_CHUNKS = (16, 32, 64, 128, 256)  # chunk ladder: grows while steps are switch-free
+_BLOCK = 32  # steps per block of the exact free run
+_WINDOWS = (32, 128, 512, 2048, 8192)  # steps screened at once: grows while they are switch-free
 _MAX_SWITCHES_PER_STEP = 64
 
 
@@ -92,8 +94,8 @@ class RoadSystem:
         self.h, self.hh = h, 0.5 * h
         row = np.array([0.0, 1.0, 0.0, 0.0, -1.0, 0.0, -1.0])  # Xt - 1 = Xu - Y - 1
         d, d_inv = scale, 1.0 / scale
-        self.taylor, self.rows, self.e_half, self.gap_map, self.powers, self.toeplitz = [], [], [], [], [], []
-        cmax = _CHUNKS[-1]
+        self.taylor, self.rows, self.e_half, self.gap_map, self.powers, self.inner, self.across = [], [], [], [], [], [], []
+        c = _BLOCK
         for m in mats:
             mh = m * self.hh
             s = np.empty((_DEGREE + 1, 7, 7))
@@ -106,21 +108,24 @@ class RoadSystem:
             rows = row @ s  # (degree + 1, 7): Taylor coefficients of Xt - 1 about a midpoint
             e_step = e_half @ e_half
             a, b = e_step[:4, :4], e_step[:4, 4:]  # z -> A z + B (Y, S, 1)
-            p = np.empty((cmax + 1, 4, 4))
+            p = np.empty((c + 1, 4, 4))
             p[0] = np.eye(4)
-            for j in range(1, cmax + 1):
+            for j in range(1, c + 1):
                 p[j] = a @ p[j - 1]
-            # Z[j] = A^j z0 + sum_{i<j} A^(j-1-i) B u_i: rows (j, state), columns (i, input).
-            kernel = p[:cmax] @ b  # (cmax, 4, 3)
-            t = np.zeros((cmax + 1, 4, cmax, 3))
-            for j in range(1, cmax + 1):
-                t[j, :, :j, :] = kernel[j - 1 :: -1].transpose(1, 0, 2)
+            # Within a block, Z[j] = A^j z0 + sum_{i<j} A^(j-1-i) B u_i: a block lower-triangular
+            # Toeplitz matrix, rows (j, state), columns (i, input); row j = c is the block's end.
+            kernel = p[:c] @ b  # (c, 4, 3)
+            toeplitz = np.zeros((c + 1, 4, c, 3))
+            for j in range(1, c + 1):
+                toeplitz[j, :, :j, :] = kernel[j - 1 :: -1].transpose(1, 0, 2)
+            toeplitz = toeplitz.reshape(c + 1, 4, 3 * c)
             self.taylor.append(s.reshape(_DEGREE + 1, 49))
             self.rows.append(rows)
             self.e_half.append(e_half)
             self.gap_map.append(rows @ e_half)  # (degree + 1, 7): coefficients from a step's start
             self.powers.append(p)
-            self.toeplitz.append(t.reshape((cmax + 1) * 4, cmax * 3))
+            self.inner.append(toeplitz[:c].reshape(4 * c, 3 * c).T.copy())  # (3c, 4c): u_block @ inner
+            self.across.append(toeplitz[c].T.copy())  # (3c, 4): the block's end
 
     def expm_taylor(self, mode: int, x: float) -> np.ndarray:
         """expm(M x) for |x| <= h / 2, from the Taylor stack."""
@@ -138,26 +143,26 @@ class RoadSystem:
         out = np.empty((n + 1, 4))
         modes = np.empty(n + 1, dtype=np.int8)
         events: list[tuple[float, int]] = []
-        inputs = np.column_stack([road[:n], slope, np.ones(n)])
+        # Inputs per step (Y, S, 1), padded by zeros to whole blocks past the end (states
+        # there are never used: a state depends only on the inputs before it).
+        inputs = np.zeros((n + _WINDOWS[-1] + _BLOCK, 3))
+        inputs[:n] = np.column_stack([road[:n], slope, np.ones(n)])
         z = np.asarray(z0, dtype=float)
         mode = CONTACT if z[1] - road[0] - 1.0 < 0.0 else FLIGHT
         rung = 0
         k = 0
         while k < n:
-            c = min(_CHUNKS[rung], n - k)
-            u = inputs[k : k + c]
-            zs = self.powers[mode][: c + 1] @ z + (self.toeplitz[mode][: 4 * (c + 1), : 3 * c] @ u.ravel()).reshape(
-                c + 1, 4
-            )
+            w = min(_WINDOWS[rung], n - k)
+            zs = self._free_run(mode, z, inputs[k : k + w + _BLOCK], w)  # states at steps k .. k + w
             g = self.gap_map[mode]
-            coef = zs[:c] @ g[:, :4].T + u @ g[:, 4:].T  # (c, degree + 1)
+            coef = zs[:w] @ g[:, :4].T + inputs[k : k + w] @ g[:, 4:].T  # (w, degree + 1)
             margin = _SIGN[mode] * coef[:, 0] - np.abs(coef[:, 1:]).sum(axis=1)
             bad = np.flatnonzero(margin <= 0.0)
-            done = int(bad[0]) if bad.size else c
+            done = int(bad[0]) if bad.size else w
             out[k : k + done] = zs[:done]
             modes[k : k + done] = mode
             k += done
-            if done < c:  # step k may hold switches: handle it exactly
+            if done < w:  # step k may hold switches: handle it exactly
                 out[k] = zs[done]
                 modes[k] = mode
                 v = np.concatenate([zs[done], inputs[k]])
@@ -167,12 +172,30 @@ class RoadSystem:
                 rung = 0
             else:
                 z = zs[done]
-                rung = min(rung + 1, len(_CHUNKS) - 1)
+                rung = min(rung + 1, len(_WINDOWS) - 1)
             if progress is not None:
-                progress.update(done + (done < c))
+                progress.update(done + (done < w))
         out[n] = z
         modes[n] = mode
         return out, modes, events
+
+    def _free_run(self, mode: int, z: np.ndarray, inputs: np.ndarray, w: int) -> np.ndarray:
+        """States at steps 0..w of a run that stays in ``mode``, from ``z`` (block by block).
+
+        The block starts follow one 4x4 recursion; the states inside every block then come
+        from one matrix product over all blocks (cost per step independent of the window).
+        """
+        c = _BLOCK
+        nb = w // c + 1
+        u = inputs[: nb * c].reshape(nb, 3 * c)
+        drive = u @ self.across[mode]  # (nb, 4): the inputs' share of each block's end
+        pc = self.powers[mode][c]
+        starts = np.empty((nb, 4))
+        for b in range(nb):
+            starts[b] = z
+            z = pc @ z + drive[b]
+        zs = np.einsum("jrs,bs->bjr", self.powers[mode][:c], starts) + (u @ self.inner[mode]).reshape(nb, c, 4)
+        return zs.reshape(nb * c, 4)[: w + 1]
 
     def _step(self, v: np.ndarray, mode: int, t_start: float, events: list):
         """One step that may hold switches, each located as a root of the gap polynomial."""
