@@ -18,10 +18,11 @@ Two answers to "how often does my wheel leave the road?":
 * **exact**: :func:`simulate_road` runs the switching car (eqs. 1-3) over a sampled profile,
   exactly (see :mod:`qcsep._road_propagator`), and counts what really happens.
 
-The Gaussian answer assumes that a wheel which "would pull" is still attached. The real wheel
-flies instead, and while it flies it cannot be pulled back down by the road; a lift-off also
-shakes the wheel, which makes the next one likelier. So the two agree for small DLC and part at
-large DLC (notebook 13).
+The Gaussian answer assumes that a wheel which "would pull" is still attached, and a symmetric
+distribution never puts more than half the time below zero. The real wheel flies instead, on a
+ballistic arc that lands later than the linear force turns positive, and its clipped force
+still carries the weight on average. So the two agree for small DLC (up to about 0.5) and part
+at large DLC, where the exact share of time in the air keeps growing towards 1 (notebook 13).
 
 Examples
 --------
@@ -81,6 +82,7 @@ ISO_BAND = (0.011, 2.83)
 #: Largest number of profile samples (1000 km at 5 cm), about 160 MB of state.
 MAX_ROAD_SAMPLES = 20_000_000
 _KMH = 3.6
+_MAX_NODES = 2_000_000  # quadrature nodes evaluated at once (16 MB per array)
 
 
 def _check_class(road_class) -> float:
@@ -290,14 +292,16 @@ def _force_moments(car: QuarterCar, road_class: str, speed_kmh, waviness: float)
     wu = np.tile(0.5 * wq / panels, panels)
     m0 = np.zeros(v.shape[0])
     m2 = np.zeros(v.shape[0])
-    for p in range(3):
-        a, b = edges[:, p : p + 1], edges[:, p + 1 : p + 2]
-        log_r = a + (b - a) * u
-        r = np.exp(log_r)
-        n = r / to_r
-        g = (b - a) * wu * relative_amplitude(r, susp) ** 2 * gd0 * (n / N0) ** (-w) * n / scales.delta**2
-        m0 += g.sum(axis=1)
-        m2 += (g * (r * scales.omega_s) ** 2).sum(axis=1)
+    batch = max(1, _MAX_NODES // u.size)  # speeds per pass: a lightly damped car needs many nodes
+    for s in range(0, v.shape[0], batch):
+        rows = slice(s, s + batch)
+        for p in range(3):
+            a, b = edges[rows, p : p + 1], edges[rows, p + 1 : p + 2]
+            r = np.exp(a + (b - a) * u)
+            n = r / to_r[rows]
+            g = (b - a) * wu * relative_amplitude(r, susp) ** 2 * gd0 * (n / N0) ** (-w) * n / scales.delta**2
+            m0[rows] += g.sum(axis=1)
+            m2[rows] += (g * (r * scales.omega_s) ** 2).sum(axis=1)
     return speed, np.sqrt(m0).reshape(speed.shape), np.sqrt(m2).reshape(speed.shape)
 
 
@@ -318,8 +322,9 @@ def dynamic_load_coefficient(car: QuarterCar, road_class: str, speed_kmh, wavine
     """Dynamic load coefficient DLC = sigma(tire force) / static load of the linear car.
 
     The in-contact car of eqs. (1)-(2) (tire damping neglected), driven over an ISO 8608 road
-    at a constant speed, integrated over the ISO band 0.011-2.83 cycles/m (adaptively, with
-    the resonances as break points).
+    at a constant speed, integrated over the ISO band 0.011-2.83 cycles/m (composite
+    Gauss-Legendre in log frequency, the resonances as panel edges, panels narrower than half
+    a resonance peak).
 
     Parameters
     ----------
