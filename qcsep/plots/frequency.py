@@ -1,0 +1,414 @@
+"""Figs. 2 and 3: frequency responses of one car, and of two stiffness ratios."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import numpy as np
+from matplotlib.figure import Figure
+
+from qcsep import linear, nonlinear, paper
+from qcsep._validate import check_instance, check_integer, check_parameter, check_real
+from qcsep.nonlinear import Sweep
+from qcsep.plots._artists import _contact_background, _interval_rectangles, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots._style import (
+    _DRAW_CEILING,
+    _MAX_POINTS,
+    _SUBSCRIPTS,
+    OKABE_ITO,
+    R_LABEL,
+    THRESHOLD_LABEL,
+    XT_LABEL,
+    _fmt,
+    _params_text,
+    _zone_legend_handles,
+)
+from qcsep.suspension import Suspension
+
+
+def _check_title(title) -> bool | str:
+    return check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
+
+
+def _y_max(value) -> float | None:
+    return None if value is None else check_real("y_max", value, lower=0.0, inclusive=False)
+
+
+@dataclass(frozen=True)
+class ResponseCurve:
+    """One car's linear response on the figure's r grid, and its separation points."""
+
+    car: Suspension
+    amplitude: np.ndarray  # y0 |Xt/Y0| (eq. 5), capped for drawing
+    points: np.ndarray  # every separation point (r > 0)
+    shown: np.ndarray  # those on the axis (r <= r_max)
+
+    @classmethod
+    def of(cls, car: Suspension, r_grid: np.ndarray) -> ResponseCurve:
+        points = linear.separation_points(car)
+        amplitude = np.minimum(car.y0 * linear.relative_amplitude(r_grid, car), _DRAW_CEILING)
+        return cls(car, amplitude, points, points[points <= r_grid[-1]])
+
+
+@dataclass(frozen=True)
+class FrequencyResponseData:
+    """What Figs. 2 and 3 draw: the curve(s), the contact intervals of the shaded car, the design ratio."""
+
+    curve: ResponseCurve
+    intervals: list  # linear.ContactInterval over [0, r_max]
+    r: float | None
+    design_xt: float | None  # y0 |Xt/Y0| at r (eq. 5)
+    design_separated: bool | None
+    sweep: Sweep | None = None  # the switching model's max Xt (Fig. 2 with nonlinear=True)
+    reference: ResponseCurve | None = None  # Fig. 3's reference car
+
+
+class FrequencyResponseFigure(LiveFigure):
+    """Fig. 2: linear |Xt| (eq. 5, dotted), nonlinear max Xt (solid), the line y = 1, S and SZ.
+
+    ``update(alpha=, eps=, xi=, y0=, r=)``; the parameters are those of
+    :func:`frequency_response_figure`.
+    """
+
+    number = 2
+    name = "fig2_frequency_response"
+
+    def __init__(self, suspension: Suspension, *, r_max: float = 10.0, n_points: int = 801, nonlinear: bool = True,
+                 nonlinear_points: int = 61, nonlinear_max_periods: int = 2000, r: float | None = None, y_max: float | None = None,
+                 figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+        check_instance("suspension", suspension, Suspension)
+        self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
+        self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
+        self.nonlinear = bool(check_instance("nonlinear", nonlinear, (bool, np.bool_)))
+        points = check_integer("nonlinear_points", nonlinear_points, 1)
+        # The switching simulation needs r > 0 (a finite forcing period).
+        self.r_nonlinear = np.linspace(self.r_max / points, self.r_max, points)
+        self.nonlinear_max_periods = check_integer("nonlinear_max_periods", nonlinear_max_periods, 1)
+        self._y_max = _y_max(y_max)
+        self._title = "Fig. 2  relative frequency response" if title is True else (_check_title(title) or "")
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        super().__init__(params, figure=figure, figsize=figsize)
+
+    # --- parameters and data
+    def _checked(self, params):
+        car = checked_car(params)
+        r = params["r"]
+        return {**params, "alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": None if r is None else check_parameter("r", r)}
+
+    def _compute(self, params) -> FrequencyResponseData:
+        car = checked_car(params)
+        sweep = None
+        if self.nonlinear:
+            # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
+            previous = self.data
+            if previous is not None and previous.curve.car == car:
+                sweep = previous.sweep
+            else:
+                sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
+        return self._response_data(car, params["r"], sweep=sweep)
+
+    def _response_data(self, car: Suspension, r: float | None, **extra) -> FrequencyResponseData:
+        xt = separated = None
+        if r is not None:
+            xt = float(car.y0 * linear.relative_amplitude(r, car))
+            separated = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
+        return FrequencyResponseData(ResponseCurve.of(car, self.r_grid), linear.contact_intervals(car, self.r_max), r, xt, separated, **extra)
+
+    # --- queries
+    def suspension(self) -> Suspension:
+        """The car currently drawn."""
+        return self.data.curve.car
+
+    def separation_points(self) -> np.ndarray:
+        """The separation points marked on the axis (from :func:`qcsep.linear.separation_points`)."""
+        return self.data.curve.shown
+
+    @property
+    def sweep(self) -> Sweep | None:
+        """The switching model's frequency sweep drawn (None without the nonlinear curve)."""
+        return self.data.sweep
+
+    def summary(self) -> str:
+        d = self.data
+        points = d.curve.points
+        text = "separation points S: r = " + (", ".join(_fmt(p) for p in points) if points.size else "none")
+        if d.r is not None:
+            text += f"; at r = {d.r:.3f}: |Xt| = {d.design_xt:.4f}, {'separated' if d.design_separated else 'in contact'}"
+        return text
+
+    # --- drawing
+    def _build(self) -> None:
+        ax = self.figure.add_subplot()
+        ax.set_xlim(0.0, self.r_max)
+        ax.set_ylim(0.0, self._default_y_max() if self._y_max is None else self._y_max)
+        ax.set_xlabel(R_LABEL)
+        ax.set_ylabel(XT_LABEL)
+        ax.grid(True, color="white", lw=0.8, alpha=0.9, zorder=0.2)
+        ax.set_axisbelow(True)
+        a = self.artists
+        a["contact_zone"] = _contact_background(ax)
+        a["separation_zone"] = _separation_collection(ax, transform=ax.get_xaxis_transform())
+        a["zone_labels"] = _text_pool(
+            ax, _MAX_POINTS, transform=ax.get_xaxis_transform(), ha="center", va="top", fontsize=12,
+            fontweight="bold", color=OKABE_ITO["vermillion"], zorder=4,
+        )
+        a["threshold"] = ax.axhline(1.0, color="0.35", ls="--", lw=1.0, zorder=2, label=THRESHOLD_LABEL)
+        self._build_curves(ax)
+        a["design_line"] = ax.axvline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.2, zorder=2.5)
+        a["design_point"] = ax.plot([], [], "o", color=OKABE_ITO["bluish_green"], ms=6, zorder=5)[0]
+        self._legend([*self._curve_handles(), a["threshold"], *_zone_legend_handles()])
+
+    def _default_y_max(self) -> float:
+        car = checked_car(self.params)
+        peak = float(np.nanmax(car.y0 * linear.relative_amplitude(self.r_grid, car)))
+        return float(np.clip(1.25 * peak, 1.6, 6.0))
+
+    # The curves of one car; Fig. 3 overrides these for two.
+    def _build_curves(self, ax) -> None:
+        a = self.artists
+        a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
+        if self.nonlinear:
+            a["nonlinear"] = ax.plot(
+                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2,
+                label=r"nonlinear (switching): $\max X_t$ in steady state",
+            )[0]
+            a["nonlinear_unsettled"] = ax.plot(
+                [], [], ls="none", marker="x", ms=6, mew=1.5, color=OKABE_ITO["reddish_purple"], zorder=3.3,
+                label="nonlinear: no periodic steady state found",
+            )[0]
+        a["separation_points"] = ax.plot([], [], "o", mfc="white", mec="k", mew=1.5, ms=7, zorder=6, label="_S")[0]
+        a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
+        a["points_box"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
+                                  bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
+
+    def _curve_handles(self) -> list:
+        names = ["linear", "nonlinear", "nonlinear_unsettled"] if self.nonlinear else ["linear"]
+        return [self.artists[n] for n in names]
+
+    def _draw(self, d: FrequencyResponseData) -> None:
+        self._draw_curves(d)
+        self._draw_zones(d)
+        self._draw_design(d)
+        if self._title:
+            self.ax.set_title(self._title_text(d), fontsize=10)
+
+    def _draw_curves(self, d: FrequencyResponseData) -> None:
+        a, points = self.artists, d.curve.shown
+        a["linear"].set_data(self.r_grid, d.curve.amplitude)
+        a["separation_points"].set_data(points, np.ones_like(points))
+        for text in a["point_labels"]:
+            text.set_va("bottom")
+        if points.size == 1:
+            _set_texts(a["point_labels"], [(points[0] + 0.01 * self.r_max, 1.04, f"S  r = {_fmt(points[0])}")])
+            a["points_box"].set_text("")
+        else:
+            # Several points can be close together: short names at the markers, values in a box.
+            names = ["S" + f"{k + 1}".translate(_SUBSCRIPTS) for k in range(points.size)]
+            _set_texts(a["point_labels"], [(p, 1.05 if k % 2 == 0 else 0.95, n) for k, (p, n) in enumerate(zip(points, names))])
+            for k, text in enumerate(a["point_labels"]):
+                text.set_va("bottom" if k % 2 == 0 else "top")
+            a["points_box"].set_text("\n".join(f"{n}: r = {_fmt(p)}" for n, p in zip(names, points)))
+        if d.sweep is not None:
+            r, max_xt = np.asarray(d.sweep.r), np.minimum(np.asarray(d.sweep.max_xt), _DRAW_CEILING)
+            a["nonlinear"].set_data(r, max_xt)
+            # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
+            unsettled = ~np.asarray(d.sweep.converged, dtype=bool)
+            a["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
+
+    def _draw_zones(self, d: FrequencyResponseData) -> None:
+        self.artists["separation_zone"].set_verts(_interval_rectangles(d.intervals, separated=True))
+        labels = [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
+        _set_texts(self.artists["zone_labels"], labels)
+
+    def _draw_design(self, d: FrequencyResponseData) -> None:
+        line, point = self.artists["design_line"], self.artists["design_point"]
+        if d.r is None:
+            line.set_xdata([np.nan, np.nan])
+            point.set_data([], [])
+        else:
+            line.set_xdata([d.r, d.r])
+            point.set_data([d.r], [min(d.design_xt, _DRAW_CEILING)])
+
+    def _title_text(self, d: FrequencyResponseData) -> str:
+        car = d.curve.car
+        return self._title + ": " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+
+
+def frequency_response_figure(
+    suspension: Suspension | None = None,
+    *,
+    r_max: float = 10.0,
+    nonlinear: bool = True,
+    r: float | None = None,
+    n_points: int = 801,
+    nonlinear_points: int = 61,
+    nonlinear_max_periods: int = 2000,
+    y_max: float | None = None,
+    title: bool | str = True,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+) -> FrequencyResponseFigure:
+    """Fig. 2: the relative frequency response of one car, linear and nonlinear.
+
+    Draws the linear |Xt| = Y0 |Xt/Y0| of eq. (5) dotted, the nonlinear steady-state
+    max Xt of the switching model solid, the line y = 1, every separation point S and the
+    separation zone SZ.
+
+    Parameters
+    ----------
+    suspension : Suspension, optional
+        Default the paper's Fig. 2 car, (alpha, eps, xi) = (6, 4, 0.4).
+    r_max : float, default 10
+        Right end of the frequency-ratio axis, > 0.
+    nonlinear : bool, default True
+        Draw the switching model's max Xt (:func:`qcsep.frequency_sweep`; about 0.1 s per update).
+    r : float, optional
+        A design frequency ratio to mark (vertical line and its |Xt|).
+    n_points : int, default 801
+        Points of the linear curve.
+    nonlinear_points : int, default 61
+        Frequency ratios of the nonlinear sweep.
+    nonlinear_max_periods : int, default 2000
+        The sweep's limit of forcing periods per frequency ratio.
+    y_max : float, optional
+        Top of the y axis, > 0; default from the curve's peak (1.6 to 6).
+    title : bool or str, default True
+        False for none, or a replacement for "Fig. 2  relative frequency response".
+    figure : matplotlib.figure.Figure, optional
+        An empty figure to draw into (the widgets pass an ipympl one).
+    figsize : (float, float)
+        Size in inches of a new figure.
+
+    Returns
+    -------
+    FrequencyResponseFigure
+        ``update(alpha=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = frequency_response_figure(nonlinear=False)
+    >>> print(fig.summary())
+    separation points S: r = 4.39574
+    >>> fig.update(alpha=2, xi=0.2).separation_points().size
+    3
+    """
+    car = Suspension(**paper.FIG2) if suspension is None else suspension
+    return FrequencyResponseFigure(car, r_max=r_max, n_points=n_points, nonlinear=nonlinear, nonlinear_points=nonlinear_points,
+                                   nonlinear_max_periods=nonlinear_max_periods, r=r, y_max=y_max, figure=figure, figsize=figsize, title=title)
+
+
+class StiffnessRatioFigure(FrequencyResponseFigure):
+    """Fig. 3: two stiffness ratios at the same eps, xi: S1 on the reference car, S2 on the softer one.
+
+    ``alpha`` is the car whose separation zone is shaded (S2), ``alpha_ref`` the reference (S1);
+    the parameters are those of :func:`stiffness_ratio_figure`.
+    """
+
+    number = 3
+    name = "fig3_stiffness_ratio"
+
+    def __init__(self, alpha: float, alpha_ref: float, eps: float, xi: float, y0: float = 1.0, *, r_max: float = 10.0, n_points: int = 801,
+                 r: float | None = None, y_max: float | None = None, figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+        self._alpha_ref = alpha_ref
+        super().__init__(Suspension(alpha, eps, xi, y0), r_max=r_max, n_points=n_points, nonlinear=False, r=r, y_max=y_max,
+                         figure=figure, figsize=figsize, title=title)
+
+    def _checked(self, params):
+        params = super()._checked({**params, "alpha_ref": params.get("alpha_ref", self._alpha_ref)})
+        params["alpha_ref"] = checked_car(params, "alpha_ref").alpha
+        return params
+
+    def _compute(self, params) -> FrequencyResponseData:
+        ref = ResponseCurve.of(checked_car(params, "alpha_ref"), self.r_grid)
+        return self._response_data(checked_car(params), params["r"], reference=ref)
+
+    def separation_points_ref(self) -> np.ndarray:
+        """The separation points marked on the reference curve (S1)."""
+        return self.data.reference.shown
+
+    def summary(self) -> str:
+        join = lambda p: ", ".join(_fmt(x) for x in p) or "none"  # noqa: E731
+        d = self.data
+        return f"S1 (alpha_ref = {d.reference.car.alpha:g}): r = {join(d.reference.points)}; S2 (alpha = {d.curve.car.alpha:g}): r = {join(d.curve.points)}"
+
+    def _default_y_max(self) -> float:
+        car = checked_car(self.params)
+        grid = np.linspace(0.0, self.r_max, 801)
+        peak = max(float(np.nanmax(car.y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self.params["alpha_ref"])))
+        return float(np.clip(1.2 * peak, 1.6, 6.0))
+
+    def _build_curves(self, ax) -> None:
+        a = self.artists
+        a["linear_ref"] = ax.plot([], [], ls="-", lw=1.8, color="k", zorder=3, label="reference")[0]
+        a["linear"] = ax.plot([], [], ls="--", lw=2.0, color=OKABE_ITO["vermillion"], zorder=3.1, label="softer")[0]
+        a["separation_points_ref"] = ax.plot([], [], "s", mfc="white", mec="k", mew=1.5, ms=7, zorder=6)[0]
+        a["separation_points"] = ax.plot([], [], "o", mfc="white", mec=OKABE_ITO["vermillion"], mew=1.6, ms=7, zorder=6)[0]
+        a["point_labels"] = _text_pool(ax, 2 * _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
+        a["points_box"] = ax.text(0, 0, "", visible=False)
+
+    def _curve_handles(self) -> list:
+        return [self.artists["linear_ref"], self.artists["linear"]]
+
+    def _draw_curves(self, d: FrequencyResponseData) -> None:
+        a = self.artists
+        labels = []
+        for key, curve, name in (("_ref", d.reference, "S1"), ("", d.curve, "S2")):
+            points = curve.shown
+            a["linear" + key].set_data(self.r_grid, curve.amplitude)
+            a["linear" + key].set_label(f"linear, eq. (5): α = {curve.car.alpha:g}" + (" (reference)" if key else ""))
+            a["separation_points" + key].set_data(points, np.ones_like(points))
+            suffixes = [""] if points.size == 1 else list("abcd")
+            dy = 1.04 if key else 0.90
+            va_name = name.translate(_SUBSCRIPTS)
+            labels += [(p + 0.08, dy, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
+        _set_texts(a["point_labels"], labels)
+        for text, (_, y, _) in zip(a["point_labels"], labels):
+            text.set_va("bottom" if y > 1 else "top")
+
+    def _title_text(self, d: FrequencyResponseData) -> str:
+        car, ref = d.curve.car, d.reference.car
+        return ("Fig. 3  two stiffness ratios, zones of the softer car: "
+                + _params_text(alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
+
+
+def stiffness_ratio_figure(
+    alpha: float = 4.0,
+    alpha_ref: float = 6.0,
+    eps: float = 4.0,
+    xi: float = 0.4,
+    y0: float = 1.0,
+    *,
+    r_max: float = 10.0,
+    r: float | None = None,
+    n_points: int = 801,
+    y_max: float | None = None,
+    title: bool | str = True,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+) -> StiffnessRatioFigure:
+    """Fig. 3: lowering the stiffness ratio moves the separation point to lower r.
+
+    Parameters
+    ----------
+    alpha : float, default 4
+        The softer car (dashed curve, S2, its zones shaded).
+    alpha_ref : float, default 6
+        The reference car (solid curve, S1).
+    eps, xi, y0 : float
+        Mass ratio, damping ratio, road amplitude of both cars.
+    r_max, r, n_points, y_max, title, figure, figsize
+        As for :func:`frequency_response_figure`.
+
+    Returns
+    -------
+    StiffnessRatioFigure
+        ``update(alpha=, alpha_ref=, eps=, xi=, y0=, r=)``.
+
+    Examples
+    --------
+    >>> fig = stiffness_ratio_figure()
+    >>> fig.separation_points_ref().round(5), fig.separation_points().round(5)
+    (array([4.39574]), array([3.02689]))
+    """
+    return StiffnessRatioFigure(alpha, alpha_ref, eps, xi, y0, r_max=r_max, n_points=n_points, r=r, y_max=y_max, figure=figure,
+                                figsize=figsize, title=title)
