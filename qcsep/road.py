@@ -49,7 +49,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.special
 
-from qcsep._road_propagator import MIN_SAMPLES_PER_WHEEL_HOP, RoadEvent, RoadResponse, simulate_road
+from qcsep._road_response import MIN_SAMPLES_PER_WHEEL_HOP, RoadEvent, RoadProfile, RoadResponse, simulate_road
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import QuarterCar
 from qcsep.linear import UndampedResonanceError, relative_amplitude
@@ -127,57 +127,6 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
     w = _check_waviness(waviness)
     n = check_real_array("n", n, lower=0.0, inclusive=False, unit="cycles/m")
     return gd0 * (n / N0) ** (-w)
-
-
-@dataclass(frozen=True)
-class RoadProfile:
-    """A road height profile sampled along the road.
-
-    Parameters
-    ----------
-    x_m : array_like
-        Positions along the road in m, strictly increasing (uniformly spaced for
-        :func:`simulate_road`).
-    height_m : array_like
-        Road height at ``x_m`` in m; between samples the road is taken as linear.
-
-    Examples
-    --------
-    >>> road = RoadProfile([0.0, 0.5, 1.0], [0.0, 0.01, 0.0])
-    >>> road.dx_m, road.length_m
-    (0.5, 1.0)
-    >>> RoadProfile([0.0, 1.0, 1.0], [0.0, 0.0, 0.0])
-    Traceback (most recent call last):
-    ...
-    ValueError: x_m must be strictly increasing; x_m[2] = 1 m follows x_m[1] = 1 m
-    """
-
-    x_m: np.ndarray
-    height_m: np.ndarray
-
-    def __post_init__(self) -> None:
-        x = check_real_array("x_m", self.x_m, unit="m")
-        h = check_real_array("height_m", self.height_m, unit="m")
-        if x.ndim != 1 or x.size < 2:
-            raise ValueError(f"x_m must be a 1-d array of at least 2 positions; got shape {x.shape}")
-        if h.shape != x.shape:
-            raise ValueError(f"height_m must have the shape of x_m {x.shape}; got {h.shape}")
-        steps = np.diff(x)
-        if not np.all(steps > 0):
-            i = int(np.flatnonzero(steps <= 0)[0]) + 1
-            raise ValueError(f"x_m must be strictly increasing; x_m[{i}] = {x[i]:g} m follows x_m[{i - 1}] = {x[i - 1]:g} m")
-        object.__setattr__(self, "x_m", x)
-        object.__setattr__(self, "height_m", h)
-
-    @property
-    def dx_m(self) -> float:
-        """Mean sample spacing in m."""
-        return float((self.x_m[-1] - self.x_m[0]) / (self.x_m.size - 1))
-
-    @property
-    def length_m(self) -> float:
-        """Length from the first to the last sample in m."""
-        return float(self.x_m[-1] - self.x_m[0])
 
 
 def iso8608_profile(

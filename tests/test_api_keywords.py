@@ -106,6 +106,7 @@ PANELS = [
     (widgets.time_response_panel, dict(periods=1)),
     (widgets.real_car_panel, {}),
     (widgets.explorer_panel, dict(periods=1)),
+    (widgets.road_panel, dict(length_m=300.0)),
 ]
 PANEL_IDS = [f.__name__ for f, _ in PANELS]
 

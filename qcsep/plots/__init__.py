@@ -58,6 +58,7 @@ from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_fi
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
 from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure, speed_intervals
 from qcsep.plots.time import TimeHistory, TimeResponseFigure, TwoWaySpringFigure, time_history, time_response_figure, two_way_spring_figure
+from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 
 #: Every public figure: its class and the function that builds it (tests loop over this).
@@ -77,6 +78,8 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     TwoWaySpringFigure: two_way_spring_figure,
     HysteresisFigure: hysteresis_figure,
     BifurcationFigure: bifurcation_figure,
+    LiftOffSpeedFigure: lift_off_speed_figure,
+    RoadDriveFigure: road_drive_figure,
 }
 
 __all__ = [

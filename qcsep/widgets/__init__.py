@@ -48,6 +48,7 @@ from qcsep.widgets.paper_panels import (
     two_branches_panel,
 )
 from qcsep.widgets.real_car import REAL_CAR_SLIDERS, CrossCheck, RealCarPanel, cross_check, preset_slider_values, real_car_panel
+from qcsep.widgets.road import ROAD_SPEED_RANGE, RoadPanel, road_panel
 from qcsep.widgets.sliders import SLIDER_SPECS, SliderSpec, css_class_for, make_slider
 
 __all__ = [
@@ -79,4 +80,7 @@ __all__ = [
     "ExplorerPanel",
     "EXPLORER_R_RANGE",
     "EXPLORER_SLIDERS",
+    "road_panel",
+    "RoadPanel",
+    "ROAD_SPEED_RANGE",
 ]
