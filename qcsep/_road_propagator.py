@@ -42,6 +42,7 @@ _TAU = 1.5  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! 
 _FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _BLOCK = 32  # steps per block of the exact free run
+_TOEPLITZ_BLOCKS = 4  # windows of up to this many blocks take one Toeplitz product
 _WINDOWS = (32, 128, 512, 2048, 8192)  # steps screened at once: grows while they are switch-free
 _MAX_SWITCHES_PER_STEP = 64
 
@@ -88,6 +89,7 @@ class RoadSystem:
         row = np.array([0.0, 1.0, 0.0, 0.0, -1.0, 0.0, -1.0])  # Xt - 1 = Xu - Y - 1
         d, d_inv = scale, 1.0 / scale
         self.taylor, self.rows, self.e_half, self.gap_map, self.powers, self.inner, self.across = [], [], [], [], [], [], []
+        self.a_t, self.b_t = [], []  # A^T, B^T of one step: z -> A z + B (Y, S, 1)
         c = _BLOCK
         for m in mats:
             mh = m * self.hh
@@ -119,6 +121,8 @@ class RoadSystem:
             self.powers.append(p)
             self.inner.append(toeplitz[:c].reshape(4 * c, 3 * c).T.copy())  # (3c, 4c): u_block @ inner
             self.across.append(toeplitz[c].T.copy())  # (3c, 4): the block's end
+            self.a_t.append(a.T.copy())
+            self.b_t.append(b.T.copy())
 
     def expm_taylor(self, mode: int, x: float) -> np.ndarray:
         """expm(M x) for |x| <= h / 2, from the Taylor stack."""
@@ -173,21 +177,36 @@ class RoadSystem:
         return out, modes, events
 
     def _free_run(self, mode: int, z: np.ndarray, inputs: np.ndarray, w: int) -> np.ndarray:
-        """States at steps 0..w of a run that stays in ``mode``, from ``z`` (block by block).
+        """States at steps 0..w of a run that stays in ``mode``, from ``z``, block by block.
 
-        The block starts follow one 4x4 recursion; the states inside every block then come
-        from one matrix product over all blocks (cost per step independent of the window).
+        The block starts follow one 4x4 recursion. Inside the blocks, a short window takes one
+        Toeplitz product; a long one steps all its blocks side by side (32 products of
+        (blocks, 4) by 4x4), cheaper than the Toeplitz product's 32x more arithmetic.
         """
         c = _BLOCK
         nb = w // c + 1
-        u = inputs[: nb * c].reshape(nb, 3 * c)
-        drive = u @ self.across[mode]  # (nb, 4): the inputs' share of each block's end
         pc = self.powers[mode][c]
         starts = np.empty((nb, 4))
+        if nb <= _TOEPLITZ_BLOCKS:
+            u = inputs[: nb * c].reshape(nb, 3 * c)
+            drive = u @ self.across[mode]  # (nb, 4): the inputs' share of each block's end
+            for b in range(nb):
+                starts[b] = z
+                z = pc @ z + drive[b]
+            zs = np.einsum("jrs,bs->bjr", self.powers[mode][:c], starts) + (u @ self.inner[mode]).reshape(nb, c, 4)
+            return zs.reshape(nb * c, 4)[: w + 1]
+        a_t, forced = self.a_t[mode], inputs[: nb * c].reshape(nb, c, 3) @ self.b_t[mode]  # (nb, c, 4)
+        drive = np.zeros((nb, 4))
+        for j in range(c):
+            drive = drive @ a_t + forced[:, j]
         for b in range(nb):
             starts[b] = z
             z = pc @ z + drive[b]
-        zs = np.einsum("jrs,bs->bjr", self.powers[mode][:c], starts) + (u @ self.inner[mode]).reshape(nb, c, 4)
+        zs = np.empty((nb, c, 4))
+        current = starts
+        for j in range(c):
+            zs[:, j] = current
+            current = current @ a_t + forced[:, j]
         return zs.reshape(nb * c, 4)[: w + 1]
 
     def _step(self, v: np.ndarray, mode: int, t_start: float, events: list):
