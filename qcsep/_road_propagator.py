@@ -42,8 +42,8 @@ _TAU = 1.5  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! 
 _FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _BLOCK = 32  # steps per block of the exact free run
-_TOEPLITZ_BLOCKS = 4  # windows of up to this many blocks take one Toeplitz product
-_WINDOWS = (32, 128, 512, 2048, 8192)  # steps screened at once: grows while they are switch-free
+_TOEPLITZ_BLOCKS = 32  # windows of up to this many blocks take one Toeplitz product
+_WINDOWS = (32, 64, 128, 256, 512, 1024, 2048, 4096)  # steps screened at once: doubles while switch-free
 _MAX_SWITCHES_PER_STEP = 64
 
 
