@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from qcsep._propagator import _FLIGHT, _Recorder, _System
-from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array, check_real
+from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
 from qcsep.linear import UndampedResonanceError, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
@@ -349,14 +349,6 @@ def initial_state(susp: Suspension, r: float, initial) -> np.ndarray:
     if z.shape != (4,) or z.dtype.kind not in "iuf" or not np.all(np.isfinite(z)):
         raise ValueError(f"initial state must be 4 finite real numbers (Xs, Xu, Xs', Xu'); got {initial!r}")
     return z.astype(float)
-
-
-def check_suspension(suspension) -> Suspension:
-    """A TypeError naming qcsep.Suspension for anything else (with the conversion for a QuarterCar)."""
-    from qcsep.dimensional import QuarterCar  # dimensional imports suspension only: no circle
-
-    hint = "convert a QuarterCar with car.nondimensional()" if isinstance(suspension, QuarterCar) else ""
-    return check_instance("suspension", suspension, Suspension, hint)
 
 
 def check_r(r, what: str) -> float:

@@ -28,9 +28,10 @@ from typing import Literal
 import numpy as np
 from scipy.spatial import cKDTree
 
-from qcsep._orbits import check_suspension, check_tol, linear_steady_start, measures, settle
+from qcsep._orbits import check_tol, linear_steady_start, measures, settle
 from qcsep._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_parameter
+from qcsep.suspension import check_suspension
 
 __all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window", "follow_motion"]
 

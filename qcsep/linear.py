@@ -14,8 +14,8 @@ import numpy as np
 
 from qcsep import stable_forms, symbolic
 from qcsep._separation_roots import MAX_SEPARATION_POINTS, squared_separation_points
-from qcsep._validate import check_instance, check_parameter, check_parameter_array, check_real
-from qcsep.suspension import Suspension
+from qcsep._validate import check_parameter, check_parameter_array, check_real
+from qcsep.suspension import Suspension, check_suspension
 
 __all__ = [
     "relative_amplitude",
@@ -78,7 +78,7 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     1.0
     """
     r = check_parameter_array("r", r)
-    suspension = _check_suspension(suspension)
+    suspension = check_suspension(suspension)
     alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
     s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
     if r.size and r.max() > _R_GROUPED_MAX:
@@ -91,13 +91,6 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     # den is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore", invalid="ignore"):
         return x * np.sqrt(num / den)
-
-
-def _check_suspension(suspension: object) -> Suspension:
-    # A QuarterCar (qcsep.dimensional, which imports this module) is recognised by its method.
-    is_quarter_car = type(suspension).__name__ == "QuarterCar" and hasattr(suspension, "nondimensional")
-    hint = "Convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))."
-    return check_instance("suspension", suspension, Suspension, hint if is_quarter_car else "")
 
 
 def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
@@ -212,7 +205,7 @@ def separation_points(suspension: Suspension) -> np.ndarray:
     >>> separation_points(Suspension(alpha=2, eps=4, xi=0.2)).round(5)  # Fig. 5
     array([0.55108, 1.07009, 2.39817])
     """
-    suspension = _check_suspension(suspension)
+    suspension = check_suspension(suspension)
     row = separation_points_many(suspension.alpha, suspension.eps, suspension.xi, suspension.y0)[0]
     return row[~np.isnan(row)]
 
@@ -413,7 +406,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     1.0
     """
     r = check_parameter("r", r)
-    suspension = _check_suspension(suspension)
+    suspension = check_suspension(suspension)
     a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
     d = 1.0 + 2j * xi * r
     mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
@@ -469,7 +462,7 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
       2.39817 <= r <=   4.00000: separates
     """
     r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
-    suspension = _check_suspension(suspension)
+    suspension = check_suspension(suspension)
     points = separation_points(suspension)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])

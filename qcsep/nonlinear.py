@@ -28,12 +28,12 @@ from typing import Literal, NamedTuple, Sequence
 import numpy as np
 
 from qcsep import _orbits
-from qcsep._orbits import check_limits, check_r, check_r_values, check_suspension, initial_state, linear_steady_start, progress_bar
+from qcsep._orbits import check_limits, check_r, check_r_values, initial_state, linear_steady_start, progress_bar
 from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
 from qcsep.attractors import follow_motion
 from qcsep.linear import relative_amplitude
-from qcsep.suspension import Suspension
+from qcsep.suspension import Suspension, check_suspension
 
 __all__ = [
     "simulate",

@@ -9,7 +9,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from qcsep._validate import check_parameter
+from qcsep._validate import check_instance, check_parameter
 
 
 @dataclass(frozen=True)
@@ -79,3 +79,24 @@ class Suspension:
         if unknown:
             raise ValueError(f"unknown Suspension parameter(s) {sorted(unknown)}; allowed: alpha, eps, xi, y0")
         return dataclasses.replace(self, **changes)
+
+
+def check_suspension(value: object, name: str = "suspension") -> Suspension:
+    """Return ``value`` if it is a :class:`Suspension`, else raise a ``TypeError`` naming ``name``.
+
+    A :class:`qcsep.QuarterCar` (SI units) is the likely mistake: the message then says how to
+    convert it. It is recognised by its name and method, so this module need not import
+    :mod:`qcsep.dimensional` (which imports this one).
+
+    Examples
+    --------
+    >>> check_suspension(Suspension(6, 4, 0.4)).alpha
+    6.0
+    >>> check_suspension(None)
+    Traceback (most recent call last):
+    ...
+    TypeError: suspension must be a qcsep.Suspension; got None of type NoneType
+    """
+    is_quarter_car = type(value).__name__ == "QuarterCar" and hasattr(value, "nondimensional")
+    hint = "Convert a QuarterCar with car.nondimensional() (or car.nondimensional(amplitude_mm=...))."
+    return check_instance(name, value, Suspension, hint if is_quarter_car else "")

@@ -56,8 +56,11 @@ from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure,
 from qcsep.plots.insights import DampingInvariantFigure, HighFrequencyFigure, damping_invariant_figure, high_frequency_figure
 from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
-from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, SpeedInterval, real_car_figure, speed_intervals
-from qcsep.plots.time import TimeHistory, TimeResponseFigure, TwoWaySpringFigure, time_history, time_response_figure, two_way_spring_figure
+from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, real_car_figure
+from qcsep.plots.time import TimeResponseFigure, TwoWaySpringFigure, time_response_figure, two_way_spring_figure
+# Model functions the figures draw, re-exported here where notebooks first met them.
+from qcsep.dimensional import SpeedInterval, speed_intervals
+from qcsep.time_history import TimeHistory, time_history
 from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 

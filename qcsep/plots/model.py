@@ -14,7 +14,7 @@ from qcsep import paper
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.plots._artists import _car_parts, _place_car
 from qcsep.plots._base import LiveFigure, checked_car
-from qcsep.plots.time import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
+from qcsep.time_history import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
 from qcsep.suspension import Suspension
 
 

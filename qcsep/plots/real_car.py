@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from qcsep import linear
 from qcsep._validate import check_integer, check_real
-from qcsep.dimensional import QuarterCar, Scales, frequency_ratio, road_speed_kmh
+from qcsep.dimensional import QuarterCar, Scales, SpeedInterval, frequency_ratio, road_speed_kmh, speed_intervals
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import _DRAW_CEILING, _MAX_POINTS, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, THRESHOLD_LABEL, _params_text, _zone_legend_handles
@@ -29,43 +28,6 @@ REAL_CAR_UNITS = {
     "speed": ("km/h", "driving speed"),
 }
 SPEED_LABEL = "driving speed $v$ (km/h)"
-
-
-class SpeedInterval(NamedTuple):
-    """A range of driving speeds with one contact state (``v_end`` may be ``inf``)."""
-
-    v_start: float
-    v_end: float
-    separated: bool
-
-    def __str__(self) -> str:
-        state = "wheel leaves the road" if self.separated else "in contact"
-        if np.isinf(self.v_end):
-            return f"above {self.v_start:7.1f} km/h          : {state}"
-        return f"{self.v_start:7.1f} to {self.v_end:7.1f} km/h: {state}"
-
-
-# TODO(issue 10): move to qcsep.dimensional (a model function; this layer may not edit that module yet).
-def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> list[SpeedInterval]:
-    """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5).
-
-    :func:`qcsep.linear.all_contact_intervals` of the car on this road, in km/h.
-
-    Examples
-    --------
-    >>> from qcsep import preset
-    >>> for interval in speed_intervals(preset("sedan"), 1.0, 20.0):
-    ...     print(interval)
-        0.0 to    28.8 km/h: in contact
-       28.8 to   116.5 km/h: wheel leaves the road
-    above   116.5 km/h          : in contact
-    """
-    intervals = linear.all_contact_intervals(car.nondimensional(amplitude_mm=amplitude_mm))
-
-    def kmh(r: float) -> float:
-        return float(road_speed_kmh(r, wavelength_m, car.scales)) if np.isfinite(r) else np.inf
-
-    return [SpeedInterval(kmh(iv.r_start), kmh(iv.r_end), iv.separated) for iv in intervals]
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from qcsep import linear, nonlinear, paper
-from qcsep._validate import check_instance, check_integer, check_parameter, check_real
-from qcsep.nonlinear import Response, SteadyState
+from qcsep._validate import check_instance, check_integer, check_parameter
+from qcsep.nonlinear import Response
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
@@ -25,12 +25,12 @@ from qcsep.plots._style import (
     _tint,
 )
 from qcsep.suspension import Suspension
+from qcsep.time_history import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
 
 TAU_LABEL = r"nondimensional time $\tau = \omega_s t$"
 DISPLACEMENT_LABEL = "displacement\n(static tire deflections δ)"
 TIRE_FORCE_LABEL = "tire force α² max(0, 1 − Xt)\n(nondimensional; static load = α²)"
 FLIGHT_LABEL = "in flight (tire off the road, force 0)"
-TIME_INITIAL = ("steady", "rest", "linear")
 _INITIAL_TEXT = {
     "steady": "steady state of the switching model",
     "rest": "from rest (static equilibrium at τ = 0)",
@@ -39,105 +39,6 @@ _INITIAL_TEXT = {
 
 
 
-@dataclass(frozen=True)
-class TimeHistory:
-    """One computed time response and where it came from (shared by the figure and the animation).
-
-    Attributes
-    ----------
-    response : qcsep.nonlinear.Response
-    initial : str
-        What was asked for: ``"steady"``, ``"rest"`` or ``"linear"``.
-    start : str
-        What was simulated; differs from ``initial`` only at an undamped resonance, where no
-        linear steady state exists and the car starts from rest (``note`` says so).
-    steady : qcsep.nonlinear.SteadyState
-        The steady state of the switching model at this r (from the linear steady state for
-        ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence.
-    note : str
-        "" or why the history is not what was asked for.
-    """
-
-    response: Response
-    initial: str
-    start: str
-    steady: SteadyState
-    note: str
-
-    def flight_intervals(self) -> list[tuple[float, float]]:
-        """(start, end) of every flight in the window (:attr:`qcsep.Response.flight_intervals`)."""
-        return self.response.flight_intervals
-
-
-def _check_initial(initial) -> str:
-    if not isinstance(initial, str) or initial not in TIME_INITIAL:
-        raise ValueError(f"initial must be one of {TIME_INITIAL}; got {initial!r}")
-    return initial
-
-
-def _check_r_positive(r) -> float:
-    # A time response needs a finite forcing period 2 pi / r.
-    return check_real("r", r, lower=0.0, inclusive=False)
-
-
-def _check_periods(periods) -> float:
-    return check_real("periods", periods, lower=0.0, inclusive=False)
-
-
-# TODO(issue 10): move to qcsep.nonlinear (it only orchestrates steady_state and simulate; nonlinear.py
-# belongs to the attractors helper while it splits that module).
-def time_history(suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", samples_per_period: int = 128) -> TimeHistory:
-    """The time response that :func:`time_response_figure` and :func:`quarter_car_animation` draw.
-
-    Parameters
-    ----------
-    suspension : Suspension
-        The car.
-    r : float
-        Frequency ratio, > 0.
-    periods : float, default 4
-        Window length in forcing periods T = 2π/r, > 0.
-    initial : {"steady", "rest", "linear"}
-        ``"steady"``: the steady (periodic, if found) response of the switching model, from
-        :func:`qcsep.nonlinear.steady_state` started on the linear steady state; the window
-        begins at τ = 0 on that orbit. ``"rest"``: from static equilibrium at τ = 0, the
-        start-up transient included. ``"linear"``: from the linear (always-in-contact)
-        steady state at τ = 0, i.e. ``simulate(initial="steady")``.
-    samples_per_period : int, default 128
-        Output samples per forcing period, >= 8.
-
-    Returns
-    -------
-    TimeHistory
-
-    Examples
-    --------
-    >>> h = time_history(Suspension(6, 4, 0.4), 6.0)
-    >>> h.steady.period_multiple, round(float(h.response.flight_fraction), 4)
-    (1, 0.3845)
-    >>> h.flight_intervals()[0][0] == h.response.events[0].time
-    True
-    """
-    check_instance("suspension", suspension, Suspension)
-    r = _check_r_positive(r)
-    periods = _check_periods(periods)
-    initial = _check_initial(initial)
-    spp = check_integer("samples_per_period", samples_per_period, 8)
-    start, note = initial, ""
-    try:
-        steady = nonlinear.steady_state(suspension, r, initial="rest" if initial == "rest" else "steady")
-    except linear.UndampedResonanceError:
-        # xi = 0 exactly at a resonance of the in-contact car: no linear steady state exists.
-        start, note = "rest", "no linear steady state at this undamped resonance: shown from rest"
-        steady = nonlinear.steady_state(suspension, r, initial="rest")
-    if start == "steady":
-        if not steady.converged:
-            note = f"no periodic steady state found in {steady.periods_integrated} periods: the window starts where the search ended"
-        state = steady.state
-    else:
-        state = "rest" if start == "rest" else "steady"
-    response = nonlinear.simulate(suspension, r, periods=periods, initial=state, samples_per_period=spp)
-    return TimeHistory(response, initial, start, steady, note)
 
 
 def _time_params_text(car: Suspension, r: float) -> str:

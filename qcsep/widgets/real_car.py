@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import html
-from typing import NamedTuple
 
 import ipywidgets as W
 import numpy as np
 
-from qcsep import dimensional, linear, nonlinear, plots
-from qcsep._validate import check_real
+from qcsep import dimensional, plots
+from qcsep.dimensional import CrossCheck, cross_check
 from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.sliders import SLIDER_SPECS
@@ -28,65 +27,6 @@ def preset_slider_values(name: str) -> dict[str, float]:
     """
     car = dimensional.preset(name)
     return {"ms": car.ms, "mu": car.mu, "ks": car.ks / 1e3, "kt": car.kt / 1e3, "cs": car.cs}
-
-
-class CrossCheck(NamedTuple):
-    """The switching model's steady state just below or just above a separation speed."""
-
-    speed_kmh: float
-    r: float
-    side: str  # "below" or "above" the separation speed
-    linear_separated: bool
-    flight_fraction: float
-    max_xt: float
-
-    def __str__(self) -> str:
-        state = f"in the air {100 * self.flight_fraction:.2f} % of the time" if self.flight_fraction > 0 else "always in contact"
-        return f"{self.speed_kmh:7.2f} km/h (r = {self.r:.4f}), just {self.side:5s}: max Xt = {self.max_xt:.4f}, {state}"
-
-
-# TODO(issue 10): move to qcsep.dimensional (model logic; this layer may not edit that module yet).
-def cross_check(car: dimensional.QuarterCar, wavelength_m: float, amplitude_mm: float, relative_margin: float = 0.01) -> list[CrossCheck]:
-    """The switching model just below and just above every separation speed of ``car`` on this road.
-
-    Each steady state starts from the linear (in-contact) one, so below a speed where the
-    linear wheel starts to separate it stays in contact (flight fraction 0), and just
-    above it the wheel flies (flight fraction > 0); at a speed where separation ends it
-    is the other way round.
-
-    Parameters
-    ----------
-    car : qcsep.QuarterCar
-        The car (SI units).
-    wavelength_m, amplitude_mm : float
-        The road: wavelength in m, amplitude in mm.
-    relative_margin : float, default 0.01
-        "Just below/above" is this fraction of the speed away (capped at a quarter of
-        the distance to the neighbouring separation speed), in (0, 1).
-
-    Returns
-    -------
-    list of CrossCheck
-        Two per separation speed, in speed order.
-
-    Examples
-    --------
-    >>> [c.flight_fraction > 0 for c in cross_check(dimensional.preset("sedan"), 1.0, 20.0)]
-    [False, True, True, False]
-    """
-    relative_margin = check_real("relative_margin", relative_margin, lower=0.0, upper=1.0, inclusive=False)
-    suspension = car.nondimensional(amplitude_mm=amplitude_mm)
-    speeds = dimensional.separation_speeds(car, wavelength_m, amplitude_mm)
-    out = []
-    for i, v in enumerate(speeds):
-        gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
-        dv = min(relative_margin * v, 0.25 * float(gaps.min()))
-        for side, speed in (("below", v - dv), ("above", v + dv)):
-            r = float(dimensional.frequency_ratio(speed, wavelength_m, car.scales))
-            st = nonlinear.steady_state(suspension, r)
-            sep = bool(linear.is_separated(r, suspension.alpha, suspension.eps, suspension.xi, suspension.y0))
-            out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
-    return out
 
 
 class RealCarPanel(SliderPanel):
