@@ -366,10 +366,12 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
     Examples
     --------
-    >>> ds = atlas(alpha=3, r=[0.3, 0.45, 0.7], eps=8, xi=0.08, progress=False)
+    >>> ds = atlas(alpha=3, r=[0.3, 0.45, 0.5, 0.55, 0.6, 0.7], eps=8, xi=0.08, progress=False)
     >>> dict(ds.sizes)
-    {'eps': 1, 'xi': 1, 'alpha': 1, 'r': 3}
-    >>> at = ds.sel(r=0.45).squeeze()  # swept up the wheel stays on the road, swept down it hops
+    {'eps': 1, 'xi': 1, 'alpha': 1, 'r': 6}
+    >>> # Swept up the wheel stays on the road, swept down it hops. A sweep follows the motion from
+    >>> # the previous r, so a step too coarse (0.7 -> 0.45 at once) can leave the hopping branch.
+    >>> at = ds.sel(r=0.45).squeeze()
     >>> round(float(at.up_max_xt), 3), round(float(at.down_max_xt), 3), bool(at.bistable)
     (0.33, 12.122, True)
     """
