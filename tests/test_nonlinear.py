@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+import pathlib
 import warnings
 
 import numpy as np
@@ -400,7 +401,7 @@ def test_simulate_memory_at_the_limit_is_what_the_docs_say():
     samples, grown_mb = out.stdout.split()
     assert MAX_SAMPLES >= int(samples) > 0.97 * MAX_SAMPLES
     # The documented figure (next to MAX_SAMPLES in qcsep/nonlinear.py) is the measured one.
-    documented = float(re.search(r"peaks ~(\d+) MB above the imports", open(nonlinear.__file__).read()).group(1))
+    documented = float(re.search(r"peaks ~(\d+) MB above the imports", pathlib.Path(nonlinear.__file__).read_text()).group(1))
     assert float(grown_mb) <= documented * 1.1
     assert float(grown_mb) >= documented * 0.6  # and not a stale overestimate
 
