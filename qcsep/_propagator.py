@@ -59,6 +59,20 @@ def _horner(c: list[float], x: float) -> tuple[float, float]:
     return f, df
 
 
+def _value(c: list[float], x: float) -> float:
+    """``_horner(c, x)[0]``, bit for bit, without the loop at the interval ends x = +-1.
+
+    At x = 1 Horner's rule adds the coefficients from the highest down; at x = -1 it does the
+    same with the odd ones negated (negation is exact, and ``fl(c - f) = -fl(f - c)``). The
+    bracket scans evaluate mostly there, so this saves most of their Python loops.
+    """
+    if x == 1.0:
+        return sum(reversed(c))
+    if x == -1.0:
+        return sum(reversed([ck if k % 2 == 0 else -ck for k, ck in enumerate(c)]))
+    return _horner(c, x)[0]
+
+
 def _trim(q: np.ndarray) -> np.ndarray:
     """Drop trailing coefficients that cannot matter on [-1, 1]."""
     mag = np.abs(q)
@@ -102,7 +116,7 @@ def _exit_brackets(q: np.ndarray, at_switch: bool):
     else:
         xs = [-1.0, *_critical_points(q), 1.0]
     c = q.tolist()
-    vals = [_horner(c, x)[0] for x in xs]
+    vals = [_value(c, x) for x in xs]
     if at_switch:
         if vals[1] <= 0.0:
             return _CANCEL
@@ -117,8 +131,8 @@ def _refine(q: np.ndarray, a: float, b: float) -> float:
     if a == b:
         return a
     c = _trim(q).tolist()
-    fa = _horner(c, a)[0]
-    fb = _horner(c, b)[0]
+    fa = _value(c, a)
+    fb = _value(c, b)
     x = a + (b - a) * fa / (fa - fb) if fa - fb > 0 else 0.5 * (a + b)
     for _ in range(200):
         f, df = _horner(c, x)
@@ -239,8 +253,10 @@ class _System:
             c = (self.g[mode][: length * (_DEGREE + 1)] @ v).reshape(length, _DEGREE + 1)
             sign = _SIGN[mode]
             margin = sign * c[:, 0] - np.abs(c[:, 1:]).sum(axis=1)
-            bad = np.flatnonzero(margin <= 0.0)
-            k = int(bad[0]) if bad.size else length
+            bad = margin <= 0.0
+            k = int(bad.argmax())  # the first step not proved switch-free (argmax: no index array)
+            if not bad[k]:
+                k = length
             if k:
                 if rec.states:
                     rec.add_grid(t0 + (j + np.arange(k)) * h, self.powers[mode][:k] @ v, mode)
@@ -440,14 +456,17 @@ class _Recorder:
         if self.full:
             full = np.concatenate(self.full)
             coeffs.append(full)
-            vals.append(full @ _SAMPLE_POWERS.T)
+            vals.append(full @ _SAMPLE_POWERS_T)
             highs.append(np.ones(full.shape[0]))
         if self.part:
             part = np.array([p[0] for p in self.part])
             hi = np.array([p[1] for p in self.part])
-            grid = -1.0 + (hi[:, None] + 1.0) * (_SAMPLES + 1.0) / 2.0
+            # The sample grid depends on the segment's end only, and most partial segments end
+            # at their step's end (u = 1): the powers (slow for negative bases) once per end.
+            ends, which = np.unique(hi, return_inverse=True)
+            grid = -1.0 + (ends[:, None] + 1.0) * (_SAMPLES + 1.0) / 2.0
             coeffs.append(part)
-            vals.append(np.einsum("sik,sk->si", grid[:, :, None] ** _KPOW, part))
+            vals.append(np.einsum("sik,sk->si", (grid[:, :, None] ** _KPOW)[which.ravel()], part))
             highs.append(hi)
         coeffs, vals, highs = np.concatenate(coeffs), np.concatenate(vals), np.concatenate(highs)
         n_s = _SAMPLES.size
@@ -476,6 +495,7 @@ class _Recorder:
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _SAMPLE_POWERS = _SAMPLES[:, None] ** _KPOW
+_SAMPLE_POWERS_T = np.ascontiguousarray(_SAMPLE_POWERS.T)  # (a transposed view makes the product ~30x slower)
 
 
 def flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
