@@ -45,6 +45,8 @@ _CHUNK = 64  # steps screened by one vectorised product
 _CONTACT, _FLIGHT = 0, 1
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
+_K_FROM_2 = np.arange(2, _DEGREE + 1)  # the powers k >= 2, for the monotonicity test
+_ALTERNATING = np.array([(-1.0) ** k for k in range(_DEGREE + 1)])  # q(-x) = sum (-1)^k q_k x^k
 _FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _MAX_SWITCHES_PER_STEP = 64
 
@@ -59,8 +61,8 @@ def _horner(c: list[float], x: float) -> tuple[float, float]:
     return f, df
 
 
-def _value(c: list[float], x: float) -> float:
-    """``_horner(c, x)[0]``, bit for bit, without the loop at the interval ends x = +-1.
+def _value(c: list[float], x: float, q: np.ndarray) -> float:
+    """``_horner(c, x)[0]`` for ``c = q.tolist()``, bit for bit, without the loop at x = +-1.
 
     At x = 1 Horner's rule adds the coefficients from the highest down; at x = -1 it does the
     same with the odd ones negated (negation is exact, and ``fl(c - f) = -fl(f - c)``). The
@@ -69,15 +71,16 @@ def _value(c: list[float], x: float) -> float:
     if x == 1.0:
         return sum(reversed(c))
     if x == -1.0:
-        return sum(reversed([ck if k % 2 == 0 else -ck for k, ck in enumerate(c)]))
+        return sum(reversed((q * _ALTERNATING[: q.size]).tolist()))
     return _horner(c, x)[0]
 
 
 def _trim(q: np.ndarray) -> np.ndarray:
     """Drop trailing coefficients that cannot matter on [-1, 1]."""
     mag = np.abs(q)
-    big = np.flatnonzero(mag > 1e-17 * max(mag.max(), 1e-300))
-    return q[: big[-1] + 1] if big.size else q[:1]
+    big = (mag > 1e-17 * max(mag.max(), 1e-300))[::-1]
+    last = int(big.argmax())  # from the end: the highest coefficient that matters
+    return q[: q.size - last] if big[last] else q[:1]
 
 
 def _critical_points(q: np.ndarray) -> list[float]:
@@ -110,19 +113,19 @@ def _exit_brackets(q: np.ndarray, at_switch: bool):
     q1 = q[1:]
     if q[0] - np.abs(q1).sum() > 0.0:
         return []
-    k = np.arange(2, q.size)
-    if abs(q[1]) > float(np.abs(q[2:]) @ k):
+    if abs(q[1]) > float(np.abs(q[2:]) @ _K_FROM_2[: q.size - 2]):
         xs = [-1.0, 1.0]  # q' keeps its sign: q is monotone
     else:
         xs = [-1.0, *_critical_points(q), 1.0]
     c = q.tolist()
-    vals = [_value(c, x) for x in xs]
-    if at_switch:
+    if at_switch:  # q(-1) = 0 there: not evaluated
+        vals = [math.inf] + [_value(c, x, q) for x in xs[1:]]
         if vals[1] <= 0.0:
             return _CANCEL
-        vals[0] = math.inf
-    elif vals[0] <= 0.0:
-        return [(-1.0, -1.0)]
+    else:
+        vals = [_value(c, x, q) for x in xs]
+        if vals[0] <= 0.0:
+            return [(-1.0, -1.0)]
     return [(xs[i - 1], xs[i]) for i in range(1, len(xs)) if vals[i] <= 0.0 < vals[i - 1]]
 
 
@@ -130,9 +133,10 @@ def _refine(q: np.ndarray, a: float, b: float) -> float:
     """Root of q in [a, b] with q(a) > 0 >= q(b): Newton safeguarded by bisection."""
     if a == b:
         return a
-    c = _trim(q).tolist()
-    fa = _value(c, a)
-    fb = _value(c, b)
+    q = _trim(q)
+    c = q.tolist()
+    fa = _value(c, a, q)
+    fb = _value(c, b, q)
     x = a + (b - a) * fa / (fa - fb) if fa - fb > 0 else 0.5 * (a + b)
     for _ in range(200):
         f, df = _horner(c, x)

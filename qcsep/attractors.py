@@ -97,7 +97,7 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
     for i in range(periods):
         v, mode, phi = sys.period_map(v, mode, rec, np.eye(7))
         u = phi[:4, :4] @ u
-        norm = float(np.linalg.norm(u))
+        norm = math.sqrt(float(u @ u))  # what np.linalg.norm computes, without its overhead
         if i >= settle_in:
             total += math.log(norm)
         u /= norm
