@@ -14,8 +14,9 @@ Measured in one run, on the same machine:
 
 Issue 9, at low damping, in the same run:
 
-* ``frequency_sweep`` of 61 r values in [0.1, 10] for (6, 4, 0.05), against the baseline of the
-  issue: solve_ivp (RK45, rtol 1e-8, the same events), 200 periods *from rest*, timed on every 6th r;
+* ``frequency_sweep`` of 61 r values in [0.1, 10] for (6, 4, 0.05) (best of 5, wall and CPU time, and the
+  forcing periods integrated per r), against the baseline of the issue: solve_ivp (RK45, rtol 1e-8,
+  the same events), 200 periods *from rest*, timed on every 6th r;
 * ``qcsep.attractors`` with the default starts at four r of (3, 8, 0.08) (contact and hopping,
   coexisting periods 1-3, the period-7 window, the quasi-periodic band).
 
@@ -51,6 +52,7 @@ TARGET_AGREEMENT = 1e-6
 TARGET_MEMORY_MB = 200.0
 LOW_CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.05)
 LOW_R = np.linspace(0.1, 10.0, 61)
+LOW_REPEATS = 5
 TARGET_LOW_RATIO = 500.0
 ATTRACTOR_CAR = qcsep.Suspension(alpha=3, eps=8, xi=0.08)
 ATTRACTOR_R = (0.45, 1.0, 4.3, 4.5)
@@ -165,27 +167,61 @@ def main() -> int:
     return 0 if all(checks.values()) else 1
 
 
+def _count_periods(store: list):
+    """Wrap qcsep.nonlinear._steady so each r's SteadyState.periods_integrated lands in ``store``."""
+    import qcsep.nonlinear as nl
+
+    original = nl._steady
+
+    def counted(*args, **kwargs):
+        state = original(*args, **kwargs)
+        store.append((state.kind, state.periods_integrated))
+        return state
+
+    nl._steady = counted
+    return lambda: setattr(nl, "_steady", original)
+
+
 def low_damping() -> dict[str, bool]:
-    """Issue 9: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08)."""
+    """Issue 9: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08).
+
+    The sweep is timed best of LOW_REPEATS (wall and process CPU time, each the minimum: the machine is
+    shared, and load only ever adds time); the baseline once per r (each r costs seconds). The propagator
+    work, forcing periods integrated per r, does not depend on load.
+    """
     frequency_sweep(LOW_CAR, LOW_R[:2], progress=False)
-    times = []
-    for _ in range(3):
-        start = time.perf_counter()
+    walls, cpus = [], []
+    for _ in range(LOW_REPEATS):
+        start, cpu = time.perf_counter(), time.process_time()
         sweep = frequency_sweep(LOW_CAR, LOW_R, progress=False)
-        times.append(time.perf_counter() - start)
-    sweep_s = statistics.median(times)
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
+    periods: list = []
+    restore = _count_periods(periods)
+    try:
+        frequency_sweep(LOW_CAR, LOW_R, progress=False)
+    finally:
+        restore()
+    sweep_s, sweep_cpu = min(walls), min(cpus)
     kinds = {k: int((sweep.kind == k).sum()) for k in ("periodic", "quasi-periodic", "chaotic", "unconverged")}
-    base = []
+    total = sum(n for _, n in periods)
+    other = [n for k, n in periods if k != "periodic"]
+    base, base_cpu = [], []
     for r in LOW_R[::6]:
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         baseline_max_xt(LOW_CAR, float(r), BASELINE_PERIODS, start=np.zeros(4))
         base.append(time.perf_counter() - start)
-    per_r_base = float(np.mean(base))
+        base_cpu.append(time.process_time() - cpu)
+    per_r_base, per_r_base_cpu = float(np.mean(base)), float(np.mean(base_cpu))
     ratio = per_r_base / (sweep_s / LOW_R.size)
-    print(f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep median {sweep_s:.3f} s of 3 "
-          f"(min {min(times):.3f}), {1e3 * sweep_s / LOW_R.size:.1f} ms per r; kinds {kinds}")
-    print(f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s per r; "
-          f"ratio per r {ratio:.0f}x")
+    ratio_cpu = per_r_base_cpu / (sweep_cpu / LOW_R.size)
+    print(f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep best of {LOW_REPEATS}: {sweep_s:.3f} s wall "
+          f"(median {statistics.median(walls):.3f}), {sweep_cpu:.3f} s CPU; {1e3 * sweep_s / LOW_R.size:.1f} ms per r; "
+          f"kinds {kinds}")
+    print(f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
+          f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}")
+    print(f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s wall, "
+          f"{per_r_base_cpu:.3f} s CPU per r; ratio per r {ratio:.0f}x (wall), {ratio_cpu:.0f}x (CPU)")
     attractor_s = []
     for r in ATTRACTOR_R:
         start = time.perf_counter()
@@ -194,7 +230,7 @@ def low_damping() -> dict[str, bool]:
         summary = ", ".join(f"{a.kind} {a.period or ''} ({a.basin_share:.0%})".replace(" (", "(") for a in found)
         print(f"attractors (3, 8, 0.08), r = {r}: {attractor_s[-1]:.2f} s, {len(found)} found: {summary}")
     return {
-        f"low-damping sweep ratio >= {TARGET_LOW_RATIO:g}x": ratio >= TARGET_LOW_RATIO,
+        f"low-damping sweep ratio >= {TARGET_LOW_RATIO:g}x (wall and CPU)": min(ratio, ratio_cpu) >= TARGET_LOW_RATIO,
         f"attractors < {TARGET_ATTRACTORS_S:g} s at each r": max(attractor_s) < TARGET_ATTRACTORS_S,
     }
 
