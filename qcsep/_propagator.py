@@ -45,6 +45,8 @@ _CHUNK = 64  # steps screened by one vectorised product
 _CONTACT, _FLIGHT = 0, 1
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
+_K_FROM_2 = np.arange(2, _DEGREE + 1)  # the powers k >= 2, for the monotonicity test
+_ALTERNATING = np.array([(-1.0) ** k for k in range(_DEGREE + 1)])  # q(-x) = sum (-1)^k q_k x^k
 _FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
 _MAX_SWITCHES_PER_STEP = 64
 
@@ -59,11 +61,26 @@ def _horner(c: list[float], x: float) -> tuple[float, float]:
     return f, df
 
 
+def _value(c: list[float], x: float, q: np.ndarray) -> float:
+    """``_horner(c, x)[0]`` for ``c = q.tolist()``, bit for bit, without the loop at x = +-1.
+
+    At x = 1 Horner's rule adds the coefficients from the highest down; at x = -1 it does the
+    same with the odd ones negated (negation is exact, and ``fl(c - f) = -fl(f - c)``). The
+    bracket scans evaluate mostly there, so this saves most of their Python loops.
+    """
+    if x == 1.0:
+        return sum(reversed(c))
+    if x == -1.0:
+        return sum(reversed((q * _ALTERNATING[: q.size]).tolist()))
+    return _horner(c, x)[0]
+
+
 def _trim(q: np.ndarray) -> np.ndarray:
     """Drop trailing coefficients that cannot matter on [-1, 1]."""
     mag = np.abs(q)
-    big = np.flatnonzero(mag > 1e-17 * max(mag.max(), 1e-300))
-    return q[: big[-1] + 1] if big.size else q[:1]
+    big = (mag > 1e-17 * max(mag.max(), 1e-300))[::-1]
+    last = int(big.argmax())  # from the end: the highest coefficient that matters
+    return q[: q.size - last] if big[last] else q[:1]
 
 
 def _critical_points(q: np.ndarray) -> list[float]:
@@ -96,19 +113,19 @@ def _exit_brackets(q: np.ndarray, at_switch: bool):
     q1 = q[1:]
     if q[0] - np.abs(q1).sum() > 0.0:
         return []
-    k = np.arange(2, q.size)
-    if abs(q[1]) > float(np.abs(q[2:]) @ k):
+    if abs(q[1]) > float(np.abs(q[2:]) @ _K_FROM_2[: q.size - 2]):
         xs = [-1.0, 1.0]  # q' keeps its sign: q is monotone
     else:
         xs = [-1.0, *_critical_points(q), 1.0]
     c = q.tolist()
-    vals = [_horner(c, x)[0] for x in xs]
-    if at_switch:
+    if at_switch:  # q(-1) = 0 there: not evaluated
+        vals = [math.inf] + [_value(c, x, q) for x in xs[1:]]
         if vals[1] <= 0.0:
             return _CANCEL
-        vals[0] = math.inf
-    elif vals[0] <= 0.0:
-        return [(-1.0, -1.0)]
+    else:
+        vals = [_value(c, x, q) for x in xs]
+        if vals[0] <= 0.0:
+            return [(-1.0, -1.0)]
     return [(xs[i - 1], xs[i]) for i in range(1, len(xs)) if vals[i] <= 0.0 < vals[i - 1]]
 
 
@@ -116,9 +133,10 @@ def _refine(q: np.ndarray, a: float, b: float) -> float:
     """Root of q in [a, b] with q(a) > 0 >= q(b): Newton safeguarded by bisection."""
     if a == b:
         return a
-    c = _trim(q).tolist()
-    fa = _horner(c, a)[0]
-    fb = _horner(c, b)[0]
+    q = _trim(q)
+    c = q.tolist()
+    fa = _value(c, a, q)
+    fb = _value(c, b, q)
     x = a + (b - a) * fa / (fa - fb) if fa - fb > 0 else 0.5 * (a + b)
     for _ in range(200):
         f, df = _horner(c, x)
@@ -239,8 +257,10 @@ class _System:
             c = (self.g[mode][: length * (_DEGREE + 1)] @ v).reshape(length, _DEGREE + 1)
             sign = _SIGN[mode]
             margin = sign * c[:, 0] - np.abs(c[:, 1:]).sum(axis=1)
-            bad = np.flatnonzero(margin <= 0.0)
-            k = int(bad[0]) if bad.size else length
+            bad = margin <= 0.0
+            k = int(bad.argmax())  # the first step not proved switch-free (argmax: no index array)
+            if not bad[k]:
+                k = length
             if k:
                 if rec.states:
                     rec.add_grid(t0 + (j + np.arange(k)) * h, self.powers[mode][:k] @ v, mode)
@@ -440,14 +460,17 @@ class _Recorder:
         if self.full:
             full = np.concatenate(self.full)
             coeffs.append(full)
-            vals.append(full @ _SAMPLE_POWERS.T)
+            vals.append(full @ _SAMPLE_POWERS_T)
             highs.append(np.ones(full.shape[0]))
         if self.part:
             part = np.array([p[0] for p in self.part])
             hi = np.array([p[1] for p in self.part])
-            grid = -1.0 + (hi[:, None] + 1.0) * (_SAMPLES + 1.0) / 2.0
+            # The sample grid depends on the segment's end only, and most partial segments end
+            # at their step's end (u = 1): the powers (slow for negative bases) once per end.
+            ends, which = np.unique(hi, return_inverse=True)
+            grid = -1.0 + (ends[:, None] + 1.0) * (_SAMPLES + 1.0) / 2.0
             coeffs.append(part)
-            vals.append(np.einsum("sik,sk->si", grid[:, :, None] ** _KPOW, part))
+            vals.append(np.einsum("sik,sk->si", (grid[:, :, None] ** _KPOW)[which.ravel()], part))
             highs.append(hi)
         coeffs, vals, highs = np.concatenate(coeffs), np.concatenate(vals), np.concatenate(highs)
         n_s = _SAMPLES.size
@@ -476,6 +499,7 @@ class _Recorder:
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _SAMPLE_POWERS = _SAMPLES[:, None] ** _KPOW
+_SAMPLE_POWERS_T = np.ascontiguousarray(_SAMPLE_POWERS.T)  # (a transposed view makes the product ~30x slower)
 
 
 def flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
