@@ -2,7 +2,7 @@
 
 The separation condition y0^2 |N|^2 = |D|^2 is a polynomial P in s = r^2 (:mod:`qcsep.symbolic`):
 a cubic at y0 = 1, a quartic otherwise. Its expanded coefficients cancel badly near tangencies
-(close pairs of roots) and at small y0, so they only give first guesses and critical points;
+(close pairs of roots) and at small y0, so they only give the critical points (roots of dP/ds);
 the roots themselves come from P evaluated in the forms of :mod:`qcsep.stable_forms`, bracketed
 between consecutive critical points (where P is monotone) and found by Newton with bisection as
 the fallback (issue 11).
@@ -113,8 +113,8 @@ def _bracketed_newton(x, lo, hi, sign_lo, params) -> np.ndarray:
 def squared_separation_points(alpha, eps, xi, y0) -> np.ndarray:
     """Squared separation points s = r^2 of n cars (1-d float arrays, validated), (n, 4), ascending, NaN-padded.
 
-    The eigenvalues of the expanded separation polynomial (one batched LAPACK call) give first
-    guesses and, through its derivative, the critical points; between consecutive critical points
+    The expanded separation polynomial gives, through its derivative (closed form for the cubic,
+    one batched LAPACK eigenvalue call for the quartic), the critical points; between consecutive critical points
     (and 0 and a bound on the roots) P is monotone, so each sign change of the accurately
     evaluated P brackets exactly one root, found by bracketed Newton. Whether a close pair of
     roots exists near a tangency is decided by the sign of P at the critical point between them,
@@ -122,7 +122,6 @@ def squared_separation_points(alpha, eps, xi, y0) -> np.ndarray:
     """
     n = alpha.size
     params = (alpha, eps, xi, y0, *stable_forms.numeric_undamped_resonances_squared()(alpha, eps))
-    guesses = np.full((n, MAX_SEPARATION_POINTS), np.nan)
     crit = np.full((n, MAX_SEPARATION_POINTS - 1), np.nan)
     bound = np.empty(n)
     unit = y0 == 1.0
@@ -134,8 +133,6 @@ def squared_separation_points(alpha, eps, xi, y0) -> np.ndarray:
         if not rows.any():
             continue
         coeffs = np.stack(fn(*(arg[rows] for arg in args)), axis=-1)
-        roots = _companion_roots(coeffs)
-        guesses[rows, :degree] = np.where(roots.real > 0, roots.real, np.nan)
         crit[rows, : degree - 1] = _critical_points(coeffs, tuple(p[rows] for p in params[:4]))
         with np.errstate(divide="ignore", over="ignore"):
             cauchy = 1.0 + np.max(np.abs(coeffs[:, 1:] / coeffs[:, :1]), axis=1)
@@ -158,9 +155,9 @@ def squared_separation_points(alpha, eps, xi, y0) -> np.ndarray:
     out[car, MAX_SEPARATION_POINTS + 2 * k] = out[car, MAX_SEPARATION_POINTS + 2 * k + 1] = edges[car, k + 1]
     car, k = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
     lo, hi = edges[car, k].copy(), edges[car, k + 1].copy()
-    guess = guesses[car]
-    inside = (guess > lo[:, None]) & (guess < hi[:, None])
-    first = np.argmax(inside, axis=1)
-    start = np.where(inside.any(axis=1), guess[np.arange(car.size), first], 0.5 * (lo + hi))
+    # Start in the middle of each bracket (geometric for wide ones). The eigenvalues of P itself
+    # would be closer starts, but one batched eigenvalue call costs more than the few extra
+    # bracketed steps (measured: 7 % faster for 10,000 cars, the same roots).
+    start = np.where(hi > 4.0 * lo, np.sqrt(np.maximum(lo, 1e-12 * hi) * hi), 0.5 * (lo + hi))
     out[car, k] = _bracketed_newton(start, lo, hi, sign[car, k], tuple(p[car] for p in params))
     return np.sort(out, axis=1)[:, :MAX_SEPARATION_POINTS]
