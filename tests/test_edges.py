@@ -444,15 +444,36 @@ def test_gap_edges_are_sharp(eps, xi):
 # --- hygiene: warnings are errors, except ipympl's one (pyproject.toml) -----------------------
 
 
-def test_ipympl_canvas_warns_exactly_the_filtered_deprecation():
-    # What a notebook's kernel does on every figure (%matplotlib widget): only this one warning,
-    # matched by the single ignore in pyproject.toml (https://github.com/matplotlib/ipympl/issues/611).
-    from ipympl.backend_nbagg import new_figure_manager
+IPYMPL_SCRIPT = """
+import sys, tomllib, warnings
+ignore = [f for f in tomllib.load(open(sys.argv[1], "rb"))["tool"]["pytest"]["ini_options"]["filterwarnings"]
+          if f.startswith("ignore:")]
+assert len(ignore) == 1, ignore
+_, message, category = ignore[0].split(":")
+from ipympl.backend_nbagg import new_figure_manager
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    new_figure_manager(1)
+print([(w.category.__name__, str(w.message).splitlines()[0]) for w in caught])
+warnings.simplefilter("error")
+warnings.filterwarnings("ignore", message=message, category=getattr(__builtins__, category))
+new_figure_manager(2)  # under the project's filters: ignored, not an error
+print("ok")
+"""
 
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        new_figure_manager(9001)
-    assert [(w.category, str(w.message).split("\n")[0]) for w in caught] == [
-        (DeprecationWarning, "Passing unrecognized arguments to super(Toolbar).__init__().")
-    ]
-    new_figure_manager(9002)  # under pytest's own filters: ignored, not an error
+
+def test_ipympl_canvas_warns_exactly_the_filtered_deprecation():
+    # What a notebook's kernel does on every figure (%matplotlib widget): only this one warning, matched
+    # by the single ignore in pyproject.toml (https://github.com/matplotlib/ipympl/issues/611). In a
+    # subprocess: ipympl's figure managers would leak into this process's figures and backend.
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    result = subprocess.run([sys.executable, "-c", IPYMPL_SCRIPT, str(root / "pyproject.toml")],
+                            capture_output=True, text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+    assert result.returncode == 0, result.stderr
+    caught, ok = result.stdout.splitlines()[-2:]
+    assert caught == repr([("DeprecationWarning", "Passing unrecognized arguments to super(Toolbar).__init__().")])
+    assert ok == "ok"
