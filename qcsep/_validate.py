@@ -27,6 +27,7 @@ import numpy as np
 __all__ = [
     "TABLE1_RANGES",
     "PARAMETERS",
+    "PARAMETER_MAX",
     "check_real",
     "check_real_array",
     "check_integer",
@@ -44,12 +45,18 @@ TABLE1_RANGES = {
     "y0": (1.0, 1.0),
 }
 
+#: Largest allowed alpha, eps, xi and y0. Far beyond any car (Table 1: alpha <= 10, eps <= 20,
+#: xi <= 2), and every linear result is exact and warning-free up to it; beyond about 1e60 squares
+#: of the parameters overflow, so a bound with a clear message beats a numpy overflow warning.
+PARAMETER_MAX = 1e6
+
 #: The rule of each model symbol: keyword arguments of :func:`check_real`.
 PARAMETERS: dict[str, dict] = {
-    "alpha": dict(lower=0.0, inclusive=False),
-    "eps": dict(lower=0.0, inclusive=False),
-    "xi": dict(lower=0.0, inclusive=True),
-    "y0": dict(lower=0.0, inclusive=False),
+    "alpha": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=False),
+    "eps": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=False),
+    "xi": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=True),
+    "y0": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=False),
+    # r has no upper bound: r -> infinity has the analytic limit |Xt/Y0| -> 1 (qcsep.linear).
     "r": dict(lower=0.0, inclusive=True),
 }
 
@@ -186,7 +193,7 @@ def check_parameter(name: str, value: object) -> float:
     >>> check_parameter("alpha", 0)
     Traceback (most recent call last):
     ...
-    ValueError: alpha must be a finite real number > 0; got 0.0
+    ValueError: alpha must be a finite real number in (0, 1e+06]; got 0.0
     """
     return check_real(name, value, **PARAMETERS[name])
 

@@ -19,13 +19,13 @@ class Suspension:
     Parameters
     ----------
     alpha : float
-        Stiffness ratio omega_u / omega_s = sqrt(eps * kt / ks), > 0 (Table 1: 1-10).
+        Stiffness ratio omega_u / omega_s = sqrt(eps * kt / ks), in (0, 1e6] (Table 1: 1-10).
     eps : float
-        Mass ratio ms / mu (sprung over unsprung mass), > 0 (Table 1: 2-20).
+        Mass ratio ms / mu (sprung over unsprung mass), in (0, 1e6] (Table 1: 2-20).
     xi : float
-        Damping ratio cs / (2 sqrt(ks ms)), >= 0; 0 is the undamped car (Table 1: 0-2).
+        Damping ratio cs / (2 sqrt(ks ms)), in [0, 1e6]; 0 is the undamped car (Table 1: 0-2).
     y0 : float, default 1.0
-        Road amplitude in static tire deflections delta = (ms + mu) g / kt, > 0
+        Road amplitude in static tire deflections delta = (ms + mu) g / kt, in (0, 1e6]
         (the paper uses 1).
 
     Raises
@@ -44,7 +44,7 @@ class Suspension:
     >>> Suspension(alpha=-1, eps=4, xi=0.4)
     Traceback (most recent call last):
     ...
-    ValueError: alpha must be a finite real number > 0; got -1.0
+    ValueError: alpha must be a finite real number in (0, 1e+06]; got -1.0
     """
 
     alpha: float

@@ -25,7 +25,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import qcsep
-from qcsep import Suspension
+from qcsep import Suspension, _validate
 
 mp.mp.dps = 50
 RTOL = 1e-9
@@ -332,7 +332,7 @@ def test_high_frequency_limit_is_one_exactly_and_without_warning():
 
 def test_suspension_with_an_integer_beyond_float_range_is_a_value_error():
     # Fixed in qcsep._validate on main; checked here with the other edges.
-    with pytest.raises(ValueError, match=r"alpha must be a finite real number > 0.*too large"):
+    with pytest.raises(ValueError, match=r"alpha must be a finite real number in \(0, 1e\+06\].*too large"):
         Suspension(10**400, 4, 0.4)
 
 
@@ -477,3 +477,35 @@ def test_ipympl_canvas_warns_exactly_the_filtered_deprecation():
     caught, ok = result.stdout.splitlines()[-2:]
     assert caught == repr([("DeprecationWarning", "Passing unrecognized arguments to super(Toolbar).__init__().")])
     assert ok == "ok"
+
+
+# --- parameters far beyond any car: a clear range error, never an overflow warning ----------
+
+BIG_R = np.array([0.0, 0.5, 1.0, 3.0, 1e3, 1e12])
+
+
+@pytest.mark.parametrize("name", ["alpha", "eps", "xi", "y0"])
+def test_a_parameter_beyond_its_range_is_a_value_error_naming_it(name):
+    values = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+    values[name] = 1e100  # issue 11: overflow RuntimeWarnings (or an OverflowError) before
+    with pytest.raises(ValueError, match=rf"{name} must be a finite real number in .*1e\+06\]; got 1e\+100"):
+        Suspension(**values)
+    with pytest.raises(ValueError, match=rf"{name} must be"):
+        qcsep.is_separated(BIG_R, **values)
+
+
+@pytest.mark.parametrize("name", ["alpha", "eps", "xi", "y0"])
+def test_the_linear_api_is_warning_free_up_to_the_largest_allowed_parameter(name):
+    # Every warning is an error in this suite (pyproject.toml); the largest value must still work.
+    values = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+    values[name] = _validate.PARAMETER_MAX
+    car = Suspension(**values)
+    amplitude = qcsep.relative_amplitude(BIG_R, car)
+    assert np.all(np.isfinite(amplitude)) and amplitude[0] == 0.0
+    assert amplitude[-1] == pytest.approx(1.0, rel=1e-9)  # the r -> infinity limit (eq. 5)
+    points = qcsep.separation_points(car)
+    assert np.all(np.isfinite(points))
+    qcsep.separation_boundary(BIG_R, values["eps"], values["xi"], values["y0"])
+    qcsep.separation_band(BIG_R, values["eps"], values["xi"], values["y0"])
+    qcsep.contact_intervals(car, 10.0)
+    assert np.isfinite(qcsep.critical_damping(values["eps"]))

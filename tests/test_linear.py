@@ -313,14 +313,14 @@ def test_suspension_rejects_bad_parameters(name, bad):
 def test_zero_is_rejected_where_the_range_is_open(name):
     params = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
     params[name] = 0
-    with pytest.raises(ValueError, match=rf"{name} must be a finite real number > 0"):
+    with pytest.raises(ValueError, match=rf"{name} must be a finite real number in \(0, "):
         Suspension(**params)
 
 
 def test_zero_damping_is_legal_and_replace_validates():
     car = Suspension(6, 4, 0)
     assert car.xi == 0.0 and isinstance(car.alpha, float)
-    with pytest.raises(ValueError, match="xi must be a finite real number >= 0"):
+    with pytest.raises(ValueError, match=r"xi must be a finite real number in \[0, 1e\+06\]"):
         car.replace(xi=-0.1)
     with pytest.raises(ValueError, match="unknown Suspension parameter"):
         car.replace(zeta=0.1)
