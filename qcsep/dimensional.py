@@ -1,6 +1,6 @@
 """From a real quarter car (kg, N/m, N s/m, km/h, mm) to the paper's nondimensional one and back.
 
-The paper works in nondimensional variables (design notes, section 1):
+The paper works in nondimensional variables:
 
 * time tau = omega_s t with omega_s = sqrt(ks / ms), the body natural frequency (rad/s);
 * mass ratio eps = ms / mu;

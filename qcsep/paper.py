@@ -40,7 +40,7 @@ __all__ = [
 # up to one unit of that last digit counts as agreeing (r2 = 1.07 is printed as 1.0).
 READING_PRECISION = 0.1
 
-# The parameters of each figure (design notes, section 5); Figs. 2-3 inferred (see the module
+# The parameters of each figure; Figs. 2-3 inferred (see the module
 # docstring). qcsep.plots draws the paper's figures with these.
 FIG2 = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
 FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)  # alpha_ref: Fig. 2's car, for S1

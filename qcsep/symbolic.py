@@ -165,7 +165,7 @@ def separation_polynomial(unit_amplitude: bool = False) -> sp.Poly:
     ----------
     unit_amplitude : bool, default False
         If True, set Y0 = 1 and divide out the factor alpha^2: the result is the
-        cubic of the design notes (the s^4 terms cancel).
+        cubic of notebook 01 (the s^4 terms cancel).
 
     Returns
     -------

@@ -1,8 +1,8 @@
 """Execute notebooks on a fresh kernel and store them clean.
 
-Only cells whose first line is ``# NBVAL_CHECK_OUTPUT`` keep their (stdout) output, with
-execution counts 1, 2, ... so that nbval compares them and diffs stay small; every other
-cell is stored without output. Run after editing a notebook:
+Only cells tagged ``nbval-check-output`` (cell metadata, invisible to students) keep their
+(stdout) output, with execution counts 1, 2, ... so that nbval compares them and diffs stay
+small; every other cell is stored without output, solution cells (tag ``solution``) included. Run after editing a notebook:
 
     .venv/bin/python tools/execute_notebooks.py notebooks/0*.ipynb
 """
@@ -24,9 +24,12 @@ def execute_and_strip(path: Path) -> float:
         if cell.cell_type != "code":
             continue
         cell.metadata.pop("execution", None)
-        if cell.source.startswith("# NBVAL_CHECK_OUTPUT"):
+        tags = cell.metadata.get("tags", [])
+        if "nbval-check-output" in tags or cell.source.startswith("# NBVAL_CHECK_OUTPUT"):
+            if "solution" in tags:
+                raise SystemExit(f"{path}: a solution cell cannot be checked (its output would show the answer):\n{cell.source}")
             if not cell.outputs or any(o.output_type != "stream" or o.name != "stdout" for o in cell.outputs):
-                raise SystemExit(f"{path}: a NBVAL_CHECK_OUTPUT cell must print to stdout only:\n{cell.source}")
+                raise SystemExit(f"{path}: a nbval-check-output cell must print to stdout only:\n{cell.source}")
             count += 1
             cell.execution_count = count
         else:

@@ -114,7 +114,7 @@ PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
 
 
 def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
-    """Build every figure of the paper with its parameters (design notes, section 5).
+    """Build every figure of the paper with its parameters (:data:`qcsep.paper.FIGURE_PARAMETERS`).
 
     Parameters
     ----------

@@ -4,11 +4,26 @@ The wiring is written once here: a slider change calls :meth:`SliderPanel.refres
 panel is held (:meth:`SliderPanel.hold`, the one guard against re-entrant updates), which pushes
 the values into each figure's ``update`` and redraws it (:func:`qcsep.widgets._display.redraw`);
 any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised.
+
+Bursts coalesce. In a kernel, a slider change from the browser does not redraw at once: the
+panel notes it and schedules one redraw on the kernel's event loop :data:`COALESCE_SECONDS`
+later, moving that deadline on with every newer change (but never more than
+:data:`MAX_WAIT_SECONDS` past the first one). Changes that queued up while a slow redraw ran are
+therefore all taken in before the next redraw starts, and only the latest values are drawn: 30
+fast arrow presses cost one or two redraws, not 30. Outside an event loop (scripts, tests) and
+for :meth:`SliderPanel.set` the redraw is immediate.
+
+``continuous_update``: with True a slider sends values while it is dragged (linear figures,
+cheap); with False only on release (panels with the switching model). Arrow keys and the
+editable number next to a slider (click it, type a value, Enter: the way to make a coarse jump)
+send one value each.
 """
 
 from __future__ import annotations
 
+import asyncio
 import html
+import time
 from contextlib import contextmanager
 from typing import Iterator, Sequence
 
@@ -18,6 +33,19 @@ import numpy as np
 from qcsep import plots
 from qcsep.widgets._display import redraw, report_errors, view_for
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_for, make_slider
+
+
+#: Quiet time after the last slider change before the panel redraws (seconds), in a kernel.
+COALESCE_SECONDS = 0.05
+#: A redraw runs at the latest this long after the first change of a burst (seconds).
+MAX_WAIT_SECONDS = 0.4
+
+
+def _running_loop() -> asyncio.AbstractEventLoop | None:
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:  # no event loop: plain Python, the redraw is immediate
+        return None
 
 
 class SliderPanel:
@@ -50,6 +78,8 @@ class SliderPanel:
         The whole panel; displaying the panel displays this.
     updates : int
         How many redraws have run (a test can check that a slider change redrew).
+    coalesced : int
+        How many slider changes were taken into a later redraw instead of one of their own.
     player : AnimationPlayer or None
         The Play button and frame slider of an animated figure (:meth:`add_player`).
     """
@@ -72,6 +102,9 @@ class SliderPanel:
         self.last_error: Exception | None = None
         self.updates = 0
         self._held = 0
+        self._scheduled: asyncio.TimerHandle | None = None
+        self._burst_start = 0.0
+        self.coalesced = 0
         self.player: AnimationPlayer | None = None
         self.views = [view_for(fig) for fig in self.figures]
         self._grid = W.GridBox(list(self.sliders.values()), layout=W.Layout(grid_template_columns="repeat(auto-fill, 27em)", grid_gap="0.1em 1em"))
@@ -136,14 +169,40 @@ class SliderPanel:
                 self.sliders[name].value = value
 
     def _on_change(self, change) -> None:
+        if self._held:
+            return
+        loop = _running_loop()
+        if loop is None:
+            self.refresh()
+            return
+        now = time.monotonic()
+        if self._scheduled is None:
+            self._burst_start = now
+        else:
+            self._scheduled.cancel()
+            self.coalesced += 1
+        delay = 0.0 if now - self._burst_start >= MAX_WAIT_SECONDS else COALESCE_SECONDS
+        self._scheduled = loop.call_later(delay, self._flush)
+
+    def _flush(self) -> None:
+        """The scheduled redraw of a burst: draws the sliders' values now, i.e. the latest ones."""
+        self._scheduled = None
         if not self._held:
             self.refresh()
+
+    @property
+    def pending(self) -> bool:
+        """Whether a redraw is scheduled (a burst of slider changes is not drawn yet)."""
+        return self._scheduled is not None
 
     def _failed(self, exc: Exception) -> None:
         self.last_error = exc
 
     def refresh(self) -> None:
         """Push the slider values into every figure and redraw; show any error, then re-raise it."""
+        if self._scheduled is not None:  # a redraw now also draws a scheduled burst
+            self._scheduled.cancel()
+            self._scheduled = None
         values = self.values()
         with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
             for fig, view in zip(self.figures, self.views):

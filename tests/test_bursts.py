@@ -1,0 +1,59 @@
+"""Slider bursts coalesce in an event loop (as in a kernel): one redraw, of the latest values."""
+
+import asyncio
+
+import numpy as np
+from reference import separation_points_brute_force
+
+from qcsep import widgets
+from qcsep.widgets import panel as panel_module
+
+
+def _burst(panel, name, values, *, pause=0.0):
+    async def run():
+        before = panel.updates
+        for value in values:  # one trait change per key press, as the browser's comm messages arrive
+            panel.sliders[name].value = value
+            if pause:
+                await asyncio.sleep(pause)
+        assert panel.pending
+        await asyncio.sleep(panel_module.MAX_WAIT_SECONDS + 0.2)
+        return panel.updates - before
+
+    return asyncio.run(run())
+
+
+def test_thirty_presses_in_a_burst_draw_once_the_last_value():
+    panel = widgets.frequency_response_panel(nonlinear=False)
+    fig = panel.figures[0]
+    values = np.round(0.4 - 0.01 * np.arange(1, 31), 2)  # 30 presses of the left arrow on xi
+    redraws = _burst(panel, "xi", values)
+    assert redraws == 1 and not panel.pending
+    assert panel.coalesced == 29
+    expected = separation_points_brute_force(6, 4, values[-1], r_max=10.0)[0]
+    assert np.allclose(fig.separation_points(), expected, atol=1e-7)
+    assert f"ξ = {values[-1]:.2f}" in panel.readout.value
+
+
+def test_a_long_burst_still_redraws_every_max_wait():
+    panel = widgets.frequency_response_panel(nonlinear=False)
+    values = np.round(np.linspace(6.0, 5.0, 21), 2)
+    redraws = _burst(panel, "alpha", values, pause=0.04)  # 0.84 s of presses, 40 ms apart (inside the quiet time)
+    assert 2 <= redraws < len(values)  # not one per press, but not frozen until the end either
+    assert panel.figures[0].params["alpha"] == values[-1]
+
+
+def test_nonlinear_explorer_burst_ends_on_the_last_value():
+    panel = widgets.explorer_panel()
+    values = np.round(np.linspace(6.0, 5.71, 30), 2)
+    redraws = _burst(panel, "r", values)
+    assert redraws == 1
+    assert panel.time_response.params["r"] == values[-1] and panel.frequency_response.params["r"] == values[-1]
+    assert f"at r = {values[-1]:.2f}" in panel.verdict()
+
+
+def test_without_an_event_loop_a_change_redraws_at_once():
+    panel = widgets.frequency_response_panel(nonlinear=False)
+    count = panel.updates
+    panel.sliders["xi"].value = 0.3
+    assert panel.updates == count + 1 and not panel.pending

@@ -1,0 +1,136 @@
+"""Every number a notebook's question or claim relies on, recomputed independently.
+
+The references are the printed eq. (5) (tests/reference.py, no qcsep import), its roots by a scan and
+brentq, hand formulas, or ``scipy.integrate.solve_ivp`` of eqs. (1)-(3); qcsep is only asked for what
+the question tells a student to look at (so a wrong claim in a notebook makes its test fail).
+"""
+
+import math
+
+import numpy as np
+import pytest
+from reference import eq5_printed, separation_points_brute_force
+from scipy.optimize import brentq
+
+import qcsep
+from qcsep._validate import TABLE1_RANGES
+
+
+def n_points(alpha, eps, xi, y0=1.0):
+    return len(separation_points_brute_force(alpha, eps, xi, y0, r_max=60.0)[0])
+
+
+def test_02_q2_xi_0_1_still_has_one_point_and_extra_points_need_xi_below_0_0624():
+    # Question 2 of notebook 02: at xi = 0.1 the Fig. 2 car still has a single separation point, near 4.69.
+    (r_only,) = separation_points_brute_force(6, 4, 0.1, r_max=60.0)[0]
+    assert abs(r_only - 4.69114) < 5e-6
+    # Extra points appear where the low peak of |Xt/Y0| touches 1; bisect on the reference's peak height.
+    r_low = np.linspace(0.5, 1.5, 20001)
+    xi_star = brentq(lambda xi: np.sqrt(eq5_printed(r_low, 6, 4, xi)).max() - 1, 0.01, 0.2, xtol=1e-9)
+    assert abs(xi_star - 0.0624) < 5e-5
+    assert n_points(6, 4, xi_star - 1e-3) == 3 and n_points(6, 4, xi_star + 1e-3) == 1
+    assert n_points(6, 4, 0.1) == 1
+
+
+def test_02_q3_y0_0_8_has_a_last_separation_point():
+    roots = separation_points_brute_force(6, 4, 0.4, 0.8)[0]
+    assert len(roots) == 2 and 0.64 * eq5_printed(roots[-1] * 1.01, 6, 4, 0.4) < 1
+
+
+def test_03_q3_and_exercise_alpha_with_s_at_r_5():
+    alpha_5 = brentq(lambda a: eq5_printed(5.0, a, 4, 0.4) - 1, 4.0, 10.0, xtol=1e-14)
+    assert math.isclose(float(qcsep.separation_boundary(5.0, 4, 0.4)), alpha_5, rel_tol=1e-10)
+
+
+def test_04_q4_boundary_approaches_sqrt2_r():
+    for r in (50.0, 200.0):
+        alpha_b = brentq(lambda a: eq5_printed(r, a, 4, 0.4) - 1, 0.5 * r, 3 * r, xtol=1e-12)
+        assert abs(alpha_b / (math.sqrt(2) * r) - 1) < 2e-2 * (50 / r)
+
+
+def test_04_and_08_P_is_separated_for_every_xi_and_every_table1_mass_ratio():
+    xi = np.linspace(*TABLE1_RANGES["xi"], 2001)
+    assert np.all(eq5_printed(3.0, 2.0, 4.0, xi) > 1)  # notebook 08, question 2: no damping ratio helps
+    eps = np.linspace(*TABLE1_RANGES["eps"], 2001)
+    assert np.all(eq5_printed(3.0, 2.0, eps, 0.4) > 1)  # ... and no Table 1 mass ratio at xi = 0.4
+    assert abs(math.sqrt(eq5_printed(3.0, 2.0, 4.0, 0.4)) - 1.156) < 5e-4
+
+
+def test_05_branches_join_at_xi_c_4_and_paper_r3():
+    assert abs((1 - 1 / math.sqrt(5)) / 2 - 0.27639) < 5e-6
+    roots = separation_points_brute_force(2, 4, 0.2)[0]
+    assert np.allclose(roots, [0.55108, 1.07009, 2.39817], atol=5e-6)
+    assert eq5_printed(2.6, 2, 4, 0.2) > 1 > eq5_printed(2.3, 2, 4, 0.2)  # question 3: r = 2.6 is already separated
+
+
+def test_01_q5_and_06_mass_ratio_with_xi_c_0_3_and_xi_c_20():
+    eps_star = 1 / (1 - 2 * 0.3) ** 2 - 1  # xi_c = (1 - 1/sqrt(1 + eps))/2 solved by hand
+    assert math.isclose(eps_star, 5.25)
+    assert abs((1 - 1 / math.sqrt(21)) / 2 - 0.39089) < 5e-6
+
+
+def test_07_q2_min_tire_force_at_r_4_and_largest_y0():
+    amp = math.sqrt(eq5_printed(4.0, 6, 4, 0.4))
+    assert abs((1 - amp) - 0.2) < 0.01  # min tire force alpha^2 (1 - |Xt|) is about 0.2 alpha^2
+    assert abs(1 / amp - 1.257) < 1e-3
+
+
+def _switching_rhs(alpha, eps, xi, y0, r):
+    def rhs(t, z):
+        xs, vs, xu, vu = z
+        y = y0 * math.cos(r * t)
+        fs = (xu - xs) + 2 * xi * (vu - vs)  # suspension force on the body, eq. (1)
+        tire = alpha**2 * max(0.0, 1.0 - (xu - y)) - alpha**2  # unilateral tire about the static load, eqs. (2)-(3)
+        return [vs, fs, vu, -eps * fs + tire]
+    return rhs
+
+
+def test_07_q4_from_rest_the_wheel_lifts_off_at_r_4_below_S():
+    # From static equilibrium with the road at its crest (qcsep's initial="rest"), by solve_ivp of eqs. (1)-(3).
+    from scipy.integrate import solve_ivp
+
+    r, y0 = 4.0, 1.0
+    sol = solve_ivp(_switching_rhs(6, 4, 0.4, y0, r), (0, 10 * 2 * math.pi / r), [0, 0, 0, 0], max_step=0.002, rtol=1e-9, atol=1e-11)
+    xt = sol.y[2] - y0 * np.cos(r * sol.t)
+    assert xt.max() > 1  # lifts off
+    assert separation_points_brute_force(6, 4, 0.4)[0][0] > 4.39  # although S is above 4.39
+
+
+def test_07_q5_low_damping_at_r_6_is_not_period_one():
+    st = qcsep.steady_state(qcsep.Suspension(6, 4, 0.1), 6.0)
+    assert st.converged and st.period_multiple > 1
+
+
+def test_09_q2_xi_0_2_alpha_2_has_two_separation_intervals():
+    roots = separation_points_brute_force(2, 4, 0.2)[0]
+    assert len(roots) == 3  # separated in [r1, r2] and [r3, inf): two intervals, contact between r2 and r3
+
+
+def _speeds(ms, mu, ks, kt, cs, wavelength, amplitude_mm):
+    eps, omega_s = ms / mu, math.sqrt(ks / ms)
+    alpha, xi = math.sqrt(eps * kt / ks), cs / (2 * math.sqrt(ks * ms))
+    y0 = amplitude_mm / (1e3 * (ms + mu) * 9.81 / kt)
+    roots = separation_points_brute_force(alpha, eps, xi, y0)[0]
+    return roots * omega_s * wavelength / (2 * math.pi) * 3.6
+
+
+def test_10_q1_worn_truck_dampers_widen_the_band():
+    t = qcsep.preset("truck_axle")
+    full = _speeds(t.ms, t.mu, t.ks, t.kt, t.cs, 1.0, 20.0)
+    worn = _speeds(t.ms, t.mu, t.ks, t.kt, t.cs / 2, 1.0, 20.0)
+    assert len(full) == 2 and len(worn) == 4  # worn dampers add a narrow band near the body resonance ...
+    assert worn[-2] < full[0] and worn[-1] > full[1]  # ... and widen the wheel-hop band
+    assert worn[1] < 10  # the new band is at walking speed
+
+
+def test_10_q2_stiffer_tire_raises_y0():
+    s = qcsep.preset("sedan")
+    assert (s.ms + s.mu) * 9.81 / (2 * s.kt) < (s.ms + s.mu) * 9.81 / s.kt  # delta halves, so Y0 = y0 / delta doubles
+
+
+def test_10_q3_stiffer_spring_lowers_alpha_but_the_sedan_band_narrows():
+    s = qcsep.preset("sedan")
+    eps = s.ms / s.mu
+    assert math.sqrt(eps * s.kt / (1.5 * s.ks)) < math.sqrt(eps * s.kt / s.ks)
+    widths = [np.ptp(_speeds(s.ms, s.mu, k, s.kt, s.cs, 1.0, 20.0)) for k in (s.ks, 1.5 * s.ks)]
+    assert widths[1] < widths[0]  # the question's "slightly narrower": xi and omega_s change too
