@@ -1,0 +1,86 @@
+"""The student edition of the notebooks: solution cells removed, every output cleared.
+
+A solution is a cell tagged ``solution`` (the collapsed *Solution* note and its hidden code cell).
+The notebooks are read and written as plain JSON (nbformat 4), so nothing beyond the standard
+library is needed.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+#: The notebooks of a source checkout (``make student`` and ``python -m qcsep student`` read them).
+NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+
+SOLUTION_TAG = "solution"
+
+
+def student_notebook(notebook: dict) -> dict:
+    """A copy of one notebook (nbformat-4 JSON) without solution cells and without any output.
+
+    Parameters
+    ----------
+    notebook : dict
+        The notebook as read by ``json.load``.
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> nb = {"cells": [{"cell_type": "code", "metadata": {"tags": ["solution"]}, "source": "print(42)", "outputs": [], "execution_count": 1},
+    ...                 {"cell_type": "code", "metadata": {"tags": ["nbval-check-output"]}, "source": "print(1)",
+    ...                  "outputs": [{"output_type": "stream", "name": "stdout", "text": "1\\n"}], "execution_count": 1}],
+    ...       "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
+    >>> [(c["source"], c["outputs"], c["execution_count"]) for c in student_notebook(nb)["cells"]]
+    [('print(1)', [], None)]
+    """
+    cells = []
+    for cell in notebook["cells"]:
+        if SOLUTION_TAG in cell.get("metadata", {}).get("tags", []):
+            continue
+        cell = json.loads(json.dumps(cell))
+        if cell["cell_type"] == "code":
+            cell["outputs"] = []
+            cell["execution_count"] = None
+        cells.append(cell)
+    out = {**notebook, "cells": cells, "metadata": {k: v for k, v in notebook.get("metadata", {}).items() if k != "widgets"}}
+    return out
+
+
+def write_student_edition(out: str | Path, notebooks: str | Path = NOTEBOOKS) -> list[Path]:
+    """Write every ``*.ipynb`` of ``notebooks`` to ``out`` as :func:`student_notebook` makes it.
+
+    Parameters
+    ----------
+    out : str or Path
+        The folder to write (created if needed); must not be the source folder.
+    notebooks : str or Path
+        The instructor edition (default: the ``notebooks/`` folder of this checkout).
+
+    Returns
+    -------
+    list of Path
+        The notebooks written, in name order.
+
+    Raises
+    ------
+    ValueError
+        If ``notebooks`` holds no notebook, or ``out`` is the source folder.
+    """
+    source, target = Path(notebooks).resolve(), Path(out).resolve()
+    paths = sorted(source.glob("*.ipynb"))
+    if not paths:
+        raise ValueError(f"notebooks = {str(source)!r} holds no *.ipynb file")
+    if target == source:
+        raise ValueError(f"out = {str(out)!r} is the source folder; the student edition must go elsewhere")
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    for path in paths:
+        notebook = json.loads(path.read_text(encoding="utf-8"))
+        dest = target / path.name
+        dest.write_text(json.dumps(student_notebook(notebook), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+        written.append(dest)
+    return written

@@ -1,0 +1,62 @@
+"""The student edition: no solution cell, no output, and every notebook still runs (nbval)."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from qcsep import student
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cells(path):
+    return json.loads(Path(path).read_text(encoding="utf-8"))["cells"]
+
+
+def test_instructor_edition_has_solutions_without_stored_output():
+    solutions = [(p.name, c) for p in sorted((ROOT / "notebooks").glob("*.ipynb")) for c in _cells(p) if "solution" in c["metadata"].get("tags", [])]
+    assert len({name for name, _ in solutions}) >= 7  # notebooks 02-07 and 10
+    for name, cell in solutions:
+        if cell["cell_type"] == "code":
+            assert cell["outputs"] == [], name
+            assert cell["metadata"].get("jupyter", {}).get("source_hidden"), name
+            assert cell["source"][0].startswith("%%capture solution_"), name  # Run All prints no answer
+        else:
+            assert "".join(cell["source"]).lstrip().startswith("<details><summary>Solution"), name
+
+
+def test_student_edition_drops_solutions_and_outputs(tmp_path):
+    written = student.write_student_edition(tmp_path)
+    sources = sorted((ROOT / "notebooks").glob("*.ipynb"))
+    assert [p.name for p in written] == [p.name for p in sources]
+    for src, dest in zip(sources, written):
+        before, after = _cells(src), _cells(dest)
+        kept = [c for c in before if "solution" not in c["metadata"].get("tags", [])]
+        assert [c["source"] for c in after] == [c["source"] for c in kept]
+        assert all(c.get("outputs", []) == [] for c in after)
+        text = ["".join(c["source"]).lstrip() for c in after]
+        assert not any(t.startswith(("<details><summary>Solution", "%%capture solution_")) for t in text), dest.name
+
+
+def test_student_edition_rejects_bad_folders(tmp_path):
+    with pytest.raises(ValueError, match="notebooks = .* holds no"):
+        student.write_student_edition(tmp_path / "out", notebooks=tmp_path)
+    with pytest.raises(ValueError, match="out = .* source folder"):
+        student.write_student_edition(ROOT / "notebooks")
+
+
+@pytest.mark.slow
+def test_student_edition_runs_under_nbval(tmp_path):
+    out = tmp_path / "student"
+    student.write_student_edition(out)
+    (tmp_path / "pytest.ini").write_text("[pytest]\n")
+    env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
+                             "-c", str(tmp_path / "pytest.ini"), "--rootdir", str(tmp_path), str(out)],
+                            capture_output=True, text=True, env=env, cwd=tmp_path, timeout=1200)
+    assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-2000:]
+    assert " passed" in result.stdout and "failed" not in result.stdout
