@@ -7,6 +7,7 @@ from typing import Iterable, Sequence
 import numpy as np
 from matplotlib.collections import PolyCollection
 from matplotlib.patches import Rectangle
+from matplotlib.transforms import ScaledTranslation
 
 from qcsep import linear
 from qcsep.plots._style import CONTACT_COLOR, CONTACT_FILL, OKABE_ITO, SEPARATION_COLOR, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH
@@ -163,3 +164,73 @@ def _place_car(parts: dict, road_top: float, tire_bottom: float, wheel_bottom: f
     parts["gap_arrow"].set_visible(gap)
     parts["gap_label"].set_position((gap_label_x, 0.5 * (road_top + tire_bottom) + 0.085))
     parts["gap_label"].set_text("gap: tire spring\nat free length" if gap else "")
+
+
+# Where a label may go around its anchor point: (ha, va, dx, dy) with offsets in points, nearest first.
+_LABEL_SPOTS = [(ha, va, sx * dx, sy * dy) for dx, dy in ((5, 5), (5, 16), (14, 30), (5, 46), (40, 5), (40, 46), (90, 20), (90, 80), (5, 90), (5, 130), (0, 24), (0, 60), (60, 5), (60, 60))
+                for ha, va, sx, sy in (("left", "bottom", 1, 1), ("right", "bottom", -1, 1), ("left", "top", 1, -1), ("right", "top", -1, -1))]
+
+
+def _curve_points(ax, min_points: int = 10) -> np.ndarray:
+    """Display coordinates of every drawn curve of ``ax`` (lines with at least ``min_points``), densified."""
+    chunks = []
+    for line in ax.get_lines():
+        if not line.get_visible() or line.get_linestyle() in ("None", "none", "") or np.size(line.get_xdata()) < min_points:
+            continue
+        xy = np.column_stack([np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)])
+        pts = line.get_transform().transform(xy[np.all(np.isfinite(xy), axis=1)])
+        if len(pts) > 1:
+            t = np.linspace(0.0, 1.0, 6)[:, None, None]
+            chunks.append((pts[:-1][None] * (1 - t) + pts[1:][None] * t).reshape(-1, 2))
+    return np.concatenate(chunks) if chunks else np.empty((0, 2))
+
+
+def _place_labels(ax, texts: Sequence, anchors: Sequence[tuple[float, float]], short: Sequence[str] | None = None) -> None:
+    """Move each visible text of ``texts`` next to its data anchor, to the first spot clear of the curves,
+    the legend and the labels placed before it (the nearest spot if none is clear).
+
+    Labels are placed when drawn, from the current axes limits: a figure calls this in ``_draw``.
+    With ``short`` (one shorter text per label, e.g. only the name), a label that finds no clear
+    spot is shortened and placed again.
+    """
+    fig = ax.figure
+    renderer = fig.canvas.get_renderer() if hasattr(fig.canvas, "get_renderer") else fig._get_renderer()
+    curves = _curve_points(ax)
+    legend = ax.get_legend()
+    taken = [legend.get_window_extent(renderer)] if legend is not None and legend.get_visible() else []
+    axes_box = ax.get_window_extent(renderer)
+    for k, (text, (x, y)) in enumerate(zip(texts, anchors)):
+        if not text.get_visible():
+            continue
+        text.set_position((x, y))
+        best = _best_spot(ax, text, renderer, curves, taken, axes_box)
+        if best[0] > 0 and short is not None and short[k] != text.get_text():
+            text.set_text(short[k])
+            best = _best_spot(ax, text, renderer, curves, taken, axes_box)
+        _, ha, va, transform, box = best
+        text.set_ha(ha)
+        text.set_va(va)
+        text.set_transform(transform)
+        taken.append(box)
+
+
+def _best_spot(ax, text, renderer, curves, taken, axes_box):
+    """The clearest spot for ``text`` around its anchor: (clash, ha, va, transform, window box)."""
+    fig = ax.figure
+    best = None
+    for ha, va, dx, dy in _LABEL_SPOTS:
+        text.set_ha(ha)
+        text.set_va(va)
+        # An offset in points from the data anchor: it stays next to its point when the layout changes.
+        text.set_transform(ax.transData + ScaledTranslation(dx / 72.0, dy / 72.0, fig.dpi_scale_trans))
+        box = text.get_window_extent(renderer)
+        if text.get_bbox_patch() is not None:  # the rounded box around the text (pad up to 0.4 em)
+            box = box.padded(0.4 * text.get_fontsize() * fig.dpi / 72.0)
+        inside_axes = axes_box.x0 <= box.x0 and box.x1 <= axes_box.x1 and axes_box.y0 <= box.y0 and box.y1 <= axes_box.y1
+        hits = np.count_nonzero((curves[:, 0] > box.x0) & (curves[:, 0] < box.x1) & (curves[:, 1] > box.y0) & (curves[:, 1] < box.y1))
+        clash = hits + 1000 * sum(box.overlaps(other) for other in taken) + 10000 * (not inside_axes)
+        if best is None or clash < best[0]:
+            best = (clash, ha, va, text.get_transform(), box)
+        if clash == 0:
+            break
+    return best

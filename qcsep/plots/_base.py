@@ -104,6 +104,9 @@ class LiveFigure:
         self._build()
         self.update()
         freeze_layout(self.figure)
+        # Labels are placed against the final layout (they avoid curves and the legend in display space).
+        self._draw(self.data)
+        self._sync_legend()
 
     @property
     def ax(self):
@@ -173,14 +176,23 @@ class LiveFigure:
         """Make a legend once; :meth:`update` later only rewrites its texts (labels may carry values)."""
         ax = self.ax if ax is None else ax
         self._legend_handles = list(handles)
-        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
-        ax.legend(handles=self._legend_handles, **kwargs)
+        self._legend_kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
+        self._legend_shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
+        ax.legend(handles=self._legend_shown, **self._legend_kwargs)
 
     def _sync_legend(self) -> None:
+        # The legend lists only what is drawn: a handle whose label starts with "_" is left out
+        # (the legend is rebuilt only when that set changes; otherwise only its texts are rewritten).
         legend = self.ax.get_legend()
-        if legend is not None:
-            for text, handle in zip(legend.get_texts(), self._legend_handles):
-                text.set_text(handle.get_label())
+        if legend is None or not self._legend_handles:
+            return
+        shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
+        if shown != self._legend_shown:
+            self._legend_shown = shown
+            self.ax.legend(handles=shown, **self._legend_kwargs)
+            return
+        for text, handle in zip(legend.get_texts(), shown):
+            text.set_text(handle.get_label())
 
 
 def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:

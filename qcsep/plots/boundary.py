@@ -10,7 +10,7 @@ from matplotlib.figure import Figure
 
 from qcsep import linear, paper
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real, check_real_array
-from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _runs, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _place_labels, _runs, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     _MAX_POINTS,
@@ -159,10 +159,9 @@ class SeparationBoundaryFigure(_BoundaryPlane):
             text += "\nthe paper's text calls P in contact"
         label = self.artists["design_label"]
         label.set_text(text)
-        # Keep the box inside the axes: to the left of P when P is near the right edge.
-        right = pr > 0.6 * self.r_max
-        label.set_ha("right" if right else "left")
-        label.set_position((pr + (-0.15 if right else 0.15), min(pa + 0.25, 0.82 * self.alpha_max)))
+        # Next to P, inside the axes, clear of the boundary, the legend and other labels.
+        label.set_visible(True)
+        _place_labels(self.ax, [label], [(pr, pa)])
         self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
 
@@ -261,7 +260,8 @@ class TwoBranchesFigure(_BoundaryPlane):
         a["design_line"] = ax.axhline(self.params["alpha"], color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label=r"line at the car's $\alpha$")
         a["intersections"] = ax.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=6, label="separation points (eq. 5)")[0]
         printed = ", ".join(f"{p:.1f}" for p in self._paper_points)
-        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label=f"the paper's r₁, r₂, r₃ ({printed})")[0]
+        self._paper_label = f"the paper's r₁, r₂, r₃ ({printed})"
+        a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label=self._paper_label)[0]
         a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7,
                                        bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
         a["intervals_text"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
@@ -281,17 +281,23 @@ class TwoBranchesFigure(_BoundaryPlane):
             for s, e in rest:
                 keep[s:e] = True
             a["boundary_high"].set_data(*_boundary_line(r, np.where(keep, low, np.nan), np.where(keep, high, np.nan), self.alpha_max))
+            a["boundary_low"].set_label('"parabolic" branch (low r)')
+            a["boundary_high"].set_label('"exponential" branch (high r)')
         else:
             a["boundary_low"].set_data(*_boundary_line(r, low, high, self.alpha_max))
             a["boundary_high"].set_data([], [])
+            # The legend lists only what is drawn: one curve, no branches.
+            a["boundary_low"].set_label(r"separation boundary $\alpha_b(r)$ (one curve)")
+            a["boundary_high"].set_label("_no high branch")
         a["design_line"].set_ydata([car.alpha, car.alpha])
         a["intersections"].set_data(d.points, np.full_like(d.points, car.alpha))
-        # Staggered below the line, so neighbouring labels (r1 and r2 are close) do not collide.
-        drop = 0.045 * self.alpha_max
-        _set_texts(a["point_labels"], [(p, car.alpha - drop * (1 + 2.2 * (k % 2)), "r" + f"{k + 1}".translate(_SUBSCRIPTS) + f" = {_fmt(p)}")
-                                       for k, p in enumerate(d.points)])
+        # Each label next to its point where it covers no boundary, no legend and no other label.
+        names = ["r" + f"{k + 1}".translate(_SUBSCRIPTS) for k in range(len(d.points))]
+        _set_texts(a["point_labels"], [(p, car.alpha, f"{n} = {_fmt(p)}") for n, p in zip(names, d.points)])
+        _place_labels(self.ax, a["point_labels"], [(p, car.alpha) for p in d.points], short=names)  # the values are in the box too
         printed = np.array(d.paper_points)
         a["paper_points"].set_data(printed, np.full_like(printed, car.alpha))
+        a["paper_points"].set_label(self._paper_label if printed.size else "_no paper points")
         lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
         lines += [f"{'separated ' if iv.separated else 'in contact'} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}" for iv in d.intervals]
         a["intervals_text"].set_text("\n".join(lines))

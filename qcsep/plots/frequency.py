@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from qcsep import linear, nonlinear, paper
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real
 from qcsep.nonlinear import Sweep
-from qcsep.plots._artists import _contact_background, _interval_rectangles, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._artists import _contact_background, _interval_rectangles, _place_labels, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     _DRAW_CEILING,
@@ -204,9 +204,7 @@ class FrequencyResponseFigure(LiveFigure):
         else:
             # Several points can be close together: short names at the markers, values in a box.
             names = ["S" + f"{k + 1}".translate(_SUBSCRIPTS) for k in range(points.size)]
-            _set_texts(a["point_labels"], [(p, 1.05 if k % 2 == 0 else 0.95, n) for k, (p, n) in enumerate(zip(points, names))])
-            for k, text in enumerate(a["point_labels"]):
-                text.set_va("bottom" if k % 2 == 0 else "top")
+            _set_texts(a["point_labels"], [(p, 1.0, n) for p, n in zip(points, names)])
             a["points_box"].set_text("\n".join(f"{n}: r = {_fmt(p)}" for n, p in zip(names, points)))
         if d.sweep is not None:
             r, max_xt = np.asarray(d.sweep.r), np.minimum(np.asarray(d.sweep.max_xt), _DRAW_CEILING)
@@ -214,6 +212,10 @@ class FrequencyResponseFigure(LiveFigure):
             # Where no periodic orbit was found, max Xt is that of a transient: marked, not hidden.
             unsettled = ~np.asarray(d.sweep.converged, dtype=bool)
             a["nonlinear_unsettled"].set_data(r[unsettled], max_xt[unsettled])
+            # The legend lists only what is drawn.
+            a["nonlinear_unsettled"].set_label("nonlinear: no periodic steady state found" if unsettled.any() else "_none")
+        # Labels go where they cover no curve, no legend and no other label.
+        _place_labels(self.ax, a["point_labels"], [(p, 1.0) for p in points])
 
     def _draw_zones(self, d: FrequencyResponseData) -> None:
         self.artists["separation_zone"].set_verts(_interval_rectangles(d.intervals, separated=True))
@@ -360,10 +362,9 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
             suffixes = [""] if points.size == 1 else list("abcd")
             dy = 1.04 if key else 0.90
             va_name = name.translate(_SUBSCRIPTS)
-            labels += [(p + 0.08, dy, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
+            labels += [(p, 1.0, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
         _set_texts(a["point_labels"], labels)
-        for text, (_, y, _) in zip(a["point_labels"], labels):
-            text.set_va("bottom" if y > 1 else "top")
+        _place_labels(self.ax, a["point_labels"], [(x, y) for x, y, _ in labels])
 
     def _title_text(self, d: FrequencyResponseData) -> str:
         car, ref = d.curve.car, d.reference.car
