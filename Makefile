@@ -1,11 +1,15 @@
 # qcsep: two commands do everything on a fresh machine: `make lab` and `make test`.
+# Another interpreter: make lab PYTHON=/path/to/python3.12 (any Python >= 3.11).
 PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
-STAMP := $(VENV)/.installed
+# What is installed: `lab` only what JupyterLab needs, `app` adds Voila, `test` the whole test toolchain.
+LAB_STAMP := $(VENV)/.installed-lab
+APP_STAMP := $(VENV)/.installed-app
+STAMP := $(VENV)/.installed-test
 PORT ?= 8888
 
-.PHONY: lab test test-fast bench figures app clean help
+.PHONY: lab test test-fast bench figures app student binder-link clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
@@ -13,24 +17,38 @@ help:
 	@echo "make bench    run the benchmarks in bench/ (ratios against a baseline measured in the same run)"
 	@echo "make figures  write every figure of the paper to figures/"
 	@echo "make app      serve the explorer dashboard with Voila"
+	@echo "make student  write the student edition (no solutions, no outputs) to student/"
+	@echo "make binder-link  print the Binder links of this repository (from git remote origin)"
+	@echo "PYTHON=...    the interpreter that creates .venv (default python3, needs >= 3.11)"
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
 # Reinstall when the project metadata changes.
+$(LAB_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[lab]'
+	touch $@
+
+$(APP_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[lab,app]'
+	touch $@
+
 $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test,lab,app]'
-	touch $(STAMP)
+	touch $@ $(LAB_STAMP) $(APP_STAMP)
 
 install: $(STAMP)
 
 # JupyterLab refuses to run as root without --allow-root (containers, CI machines).
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
-lab: $(STAMP)
-	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=notebooks --ServerApp.port=$(PORT) \
-		--LabApp.default_url=/lab/tree/00_index.ipynb
+# Lab's root is the repository (README.md, figures/, notebooks/ in its file browser); it opens the index.
+lab: $(LAB_STAMP)
+	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
+		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 
 test: $(STAMP)
 	$(PY) -m pytest
@@ -41,11 +59,22 @@ test-fast: $(STAMP)
 bench: $(STAMP)
 	@for script in bench/bench_*.py; do echo "== $$script"; $(PY) $$script || exit 1; done
 
-figures: $(STAMP)
+figures: $(LAB_STAMP)
 	$(PY) -m qcsep figures --out figures
 
-app: $(STAMP)
-	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT) --TagRemovePreprocessor.remove_cell_tags=qcsep-check
+app: $(APP_STAMP)
+	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
+
+student: $(LAB_STAMP)
+	$(PY) -m qcsep.student --out student
+
+# Binder builds any public GitHub repository: the links follow from `git remote get-url origin`.
+binder-link:
+	@url=$$(git remote get-url origin 2>/dev/null | sed -E 's#^git@github.com:#https://github.com/#; s#\.git$$##'); \
+	case "$$url" in https://github.com/*/*) slug=$${url#https://github.com/}; \
+		echo "Lab:      https://mybinder.org/v2/gh/$$slug/HEAD?urlpath=lab/tree/notebooks/00_index.ipynb"; \
+		echo "explorer: https://mybinder.org/v2/gh/$$slug/HEAD?urlpath=voila/render/notebooks/09_explorer.ipynb";; \
+		*) echo "no GitHub remote 'origin' (git remote add origin https://github.com/OWNER/qcsep.git, push, then run this again)";; esac
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis figures test-artifacts
+	rm -rf $(VENV) .pytest_cache .hypothesis figures student test-artifacts

@@ -84,3 +84,24 @@ def write_student_edition(out: str | Path, notebooks: str | Path = NOTEBOOKS) ->
         dest.write_text(json.dumps(student_notebook(notebook), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
         written.append(dest)
     return written
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m qcsep.student --out DIR [--notebooks DIR]`` (``make student``)."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m qcsep.student", description="Write the student edition of the notebooks: "
+                                     "solution cells (tag 'solution') removed, every output cleared.")
+    parser.add_argument("--out", required=True, help="folder to write (created if needed)")
+    parser.add_argument("--notebooks", default=str(NOTEBOOKS), help="the instructor edition (default: %(default)s)")
+    args = parser.parse_args(argv)
+    try:
+        written = write_student_edition(args.out, args.notebooks)
+    except ValueError as exc:
+        parser.error(str(exc))
+    print(f"wrote {len(written)} notebooks to {Path(args.out)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

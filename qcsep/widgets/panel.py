@@ -127,8 +127,12 @@ class SliderPanel:
 
     def add_player(self, anim: plots.QuarterCarAnimation, *, interval: int = 60) -> AnimationPlayer:
         """Give one of :attr:`figures`, an animation, a Play button and frame slider under the sliders."""
-        self.player = AnimationPlayer(anim, view=self.views[self.figures.index(anim)], errors=self.errors, interval=interval)
-        self.add_controls(self.player.controls)
+        view = self.views[self.figures.index(anim)]
+        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval)
+        # The Play controls sit right above the moving car, not above the sliders.
+        figures_box = next(box for box in self.widget.children if isinstance(box, W.Box) and view in box.children)
+        column = W.VBox([self.player.controls, view], layout=W.Layout(flex="0 0 auto"))
+        figures_box.children = tuple(column if child is view else child for child in figures_box.children)
         return self.player
 
     def values(self) -> dict[str, float]:
@@ -246,10 +250,11 @@ class AnimationPlayer:
     def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
         self.anim = anim
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
-                           description="play", tooltip="play the animation (frames run in the browser)")
+                           description="play", tooltip="▶ play · ❚❚ pause · ■ stop (back to frame 0) · ↻ repeat at the end "
+                                                       "(the frames run in the browser)")
         self.play.add_class("qcsep-play")
         self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
-                                 continuous_update=True, layout=W.Layout(width="26em"))
+                                 tooltip="the animation frame (drag, or the arrow keys)", continuous_update=True, layout=W.Layout(width="18em"))
         self.frame.add_class(css_class_for("frame"))
         W.jslink((self.play, "value"), (self.frame, "value"))
         own_view = view is None

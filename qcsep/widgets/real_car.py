@@ -107,6 +107,11 @@ class RealCarPanel(SliderPanel):
                                  style={"description_width": "8.5em"}, layout=W.Layout(width="26em"))
         self.preset.add_class("qcsep-preset")
         super().__init__([figure], REAL_CAR_SLIDERS, continuous_update=True, header=[self.preset])
+        # Labels with units ("cₛ damper, N s/m") need a wider description than the paper's symbols.
+        for slider in self.sliders.values():
+            slider.style.description_width = "11em"
+            slider.layout.width = "30em"
+        self._grid.layout.grid_template_columns = "repeat(auto-fill, 31em)"
         self.preset.observe(self._on_preset, names="value")
 
     @property
