@@ -37,8 +37,8 @@ def test_thirty_presses_in_a_burst_draw_once_the_last_value():
 
 def test_a_long_burst_still_redraws_every_max_wait():
     panel = widgets.frequency_response_panel(nonlinear=False)
-    values = np.round(np.linspace(6.0, 5.0, 21), 2)
-    redraws = _burst(panel, "alpha", values, pause=0.04)  # 0.84 s of presses, 40 ms apart (inside the quiet time)
+    values = np.round(np.linspace(6.0, 5.0, 51), 2)
+    redraws = _burst(panel, "alpha", values, pause=0.04)  # over 2 s of presses, 40 ms apart (inside the quiet time)
     assert 2 <= redraws < len(values)  # not one per press, but not frozen until the end either
     assert panel.figures[0].params["alpha"] == values[-1]
 

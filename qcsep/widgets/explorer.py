@@ -24,6 +24,24 @@ def _fmt_r(x: float) -> str:
     return "∞" if np.isinf(x) else f"{x:.5f}".rstrip("0").rstrip(".") if x == 0 else f"{x:.5f}"
 
 
+#: The explorer's responsive figures: an ipympl canvas (or inline PNG) scales down, keeping its aspect
+#: ratio, to its grid cell's width and to a share of the window height (Fig. 2 and the map 38 %, the time
+#: response 28 %), never above its own size. The ipympl toolbar is hidden (its coordinates would not scale).
+EXPLORER_CSS = """<style>
+.qcsep-explorer-figures .jupyter-matplotlib-figure, .qcsep-explorer-figures .jupyter-matplotlib-canvas-container,
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div { width: auto !important; height: auto !important; max-width: 100%; }
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div { display: inline-block !important; position: relative !important; }
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {
+  position: relative !important; display: block; width: auto !important; height: auto !important;
+  max-width: 100% !important; max-height: 38vh !important; }
+.qcsep-explorer-figures > :nth-child(3) .jupyter-matplotlib-canvas-div canvas:first-child,
+.qcsep-explorer-figures > :nth-child(3) img { max-height: 28vh !important; }
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas + canvas {
+  position: absolute !important; left: 0 !important; top: 0 !important; width: 100% !important; height: 100% !important; }
+.qcsep-explorer-figures .jupyter-matplotlib-toolbar { display: none !important; }
+</style>"""
+
+
 class ExplorerPanel(SliderPanel):
     """The explorer dashboard: sliders alpha, eps, xi, Y0, r driving three figures and a verdict.
 
@@ -47,24 +65,31 @@ class ExplorerPanel(SliderPanel):
         if len(figures) != 3:
             raise ValueError(f"an explorer has three figures (response, map, time response); got {len(figures)}")
         super().__init__(figures, EXPLORER_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
-        # Projector layout: the car (sliders) and the answer (verdict) in a left column, the figures to its
-        # right, side by side while they fit and wrapping on a narrower screen; errors across the top.
+        # Projector layout: the car (sliders) and the answer (verdict) in a left column; to its right Fig. 2 and
+        # the map side by side over the time response. The figures scale down with the window (CSS below: their
+        # canvases keep their aspect ratio inside the grid cells and half the window height), so at 1280 x 720
+        # and 1920 x 1080 everything shows without scrolling. Errors across the top.
         for slider in self.sliders.values():
             slider.layout = W.Layout(width="100%")
-            slider.style.description_width = "7.5em"
-        self.readout.layout = W.Layout(margin="0.8em 0 0 0.2em")
+            slider.style.description_width = "7em"
+        self.readout.layout = W.Layout(margin="0.6em 0 0 0.2em")
         self.errors.layout = W.Layout(width="100%")
-        title = W.HTML("<b style='font-size:1.15em'>The car and the road</b><br><span style='font-size:0.9em'>"
+        title = W.HTML("<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
                        "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>")
         controls = W.VBox([title, *self.sliders.values(), self.status, self.readout],
-                          layout=W.Layout(flex="0 0 auto", width="25em", margin="0 1em 0 0"))
+                          layout=W.Layout(flex="0 0 21em", width="21em", margin="0 0.8em 0 0"))
         controls.add_class("qcsep-controls")
-        figures_box = W.HBox(self.views, layout=W.Layout(flex="1 1 0%", flex_flow="row wrap", align_items="flex-start", min_width="0"))
-        for view in self.views:
-            view.layout.flex = "0 0 auto"  # a figure keeps its size: no stretching to fill a row
+        for view, area in zip(self.views, ("response", "map", "time")):
+            view.layout.grid_area = area
+            view.layout.min_width = "0"
+        figures_box = W.GridBox(self.views, layout=W.Layout(flex="1 1 0%", min_width="0", grid_gap="0.3em 0.5em",
+                                                            grid_template_columns="minmax(0, 1fr) minmax(0, 1fr)",
+                                                            grid_template_areas='"response map" "time time"'))
+        figures_box.add_class("qcsep-explorer-figures")
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
-        self.widget.children = (self.errors, body)
+        self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
         self.widget.layout = W.Layout(width="100%")
+        self.widget.add_class("qcsep-explorer")
 
     def refresh(self) -> None:
         self.status.value = "<i>computing the switching model ...</i>"
@@ -156,7 +181,7 @@ class ExplorerPanel(SliderPanel):
 
 
 def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, r_max: float = 10.0,
-                   response_figsize=(7.0, 4.1), map_figsize=(7.0, 4.1), time_figsize=(14.0, 4.5),
+                   response_figsize=(6.2, 3.6), map_figsize=(6.2, 3.6), time_figsize=(12.4, 3.7),
                    continuous_update: bool = False) -> ExplorerPanel:
     """Notebook 09 and ``make app``: the whole story of one car on one screen.
 

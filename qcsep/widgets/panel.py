@@ -38,7 +38,7 @@ from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_fo
 #: Quiet time after the last slider change before the panel redraws (seconds), in a kernel.
 COALESCE_SECONDS = 0.05
 #: A redraw runs at the latest this long after the first change of a burst (seconds).
-MAX_WAIT_SECONDS = 0.4
+MAX_WAIT_SECONDS = 1.0
 
 
 def _running_loop() -> asyncio.AbstractEventLoop | None:
