@@ -64,11 +64,14 @@ def test_sliders_classes_and_layout(panel):
     assert (panel.sliders["r"].min, panel.sliders["r"].max) == widgets.EXPLORER_R_RANGE
     assert "qcsep-readout" in panel.readout._dom_classes and "qcsep-errors" in panel.errors._dom_classes
     assert "qcsep-panel" in panel.widget._dom_classes
-    errors, body = panel.widget.children
+    style, errors, body = panel.widget.children
     controls, figures_box = body.children
-    # The car and the answer in the left column, the three figure views to the right.
+    # The car and the answer in the left column, the three figure views to the right: Fig. 2 and the map
+    # over the time response, scaled to the window by the panel's CSS.
     assert set(panel.sliders.values()) < set(controls.children) and panel.readout in controls.children
     assert list(figures_box.children) == panel.views and len(panel.views) == 3
+    assert [v.layout.grid_area for v in panel.views] == ["response", "map", "time"]
+    assert "qcsep-explorer-figures" in figures_box._dom_classes and "max-height" in style.value
     assert errors is panel.errors
     assert isinstance(panel.widget, W.VBox)
 
