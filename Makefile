@@ -15,7 +15,7 @@ help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
 	@echo "make test     create .venv if needed, install, run every test (unit, doctest, notebooks, browser)"
 	@echo "make bench    run the benchmarks in bench/ (ratios against a baseline measured in the same run)"
-	@echo "make figures  write every figure of the paper to figures/"
+	@echo "make figures  write every figure the notebooks show to figures/ (PNG, SVG, PDF)"
 	@echo "make app      serve the explorer dashboard with Voila"
 	@echo "make student  write the student edition (no solutions, no outputs) to student/"
 	@echo "make binder-link  print the Binder links of this repository (from git remote origin)"
@@ -60,13 +60,13 @@ bench: $(STAMP)
 	@for script in bench/bench_*.py; do echo "== $$script"; $(PY) $$script || exit 1; done
 
 figures: $(LAB_STAMP)
-	$(PY) -m qcsep figures --out figures
+	$(PY) -m qcsep figures --out figures --format png,svg,pdf
 
 app: $(APP_STAMP)
 	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
 
 student: $(LAB_STAMP)
-	$(PY) -m qcsep.student --out student
+	$(PY) -m qcsep student --out student
 
 # Binder builds any public GitHub repository: the links follow from `git remote get-url origin`.
 binder-link:

@@ -1,8 +1,13 @@
-"""Command line: ``python -m qcsep figures --out DIR [--format png,svg,pdf] [--dpi 150] [--width 7.5]``.
+"""Command line: ``python -m qcsep figures --out DIR [--only NAME,...] [--style paper|talk] [--format png,svg,pdf]
+[--dpi 150] [--width 7.5] [--list]`` and ``python -m qcsep student --out DIR``.
 
-Writes every figure of the paper (Figs. 1-6, with the parameters of the design notes,
-section 5) through the same :mod:`qcsep.plots` builders the notebooks use. A PNG is exactly
-``figsize * dpi`` pixels (no tight bounding box).
+``figures`` writes every figure the notebooks show (the paper's Figs. 1-6 with the parameters of
+:data:`qcsep.paper.FIGURE_PARAMETERS`, the time responses of notebook 07, the real car of notebook 10
+and the six figures of notebook 11) through the same :mod:`qcsep.plots` builders the notebooks use;
+``--only paper`` or ``--only NAME[,NAME]`` picks some, ``--list`` names them all. ``--style talk``
+draws 16:9 slides (8 x 4.5 in at 240 dpi unless given: 1920 x 1080 px, so every text is 1.7 times
+larger on the slide than on a 13.3 in figure). A PNG is exactly ``figsize * dpi`` pixels (no tight
+bounding box). ``student`` writes the student edition of the notebooks (:mod:`qcsep.student`).
 
 Safe to run over an existing folder: every option is checked before anything is drawn (exit
 code 2 and one line naming the option), each file is written to a temporary name in the output
@@ -63,31 +68,114 @@ def _out_folder(text: str) -> Path:
     return Path(text)
 
 
+#: Every figure the notebooks show: name -> (what it is, the notebook). ``paper`` names Figs. 1-6.
+FIGURES = {
+    "fig1_model": ("Fig. 1: the quarter car in contact and in flight", "01"),
+    "fig2_frequency_response": ("Fig. 2: linear and nonlinear frequency response, S", "02"),
+    "fig3_stiffness_ratio": ("Fig. 3: a softer tire separates earlier (S1, S2)", "03"),
+    "fig4_separation_boundary": ("Fig. 4: the separation boundary and P(3, 2)", "04, 08"),
+    "fig5_two_branches": ("Fig. 5: two branches at low damping, r1-r3", "05, 08"),
+    "fig6_mass_ratio_series": ("Fig. 6: boundaries for five mass ratios", "06"),
+    "time_response_r4": ("time response of the Fig. 2 car at r = 4 (in contact)", "07"),
+    "time_response_r6": ("time response at r = 6 (flights)", "07"),
+    "time_response_from_rest": ("time response from rest at r = 4 (the transient lifts off)", "07"),
+    "real_car_sedan": ("the sedan on a 20 mm, 1 m washboard road, in km/h", "10"),
+    "damping_invariant": ("damping-invariant points", "11"),
+    "high_frequency": ("why every car separates at high r", "11"),
+    "critical_damping": ("critical damping xi_c(eps)", "11"),
+    "two_way_spring": ("a tire cannot pull: linear against unilateral", "11"),
+    "hysteresis": ("hysteresis: sweeping up and down (takes ~10 s)", "11"),
+    "bifurcation": ("a bifurcation diagram at low damping (takes ~30 s)", "11"),
+}
+PAPER = list(FIGURES)[:6]
+STYLES = ("paper", "talk")
+TALK_FIGSIZE, TALK_DPI = (8.0, 4.5), 240.0
+
+
+def _names(text: str) -> list[str]:
+    names = []
+    for name in (n.strip() for n in text.split(",") if n.strip()):
+        if name == "paper":
+            names += PAPER
+        elif name in FIGURES:
+            names.append(name)
+        else:
+            raise argparse.ArgumentTypeError(f"unknown figure {name!r}; --list names them (or 'paper' for Figs. 1-6)")
+    if not names:
+        raise argparse.ArgumentTypeError("names no figure; --list names them")
+    return list(dict.fromkeys(names))
+
+
+def _figure_list() -> str:
+    return "\n".join(f"  {name:26s} {what} (notebook {nb})" for name, (what, nb) in FIGURES.items())
+
+
 def build_parser() -> argparse.ArgumentParser:
     from qcsep import __version__
 
     parser = argparse.ArgumentParser(prog="python -m qcsep", description="Tire-road separation of a nondimensional quarter car.")
     parser.add_argument("--version", action="version", version=f"qcsep {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    fig = sub.add_parser("figures", help="write every figure of the paper (Figs. 1-6)")
-    fig.add_argument("--out", required=True, type=_out_folder, help="output folder (created if missing)")
+    fig = sub.add_parser("figures", help="write every figure the notebooks show (--list names them)",
+                         formatter_class=argparse.RawDescriptionHelpFormatter,
+                         description="Write every figure the notebooks show, or those --only names:\n" + _figure_list())
+    fig.add_argument("--version", action="version", version=f"qcsep {__version__}")
+    fig.add_argument("--list", action="store_true", help="print the figure names and exit")
+    fig.add_argument("--only", type=_names, default=None, help="comma-separated figure names, or 'paper' for Figs. 1-6 (default: all)")
+    fig.add_argument("--style", choices=STYLES, default="paper",
+                     help=f"paper (default) or talk: 16:9 slides, {TALK_FIGSIZE[0]:g} x {TALK_FIGSIZE[1]:g} in at {TALK_DPI:g} dpi, text sized for a projector")
+    fig.add_argument("--out", type=_out_folder, help="output folder (created if missing); required unless --list")
     fig.add_argument("--format", type=_formats, default=["png"], help="comma-separated: png,svg,pdf (default png)")
     fig.add_argument(
-        "--dpi", type=_in_range(*DPI_RANGE, "dots per inch"), default=DEFAULT_DPI,
-        help=f"raster resolution, {DPI_RANGE[0]:g}-{DPI_RANGE[1]:g} (default {DEFAULT_DPI})",
+        "--dpi", type=_in_range(*DPI_RANGE, "dots per inch"), default=None,
+        help=f"raster resolution, {DPI_RANGE[0]:g}-{DPI_RANGE[1]:g} (default {DEFAULT_DPI}; talk {TALK_DPI:g})",
     )
     fig.add_argument(
-        "--width", type=_in_range(*WIDTH_RANGE, "inches"), default=DEFAULT_FIGSIZE[0],
-        help=f"figure width in inches, {WIDTH_RANGE[0]:g}-{WIDTH_RANGE[1]:g} (default {DEFAULT_FIGSIZE[0]})",
+        "--width", type=_in_range(*WIDTH_RANGE, "inches"), default=None,
+        help=f"figure width in inches, {WIDTH_RANGE[0]:g}-{WIDTH_RANGE[1]:g} (default {DEFAULT_FIGSIZE[0]}; talk {TALK_FIGSIZE[0]:g})",
     )
     fig.add_argument("--no-nonlinear", action="store_true", help="leave the switching model's curve out of Fig. 2 (faster)")
+    student = sub.add_parser("student", help="write the student edition of the notebooks (no solutions, no outputs)")
+    student.add_argument("--out", required=True, type=_out_folder, help="output folder (created if missing)")
     return parser
 
 
-def _figure_names() -> list[str]:
-    from qcsep import plots
+def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool):
+    """The figure ``name`` of :data:`FIGURES` at ``figsize``, as its notebook draws it."""
+    from qcsep import paper, plots
+    from qcsep.dimensional import preset
 
-    return list(plots.PAPER_FIGURES)
+    if name in PAPER:
+        build = plots.PAPER_FIGURES[name]
+        if build is plots.model_figure:
+            return build(figsize=figsize if talk else (figsize[0], figsize[0] * 5.0 / 8.0))
+        if build is plots.frequency_response_figure:
+            return build(figsize=figsize, nonlinear=nonlinear, nonlinear_points=121)
+        return build(figsize=figsize)
+    car = paper.FIGURE_PARAMETERS["Fig. 2"]
+    if name == "time_response_r4":
+        return plots.time_response_figure(car, r=4.0, figsize=figsize)
+    if name == "time_response_r6":
+        return plots.time_response_figure(car, r=6.0, figsize=figsize)
+    if name == "time_response_from_rest":
+        return plots.time_response_figure(car, r=4.0, initial="rest", periods=6, figsize=figsize)
+    if name == "real_car_sedan":
+        sedan = preset("sedan")
+        return plots.real_car_figure(ms=sedan.ms, mu=sedan.mu, ks=sedan.ks / 1e3, kt=sedan.kt / 1e3, cs=sedan.cs, amplitude=20.0,
+                                     wavelength=1.0, speed=60.0, figsize=(figsize[0], figsize[1] if talk else figsize[0] * 8.0 / 7.5))
+    builders = {
+        "damping_invariant": lambda: plots.damping_invariant_figure(alpha=9, eps=8, figsize=figsize),
+        "high_frequency": lambda: plots.high_frequency_figure(alpha=6, eps=4, xi=0.4, figsize=figsize),
+        "critical_damping": lambda: plots.critical_damping_figure(xi=0.3, figsize=figsize),
+        "two_way_spring": lambda: plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0, figsize=figsize),
+        "hysteresis": lambda: plots.hysteresis_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
+        "bifurcation": lambda: plots.bifurcation_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
+    }
+    return builders[name]()
+
+
+def _figure_names() -> list[str]:
+    return list(PAPER)
 
 
 def write_figures(
@@ -97,8 +185,10 @@ def write_figures(
     width: float = DEFAULT_FIGSIZE[0],
     nonlinear: bool = True,
     on_written: Callable[[Path], None] | None = None,
+    names: Sequence[str] | None = None,
+    style: str = "paper",
 ) -> list[Path]:
-    """Write Figs. 1-6 to ``out`` as ``fig<N>_<name>.<format>``, each atomically.
+    """Write figures to ``out`` as ``<name>.<format>``, each atomically (default: Figs. 1-6).
 
     Parameters
     ----------
@@ -114,6 +204,10 @@ def write_figures(
         Draw the nonlinear curve of Fig. 2 (the switching model; slower).
     on_written : callable, optional
         Called with each path as soon as its file is complete.
+    names : sequence of str, optional
+        Keys of :data:`FIGURES`; default the paper's six (:data:`PAPER`).
+    style : {"paper", "talk"}
+        ``talk``: every figure 16:9 (``width`` x ``width * 9 / 16``).
 
     Returns
     -------
@@ -128,18 +222,18 @@ def write_figures(
     ...     [p.name for p in paths][:2]
     ['fig1_model.svg', 'fig2_frequency_response.svg']
     """
-    from qcsep import plots
-
+    if style not in STYLES:
+        raise ValueError(f"style must be one of {STYLES}; got {style!r}")
+    names = list(PAPER if names is None else names)
+    unknown = [n for n in names if n not in FIGURES]
+    if unknown:
+        raise ValueError(f"names: unknown figures {unknown}; known: {list(FIGURES)}")
     out.mkdir(parents=True, exist_ok=True)
-    figsize = (width, width * DEFAULT_FIGSIZE[1] / DEFAULT_FIGSIZE[0])
+    talk = style == "talk"
+    figsize = (width, width * (9.0 / 16.0 if talk else DEFAULT_FIGSIZE[1] / DEFAULT_FIGSIZE[0]))
     written = []
-    for name, build in plots.PAPER_FIGURES.items():
-        if build is plots.model_figure:
-            fig = build(figsize=(width, width * 5.0 / 8.0))
-        elif build is plots.frequency_response_figure:
-            fig = build(figsize=figsize, nonlinear=nonlinear, nonlinear_points=121)
-        else:
-            fig = build(figsize=figsize)
+    for name in names:
+        fig = _build(name, figsize, nonlinear, talk)
         for fmt in formats:
             path = out / f"{name}.{fmt}"
             _save_atomically(fig, path, fmt, dpi)
@@ -216,9 +310,27 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``python -m qcsep`` and the ``qcsep`` script."""
     parser = build_parser()
     args = parser.parse_args(argv)
-    if args.command != "figures":  # pragma: no cover - argparse allows only "figures"
-        return EXIT_USAGE
+    if args.command == "student":
+        from qcsep.student import write_student_edition
+
+        try:
+            written = write_student_edition(args.out)
+        except (ValueError, OSError) as exc:
+            print(f"{parser.prog} student: error: {exc}", file=sys.stderr)
+            return EXIT_USAGE
+        print(f"wrote {len(written)} notebooks to {args.out}")
+        return 0
     prog = f"{parser.prog} figures"
+    if args.list:
+        print(_figure_list())
+        return 0
+    if args.out is None:
+        print(f"{prog}: error: --out is required (or --list)", file=sys.stderr)
+        return EXIT_USAGE
+    talk = args.style == "talk"
+    args.width = args.width if args.width is not None else (TALK_FIGSIZE[0] if talk else DEFAULT_FIGSIZE[0])
+    args.dpi = args.dpi if args.dpi is not None else (TALK_DPI if talk else DEFAULT_DPI)
+    names = args.only if args.only is not None else list(FIGURES)
     if args.width * args.dpi > MAX_PIXELS_WIDE:
         print(f"{prog}: error: --width {args.width:g} at --dpi {args.dpi:g} is {args.width * args.dpi:.0f} pixels wide; "
               f"at most {MAX_PIXELS_WIDE}", file=sys.stderr)
@@ -248,11 +360,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if stop_requested:
             raise KeyboardInterrupt
 
-    total = len(_figure_names()) * len(args.format)
+    total = len(names) * len(args.format)
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, request_stop) if in_main_thread else None
     try:
-        write_figures(args.out, args.format, args.dpi, args.width, nonlinear=not args.no_nonlinear, on_written=report)
+        write_figures(args.out, args.format, args.dpi, args.width, nonlinear=not args.no_nonlinear, on_written=report,
+                      names=names, style=args.style)
     except KeyboardInterrupt:
         print(f"{prog}: interrupted: {len(written)} of {total} files written, each complete; "
               "no partial file left", file=sys.stderr)

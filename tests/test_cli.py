@@ -20,7 +20,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT), "MPLBACKEND": "Agg"}
-FAST = ["--format", "svg", "--dpi", "60", "--width", "6", "--no-nonlinear"]
+FAST = ["--only", "paper", "--format", "svg", "--dpi", "60", "--width", "6", "--no-nonlinear"]
 
 
 def run(*args, timeout=300):
@@ -118,7 +118,7 @@ def test_existing_files_are_replaced_whole(tmp_path):
 
 def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--format", "png,svg,pdf", "--dpi", "80"],
+        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
     )
     listed = []
@@ -153,7 +153,7 @@ def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
 
 def test_a_second_ctrl_c_stops_at_once_and_removes_the_temporary_file(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--format", "png,svg,pdf", "--dpi", "80"],
+        [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
     )
     assert proc.stdout.readline().startswith("wrote ")

@@ -30,7 +30,7 @@ def png_size(path: Path) -> tuple[int, int]:
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
     out = tmp_path_factory.mktemp("figures") / "new" / "folder"  # created by the command
-    assert main(["figures", "--out", str(out), "--format", "png,svg,pdf", "--dpi", "60", "--width", "6"]) == 0
+    assert main(["figures", "--out", str(out), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "60", "--width", "6"]) == 0
     return out
 
 
@@ -58,7 +58,7 @@ def test_files_start_like_their_format(written):
 
 def test_rerun_gives_identical_vector_files(tmp_path):
     # No dates, fixed SVG ids: the same command writes the same bytes (reproducible figures).
-    args = ["figures", "--format", "svg", "--dpi", "60", "--width", "6", "--no-nonlinear"]
+    args = ["figures", "--only", "paper", "--format", "svg", "--dpi", "60", "--width", "6", "--no-nonlinear"]
     for run in ("a", "b"):
         assert main([*args, "--out", str(tmp_path / run)]) == 0
     for name in NAMES:
@@ -75,3 +75,35 @@ def test_module_entry_point_and_bad_arguments(tmp_path):
     assert not any(tmp_path.iterdir())
     with pytest.raises(SystemExit):
         main(["figures", "--out", str(tmp_path), "--dpi", "-3"])
+
+
+def test_list_and_help_name_every_figure(capsys):
+    from qcsep.__main__ import FIGURES
+
+    assert main(["figures", "--list"]) == 0
+    listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
+    assert listed == list(FIGURES) and len(listed) == 16
+    helped = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--help"], capture_output=True, text=True, timeout=120).stdout
+    assert all(name in helped for name in FIGURES)
+    version = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--version"], capture_output=True, text=True, timeout=120)
+    assert version.returncode == 0 and version.stdout.startswith("qcsep ")
+
+
+def test_only_picks_figures_and_talk_style_is_16_to_9(tmp_path):
+    names = ["time_response_r6", "real_car_sedan", "two_way_spring", "fig4_separation_boundary"]
+    assert main(["figures", "--out", str(tmp_path), "--only", ",".join(names), "--style", "talk", "--dpi", "40"]) == 0
+    assert sorted(p.stem for p in tmp_path.glob("*.png")) == sorted(names)
+    for name in names:
+        assert png_size(tmp_path / f"{name}.png") == (320, 180)  # 8 x 4.5 in at 40 dpi
+
+
+def test_unknown_figure_is_a_usage_error(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["figures", "--out", str(tmp_path), "--only", "fig7"])
+    assert exit_info.value.code == 2 and "unknown figure 'fig7'" in capsys.readouterr().err
+    assert not any(tmp_path.iterdir())
+
+
+def test_student_subcommand(tmp_path):
+    assert main(["student", "--out", str(tmp_path)]) == 0
+    assert len(list(tmp_path.glob("*.ipynb"))) >= 12
