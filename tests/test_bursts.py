@@ -16,7 +16,8 @@ def _burst(panel, name, values, *, pause=0.0):
             panel.sliders[name].value = value
             if pause:
                 await asyncio.sleep(pause)
-        assert panel.pending
+        if not pause:  # with pauses a forced redraw may just have run
+            assert panel.pending
         await asyncio.sleep(panel_module.MAX_WAIT_SECONDS + 0.2)
         return panel.updates - before
 
@@ -37,7 +38,7 @@ def test_thirty_presses_in_a_burst_draw_once_the_last_value():
 
 def test_a_long_burst_still_redraws_every_max_wait():
     panel = widgets.frequency_response_panel(nonlinear=False)
-    values = np.round(np.linspace(6.0, 5.0, 51), 2)
+    values = np.round(np.linspace(5.98, 5.0, 50), 2)
     redraws = _burst(panel, "alpha", values, pause=0.04)  # over 2 s of presses, 40 ms apart (inside the quiet time)
     assert 2 <= redraws < len(values)  # not one per press, but not frozen until the end either
     assert panel.figures[0].params["alpha"] == values[-1]

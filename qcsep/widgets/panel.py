@@ -41,6 +41,12 @@ COALESCE_SECONDS = 0.05
 MAX_WAIT_SECONDS = 1.0
 
 
+def _clean(value: float, step: float) -> float:
+    text = f"{step:g}"
+    digits = len(text.split(".")[1]) if "." in text and "e" not in text else 0
+    return round(value, digits + 3) + 0.0
+
+
 def _running_loop() -> asyncio.AbstractEventLoop | None:
     try:
         return asyncio.get_running_loop()
@@ -103,6 +109,7 @@ class SliderPanel:
         self.updates = 0
         self._held = 0
         self._scheduled: asyncio.TimerHandle | None = None
+        self._drawn: dict[str, float] | None = None
         self._burst_start = 0.0
         self.coalesced = 0
         self.player: AnimationPlayer | None = None
@@ -136,8 +143,12 @@ class SliderPanel:
         return self.player
 
     def values(self) -> dict[str, float]:
-        """The current slider values."""
-        return {name: float(s.value) for name, s in self.sliders.items()}
+        """The current slider values, without the float noise of the browser's step arithmetic.
+
+        A browser slider sends back ``min + k * step`` computed in floating point (3.9999999999999996
+        for 4.0 on a 0.01 step from 1), so values are rounded to three digits below the step.
+        """
+        return {name: _clean(float(s.value), s.step) for name, s in self.sliders.items()}
 
     @contextmanager
     def hold(self, refresh_after: bool = True) -> Iterator[None]:
@@ -175,6 +186,8 @@ class SliderPanel:
     def _on_change(self, change) -> None:
         if self._held:
             return
+        if self._scheduled is None and self.values() == self._drawn:
+            return  # the browser echoed a value already drawn (up to float noise): nothing to redraw
         loop = _running_loop()
         if loop is None:
             self.refresh()
@@ -216,6 +229,7 @@ class SliderPanel:
         self.last_error = None
         self.errors.outputs = ()
         self.updates += 1
+        self._drawn = values
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())

@@ -23,7 +23,7 @@ pytestmark = pytest.mark.browser
 
 SLIDER_NOTEBOOKS = ["02_frequency_response.ipynb", "03_stiffness_ratio.ipynb", "04_separation_boundary.ipynb", "05_two_branches.ipynb",
                     "06_mass_ratio_series.ipynb", "07_time_response.ipynb", "09_explorer.ipynb", "10_real_car.ipynb"]
-VALUES_CODE = "import json as _j; print('QCSEP' + _j.dumps({n: float(s.value) for n, s in panel.sliders.items()}))"
+VALUES_CODE = "import json as _j; print('QCSEP' + _j.dumps(panel.values()))"
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
