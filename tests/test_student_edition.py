@@ -24,7 +24,9 @@ def test_instructor_edition_has_solutions_without_stored_output():
         if cell["cell_type"] == "code":
             assert cell["outputs"] == [], name
             assert cell["metadata"].get("jupyter", {}).get("source_hidden"), name
-            assert cell["source"][0].startswith("%%capture solution_"), name  # Run All prints no answer
+            source = "".join(cell["source"])
+            assert "\nwith capture_output() as solution_" in source, name  # Run All prints no answer ...
+            assert "%%capture" not in source, name  # ... and an error still fails the run (%%capture would swallow it)
         else:
             assert "".join(cell["source"]).lstrip().startswith("<details><summary>Solution"), name
 
@@ -39,7 +41,7 @@ def test_student_edition_drops_solutions_and_outputs(tmp_path):
         assert [c["source"] for c in after] == [c["source"] for c in kept]
         assert all(c.get("outputs", []) == [] for c in after)
         text = ["".join(c["source"]).lstrip() for c in after]
-        assert not any(t.startswith(("<details><summary>Solution", "%%capture solution_")) for t in text), dest.name
+        assert not any(t.startswith("<details><summary>Solution") or "capture_output() as solution_" in t for t in text), dest.name
 
 
 def test_student_edition_rejects_bad_folders(tmp_path):
