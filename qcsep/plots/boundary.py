@@ -160,7 +160,6 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         label = self.artists["design_label"]
         label.set_text(text)
         # Next to P, inside the axes, clear of the boundary, the legend and other labels.
-        label.set_visible(True)
         _place_labels(self.ax, [label], [(pr, pa)])
         self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
@@ -281,14 +280,13 @@ class TwoBranchesFigure(_BoundaryPlane):
             for s, e in rest:
                 keep[s:e] = True
             a["boundary_high"].set_data(*_boundary_line(r, np.where(keep, low, np.nan), np.where(keep, high, np.nan), self.alpha_max))
-            a["boundary_low"].set_label('"parabolic" branch (low r)')
-            a["boundary_high"].set_label('"exponential" branch (high r)')
+            labels = ('"parabolic" branch (low r)', '"exponential" branch (high r)')
         else:
             a["boundary_low"].set_data(*_boundary_line(r, low, high, self.alpha_max))
             a["boundary_high"].set_data([], [])
-            # The legend lists only what is drawn: one curve, no branches.
-            a["boundary_low"].set_label(r"separation boundary $\alpha_b(r)$ (one curve)")
-            a["boundary_high"].set_label("_no high branch")
+            labels = (r"separation boundary $\alpha_b(r)$ (one curve)", "_no high branch")  # the legend lists only what is drawn
+        a["boundary_low"].set_label(labels[0])
+        a["boundary_high"].set_label(labels[1])
         a["design_line"].set_ydata([car.alpha, car.alpha])
         a["intersections"].set_data(d.points, np.full_like(d.points, car.alpha))
         # Each label next to its point where it covers no boundary, no legend and no other label.
