@@ -1,6 +1,13 @@
-"""Slider bursts coalesce in an event loop (as in a kernel): one redraw, of the latest values."""
+"""Slider bursts coalesce in an event loop (as in a kernel): one redraw, of the latest values.
+
+The panel coalesces only in a Jupyter kernel; here the kernel's loop is stood in for by a fresh asyncio
+loop in its own thread (so no loop another test left behind can interfere).
+"""
 
 import asyncio
+import threading
+
+import pytest
 
 import numpy as np
 from reference import separation_points_brute_force
@@ -21,7 +28,31 @@ def _burst(panel, name, values, *, pause=0.0):
         await asyncio.sleep(panel_module.MAX_WAIT_SECONDS + 0.2)
         return panel.updates - before
 
-    return asyncio.run(run())
+    result = {}
+
+    def in_thread():
+        try:
+            result["value"] = asyncio.run(run())
+        except BaseException as exc:  # re-raised in the test's thread
+            result["error"] = exc
+
+    thread = threading.Thread(target=in_thread)
+    thread.start()
+    thread.join(120)
+    if "error" in result:
+        raise result["error"]
+    return result["value"]
+
+
+@pytest.fixture(autouse=True)
+def kernel_loop(monkeypatch):
+    def running_loop():
+        try:
+            return asyncio.get_running_loop()
+        except RuntimeError:
+            return None
+
+    monkeypatch.setattr(panel_module, "_kernel_loop", running_loop)
 
 
 def test_thirty_presses_in_a_burst_draw_once_the_last_value():

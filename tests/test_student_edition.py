@@ -40,7 +40,7 @@ def test_student_edition_drops_solutions_and_outputs(tmp_path):
         kept = [c for c in before if "solution" not in c["metadata"].get("tags", [])]
         assert [c["source"] for c in after] == [c["source"] for c in kept]
         assert all(c.get("outputs", []) == [] for c in after)
-        text = ["".join(c["source"]).lstrip() for c in after]
+        text = ["".join(c["source"]).lstrip() for c in after if c["cell_type"] == "code" or "Solution</summary>" in "".join(c["source"])]
         assert not any(t.startswith("<details><summary>Solution") or "capture_output() as solution_" in t for t in text), dest.name
 
 

@@ -246,7 +246,8 @@ def test_time_response_panel_sliders_readout_and_player():
     drawn = player.frames_drawn
     player.frame.value = 20
     assert anim.params["frame"] == 20 and player.frames_drawn == drawn + 1
-    assert panel.player.controls in panel.widget.children
+    figures_box = next(b for b in panel.widget.children if any(panel.player.controls in getattr(c, "children", ()) for c in getattr(b, "children", ())))
+    assert figures_box is not None  # the Play controls sit right above the animation (issue 12)
 
 
 def test_min_tire_force_in_contact_is_eq5s():

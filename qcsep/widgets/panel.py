@@ -10,8 +10,8 @@ panel notes it and schedules one redraw on the kernel's event loop :data:`COALES
 later, moving that deadline on with every newer change (but never more than
 :data:`MAX_WAIT_SECONDS` past the first one). Changes that queued up while a slow redraw ran are
 therefore all taken in before the next redraw starts, and only the latest values are drawn: 30
-fast arrow presses cost one or two redraws, not 30. Outside an event loop (scripts, tests) and
-for :meth:`SliderPanel.set` the redraw is immediate.
+fast arrow presses cost one or two redraws, not 30. Outside a kernel (scripts, tests) and for
+:meth:`SliderPanel.set` the redraw is immediate.
 
 ``continuous_update``: with True a slider sends values while it is dragged (linear figures,
 cheap); with False only on release (panels with the switching model). Arrow keys and the
@@ -47,10 +47,19 @@ def _clean(value: float, step: float) -> float:
     return round(value, digits + 3) + 0.0
 
 
-def _running_loop() -> asyncio.AbstractEventLoop | None:
+def _kernel_loop() -> asyncio.AbstractEventLoop | None:
+    """The running event loop of a Jupyter kernel (slider messages arrive on it), else None."""
+    try:
+        from IPython import get_ipython
+
+        shell = get_ipython()
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    if shell is None or getattr(shell, "kernel", None) is None:
+        return None  # plain Python, or IPython without a kernel: the redraw is immediate
     try:
         return asyncio.get_running_loop()
-    except RuntimeError:  # no event loop: plain Python, the redraw is immediate
+    except RuntimeError:
         return None
 
 
@@ -188,7 +197,7 @@ class SliderPanel:
             return
         if self._scheduled is None and self.values() == self._drawn:
             return  # the browser echoed a value already drawn (up to float noise): nothing to redraw
-        loop = _running_loop()
+        loop = _kernel_loop()
         if loop is None:
             self.refresh()
             return
