@@ -12,8 +12,17 @@ Measured in one run, on the same machine:
 * the same fixed-period measure done with qcsep's exact propagator (no Newton shooting),
   to separate the propagator's speed from the shooting's.
 
+Issue 9, at low damping, in the same run:
+
+* ``frequency_sweep`` of 61 r values in [0.1, 10] for (6, 4, 0.05) (best of 5, wall and CPU time, and the
+  forcing periods integrated per r), against the baseline of the issue: solve_ivp (RK45, rtol 1e-8,
+  the same events), 200 periods *from rest*, timed on every 6th r;
+* ``qcsep.attractors`` with the default starts at four r of (3, 8, 0.08) (contact and hopping,
+  coexisting periods 1-3, the period-7 window, the quasi-periodic band).
+
 Targets (exit status 1 if one is missed): at least 100x faster per frequency than the
-baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak memory under 200 MB.
+baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak memory under 200 MB;
+issue 9: the low-damping sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
 
 Run: ``make bench`` or ``.venv/bin/python bench/bench_nonlinear.py``.
 """
@@ -30,7 +39,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import qcsep
-from qcsep.nonlinear import _linear_steady_start, _Recorder, _System, frequency_sweep
+from qcsep._propagator import _Recorder, _System
+from qcsep._orbits import linear_steady_start as _linear_steady_start
+from qcsep.nonlinear import frequency_sweep
 
 CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.4)
 R_VALUES = np.linspace(0.1, 10.0, 200)
@@ -39,9 +50,16 @@ TARGET_RATIO = 100.0
 TARGET_SWEEP_S = 0.5
 TARGET_AGREEMENT = 1e-6
 TARGET_MEMORY_MB = 200.0
+LOW_CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.05)
+LOW_R = np.linspace(0.1, 10.0, 61)
+LOW_REPEATS = 5
+TARGET_LOW_RATIO = 500.0
+ATTRACTOR_CAR = qcsep.Suspension(alpha=3, eps=8, xi=0.08)
+ATTRACTOR_R = (0.45, 1.0, 4.3, 4.5)
+TARGET_ATTRACTORS_S = 10.0
 
 
-def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int) -> float:
+def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int, start: np.ndarray | None = None) -> float:
     """solve_ivp, contact/flight switched by events, max Xt over the last forcing period."""
     a2, eps, xi, y0 = car.alpha**2, car.eps, car.xi, car.y0
     period = 2 * math.pi / r
@@ -64,7 +82,7 @@ def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int) -> float:
 
     gap.terminal = True
     gap_rate.direction = -1.0  # a maximum of Xt
-    t, z = 0.0, _linear_steady_start(car, r)
+    t, z = 0.0, (_linear_steady_start(car, r) if start is None else start)
     contact = gap(0.0, z) < 0
     best = -math.inf
     while t < t_end:
@@ -143,9 +161,78 @@ def main() -> int:
         f"sweep < {TARGET_SWEEP_S} s": sweep_s < TARGET_SWEEP_S,
         f"peak memory < {TARGET_MEMORY_MB:g} MB": peak_mb < TARGET_MEMORY_MB,
     }
+    checks.update(low_damping())
     for name, ok in checks.items():
         print(f"  {'PASS' if ok else 'FAIL'}: {name}")
     return 0 if all(checks.values()) else 1
+
+
+def _count_periods(store: list):
+    """Wrap qcsep.nonlinear._steady so each r's SteadyState.periods_integrated lands in ``store``."""
+    import qcsep.nonlinear as nl
+
+    original = nl._steady
+
+    def counted(*args, **kwargs):
+        state = original(*args, **kwargs)
+        store.append((state.kind, state.periods_integrated))
+        return state
+
+    nl._steady = counted
+    return lambda: setattr(nl, "_steady", original)
+
+
+def low_damping() -> dict[str, bool]:
+    """Issue 9: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08).
+
+    The sweep is timed best of LOW_REPEATS (wall and process CPU time, each the minimum: the machine is
+    shared, and load only ever adds time); the baseline once per r (each r costs seconds). The propagator
+    work, forcing periods integrated per r, does not depend on load.
+    """
+    frequency_sweep(LOW_CAR, LOW_R[:2], progress=False)
+    walls, cpus = [], []
+    for _ in range(LOW_REPEATS):
+        start, cpu = time.perf_counter(), time.process_time()
+        sweep = frequency_sweep(LOW_CAR, LOW_R, progress=False)
+        walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
+    periods: list = []
+    restore = _count_periods(periods)
+    try:
+        frequency_sweep(LOW_CAR, LOW_R, progress=False)
+    finally:
+        restore()
+    sweep_s, sweep_cpu = min(walls), min(cpus)
+    kinds = {k: int((sweep.kind == k).sum()) for k in ("periodic", "quasi-periodic", "chaotic", "unconverged")}
+    total = sum(n for _, n in periods)
+    other = [n for k, n in periods if k != "periodic"]
+    base, base_cpu = [], []
+    for r in LOW_R[::6]:
+        start, cpu = time.perf_counter(), time.process_time()
+        baseline_max_xt(LOW_CAR, float(r), BASELINE_PERIODS, start=np.zeros(4))
+        base.append(time.perf_counter() - start)
+        base_cpu.append(time.process_time() - cpu)
+    per_r_base, per_r_base_cpu = float(np.mean(base)), float(np.mean(base_cpu))
+    ratio = per_r_base / (sweep_s / LOW_R.size)
+    ratio_cpu = per_r_base_cpu / (sweep_cpu / LOW_R.size)
+    print(f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep best of {LOW_REPEATS}: {sweep_s:.3f} s wall "
+          f"(median {statistics.median(walls):.3f}), {sweep_cpu:.3f} s CPU; {1e3 * sweep_s / LOW_R.size:.1f} ms per r; "
+          f"kinds {kinds}")
+    print(f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
+          f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}")
+    print(f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s wall, "
+          f"{per_r_base_cpu:.3f} s CPU per r; ratio per r {ratio:.0f}x (wall), {ratio_cpu:.0f}x (CPU)")
+    attractor_s = []
+    for r in ATTRACTOR_R:
+        start = time.perf_counter()
+        found = qcsep.attractors(ATTRACTOR_CAR, r)
+        attractor_s.append(time.perf_counter() - start)
+        summary = ", ".join(f"{a.kind} {a.period or ''} ({a.basin_share:.0%})".replace(" (", "(") for a in found)
+        print(f"attractors (3, 8, 0.08), r = {r}: {attractor_s[-1]:.2f} s, {len(found)} found: {summary}")
+    return {
+        f"low-damping sweep ratio >= {TARGET_LOW_RATIO:g}x (wall and CPU)": min(ratio, ratio_cpu) >= TARGET_LOW_RATIO,
+        f"attractors < {TARGET_ATTRACTORS_S:g} s at each r": max(attractor_s) < TARGET_ATTRACTORS_S,
+    }
 
 
 if __name__ == "__main__":

@@ -34,9 +34,26 @@ from qcsep.nonlinear import (
     simulate,
     steady_state,
 )
+from qcsep.attractors import Attractor, attractors
 from qcsep.suspension import Suspension
 # The atlas needs the optional extra "atlas" (xarray, dask, zarr) only when it is called.
 from qcsep.atlas import atlas, atlas_to_zarr
+from qcsep.road import (
+    ISO_BAND,
+    ROAD_CLASSES,
+    LiftOffComparison,
+    LiftOffRate,
+    RoadEvent,
+    RoadProfile,
+    RoadResponse,
+    dynamic_load_coefficient,
+    iso8608_profile,
+    iso8608_psd,
+    lift_off_probability,
+    lift_off_monte_carlo,
+    lift_off_rate,
+    simulate_road,
+)
 from qcsep.dimensional import (
     PRESETS,
     QuarterCar,
@@ -77,7 +94,23 @@ __all__ = [
     "Sweep",
     "PoincareSamples",
     "SwitchEvent",
+    "attractors",
+    "Attractor",
     "atlas",
     "atlas_to_zarr",
+    "ISO_BAND",
+    "ROAD_CLASSES",
+    "LiftOffComparison",
+    "LiftOffRate",
+    "RoadEvent",
+    "RoadProfile",
+    "RoadResponse",
+    "dynamic_load_coefficient",
+    "iso8608_profile",
+    "iso8608_psd",
+    "lift_off_probability",
+    "lift_off_monte_carlo",
+    "lift_off_rate",
+    "simulate_road",
 ]
 __version__ = "0.1.0"

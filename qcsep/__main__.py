@@ -27,6 +27,8 @@ import threading
 from pathlib import Path
 from typing import Callable, Sequence
 
+from qcsep import _atlas_cli
+
 FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGSIZE = (7.5, 4.8)
 DEFAULT_DPI = 150
@@ -137,6 +139,7 @@ def build_parser() -> argparse.ArgumentParser:
     fig.add_argument("--no-nonlinear", action="store_true", help="leave the switching model's curve out of Fig. 2 (faster)")
     student = sub.add_parser("student", help="write the student edition of the notebooks (no solutions, no outputs)")
     student.add_argument("--out", required=True, type=_out_folder, help="output folder (created if missing)")
+    _atlas_cli.add_subcommand(sub)
     return parser
 
 
@@ -320,6 +323,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         print(f"wrote {len(written)} notebooks to {args.out}")
         return 0
+    if args.command == "atlas":
+        return _atlas_cli.run(args)
     prog = f"{parser.prog} figures"
     if args.list:
         print(_figure_list())

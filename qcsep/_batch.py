@@ -35,35 +35,20 @@ import math
 import numpy as np
 import scipy.linalg
 
-# The scalar propagator's private pieces, from one place (they move to qcsep._propagator).
-try:  # pragma: no cover - depends on the layout of the day
-    from qcsep._propagator import (
-        _CHUNK,
-        _CONTACT,
-        _DEGREE,
-        _FACTORIALS,
-        _FLIGHT,
-        _MIN_STEPS,
-        _SIGN,
-        _TAU,
-        MAX_STEPS_PER_PERIOD,
-        _Recorder,
-        _System,
-    )
-except ImportError:  # pragma: no cover
-    from qcsep.nonlinear import (
-        _CHUNK,
-        _CONTACT,
-        _DEGREE,
-        _FACTORIALS,
-        _FLIGHT,
-        _MIN_STEPS,
-        _SIGN,
-        _TAU,
-        MAX_STEPS_PER_PERIOD,
-        _Recorder,
-        _System,
-    )
+# The scalar propagator's private pieces, from one place.
+from qcsep._propagator import (
+    _CHUNK,
+    _CONTACT,
+    _DEGREE,
+    _FACTORIALS,
+    _FLIGHT,
+    _MIN_STEPS,
+    _SIGN,
+    _TAU,
+    MAX_STEPS_PER_PERIOD,
+    _Recorder,
+    _System,
+)
 
 from qcsep.suspension import Suspension
 
