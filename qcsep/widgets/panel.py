@@ -4,11 +4,26 @@ The wiring is written once here: a slider change calls :meth:`SliderPanel.refres
 panel is held (:meth:`SliderPanel.hold`, the one guard against re-entrant updates), which pushes
 the values into each figure's ``update`` and redraws it (:func:`qcsep.widgets._display.redraw`);
 any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised.
+
+Bursts coalesce. In a kernel, a slider change from the browser does not redraw at once: the
+panel notes it and schedules one redraw on the kernel's event loop :data:`COALESCE_SECONDS`
+later, moving that deadline on with every newer change (but never more than
+:data:`MAX_WAIT_SECONDS` past the first one). Changes that queued up while a slow redraw ran are
+therefore all taken in before the next redraw starts, and only the latest values are drawn: 30
+fast arrow presses cost one or two redraws, not 30. Outside a kernel (scripts, tests) and for
+:meth:`SliderPanel.set` the redraw is immediate.
+
+``continuous_update``: with True a slider sends values while it is dragged (linear figures,
+cheap); with False only on release (panels with the switching model). Arrow keys and the
+editable number next to a slider (click it, type a value, Enter: the way to make a coarse jump)
+send one value each.
 """
 
 from __future__ import annotations
 
+import asyncio
 import html
+import time
 from contextlib import contextmanager
 from typing import Iterator, Sequence
 
@@ -18,6 +33,34 @@ import numpy as np
 from qcsep import plots
 from qcsep.widgets._display import redraw, report_errors, view_for
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_for, make_slider
+
+
+#: Quiet time after the last slider change before the panel redraws (seconds), in a kernel.
+COALESCE_SECONDS = 0.05
+#: A redraw runs at the latest this long after the first change of a burst (seconds).
+MAX_WAIT_SECONDS = 1.0
+
+
+def _clean(value: float, step: float) -> float:
+    text = f"{step:g}"
+    digits = len(text.split(".")[1]) if "." in text and "e" not in text else 0
+    return round(value, digits + 3) + 0.0
+
+
+def _kernel_loop() -> asyncio.AbstractEventLoop | None:
+    """The running event loop of a Jupyter kernel (slider messages arrive on it), else None."""
+    try:
+        from IPython import get_ipython
+
+        shell = get_ipython()
+    except ImportError:  # pragma: no cover - IPython comes with ipywidgets
+        return None
+    if shell is None or getattr(shell, "kernel", None) is None:
+        return None  # plain Python, or IPython without a kernel: the redraw is immediate
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
 
 
 class SliderPanel:
@@ -50,6 +93,8 @@ class SliderPanel:
         The whole panel; displaying the panel displays this.
     updates : int
         How many redraws have run (a test can check that a slider change redrew).
+    coalesced : int
+        How many slider changes were taken into a later redraw instead of one of their own.
     player : AnimationPlayer or None
         The Play button and frame slider of an animated figure (:meth:`add_player`).
     """
@@ -72,6 +117,10 @@ class SliderPanel:
         self.last_error: Exception | None = None
         self.updates = 0
         self._held = 0
+        self._scheduled: asyncio.TimerHandle | None = None
+        self._drawn: dict[str, float] | None = None
+        self._burst_start = 0.0
+        self.coalesced = 0
         self.player: AnimationPlayer | None = None
         self.views = [view_for(fig) for fig in self.figures]
         self._grid = W.GridBox(list(self.sliders.values()), layout=W.Layout(grid_template_columns="repeat(auto-fill, 27em)", grid_gap="0.1em 1em"))
@@ -94,13 +143,21 @@ class SliderPanel:
 
     def add_player(self, anim: plots.QuarterCarAnimation, *, interval: int = 60) -> AnimationPlayer:
         """Give one of :attr:`figures`, an animation, a Play button and frame slider under the sliders."""
-        self.player = AnimationPlayer(anim, view=self.views[self.figures.index(anim)], errors=self.errors, interval=interval)
-        self.add_controls(self.player.controls)
+        view = self.views[self.figures.index(anim)]
+        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval)
+        # The Play controls sit right above the moving car, not above the sliders.
+        figures_box = next(box for box in self.widget.children if isinstance(box, W.Box) and view in box.children)
+        column = W.VBox([self.player.controls, view], layout=W.Layout(flex="0 0 auto"))
+        figures_box.children = tuple(column if child is view else child for child in figures_box.children)
         return self.player
 
     def values(self) -> dict[str, float]:
-        """The current slider values."""
-        return {name: float(s.value) for name, s in self.sliders.items()}
+        """The current slider values, without the float noise of the browser's step arithmetic.
+
+        A browser slider sends back ``min + k * step`` computed in floating point (3.9999999999999996
+        for 4.0 on a 0.01 step from 1), so values are rounded to three digits below the step.
+        """
+        return {name: _clean(float(s.value), s.step) for name, s in self.sliders.items()}
 
     @contextmanager
     def hold(self, refresh_after: bool = True) -> Iterator[None]:
@@ -136,14 +193,42 @@ class SliderPanel:
                 self.sliders[name].value = value
 
     def _on_change(self, change) -> None:
+        if self._held:
+            return
+        if self._scheduled is None and self.values() == self._drawn:
+            return  # the browser echoed a value already drawn (up to float noise): nothing to redraw
+        loop = _kernel_loop()
+        if loop is None:
+            self.refresh()
+            return
+        now = time.monotonic()
+        if self._scheduled is None:
+            self._burst_start = now
+        else:
+            self._scheduled.cancel()
+            self.coalesced += 1
+        delay = 0.0 if now - self._burst_start >= MAX_WAIT_SECONDS else COALESCE_SECONDS
+        self._scheduled = loop.call_later(delay, self._flush)
+
+    def _flush(self) -> None:
+        """The scheduled redraw of a burst: draws the sliders' values now, i.e. the latest ones."""
+        self._scheduled = None
         if not self._held:
             self.refresh()
+
+    @property
+    def pending(self) -> bool:
+        """Whether a redraw is scheduled (a burst of slider changes is not drawn yet)."""
+        return self._scheduled is not None
 
     def _failed(self, exc: Exception) -> None:
         self.last_error = exc
 
     def refresh(self) -> None:
         """Push the slider values into every figure and redraw; show any error, then re-raise it."""
+        if self._scheduled is not None:  # a redraw now also draws a scheduled burst
+            self._scheduled.cancel()
+            self._scheduled = None
         values = self.values()
         with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
             for fig, view in zip(self.figures, self.views):
@@ -153,6 +238,7 @@ class SliderPanel:
         self.last_error = None
         self.errors.outputs = ()
         self.updates += 1
+        self._drawn = values
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
@@ -187,10 +273,11 @@ class AnimationPlayer:
     def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
         self.anim = anim
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
-                           description="play", tooltip="play the animation (frames run in the browser)")
+                           description="play", tooltip="▶ play · ❚❚ pause · ■ stop (back to frame 0) · ↻ repeat at the end "
+                                                       "(the frames run in the browser)")
         self.play.add_class("qcsep-play")
         self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
-                                 continuous_update=True, layout=W.Layout(width="26em"))
+                                 tooltip="the animation frame (drag, or the arrow keys)", continuous_update=True, layout=W.Layout(width="18em"))
         self.frame.add_class(css_class_for("frame"))
         W.jslink((self.play, "value"), (self.frame, "value"))
         own_view = view is None
