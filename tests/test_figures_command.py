@@ -82,7 +82,7 @@ def test_list_and_help_name_every_figure(capsys):
 
     assert main(["figures", "--list"]) == 0
     listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
-    assert listed == list(FIGURES) and len(listed) == 16
+    assert listed == list(FIGURES) and len(listed) == 18
     helped = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--help"], capture_output=True, text=True, timeout=120).stdout
     assert all(name in helped for name in FIGURES)
     version = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--version"], capture_output=True, text=True, timeout=120)
@@ -95,6 +95,14 @@ def test_only_picks_figures_and_talk_style_is_16_to_9(tmp_path):
     assert sorted(p.stem for p in tmp_path.glob("*.png")) == sorted(names)
     for name in names:
         assert png_size(tmp_path / f"{name}.png") == (320, 180)  # 8 x 4.5 in at 40 dpi
+
+
+def test_the_road_figures_of_notebook_13_are_exported(tmp_path):
+    # issue 14: the road figures are exported by the figure command like every other figure.
+    assert main(["figures", "--out", str(tmp_path), "--only", "lift_off_speed,road_drive", "--format", "png,svg"]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "lift_off_speed.png", "lift_off_speed.svg", "road_drive.png", "road_drive.svg"]
+    assert all(p.stat().st_size > 10_000 for p in tmp_path.iterdir())
 
 
 def test_unknown_figure_is_a_usage_error(tmp_path, capsys):
