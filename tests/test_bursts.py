@@ -44,6 +44,10 @@ def _burst(panel, name, values, *, pause=0.0):
     return result["value"]
 
 
+#: The panel's own test for a kernel, kept before the stand-in below replaces it.
+REAL_KERNEL_LOOP = panel_module._kernel_loop
+
+
 @pytest.fixture(autouse=True)
 def kernel_loop(monkeypatch):
     def running_loop():
@@ -84,7 +88,10 @@ def test_nonlinear_explorer_burst_ends_on_the_last_value():
     assert f"at r = {values[-1]:.2f}" in panel.verdict()
 
 
-def test_without_an_event_loop_a_change_redraws_at_once():
+def test_without_a_kernel_a_change_redraws_at_once(monkeypatch):
+    # The panel's real check: pytest is no Jupyter kernel, so the redraw is immediate (whatever
+    # asyncio state other tests left behind in this process).
+    monkeypatch.setattr(panel_module, "_kernel_loop", REAL_KERNEL_LOOP)
     panel = widgets.frequency_response_panel(nonlinear=False)
     count = panel.updates
     panel.sliders["xi"].value = 0.3

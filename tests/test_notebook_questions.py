@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 from reference import eq5_printed, separation_points_brute_force
+from switching_reference import poincare
 from scipy.optimize import brentq
 
 import qcsep
@@ -96,9 +97,16 @@ def test_07_q4_from_rest_the_wheel_lifts_off_at_r_4_below_S():
     assert separation_points_brute_force(6, 4, 0.4)[0][0] > 4.39  # although S is above 4.39
 
 
-def test_07_q5_low_damping_at_r_6_is_not_period_one():
-    st = qcsep.steady_state(qcsep.Suspension(6, 4, 0.1), 6.0)
-    assert st.converged and st.period_multiple > 1
+def test_07_q5_low_damping_at_r_6_still_repeats_every_period():
+    # Question 5: at xi = 0.1, r = 6 the wheel flies about half the time, yet the steady state
+    # still repeats every forcing period. (Before issue 9 the box read a multiple of the period.)
+    car = qcsep.Suspension(6, 4, 0.1)
+    st = qcsep.steady_state(car, 6.0)
+    assert st.converged and st.period_multiple == 1 and 0.4 < st.flight_fraction < 0.6
+    # Independently: the DOP853 reference split at every switch, started on the reported state,
+    # returns to it after one period and again after two.
+    states = poincare(car, 6.0, st.state, 2)
+    assert np.abs(states - st.state).max() < 1e-6
 
 
 def test_09_q2_xi_0_2_alpha_2_has_two_separation_intervals():
