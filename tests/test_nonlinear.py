@@ -20,27 +20,12 @@ import qcsep
 from qcsep import Suspension
 from qcsep import nonlinear
 from qcsep.nonlinear import MAX_SAMPLES, frequency_sweep, poincare_samples, simulate, steady_state
+from switching_reference import rhs  # eqs. (1)-(3) written once for the solve_ivp references
 
 FIG2 = Suspension(alpha=6, eps=4, xi=0.4)
 
 
 # --------------------------------------------------------------------------- reference
-
-
-def _rhs(car: Suspension, r: float, contact: bool):
-    a2, eps, xi, y0 = car.alpha**2, car.eps, car.xi, car.y0
-
-    def f(t, z):
-        xs, xu, vs, vu = z
-        tire = a2 * (xu - y0 * math.cos(r * t)) if contact else a2  # eq. (2) or eq. (3)
-        return [
-            vs,
-            vu,
-            -2 * xi * (vs - vu) - (xs - xu),  # eq. (1)
-            -2 * eps * xi * (vu - vs) - eps * (xu - xs) - tire,
-        ]
-
-    return f
 
 
 def reference(car: Suspension, r: float, z0, t_end: float, t_eval: np.ndarray):
@@ -56,7 +41,7 @@ def reference(car: Suspension, r: float, z0, t_end: float, t_eval: np.ndarray):
     while t < t_end:
         gap.direction = 1.0 if contact else -1.0
         sol = solve_ivp(
-            _rhs(car, r, contact),
+            rhs(car, r, contact),
             (t, t_end),
             z,
             method="DOP853",
