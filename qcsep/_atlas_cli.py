@@ -52,6 +52,8 @@ def add_subcommand(subparsers) -> argparse.ArgumentParser:
     cmd.add_argument("--chunk", type=int, default=None, help="alpha values per task and zarr chunk")
     cmd.add_argument("--workers", type=int, default=None, help="local processes (default: one per core)")
     cmd.add_argument("--no-progress", action="store_true", help="no progress bar")
+    cmd.add_argument("--attractors", action="store_true",
+                     help="also count each cell's coexisting attractors (n_attractors; costly: 0.1-1.5 s per cell)")
     return cmd
 
 
@@ -66,7 +68,8 @@ def run(args: argparse.Namespace) -> int:
         client = Client(args.scheduler)
     try:
         ds = atlas_to_zarr(str(args.out), args.alpha, args.r, args.eps, args.xi, args.y0, client=client,
-                           chunk=args.chunk, workers=args.workers, progress=not args.no_progress)
+                           chunk=args.chunk, workers=args.workers, progress=not args.no_progress,
+                           attractors=args.attractors)
     finally:
         if client is not None:
             client.close()

@@ -68,6 +68,7 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 
 from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array
+from qcsep.attractors import attractors as find_attractors
 from qcsep.linear import is_separated, relative_amplitude
 from qcsep.nonlinear import frequency_sweep
 from qcsep.suspension import Suspension
@@ -75,7 +76,7 @@ from qcsep.suspension import Suspension
 if TYPE_CHECKING:  # pragma: no cover
     import xarray
 
-__all__ = ["atlas", "atlas_to_zarr", "BISTABLE_RTOL", "DIMS"]
+__all__ = ["atlas", "atlas_to_zarr", "BISTABLE_RTOL", "DIMS", "KINDS"]
 
 #: Dimensions of every atlas, in this order (scalar inputs become length-1 dimensions).
 DIMS = ("eps", "xi", "alpha", "r")
@@ -86,6 +87,11 @@ BISTABLE_RTOL = 1e-6
 #: about 8 tasks per (eps, xi), so small atlases use every core. It depends on the grid only,
 #: never on the machine, so a cluster and a laptop compute the same blocks.
 DEFAULT_CHUNK = 16
+#: The ``up_kind`` / ``down_kind`` codes: ``KINDS[code]`` is the :attr:`qcsep.Sweep.kind` of the
+#: cell (int8; -1 only in a store's blocks not yet written).
+KINDS = ("periodic", "quasi-periodic", "chaotic", "unconverged")
+_KIND_CODE = {kind: code for code, kind in enumerate(KINDS)}
+_KIND_ATTRS = {"flag_values": list(range(len(KINDS))), "flag_meanings": " ".join(k.replace("-", "_") for k in KINDS)}
 
 # Format 2 with consolidated metadata: read by every zarr implementation, and xarray.open_zarr
 # opens it without a fallback warning (format 3 has no consolidated metadata in its spec yet).
@@ -100,11 +106,17 @@ _VARIABLES = {
     "up_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in increasing r"),
     "up_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in increasing r"),
     "up_converged": ("bool", False, "a periodic attracting orbit was found, sweep in increasing r"),
+    "up_kind": ("i1", -1, "kind of the steady state (code into KINDS), sweep in increasing r"),
     "down_max_xt": ("f8", math.nan, "max Xt of the steady state, sweep in decreasing r"),
     "down_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in decreasing r"),
     "down_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in decreasing r"),
     "down_converged": ("bool", False, "a periodic attracting orbit was found, sweep in decreasing r"),
+    "down_kind": ("i1", -1, "kind of the steady state (code into KINDS), sweep in decreasing r"),
     "bistable": ("bool", False, "both sweeps converged to different orbits (max Xt differ by > BISTABLE_RTOL)"),
+}
+#: Only with ``attractors=True``.
+_ATTRACTOR_VARIABLES = {
+    "n_attractors": ("i2", -1, "number of coexisting attractors (len(qcsep.attractors(car, r))); 0 at xi = 0"),
 }
 _UNITS = {"linear_max_xt": "static tire deflections", "up_max_xt": "static tire deflections", "down_max_xt": "static tire deflections"}
 
@@ -130,8 +142,8 @@ def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: flo
     rows here, with the same results.
     """
     shape = (alpha.size, r.size)
-    out = {f"{d}_{name}": np.empty(shape, dtype=bool if name == "converged" else float)
-           for d in ("up", "down") for name in ("max_xt", "flight_fraction", "period", "converged")}
+    dtypes = {"max_xt": float, "flight_fraction": float, "period": float, "converged": bool, "kind": np.int8}
+    out = {f"{d}_{name}": np.empty(shape, dtype=dtype) for d in ("up", "down") for name, dtype in dtypes.items()}
     for i, a in enumerate(alpha):
         car = Suspension(float(a), eps, xi, y0)
         for direction in ("up", "down"):
@@ -141,12 +153,27 @@ def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: flo
             out[f"{direction}_flight_fraction"][i] = sweep.flight_fraction[order]
             out[f"{direction}_period"][i] = sweep.period_multiple[order]
             out[f"{direction}_converged"][i] = sweep.converged[order]
+            out[f"{direction}_kind"][i] = [_KIND_CODE[k] for k in sweep.kind[order]]
     return out
 
 
-def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
+def _count_attractors(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> np.ndarray:
+    """len(qcsep.attractors(car, r)) of every cell (default starts and seed); 0 at xi = 0, where nothing attracts."""
+    counts = np.zeros((alpha.size, r.size), dtype=np.int16)
+    if xi == 0:
+        return counts
+    for i, a in enumerate(alpha):
+        car = Suspension(float(a), eps, xi, y0)
+        counts[i] = [len(find_attractors(car, float(ri))) for ri in r]
+    return counts
+
+
+def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float,
+                   attractors: bool = False) -> dict[str, np.ndarray]:
     """Every atlas variable on one block of rows, shape (alpha.size, r.size). Runs on a worker."""
     out = _sweep_rows(eps, xi, alpha, r, y0)
+    if attractors:
+        out["n_attractors"] = _count_attractors(eps, xi, alpha, r, y0)
     out["linear_max_xt"] = np.stack([y0 * relative_amplitude(r, Suspension(float(a), eps, xi, y0)) for a in alpha])
     out["linear_separated"] = is_separated(r[None, :], alpha[:, None], eps, xi, y0)
     up, down = out["up_max_xt"], out["down_max_xt"]
@@ -167,6 +194,7 @@ class _Grid:
     xi: np.ndarray
     y0: float
     chunk: int
+    attractors: bool = False
 
     @property
     def shape(self) -> tuple[int, int, int, int]:
@@ -180,7 +208,11 @@ class _Grid:
 
     def payload(self, task) -> tuple:
         ie, ix, a0, a1 = task
-        return (float(self.eps[ie]), float(self.xi[ix]), self.alpha[a0:a1], self.r, self.y0)
+        return (float(self.eps[ie]), float(self.xi[ix]), self.alpha[a0:a1], self.r, self.y0, self.attractors)
+
+    @property
+    def variables(self) -> dict[str, tuple]:
+        return {**_VARIABLES, **(_ATTRACTOR_VARIABLES if self.attractors else {})}
 
 
 def _axis(name: str, values) -> np.ndarray:
@@ -200,13 +232,14 @@ def _axis(name: str, values) -> np.ndarray:
     return arr
 
 
-def _grid(alpha, r, eps, xi, y0, chunk) -> _Grid:
+def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
     grid_alpha = _axis("alpha", alpha)
     if chunk is None:
         chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 8))
     return _Grid(
         alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
         y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
+        attractors=check_instance("attractors", attractors, bool),
     )
 
 
@@ -300,9 +333,14 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
     # The package is imported before any of its modules; reading it here keeps qcsep -> atlas one way.
     version = sys.modules["qcsep"].__version__
     coords = {"eps": grid.eps, "xi": grid.xi, "alpha": grid.alpha, "r": grid.r}
+    variables = grid.variables
+
+    def attrs(name):
+        return {"long_name": variables[name][2], **({"units": _UNITS[name]} if name in _UNITS else {}),
+                **(_KIND_ATTRS if name.endswith("_kind") else {})}
+
     ds = xarray.Dataset(
-        {name: (DIMS, values, {"long_name": _VARIABLES[name][2], **({"units": _UNITS[name]} if name in _UNITS else {})})
-         for name, values in data.items()},
+        {name: (DIMS, values, attrs(name)) for name, values in data.items()},
         coords=coords,
         attrs={
             "title": "qcsep nonlinear separation atlas",
@@ -310,6 +348,8 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
             "qcsep_version": version,
             "alpha_chunk": grid.chunk,
             "bistable_rtol": BISTABLE_RTOL,
+            "kinds": ", ".join(f"{code} = {kind}" for code, kind in enumerate(KINDS)),
+            "attractors": int(grid.attractors),
         },
     )
     for name, text in (("eps", "mass ratio"), ("xi", "damping ratio"), ("alpha", "stiffness ratio"), ("r", "frequency ratio")):
@@ -318,7 +358,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
 
 
 def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None,
-          progress: bool = True) -> "xarray.Dataset":
+          progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
     """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
 
     For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
@@ -342,6 +382,12 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
         Local processes when ``client`` is None (default: one per core; 1 = this process).
     progress : bool, default True
         Show a progress bar (tqdm), counting cells.
+    attractors : bool, default False
+        Also count the coexisting attractors of every cell (``n_attractors``) with
+        :func:`qcsep.attractors` (24 seeded starts each). Costly: 0.1-0.4 s per cell where
+        the wheel stays on the road or hops on one orbit, about 1.5 s where it hops at
+        higher r (measured at (3, 8, 0.08) on this 2-core machine), against 1-30 ms per
+        steady state of the sweeps; that is 100-1000x the rest of the atlas.
 
     Returns
     -------
@@ -350,8 +396,12 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
         ``y0`` and ``qcsep_version``. Variables (all of that shape): ``linear_max_xt`` (y0
         |Xt/Y0|, eq. 5), ``linear_separated`` (:func:`qcsep.is_separated`); ``up_max_xt``,
         ``up_flight_fraction``, ``up_period`` (forcing periods, NaN where none was found),
-        ``up_converged``; the same with ``down_``; ``bistable`` (both converged, max Xt differ
-        by more than ``BISTABLE_RTOL``).
+        ``up_converged``, ``up_kind`` (int8 code of :attr:`qcsep.Sweep.kind`: ``KINDS[code]``,
+        0 periodic, 1 quasi-periodic, 2 chaotic, 3 unconverged; also in the attrs
+        ``flag_values`` / ``flag_meanings`` of the variable and ``kinds`` of the dataset); the
+        same with ``down_``; ``bistable`` (both converged, max Xt differ by more than
+        ``BISTABLE_RTOL``); with ``attractors=True`` also ``n_attractors`` (int16,
+        ``len(qcsep.attractors(car, r))``, 0 at xi = 0 where nothing attracts).
 
     Raises
     ------
@@ -361,8 +411,9 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     Notes
     -----
     The steady states are those of :func:`qcsep.frequency_sweep` and share its limits (issue 9):
-    its ``converged`` and ``period`` labels are what the sweep reports. Counting the coexisting
-    attractors of each cell (with ``qcsep.attractors``) is not offered yet.
+    its ``converged``, ``period`` and ``kind`` labels are what the sweep reports. A sweep sees at
+    most two of the responses of a cell (one per direction); ``n_attractors`` counts those the
+    motion from 24 spread starts settles on.
 
     Examples
     --------
@@ -376,9 +427,9 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     (0.33, 12.122, True)
     """
     xarray = _require()
-    grid = _grid(alpha, r, eps, xi, y0, chunk)
+    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
     workers = _check_execution(client, workers, progress)
-    data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in _VARIABLES.items()}
+    data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in grid.variables.items()}
     for (ie, ix, a0, a1), block in _run(grid, grid.tasks(), client, workers, progress):
         for name, values in block.items():
             data[name][ie, ix, a0:a1] = values
@@ -389,7 +440,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
 
 def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None,
-                  workers: int | None = None, progress: bool = True) -> "xarray.Dataset":
+                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
     """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
 
     Each block's variables are written as soon as it is computed, then its rows are marked in
@@ -402,9 +453,9 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     store : str or os.PathLike or zarr store
         Where to write (a directory ``*.zarr`` for a path), in zarr format 2 with consolidated
         metadata.
-    alpha, r, eps, xi, y0, client, chunk, workers, progress
+    alpha, r, eps, xi, y0, client, chunk, workers, progress, attractors
         As in :func:`atlas`; ``chunk`` is also the zarr chunk along alpha. On resume it
-        defaults to the store's.
+        defaults to the store's; ``attractors`` must be the store's.
 
     Returns
     -------
@@ -425,12 +476,12 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     existing = _open_existing(xarray, store)
     if chunk is None and existing is not None:
         chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
-    grid = _grid(alpha, r, eps, xi, y0, chunk)
+    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
     workers = _check_execution(client, workers, progress)
     if existing is None:
         chunks = (1, 1, grid.chunk, grid.r.size)
         template = _empty_dataset(grid, xarray, {
-            name: dask.array.full(grid.shape, fill, dtype=dtype, chunks=chunks) for name, (dtype, fill, _) in _VARIABLES.items()
+            name: dask.array.full(grid.shape, fill, dtype=dtype, chunks=chunks) for name, (dtype, fill, _) in grid.variables.items()
         })
         template["row_complete"] = (DIMS[:3], dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
                                     {"long_name": "the row's variables are written (a resumed run skips complete blocks)"})
@@ -470,5 +521,8 @@ def _check_same_grid(existing, grid: _Grid) -> None:
             raise ValueError(f"store holds an atlas with other {name} values; use a new path to compute this grid")
     if existing.attrs.get("y0") != grid.y0:
         raise ValueError(f"store holds an atlas with y0 = {existing.attrs.get('y0')!r}, not {grid.y0!r}; use a new path")
+    if bool(existing.attrs.get("attractors", 0)) != grid.attractors:
+        have = "with" if existing.attrs.get("attractors", 0) else "without"
+        raise ValueError(f"store holds an atlas {have} n_attractors; resume with attractors={not grid.attractors}, or use a new path")
     if int(existing.attrs.get("alpha_chunk", -1)) != grid.chunk:
         raise ValueError(f"store is chunked with chunk = {existing.attrs.get('alpha_chunk')!r}; resume with that chunk")

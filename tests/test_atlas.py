@@ -36,7 +36,7 @@ def test_dims_coords_and_attrs(grid_atlas):
         np.testing.assert_array_equal(ds[name].values, values)
     assert ds.attrs["y0"] == 1.0 and ds.attrs["qcsep_version"] == qcsep.__version__
     expected = {"linear_max_xt", "linear_separated", "bistable"} | {
-        f"{d}_{v}" for d in ("up", "down") for v in ("max_xt", "flight_fraction", "period", "converged")
+        f"{d}_{v}" for d in ("up", "down") for v in ("max_xt", "flight_fraction", "period", "converged", "kind")
     }
     assert set(ds.data_vars) == expected
 
@@ -59,6 +59,69 @@ def test_every_row_equals_its_frequency_sweeps(grid_atlas):
                     np.testing.assert_allclose(cell[f"{direction}_flight_fraction"], sweep.flight_fraction[order], atol=1e-9)
                     np.testing.assert_array_equal(cell[f"{direction}_period"], sweep.period_multiple[order])
                     np.testing.assert_array_equal(cell[f"{direction}_converged"], sweep.converged[order])
+                    # The kind is stored as a code; the coding is written out here, not read from the module.
+                    names = {0: "periodic", 1: "quasi-periodic", 2: "chaotic", 3: "unconverged"}
+                    assert [names[int(c)] for c in cell[f"{direction}_kind"].values] == sweep.kind[order].tolist()
+
+
+def test_kind_codes_are_documented_in_the_store(grid_atlas):
+    ds = grid_atlas
+    assert ds.up_kind.dtype == np.int8 and ds.down_kind.dtype == np.int8
+    assert ds.up_kind.attrs["flag_values"] == [0, 1, 2, 3]
+    assert ds.up_kind.attrs["flag_meanings"] == "periodic quasi_periodic chaotic unconverged"
+    assert ds.attrs["kinds"] == "0 = periodic, 1 = quasi-periodic, 2 = chaotic, 3 = unconverged"
+    assert "n_attractors" not in ds and ds.attrs["attractors"] == 0
+
+
+def test_low_damping_kinds_reach_the_atlas():
+    # (8, 0.02), alpha = 7: the sweeps meet chaotic motion between r = 0.2 and 8 (frequency_sweep
+    # labels it; the atlas must not turn it into "periodic").
+    r = np.linspace(0.2, 8, 20)
+    ds = qcsep.atlas(7.0, r, 8.0, 0.02, workers=1, progress=False)
+    codes = np.r_[ds.up_kind.values.ravel(), ds.down_kind.values.ravel()]
+    assert (codes == 2).any() and (codes == 0).any()
+    assert np.array_equal(codes != 0, ~np.r_[ds.up_converged.values.ravel(), ds.down_converged.values.ravel()])
+
+
+ATTRACTOR_GRID = dict(alpha=[2.0, 3.0], r=[0.45, 2.0], eps=8.0, xi=[0.0, 0.08])
+
+
+@pytest.fixture(scope="module")
+def attractor_atlas():
+    return qcsep.atlas(**ATTRACTOR_GRID, attractors=True, workers=1, progress=False)
+
+
+def test_n_attractors_counts_qcsep_attractors(attractor_atlas):
+    ds = attractor_atlas
+    assert ds.n_attractors.dtype == np.int16 and ds.attrs["attractors"] == 1
+    for alpha in ATTRACTOR_GRID["alpha"]:
+        for r in ATTRACTOR_GRID["r"]:
+            direct = len(qcsep.attractors(qcsep.Suspension(alpha, 8.0, 0.08), r))
+            assert int(ds.n_attractors.sel(eps=8.0, xi=0.08, alpha=alpha, r=r)) == direct
+    # (3, 8, 0.08) at r = 0.45: contact and hopping coexist (qcsep.attractors' own example).
+    assert int(ds.n_attractors.sel(eps=8.0, xi=0.08, alpha=3.0, r=0.45)) >= 2
+    # Undamped: nothing attracts (qcsep.attractors refuses xi = 0).
+    assert (ds.n_attractors.sel(xi=0.0) == 0).all()
+    # The other variables do not change with attractors=True.
+    plain = qcsep.atlas(**ATTRACTOR_GRID, workers=1, progress=False)
+    xr.testing.assert_identical(ds.drop_vars("n_attractors").drop_attrs(deep=False), plain.drop_attrs(deep=False))
+
+
+def test_attractor_atlas_round_trips_through_zarr(attractor_atlas, tmp_path):
+    attractor_atlas.to_zarr(tmp_path / "n.zarr", zarr_format=2)
+    xr.testing.assert_identical(xr.open_zarr(tmp_path / "n.zarr").load(), attractor_atlas)
+    stored = qcsep.atlas_to_zarr(tmp_path / "m.zarr", **ATTRACTOR_GRID, attractors=True, workers=1, progress=False)
+    xr.testing.assert_identical(stored.drop_vars("row_complete").load(), attractor_atlas)
+    with pytest.raises(ValueError, match="n_attractors"):
+        qcsep.atlas_to_zarr(tmp_path / "m.zarr", **ATTRACTOR_GRID, workers=1, progress=False)
+
+
+def test_cli_attractors_flag(tmp_path):
+    out = tmp_path / "cli.zarr"
+    assert cli.main(["--alpha", "3", "--r", "0.45", "--eps", "8", "--xi", "0.08", "--out", str(out),
+                     "--workers", "1", "--no-progress", "--attractors"]) == 0
+    stored = xr.open_zarr(out)
+    assert int(stored.n_attractors.values.item()) == len(qcsep.attractors(qcsep.Suspension(3.0, 8.0, 0.08), 0.45))
 
 
 def test_linear_variables_follow_the_printed_eq5(grid_atlas):
@@ -230,6 +293,8 @@ def test_bad_input_names_the_argument(change, name):
 def test_a_wrong_client_is_a_type_error():
     with pytest.raises(TypeError, match="client"):
         qcsep.atlas(3.0, 1.0, 8.0, 0.2, client="tcp://localhost:8786", progress=False)
+    with pytest.raises(TypeError, match="attractors"):
+        qcsep.atlas(3.0, 1.0, 8.0, 0.2, attractors="yes", progress=False)
 
 
 def test_xi_zero_is_accepted():
