@@ -88,6 +88,7 @@ FIGURES = {
     "two_way_spring": ("a tire cannot pull: linear against unilateral", "11"),
     "hysteresis": ("hysteresis: sweeping up and down (takes ~10 s)", "11"),
     "bifurcation": ("a bifurcation diagram at low damping (takes ~30 s)", "11"),
+    "atlas": ("the nonlinear separation atlas of (eps, xi) = (8, 0.08) over the linear boundary (takes ~10 s)", "12"),
     "lift_off_speed": ("share of time off an ISO 8608 road against speed, classes B-E, Gaussian and exact", "13"),
     "road_drive": ("the sedan on a class D road at 100 km/h: heights, tire force, lift-offs", "13"),
 }
@@ -175,6 +176,8 @@ def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool)
         "two_way_spring": lambda: plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0, figsize=figsize),
         "hysteresis": lambda: plots.hysteresis_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
         "bifurcation": lambda: plots.bifurcation_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
+        # A coarse atlas (10 x 20 cells) computed in this process: a process pool's start-up would cost more than it saves.
+        "atlas": lambda: plots.atlas_figure(8.0, 0.08, workers=1, figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
         # As notebook 13 draws them (same roads: the profiles are seeded).
         "lift_off_speed": lambda: plots.lift_off_speed_figure("sedan", classes="BCDE", length_m=1000.0, figsize=figsize),
         "road_drive": lambda: plots.road_drive_figure("sedan", "D", 100.0, length_m=5000.0, seed=1,

@@ -36,6 +36,7 @@ FAST = {
     plots.BifurcationFigure: dict(r_values=[3.4, 4.3], transient=20, samples=4),
     plots.QuarterCarAnimation: dict(periods=1),
     plots.TimeResponseFigure: dict(periods=1),
+    plots.AtlasFigure: dict(alpha_values=[3.0, 6.0], r_values=[0.5, 4.0], workers=1),
 }
 # The paper's parameters for each of its figures (qcsep.paper), as update() keywords.
 PAPER = {

@@ -24,7 +24,7 @@ before building a figure switches it off), ``_style`` (palette, labels), ``_arti
 (drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
 ``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit),
 ``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
-``maps`` (hysteresis, bifurcation), ``real_car``. The paper's parameters come from
+``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``. The paper's parameters come from
 :mod:`qcsep.paper`.
 
 Examples
@@ -54,7 +54,7 @@ from qcsep.plots.boundary import (
 )
 from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure, frequency_response_figure, stiffness_ratio_figure
 from qcsep.plots.insights import DampingInvariantFigure, HighFrequencyFigure, damping_invariant_figure, high_frequency_figure
-from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
+from qcsep.plots.maps import AtlasFigure, BifurcationFigure, HysteresisFigure, atlas_figure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
 from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, real_car_figure
 from qcsep.plots.time import TimeResponseFigure, TwoWaySpringFigure, time_response_figure, two_way_spring_figure
@@ -81,6 +81,7 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     TwoWaySpringFigure: two_way_spring_figure,
     HysteresisFigure: hysteresis_figure,
     BifurcationFigure: bifurcation_figure,
+    AtlasFigure: atlas_figure,
     LiftOffSpeedFigure: lift_off_speed_figure,
     RoadDriveFigure: road_drive_figure,
 }
