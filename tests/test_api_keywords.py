@@ -108,6 +108,7 @@ PANELS = [
     (widgets.real_car_panel, {}),
     (widgets.explorer_panel, dict(periods=1)),
     (widgets.road_panel, dict(length_m=300.0)),
+    (widgets.atlas_panel, dict(alpha_values=[3.0, 6.0], r_values=[0.5, 4.0])),
 ]
 PANEL_IDS = [f.__name__ for f, _ in PANELS]
 

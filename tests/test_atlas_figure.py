@@ -140,3 +140,52 @@ def test_the_figures_command_exports_it(tmp_path, monkeypatch):
     monkeypatch.setattr(maps, "ATLAS_R", np.array([0.45, 0.5]))
     assert main(["figures", "--out", str(tmp_path), "--only", "atlas", "--dpi", "40"]) == 0
     assert [p.name for p in tmp_path.iterdir()] == ["atlas.png"]
+
+
+# --------------------------------------------------------------------------- the panel of notebook 12
+
+LIVE = dict(alpha_values=[2.0, 3.0], r_values=[0.5, 0.56, 0.62])
+FINE = dict(fine_alpha=[2.0, 2.5, 3.0], fine_r=[0.5, 0.53, 0.56, 0.59, 0.62])
+
+
+@pytest.fixture()
+def panel():
+    from qcsep import widgets
+
+    return widgets.atlas_panel(**LIVE, **FINE, workers=1)
+
+
+def test_a_slider_move_recomputes_the_coarse_atlas(panel):
+    count = panel.updates
+    panel.set(eps=4.0, xi=0.3)
+    assert panel.updates == count + 1 and panel.last_error is None
+    direct = qcsep.atlas(LIVE["alpha_values"], LIVE["r_values"], 4.0, 0.3, workers=1, progress=False)
+    np.testing.assert_array_equal(panel.figure.artists["down_mesh"].get_array().reshape(2, 3), direct.down_flight_fraction.values[0, 0])
+    assert "ε = 4" in panel.readout.value and "bistable" in panel.readout.value
+
+
+def test_the_button_computes_the_fine_atlas_with_progress(panel):
+    import xarray as xr
+
+    assert panel.fine is None and panel.progress.value == 0
+    panel.button.click()
+    assert panel.progress.value == panel.progress.max == 3 and panel.progress.bar_style == "success"
+    direct = qcsep.atlas(FINE["fine_alpha"], FINE["fine_r"], 8.0, 0.08, chunk=1, workers=1, progress=False)
+    xr.testing.assert_identical(panel.fine, direct)
+    assert panel.figure.data.r.size == 5 and not panel.figure.data.computed
+    assert not panel.button.disabled and panel.last_error is None
+    # A slider move leaves the fine atlas for the live grid.
+    panel.set(xi=0.1)
+    assert panel.fine is None and panel.figure.data.r.size == 3 and panel.figure.data.computed
+    assert panel.figure.params["xi"] == 0.1
+
+
+def test_the_panel_checks_its_options():
+    from qcsep import widgets
+
+    with pytest.raises(ValueError, match="fine_r"):
+        widgets.atlas_panel(**LIVE, fine_r=[], workers=1)
+    with pytest.raises(ValueError, match="workers"):
+        widgets.atlas_panel(**LIVE, workers=0)
+    with pytest.raises(ValueError, match="xi"):
+        widgets.atlas_panel(xi=0.0, **LIVE)  # below the slider's range: a coarse atlas there is too slow to be live

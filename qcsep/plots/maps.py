@@ -354,10 +354,21 @@ class AtlasFigure(LiveFigure):
     def _checked(self, params):
         return {k: check_parameter(k, v) for k, v in params.items()}
 
-    def use_dataset(self, dataset) -> "AtlasFigure":
-        """Draw from ``dataset`` (a :func:`qcsep.atlas` result, e.g. a finer one) from now on; returns ``self``."""
+    def use_dataset(self, dataset, *, alpha_values=None, r_values=None) -> "AtlasFigure":
+        """Draw from ``dataset`` (a :func:`qcsep.atlas` result, e.g. a finer one) from now on, and update.
+
+        With ``dataset=None`` the figure computes again, on ``alpha_values`` x ``r_values``
+        (default: the current grid). Returns ``self``.
+        """
+        if dataset is None:
+            self.dataset = None
+            self.alpha_values = np.asarray(_r_values(alpha_values, self.alpha_values), float)
+            self.r_values = np.asarray(_r_values(r_values, self.r_values), float)
+            return self.update()
         ds = self._checked_dataset(dataset)
-        self.dataset, self.alpha_values, self.r_values, self._cache = ds, ds.alpha.values.astype(float), ds.r.values.astype(float), {}
+        if alpha_values is not None or r_values is not None:
+            raise ValueError("alpha_values and r_values come from the dataset; give one or the other")
+        self.dataset, self.alpha_values, self.r_values = ds, ds.alpha.values.astype(float), ds.r.values.astype(float)
         eps, xi = self.params["eps"], self.params["xi"]
         if not (np.isclose(ds.eps.values, eps).any() and np.isclose(ds.xi.values, xi).any()):
             eps, xi = float(ds.eps[0]), float(ds.xi[0])
@@ -375,13 +386,14 @@ class AtlasFigure(LiveFigure):
         from qcsep.atlas import atlas
 
         key = (params["eps"], params["xi"], params["y0"])
+        cache_key = (*key, self.alpha_values.tobytes(), self.r_values.tobytes())
         cut = self._slice(params)
         computed = cut is None
         if computed:
-            if key not in self._cache:
+            if cache_key not in self._cache:  # the last 8 atlases computed: a slider moved back costs nothing
                 ds = atlas(self.alpha_values, self.r_values, params["eps"], params["xi"], params["y0"], workers=self.workers, progress=False)
-                self._cache = {**dict(list(self._cache.items())[-7:]), key: ds.isel(eps=0, xi=0)}
-            cut = self._cache[key]
+                self._cache = {**dict(list(self._cache.items())[-7:]), cache_key: ds.isel(eps=0, xi=0)}
+            cut = self._cache[cache_key]
         cells = {name: np.asarray(cut[name].values) for name in ("up_flight_fraction", "down_flight_fraction", "bistable", "up_kind",
                                                                   "down_kind", "up_period", "down_period", "linear_separated")}
         top = 1.05 * float(_edges(self.alpha_values)[-1])

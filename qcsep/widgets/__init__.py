@@ -18,7 +18,7 @@ panel ``qcsep-panel``.
 Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
 (:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
 ``hold()``, :class:`AnimationPlayer`), ``paper_panels`` (one panel per paper notebook, from
-:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``).
+:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``), ``atlas`` (notebook 12).
 
 Examples
 --------
@@ -35,6 +35,7 @@ True
 from __future__ import annotations
 
 from qcsep.widgets._display import new_figure, use_widget_backend, widget_backend_active
+from qcsep.widgets.atlas import ATLAS_XI_RANGE, AtlasPanel, atlas_panel
 from qcsep.widgets.explorer import EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
 from qcsep.widgets.panel import AnimationPlayer, SliderPanel, quarter_car_player
 from qcsep.widgets.paper_panels import (
@@ -85,4 +86,7 @@ __all__ = [
     "road_panel",
     "RoadPanel",
     "ROAD_SPEED_RANGE",
+    "atlas_panel",
+    "AtlasPanel",
+    "ATLAS_XI_RANGE",
 ]
