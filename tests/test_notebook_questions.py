@@ -142,3 +142,70 @@ def test_10_q3_stiffer_spring_lowers_alpha_but_the_sedan_band_narrows():
     assert math.sqrt(eps * s.kt / (1.5 * s.ks)) < math.sqrt(eps * s.kt / s.ks)
     widths = [np.ptp(_speeds(s.ms, s.mu, k, s.kt, s.cs, 1.0, 20.0)) for k in (s.ks, 1.5 * s.ks)]
     assert widths[1] < widths[0]  # the question's "slightly narrower": xi and omega_s change too
+
+
+# --------------------------------------------------------------------------- notebook 12, the true separation map
+
+CAR_12 = qcsep.Suspension(3, 8, 0.08)
+
+
+def test_12_linear_separation_points_of_the_hopping_car():
+    roots = separation_points_brute_force(3, 8, 0.08, r_max=60.0)[0]
+    np.testing.assert_allclose(roots, [0.5861, 1.0073, 3.5932], atol=5e-5)
+    # Swept up the wheel is on the road up to 0.58: eq. (5) is below 1 there and above 1 at 0.59.
+    assert eq5_printed(0.58, 3, 8, 0.08) < 1 < eq5_printed(0.59, 3, 8, 0.08)
+
+
+def _down_states(r):
+    sweep = qcsep.frequency_sweep(CAR_12, r, "down", progress=False)
+    return dict(zip(np.round(sweep.r, 2), sweep.state))
+
+
+def test_12_the_wheel_keeps_hopping_down_to_0_36_and_contact_coexists():
+    # The notebook prints: swept down, hopping down to r = 0.36; the sweeps differ for 0.36-0.59.
+    from switching_reference import linear_start, max_xt
+
+    r = np.round(np.arange(0.30, 0.625, 0.01), 2)
+    states = _down_states(r)
+    for ri in (0.36, 0.45, 0.58):
+        # The DOP853 reference, split at every switch: the down sweep's state is a hopping orbit
+        # (it returns after one period and flies), and the in-contact orbit of eq. (5) coexists.
+        hop = states[ri]
+        assert np.abs(poincare(CAR_12, ri, hop, 1)[0] - hop).max() < 1e-6
+        assert max_xt(CAR_12, ri, hop, 1, points=4001) > 1.5
+        contact = linear_start(CAR_12, ri)
+        assert np.abs(poincare(CAR_12, ri, contact, 1)[0] - contact).max() < 1e-8
+        assert max_xt(CAR_12, ri, contact, 1, points=4001) < 1.0
+    # One step further down the hopping orbit is gone: the motion from the r = 0.36 orbit, now at
+    # r = 0.35, settles on the road.
+    last = poincare(CAR_12, 0.35, states[0.36], 100)[-1]
+    assert max_xt(CAR_12, 0.35, last, 2, points=4001) < 1.0
+
+
+def test_12_period_7_at_r_4_3_and_quasi_periodic_at_4_5():
+    # The notebook prints the up sweep from 3.6 to 5.0: period 7 at 4.3, quasi-periodic at 4.5.
+    r = np.round(np.arange(3.6, 5.01, 0.1), 1)
+    sweep = qcsep.frequency_sweep(CAR_12, r, "up", progress=False)
+    state = dict(zip(np.round(sweep.r, 1), sweep.state))
+    seven = poincare(CAR_12, 4.3, state[4.3], 7)
+    assert np.abs(seven[-1] - state[4.3]).max() < 1e-6  # back after seven periods
+    assert np.abs(seven[:-1] - state[4.3]).max(axis=1).min() > 1e-3  # and not before
+    # Quasi-periodic: over 60 periods the reference's Poincare samples never repeat (no period up to
+    # 12) yet stay bounded.
+    samples = poincare(CAR_12, 4.5, state[4.5], 60)
+    tail = samples[24:]
+    for n in range(1, 13):
+        assert np.abs(tail[n:] - tail[:-n]).max() > 1e-3, n
+    assert np.abs(samples).max() < 50
+
+
+def test_12_attractor_counts():
+    # The notebook prints {'r = 0.3': 1, 'r = 0.45': 2}. At 0.45 the two orbits of the band test
+    # coexist; at 0.3 the motion from a spread of starts (rest, the linear orbit, high flights)
+    # always settles on the road, per the reference.
+    from switching_reference import max_xt
+
+    starts = [np.zeros(4), np.array([5.0, 8.0, 0.0, 0.0]), np.array([-3.0, 12.0, 1.0, -2.0])]
+    for z0 in starts:
+        last = poincare(CAR_12, 0.3, z0, 40)[-1]
+        assert max_xt(CAR_12, 0.3, last, 1, points=4001) < 1.0

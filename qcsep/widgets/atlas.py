@@ -1,8 +1,8 @@
 """The true separation map (notebook 12): sliders eps and xi on a coarse atlas, a button for a fine one.
 
-Every slider move recomputes a coarse atlas (:data:`LIVE_ALPHA` x :data:`LIVE_R`, 50 cells, two
-steady states each) in this process: 0.4-1.8 s of CPU over the panel's range on this 2-core
-machine (docs/benchmarks.md), so the sliders send a value on release only. The button computes
+Every slider move recomputes a coarse atlas (:data:`LIVE_ALPHA` x :data:`LIVE_R`, 55 cells, two
+steady states each) in this process: about 0.5-2 s of CPU over the panel's range on this 2-core
+machine (bench/bench_atlas_panel.py, docs/benchmarks.md), so the sliders send a value on release only. The button computes
 :data:`FINE_ALPHA` x :data:`FINE_R` (760 cells, tens of seconds) block by block on local
 processes, with a progress bar, and draws it when done; the next slider move goes back to the
 coarse grid.
@@ -19,10 +19,11 @@ from qcsep.atlas import atlas
 from qcsep.widgets._display import new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 
-#: The live (coarse) grid: 5 stiffness ratios x 10 frequency ratios, r geometric (denser where
-#: the bistable band of the hopping wheel lies, r < 1).
+#: The live (coarse) grid: 5 stiffness ratios x 11 frequency ratios, r in steps of 0.08 where the
+#: bistable band of the hopping wheel lies (0.3-0.62): a sweep down in coarser steps falls off
+#: the hopping branch, and the band would not show.
 LIVE_ALPHA = np.linspace(1.0, 9.0, 5)
-LIVE_R = np.round(np.geomspace(0.3, 6.0, 10), 4)
+LIVE_R = np.array([0.3, 0.38, 0.46, 0.54, 0.62, 0.75, 1.0, 1.6, 2.5, 4.0, 6.0])
 #: The button's (fine) grid: 19 x 40 cells.
 FINE_ALPHA = np.linspace(1.0, 10.0, 19)
 FINE_R = np.round(np.geomspace(0.25, 6.0, 40), 4)
@@ -119,7 +120,7 @@ def atlas_panel(eps: float = 8.0, xi: float = 0.08, *, alpha_values=None, r_valu
         Mass and damping ratio (xi in :data:`ATLAS_XI_RANGE`).
     alpha_values, r_values : array_like, optional
         The live grid, recomputed in this process at every slider move; default
-        :data:`LIVE_ALPHA` x :data:`LIVE_R` (50 cells).
+        :data:`LIVE_ALPHA` x :data:`LIVE_R` (55 cells).
     fine_alpha, fine_r : array_like, optional
         The button's grid; default :data:`FINE_ALPHA` x :data:`FINE_R` (760 cells).
     workers : int, optional
