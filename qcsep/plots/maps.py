@@ -311,6 +311,10 @@ def _log_ticks(low: float, high: float) -> list[float]:
     return coarse if len(coarse) >= 3 else [t for t in _FINE_TICKS if low <= t <= high]
 
 
+def _cells(n: int) -> str:
+    return f"{n} cell" if n == 1 else f"{n} cells"
+
+
 def _cell_runs(mask: np.ndarray, r_edges: np.ndarray, a_edges: np.ndarray) -> list[np.ndarray]:
     """Rectangles over the True cells of ``mask`` (alpha, r), merged along r."""
     polys = []
@@ -499,10 +503,10 @@ class AtlasFigure(LiveFigure):
             ax.set_ylim(a_edges[0], a_edges[-1])
         # The legend lists only what is drawn (a label starting with "_" is left out).
         n_bistable = int(np.count_nonzero(c["bistable"]))
-        self._bistable_handle.set_label(f"bistable: up and down sweeps differ ({n_bistable} cells)" if n_bistable else "_bistable")
-        a["up_period_n"].set_label(f"period n ≥ 2 ({counts['period_n']} cells)" if counts["period_n"] else "_period_n")
+        self._bistable_handle.set_label(f"bistable: up and down sweeps differ ({_cells(n_bistable)})" if n_bistable else "_bistable")
+        a["up_period_n"].set_label(f"period n ≥ 2 ({_cells(counts['period_n'])})" if counts["period_n"] else "_period_n")
         for name, *_ in _NON_PERIODIC:
-            a[f"up_{name}"].set_label(f"{name} ({counts[name]} cells)" if counts[name] else f"_{name}")
+            a[f"up_{name}"].set_label(f"{name} ({_cells(counts[name])})" if counts[name] else f"_{name}")
         source = "computed" if d.computed else "from the given dataset"
         self.title.set_text(f"nonlinear separation atlas ({d.alpha.size} x {d.r.size} cells, {source}): "
                             + _params_text(eps=d.eps, xi=d.xi, y0=d.y0))

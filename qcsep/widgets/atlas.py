@@ -48,7 +48,8 @@ class AtlasPanel(SliderPanel):
     button : ipywidgets.Button
         Computes the fine atlas at the sliders' (eps, xi) (CSS class ``qcsep-fine-atlas``).
     progress : ipywidgets.IntProgress
-        Rows of the fine atlas done (CSS class ``qcsep-atlas-progress``).
+        Rows of the fine atlas done (CSS class ``qcsep-atlas-progress``). The panel's widget has
+        the CSS class ``qcsep-map-panel`` besides ``qcsep-panel``.
     fine : xarray.Dataset or None
         The fine atlas drawn now, None while the coarse one is.
     """
@@ -58,13 +59,16 @@ class AtlasPanel(SliderPanel):
         self.fine_alpha, self.fine_r, self.workers = fine_alpha, fine_r, workers
         self.coarse_alpha, self.coarse_r = figure.alpha_values, figure.r_values
         self.button = W.Button(description="compute a fine atlas", icon="th",
-                               tooltip=f"{fine_alpha.size} x {fine_r.size} cells at the sliders' eps and xi (tens of seconds)")
+                               tooltip=f"{fine_alpha.size} x {fine_r.size} cells at the sliders' eps and xi (tens of seconds)",
+                               layout=W.Layout(width="16em"))
         self.button.add_class("qcsep-fine-atlas")
         self.progress = W.IntProgress(value=0, min=0, max=int(fine_alpha.size), description="fine atlas",
                                       style={"description_width": "6em"}, layout=W.Layout(width="24em"))
         self.progress.add_class("qcsep-atlas-progress")
         super().__init__([figure], ["eps", "xi"], ranges={"xi": ATLAS_XI_RANGE}, continuous_update=False)
         self.add_controls(W.HBox([self.button, self.progress]))
+        # A map over alpha and r, not one car: browser tests check its sliders and figure, not eq. (5) in the readout.
+        self.widget.add_class("qcsep-map-panel")
         self.button.on_click(lambda _: self.compute_fine())
 
     @property

@@ -191,8 +191,12 @@ def check_readout(scope, fixed: dict[str, float], after: str, timeout: float = 3
                              f"{lab.readout_text(scope)!r}: " + "; ".join(problems())) from None
 
 
-def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, timeout: float = 60.0) -> None:
-    """Move slider ``name`` by arrow keys; its printed value, a figure and the readout must follow."""
+def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, timeout: float = 60.0, car: bool = True) -> None:
+    """Move slider ``name`` by arrow keys; its printed value, a figure and the readout must follow.
+
+    ``car=False``: the panel maps many cars (``qcsep-map-panel``, the atlas of notebook 12), so its
+    readout is not checked against eq. (5) for one car; it must still change.
+    """
     handle = scope.locator(f".qcsep-slider-{name} .noUi-handle").first
     now, top = (float(handle.get_attribute(a)) for a in ("aria-valuenow", "aria-valuemax"))
     key = "ArrowLeft" if now >= top else "ArrowRight"  # a slider at its maximum can only go down
@@ -211,7 +215,7 @@ def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, ti
     if readout_before and name not in NOT_CAR_SLIDERS:
         lab.wait_for_change(lambda: lab.readout_text(scope), readout_before, timeout,
                             f"the readout to change after {moved}")
-    if readout_before:
+    if readout_before and car:
         check_readout(scope, fixed, moved, timeout)
     lab.assert_no_errors(scope)
 
@@ -228,10 +232,11 @@ def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
     on_page = lab.slider_names(lab_page)
     assert set(mentioned) <= set(on_page), f"sliders named in the source but not on the page: {mentioned}"
     for scope in lab.panels(lab_page) if on_page else []:
-        if scope.locator(lab.READOUT_SELECTOR).count():
+        car = "qcsep-map-panel" not in (scope.get_attribute("class") or "").split()
+        if car and scope.locator(lab.READOUT_SELECTOR).count():
             check_readout(scope, {}, "after running all cells")
         for slider in lab.slider_names(scope):
-            check_slider(scope, slider, {})
+            check_slider(scope, slider, {}, car=car)
 
 
 # --------------------------------------------------------------------------------------------- harness
