@@ -13,7 +13,8 @@ Stable CSS classes for browser tests: each slider ``qcsep-slider-<name>`` (``alp
 ``alpha-ref``, ``eps``, ``xi``, ``y0``, ``r``, and ``frame`` of an animation player, whose Play
 button is ``qcsep-play``), the printed-value readout ``qcsep-readout``,
 the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and the whole
-panel ``qcsep-panel``.
+panel ``qcsep-panel`` (also ``qcsep-map-panel`` for the atlas panel of notebook 12, whose
+fine-atlas button is ``qcsep-fine-atlas`` and progress bar ``qcsep-atlas-progress``).
 
 Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
 (:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
