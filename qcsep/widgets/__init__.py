@@ -13,12 +13,13 @@ Stable CSS classes for browser tests: each slider ``qcsep-slider-<name>`` (``alp
 ``alpha-ref``, ``eps``, ``xi``, ``y0``, ``r``, and ``frame`` of an animation player, whose Play
 button is ``qcsep-play``), the printed-value readout ``qcsep-readout``,
 the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and the whole
-panel ``qcsep-panel``.
+panel ``qcsep-panel`` (also ``qcsep-map-panel`` for the atlas panel of notebook 12, whose
+fine-atlas button is ``qcsep-fine-atlas`` and progress bar ``qcsep-atlas-progress``).
 
 Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
 (:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
 ``hold()``, :class:`AnimationPlayer`), ``paper_panels`` (one panel per paper notebook, from
-:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``).
+:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``), ``atlas`` (notebook 12).
 
 Examples
 --------
@@ -35,6 +36,7 @@ True
 from __future__ import annotations
 
 from qcsep.widgets._display import new_figure, use_widget_backend, widget_backend_active
+from qcsep.widgets.atlas import ATLAS_XI_RANGE, AtlasPanel, atlas_panel
 from qcsep.widgets.explorer import EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
 from qcsep.widgets.panel import AnimationPlayer, SliderPanel, quarter_car_player
 from qcsep.widgets.paper_panels import (
@@ -85,4 +87,7 @@ __all__ = [
     "road_panel",
     "RoadPanel",
     "ROAD_SPEED_RANGE",
+    "atlas_panel",
+    "AtlasPanel",
+    "ATLAS_XI_RANGE",
 ]
