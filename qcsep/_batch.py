@@ -217,7 +217,7 @@ class BatchSystem:
                 flight += k * h
             if recorders is not None:
                 for cc in np.flatnonzero(k):
-                    _record_free(recorders[cc], c[cc, : k[cc]], major, int(k[cc]) * h)
+                    _record_free(recorders[cc], c[cc, : k[cc]], major, int(k[cc]) * h, self.hh)
             # A cell whose window holds a step that may switch finishes the window with the scalar
             # propagator (its exact step, then its own screening): one batched product per
             # window for all cells, however many switches, and the cells stay in lockstep.
@@ -244,12 +244,10 @@ class BatchSystem:
         return (v, mode, phi, flight) if flight_time else (v, mode, phi)
 
 
-def _record_free(rec: _Recorder, coeffs: np.ndarray, mode: int, duration: float) -> None:
-    """What ``_System.run`` records for a run of switch-free steps."""
+def _record_free(rec: _Recorder, coeffs: np.ndarray, mode: int, duration: float, hh: float) -> None:
+    """What ``_System.run`` records for a run of switch-free steps (of half width ``hh``)."""
     if rec.polys:
-        rec.full.append(coeffs)
-        if hasattr(rec, "full_modes"):  # the recorder of qcsep._propagator also keeps each run's mode
-            rec.full_modes.append(mode)
+        rec.add_free(coeffs, mode, hh)
     rec.time[mode] += duration
 
 
@@ -266,10 +264,9 @@ class _CellSystem(_System):
         self.period, self.n, self.h, self.hh, self.chunk = batch.period, batch.n, batch.h, batch.hh, batch.chunk
         self.row = batch.row[c]
         self.v_period_start = batch.v_period_start[c]
-        self.taylor = [batch.taylor[c, m] for m in (0, 1)]
-        self.rows = [batch.rows[c, m] for m in (0, 1)]
-        self.e_half = [batch.e_half[c, m] for m in (0, 1)]
-        self.powers = [batch.powers[m][c] for m in (0, 1)]
-        # The scalar's screening maps (chunk * 25, 7), built for this cell only when it is first needed.
-        self.g = [(batch.rows[c, m] @ batch.mid[m][c].reshape(batch.chunk, 7, 7)).reshape(-1, 7) for m in (0, 1)]
+        # The scalar's stacks (full step, its powers, Taylor stack, rows, half step) of this cell.
+        e_half = np.ascontiguousarray(batch.e_half[c])
+        powers = np.ascontiguousarray(np.stack([batch.powers[m][c] for m in (0, 1)]))
+        taylor = np.ascontiguousarray(batch.taylor[c].reshape(2, _D1, 7, 7))
+        self._set_stacks(e_half @ e_half, powers, taylor, np.ascontiguousarray(batch.rows[c]), e_half)
         self.kpow = batch.kpow

@@ -73,14 +73,9 @@ class _Orbit:
 
 def _run_periods(sys: _System, v: np.ndarray, n: int, polys: bool, phi: bool):
     """n forcing periods from phase 0: (v_end, phi (7x7) or None, recorder, physical states after each period)."""
-    rec = _Recorder(polys=polys)
-    p = np.eye(7) if phi else None
-    mode = sys.mode_of(v)
-    states = np.empty((n, 4))
-    for i in range(n):
-        v, mode, p = sys.period_map(v, mode, rec, p)
-        states[i] = sys.to_physical(v)
-    return v, p, rec, states
+    rec = _Recorder(polys=polys, events=False)
+    v, _, p, vs, _ = sys.periods(v, sys.mode_of(v), n, rec, np.eye(7) if phi else None)
+    return v, p, rec, sys.to_physical(vs)
 
 
 def _mean_tire_force(sys: _System, rec: _Recorder, n: int) -> float:
@@ -206,9 +201,8 @@ def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float):
     seen = np.empty((m * orbit.n, 4))
     ok = theta > 0.0
     for j in range(1, m + 1):
-        for i in range(orbit.n):
-            v, mode, _ = sys.period_map(v, mode, _Recorder(), None)
-            seen[(j - 1) * orbit.n + i] = sys.to_physical(v)
+        v, mode, _, vs, _ = sys.periods(v, mode, orbit.n, _Recorder())
+        seen[(j - 1) * orbit.n : j * orbit.n] = sys.to_physical(vs)
         dev = float(np.abs(seen[j * orbit.n - 1] - orbit.z - predicted[j]).max())
         if not dev <= theta * d0 + 10 * tol:
             ok = False
@@ -265,11 +259,12 @@ def settle(
                 i = int(np.argmin(dist))
                 if dist[i] > 0.1 * (1.0 + float(np.abs(orbit.z).max())):
                     continue
-                for _ in range((orbit.n - i) % orbit.n):  # to the phase of the orbit's first point
-                    v, mode, _ = sys.period_map(v, mode, _Recorder(), None)
-                    history.append(sys.to_physical(v))
-                    k += 1
-                    used += 1
+                skip = (orbit.n - i) % orbit.n  # to the phase of the orbit's first point
+                if skip:
+                    v, mode, _, vs, _ = sys.periods(v, mode, skip, _Recorder())
+                    history.extend(sys.to_physical(vs))
+                    k += skip
+                    used += skip
                 ok, v, mode, seen, cost = _follows(sys, v, mode, orbit, tol)
                 used += cost
                 k += cost
@@ -300,11 +295,18 @@ def settle(
             next_try = max(k + 1, 2 * k)
         if k >= max_periods:
             return None, v, mode, np.array(history), k, used
+        if not clouds:  # nothing to check between tries: the periods up to the next one at once
+            count = min(next_try, max_periods) - k
+            v, mode, _, vs, _ = sys.periods(v, mode, count, _Recorder())
+            k += count
+            used += count
+            history.extend(sys.to_physical(vs))
+            continue
         v, mode, _ = sys.period_map(v, mode, _Recorder(), None)
         k += 1
         used += 1
         history.append(sys.to_physical(v))
-        for c, (j, tree, radius, scale) in enumerate(clouds or ()):
+        for c, (j, tree, radius, scale) in enumerate(clouds):
             d, _ = tree.query(history[-1] / scale)
             hits[c] = hits[c] + 1 if d <= radius else 0
             if hits[c] >= 16:
@@ -320,7 +322,7 @@ def measures(sys: _System, rec: _Recorder, n_periods: int) -> dict:
         max_xt=max_xt,
         min_xt=min_xt,
         amplitude=0.5 * (max_xt - min_xt),
-        flight_fraction=min(1.0, max(0.0, rec.time[_FLIGHT] / (n_periods * sys.period))),
+        flight_fraction=min(1.0, max(0.0, float(rec.time[_FLIGHT]) / (n_periods * sys.period))),
         min_tire_force=a2 * max(0.0, -hi),
     )
 

@@ -29,7 +29,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from qcsep._orbits import check_tol, linear_steady_start, measures, settle
-from qcsep._propagator import _Recorder, _System
+from qcsep._propagator import _kernels, _Recorder, _System
 from qcsep._validate import check_integer, check_parameter
 from qcsep.suspension import check_suspension
 
@@ -90,19 +90,11 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
     (shear), which this estimate reads as at most 2 log(2) / periods ~ 0.005 for 256 periods.
     The balanced coordinates are a fixed diagonal rescaling, which does not change exponents.
     """
-    rec = _Recorder(polys=True)
-    u = np.full(4, 0.5)
-    total = 0.0
-    samples = np.empty((periods, 4))
+    rec = _Recorder(polys=True, events=False)
     settle_in = periods // 2
-    for i in range(periods):
-        v, mode, phi = sys.period_map(v, mode, rec, np.eye(7))
-        u = phi[:4, :4] @ u
-        norm = math.sqrt(float(u @ u))  # what np.linalg.norm computes, without its overhead
-        if i >= settle_in:
-            total += math.log(norm)
-        u /= norm
-        samples[i] = sys.to_physical(v)
+    v, mode, _, vs, phis = sys.periods(v, mode, periods, rec, each_phi=True)
+    total = _kernels.lyapunov_sum(phis, settle_in)
+    samples = sys.to_physical(vs)
     return total / (periods - settle_in), rec, samples, v, mode
 
 

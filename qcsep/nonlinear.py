@@ -581,10 +581,9 @@ def poincare_samples(
         sys = _System(susp, float(ri))
         v = sys.to_balanced(z)
         mode = sys.mode_of(v)
-        for _ in range(transient):
-            v, mode, _ = sys.period_map(v, mode, _Recorder(), None)
-        for k in range(samples):
-            v, mode, _ = sys.period_map(v, mode, _Recorder(), None)
-            xt[i, k] = float(sys.row @ v) + 1.0
+        if transient:
+            v, mode, _, _, _ = sys.periods(v, mode, transient, _Recorder())
+        v, mode, _, vs, _ = sys.periods(v, mode, samples, _Recorder())
+        xt[i] = vs @ sys.row + 1.0
         z = sys.to_physical(v)
     return PoincareSamples(r=r, xt=xt)

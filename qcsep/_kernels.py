@@ -1,0 +1,596 @@
+"""Compiled kernels of the exact switching propagator (private; see :mod:`qcsep._propagator`).
+
+The work of a forcing period is sequential scalar work: screening each step's Taylor
+polynomial of ``Xt - 1``, and at a possible switch the critical points (companion eigenvalues),
+the sign scan, safeguarded Newton on a degree-24 polynomial and the re-expansion after the
+switch. numpy cannot vectorise it, so it is compiled with numba (``cache=True``: compiled once
+per machine, then loaded from ``__pycache__``). The algorithm is the one documented in
+:mod:`qcsep._propagator`, step for step.
+
+Conventions: ``S = (ES, P, T, R, E)`` are a system's stacks per mode (full-step exponential
+``(2, 7, 7)``, its powers ``(2, chunk+1, 7, 7)``, Taylor stack of ``expm(M s h/2)``
+``(2, 25, 7, 7)``, Taylor rows of ``Xt - 1`` ``(2, 25, 7)``, half-step exponential ``(2, 7, 7)``);
+``rec`` is the tuple of a recorder's arrays (see :class:`qcsep._propagator._Recorder`); ``v`` and
+``phi`` are updated in place. Status codes: 0 done, 2 a recorder buffer is full (the caller grows
+it and repeats the call from its saved state), 3 too many switches in one step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_D1 = 25  # Taylor coefficients per polynomial (degree 24)
+OK, CANCEL, OVERFLOW, TOO_MANY = 0, 1, 2, 3
+POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
+MAX_SWITCHES_PER_STEP = 64
+_SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))  # Chebyshev points of a segment, for the extremes
+_FACTORIALS = np.array([float(math.factorial(k)) for k in range(_D1)])
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def horner(c, n, x):
+    """Value and derivative of sum c[k] x^k over the first n coefficients."""
+    f = 0.0
+    df = 0.0
+    for i in range(n - 1, -1, -1):
+        df = df * x + f
+        f = f * x + c[i]
+    return f, df
+
+
+@_jit
+def trim(q, n):
+    """Length of q[:n] without the trailing coefficients that cannot matter on [-1, 1] (at least 1)."""
+    big = 0.0
+    for i in range(n):
+        big = max(big, abs(q[i]))
+    threshold = 1e-17 * max(big, 1e-300)
+    for i in range(n - 1, -1, -1):
+        if abs(q[i]) > threshold:
+            return i + 1
+    return 1
+
+
+@_jit
+def _taylor_shift(p, n, c, r, out):
+    """Coefficients of p(c + r t) in t, p = p[:n] (the classic O(n^2) shift, then the scaling)."""
+    for i in range(n):
+        out[i] = p[i]
+    for i in range(n - 1):
+        for j in range(n - 2, i - 1, -1):
+            out[j] += c * out[j + 1]
+    scale = 1.0
+    for j in range(n):
+        out[j] *= scale
+        scale *= r
+
+
+@_jit
+def critical_points(q, n):
+    """(points, count): sorted points in (-1, 1) including every real critical point of q[:n].
+
+    Between two consecutive real critical points q is monotone, so its values there and at the
+    ends decide every sign change. The roots of q' are isolated by subdividing [-1, 1]: on a
+    piece where q' (re-expanded about the piece's centre) has a dominant constant term it has
+    no root; where q'' does, q' is monotone and its one root (if the ends differ in sign) is
+    found by safeguarded Newton; other pieces are halved, down to 2^-30, where the centre is
+    taken (an extra point only refines the sign scan).
+    """
+    dq = np.empty(max(n - 1, 1))
+    for i in range(1, n):
+        dq[i - 1] = q[i] * i
+    m = trim(dq, n - 1) if n > 1 else 1
+    pts = np.empty(256)
+    count = 0
+    if m < 2:
+        return pts, 0
+    e = np.empty(m)
+    neg = np.empty(m)
+    stack_c = np.empty(64)
+    stack_r = np.empty(64)
+    stack_d = np.empty(64, dtype=np.int64)
+    stack_c[0], stack_r[0], stack_d[0] = 0.0, 1.0, 0
+    top = 1
+    while top > 0 and count < pts.size:
+        top -= 1
+        c, r, depth = stack_c[top], stack_r[top], stack_d[top]
+        _taylor_shift(dq, m, c, r, e)
+        if abs(e[0]) > _spread(e):
+            continue  # q' keeps its sign on this piece
+        slope = 0.0
+        for j in range(2, m):
+            slope += abs(e[j]) * j
+        if abs(e[1]) > slope:  # q' is monotone here: at most one root
+            fa = horner(e, m, -1.0)[0]
+            fb = horner(e, m, 1.0)[0]
+            if fa > 0.0 >= fb:
+                t = _newton_root(e, m, -1.0, 1.0)
+            elif fa <= 0.0 < fb:
+                for j in range(m):
+                    neg[j] = -e[j]
+                t = _newton_root(neg, m, -1.0, 1.0)
+            else:
+                continue
+            x = c + r * t
+        elif depth >= 30 or top + 2 > stack_c.size:
+            x = c
+        else:
+            half = 0.5 * r
+            stack_c[top], stack_r[top], stack_d[top] = c + half, half, depth + 1  # right piece, popped second
+            stack_c[top + 1], stack_r[top + 1], stack_d[top + 1] = c - half, half, depth + 1
+            top += 2
+            continue
+        if -1.0 < x < 1.0:
+            pts[count] = x
+            count += 1
+    pts[:count] = np.sort(pts[:count])
+    return pts, count
+
+
+@_jit
+def exit_brackets(q, at_switch):
+    """(status, brackets (m, 2), m): every exit from {q > 0} on [-1, 1], in order, q(a) > 0 >= q(b).
+
+    ``at_switch``: the segment starts at a switch, where q(-1) = 0 and q must first rise; if it
+    does not (the previous excursion was below rounding), the status is CANCEL.
+    """
+    n = q.size
+    if q[0] - _spread(q) > 0.0:
+        return OK, np.empty((0, 2)), 0
+    weighted = 0.0
+    for i in range(2, n):
+        weighted += abs(q[i]) * i
+    if abs(q[1]) > weighted:  # q' keeps its sign: q is monotone
+        xs = np.array([-1.0, 1.0])
+    else:
+        pts, count = critical_points(q, n)
+        xs = np.empty(count + 2)
+        xs[0], xs[count + 1] = -1.0, 1.0
+        xs[1 : count + 1] = pts[:count]
+    m = xs.size
+    vals = np.empty(m)
+    if at_switch:  # q(-1) = 0 there: not evaluated
+        vals[0] = math.inf
+        for i in range(1, m):
+            vals[i] = horner(q, n, xs[i])[0]
+        if vals[1] <= 0.0:
+            return CANCEL, np.empty((0, 2)), 0
+    else:
+        for i in range(m):
+            vals[i] = horner(q, n, xs[i])[0]
+        if vals[0] <= 0.0:
+            out = np.empty((1, 2))
+            out[0, 0] = out[0, 1] = -1.0
+            return OK, out, 1
+    out = np.empty((m, 2))
+    nb = 0
+    for i in range(1, m):
+        if vals[i] <= 0.0 < vals[i - 1]:
+            out[nb, 0], out[nb, 1] = xs[i - 1], xs[i]
+            nb += 1
+    return OK, out, nb
+
+
+@_jit
+def refine(q, a, b):
+    """Root of q in [a, b] with q(a) > 0 >= q(b): Newton safeguarded by bisection."""
+    if a == b:
+        return a
+    return _newton_root(q, trim(q, q.size), a, b)
+
+
+@_jit
+def _newton_root(q, n, a, b):
+    """:func:`refine` on q[:n]."""
+    fa = horner(q, n, a)[0]
+    fb = horner(q, n, b)[0]
+    x = a + (b - a) * fa / (fa - fb) if fa - fb > 0 else 0.5 * (a + b)
+    for _ in range(200):
+        f, df = horner(q, n, x)
+        if f > 0.0:
+            a = x
+        else:
+            b = x
+        if f == 0.0:
+            return x
+        step = f / df if df != 0.0 else math.inf
+        # Converged when Newton's step is below two units in the last place (tested before the
+        # bracket test: a step that rounds to nothing lands on the bracket's end).
+        if abs(step) <= 4.5e-16 * max(0.5, abs(x)):
+            return min(max(x - step, a), b)
+        x_new = x - step
+        if not (a < x_new < b):
+            x_new = 0.5 * (a + b)
+        if b - a <= 4.5e-16 * max(0.5, abs(x)):
+            return x_new
+        x = x_new
+    return x
+
+
+@_jit
+def expm_taylor(tm, s):
+    """expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7)."""
+    out = np.zeros((7, 7))
+    p = 1.0
+    for k in range(_D1):
+        for i in range(7):
+            for j in range(7):
+                out[i, j] += p * tm[k, i, j]
+        p *= s
+    return out
+
+
+@_jit
+def matvec(a, x):
+    out = np.empty(a.shape[0])
+    for i in range(a.shape[0]):
+        acc = 0.0
+        for j in range(x.size):
+            acc += a[i, j] * x[j]
+        out[i] = acc
+    return out
+
+
+@_jit
+def matmul(a, b):
+    out = np.zeros((a.shape[0], b.shape[1]))
+    for i in range(a.shape[0]):
+        for k in range(a.shape[1]):
+            aik = a[i, k]
+            for j in range(b.shape[1]):
+                out[i, j] += aik * b[k, j]
+    return out
+
+
+@_jit
+def scaled_coefficients(rows, v_mid, s):
+    """Taylor coefficients of Xt - 1 in the variable of a segment of half width s h/2 about its midpoint."""
+    a = matvec(rows, v_mid)
+    p = 1.0
+    for k in range(_D1):
+        a[k] *= p
+        p *= s
+    return a
+
+
+@_jit
+def _insert(rec, base, value, a, hi, u):
+    """Keep the three best samples (largest ``value``) in slots base..base+2 of the recorder."""
+    top_val, top_coef, top_hi, top_u = rec[7], rec[8], rec[9], rec[10]
+    worst = base
+    for i in range(base + 1, base + 3):
+        if top_val[i] < top_val[worst]:
+            worst = i
+    if value > top_val[worst]:
+        top_val[worst] = value
+        top_coef[worst, :] = a
+        top_hi[worst] = hi
+        top_u[worst] = u
+
+
+@_jit
+def _spread(a):
+    """sum |a_k| for k >= 1: the bound of |q(s) - q(0)| on [-1, 1]."""
+    total = 0.0
+    for k in range(1, a.size):
+        total += abs(a[k])
+    return total
+
+
+@_jit
+def add_segment(rec, a, spread, hi, w, mode):
+    """Fold a recorded polynomial of Xt - 1 (on s in [-1, hi], half width w) into the run's measures.
+
+    The contact integral of (Xt - 1) (exact from the coefficients) and the three best of nine
+    Chebyshev samples for the max and for the min (refined at the end, :func:`extremes`). A segment
+    whose bound ``|q - q0| <= spread = sum |q_k|, k >= 1`` cannot beat the samples kept is skipped.
+    """
+    if mode == 0:
+        total = 0.0
+        hp, mp = hi, -1.0
+        for k in range(_D1):
+            total += a[k] * ((hp - mp) / (k + 1))
+            hp *= hi
+            mp = -mp
+        rec[11][0] += w * total
+    top_val = rec[7]
+    slack = spread + 1e-12 * (abs(a[0]) + spread)
+    need_max = a[0] + slack > min(top_val[0], top_val[1], top_val[2])
+    need_min = -a[0] + slack > min(top_val[3], top_val[4], top_val[5])
+    if not (need_max or need_min):
+        return
+    for j in range(_SAMPLES.size):
+        u = -1.0 + (hi + 1.0) * (_SAMPLES[j] + 1.0) / 2.0
+        value = horner(a, _D1, _SAMPLES[j] if hi == 1.0 else u)[0]
+        u = min(u, hi)
+        if need_max:
+            _insert(rec, 0, value, a, hi, u)
+        if need_min:
+            _insert(rec, 3, -value, a, hi, u)
+
+
+@_jit
+def extremes(top_val, top_coef, top_hi, top_u):
+    """(max, min) of Xt - 1 over the recorded segments: the kept samples refined by Newton on p'."""
+    best = top_val.copy()
+    for c in range(6):
+        if not math.isfinite(best[c]):
+            continue
+        sign = 1.0 if c < 3 else -1.0
+        a, hi, u = top_coef[c], top_hi[c], top_u[c]
+        da = np.empty(_D1 - 1)
+        for k in range(_D1 - 1):
+            da[k] = a[k + 1] * (k + 1)
+        for _ in range(5):  # Newton on p' = 0 where p is concave (for a max; convex for a min)
+            d1, d2 = horner(da, _D1 - 1, u)
+            if sign * d2 < 0:
+                u = min(max(u - d1 / d2, -1.0), hi)
+        for x in (u, hi, -1.0):
+            best[c] = max(best[c], sign * horner(a, _D1, x)[0])
+    return max(best[0], best[1], best[2]), -max(best[3], best[4], best[5])
+
+
+@_jit
+def _add_state(rec, t, v, mode):
+    """Store the physical (Xs, Xu, Xs', Xu') of the balanced ``v`` at time ``t``; False if the buffer is full."""
+    st_t, st_z, st_m, counts, scale = rec[3], rec[4], rec[5], rec[6], rec[12]
+    i = counts[1]
+    if i >= st_t.size:
+        return False
+    st_t[i] = t
+    for r in range(4):
+        st_z[r, i] = v[r] * scale[r]
+    st_m[i] = mode
+    counts[1] = i + 1
+    return True
+
+
+@_jit
+def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh):
+    """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status)."""
+    T, R = S[2], S[3]
+    time, ev_t, ev_m, counts = rec[0], rec[1], rec[2], rec[6]
+    t_end = t_start + 2 * hw
+    v_mid = matvec(e_hw, v)
+    center = t_start + hw
+    a = coeffs.copy()
+    sign = -1.0 if mode == 0 else 1.0
+    status, brackets, nb = exit_brackets(sign * a, False)
+    e_hw2, v_mid2, a2, br2, nb2 = e_hw, v_mid, a, brackets, nb  # (typed before the loop)
+    for _ in range(MAX_SWITCHES_PER_STEP):
+        accepted = False
+        for ib in range(nb):
+            u = refine(sign * a, brackets[ib, 0], brackets[ib, 1])
+            t_sw = center + u * hw
+            e_u = expm_taylor(T[mode], (u * hw) / hh)
+            v_sw = matvec(e_u, v_mid)
+            new = 1 - mode
+            hw2 = 0.5 * (t_end - t_sw)
+            at_end = not hw2 > 1e-15 * h
+            if not at_end:
+                e_hw2 = expm_taylor(T[new], hw2 / hh)
+                v_mid2 = matvec(e_hw2, v_sw)
+                a2 = scaled_coefficients(R[new], v_mid2, hw2 / hh)
+                status2, br2, nb2 = exit_brackets(-sign * a2, True)
+                if status2 == CANCEL:
+                    continue  # excursion below rounding: stay in this mode
+            # accept the switch
+            if flags & EVENTS:
+                i = counts[0]
+                if i >= ev_t.size:
+                    return mode, OVERFLOW
+                ev_t[i], ev_m[i] = t_sw, mode
+                counts[0] = i + 1
+            if flags & POLYS:
+                add_segment(rec, a, _spread(a), u, hw, mode)
+            if flags & STATES:
+                if not _add_state(rec, t_sw, v_sw, new):
+                    return mode, OVERFLOW
+            time[mode] += t_sw - (center - hw)
+            if use_phi:
+                phi[:, :] = matmul(e_u, matmul(e_hw, phi))
+            mode = new
+            sign = -sign
+            if at_end:  # the switch is at the end of the step
+                v[:] = v_sw
+                return mode, OK
+            hw, e_hw, v_mid, center, a = hw2, e_hw2, v_mid2, t_sw + hw2, a2
+            brackets, nb = br2, nb2
+            accepted = True
+            break
+        if not accepted:
+            if flags & POLYS:
+                add_segment(rec, a, _spread(a), 1.0, hw, mode)
+            time[mode] += 2 * hw
+            v[:] = matvec(e_hw, v_mid)
+            if use_phi:
+                phi[:, :] = matmul(e_hw, matmul(e_hw, phi))
+            return mode, OK
+    return mode, TOO_MANY
+
+
+@_jit
+def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
+    """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status).
+
+    Steps are screened in windows of ``chunk``: the state is carried from one step's midpoint to
+    the next (``ES``) and a step is proved switch-free when its polynomial's constant term
+    outweighs the sum of the others' moduli; the proved steps are
+    jumped over with one power of the step's exponential, the first unproved one goes to
+    :func:`step`.
+    """
+    ES, P, R, E = S[0], S[1], S[3], S[4]
+    time = rec[0]
+    c = np.empty(_D1)
+    w = np.empty(7)
+    w_next = np.empty(7)
+    j = 0
+    while j < n_steps:
+        length = min(chunk, n_steps - j)
+        sign = -1.0 if mode == 0 else 1.0
+        em, es, rm = E[mode], ES[mode], R[mode]
+        for row in range(7):  # the state at the first step's midpoint
+            acc = 0.0
+            for col in range(7):
+                acc += em[row, col] * v[col]
+            w[row] = acc
+        k = length
+        for i in range(length):
+            if i:  # on to the next step's midpoint
+                for row in range(7):
+                    acc = 0.0
+                    for col in range(7):
+                        acc += es[row, col] * w[col]
+                    w_next[row] = acc
+                w[:] = w_next
+            for row in range(_D1):
+                acc = 0.0
+                for col in range(7):
+                    acc += rm[row, col] * w[col]
+                c[row] = acc
+            spread = _spread(c)
+            if sign * c[0] - spread <= 0.0:
+                k = i
+                break
+            if flags & POLYS:
+                add_segment(rec, c, spread, 1.0, hh, mode)
+        if k:
+            if flags & STATES:
+                for i in range(k):
+                    if not _add_state(rec, t0 + (j + i) * h, matvec(P[mode, i], v), mode):
+                        return mode, OVERFLOW
+            time[mode] += k * h
+            pk = P[mode, k]
+            v[:] = matvec(pk, v)
+            if use_phi:
+                phi[:, :] = matmul(pk, phi)
+            j += k
+        if k < length:
+            if flags & STATES:
+                if not _add_state(rec, t0 + j * h, v, mode):
+                    return mode, OVERFLOW
+            mode, status = step(S, v, mode, t0 + j * h, c, phi, use_phi, hh, E[mode], rec, flags, h, hh)
+            if status != OK:
+                return mode, status
+            j += 1
+    return mode, OK
+
+
+@_jit
+def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, vs, v_start, rec, flags, h, hh, chunk):
+    """``count`` forcing periods of ``n`` steps from phase 0; the forcing states are reset after each.
+
+    ``vs[p]`` receives the state after period p; with ``each_phi`` the monodromy starts from the
+    identity every period and ``phis[p]`` receives it (else ``phi`` accumulates over the run).
+    Returns (mode, status, periods done).
+    """
+    t = t0
+    for p in range(count):
+        if each_phi:
+            phi[:, :] = 0.0
+            for i in range(7):
+                phi[i, i] = 1.0
+        mode, status = run_steps(S, v, mode, n, t, phi, use_phi, rec, flags, h, hh, chunk)
+        if status != OK:
+            return mode, status, p
+        v[4:] = v_start[4:]
+        vs[p, :] = v
+        if each_phi:
+            phis[p] = phi
+        t += period
+    return mode, OK, count
+
+
+@_jit
+def partial_step(S, v, mode, t_start, length, phi, use_phi, rec, flags, h, hh):
+    """Propagate ``0 < length <= h`` from ``t_start`` (not a grid time), switches included."""
+    hw = 0.5 * length
+    e_hw = expm_taylor(S[2][mode], hw / hh)
+    coeffs = scaled_coefficients(S[3][mode], matvec(e_hw, v), hw / hh)
+    return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
+
+
+@_jit
+def _matmul_into(a, b, out):
+    """out = a @ b for C-contiguous 2-d arrays (out not aliasing a or b)."""
+    n, m, p = a.shape[0], a.shape[1], b.shape[1]
+    for i in range(n):
+        for j in range(p):
+            out[i, j] = 0.0
+        for k in range(m):
+            aik = a[i, k]
+            for j in range(p):
+                out[i, j] += aik * b[k, j]
+
+
+@_jit
+def build(mats, row, hh, chunk):
+    """The stacks ``(ES, P, T, R, E)`` of a system from its balanced mode matrices (2, 7, 7).
+
+    ``T[m, k] = (M h/2)^k / k!``: with ``||M h/2||_1 <= 1.5`` the degree-24 Taylor sum is
+    ``expm(M h/2)`` to rounding (remainder < 2e-21). ``ES = expm(M h)`` (a full step) and
+    ``P[m, j] = ES^j``.
+    """
+    T = np.empty((2, _D1, 7, 7))
+    R = np.empty((2, _D1, 7))
+    E = np.zeros((2, 7, 7))
+    P = np.empty((2, chunk + 1, 7, 7))
+    ES = np.empty((2, 7, 7))
+    power = np.empty((7, 7))
+    for m in range(2):
+        mh = mats[m] * hh
+        power[:, :] = 0.0
+        for i in range(7):
+            power[i, i] = 1.0
+        T[m, 0] = power
+        for k in range(1, _D1):
+            _matmul_into(power, mh, T[m, k])
+            power[:, :] = T[m, k]
+        for k in range(_D1):
+            for i in range(7):
+                for j in range(7):
+                    T[m, k, i, j] /= _FACTORIALS[k]
+                    E[m, i, j] += T[m, k, i, j]
+            for col in range(7):
+                acc = 0.0
+                for i in range(7):
+                    acc += row[i] * T[m, k, i, col]
+                R[m, k, col] = acc
+        _matmul_into(E[m], E[m], ES[m])
+        P[m, 0] = 0.0
+        for i in range(7):
+            P[m, 0, i, i] = 1.0
+        for j in range(1, chunk + 1):
+            _matmul_into(P[m, j - 1], ES[m], P[m, j])
+    return ES, P, T, R, E
+
+
+@_jit
+def add_segments(rec, coeffs, hh, mode):
+    """:func:`add_segment` for each row of ``coeffs`` (k, 25): switch-free full steps of half width ``hh``."""
+    for i in range(coeffs.shape[0]):
+        add_segment(rec, coeffs[i], _spread(coeffs[i]), 1.0, hh, mode)
+
+
+@_jit
+def lyapunov_sum(phis, settle_in):
+    """Sum of log growth of a tangent vector (start (0.5, ...)) over periods >= settle_in, renormalised each period."""
+    u = np.full(4, 0.5)
+    total = 0.0
+    for i in range(phis.shape[0]):
+        w = np.empty(4)
+        for a in range(4):
+            acc = 0.0
+            for b in range(4):
+                acc += phis[i, a, b] * u[b]
+            w[a] = acc
+        norm = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3])
+        if i >= settle_in:
+            total += math.log(norm)
+        u = w / norm
+    return total

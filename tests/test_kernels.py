@@ -1,0 +1,101 @@
+"""qcsep._kernels (the compiled propagator): its root isolation and its run measures against independent paths."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import qcsep
+from qcsep import _kernels
+from qcsep._propagator import _Recorder, _System
+from switching_reference import reference
+
+
+def _taylor_like(rng) -> np.ndarray:
+    """Coefficients like the propagator's: a few damped / oscillating modes, |rate| <= 1.5 on s in [-1, 1]."""
+    lam = rng.uniform(-1.5, 1.5, 4) + 1j * rng.uniform(-1.5, 1.5, 4) * rng.integers(0, 2, 4)
+    amp = rng.normal(size=4) + 1j * rng.normal(size=4)
+    q = np.array([(amp * lam**k).sum().real / math.factorial(k) for k in range(25)])
+    q[0] += 0.1 * rng.normal()
+    return q
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_critical_points_include_every_real_root_of_the_derivative(seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(300):
+        q = _taylor_like(rng)
+        pts, count = _kernels.critical_points(q, q.size)
+        pts = pts[:count]
+        assert np.all(np.diff(pts) >= 0) and np.all(np.abs(pts) < 1)
+        # Independent: numpy's companion-matrix roots of q' (real ones, well separated from others).
+        roots = np.polynomial.polynomial.Polynomial(q).deriv().roots()
+        real = roots[(np.abs(roots.imag) < 1e-9) & (np.abs(roots.real) < 1 - 1e-9)].real
+        for x in real:
+            assert np.abs(pts - x).min() < 1e-8, (x, pts)
+
+
+def test_a_graze_above_rounding_gives_its_exit_and_a_double_root_is_not_lost():
+    # q > 0 (contact side) dips to -1e-13 at s = 0.3 and comes back: one exit bracket around the dip.
+    dip = np.polynomial.polynomial.Polynomial.fromroots([0.3, 0.3]) * 0.5 - 1e-13
+    q = np.zeros(25)
+    q[:3] = dip.coef
+    status, brackets, count = _kernels.exit_brackets(q, False)
+    assert status == _kernels.OK and count == 1
+    a, b = brackets[0]
+    assert a < 0.3 - 1e-7 and 0.3 - 1e-7 < b <= 0.3 + 1e-12
+    root = _kernels.refine(q, a, b)
+    assert abs(root - (0.3 - math.sqrt(2e-13))) < 1e-10  # rounding in q (~1e-17) over the slope there (4.5e-7)
+    # Touching zero without crossing (the dip at +1e-13): no exit.
+    q[0] += 2e-13
+    assert _kernels.exit_brackets(q, False)[2] == 0
+
+
+@pytest.mark.parametrize("car, r, z0", [
+    (qcsep.Suspension(6, 4, 0.4), 6.0, [0.0, 0.0, 0.0, 0.0]),  # hopping
+    (qcsep.Suspension(3, 8, 0.08), 1.0, [2.0, 5.0, -1.0, 3.0]),  # a high flight
+    (qcsep.Suspension(6, 4, 0.05), 0.3, [0.1, 0.2, 0.0, 0.0]),  # contact, many steps per period
+])
+def test_recorded_extremes_flight_time_and_contact_integral_match_the_reference(car, r, z0):
+    sys = _System(car, r)
+    periods = 3
+    rec = _Recorder(polys=True)
+    v = sys.to_balanced(np.array(z0, float))
+    sys.periods(v, sys.mode_of(v), periods, rec)
+    hi, lo = rec.extremes()
+    # Independent: the DOP853 reference split at every switch, sampled densely over the same periods.
+    span = periods * sys.period
+    t = np.linspace(0.0, span, 60001)
+    states, events, _ = reference(car, r, np.array(z0, float), span, t)
+    xt = states[1] - car.y0 * np.cos(r * t)
+    for i, value in ((int(xt.argmax()), hi + 1.0), (int(xt.argmin()), lo + 1.0)):
+        # the grid's best sample refined on a 1000x finer grid around it
+        fine = np.linspace(t[max(i - 1, 0)], t[min(i + 1, t.size - 1)], 2001)
+        near, _, _ = reference(car, r, np.array(z0, float), fine[-1], fine)
+        xt_near = near[1] - car.y0 * np.cos(r * fine)
+        best = xt_near.max() if value == hi + 1.0 else xt_near.min()
+        assert abs(value - best) < 1e-8
+    flight = np.where(xt > 1.0, 1.0, 0.0)
+    assert abs(rec.time[1] - np.trapezoid(flight, t)) < 2e-3 * span
+    contact_integral = np.trapezoid(np.minimum(xt - 1.0, 0.0), t)  # integral of (Xt - 1) in contact
+    assert abs(rec.contact_integral(sys.hh) - contact_integral) < 1e-6 * (1.0 + abs(contact_integral))
+    assert [kind == "lift-off" for _, kind in events] == [mode == 0 for _, mode in rec.events]
+    np.testing.assert_allclose([tt for tt, _ in rec.events], [tt for tt, _ in events], atol=1e-8)
+
+
+def test_recorder_buffers_grow_and_the_run_is_repeated_exactly():
+    # A run whose events overflow the initial buffer many times: the same events as one at a time.
+    car, r = qcsep.Suspension(6, 4, 0.05), 9.0
+    sys = _System(car, r)
+    v0 = sys.to_balanced(np.zeros(4))
+    whole = _Recorder(polys=True)
+    v1, m1, _, _, _ = sys.periods(v0, sys.mode_of(v0), 200, whole)
+    single, v, mode = _Recorder(polys=True), v0, sys.mode_of(v0)
+    t = 0.0
+    for _ in range(200):
+        v, mode, _ = sys.period_map(v, mode, single, None, t0=t)
+        t += sys.period
+    assert len(whole.events) > 200 and whole.events == single.events
+    assert np.array_equal(v1, v) and m1 == mode and whole.extremes() == single.extremes()
