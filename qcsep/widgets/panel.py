@@ -13,6 +13,15 @@ therefore all taken in before the next redraw starts, and only the latest values
 fast arrow presses cost one or two redraws, not 30. Outside a kernel (scripts, tests) and for
 :meth:`SliderPanel.set` the redraw is immediate.
 
+No change is ever lost, also when slider messages arrive on two threads: ipykernel 7 handles a
+widget's comm messages on a kernel *subshell* thread (with its own event loop) as well as on the
+main thread, so two redraws could run at once, and the one that started first (older values)
+finished last, overwriting the figures and the readout with a car the sliders no longer showed.
+Drawing is therefore serialised by one lock (re-entrant: a redraw nested in the same thread is
+allowed), and a redraw that finds the sliders changed while it drew draws again, the latest values.
+Holds (:meth:`SliderPanel.hold`) are per thread: code holding the panel in one thread never makes
+it ignore a browser change arriving on another.
+
 ``continuous_update``: with True a slider sends values while it is dragged (linear figures,
 cheap); with False only on release (panels with the switching model). Arrow keys and the
 editable number next to a slider (click it, type a value, Enter: the way to make a coarse jump)
@@ -23,6 +32,7 @@ from __future__ import annotations
 
 import asyncio
 import html
+import threading
 import time
 from contextlib import contextmanager
 from typing import Iterator, Sequence
@@ -116,10 +126,14 @@ class SliderPanel:
         self.errors.add_class("qcsep-errors")
         self.last_error: Exception | None = None
         self.updates = 0
-        self._held = 0
-        self._scheduled: asyncio.TimerHandle | None = None
+        self._holds = threading.local()  # per-thread hold depth (see hold())
+        # One redraw at a time across threads; re-entrant so a redraw nested in the same thread (a
+        # callback run inside a draw) does not deadlock: the outer one then redraws the latest values.
+        self._draw_lock = threading.RLock()
+        self._state_lock = threading.Lock()  # guards the burst bookkeeping below (never held while drawing)
         self._drawn: dict[str, float] | None = None
-        self._burst_start = 0.0
+        self._burst_start: float | None = None  # first change of the burst not drawn yet, None when none
+        self._last_change = 0.0
         self.coalesced = 0
         self.player: AnimationPlayer | None = None
         self.views = [view_for(fig) for fig in self.figures]
@@ -144,7 +158,8 @@ class SliderPanel:
     def add_player(self, anim: plots.QuarterCarAnimation, *, interval: int = 60) -> AnimationPlayer:
         """Give one of :attr:`figures`, an animation, a Play button and frame slider under the sliders."""
         view = self.views[self.figures.index(anim)]
-        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval)
+        # The player draws with the panel's lock: a frame and a slider redraw never move the same figure at once.
+        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval, lock=self._draw_lock)
         # The Play controls sit right above the moving car, not above the sliders.
         figures_box = next(box for box in self.widget.children if isinstance(box, W.Box) and view in box.children)
         column = W.VBox([self.player.controls, view], layout=W.Layout(flex="0 0 auto"))
@@ -164,15 +179,21 @@ class SliderPanel:
         """Change sliders (or other controls) inside the block without a redraw per change.
 
         Slider callbacks are ignored while held; when the outermost block ends (without an
-        error) the panel refreshes once, unless ``refresh_after`` is False.
+        error) the panel refreshes once, unless ``refresh_after`` is False. A hold covers the
+        thread that holds: a browser change handled on another thread meanwhile is not ignored.
         """
-        self._held += 1
+        self._holds.depth = self._held + 1
         try:
             yield
         finally:
-            self._held -= 1
+            self._holds.depth -= 1
         if refresh_after and self._held == 0:
             self.refresh()
+
+    @property
+    def _held(self) -> int:
+        """How deep the current thread holds the panel (0: not held)."""
+        return getattr(self._holds, "depth", 0)
 
     def set(self, **values: float) -> None:
         """Set several sliders at once, then redraw once (as a user would, but in code).
@@ -195,50 +216,74 @@ class SliderPanel:
     def _on_change(self, change) -> None:
         if self._held:
             return
-        if self._scheduled is None and self.values() == self._drawn:
-            return  # the browser echoed a value already drawn (up to float noise): nothing to redraw
         loop = _kernel_loop()
         if loop is None:
             self.refresh()
             return
         now = time.monotonic()
-        if self._scheduled is None:
-            self._burst_start = now
-        else:
-            self._scheduled.cancel()
-            self.coalesced += 1
-        delay = 0.0 if now - self._burst_start >= MAX_WAIT_SECONDS else COALESCE_SECONDS
-        self._scheduled = loop.call_later(delay, self._flush)
+        with self._state_lock:
+            self._last_change = now
+            first = self._burst_start is None
+            if first:
+                self._burst_start = now
+            else:
+                self.coalesced += 1
+        if first:  # one timer per burst, on the loop of the thread that got its first change
+            loop.call_later(COALESCE_SECONDS, self._flush)
 
     def _flush(self) -> None:
-        """The scheduled redraw of a burst: draws the sliders' values now, i.e. the latest ones."""
-        self._scheduled = None
-        if not self._held:
+        """The burst's timer: redraw once the sliders were quiet for :data:`COALESCE_SECONDS` (or the
+        burst is :data:`MAX_WAIT_SECONDS` old), else look again when that will be the case."""
+        now = time.monotonic()
+        with self._state_lock:
+            if self._burst_start is None:
+                return  # a refresh (any thread) took the burst in meanwhile
+            quiet, waited = now - self._last_change, now - self._burst_start
+            if quiet < COALESCE_SECONDS and waited < MAX_WAIT_SECONDS:
+                asyncio.get_running_loop().call_later(min(COALESCE_SECONDS - quiet, MAX_WAIT_SECONDS - waited), self._flush)
+                return
+        with self._draw_lock:  # waits for a redraw running on another thread, then sees what it drew
+            with self._state_lock:
+                if self._burst_start is None:
+                    return
+            if self.values() == self._drawn:  # the browser echoed values already drawn (up to float noise)
+                with self._state_lock:
+                    self._burst_start = None
+                return
             self.refresh()
 
     @property
     def pending(self) -> bool:
-        """Whether a redraw is scheduled (a burst of slider changes is not drawn yet)."""
-        return self._scheduled is not None
+        """Whether a burst of slider changes is waiting for its redraw."""
+        return self._burst_start is not None
 
     def _failed(self, exc: Exception) -> None:
         self.last_error = exc
 
     def refresh(self) -> None:
-        """Push the slider values into every figure and redraw; show any error, then re-raise it."""
-        if self._scheduled is not None:  # a redraw now also draws a scheduled burst
-            self._scheduled.cancel()
-            self._scheduled = None
-        values = self.values()
-        with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
-            for fig, view in zip(self.figures, self.views):
-                fig.update(**{k: v for k, v in values.items() if k in fig.params})
-                redraw(fig, view)
-            self.readout.value = self._readout_html(values)
-        self.last_error = None
-        self.errors.outputs = ()
-        self.updates += 1
-        self._drawn = values
+        """Push the slider values into every figure and redraw; show any error, then re-raise it.
+
+        Thread-safe: one redraw at a time, and when the sliders moved while it drew (a message
+        handled on another thread) it draws again, so the figures end on the latest values.
+        """
+        with self._draw_lock:
+            with self._state_lock:
+                self._burst_start = None  # this redraw takes every change so far in
+            values = self.values()
+            while True:
+                with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
+                    for fig, view in zip(self.figures, self.views):
+                        fig.update(**{k: v for k, v in values.items() if k in fig.params})
+                        redraw(fig, view)
+                    self.readout.value = self._readout_html(values)
+                self.last_error = None
+                self.errors.outputs = ()
+                self.updates += 1
+                self._drawn = values
+                latest = self.values()
+                if latest == values:
+                    return
+                values = latest  # moved while drawing: draw the newest car (the older one is gone)
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
@@ -251,7 +296,9 @@ class AnimationPlayer:
 
     The link runs in the browser (JupyterLab, Voila); each frame change calls the kernel,
     which moves the artists and redraws (ipympl ``draw_idle``, or a PNG in an ``Output``).
-    No ffmpeg, no pre-rendered frames.
+    No ffmpeg, no pre-rendered frames. ``lock`` (a panel's drawing lock, see
+    :meth:`SliderPanel.add_player`) keeps a frame from being drawn while a slider redraw moves
+    the same figure on another thread.
 
     Attributes
     ----------
@@ -270,8 +317,10 @@ class AnimationPlayer:
     frames_drawn : int
     """
 
-    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
+    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60,
+                 lock: threading.RLock | None = None):
         self.anim = anim
+        self._lock = lock if lock is not None else threading.RLock()
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
                            description="play", tooltip="▶ play · ❚❚ pause · ■ stop (back to frame 0) · ↻ repeat at the end "
                                                        "(the frames run in the browser)")
@@ -297,7 +346,7 @@ class AnimationPlayer:
 
     def show(self, frame: int) -> None:
         """Draw one frame; an error is shown in :attr:`errors` and re-raised."""
-        with report_errors(self.errors, "The animation could not be drawn"):
+        with self._lock, report_errors(self.errors, "The animation could not be drawn"):
             self.anim.update(frame=frame)
             redraw(self.anim, self.view)
         self.frames_drawn += 1
