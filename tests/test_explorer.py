@@ -175,11 +175,55 @@ def test_explorer_rejects_a_start_outside_the_sliders():
         widgets.explorer_panel(r=0.0)
 
 
+def _box_flight_fraction(panel):
+    """The flight fraction the time response figure's own summary box prints."""
+    box = panel.time_response.artists["summary"].get_text()
+    return float(re.search(r"flight fraction\s+([0-9.]+)", box).group(1))
+
+
+@pytest.mark.parametrize("values", [
+    dict(),  # Fig. 2's car: a period-1 steady orbit
+    dict(xi=0.1, r=5.0),  # no periodic steady state found: the headline once printed the search's share, the box the window's
+    dict(xi=0.0),  # undamped (issue 12: "in flight 77.24 %" in the headline, 0.9559 in the box)
+    dict(alpha=2.0, xi=0.2, r=1.5),  # on the road
+])
+def test_headline_readout_and_time_figure_print_the_same_flight_share(default_panel, values):
+    panel = default_panel
+    panel.set(**values)
+    box = _box_flight_fraction(panel)
+    text = "\n".join(readout_lines(panel))
+    shares = [float(x) / 100 for x in re.findall(r"in flight ([0-9.]+) %", text)]
+    shares += [float(x) for x in re.findall(r"flight fraction ([0-9.]+)", text)]
+    shares += [float(x) for x in re.findall(r"in flight ([0-9.]+) of its window", text)]
+    assert shares or (box == 0 and "stays on the road" in text), text
+    assert all(abs(share - box) <= 1e-4 for share in shares), (shares, box, text)
+    assert panel.in_flight() == (box > 0)
+
+
+@pytest.mark.parametrize("r", [6.0, 2.0, 1.0])
+def test_undamped_explorer_gives_the_linear_answer_and_says_no_steady_state_attracts(default_panel, r):
+    # xi = 0 is legal. No damping: no steady state attracts, the switching model's long-run answer depends on
+    # the start, so the verdict gives eq. (5)'s answer (|Xt| from the printed formula) and says so.
+    panel = default_panel
+    panel.set(xi=0.0, r=r)
+    head, _ = expected_verdict_head(6, 4, 0.0, 1.0)
+    xt = float(np.sqrt(eq5_printed(r, 6, 4, 0.0)))
+    verdict = panel.verdict()
+    assert verdict.startswith(head + f"; at r = {r:.2f} the linear wheel ")
+    assert verdict.endswith("; no attracting steady state at ξ = 0")
+    assert f"(|Xt| = {xt:.4f})" in verdict
+    state = "just grazes the road" if abs(xt - 1) < 5e-5 else "would leave the road" if xt > 1 else "stays on the road"
+    assert state in verdict
+    assert "% of the time" not in verdict  # no flight share claimed for a car that never settles
+    lines = readout_lines(panel)
+    assert lines[3].startswith("switching model at ξ = 0: no attracting steady state (undamped)")
+    assert panel.undamped() and not default_panel.suspension().xi
+
+
 def test_undamped_car_on_a_separation_point_is_reported_as_grazing(default_panel):
-    # xi = 0 is legal; at r = 1 the undamped car sits exactly on a separation point (eq. 5 gives |Xt| = 1).
+    # At r = 1 the undamped car sits exactly on a separation point (eq. 5 gives |Xt| = 1).
     panel = default_panel
     panel.set(xi=0.0, r=1.0)
     assert np.sqrt(eq5_printed(1.0, 6, 4, 0.0)) == pytest.approx(1.0, abs=1e-12)
     head, _ = expected_verdict_head(6, 4, 0.0, 1.0)
-    assert panel.verdict() in (head + "; at r = 1.00 the wheel just grazes the road (in flight < 0.01 % of the time)",
-                               head + "; at r = 1.00 the wheel stays on the road")
+    assert panel.verdict() == head + "; at r = 1.00 the linear wheel just grazes the road (|Xt| = 1.0000); no attracting steady state at ξ = 0"

@@ -128,14 +128,29 @@ class ExplorerPanel(SliderPanel):
         return [(iv.r_start, iv.r_end) for iv in linear.all_contact_intervals(self.suspension()) if iv.separated]
 
     def in_flight(self) -> bool:
-        """Whether the wheel leaves the road at the chosen r in the switching model's steady state."""
-        return self.time_response.history.steady.flight_fraction > 0
+        """Whether the wheel leaves the road in the time response the figure shows (its shaded flights)."""
+        return self._window_flight_fraction() > 0
+
+    def _window_flight_fraction(self) -> float:
+        # The one source of every flight number the explorer prints: the time response figure's data, the
+        # window it draws and its summary box prints (on a steady orbit that is the orbit's flight fraction).
+        return float(self.time_response.data.history.response.flight_fraction)
+
+    def undamped(self) -> bool:
+        """ξ = 0: no damping, so no steady state attracts; the explorer then gives the linear answer only."""
+        return self.suspension().xi == 0
+
+    def _linear_xt(self) -> float:
+        car = self.suspension()
+        return float(car.y0 * linear.relative_amplitude(self.chosen_r(), car))
 
     def verdict(self) -> str:
         """One line: where the car separates, and whether the wheel flies at the chosen r.
 
         ``"separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time"``,
-        ``"in contact for every r; at r = 6.00 the wheel stays on the road"``.
+        ``"in contact for every r; at r = 6.00 the wheel stays on the road"``. The flight share is the
+        time response's (what its figure shades and its box prints). At ξ = 0 no steady state attracts
+        (the switching model's answer depends on the start): the verdict gives the linear answer and says so.
         """
         intervals = self.separation_intervals()
         if intervals:
@@ -143,12 +158,25 @@ class ExplorerPanel(SliderPanel):
         else:
             text = "in contact for every r"
         r = self.chosen_r()
+        if self.undamped():
+            xt = self._linear_xt()
+            if np.isinf(xt):
+                linear_state = "the linear wheel has no steady state (an undamped resonance, |Xt| = ∞)"
+            elif np.isclose(xt, 1.0, rtol=0, atol=5e-5):
+                linear_state = f"the linear wheel just grazes the road (|Xt| = {xt:.4f})"
+            elif xt > 1:
+                linear_state = f"the linear wheel would leave the road (|Xt| = {xt:.4f})"
+            else:
+                linear_state = f"the linear wheel stays on the road (|Xt| = {xt:.4f})"
+            return text + f"; at r = {r:.2f} {linear_state}; no attracting steady state at ξ = 0"
         steady = self.time_response.history.steady
-        if self.in_flight() and steady.flight_fraction < 5e-5:
+        fraction = self._window_flight_fraction()
+        shown = "" if steady.converged else " shown"
+        if fraction > 0 and fraction < 5e-5:
             # On a separation point the orbit only touches Xt = 1 (grazing): say so rather than "0.00 %".
-            text += f"; at r = {r:.2f} the wheel just grazes the road (in flight < 0.01 % of the time)"
-        elif self.in_flight():
-            text += f"; at r = {r:.2f} the wheel is in flight {100 * steady.flight_fraction:.2f} % of the time"
+            text += f"; at r = {r:.2f} the wheel just grazes the road (in flight < 0.01 % of the time{shown})"
+        elif fraction > 0:
+            text += f"; at r = {r:.2f} the wheel is in flight {100 * fraction:.2f} % of the time{shown}"
         else:
             text += f"; at r = {r:.2f} the wheel stays on the road"
         if not steady.converged:
@@ -161,14 +189,21 @@ class ExplorerPanel(SliderPanel):
 
     def details(self) -> list[str]:
         """The numbers behind the verdict: separation points, |Xt| at r (eq. 5), the switching model at r."""
-        car, r = self.suspension(), self.chosen_r()
+        r = self.chosen_r()
         points = self.separation_points()
-        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        xt = self._linear_xt()
         linear_state = "> 1: the linear wheel would pull on the road" if xt > 1 else "≤ 1: the tire presses on the road"
+        if self.undamped():
+            # No steady state attracts at xi = 0: the window depends on where the simulation started, so it
+            # is described as one start, not as the car's answer (the time figure's box prints the same share).
+            switching = (f"switching model at ξ = 0: no attracting steady state (undamped); the time response "
+                         f"shows one start, in flight {self._window_flight_fraction():.4f} of its window")
+        else:
+            switching = "switching model, " + self.time_response.summary()
         return [
             "separation points S: r = " + (", ".join(f"{p:.5f}" for p in points) if points.size else "none"),
             f"at r = {r:.2f}: |Xt| = {xt:.4f} (linear, eq. 5) {linear_state}",
-            "switching model, " + self.time_response.summary(),
+            switching,
         ]
 
     def _readout_html(self, values: dict[str, float]) -> str:
