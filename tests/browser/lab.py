@@ -549,6 +549,16 @@ def move_slider(scope, name: str, presses: int = 3, key: str = "ArrowRight") -> 
         _page_of(scope).keyboard.press(key)
 
 
+def press_alternately(scope, names: list[str], presses: int, key: str = "ArrowRight") -> None:
+    """Press ``key`` ``presses`` times, on the handles of the sliders ``names`` in turn (focus moves each press)."""
+    handles = [scope.locator(f".qcsep-slider-{name} .noUi-handle").first for name in names]
+    for k in range(presses):
+        handle = handles[k % len(handles)]
+        handle.scroll_into_view_if_needed()
+        handle.focus()
+        _page_of(scope).keyboard.press(key)
+
+
 def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, what: str = "a change"):
     """Poll ``probe()`` until it differs from ``before``; return the new value."""
     result = {}

@@ -9,7 +9,9 @@
 
 from __future__ import annotations
 
+import html
 import json
+import re
 import time
 from pathlib import Path
 
@@ -21,18 +23,48 @@ import lab
 
 pytestmark = pytest.mark.browser
 
-SLIDER_NOTEBOOKS = ["02_frequency_response.ipynb", "03_stiffness_ratio.ipynb", "04_separation_boundary.ipynb", "05_two_branches.ipynb",
-                    "06_mass_ratio_series.ipynb", "07_time_response.ipynb", "09_explorer.ipynb", "10_real_car.ipynb"]
+def _notebooks_with_state() -> list[str]:
+    """Every notebook that builds a slider panel or a figure (``widgets.*_panel(`` / ``plots.*_figure(``):
+    a new one (12, ...) is covered without editing this list."""
+    made = re.compile(r"\b(?:widgets\.\w+_panel|plots\.\w+_figure)\(")
+    return [path.name for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
+            if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")]
+
+
+STATE_NOTEBOOKS = _notebooks_with_state()
+# The kernel's state, printed: every panel's slider values and readout, every figure's scalar parameters.
+STATE_CODE = """
+import json as _j, math as _m
+from qcsep.plots import LiveFigure as _F
+from qcsep.widgets import SliderPanel as _P
+def _plain(_v):
+    if isinstance(_v, float):
+        return "nan" if _m.isnan(_v) else repr(_v)
+    return _v if isinstance(_v, (int, str, bool, type(None))) else None
+_state = {}
+for _n, _v in sorted(globals().items()):
+    if _n.startswith("_"):
+        continue
+    if isinstance(_v, _P):
+        _state[_n] = {"values": _v.values(), "readout": _v.readout.value}
+    elif isinstance(_v, _F):
+        _state[_n] = {"params": {_k: _plain(_x) for _k, _x in _v.params.items() if _plain(_x) is not None}}
+print("QCSEP" + _j.dumps(_state))
+"""
 VALUES_CODE = "import json as _j; print('QCSEP' + _j.dumps(panel.values()))"
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
-def headless_slider_values(name: str) -> dict[str, float]:
-    nb = nbformat.read(lab.NOTEBOOKS / name, as_version=4)
-    nb.cells.append(nbformat.v4.new_code_cell(VALUES_CODE))
-    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(lab.NOTEBOOKS)}}).execute()
-    text = "".join(o.get("text", "") for o in nb.cells[-1].outputs)
+def _qcsep_json(text: str):
     return json.loads(text.split("QCSEP", 1)[1])
+
+
+def headless_state(name: str) -> dict:
+    """The state a headless run (nbclient, as nbval) ends in: :data:`STATE_CODE` appended to the notebook."""
+    nb = nbformat.read(lab.NOTEBOOKS / name, as_version=4)
+    nb.cells.append(nbformat.v4.new_code_cell(STATE_CODE))
+    NotebookClient(nb, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(lab.NOTEBOOKS)}}).execute()
+    return _qcsep_json("".join(o.get("text", "") for o in nb.cells[-1].outputs))
 
 
 _KERNEL_EXEC_JS = """
@@ -48,23 +80,52 @@ async (code) => {
 
 
 def kernel_slider_values(page) -> dict[str, float]:
-    text = page.evaluate(_KERNEL_EXEC_JS, VALUES_CODE)
-    return json.loads(text.split("QCSEP", 1)[1])
+    return _qcsep_json(page.evaluate(_KERNEL_EXEC_JS, VALUES_CODE))
+
+
+def _text(readout_html: str) -> str:
+    """A readout's HTML as the page's text shows it, whitespace collapsed (tags separate words)."""
+    return re.sub(r"\s+", " ", html.unescape(re.sub(r"<[^>]+>", " ", readout_html))).strip()
+
+
+def assert_page_shows(page, state: dict) -> None:
+    """The page's sliders print the panel's values (to their printed precision) and its readout is the panel's."""
+    assert state, "no panel or figure in the notebook's state"
+    panel = state.get("panel")
+    if panel is None:
+        return
+    on_page = lab.slider_names(page)
+    for slider, value in panel["values"].items():
+        if slider.replace("_", "-") not in on_page:
+            continue  # a choice (the road panel's car, road class), shown in the readout checked below
+        shown = lab.slider_value(page, slider.replace("_", "-"))
+        assert abs(shown - value) <= 0.51 * 10 ** -_decimals(page, slider), (slider, shown, value)
+    assert re.sub(r"\s+", " ", lab.readout_text(page)).strip() == _text(panel["readout"])
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SLIDER_NOTEBOOKS)
+@pytest.mark.parametrize("name", STATE_NOTEBOOKS)
 def test_run_all_in_lab_ends_in_the_headless_state(name, lab_session, lab_page):
-    expected = headless_slider_values(name)
+    expected = headless_state(name)
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
     lab.assert_figures_rendered(lab_page)
     time.sleep(2.0)  # late echoes from the browser would arrive now (the bug of issue 12, item 1)
-    assert kernel_slider_values(lab_page) == expected
-    for slider, value in expected.items():
-        shown = lab.slider_value(lab_page, slider.replace("_", "-"))
-        assert abs(shown - value) <= 0.51 * 10 ** -_decimals(lab_page, slider), (slider, shown, value)
+    assert _qcsep_json(lab_page.evaluate(_KERNEL_EXEC_JS, STATE_CODE)) == expected
+    assert_page_shows(lab_page, expected)
+
+
+@pytest.mark.slow
+def test_explorer_app_in_voila_starts_in_the_headless_state(voila_server, page):
+    """`make app`: the explorer as Voila serves it shows the headless run's sliders and readout (Voila has no
+    Lab API to ask the kernel; the readout is the kernel's own text, computed from its slider values)."""
+    expected = headless_state("09_explorer.ipynb")
+    lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
+    lab.assert_figures_rendered(page)
+    time.sleep(2.0)
+    lab.assert_no_errors(page)
+    assert_page_shows(page, expected)
 
 
 def _decimals(page, slider: str) -> int:
@@ -164,3 +225,25 @@ def test_explorer_fits_a_projector_in_voila(width, height, voila_server, browser
                 assert a[2] <= b[0] + 1 or b[2] <= a[0] + 1 or a[3] <= b[1] + 1 or b[3] <= a[1] + 1, ("figures overlap", a, b)
     finally:
         context.close()
+
+
+@pytest.mark.slow
+def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_session, lab_page):
+    """Arrow presses on alpha and eps in alternation in the explorer: the readout, the kernel and the page end
+    on the same car (the flaky 09 run: a change handled on ipykernel's subshell thread during a redraw on the
+    main thread was overwritten by that older redraw)."""
+    name = "09_explorer.ipynb"
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_figures_rendered(lab_page)
+    for round_, key in enumerate(["ArrowRight", "ArrowRight", "ArrowLeft"]):
+        lab.press_alternately(lab_page, ["alpha", "eps"], presses=6, key=key)
+        alpha, eps = lab.slider_value(lab_page, "alpha"), lab.slider_value(lab_page, "eps")
+        (s,) = lab.eq5_separation_points(alpha, eps, 0.4)
+        lab.poll(lambda: f"S: r = {s:.5f}" in lab.readout_text(lab_page), 20,
+                 f"round {round_}: the readout to show S = {s:.5f} of (alpha, eps) = ({alpha}, {eps}); it shows "
+                 + lab.readout_text(lab_page)[:160])
+        kernel = kernel_slider_values(lab_page)
+        assert (kernel["alpha"], kernel["eps"]) == (alpha, eps)
+    assert (alpha, eps) == (6.03, 4.3)  # 3 presses each right, right, left: every press arrived
+    lab.assert_no_errors(lab_page, name)
