@@ -129,3 +129,38 @@ def test_bifurcation_diagram_period_seven_at_r_4_3():
     assert qcsep.steady_state(qcsep.Suspension(3, 8, 0.08), 4.3, max_multiple=10).period_multiple == 7
     r, x = (np.asarray(d, dtype=float) for d in fig.artists["sample_dots"].get_data())
     assert r.size == 42 and np.allclose(x, fig.poincare.xt.ravel())
+
+
+# --------------------------------------------------------------------------------------------- notebook 11
+# The checks notebook 11 used to run in its own cells (sections 1 and "the figures update in place"), on the
+# same objects built with the same arguments: the notebook now keeps only the teaching cells.
+
+
+def test_notebook_11_invariant_points_print_one_amplitude_for_every_xi():
+    # Section 1's printed cell: at qcsep.damping_invariant_points(9, 8) the printed eq. (5) gives one value.
+    r_inv = qcsep.damping_invariant_points(9, 8)
+    assert len(r_inv) == 2
+    for r in r_inv:
+        values = [math.sqrt(eq5_printed(r, 9, 8, xi)) for xi in (0.0, 0.1, 0.5, 2.0)]
+        assert np.ptp(values) < 1e-9
+
+
+def test_notebook_11_figures_update_in_place():
+    inv = plots.damping_invariant_figure(alpha=9, eps=8)
+    before = inv.invariant_points()[0].copy()
+    inv.update(alpha=6, eps=4)
+    r_inv, y_inv = inv.invariant_points()
+    assert not np.allclose(before, r_inv)
+    for xi in (0.0, 0.3, 1.7):
+        assert np.allclose(np.sqrt(eq5_printed(r_inv, 6, 4, xi)), y_inv, rtol=1e-9)
+
+    crit = plots.critical_damping_figure(xi=0.3)
+    crit.update(xi=0.25)
+    assert np.isclose(crit.crossing(), 1 / (1 - 2 * 0.25) ** 2 - 1)  # xi_c = 0.25 solved by hand: eps = 3
+    assert np.isclose((1 - 1 / np.sqrt(1 + crit.crossing())) / 2, 0.25)
+
+    spring = plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0)
+    spring.update(r=5.0)
+    _, force = spring.artists["force_linear"].get_data()
+    assert np.isclose(np.min(force), 1 - np.sqrt(eq5_printed(5.0, 6, 4, 0.4)), atol=1e-3)
+    assert spring.response.tire_force.min() == 0.0
