@@ -549,6 +549,17 @@ def move_slider(scope, name: str, presses: int = 3, key: str = "ArrowRight") -> 
         _page_of(scope).keyboard.press(key)
 
 
+def type_slider_value(scope, name: str, value: float) -> None:
+    """Type ``value`` into a slider's editable readout (the number next to it) and press Enter: a coarse jump."""
+    readout = scope.locator(f".qcsep-slider-{name} .widget-readout").first
+    readout.scroll_into_view_if_needed()
+    readout.click()
+    page = _page_of(scope)
+    page.keyboard.press("Control+A")
+    page.keyboard.type(f"{value:g}")
+    page.keyboard.press("Enter")
+
+
 def press_alternately(scope, names: list[str], presses: int, key: str = "ArrowRight") -> None:
     """Press ``key`` ``presses`` times, on the handles of the sliders ``names`` in turn (focus moves each press)."""
     handles = [scope.locator(f".qcsep-slider-{name} .noUi-handle").first for name in names]

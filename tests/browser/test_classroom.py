@@ -247,3 +247,25 @@ def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_sessi
         assert (kernel["alpha"], kernel["eps"]) == (alpha, eps)
     assert (alpha, eps) == (6.03, 4.3)  # 3 presses each right, right, left: every press arrived
     lab.assert_no_errors(lab_page, name)
+
+
+@pytest.mark.slow
+def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(lab_session, lab_page):
+    """The coarse jump of issue 12 (Bursts): click the number next to a slider, type a value, Enter."""
+    name = "09_explorer.ipynb"
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_figures_rendered(lab_page)
+    for value in (2.5, 9.25):
+        pictures = lab.figure_snapshots(lab_page)
+        lab.type_slider_value(lab_page, "alpha", value)
+        lab.poll(lambda: lab.slider_value(lab_page, "alpha") == value, 10, f"the alpha slider to print {value}")
+        points = lab.eq5_separation_points(value, 4.0, 0.4)
+        expected = "separation points S: r = " + ", ".join(f"{p:.5f}" for p in points)
+        lab.poll(lambda: expected in lab.readout_text(lab_page), 30,
+                 f"the readout to show {expected!r} after typing alpha = {value}")
+        assert kernel_slider_values(lab_page)["alpha"] == value
+        # Fig. 2, the map (P moved) and the time response all redraw (a canvas may arrive after the readout).
+        lab.poll(lambda: all(a != b for a, b in zip(pictures, lab.figure_snapshots(lab_page))), 30,
+                 f"all three figures to change after typing alpha = {value}")
+    lab.assert_no_errors(lab_page, name)
