@@ -304,13 +304,16 @@ class AnimationPlayer:
     ----------
     anim : qcsep.plots.QuarterCarAnimation
     play : ipywidgets.Play
-        CSS class ``qcsep-play``.
+        The browser-side timer, hidden (CSS class ``qcsep-play``).
+    play_button, stop_button, repeat_button : ipywidgets.ToggleButton, Button, ToggleButton
+        The visible controls, with tooltips (CSS classes ``qcsep-play-button``, ``-stop-button``,
+        ``-repeat-button``): play/pause, stop (back to frame 0), repeat at the end.
     frame : ipywidgets.IntSlider
         CSS class ``qcsep-slider-frame``.
     view : ipywidgets.Widget
         The animation's canvas (ipympl) or ``Output``.
     controls : ipywidgets.HBox
-        Play button and frame slider.
+        The buttons and the frame slider.
     widget : ipywidgets.VBox
         Controls above the view (when the player owns the view).
     errors : ipywidgets.Output
@@ -321,10 +324,21 @@ class AnimationPlayer:
                  lock: threading.RLock | None = None):
         self.anim = anim
         self._lock = lock if lock is not None else threading.RLock()
+        # The Play widget's own buttons carry no tooltips (ipywidgets 8 renders none), so it runs hidden, as the
+        # browser-side timer, and the visible buttons are ours, each with its tooltip, linked to it in the browser.
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
-                           description="play", tooltip="▶ play · ❚❚ pause · ■ stop (back to frame 0) · ↻ repeat at the end "
-                                                       "(the frames run in the browser)")
+                           description="play", layout=W.Layout(display="none"))
         self.play.add_class("qcsep-play")
+        self.play_button = W.ToggleButton(value=False, description="▶ play", icon="", layout=W.Layout(width="6.5em"),
+                                          tooltip="play the animation; click again to pause (the frames run in the browser)")
+        self.stop_button = W.Button(description="■ stop", layout=W.Layout(width="6em"), tooltip="stop: pause and go back to frame 0")
+        self.repeat_button = W.ToggleButton(value=True, description="↻ repeat", layout=W.Layout(width="7em"),
+                                            tooltip="repeat: start again from frame 0 at the end")
+        for button, name in ((self.play_button, "play"), (self.stop_button, "stop"), (self.repeat_button, "repeat")):
+            button.add_class(f"qcsep-{name}-button")
+        W.jslink((self.play_button, "value"), (self.play, "playing"))
+        W.jslink((self.repeat_button, "value"), (self.play, "repeat"))
+        self.stop_button.on_click(self._stop)
         self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
                                  tooltip="the animation frame (drag, or the arrow keys)", continuous_update=True, layout=W.Layout(width="18em"))
         self.frame.add_class(css_class_for("frame"))
@@ -333,13 +347,19 @@ class AnimationPlayer:
         self.view = view_for(anim) if own_view else view
         self.errors = errors if errors is not None else W.Output()
         self.frames_drawn = 0
-        self.controls = W.HBox([self.play, self.frame])
+        self.controls = W.HBox([self.play, self.play_button, self.stop_button, self.repeat_button, self.frame],
+                               layout=W.Layout(align_items="center"))
         self.widget = W.VBox([self.controls, self.view, self.errors] if own_view else [self.controls])
         self.frame.observe(self._on_frame, names="value")
         self.show(0)
 
     def _repr_mimebundle_(self, **kwargs):
         return self.widget._repr_mimebundle_(**kwargs)
+
+    def _stop(self, _button=None) -> None:
+        self.play_button.value = False  # pauses the Play timer (jslinked to its "playing")
+        self.play.playing = False
+        self.frame.value = 0
 
     def _on_frame(self, change) -> None:
         self.show(int(change["new"]))

@@ -269,3 +269,45 @@ def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(l
         lab.poll(lambda: all(a != b for a, b in zip(pictures, lab.figure_snapshots(lab_page))), 30,
                  f"all three figures to change after typing alpha = {value}")
     lab.assert_no_errors(lab_page, name)
+
+
+_PLAYER_JS = """() => {
+  const box = e => { const r = e.getBoundingClientRect(); return {left: r.left, top: r.top, bottom: r.bottom}; };
+  const buttons = ['play', 'stop', 'repeat'].map(n => document.querySelector(`.qcsep-${n}-button`));
+  const frame = document.querySelector('.qcsep-slider-frame');
+  const column = frame.closest('.widget-vbox');
+  const canvas = column.querySelector('.jupyter-matplotlib-canvas-div > canvas:first-child, .qcsep-figure img');
+  return {titles: buttons.map(b => b && b.getAttribute('title')), controls: box(frame), car: box(canvas)};
+}"""
+
+
+@pytest.mark.slow
+def test_notebook_07_play_controls_sit_on_the_car_with_tooltips(lab_session, browser):
+    """Item 11 of issue 12: the Play controls sat ~600 px above the moving car and their buttons had no tooltips."""
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    try:
+        page = context.new_page()
+        name = "07_time_response.ipynb"
+        lab.open_notebook(page, lab_session, name)
+        lab.run_all_and_wait(page, name)
+        lab.assert_figures_rendered(page)
+        page.locator(".qcsep-play-button").first.scroll_into_view_if_needed()
+        info = page.evaluate(_PLAYER_JS)
+        assert all(info["titles"]) and len(set(info["titles"])) == 3, info["titles"]
+        gap = info["car"]["top"] - info["controls"]["bottom"]
+        assert 0 <= gap < 40, f"the Play controls end {gap:.0f} px above the animation"
+        ARTIFACTS.mkdir(exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / "notebook07_player_1280x720.png"))
+        frame = lambda: int(lab.slider_value(page, "frame"))  # noqa: E731
+        page.locator(".qcsep-play-button").first.click()
+        lab.wait_for_change(frame, 0, 10, "the frame to advance after pressing play")
+        page.locator(".qcsep-play-button").first.click()  # pause
+        time.sleep(0.5)
+        paused = frame()
+        time.sleep(1.0)
+        assert frame() == paused
+        page.locator(".qcsep-stop-button").first.click()
+        lab.poll(lambda: frame() == 0, 10, "stop to go back to frame 0")
+        lab.assert_no_errors(page, name)
+    finally:
+        context.close()
