@@ -18,7 +18,8 @@ widget's comm messages on a kernel *subshell* thread (with its own event loop) a
 main thread, so two redraws could run at once, and the one that started first (older values)
 finished last, overwriting the figures and the readout with a car the sliders no longer showed.
 Drawing is therefore serialised by one lock (re-entrant: a redraw nested in the same thread is
-allowed), and a redraw that finds the sliders changed while it drew draws again, the latest values.
+allowed), and a redraw that finds the sliders changed while it drew makes sure the latest values are
+drawn after it (by the newer change's burst timer, else at once).
 Holds (:meth:`SliderPanel.hold`) are per thread: code holding the panel in one thread never makes
 it ignore a browser change arriving on another.
 
@@ -263,8 +264,9 @@ class SliderPanel:
     def refresh(self) -> None:
         """Push the slider values into every figure and redraw; show any error, then re-raise it.
 
-        Thread-safe: one redraw at a time, and when the sliders moved while it drew (a message
-        handled on another thread) it draws again, so the figures end on the latest values.
+        Thread-safe: one redraw at a time. When the sliders moved while it drew (a message handled on
+        another thread), the newer change's burst timer draws them; without one (a change made in the
+        same thread, or a timer already spent) this redraw draws again. The figures end on the latest values.
         """
         with self._draw_lock:
             with self._state_lock:
@@ -283,7 +285,11 @@ class SliderPanel:
                 latest = self.values()
                 if latest == values:
                     return
-                values = latest  # moved while drawing: draw the newest car (the older one is gone)
+                with self._state_lock:
+                    timer_pending = self._burst_start is not None
+                if timer_pending:
+                    return  # the newer change's own timer draws it once the sliders are quiet (a burst coalesces)
+                values = latest  # moved while drawing, and nothing else will draw it: draw the newest car now
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
