@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
-import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
@@ -79,68 +78,66 @@ def main() -> int:
     parser.add_argument("--check", action="store_true", help="exit 1 when a median misses its goal")
     args = parser.parse_args()
 
-    executable = lab.chromium_executable()
-    if executable is None:
-        print(f"no Chromium: set {lab.CHROMIUM_ENV} or apt-get install chromium", file=sys.stderr)
+    try:
+        with lab.bench_browser({"_bench_baseline.ipynb": BASELINE, "_bench_demo_slider.ipynb": lab.DEMO_SLIDER_NOTEBOOK}) as (browser, root, tmp):
+            missed = run(args, browser, root, tmp)
+    except lab.NoChromium as exc:
+        print(exc, file=sys.stderr)
         return 1
-    from playwright.sync_api import sync_playwright
+    return 1 if (missed and args.check) else 0
 
+
+def run(args, browser, root: Path, tmp: Path) -> list:
+    """Every notebook with sliders in every server; returns the (server, notebook) pairs that missed the goal."""
     missed = []
-    with tempfile.TemporaryDirectory(prefix="qcsep-bench-") as tmp, sync_playwright() as playwright:
-        tmp = Path(tmp)
-        root = lab.copy_notebooks(tmp / "notebooks")
-        lab.write_notebook(root / "_bench_baseline.ipynb", *BASELINE)
-        lab.write_notebook(root / "_bench_demo_slider.ipynb", *lab.DEMO_SLIDER_NOTEBOOK)
-        if args.notebook:
-            candidates = args.notebook
-        else:
-            candidates = [p.name for p in sorted(lab.NOTEBOOKS.glob("*.ipynb"))] or ["_bench_demo_slider.ipynb"]
-        browser = lab.launch_chromium(playwright, executable)
-        print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, "
-              f"Chromium {browser.version}, median / p90 in ms")
-        with_sliders: set[str] = set()
-        first_server_done = False
-        for kind in args.servers.split(","):
-            with lab.jupyter_server(kind, root, tmp / f"jupyter-{kind}") as server:
+    if args.notebook:
+        candidates = args.notebook
+    else:
+        candidates = [p.name for p in sorted(lab.NOTEBOOKS.glob("*.ipynb"))] or ["_bench_demo_slider.ipynb"]
+    print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, "
+          f"Chromium {browser.version}, median / p90 in ms")
+    with_sliders: set[str] = set()
+    first_server_done = False
+    for kind in args.servers.split(","):
+        with lab.jupyter_server(kind, root, tmp / f"jupyter-{kind}") as server:
+            context = browser.new_context(viewport={"width": 1400, "height": 1000})
+            page = context.new_page()
+            open_page(page, server, "_bench_baseline.ipynb")
+            base_median, base_p90 = summary(measure(page, "baseline", args.moves))
+            print(f"  {kind:5s} {'baseline (precomputed line)':40s} {base_median:6.0f} / {base_p90:4.0f}")
+            context.close()
+            for name in candidates:
+                if first_server_done and name not in with_sliders:
+                    continue  # no slider in the first server: no need to open it again
                 context = browser.new_context(viewport={"width": 1400, "height": 1000})
                 page = context.new_page()
-                open_page(page, server, "_bench_baseline.ipynb")
-                base_median, base_p90 = summary(measure(page, "baseline", args.moves))
-                print(f"  {kind:5s} {'baseline (precomputed line)':40s} {base_median:6.0f} / {base_p90:4.0f}")
-                context.close()
-                for name in candidates:
-                    if first_server_done and name not in with_sliders:
-                        continue  # no slider in the first server: no need to open it again
-                    context = browser.new_context(viewport={"width": 1400, "height": 1000})
-                    page = context.new_page()
-                    open_page(page, server, name)
-                    # Voila renders widgets a moment after it finished executing: wait for them (longer for a
-                    # notebook that showed sliders in the first server, where their absence is an error).
-                    try:
-                        lab.poll(lambda: lab.slider_names(page), 30 if name in with_sliders else 5,
-                                 f"the sliders of {name} in {kind}", 0.2)
-                    except AssertionError:
-                        if name in with_sliders:
-                            raise
-                        context.close()
-                        continue
-                    sliders = [s for s in lab.slider_names(page) if s != "baseline"]
-                    with_sliders.add(name)
-                    slider = sliders[0]
-                    median, p90 = summary(measure(page, slider, args.moves))
-                    goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
-                    verdict = "ok" if median < goal else f"MISSES the {goal:.0f} ms goal"
-                    if median >= goal:
-                        missed.append((kind, name))
-                    label = f"{name} [{slider}]"
-                    print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   "
-                          f"x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
+                open_page(page, server, name)
+                # Voila renders widgets a moment after it finished executing: wait for them (longer for a
+                # notebook that showed sliders in the first server, where their absence is an error).
+                try:
+                    lab.poll(lambda: lab.slider_names(page), 30 if name in with_sliders else 5,
+                             f"the sliders of {name} in {kind}", 0.2)
+                except AssertionError:
+                    if name in with_sliders:
+                        raise
                     context.close()
-                    if kind == "lab":
-                        lab.shutdown_sessions(server)
-            first_server_done = True
-        browser.close()
-    return 1 if (missed and args.check) else 0
+                    continue
+                sliders = [s for s in lab.slider_names(page) if s != "baseline"]
+                with_sliders.add(name)
+                slider = sliders[0]
+                median, p90 = summary(measure(page, slider, args.moves))
+                goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
+                verdict = "ok" if median < goal else f"MISSES the {goal:.0f} ms goal"
+                if median >= goal:
+                    missed.append((kind, name))
+                label = f"{name} [{slider}]"
+                print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   "
+                      f"x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
+                context.close()
+                if kind == "lab":
+                    lab.shutdown_sessions(server)
+        first_server_done = True
+    return missed
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Drive JupyterLab and Voila in a real Chromium: servers, notebook runs, figure and slider checks.
 
-Shared by the browser tests (``tests/browser``) and ``bench/bench_browser_latency.py``. Nothing here imports
+Shared by the browser tests (``tests/browser``) and the browser benchmarks (``bench/bench_browser_*.py``). Nothing here imports
 Playwright at module level, so collecting this file (``--doctest-modules``) works without it.
 
 Servers run on a free loopback port with throw-away Jupyter config/runtime/data directories and on a
@@ -637,6 +637,86 @@ def key_to_figure_latency(scope, name: str, key: str = "ArrowRight", settle: flo
         raise AssertionError(f"no figure changed within 15 s of pressing {key} on slider {name}")
     time.sleep(settle)
     return state["t1"] - state["t0"]
+
+
+_BURST_ARM_JS = """
+(selector) => {
+  // Arm a burst measurement: every keydown's time, and the time of the last animation frame whose figures changed.
+  const canvases = [...document.querySelectorAll(selector)];
+  const signature = () => canvases.map(c => {
+    if (!c.width || !c.height) return 0;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let h = 0;
+    for (let i = 0; i < d.length; i += 16) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
+    return h;
+  }).join(',');
+  const state = window.__qcsepBurst = {keys: [], lastChange: null, sig: signature(), stop: false};
+  document.addEventListener('keydown', () => state.keys.push(performance.now()), {capture: true});
+  const tick = () => {
+    const s = signature();
+    if (s !== state.sig) { state.sig = s; state.lastChange = performance.now(); }
+    if (!state.stop) requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+"""
+
+
+def burst_settle(scope, slider: str, key: str, presses: int = 30, expected_text: str | None = None,
+                 timeout: float = 30.0) -> float:
+    """Seconds from the last of ``presses`` fast arrow presses on ``slider`` to the last frame in which a figure
+    changed, once the readout shows ``expected_text.format(final value)`` (if given) and no figure changed for 1 s.
+
+    Measured inside the page (``performance.now()``); shared by the browser tests and bench/bench_browser_bursts.py.
+    """
+    page = _page_of(scope)
+    handle = scope.locator(f".qcsep-slider-{slider} .noUi-handle").first
+    handle.scroll_into_view_if_needed()
+    handle.focus()
+    page.evaluate(_BURST_ARM_JS, CANVAS_SELECTOR)
+    for _ in range(presses):
+        page.keyboard.press(key)
+    final = slider_value(scope, slider)
+    start = time.monotonic()
+    while True:
+        state = page.evaluate("() => ({now: performance.now(), last: window.__qcsepBurst.lastChange, keys: window.__qcsepBurst.keys})")
+        shown = expected_text is None or expected_text.format(final) in readout_text(scope)
+        if shown and state["last"] is not None and state["now"] - state["last"] > 1000:
+            break
+        if time.monotonic() - start > timeout:
+            raise AssertionError(f"{slider}: the page did not settle on {final} within {timeout:.0f} s")
+        time.sleep(0.1)
+    page.evaluate("() => { window.__qcsepBurst.stop = true; }")
+    assert len(state["keys"]) == presses, state["keys"]
+    return (state["last"] - state["keys"][-1]) / 1000.0
+
+
+class NoChromium(RuntimeError):
+    """No Chromium to drive (a benchmark reports it and exits 1)."""
+
+
+@contextlib.contextmanager
+def bench_browser(notebooks: dict[str, list[str]], prefix: str = "qcsep-bench-") -> Iterator[tuple[object, Path, Path]]:
+    """For a browser benchmark: headless Chromium and a temporary copy of the notebooks plus ``notebooks``
+    (``{name: cell sources}``, e.g. a baseline); yields ``(browser, notebooks_root, tmp)``.
+
+    Raises :class:`NoChromium` when there is no Chromium.
+    """
+    executable = chromium_executable()
+    if executable is None:
+        raise NoChromium(f"no Chromium: set {CHROMIUM_ENV} or apt-get install chromium")
+    from playwright.sync_api import sync_playwright
+
+    with tempfile.TemporaryDirectory(prefix=prefix) as tmp, sync_playwright() as playwright:
+        tmp = Path(tmp)
+        root = copy_notebooks(tmp / "notebooks")
+        for name, cells in notebooks.items():
+            write_notebook(root / name, *cells)
+        browser = launch_chromium(playwright, executable)
+        try:
+            yield browser, root, tmp
+        finally:
+            browser.close()
 
 
 # --------------------------------------------------------------------------------------------- eq. (5)

@@ -133,48 +133,6 @@ def _decimals(page, slider: str) -> int:
     return len(text.split(".")[1]) if "." in text else 0
 
 
-_ARM_JS = """
-(selector) => {
-  const canvases = [...document.querySelectorAll(selector)];
-  const signature = () => canvases.map(c => {
-    if (!c.width || !c.height) return 0;
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let h = 0;
-    for (let i = 0; i < d.length; i += 16) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
-    return h;
-  }).join(',');
-  const state = window.__qcsepBurst = {keys: [], lastChange: null, sig: signature(), stop: false};
-  document.addEventListener('keydown', () => state.keys.push(performance.now()), {capture: true});
-  const tick = () => {
-    const s = signature();
-    if (s !== state.sig) { state.sig = s; state.lastChange = performance.now(); }
-    if (!state.stop) requestAnimationFrame(tick);
-  };
-  requestAnimationFrame(tick);
-}
-"""
-
-
-def burst_settle(page, slider: str, key: str, text: str, presses: int = 30, timeout: float = 30.0) -> float:
-    handle = page.locator(f".qcsep-slider-{slider} .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    page.evaluate(_ARM_JS, lab.CANVAS_SELECTOR)
-    for _ in range(presses):
-        page.keyboard.press(key)
-    final = lab.slider_value(page, slider)
-    start = time.monotonic()
-    while True:
-        state = page.evaluate("() => ({now: performance.now(), last: window.__qcsepBurst.lastChange, keys: window.__qcsepBurst.keys})")
-        if text.format(final) in lab.readout_text(page) and state["last"] is not None and state["now"] - state["last"] > 1000:
-            break
-        assert time.monotonic() - start < timeout, f"{slider}: the page did not settle on {final}"
-        time.sleep(0.1)
-    page.evaluate("() => { window.__qcsepBurst.stop = true; }")
-    assert len(state["keys"]) == presses
-    return (state["last"] - state["keys"][-1]) / 1000.0
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("name, slider, key, text", [("03_stiffness_ratio.ipynb", "xi", "ArrowLeft", "ξ = {:.2f}"),
                                                      ("09_explorer.ipynb", "r", "ArrowRight", "at r = {:.2f}")])
@@ -182,7 +140,7 @@ def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_figures_rendered(lab_page)
-    settle = min(burst_settle(lab_page, slider, key, text) for _ in range(2))  # the better of two bursts: the machine is shared
+    settle = min(lab.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2))  # the better of two bursts: the machine is shared
     assert settle <= 1.5, f"{name}: the figures settled {settle:.2f} s after the last press"
 
 
@@ -190,7 +148,7 @@ def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_
 def test_thirty_presses_settle_within_1_5_s_in_voila(voila_server, page):
     lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
     lab.assert_figures_rendered(page)
-    settle = min(burst_settle(page, "r", "ArrowRight", "at r = {:.2f}") for _ in range(2))
+    settle = min(lab.burst_settle(page, "r", "ArrowRight", expected_text="at r = {:.2f}") for _ in range(2))
     assert settle <= 1.5, f"explorer in Voila: the figures settled {settle:.2f} s after the last press"
 
 
