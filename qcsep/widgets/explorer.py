@@ -59,6 +59,11 @@ class ExplorerPanel(SliderPanel):
         "computing ..." while an update runs (CSS class ``qcsep-status``).
     """
 
+    #: The browser sends a slider's next value only after the kernel answered the previous one, so in a burst of
+    #: arrow presses values reach the kernel 0.1-0.2 s apart; with 50 ms of quiet the first one started a redraw
+    #: (about 1 s of rendering here, during which the last value waits), so the explorer waits 0.25 s.
+    coalesce_seconds = 0.25
+
     def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
         self.status = W.HTML(layout=W.Layout(min_height="1.6em", margin="0.2em 0 0 0.5em"))
         self.status.add_class("qcsep-status")

@@ -7,7 +7,8 @@ any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised
 
 Bursts coalesce. In a kernel, a slider change from the browser does not redraw at once: the
 panel notes it and schedules one redraw on the kernel's event loop :data:`COALESCE_SECONDS`
-later, moving that deadline on with every newer change (but never more than
+later (:attr:`SliderPanel.coalesce_seconds`; the explorer, whose redraw takes about a second,
+waits 0.25 s), moving that deadline on with every newer change (but never more than
 :data:`MAX_WAIT_SECONDS` past the first one). Changes that queued up while a slow redraw ran are
 therefore all taken in before the next redraw starts, and only the latest values are drawn: 30
 fast arrow presses cost one or two redraws, not 30. Outside a kernel (scripts, tests) and for
@@ -108,7 +109,12 @@ class SliderPanel:
         How many slider changes were taken into a later redraw instead of one of their own.
     player : AnimationPlayer or None
         The Play button and frame slider of an animated figure (:meth:`add_player`).
+    coalesce_seconds : float
+        Quiet time before a burst is drawn (class default :data:`COALESCE_SECONDS`).
     """
+
+    #: Quiet time after the last slider change before a redraw, in a kernel (a slow panel waits longer).
+    coalesce_seconds = COALESCE_SECONDS
 
     def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True,
                  header: Sequence[W.Widget] = ()):
@@ -230,18 +236,18 @@ class SliderPanel:
             else:
                 self.coalesced += 1
         if first:  # one timer per burst, on the loop of the thread that got its first change
-            loop.call_later(COALESCE_SECONDS, self._flush)
+            loop.call_later(self.coalesce_seconds, self._flush)
 
     def _flush(self) -> None:
-        """The burst's timer: redraw once the sliders were quiet for :data:`COALESCE_SECONDS` (or the
+        """The burst's timer: redraw once the sliders were quiet for :attr:`coalesce_seconds` (or the
         burst is :data:`MAX_WAIT_SECONDS` old), else look again when that will be the case."""
         now = time.monotonic()
         with self._state_lock:
             if self._burst_start is None:
                 return  # a refresh (any thread) took the burst in meanwhile
             quiet, waited = now - self._last_change, now - self._burst_start
-            if quiet < COALESCE_SECONDS and waited < MAX_WAIT_SECONDS:
-                asyncio.get_running_loop().call_later(min(COALESCE_SECONDS - quiet, MAX_WAIT_SECONDS - waited), self._flush)
+            if quiet < self.coalesce_seconds and waited < MAX_WAIT_SECONDS:
+                asyncio.get_running_loop().call_later(min(self.coalesce_seconds - quiet, MAX_WAIT_SECONDS - waited), self._flush)
                 return
         with self._draw_lock:  # waits for a redraw running on another thread, then sees what it drew
             with self._state_lock:
