@@ -24,9 +24,10 @@ import lab
 pytestmark = pytest.mark.browser
 
 def _notebooks_with_state() -> list[str]:
-    """Every notebook that builds a slider panel or a figure (``widgets.*_panel(`` / ``plots.*_figure(``):
-    a new one (12, ...) is covered without editing this list."""
-    made = re.compile(r"\b(?:widgets\.\w+_panel|plots\.\w+_figure)\(")
+    """Every notebook that keeps a slider panel or a figure in a name (``x = widgets.*_panel(`` /
+    ``x = plots.*_figure(``), i.e. has state a browser run could change: a new one (12, ...) is covered
+    without editing this list. (01 only displays a static figure.)"""
+    made = re.compile(r"^\s*\w+\s*=\s*(?:widgets\.\w+_panel|plots\.\w+_figure)\(", re.M)
     return [path.name for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
             if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")]
 
