@@ -7,11 +7,22 @@ any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised
 
 Bursts coalesce. In a kernel, a slider change from the browser does not redraw at once: the
 panel notes it and schedules one redraw on the kernel's event loop :data:`COALESCE_SECONDS`
-later, moving that deadline on with every newer change (but never more than
+later (:attr:`SliderPanel.coalesce_seconds`; the explorer, whose redraw takes about a second,
+waits 0.25 s), moving that deadline on with every newer change (but never more than
 :data:`MAX_WAIT_SECONDS` past the first one). Changes that queued up while a slow redraw ran are
 therefore all taken in before the next redraw starts, and only the latest values are drawn: 30
 fast arrow presses cost one or two redraws, not 30. Outside a kernel (scripts, tests) and for
 :meth:`SliderPanel.set` the redraw is immediate.
+
+No change is ever lost, also when slider messages arrive on two threads: ipykernel 7 handles a
+widget's comm messages on a kernel *subshell* thread (with its own event loop) as well as on the
+main thread, so two redraws could run at once, and the one that started first (older values)
+finished last, overwriting the figures and the readout with a car the sliders no longer showed.
+Drawing is therefore serialised by one lock (re-entrant: a redraw nested in the same thread is
+allowed), and a redraw that finds the sliders changed while it drew makes sure the latest values are
+drawn after it (by the newer change's burst timer, else at once).
+Holds (:meth:`SliderPanel.hold`) are per thread: code holding the panel in one thread never makes
+it ignore a browser change arriving on another.
 
 ``continuous_update``: with True a slider sends values while it is dragged (linear figures,
 cheap); with False only on release (panels with the switching model). Arrow keys and the
@@ -23,6 +34,7 @@ from __future__ import annotations
 
 import asyncio
 import html
+import threading
 import time
 from contextlib import contextmanager
 from typing import Iterator, Sequence
@@ -97,7 +109,12 @@ class SliderPanel:
         How many slider changes were taken into a later redraw instead of one of their own.
     player : AnimationPlayer or None
         The Play button and frame slider of an animated figure (:meth:`add_player`).
+    coalesce_seconds : float
+        Quiet time before a burst is drawn (class default :data:`COALESCE_SECONDS`).
     """
+
+    #: Quiet time after the last slider change before a redraw, in a kernel (a slow panel waits longer).
+    coalesce_seconds = COALESCE_SECONDS
 
     def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True,
                  header: Sequence[W.Widget] = ()):
@@ -116,10 +133,14 @@ class SliderPanel:
         self.errors.add_class("qcsep-errors")
         self.last_error: Exception | None = None
         self.updates = 0
-        self._held = 0
-        self._scheduled: asyncio.TimerHandle | None = None
+        self._holds = threading.local()  # per-thread hold depth (see hold())
+        # One redraw at a time across threads; re-entrant so a redraw nested in the same thread (a
+        # callback run inside a draw) does not deadlock: the outer one then redraws the latest values.
+        self._draw_lock = threading.RLock()
+        self._state_lock = threading.Lock()  # guards the burst bookkeeping below (never held while drawing)
         self._drawn: dict[str, float] | None = None
-        self._burst_start = 0.0
+        self._burst_start: float | None = None  # first change of the burst not drawn yet, None when none
+        self._last_change = 0.0
         self.coalesced = 0
         self.player: AnimationPlayer | None = None
         self.views = [view_for(fig) for fig in self.figures]
@@ -144,7 +165,8 @@ class SliderPanel:
     def add_player(self, anim: plots.QuarterCarAnimation, *, interval: int = 60) -> AnimationPlayer:
         """Give one of :attr:`figures`, an animation, a Play button and frame slider under the sliders."""
         view = self.views[self.figures.index(anim)]
-        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval)
+        # The player draws with the panel's lock: a frame and a slider redraw never move the same figure at once.
+        self.player = AnimationPlayer(anim, view=view, errors=self.errors, interval=interval, lock=self._draw_lock)
         # The Play controls sit right above the moving car, not above the sliders.
         figures_box = next(box for box in self.widget.children if isinstance(box, W.Box) and view in box.children)
         column = W.VBox([self.player.controls, view], layout=W.Layout(flex="0 0 auto"))
@@ -164,15 +186,21 @@ class SliderPanel:
         """Change sliders (or other controls) inside the block without a redraw per change.
 
         Slider callbacks are ignored while held; when the outermost block ends (without an
-        error) the panel refreshes once, unless ``refresh_after`` is False.
+        error) the panel refreshes once, unless ``refresh_after`` is False. A hold covers the
+        thread that holds: a browser change handled on another thread meanwhile is not ignored.
         """
-        self._held += 1
+        self._holds.depth = self._held + 1
         try:
             yield
         finally:
-            self._held -= 1
+            self._holds.depth -= 1
         if refresh_after and self._held == 0:
             self.refresh()
+
+    @property
+    def _held(self) -> int:
+        """How deep the current thread holds the panel (0: not held)."""
+        return getattr(self._holds, "depth", 0)
 
     def set(self, **values: float) -> None:
         """Set several sliders at once, then redraw once (as a user would, but in code).
@@ -195,50 +223,79 @@ class SliderPanel:
     def _on_change(self, change) -> None:
         if self._held:
             return
-        if self._scheduled is None and self.values() == self._drawn:
-            return  # the browser echoed a value already drawn (up to float noise): nothing to redraw
         loop = _kernel_loop()
         if loop is None:
             self.refresh()
             return
         now = time.monotonic()
-        if self._scheduled is None:
-            self._burst_start = now
-        else:
-            self._scheduled.cancel()
-            self.coalesced += 1
-        delay = 0.0 if now - self._burst_start >= MAX_WAIT_SECONDS else COALESCE_SECONDS
-        self._scheduled = loop.call_later(delay, self._flush)
+        with self._state_lock:
+            self._last_change = now
+            first = self._burst_start is None
+            if first:
+                self._burst_start = now
+            else:
+                self.coalesced += 1
+        if first:  # one timer per burst, on the loop of the thread that got its first change
+            loop.call_later(self.coalesce_seconds, self._flush)
 
     def _flush(self) -> None:
-        """The scheduled redraw of a burst: draws the sliders' values now, i.e. the latest ones."""
-        self._scheduled = None
-        if not self._held:
+        """The burst's timer: redraw once the sliders were quiet for :attr:`coalesce_seconds` (or the
+        burst is :data:`MAX_WAIT_SECONDS` old), else look again when that will be the case."""
+        now = time.monotonic()
+        with self._state_lock:
+            if self._burst_start is None:
+                return  # a refresh (any thread) took the burst in meanwhile
+            quiet, waited = now - self._last_change, now - self._burst_start
+            if quiet < self.coalesce_seconds and waited < MAX_WAIT_SECONDS:
+                asyncio.get_running_loop().call_later(min(self.coalesce_seconds - quiet, MAX_WAIT_SECONDS - waited), self._flush)
+                return
+        with self._draw_lock:  # waits for a redraw running on another thread, then sees what it drew
+            with self._state_lock:
+                if self._burst_start is None:
+                    return
+            if self.values() == self._drawn:  # the browser echoed values already drawn (up to float noise)
+                with self._state_lock:
+                    self._burst_start = None
+                return
             self.refresh()
 
     @property
     def pending(self) -> bool:
-        """Whether a redraw is scheduled (a burst of slider changes is not drawn yet)."""
-        return self._scheduled is not None
+        """Whether a burst of slider changes is waiting for its redraw."""
+        return self._burst_start is not None
 
     def _failed(self, exc: Exception) -> None:
         self.last_error = exc
 
     def refresh(self) -> None:
-        """Push the slider values into every figure and redraw; show any error, then re-raise it."""
-        if self._scheduled is not None:  # a redraw now also draws a scheduled burst
-            self._scheduled.cancel()
-            self._scheduled = None
-        values = self.values()
-        with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
-            for fig, view in zip(self.figures, self.views):
-                fig.update(**{k: v for k, v in values.items() if k in fig.params})
-                redraw(fig, view)
-            self.readout.value = self._readout_html(values)
-        self.last_error = None
-        self.errors.outputs = ()
-        self.updates += 1
-        self._drawn = values
+        """Push the slider values into every figure and redraw; show any error, then re-raise it.
+
+        Thread-safe: one redraw at a time. When the sliders moved while it drew (a message handled on
+        another thread), the newer change's burst timer draws them; without one (a change made in the
+        same thread, or a timer already spent) this redraw draws again. The figures end on the latest values.
+        """
+        with self._draw_lock:
+            with self._state_lock:
+                self._burst_start = None  # this redraw takes every change so far in
+            values = self.values()
+            while True:
+                with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
+                    for fig, view in zip(self.figures, self.views):
+                        fig.update(**{k: v for k, v in values.items() if k in fig.params})
+                        redraw(fig, view)
+                    self.readout.value = self._readout_html(values)
+                self.last_error = None
+                self.errors.outputs = ()
+                self.updates += 1
+                self._drawn = values
+                latest = self.values()
+                if latest == values:
+                    return
+                with self._state_lock:
+                    timer_pending = self._burst_start is not None
+                if timer_pending:
+                    return  # the newer change's own timer draws it once the sliders are quiet (a burst coalesces)
+                values = latest  # moved while drawing, and nothing else will draw it: draw the newest car now
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
@@ -251,31 +308,49 @@ class AnimationPlayer:
 
     The link runs in the browser (JupyterLab, Voila); each frame change calls the kernel,
     which moves the artists and redraws (ipympl ``draw_idle``, or a PNG in an ``Output``).
-    No ffmpeg, no pre-rendered frames.
+    No ffmpeg, no pre-rendered frames. ``lock`` (a panel's drawing lock, see
+    :meth:`SliderPanel.add_player`) keeps a frame from being drawn while a slider redraw moves
+    the same figure on another thread.
 
     Attributes
     ----------
     anim : qcsep.plots.QuarterCarAnimation
     play : ipywidgets.Play
-        CSS class ``qcsep-play``.
+        The browser-side timer, hidden (CSS class ``qcsep-play``).
+    play_button, stop_button, repeat_button : ipywidgets.ToggleButton, Button, ToggleButton
+        The visible controls, with tooltips (CSS classes ``qcsep-play-button``, ``-stop-button``,
+        ``-repeat-button``): play/pause, stop (back to frame 0), repeat at the end.
     frame : ipywidgets.IntSlider
         CSS class ``qcsep-slider-frame``.
     view : ipywidgets.Widget
         The animation's canvas (ipympl) or ``Output``.
     controls : ipywidgets.HBox
-        Play button and frame slider.
+        The buttons and the frame slider.
     widget : ipywidgets.VBox
         Controls above the view (when the player owns the view).
     errors : ipywidgets.Output
     frames_drawn : int
     """
 
-    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60):
+    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60,
+                 lock: threading.RLock | None = None):
         self.anim = anim
+        self._lock = lock if lock is not None else threading.RLock()
+        # The Play widget's own buttons carry no tooltips (ipywidgets 8 renders none), so it runs hidden, as the
+        # browser-side timer, and the visible buttons are ours, each with its tooltip, linked to it in the browser.
         self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
-                           description="play", tooltip="▶ play · ❚❚ pause · ■ stop (back to frame 0) · ↻ repeat at the end "
-                                                       "(the frames run in the browser)")
+                           description="play", layout=W.Layout(display="none"))
         self.play.add_class("qcsep-play")
+        self.play_button = W.ToggleButton(value=False, description="▶ play", icon="", layout=W.Layout(width="6.5em"),
+                                          tooltip="play the animation; click again to pause (the frames run in the browser)")
+        self.stop_button = W.Button(description="■ stop", layout=W.Layout(width="6em"), tooltip="stop: pause and go back to frame 0")
+        self.repeat_button = W.ToggleButton(value=True, description="↻ repeat", layout=W.Layout(width="7em"),
+                                            tooltip="repeat: start again from frame 0 at the end")
+        for button, name in ((self.play_button, "play"), (self.stop_button, "stop"), (self.repeat_button, "repeat")):
+            button.add_class(f"qcsep-{name}-button")
+        W.jslink((self.play_button, "value"), (self.play, "playing"))
+        W.jslink((self.repeat_button, "value"), (self.play, "repeat"))
+        self.stop_button.on_click(self._stop)
         self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
                                  tooltip="the animation frame (drag, or the arrow keys)", continuous_update=True, layout=W.Layout(width="18em"))
         self.frame.add_class(css_class_for("frame"))
@@ -284,7 +359,8 @@ class AnimationPlayer:
         self.view = view_for(anim) if own_view else view
         self.errors = errors if errors is not None else W.Output()
         self.frames_drawn = 0
-        self.controls = W.HBox([self.play, self.frame])
+        self.controls = W.HBox([self.play, self.play_button, self.stop_button, self.repeat_button, self.frame],
+                               layout=W.Layout(align_items="center"))
         self.widget = W.VBox([self.controls, self.view, self.errors] if own_view else [self.controls])
         self.frame.observe(self._on_frame, names="value")
         self.show(0)
@@ -292,12 +368,17 @@ class AnimationPlayer:
     def _repr_mimebundle_(self, **kwargs):
         return self.widget._repr_mimebundle_(**kwargs)
 
+    def _stop(self, _button=None) -> None:
+        self.play_button.value = False  # pauses the Play timer (jslinked to its "playing")
+        self.play.playing = False
+        self.frame.value = 0
+
     def _on_frame(self, change) -> None:
         self.show(int(change["new"]))
 
     def show(self, frame: int) -> None:
         """Draw one frame; an error is shown in :attr:`errors` and re-raised."""
-        with report_errors(self.errors, "The animation could not be drawn"):
+        with self._lock, report_errors(self.errors, "The animation could not be drawn"):
             self.anim.update(frame=frame)
             redraw(self.anim, self.view)
         self.frames_drawn += 1

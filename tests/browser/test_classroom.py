@@ -9,7 +9,9 @@
 
 from __future__ import annotations
 
+import html
 import json
+import re
 import time
 from pathlib import Path
 
@@ -21,18 +23,49 @@ import lab
 
 pytestmark = pytest.mark.browser
 
-SLIDER_NOTEBOOKS = ["02_frequency_response.ipynb", "03_stiffness_ratio.ipynb", "04_separation_boundary.ipynb", "05_two_branches.ipynb",
-                    "06_mass_ratio_series.ipynb", "07_time_response.ipynb", "09_explorer.ipynb", "10_real_car.ipynb"]
+def _notebooks_with_state() -> list[str]:
+    """Every notebook that keeps a slider panel or a figure in a name (``x = widgets.*_panel(`` /
+    ``x = plots.*_figure(``), i.e. has state a browser run could change: a new one (12, ...) is covered
+    without editing this list. (01 only displays a static figure.)"""
+    made = re.compile(r"^\s*\w+\s*=\s*(?:widgets\.\w+_panel|plots\.\w+_figure)\(", re.M)
+    return [path.name for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
+            if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")]
+
+
+STATE_NOTEBOOKS = _notebooks_with_state()
+# The kernel's state, printed: every panel's slider values and readout, every figure's scalar parameters.
+STATE_CODE = """
+import json as _j, math as _m
+from qcsep.plots import LiveFigure as _F
+from qcsep.widgets import SliderPanel as _P
+def _plain(_v):
+    if isinstance(_v, float):
+        return "nan" if _m.isnan(_v) else repr(_v)
+    return _v if isinstance(_v, (int, str, bool, type(None))) else None
+_state = {}
+for _n, _v in sorted(globals().items()):
+    if _n.startswith("_"):
+        continue
+    if isinstance(_v, _P):
+        _state[_n] = {"values": _v.values(), "readout": _v.readout.value}
+    elif isinstance(_v, _F):
+        _state[_n] = {"params": {_k: _plain(_x) for _k, _x in _v.params.items() if _plain(_x) is not None}}
+print("QCSEP" + _j.dumps(_state))
+"""
 VALUES_CODE = "import json as _j; print('QCSEP' + _j.dumps(panel.values()))"
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
-def headless_slider_values(name: str) -> dict[str, float]:
-    nb = nbformat.read(lab.NOTEBOOKS / name, as_version=4)
-    nb.cells.append(nbformat.v4.new_code_cell(VALUES_CODE))
-    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(lab.NOTEBOOKS)}}).execute()
-    text = "".join(o.get("text", "") for o in nb.cells[-1].outputs)
+def _qcsep_json(text: str):
     return json.loads(text.split("QCSEP", 1)[1])
+
+
+def headless_state(name: str) -> dict:
+    """The state a headless run (nbclient, as nbval) ends in: :data:`STATE_CODE` appended to the notebook."""
+    nb = nbformat.read(lab.NOTEBOOKS / name, as_version=4)
+    nb.cells.append(nbformat.v4.new_code_cell(STATE_CODE))
+    NotebookClient(nb, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(lab.NOTEBOOKS)}}).execute()
+    return _qcsep_json("".join(o.get("text", "") for o in nb.cells[-1].outputs))
 
 
 _KERNEL_EXEC_JS = """
@@ -48,70 +81,57 @@ async (code) => {
 
 
 def kernel_slider_values(page) -> dict[str, float]:
-    text = page.evaluate(_KERNEL_EXEC_JS, VALUES_CODE)
-    return json.loads(text.split("QCSEP", 1)[1])
+    return _qcsep_json(page.evaluate(_KERNEL_EXEC_JS, VALUES_CODE))
+
+
+def _text(readout_html: str) -> str:
+    """A readout's HTML as the page's text shows it, whitespace collapsed (tags separate words)."""
+    return re.sub(r"\s+", " ", html.unescape(re.sub(r"<[^>]+>", " ", readout_html))).strip()
+
+
+def assert_page_shows(page, state: dict) -> None:
+    """The page's sliders print the panel's values (to their printed precision) and its readout is the panel's."""
+    assert state, "no panel or figure in the notebook's state"
+    panel = state.get("panel")
+    if panel is None:
+        return
+    on_page = lab.slider_names(page)
+    for slider, value in panel["values"].items():
+        if slider.replace("_", "-") not in on_page:
+            continue  # a choice (the road panel's car, road class), shown in the readout checked below
+        shown = lab.slider_value(page, slider.replace("_", "-"))
+        assert abs(shown - value) <= 0.51 * 10 ** -_decimals(page, slider), (slider, shown, value)
+    assert re.sub(r"\s+", " ", lab.readout_text(page)).strip() == _text(panel["readout"])
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", SLIDER_NOTEBOOKS)
+@pytest.mark.parametrize("name", STATE_NOTEBOOKS)
 def test_run_all_in_lab_ends_in_the_headless_state(name, lab_session, lab_page):
-    expected = headless_slider_values(name)
+    expected = headless_state(name)
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
     lab.assert_figures_rendered(lab_page)
     time.sleep(2.0)  # late echoes from the browser would arrive now (the bug of issue 12, item 1)
-    assert kernel_slider_values(lab_page) == expected
-    for slider, value in expected.items():
-        shown = lab.slider_value(lab_page, slider.replace("_", "-"))
-        assert abs(shown - value) <= 0.51 * 10 ** -_decimals(lab_page, slider), (slider, shown, value)
+    assert _qcsep_json(lab_page.evaluate(_KERNEL_EXEC_JS, STATE_CODE)) == expected
+    assert_page_shows(lab_page, expected)
+
+
+@pytest.mark.slow
+def test_explorer_app_in_voila_starts_in_the_headless_state(voila_server, page):
+    """`make app`: the explorer as Voila serves it shows the headless run's sliders and readout (Voila has no
+    Lab API to ask the kernel; the readout is the kernel's own text, computed from its slider values)."""
+    expected = headless_state("09_explorer.ipynb")
+    lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
+    lab.assert_figures_rendered(page)
+    time.sleep(2.0)
+    lab.assert_no_errors(page)
+    assert_page_shows(page, expected)
 
 
 def _decimals(page, slider: str) -> int:
     text = page.locator(f".qcsep-slider-{slider.replace('_', '-')} .widget-readout").first.inner_text().strip()
     return len(text.split(".")[1]) if "." in text else 0
-
-
-_ARM_JS = """
-(selector) => {
-  const canvases = [...document.querySelectorAll(selector)];
-  const signature = () => canvases.map(c => {
-    if (!c.width || !c.height) return 0;
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let h = 0;
-    for (let i = 0; i < d.length; i += 16) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
-    return h;
-  }).join(',');
-  const state = window.__qcsepBurst = {keys: [], lastChange: null, sig: signature(), stop: false};
-  document.addEventListener('keydown', () => state.keys.push(performance.now()), {capture: true});
-  const tick = () => {
-    const s = signature();
-    if (s !== state.sig) { state.sig = s; state.lastChange = performance.now(); }
-    if (!state.stop) requestAnimationFrame(tick);
-  };
-  requestAnimationFrame(tick);
-}
-"""
-
-
-def burst_settle(page, slider: str, key: str, text: str, presses: int = 30, timeout: float = 30.0) -> float:
-    handle = page.locator(f".qcsep-slider-{slider} .noUi-handle").first
-    handle.scroll_into_view_if_needed()
-    handle.focus()
-    page.evaluate(_ARM_JS, lab.CANVAS_SELECTOR)
-    for _ in range(presses):
-        page.keyboard.press(key)
-    final = lab.slider_value(page, slider)
-    start = time.monotonic()
-    while True:
-        state = page.evaluate("() => ({now: performance.now(), last: window.__qcsepBurst.lastChange, keys: window.__qcsepBurst.keys})")
-        if text.format(final) in lab.readout_text(page) and state["last"] is not None and state["now"] - state["last"] > 1000:
-            break
-        assert time.monotonic() - start < timeout, f"{slider}: the page did not settle on {final}"
-        time.sleep(0.1)
-    page.evaluate("() => { window.__qcsepBurst.stop = true; }")
-    assert len(state["keys"]) == presses
-    return (state["last"] - state["keys"][-1]) / 1000.0
 
 
 @pytest.mark.slow
@@ -121,7 +141,7 @@ def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_figures_rendered(lab_page)
-    settle = min(burst_settle(lab_page, slider, key, text) for _ in range(2))  # the better of two bursts: the machine is shared
+    settle = min(lab.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2))  # the better of two bursts: the machine is shared
     assert settle <= 1.5, f"{name}: the figures settled {settle:.2f} s after the last press"
 
 
@@ -129,7 +149,7 @@ def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_
 def test_thirty_presses_settle_within_1_5_s_in_voila(voila_server, page):
     lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
     lab.assert_figures_rendered(page)
-    settle = min(burst_settle(page, "r", "ArrowRight", "at r = {:.2f}") for _ in range(2))
+    settle = min(lab.burst_settle(page, "r", "ArrowRight", expected_text="at r = {:.2f}") for _ in range(2))
     assert settle <= 1.5, f"explorer in Voila: the figures settled {settle:.2f} s after the last press"
 
 
@@ -162,5 +182,91 @@ def test_explorer_fits_a_projector_in_voila(width, height, voila_server, browser
             for j in range(i + 1, 3):
                 a, b = f[i], f[j]
                 assert a[2] <= b[0] + 1 or b[2] <= a[0] + 1 or a[3] <= b[1] + 1 or b[3] <= a[1] + 1, ("figures overlap", a, b)
+    finally:
+        context.close()
+
+
+@pytest.mark.slow
+def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_session, lab_page):
+    """Arrow presses on alpha and eps in alternation in the explorer: the readout, the kernel and the page end
+    on the same car (the flaky 09 run: a change handled on ipykernel's subshell thread during a redraw on the
+    main thread was overwritten by that older redraw)."""
+    name = "09_explorer.ipynb"
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_figures_rendered(lab_page)
+    for round_, key in enumerate(["ArrowRight", "ArrowRight", "ArrowLeft"]):
+        lab.press_alternately(lab_page, ["alpha", "eps"], presses=6, key=key)
+        alpha, eps = lab.slider_value(lab_page, "alpha"), lab.slider_value(lab_page, "eps")
+        (s,) = lab.eq5_separation_points(alpha, eps, 0.4)
+        lab.poll(lambda: f"S: r = {s:.5f}" in lab.readout_text(lab_page), 20,
+                 f"round {round_}: the readout to show S = {s:.5f} of (alpha, eps) = ({alpha}, {eps}); it shows "
+                 + lab.readout_text(lab_page)[:160])
+        kernel = kernel_slider_values(lab_page)
+        assert (kernel["alpha"], kernel["eps"]) == (alpha, eps)
+    assert (alpha, eps) == (6.03, 4.3)  # 3 presses each right, right, left: every press arrived
+    lab.assert_no_errors(lab_page, name)
+
+
+@pytest.mark.slow
+def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(lab_session, lab_page):
+    """The coarse jump of issue 12 (Bursts): click the number next to a slider, type a value, Enter."""
+    name = "09_explorer.ipynb"
+    lab.open_notebook(lab_page, lab_session, name)
+    lab.run_all_and_wait(lab_page, name)
+    lab.assert_figures_rendered(lab_page)
+    for value in (2.5, 9.25):
+        pictures = lab.figure_snapshots(lab_page)
+        lab.type_slider_value(lab_page, "alpha", value)
+        lab.poll(lambda: lab.slider_value(lab_page, "alpha") == value, 10, f"the alpha slider to print {value}")
+        points = lab.eq5_separation_points(value, 4.0, 0.4)
+        expected = "separation points S: r = " + ", ".join(f"{p:.5f}" for p in points)
+        lab.poll(lambda: expected in lab.readout_text(lab_page), 30,
+                 f"the readout to show {expected!r} after typing alpha = {value}")
+        assert kernel_slider_values(lab_page)["alpha"] == value
+        # Fig. 2, the map (P moved) and the time response all redraw (a canvas may arrive after the readout).
+        lab.poll(lambda: all(a != b for a, b in zip(pictures, lab.figure_snapshots(lab_page))), 30,
+                 f"all three figures to change after typing alpha = {value}")
+    lab.assert_no_errors(lab_page, name)
+
+
+_PLAYER_JS = """() => {
+  const box = e => { const r = e.getBoundingClientRect(); return {left: r.left, top: r.top, bottom: r.bottom}; };
+  const buttons = ['play', 'stop', 'repeat'].map(n => document.querySelector(`.qcsep-${n}-button`));
+  const frame = document.querySelector('.qcsep-slider-frame');
+  const column = frame.closest('.widget-vbox');
+  const canvas = column.querySelector('.jupyter-matplotlib-canvas-div > canvas:first-child, .qcsep-figure img');
+  return {titles: buttons.map(b => b && b.getAttribute('title')), controls: box(frame), car: box(canvas)};
+}"""
+
+
+@pytest.mark.slow
+def test_notebook_07_play_controls_sit_on_the_car_with_tooltips(lab_session, browser):
+    """Item 11 of issue 12: the Play controls sat ~600 px above the moving car and their buttons had no tooltips."""
+    context = browser.new_context(viewport={"width": 1280, "height": 720})
+    try:
+        page = context.new_page()
+        name = "07_time_response.ipynb"
+        lab.open_notebook(page, lab_session, name)
+        lab.run_all_and_wait(page, name)
+        lab.assert_figures_rendered(page)
+        page.locator(".qcsep-play-button").first.scroll_into_view_if_needed()
+        info = page.evaluate(_PLAYER_JS)
+        assert all(info["titles"]) and len(set(info["titles"])) == 3, info["titles"]
+        gap = info["car"]["top"] - info["controls"]["bottom"]
+        assert 0 <= gap < 40, f"the Play controls end {gap:.0f} px above the animation"
+        ARTIFACTS.mkdir(exist_ok=True)
+        page.screenshot(path=str(ARTIFACTS / "notebook07_player_1280x720.png"))
+        frame = lambda: int(lab.slider_value(page, "frame"))  # noqa: E731
+        page.locator(".qcsep-play-button").first.click()
+        lab.wait_for_change(frame, 0, 10, "the frame to advance after pressing play")
+        page.locator(".qcsep-play-button").first.click()  # pause
+        time.sleep(0.5)
+        paused = frame()
+        time.sleep(1.0)
+        assert frame() == paused
+        page.locator(".qcsep-stop-button").first.click()
+        lab.poll(lambda: frame() == 0, 10, "stop to go back to frame 0")
+        lab.assert_no_errors(page, name)
     finally:
         context.close()
