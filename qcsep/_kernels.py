@@ -1,18 +1,17 @@
 """Compiled kernels of the exact switching propagator (private; see :mod:`qcsep._propagator`).
 
-The work of a forcing period is sequential scalar work: screening each step's Taylor
-polynomial of ``Xt - 1``, and at a possible switch the critical points (companion eigenvalues),
-the sign scan, safeguarded Newton on a degree-24 polynomial and the re-expansion after the
-switch. numpy cannot vectorise it, so it is compiled with numba (``cache=True``: compiled once
-per machine, then loaded from ``__pycache__``). The algorithm is the one documented in
+A forcing period is sequential scalar work (screening each step's Taylor polynomial of
+``Xt - 1``; at a possible switch its critical points, the sign scan, safeguarded Newton, the
+re-expansion after the switch) that numpy cannot vectorise: numba compiles it (``cache=True``:
+once per checkout, then loaded from ``__pycache__``). The algorithm is the one documented in
 :mod:`qcsep._propagator`, step for step.
 
-Conventions: ``S = (ES, P, T, R, E)`` are a system's stacks per mode (full-step exponential
-``(2, 7, 7)``, its powers ``(2, chunk+1, 7, 7)``, Taylor stack of ``expm(M s h/2)``
-``(2, 25, 7, 7)``, Taylor rows of ``Xt - 1`` ``(2, 25, 7)``, half-step exponential ``(2, 7, 7)``);
-``rec`` is the tuple of a recorder's arrays (see :class:`qcsep._propagator._Recorder`); ``v`` and
-``phi`` are updated in place. Status codes: 0 done, 2 a recorder buffer is full (the caller grows
-it and repeats the call from its saved state), 3 too many switches in one step.
+``S = (ES, P, T, R, E)``: a system's stacks per mode (full-step exponential (2, 7, 7), its
+powers (2, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (2, 25, 7, 7), Taylor rows of
+``Xt - 1`` (2, 25, 7), half-step exponential (2, 7, 7)); ``rec``: a recorder's arrays
+(:class:`qcsep._propagator._Recorder`); ``v`` and ``phi`` are updated in place. Status codes:
+0 done, 2 a recorder buffer is full (the caller grows it and repeats the call from its saved
+state), 3 too many switches in one step.
 """
 
 from __future__ import annotations
@@ -27,6 +26,8 @@ OK, CANCEL, OVERFLOW, TOO_MANY = 0, 1, 2, 3
 POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
 MAX_SWITCHES_PER_STEP = 64
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))  # Chebyshev points of a segment, for the extremes
+_SAMPLE_POWERS = _SAMPLES[:, None] ** np.arange(_D1)
+_FULL_WEIGHTS = np.array([(1.0 - (-1.0) ** (k + 1)) / (k + 1) for k in range(_D1)])  # contact integral, full step
 _FACTORIALS = np.array([float(math.factorial(k)) for k in range(_D1)])
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -226,24 +227,25 @@ def expm_taylor(tm, s):
 
 
 @_jit
-def matvec(a, x):
-    out = np.empty(a.shape[0])
+def _matvec_into(a, x, out):
     for i in range(a.shape[0]):
         acc = 0.0
         for j in range(x.size):
             acc += a[i, j] * x[j]
         out[i] = acc
+
+
+@_jit
+def matvec(a, x):
+    out = np.empty(a.shape[0])
+    _matvec_into(a, x, out)
     return out
 
 
 @_jit
 def matmul(a, b):
-    out = np.zeros((a.shape[0], b.shape[1]))
-    for i in range(a.shape[0]):
-        for k in range(a.shape[1]):
-            aik = a[i, k]
-            for j in range(b.shape[1]):
-                out[i, j] += aik * b[k, j]
+    out = np.empty((a.shape[0], b.shape[1]))
+    _matmul_into(a, b, out)
     return out
 
 
@@ -292,11 +294,15 @@ def add_segment(rec, a, spread, hi, w, mode):
     """
     if mode == 0:
         total = 0.0
-        hp, mp = hi, -1.0
-        for k in range(_D1):
-            total += a[k] * ((hp - mp) / (k + 1))
-            hp *= hi
-            mp = -mp
+        if hi == 1.0:  # a full step: the weights (1 - (-1)^(k+1)) / (k+1)
+            for k in range(_D1):
+                total += a[k] * _FULL_WEIGHTS[k]
+        else:
+            hp, mp = hi, -1.0
+            for k in range(_D1):
+                total += a[k] * ((hp - mp) / (k + 1))
+                hp *= hi
+                mp = -mp
         rec[11][0] += w * total
     top_val = rec[7]
     slack = spread + 1e-12 * (abs(a[0]) + spread)
@@ -306,7 +312,12 @@ def add_segment(rec, a, spread, hi, w, mode):
         return
     for j in range(_SAMPLES.size):
         u = -1.0 + (hi + 1.0) * (_SAMPLES[j] + 1.0) / 2.0
-        value = horner(a, _D1, _SAMPLES[j] if hi == 1.0 else u)[0]
+        if hi == 1.0:  # independent products (the powers of the fixed samples), not a Horner chain
+            value = 0.0
+            for k in range(_D1):
+                value += a[k] * _SAMPLE_POWERS[j, k]
+        else:
+            value = horner(a, _D1, u)[0]
         u = min(u, hi)
         if need_max:
             _insert(rec, 0, value, a, hi, u)
@@ -434,25 +445,13 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
         length = min(chunk, n_steps - j)
         sign = -1.0 if mode == 0 else 1.0
         em, es, rm = E[mode], ES[mode], R[mode]
-        for row in range(7):  # the state at the first step's midpoint
-            acc = 0.0
-            for col in range(7):
-                acc += em[row, col] * v[col]
-            w[row] = acc
+        _matvec_into(em, v, w)  # the state at the first step's midpoint
         k = length
         for i in range(length):
             if i:  # on to the next step's midpoint
-                for row in range(7):
-                    acc = 0.0
-                    for col in range(7):
-                        acc += es[row, col] * w[col]
-                    w_next[row] = acc
+                _matvec_into(es, w, w_next)
                 w[:] = w_next
-            for row in range(_D1):
-                acc = 0.0
-                for col in range(7):
-                    acc += rm[row, col] * w[col]
-                c[row] = acc
+            _matvec_into(rm, w, c)
             spread = _spread(c)
             if sign * c[0] - spread <= 0.0:
                 k = i
@@ -575,22 +574,3 @@ def add_segments(rec, coeffs, hh, mode):
     """:func:`add_segment` for each row of ``coeffs`` (k, 25): switch-free full steps of half width ``hh``."""
     for i in range(coeffs.shape[0]):
         add_segment(rec, coeffs[i], _spread(coeffs[i]), 1.0, hh, mode)
-
-
-@_jit
-def lyapunov_sum(phis, settle_in):
-    """Sum of log growth of a tangent vector (start (0.5, ...)) over periods >= settle_in, renormalised each period."""
-    u = np.full(4, 0.5)
-    total = 0.0
-    for i in range(phis.shape[0]):
-        w = np.empty(4)
-        for a in range(4):
-            acc = 0.0
-            for b in range(4):
-                acc += phis[i, a, b] * u[b]
-            w[a] = acc
-        norm = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2] + w[3] * w[3])
-        if i >= settle_in:
-            total += math.log(norm)
-        u = w / norm
-    return total

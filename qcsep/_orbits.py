@@ -71,13 +71,6 @@ class _Orbit:
         return math.log(self.max_multiplier) / self.n if self.max_multiplier > 0 else -math.inf
 
 
-def _run_periods(sys: _System, v: np.ndarray, n: int, polys: bool, phi: bool):
-    """n forcing periods from phase 0: (v_end, phi (7x7) or None, recorder, physical states after each period)."""
-    rec = _Recorder(polys=polys, events=False)
-    v, _, p, vs, _ = sys.periods(v, sys.mode_of(v), n, rec, np.eye(7) if phi else None)
-    return v, p, rec, sys.to_physical(vs)
-
-
 def _mean_tire_force(sys: _System, rec: _Recorder, n: int) -> float:
     """Mean road-on-tire force over n periods, from the recorded Xt polynomials.
 
@@ -93,40 +86,26 @@ def _mean_tire_force(sys: _System, rec: _Recorder, n: int) -> float:
 
 
 def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
-    """Newton shooting for a fixed point of the n-period map.
+    """Newton shooting for a fixed point of the n-period map (compiled: :func:`qcsep._orbit_kernels.newton`).
 
-    Returns (v, phi, rec, states, closure, periods used); ``v`` is None when it fails (no
-    convergence, a singular Jacobian, or an iterate beyond the physical bound).
+    Up to _NEWTON_ITER iterates, each run n periods with its monodromy; it stops when the closure
+    ``max |P^n(z) - z|`` (absolute, physical) is <= tol, or fails: an iterate beyond the physical
+    bound (:func:`_state_bound`) or not finite, a singular Jacobian, or two iterates in a row that
+    do not improve the closure (not converging: stop paying for it).
+    Returns (v, phi, rec, states, closure, periods used); ``v`` is None when it fails.
     """
-    bound = _state_bound(sys)
-    scale = sys.scale[:4]
-    used, best = 0, math.inf
-    worse = 0
-    for _ in range(_NEWTON_ITER):
-        z = v[:4] * scale
-        if not (np.all(np.isfinite(z)) and float(np.abs(z).max()) <= bound):
-            return None, None, None, None, math.inf, used
-        v_end, phi, rec, states = _run_periods(sys, v, n, True, True)
-        used += n
-        res = (v_end - v)[:4]
-        closure = float(np.abs(res * scale).max())
-        if not math.isfinite(closure):
-            return None, None, None, None, math.inf, used
-        if closure <= tol:
-            return v, phi, rec, states, closure, used
-        worse = worse + 1 if closure >= best else 0
-        best = min(best, closure)
-        if worse >= 2:  # not converging: stop paying for it
-            break
-        try:
-            dv = np.linalg.solve(phi[:4, :4] - np.eye(4), -res)
-        except np.linalg.LinAlgError:
-            break
-        if not np.all(np.isfinite(dv)):
-            break
-        v = v.copy()
-        v[:4] += dv
-    return None, None, None, None, math.inf, used
+    from qcsep import _orbit_kernels  # (numba: loaded on first use, see qcsep._propagator._LazyKernels)
+
+    rec = _Recorder(polys=True, events=False)
+    v = np.array(v, dtype=float)
+    phi, vs = np.empty((7, 7)), np.empty((n, 7))
+    status, closure, used = _orbit_kernels.newton(sys.stacks, v, n, tol, _state_bound(sys), sys.scale[:4], sys.row, _NEWTON_ITER,
+                                            sys.period, sys.n, phi, vs, sys.v_period_start, rec.arrays, sys.h, sys.hh, sys.chunk)
+    if status == 3:
+        raise RuntimeError(f"more than 64 switches in one step at r = {sys.r:g}")
+    if status:
+        return None, None, None, None, math.inf, used
+    return v, phi, rec, sys.to_physical(vs), closure, used
 
 
 def _verified(sys: _System, v, phi, rec, states, closure: float, n: int) -> _Orbit | None:

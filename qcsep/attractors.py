@@ -29,7 +29,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from qcsep._orbits import check_tol, linear_steady_start, measures, settle
-from qcsep._propagator import _kernels, _Recorder, _System
+from qcsep._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_parameter
 from qcsep.suspension import check_suspension
 
@@ -90,10 +90,12 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
     (shear), which this estimate reads as at most 2 log(2) / periods ~ 0.005 for 256 periods.
     The balanced coordinates are a fixed diagonal rescaling, which does not change exponents.
     """
+    from qcsep import _orbit_kernels  # (numba: loaded on first use)
+
     rec = _Recorder(polys=True, events=False)
     settle_in = periods // 2
     v, mode, _, vs, phis = sys.periods(v, mode, periods, rec, each_phi=True)
-    total = _kernels.lyapunov_sum(phis, settle_in)
+    total = _orbit_kernels.lyapunov_sum(phis, settle_in)
     samples = sys.to_physical(vs)
     return total / (periods - settle_in), rec, samples, v, mode
 
