@@ -24,20 +24,23 @@ help:
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
-# Reinstall when the project metadata changes.
+# Reinstall when the project metadata changes; then compile the numba kernels once (tools/compile_kernels.py).
 $(LAB_STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[lab]'
+	$(PY) tools/compile_kernels.py
 	touch $@
 
 $(APP_STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[lab,app]'
+	$(PY) tools/compile_kernels.py
 	touch $@
 
 $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[test,lab,app]'
+	$(PY) tools/compile_kernels.py
 	touch $@ $(LAB_STAMP) $(APP_STAMP)
 
 install: $(STAMP)

@@ -43,3 +43,6 @@ def test_repo2docker_accepts_the_binder_folder():
     assert re.search(r'pip install .*-r "binder/requirements.txt"', output)
     # The requirements are installed after the repository is copied in, so "-e ." resolves.
     assert output.index("COPY --chown=0:0 src/ ") < output.index('-r "binder/requirements.txt"')
+    # The numba kernels are compiled into the image after qcsep is installed (binder/postBuild).
+    assert output.index('-r "binder/requirements.txt"') < output.index("RUN ./binder/postBuild")
+    assert "tools/compile_kernels.py" in (ROOT / "binder" / "postBuild").read_text()
