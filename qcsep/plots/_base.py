@@ -20,6 +20,7 @@ from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
@@ -100,7 +101,7 @@ class LiveFigure:
         self.figure = new_figure(figure, figsize)
         self.artists: dict[str, Any] = {}
         self.data: Any = None
-        self._legend_handles: list = []
+        self._legends: list = []  # (axes, legend, handles, entry rows) made by _legend
         self._build()
         self.update()
         freeze_layout(self.figure)
@@ -173,26 +174,48 @@ class LiveFigure:
 
     # --- helpers
     def _legend(self, handles: list, ax=None, **kwargs) -> None:
-        """Make a legend once; :meth:`update` later only rewrites its texts (labels may carry values)."""
+        """Make the one legend of ``ax`` with an entry for every handle; :meth:`update` only shows, hides and relabels entries.
+
+        The legend lists only what is drawn (see :func:`legend_lists`). Its entries are made once
+        here, so a slider step rebuilds nothing: it sets texts and entry visibility (and the raster
+        cache composites the whole legend while those stay the same).
+        """
         ax = self.ax if ax is None else ax
-        self._legend_handles = list(handles)
-        self._legend_kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
-        self._legend_shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
-        ax.legend(handles=self._legend_shown, **self._legend_kwargs)
+        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
+        # A label starting with "_" would be dropped (with a warning) by Legend: give it a placeholder.
+        labels = [h.get_label() if legend_lists(h) else " " for h in handles]
+        legend = ax.legend(handles=list(handles), labels=labels, **kwargs)
+        rows = [row for column in legend._legend_handle_box.get_children() for row in column.get_children()]
+        if len(rows) != len(handles):  # pragma: no cover - every handle we pass has a legend handler
+            raise RuntimeError(f"legend of {self.name}: {len(rows)} entries for {len(handles)} handles")
+        self._legends = [entry for entry in self._legends if entry[0] is not ax] + [(ax, legend, list(handles), rows)]
+        self._sync_legend()
 
     def _sync_legend(self) -> None:
-        # The legend lists only what is drawn: a handle whose label starts with "_" is left out
-        # (the legend is rebuilt only when that set changes; otherwise only its texts are rewritten).
-        legend = self.ax.get_legend()
-        if legend is None or not self._legend_handles:
-            return
-        shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
-        if shown != self._legend_shown:
-            self._legend_shown = shown
-            self.ax.legend(handles=shown, **self._legend_kwargs)
-            return
-        for text, handle in zip(legend.get_texts(), shown):
-            text.set_text(handle.get_label())
+        for _, legend, handles, rows in self._legends:
+            shown = False
+            for handle, row, text in zip(handles, rows, legend.get_texts()):
+                listed = legend_lists(handle)
+                row.set_visible(listed)
+                text.set_text(handle.get_label() if listed else "")
+                shown |= listed
+            legend.set_visible(shown)
+
+
+def legend_lists(handle) -> bool:
+    """Whether a legend lists ``handle``: its label does not start with "_", and a line of an axes has data.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot()
+    >>> line = ax.plot([], [], label="curve")[0]
+    >>> legend_lists(line), legend_lists(line.set_data([0, 1], [0, 1]) or line)
+    (False, True)
+    """
+    if handle.get_label().startswith("_"):
+        return False
+    return not (isinstance(handle, Line2D) and handle.axes is not None and len(handle.get_xdata()) == 0)
 
 
 def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:

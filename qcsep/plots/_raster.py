@@ -2,7 +2,7 @@
 
 Slider updates redraw the whole figure on Agg (ipympl does), and most of that time is glyph
 rendering of texts that do not change: tick labels, axis labels, legends. :func:`install`
-wraps the x and y axis of every axes and every text of a figure in a :class:`_RasterCache`,
+wraps the x and y axis of every axes, every legend and every text of a figure in a :class:`_RasterCache`,
 which composites a bitmap rendered once while the artist's signature is unchanged. Vector
 output (SVG, PDF) is never cached.
 
@@ -91,12 +91,27 @@ def _text_signature(text) -> Callable[[], tuple]:
     return signature
 
 
+def _legend_signature(legend) -> Callable[[], tuple]:
+    # A legend's entries (their handle artists) are made once by the figure's _legend; a slider
+    # step only changes entry texts and which entries are shown, and it is placed by its loc
+    # against the axes box. "best" depends on the data drawn, so it is never served from the cache.
+    rows = [row for column in legend._legend_handle_box.get_children() for row in column.get_children()]
+
+    def signature():
+        if legend._loc in (0, "best"):
+            return (object(),)
+        return (tuple(legend.axes.get_position().bounds), legend._loc, tuple(legend.get_bbox_to_anchor().bounds),
+                tuple(t.get_text() for t in legend.get_texts()), tuple(row.get_visible() for row in rows), legend.get_title().get_text())
+
+    return signature
+
+
 def _wrapped(artist) -> bool:
     return isinstance(getattr(artist.draw, "__self__", None), _RasterCache)
 
 
 def install(figure: Figure) -> None:
-    """Raster-cache tick and axis labels, and every text once it stops changing (see :class:`_RasterCache`).
+    """Raster-cache tick and axis labels, and every legend and text once it stops changing (see :class:`_RasterCache`).
 
     Idempotent: artists already cached are left alone. Does nothing when :data:`ENABLED` is False.
     """
@@ -121,6 +136,7 @@ def _cacheable(figure: Figure):
         texts = [ax.title, ax._left_title, ax._right_title, *ax.texts]
         legend = ax.get_legend()
         if legend is not None:
+            yield legend, _legend_signature, True
             texts += legend.get_texts() + [legend.get_title()]
         for text in texts:
             yield text, _text_signature, True

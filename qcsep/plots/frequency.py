@@ -194,16 +194,12 @@ class FrequencyResponseFigure(LiveFigure):
                                   bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
 
     def _curve_handles(self) -> list:
+        # Every kind of motion has an entry; the legend lists only the kinds drawn (an empty line is not listed).
         names = ["linear", "nonlinear", *_MOTION_MARKERS] if self.nonlinear else ["linear"]
-        # The legend lists only what is drawn: a kind of motion absent from the sweep has no entry.
-        return [self.artists[n] for n in names if n == "linear" or len(self.artists[n].get_xdata())]
+        return [self.artists[n] for n in names]
 
     def _draw(self, d: FrequencyResponseData) -> None:
         self._draw_curves(d)
-        if self.nonlinear:
-            handles = [*self._curve_handles(), self.artists["threshold"], *_zone_legend_handles()]
-            if [h.get_label() for h in handles] != [h.get_label() for h in self._legend_handles]:
-                self._legend(handles)  # only when the kinds drawn change, not on every update
         self._draw_zones(d)
         self._draw_design(d)
         if self._title:
