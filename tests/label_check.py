@@ -1,4 +1,4 @@
-"""Text collisions in a drawn figure: text vs legend, text vs text, text vs plotted curve data."""
+"""Collisions in a drawn figure: text vs legend, text vs text, text vs plotted curve data, legend vs curve data."""
 
 import numpy as np
 from matplotlib.lines import Line2D
@@ -20,8 +20,13 @@ def _bbox(artist, renderer):
     return box
 
 
-def collisions(figure, *, curve_min_points=10, pad=0.5):
-    """A list of strings describing every collision in ``figure`` (a matplotlib Figure)."""
+def collisions(figure, *, curve_min_points=10, pad=0.5, legend_tolerance=0):
+    """A list of strings describing every collision in ``figure`` (a matplotlib Figure).
+
+    Collisions: a text's box overlaps the legend, another text, or a curve (a line of at least
+    ``curve_min_points`` points) passes through it; or a curve's drawn points lie inside the
+    legend's box (more than ``legend_tolerance`` of the densified points), so the legend hides data.
+    """
     figure.canvas.draw()
     renderer = figure.canvas.get_renderer()
     found = []
@@ -40,17 +45,32 @@ def collisions(figure, *, curve_min_points=10, pad=0.5):
                     found.append(f"texts {texts[i].get_text()!r} and {texts[j].get_text()!r} overlap")
         curves = [l for l in ax.get_lines() if isinstance(l, Line2D) and l.get_visible() and l.get_linestyle() not in ("None", "none", "")
                   and len(np.atleast_1d(l.get_xdata())) >= curve_min_points]
+        axes_box = ax.get_window_extent(renderer)
         for line in curves:
-            xy = np.column_stack([np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)])
-            xy = xy[np.all(np.isfinite(xy), axis=1)]
-            if xy.size == 0:
+            dense = _dense_points(line)
+            if dense.size == 0:
                 continue
-            # densify so a segment through a box is seen
-            pts = line.get_transform().transform(xy)
-            seg = np.linspace(0, 1, 6)[:, None, None]
-            dense = (pts[:-1][None] * (1 - seg) + pts[1:][None] * seg).reshape(-1, 2) if len(pts) > 1 else pts
             for t, b in zip(texts, boxes):
-                inside = (dense[:, 0] > b.x0) & (dense[:, 0] < b.x1) & (dense[:, 1] > b.y0) & (dense[:, 1] < b.y1)
-                if inside.any():
+                if _inside(dense, b).any():
                     found.append(f"text {t.get_text()!r} lies on the curve {line.get_label()!r}")
+            if legend is not None and legend.get_visible():
+                # Curve data hidden under the legend: only the part inside the axes is drawn.
+                drawn = dense[_inside(dense, axes_box)]
+                hidden = drawn[_inside(drawn, lbox.padded(-pad))]
+                if hidden.shape[0] > legend_tolerance:
+                    found.append(f"the legend covers {hidden.shape[0]} points of the curve {line.get_label()!r}")
     return found
+
+
+def _dense_points(line):
+    """Display coordinates of a line's finite data, 5 points between data points (a segment through a box is seen)."""
+    xy = np.column_stack([np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)])
+    pts = line.get_transform().transform(xy[np.all(np.isfinite(xy), axis=1)])
+    if len(pts) < 2:
+        return pts
+    seg = np.linspace(0, 1, 6)[:, None, None]
+    return (pts[:-1][None] * (1 - seg) + pts[1:][None] * seg).reshape(-1, 2)
+
+
+def _inside(points, box):
+    return (points[:, 0] > box.x0) & (points[:, 0] < box.x1) & (points[:, 1] > box.y0) & (points[:, 1] < box.y1)

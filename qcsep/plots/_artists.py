@@ -10,6 +10,7 @@ from matplotlib.patches import Rectangle
 from matplotlib.transforms import ScaledTranslation
 
 from qcsep import linear
+from qcsep.plots._legends import arrange_legend, curve_points
 from qcsep.plots._style import CONTACT_COLOR, CONTACT_FILL, OKABE_ITO, SEPARATION_COLOR, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH
 
 def _interval_rectangles(intervals: Iterable[linear.ContactInterval], separated: bool) -> list[np.ndarray]:
@@ -171,20 +172,6 @@ _LABEL_SPOTS = [(ha, va, sx * dx, sy * dy) for dx, dy in ((5, 5), (5, 16), (14, 
                 for ha, va, sx, sy in (("left", "bottom", 1, 1), ("right", "bottom", -1, 1), ("left", "top", 1, -1), ("right", "top", -1, -1))]
 
 
-def _curve_points(ax, min_points: int = 10) -> np.ndarray:
-    """Display coordinates of every drawn curve of ``ax`` (lines with at least ``min_points``), densified."""
-    chunks = []
-    for line in ax.get_lines():
-        if not line.get_visible() or line.get_linestyle() in ("None", "none", "") or np.size(line.get_xdata()) < min_points:
-            continue
-        xy = np.column_stack([np.asarray(line.get_xdata(), float), np.asarray(line.get_ydata(), float)])
-        pts = line.get_transform().transform(xy[np.all(np.isfinite(xy), axis=1)])
-        if len(pts) > 1:
-            t = np.linspace(0.0, 1.0, 6)[:, None, None]
-            chunks.append((pts[:-1][None] * (1 - t) + pts[1:][None] * t).reshape(-1, 2))
-    return np.concatenate(chunks) if chunks else np.empty((0, 2))
-
-
 def _place_labels(ax, texts: Sequence, anchors: Sequence[tuple[float, float]], short: Sequence[str] | None = None) -> None:
     """Move each visible text of ``texts`` next to its data anchor, to the first spot clear of the curves,
     the legend and the labels placed before it (the nearest spot if none is clear).
@@ -195,9 +182,10 @@ def _place_labels(ax, texts: Sequence, anchors: Sequence[tuple[float, float]], s
     """
     fig = ax.figure
     renderer = fig.canvas.get_renderer() if hasattr(fig.canvas, "get_renderer") else fig._get_renderer()
-    curves = _curve_points(ax)
-    legend = ax.get_legend()
-    taken = [legend.get_window_extent(renderer)] if legend is not None and legend.get_visible() else []
+    curves = curve_points(ax)
+    # The legend first (entries and place for the current data), then the labels around it.
+    legend_box = arrange_legend(ax, renderer, curves, ignore=texts)
+    taken = [] if legend_box is None else [legend_box]
     axes_box = ax.get_window_extent(renderer)
     for k, (text, (x, y)) in enumerate(zip(texts, anchors)):
         if not text.get_visible():

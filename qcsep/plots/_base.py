@@ -20,10 +20,10 @@ from typing import Any
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
 
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
+from qcsep.plots._legends import arrange_legend, make_legend
 from qcsep.suspension import Suspension
 
 
@@ -101,7 +101,7 @@ class LiveFigure:
         self.figure = new_figure(figure, figsize)
         self.artists: dict[str, Any] = {}
         self.data: Any = None
-        self._legends: list = []  # (axes, legend, handles, entry rows) made by _legend
+        self._legend_axes: list = []  # the axes whose legend _legend made
         self._build()
         self.update()
         freeze_layout(self.figure)
@@ -174,48 +174,19 @@ class LiveFigure:
 
     # --- helpers
     def _legend(self, handles: list, ax=None, **kwargs) -> None:
-        """Make the one legend of ``ax`` with an entry for every handle; :meth:`update` only shows, hides and relabels entries.
+        """Make the one legend of ``ax`` (default: the main axes), with an entry for every handle.
 
-        The legend lists only what is drawn (see :func:`legend_lists`). Its entries are made once
-        here, so a slider step rebuilds nothing: it sets texts and entry visibility (and the raster
-        cache composites the whole legend while those stay the same).
+        Each update then only rewrites its texts, hides the entries of handles not drawn and moves
+        it where it hides no data (:mod:`qcsep.plots._legends`); it is never rebuilt.
         """
         ax = self.ax if ax is None else ax
-        kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
-        # A label starting with "_" would be dropped (with a warning) by Legend: give it a placeholder.
-        labels = [h.get_label() if legend_lists(h) else " " for h in handles]
-        legend = ax.legend(handles=list(handles), labels=labels, **kwargs)
-        rows = [row for column in legend._legend_handle_box.get_children() for row in column.get_children()]
-        if len(rows) != len(handles):  # pragma: no cover - every handle we pass has a legend handler
-            raise RuntimeError(f"legend of {self.name}: {len(rows)} entries for {len(handles)} handles")
-        self._legends = [entry for entry in self._legends if entry[0] is not ax] + [(ax, legend, list(handles), rows)]
-        self._sync_legend()
+        make_legend(ax, handles, **{"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs})
+        self._legend_axes = [a for a in self._legend_axes if a is not ax] + [ax]
 
     def _sync_legend(self) -> None:
-        for _, legend, handles, rows in self._legends:
-            shown = False
-            for handle, row, text in zip(handles, rows, legend.get_texts()):
-                listed = legend_lists(handle)
-                row.set_visible(listed)
-                text.set_text(handle.get_label() if listed else "")
-                shown |= listed
-            legend.set_visible(shown)
-
-
-def legend_lists(handle) -> bool:
-    """Whether a legend lists ``handle``: its label does not start with "_", and a line of an axes has data.
-
-    Examples
-    --------
-    >>> from matplotlib.figure import Figure
-    >>> ax = Figure().add_subplot()
-    >>> line = ax.plot([], [], label="curve")[0]
-    >>> legend_lists(line), legend_lists(line.set_data([0, 1], [0, 1]) or line)
-    (False, True)
-    """
-    if handle.get_label().startswith("_"):
-        return False
-    return not (isinstance(handle, Line2D) and handle.axes is not None and len(handle.get_xdata()) == 0)
+        # Placed here unless _draw placed it already (figures with point labels place the legend first).
+        for ax in self._legend_axes:
+            arrange_legend(ax, place=None)
 
 
 def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
