@@ -39,6 +39,9 @@ def collisions(figure, *, curve_min_points=10, pad=0.5, legend_tolerance=0):
             for t, b in zip(texts, boxes):
                 if b.overlaps(lbox):
                     found.append(f"text {t.get_text()!r} overlaps the legend")
+            for title in (ax.title, ax._left_title, ax._right_title):
+                if title.get_visible() and title.get_text().strip() and title.get_window_extent(renderer).padded(-pad).overlaps(lbox):
+                    found.append(f"the legend overlaps the title {title.get_text()!r}")
         for i in range(len(texts)):
             for j in range(i + 1, len(texts)):
                 if boxes[i].overlaps(boxes[j]):

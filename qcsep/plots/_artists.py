@@ -10,7 +10,7 @@ from matplotlib.patches import Rectangle
 from matplotlib.transforms import ScaledTranslation
 
 from qcsep import linear
-from qcsep.plots._legends import arrange_legend, curve_points
+from qcsep.plots._legends import _text_box, arrange_legend, curve_points
 from qcsep.plots._style import CONTACT_COLOR, CONTACT_FILL, OKABE_ITO, SEPARATION_COLOR, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH
 
 def _interval_rectangles(intervals: Iterable[linear.ContactInterval], separated: bool) -> list[np.ndarray]:
@@ -186,6 +186,9 @@ def _place_labels(ax, texts: Sequence, anchors: Sequence[tuple[float, float]], s
     # The legend first (entries and place for the current data), then the labels around it.
     legend_box = arrange_legend(ax, renderer, curves, ignore=texts)
     taken = [] if legend_box is None else [legend_box]
+    # Texts that are not placed here (boxes of values, zone labels) stay where they are: avoid them.
+    placing = {id(t) for t in texts}
+    taken += [_text_box(t, renderer) for t in ax.texts if t.get_visible() and t.get_text().strip() and id(t) not in placing]
     axes_box = ax.get_window_extent(renderer)
     for k, (text, (x, y)) in enumerate(zip(texts, anchors)):
         if not text.get_visible():

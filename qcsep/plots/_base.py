@@ -24,6 +24,7 @@ from matplotlib.figure import Figure
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
 from qcsep.plots._legends import arrange_legend, make_legend
+from qcsep.plots._style import CONTACT_LABEL, SEPARATION_LABEL
 from qcsep.suspension import Suspension
 
 
@@ -180,7 +181,9 @@ class LiveFigure:
         it where it hides no data (:mod:`qcsep.plots._legends`); it is never rebuilt.
         """
         ax = self.ax if ax is None else ax
-        make_legend(ax, handles, **{"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs})
+        # The zone swatches may go where the whole legend would hide data (the shading and "SZ" stay).
+        zones = [h for h in handles if h.get_label() in (CONTACT_LABEL, SEPARATION_LABEL)]
+        make_legend(ax, handles, optional=zones, **{"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs})
         self._legend_axes = [a for a in self._legend_axes if a is not ax] + [ax]
 
     def _sync_legend(self) -> None:

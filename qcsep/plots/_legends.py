@@ -12,7 +12,7 @@ the legend moves only when the data would run under it.
 from __future__ import annotations
 
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from matplotlib.legend import Legend
@@ -21,6 +21,8 @@ from matplotlib.transforms import Bbox
 
 # The places tried, after the figure's own loc: corners first, then edges, the centre last.
 _LOCS = ("upper left", "upper right", "lower right", "lower left", "upper center", "lower center", "center right", "center left", "center")
+# Then the legend's lower-left corner on a _GRID x _GRID grid of points of the axes (where it fits).
+_GRID = 7
 # Penalties per covered item: a curve point (densified, ~1 px apart) < a marker < a text.
 _MARKER_WEIGHT, _TEXT_WEIGHT = 25, 1000
 
@@ -49,14 +51,22 @@ class _Entries:
     size_key: tuple = ()
     size: Bbox | None = None
     placed: bool = False  # placed since the last arrange_legend(place=None)
+    spot: tuple = ()  # where it is: see _spots
+    pinned: bool = False  # made with a bbox_to_anchor (e.g. beside the axes): never moved
+    optional: list = field(default_factory=list)  # handles whose entries go when the whole legend fits nowhere clear
+    compact: bool = False  # placed without the optional entries
+    texts: tuple = ()  # the entry texts shown (None: hidden)
 
 
 # Legend -> its _Entries; weak, so a discarded figure's legend goes.
 _ENTRIES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
-def make_legend(ax, handles: list, *, loc: str = "upper left", **kwargs) -> Legend:
+def make_legend(ax, handles: list, *, loc: str = "upper left", optional=(), **kwargs) -> Legend:
     """The legend of ``ax`` with one entry per handle (replacing any legend it had); ``loc`` is the preferred place.
+
+    With a ``bbox_to_anchor`` (a legend beside the axes) it stays where it is put. ``optional``:
+    handles whose entries may go when the whole legend fits nowhere clear of the data.
 
     Examples
     --------
@@ -74,7 +84,7 @@ def make_legend(ax, handles: list, *, loc: str = "upper left", **kwargs) -> Lege
     rows = [row for column in legend._legend_handle_box.get_children() for row in column.get_children()]
     if len(rows) != len(handles):  # pragma: no cover - every handle the figures pass has a legend handler
         raise RuntimeError(f"the legend has {len(rows)} entries for {len(handles)} handles")
-    _ENTRIES[legend] = _Entries(list(handles), rows, loc)
+    _ENTRIES[legend] = _Entries(list(handles), rows, loc, spot=(loc, None), pinned="bbox_to_anchor" in kwargs, optional=list(optional))
     return legend
 
 
@@ -85,6 +95,8 @@ def arrange_legend(ax, renderer=None, curves: np.ndarray | None = None, ignore=(
     computed; ``ignore``: texts about to be placed, which the legend need not avoid;
     ``place=None``: place it only if no call placed it since the last such call (a figure
     that placed its labels around the legend in its draw step keeps that arrangement).
+    Where the whole legend fits nowhere clear, it drops its ``optional`` entries (e.g. the
+    zone swatches a neighbouring figure explains) if that fits better.
     A legend made otherwise is left as it is. Returns None when ``ax`` has no visible legend.
     """
     fig = ax.figure
@@ -93,53 +105,92 @@ def arrange_legend(ax, renderer=None, curves: np.ndarray | None = None, ignore=(
     if legend is None or legend not in _ENTRIES:  # none, or made otherwise: left where it is
         return legend.get_window_extent(renderer) if legend is not None and legend.get_visible() else None
     state = _ENTRIES[legend]
-    texts = []
-    for handle, row, text in zip(state.handles, state.rows, legend.get_texts()):
-        listed = lists(handle)
-        row.set_visible(listed)
-        text.set_text(handle.get_label() if listed else "")
-        texts.append(text.get_text() if listed else None)
-    legend.set_visible(any(t is not None for t in texts))
     if place is None:
         place, state.placed = not state.placed, False
     else:
         state.placed = state.placed or place
-    if not legend.get_visible():
+    if not _sync_entries(legend, state, state.compact and not place):
         return None
-    # The legend's size changes only with its texts (its layout costs ~3 ms: not on every step).
-    key = (tuple(texts), renderer.dpi)
-    if key != state.size_key:
-        state.size_key, state.size = key, legend.get_window_extent(renderer).frozen()
-    size, parent = state.size, legend.get_bbox_to_anchor()
-
-    def box_at(name):
-        x0, y0 = legend._get_anchored_bbox(Legend.codes[name], size, parent, renderer)
-        return Bbox.from_bounds(x0, y0, size.width, size.height)
-
-    current = _code_name(legend._loc)
+    if state.pinned:
+        return legend.get_window_extent(renderer)
+    axes_box = ax.get_window_extent(renderer)
     if not place:
-        return box_at(current)
+        return _box_at(legend, state.spot, _size(legend, state, renderer), axes_box, renderer)
     curves = curve_points(ax) if curves is None else curves
     markers = _marker_points(ax)
     ignore = {id(t) for t in ignore}
     obstacles = [_text_box(t, renderer) for t in ax.texts if t.get_visible() and t.get_text().strip() and id(t) not in ignore]
 
     def badness(box):
+        outside = box.x0 < axes_box.x0 - 1 or box.x1 > axes_box.x1 + 1 or box.y0 < axes_box.y0 - 1 or box.y1 > axes_box.y1 + 1
         return (_count_inside(curves, box) + _MARKER_WEIGHT * _count_inside(markers, box)
-                + _TEXT_WEIGHT * sum(box.overlaps(t) for t in obstacles))
+                + _TEXT_WEIGHT * sum(box.overlaps(t) for t in obstacles) + 10 * _TEXT_WEIGHT * outside)
 
-    order = [state.preferred, current, *_LOCS]
-    best = None
-    for name in [name for k, name in enumerate(order) if name not in order[:k]]:
-        box = box_at(name)
-        score = badness(box)
-        if best is None or score < best[0]:
-            best = (score, name, box)
-        if score == 0:
-            break
-    if best[1] != current:
-        legend.set_loc(best[1])
+    def search():
+        size, best = _size(legend, state, renderer), None
+        for spot in _spots(state, size, axes_box):
+            box = _box_at(legend, spot, size, axes_box, renderer)
+            score = badness(box)
+            if best is None or score < best[0]:
+                best = (score, spot, box)
+            if score == 0:
+                break
+        return best
+
+    best, state.compact = search(), False
+    if best[0] > 0 and state.optional and _sync_entries(legend, state, True):
+        compact = search()
+        if compact[0] < best[0]:
+            best, state.compact = compact, True
+        else:
+            _sync_entries(legend, state, False)
+    if best[1] != state.spot:
+        state.spot = loc, point = best[1]
+        legend.set_loc(loc)
+        legend.set_bbox_to_anchor(None if point is None else point, transform=None if point is None else ax.transAxes)
     return best[2]
+
+
+def _sync_entries(legend, state, compact: bool) -> bool:
+    """Entry texts and rows from the handles (without the optional ones if ``compact``); whether any is shown."""
+    texts = []
+    for handle, row, text in zip(state.handles, state.rows, legend.get_texts()):
+        listed = lists(handle) and not (compact and any(handle is h for h in state.optional))
+        row.set_visible(listed)
+        text.set_text(handle.get_label() if listed else "")
+        texts.append(text.get_text() if listed else None)
+    state.texts = tuple(texts)
+    legend.set_visible(any(t is not None for t in texts))
+    return legend.get_visible()
+
+
+def _size(legend, state, renderer) -> Bbox:
+    # The legend's size changes only with its texts (its layout costs ~3 ms: not on every step).
+    key = (state.texts, renderer.dpi)
+    if key != state.size_key:
+        state.size_key, state.size = key, legend.get_window_extent(renderer).frozen()
+    return state.size
+
+
+def _box_at(legend, spot, size: Bbox, axes_box: Bbox, renderer) -> Bbox:
+    # A spot: (loc, None) at the axes' edges, or ("lower left", (fx, fy)) at a point of the axes.
+    loc, point = spot
+    parent = axes_box if point is None else Bbox.from_bounds(*legend.axes.transAxes.transform(point), 0, 0)
+    x0, y0 = legend._get_anchored_bbox(Legend.codes[loc], size, parent, renderer)
+    return Bbox.from_bounds(x0, y0, size.width, size.height)
+
+
+def _spots(state, size: Bbox, axes_box: Bbox):
+    """The places tried, in order: the figure's own loc, the current place, corners and edges, then a grid over the axes."""
+    seen = set()
+    named = [(state.preferred, None), state.spot, *((loc, None) for loc in _LOCS)]
+    fx = max(0.0, 1.0 - size.width / axes_box.width)
+    fy = max(0.0, 1.0 - size.height / axes_box.height)
+    grid = [("lower left", (i * fx / (_GRID - 1), j * fy / (_GRID - 1))) for j in range(_GRID - 1, -1, -1) for i in range(_GRID)]
+    for spot in [*named, *grid]:
+        if spot not in seen:
+            seen.add(spot)
+            yield spot
 
 
 def curve_points(ax, min_points: int = 10) -> np.ndarray:
@@ -156,10 +207,57 @@ def curve_points(ax, min_points: int = 10) -> np.ndarray:
     return np.concatenate(chunks) if chunks else np.empty((0, 2))
 
 
-def _code_name(code) -> str:
-    if isinstance(code, str):
-        return code
-    return next(name for name, value in Legend.codes.items() if value == code)
+def place_corner_text(ax, text, renderer=None, curves: np.ndarray | None = None, shorter: str | None = None) -> None:
+    """Put a text positioned in axes units (e.g. a box of values) where it covers the fewest curve points and markers.
+
+    Tried in order: the corner it was built in, the other corners, then points of a grid over the
+    axes; with ``shorter`` (the same content, more compact), that too where the text fits
+    nowhere clear. Figures call this before the legend and the point labels are placed, which
+    then avoid it.
+    """
+    if not text.get_visible() or not text.get_text().strip():
+        return
+    fig = ax.figure
+    renderer = renderer if renderer is not None else fig.canvas.get_renderer() if hasattr(fig.canvas, "get_renderer") else fig._get_renderer()
+    curves = curve_points(ax) if curves is None else curves
+    markers = _marker_points(ax)
+    (hx, hy), ha, va = _CORNER_HOMES.setdefault(text, (text.get_position(), text.get_ha(), text.get_va()))
+    flip_ha, flip_va = {"left": "right", "right": "left"}, {"bottom": "top", "top": "bottom"}
+    spots = [((1 - hx if fx else hx, 1 - hy if fy else hy), flip_ha.get(ha, ha) if fx else ha, flip_va.get(va, va) if fy else va)
+             for fx, fy in ((False, False), (False, True), (True, False), (True, True))]
+    margin = 0.015
+    spots += [((margin + i * (1 - 2 * margin) / (_GRID - 1), margin + j * (1 - 2 * margin) / (_GRID - 1)), "left", "bottom")
+              for j in range(_GRID) for i in range(_GRID - 1)]
+    axes_box = ax.get_window_extent(renderer)
+
+    def search():
+        best = None
+        for position, h, v in spots:
+            text.set_position(position)
+            text.set_ha(h)
+            text.set_va(v)
+            box = _text_box(text, renderer)
+            outside = not (axes_box.x0 <= box.x0 and box.x1 <= axes_box.x1 and axes_box.y0 <= box.y0 and box.y1 <= axes_box.y1)
+            score = _count_inside(curves, box) + _MARKER_WEIGHT * _count_inside(markers, box) + 10 * _TEXT_WEIGHT * outside
+            if best is None or score < best[0]:
+                best = (score, text.get_text(), position, h, v)
+            if score == 0:
+                break
+        return best
+
+    best = search()
+    if best[0] > 0 and shorter is not None:
+        text.set_text(shorter)
+        best = min(best, search(), key=lambda b: b[0])
+    _, content, position, h, v = best
+    text.set_text(content)
+    text.set_position(position)
+    text.set_ha(h)
+    text.set_va(v)
+
+
+# Text -> its position, ha, va as built (its home corner).
+_CORNER_HOMES: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
 
 
 def _count_inside(points: np.ndarray, box: Bbox) -> int:
@@ -180,6 +278,8 @@ def _marker_points(ax) -> np.ndarray:
 
 
 def _text_box(text, renderer) -> Bbox:
+    """The window box of a text with its rounded box (pad up to 0.4 em; the patch itself moves only when drawn)."""
     box = text.get_window_extent(renderer)
-    patch = text.get_bbox_patch()
-    return box if patch is None else Bbox.union([box, patch.get_window_extent(renderer)])
+    if text.get_bbox_patch() is None:
+        return box
+    return box.padded(0.4 * text.get_fontsize() * renderer.points_to_pixels(1.0))

@@ -12,6 +12,7 @@ from qcsep import linear, paper
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real, check_real_array
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _place_labels, _runs, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots._legends import place_corner_text
 from qcsep.plots._style import (
     _MAX_POINTS,
     _SUBSCRIPTS,
@@ -292,13 +293,16 @@ class TwoBranchesFigure(_BoundaryPlane):
         # Each label next to its point where it covers no boundary, no legend and no other label.
         names = ["r" + f"{k + 1}".translate(_SUBSCRIPTS) for k in range(len(d.points))]
         _set_texts(a["point_labels"], [(p, car.alpha, f"{n} = {_fmt(p)}") for n, p in zip(names, d.points)])
-        _place_labels(self.ax, a["point_labels"], [(p, car.alpha) for p in d.points], short=names)  # the values are in the box too
         printed = np.array(d.paper_points)
         a["paper_points"].set_data(printed, np.full_like(printed, car.alpha))
         a["paper_points"].set_label(self._paper_label if printed.size else "_no paper points")
         lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
         lines += [f"{'separated ' if iv.separated else 'in contact'} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}" for iv in d.intervals]
         a["intervals_text"].set_text("\n".join(lines))
+        short = [f"α = {car.alpha:g}, r in [0, {self.r_max:g}]:"] + [f"{'separated' if iv.separated else 'contact':9} {iv.r_start:.5f}-{iv.r_end:.5f}" for iv in d.intervals]
+        # The box of intervals where it covers no curve (shorter if need be), then the legend and the point labels around it.
+        place_corner_text(self.ax, a["intervals_text"], shorter="\n".join(short))
+        _place_labels(self.ax, a["point_labels"], [(p, car.alpha) for p in d.points], short=names)  # the values are in the box too
         branches = "two branches" if car.xi < d.xi_c else "one boundary"
         self.ax.set_title(f"Fig. 5  {branches} (ξc = {d.xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 

@@ -10,6 +10,7 @@ from qcsep import linear, nonlinear, paper
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real
 from qcsep.nonlinear import Sweep
 from qcsep.plots._artists import _contact_background, _interval_rectangles, _place_labels, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._legends import curve_points, place_corner_text
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
     _DRAW_CEILING,
@@ -199,13 +200,18 @@ class FrequencyResponseFigure(LiveFigure):
         return [self.artists[n] for n in names]
 
     def _draw(self, d: FrequencyResponseData) -> None:
-        self._draw_curves(d)
+        anchors = self._draw_curves(d)
         self._draw_zones(d)
         self._draw_design(d)
         if self._title:
             self.ax.set_title(self._title_text(d), fontsize=10)
+        # Last, against everything drawn: the box of values in a free corner, then the legend and
+        # the point labels where they cover no curve, no zone label and no other label.
+        curves = curve_points(self.ax)
+        place_corner_text(self.ax, self.artists["points_box"], curves=curves)
+        _place_labels(self.ax, self.artists["point_labels"], anchors)
 
-    def _draw_curves(self, d: FrequencyResponseData) -> None:
+    def _draw_curves(self, d: FrequencyResponseData) -> list[tuple[float, float]]:
         a, points = self.artists, d.curve.shown
         a["linear"].set_data(self.r_grid, d.curve.amplitude)
         a["separation_points"].set_data(points, np.ones_like(points))
@@ -227,13 +233,24 @@ class FrequencyResponseFigure(LiveFigure):
             for name, motion in _MOTION_KINDS.items():
                 at = r[kind == motion]
                 a[name].set_data(at, np.full(at.size, _FOOT))
-        # Labels go where they cover no curve, no legend and no other label.
-        _place_labels(self.ax, a["point_labels"], [(p, 1.0) for p in points])
+        return [(p, 1.0) for p in points]
 
     def _draw_zones(self, d: FrequencyResponseData) -> None:
         self.artists["separation_zone"].set_verts(_interval_rectangles(d.intervals, separated=True))
-        labels = [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
-        _set_texts(self.artists["zone_labels"], labels)
+        zones = [iv for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
+        texts = self.artists["zone_labels"]
+        _set_texts(texts, [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in zones])
+        # "SZ" at the top of its zone, moved along it off a curve (a resonance peak can reach the top);
+        # none where the zone has no clear spot (the legend says what the hatching means).
+        renderer, curves = self.figure.canvas.get_renderer(), curve_points(self.ax)
+        for text, iv in zip(texts, zones):
+            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
+                text.set_x(iv.r_start + f * (iv.r_end - iv.r_start))
+                box = text.get_window_extent(renderer)
+                if not np.any((curves[:, 0] > box.x0) & (curves[:, 0] < box.x1) & (curves[:, 1] > box.y0) & (curves[:, 1] < box.y1)):
+                    break
+            else:
+                text.set_visible(False)
 
     def _draw_design(self, d: FrequencyResponseData) -> None:
         line, point = self.artists["design_line"], self.artists["design_point"]
@@ -368,7 +385,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
     def _curve_handles(self) -> list:
         return [self.artists["linear_ref"], self.artists["linear"]]
 
-    def _draw_curves(self, d: FrequencyResponseData) -> None:
+    def _draw_curves(self, d: FrequencyResponseData) -> list[tuple[float, float]]:
         a = self.artists
         labels = []
         for key, curve, name in (("_ref", d.reference, "S1"), ("", d.curve, "S2")):
@@ -381,7 +398,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
             va_name = name.translate(_SUBSCRIPTS)
             labels += [(p, 1.0, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
         _set_texts(a["point_labels"], labels)
-        _place_labels(self.ax, a["point_labels"], [(x, y) for x, y, _ in labels])
+        return [(x, y) for x, y, _ in labels]
 
     def _title_text(self, d: FrequencyResponseData) -> str:
         car, ref = d.curve.car, d.reference.car
