@@ -51,3 +51,58 @@ def test_fig2_legend_lists_unconverged_points_only_when_there_are_some():
     assert fig.sweep.converged.all()
     assert not any("no periodic steady state" in s for s in labels)
     assert any(s.startswith("nonlinear (switching)") for s in labels)
+
+
+# The slider panels of notebooks 02-07, at their own figure sizes: every slider at both ends of
+# its range (the others at the panel's defaults), every figure of the panel checked.
+PANELS = {
+    "02 Fig. 2": lambda w: w.frequency_response_panel(nonlinear=False),
+    "03 Fig. 3": lambda w: w.stiffness_ratio_panel(),
+    "04 Fig. 4": lambda w: w.separation_boundary_panel(),
+    "05 Fig. 5": lambda w: w.two_branches_panel(),
+    "06 Fig. 6": lambda w: w.mass_ratio_series_panel(),
+    "07 time": lambda w: w.time_response_panel(),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PANELS))
+def test_panel_figures_at_every_slider_end_have_no_collisions(name):
+    from qcsep import widgets
+
+    panel = PANELS[name](widgets)
+    defaults = panel.values()
+    found = []
+    for slider, s in panel.sliders.items():
+        for value in (s.min, s.max):
+            panel.set(**{**defaults, slider: value})
+            found += [f"{slider} = {value:g}, {fig.name}: {c}" for fig in panel.figures for c in collisions(fig.figure)]
+    panel.set(**defaults)
+    found += [f"defaults, {fig.name}: {c}" for fig in panel.figures for c in collisions(fig.figure)]
+    assert found == []
+
+
+# Notebook 11's figures at the notebook's parameters, the values its last cell moves them to, and
+# the ends of Table 1.
+NOTEBOOK11 = [
+    ("invariant 9, 8", lambda: plots.damping_invariant_figure(alpha=9, eps=8)),
+    ("invariant 6, 4", lambda: plots.damping_invariant_figure(alpha=9, eps=8).update(alpha=6, eps=4)),
+    ("invariant 1, 20", lambda: plots.damping_invariant_figure(alpha=A_LO, eps=E_HI)),
+    ("invariant 10, 2", lambda: plots.damping_invariant_figure(alpha=A_HI, eps=E_LO)),
+    ("high frequency 6, 4, 0.4", lambda: plots.high_frequency_figure(alpha=6, eps=4, xi=0.4)),
+    ("high frequency 1, 20, 2", lambda: plots.high_frequency_figure(alpha=A_LO, eps=E_HI, xi=X_HI)),
+    ("high frequency 10, 2, 0.05", lambda: plots.high_frequency_figure(alpha=A_HI, eps=E_LO, xi=0.05)),
+    ("critical damping 0.3", lambda: plots.critical_damping_figure(xi=0.3)),
+    ("critical damping 0.25", lambda: plots.critical_damping_figure(xi=0.3).update(xi=0.25)),
+    ("critical damping 0.05", lambda: plots.critical_damping_figure(xi=0.05)),
+    ("critical damping 0.45", lambda: plots.critical_damping_figure(xi=0.45)),
+    ("two-way spring r = 6", lambda: plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0)),
+    ("two-way spring r = 5", lambda: plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0).update(r=5.0)),
+    ("hysteresis", lambda: plots.hysteresis_figure(alpha=3, eps=8, xi=0.08)),
+    ("bifurcation", lambda: plots.bifurcation_figure(alpha=3, eps=8, xi=0.08)),
+]
+
+
+@pytest.mark.parametrize("case", NOTEBOOK11, ids=[c[0] for c in NOTEBOOK11])
+def test_notebook11_figures_have_no_collisions(case):
+    _, build = case
+    assert collisions(build().figure) == []

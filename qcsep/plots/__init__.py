@@ -22,8 +22,8 @@ Where things are: ``_base`` (the :class:`LiveFigure` lifecycle every figure foll
 ``_raster`` (the Agg raster cache of static texts; ``qcsep.plots._raster.ENABLED = False``
 before building a figure switches it off), ``_style`` (palette, labels), ``_artists``
 (drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
-``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit),
-``boundary`` (Figs. 4-6, xi_c), ``time`` (time responses),
+``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit, xi_c),
+``boundary`` (Figs. 4-6), ``time`` (time responses),
 ``maps`` (hysteresis, bifurcation), ``real_car``. The paper's parameters come from
 :mod:`qcsep.paper`.
 
@@ -42,18 +42,16 @@ from typing import Callable
 
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
-from qcsep.plots.boundary import (
-    CriticalDampingFigure,
-    MassRatioSeriesFigure,
-    SeparationBoundaryFigure,
-    TwoBranchesFigure,
-    critical_damping_figure,
-    mass_ratio_series_figure,
-    separation_boundary_figure,
-    two_branches_figure,
-)
+from qcsep.plots.boundary import MassRatioSeriesFigure, SeparationBoundaryFigure, TwoBranchesFigure, mass_ratio_series_figure, separation_boundary_figure, two_branches_figure
 from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure, frequency_response_figure, stiffness_ratio_figure
-from qcsep.plots.insights import DampingInvariantFigure, HighFrequencyFigure, damping_invariant_figure, high_frequency_figure
+from qcsep.plots.insights import (
+    CriticalDampingFigure,
+    DampingInvariantFigure,
+    HighFrequencyFigure,
+    critical_damping_figure,
+    damping_invariant_figure,
+    high_frequency_figure,
+)
 from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
 from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, real_car_figure

@@ -1,4 +1,4 @@
-"""Figs. 4-6 (the separation boundary in the (r, alpha) plane) and xi_c(eps), where it splits."""
+"""Figs. 4-6: the separation boundary in the (r, alpha) plane (xi_c(eps), where it splits, is in ``insights``)."""
 
 from __future__ import annotations
 
@@ -17,12 +17,8 @@ from qcsep.plots._style import (
     _MAX_POINTS,
     _SUBSCRIPTS,
     ALPHA_LABEL,
-    CONTACT_FILL,
     OKABE_ITO,
     R_LABEL,
-    SEPARATION_EDGE,
-    SEPARATION_FILL,
-    SEPARATION_HATCH,
     _fmt,
     _params_text,
     _zone_legend_handles,
@@ -492,113 +488,3 @@ def mass_ratio_series_figure(
     xi = 0.3; eps = 2: one curve; eps = 4: one curve; eps = 8: two branches; eps = 12: two branches; eps = 20: two branches
     """
     return MassRatioSeriesFigure(xi, eps_values, eps, y0, alpha, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
-
-
-# --------------------------------------------------------------------------------------
-# xi_c(eps) (notebook 11)
-
-
-@dataclass(frozen=True)
-class CriticalDampingData:
-    xi: float
-    crossing: float  # the mass ratio where xi_c(eps) = xi (linear.critical_mass_ratio)
-    xi_c: list  # xi_c of each marked mass ratio
-
-
-class CriticalDampingFigure(LiveFigure):
-    """xi_c(eps): below it the separation boundary splits into two branches (Figs. 5 and 6).
-
-    ``update(xi=)``; the parameters are those of :func:`critical_damping_figure`.
-    """
-
-    name = "critical_damping"
-
-    def __init__(self, xi=0.3, eps_values=paper.FIG6["eps_values"], *, eps_max=25.0, n_points=600, figure=None, figsize=(7.5, 4.6)):
-        self.eps_values = tuple(float(e) for e in check_real_array("eps_values", eps_values, lower=0.0, inclusive=False).ravel())
-        self.eps_max = check_real("eps_max", eps_max, lower=0.0, inclusive=False)
-        n_points = check_integer("n_points", n_points, 2)
-        self.eps_grid = np.linspace(self.eps_max / n_points, self.eps_max, n_points)
-        super().__init__(dict(xi=xi), figure=figure, figsize=figsize)
-
-    def _checked(self, params):
-        return {"xi": check_parameter("xi", params["xi"])}
-
-    def _compute(self, params) -> CriticalDampingData:
-        xi = params["xi"]
-        return CriticalDampingData(xi, float(linear.critical_mass_ratio(xi)), [float(linear.critical_damping(e)) for e in self.eps_values])
-
-    def crossing(self) -> float:
-        """The mass ratio where xi_c(eps) = xi (:func:`qcsep.linear.critical_mass_ratio`; inf for xi >= 1/2)."""
-        return self.data.crossing
-
-    def summary(self) -> str:
-        d = self.data
-        parts = [f"eps = {e:g}: " + ("two branches" if d.xi < xi_c else "one curve") for e, xi_c in zip(self.eps_values, d.xi_c)]
-        return f"xi = {d.xi:g}: xi_c(eps) = xi at eps = {d.crossing:.4f}; " + "; ".join(parts)
-
-    def _build(self) -> None:
-        ax, a = self.figure.add_subplot(), self.artists
-        ax.set_xlim(0.0, self.eps_max)
-        ax.set_ylim(0.0, 0.6)
-        ax.set_xlabel(r"mass ratio $\varepsilon = m_s/m_u$")
-        ax.set_ylabel(r"damping ratio $\xi$")
-        ax.grid(True, color="0.92")
-        xi_c = linear.critical_damping(self.eps_grid)
-        a["one_zone"] = ax.fill_between(self.eps_grid, xi_c, 0.6, color=CONTACT_FILL, zorder=0.2, label="ξ ≥ ξc: one boundary curve (Fig. 4)")
-        a["two_zone"] = ax.fill_between(self.eps_grid, 0.0, xi_c, facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, lw=0, zorder=0.2,
-                                        label="ξ < ξc: two branches and a contact gap (Fig. 5)")
-        a["curve"] = ax.plot(self.eps_grid, xi_c, "k-", lw=2.0, zorder=3, label=r"$\xi_c(\varepsilon) = (1 - 1/\sqrt{1+\varepsilon})/2$")[0]
-        ax.axhline(0.5, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1)
-        ax.text(self.eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
-        a["xi_line"] = ax.axhline(self.params["xi"], color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
-        a["series"] = ax.plot([], [], "o", ms=7, mec="k", mfc="white", zorder=5, label="Fig. 6's mass ratios")[0]
-        a["crossing"] = ax.plot([], [], "v", ms=9, color=OKABE_ITO["vermillion"], mec="k", zorder=6, label="ξc(ε) = ξ")[0]
-        a["crossing_label"] = ax.text(0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top",
-                                      bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
-        self._legend([a["curve"], a["one_zone"], a["two_zone"], a["xi_line"], a["series"], a["crossing"]], loc="upper left", fontsize=7.5)
-
-    def _draw(self, d: CriticalDampingData) -> None:
-        xi, a = d.xi, self.artists
-        a["xi_line"].set_ydata([xi, xi])
-        a["xi_line"].set_label(f"ξ = {xi:g}")
-        eps = np.asarray(self.eps_values)
-        a["series"].set_data(eps, np.full_like(eps, xi))
-        if np.isfinite(d.crossing):
-            a["crossing"].set_data([d.crossing], [xi])
-            a["crossing_label"].set_text(f"ε = {d.crossing:.4g}: two branches for ε > {d.crossing:.4g}")
-            a["crossing_label"].set_position((min(d.crossing, 0.6 * self.eps_grid[-1]) + 0.4, xi - 0.02))
-        else:
-            a["crossing"].set_data([], [])
-            a["crossing_label"].set_text("")
-        self.ax.set_title("critical damping ξc(ε): where the separation boundary splits", fontsize=10)
-
-
-def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = paper.FIG6["eps_values"], *, eps_max: float = 25.0, n_points: int = 600,
-                            figure: Figure | None = None, figsize=(7.5, 4.6)) -> CriticalDampingFigure:
-    """xi_c(eps) in the (eps, xi) plane, with Fig. 6's damping ratio and mass ratios on it.
-
-    Parameters
-    ----------
-    xi : float, default 0.3
-        The damping ratio of a horizontal line (Fig. 6's).
-    eps_values : sequence of float
-        Mass ratios marked on the line (Fig. 6's 2, 4, 8, 12, 20).
-    eps_max : float, default 25
-        Right end of the eps axis, > 0.
-    n_points : int, default 600
-        Points of the xi_c curve.
-    figure, figsize
-        As for :func:`frequency_response_figure`.
-
-    Returns
-    -------
-    CriticalDampingFigure
-        ``update(xi=)``; ``crossing()`` is the mass ratio where xi_c = xi.
-
-    Examples
-    --------
-    >>> fig = critical_damping_figure()
-    >>> round(fig.crossing(), 4)  # Fig. 6: two branches for eps > 5.25 at xi = 0.3
-    5.25
-    """
-    return CriticalDampingFigure(xi, eps_values, eps_max=eps_max, n_points=n_points, figure=figure, figsize=figsize)

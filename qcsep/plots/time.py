@@ -335,11 +335,13 @@ class TwoWaySpringFigure(LiveFigure):
         ax_f.add_collection(a["force_negative"], autolim=False)
         a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="tire in the air (simulated)")
-        self._legend([a["force_linear"], a["force_negative"], a["force_true"], flight_patch], loc="upper right", fontsize=7.5, framealpha=0.92)
+        # The curves fill both axes (periodic motion): the legends go beside them, where they hide nothing.
+        beside = dict(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, framealpha=0.92)
+        self._legend([a["force_linear"], a["force_negative"], a["force_true"], flight_patch], **beside)
         ax_x.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
         a["xt_linear"] = ax_x.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="linear model")[0]
         a["xt_true"] = ax_x.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="switching model")[0]
-        ax_x.legend(loc="upper right", fontsize=7.5, framealpha=0.92)
+        self._legend([a["xt_linear"], a["xt_true"], ax_x.get_lines()[0]], ax=ax_x, **beside)
 
     def _draw(self, d: TwoWaySpringData) -> None:
         car, resp, t, a = d.car, d.response, d.t, self.artists
