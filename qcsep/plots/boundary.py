@@ -468,12 +468,8 @@ def mass_ratio_series_figure(
         Road amplitude.
     alpha : float, optional
         A car's stiffness ratio to draw as a horizontal line.
-    r_max : float, default 7
-        Right end of the r axis, > 0.
-    alpha_max : float, default 10
-        Top of the alpha axis, > 0.
-    n_points : int, default 701
-        Grid points of each boundary.
+    r_max, alpha_max, n_points
+        As for :func:`two_branches_figure` (defaults here 7, 10 and 701 points per boundary).
     figure, figsize
         As for :func:`frequency_response_figure`.
 

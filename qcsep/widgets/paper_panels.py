@@ -149,10 +149,8 @@ def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = paper
     ----------
     xi, eps_values, eps, y0, alpha
         As for :func:`qcsep.plots.mass_ratio_series_figure`.
-    figsize : (float, float)
-        Inches, of each figure.
-    companion : bool, default True
-        Draw the frequency response of the car on the line beside it.
+    figsize, companion
+        As for :func:`two_branches_panel`.
 
     Returns
     -------
