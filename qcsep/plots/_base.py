@@ -23,7 +23,7 @@ from matplotlib.figure import Figure
 
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
-from qcsep.plots._legends import arrange_legend, make_legend
+from qcsep.plots._legends import arrange_legend, make_legend, reset_legend
 from qcsep.plots._style import CONTACT_LABEL, SEPARATION_LABEL
 from qcsep.suspension import Suspension
 
@@ -106,7 +106,9 @@ class LiveFigure:
         self._build()
         self.update()
         freeze_layout(self.figure)
-        # Labels are placed against the final layout (they avoid curves and the legend in display space).
+        # Labels and legends are placed against the final layout (they avoid curves in display space).
+        for ax in self._legend_axes:
+            reset_legend(ax)
         self._draw(self.data)
         self._sync_legend()
 

@@ -48,8 +48,7 @@ class _Entries:
     handles: list
     rows: list  # the legend's entry boxes (HPacker of handle and text), one per handle
     preferred: str  # the figure's own loc
-    size_key: tuple = ()
-    size: Bbox | None = None
+    sizes: dict = field(default_factory=dict)  # (entry texts, dpi) -> legend size
     placed: bool = False  # placed since the last arrange_legend(place=None)
     spot: tuple = ()  # where it is: see _spots
     pinned: bool = False  # made with a bbox_to_anchor (e.g. beside the axes): never moved
@@ -88,6 +87,16 @@ def make_legend(ax, handles: list, *, loc: str = "upper left", optional=(), **kw
     return legend
 
 
+def reset_legend(ax) -> None:
+    """Forget where the legend of ``ax`` was placed (e.g. before the final layout): the next placement starts afresh."""
+    legend = ax.get_legend()
+    if legend is not None and legend in _ENTRIES and not _ENTRIES[legend].pinned:
+        state = _ENTRIES[legend]
+        state.spot, state.compact, state.placed = (state.preferred, None), False, False
+        legend.set_loc(state.preferred)
+        legend.set_bbox_to_anchor(None)
+
+
 def arrange_legend(ax, renderer=None, curves: np.ndarray | None = None, ignore=(), place: bool | None = True) -> Bbox | None:
     """Update the legend of ``ax`` made by :func:`make_legend` (texts, shown entries, place); its window box.
 
@@ -121,29 +130,40 @@ def arrange_legend(ax, renderer=None, curves: np.ndarray | None = None, ignore=(
     ignore = {id(t) for t in ignore}
     obstacles = [_text_box(t, renderer) for t in ax.texts if t.get_visible() and t.get_text().strip() and id(t) not in ignore]
 
+    count_curves = _PointCounter(curves, axes_box)
+
     def badness(box):
         outside = box.x0 < axes_box.x0 - 1 or box.x1 > axes_box.x1 + 1 or box.y0 < axes_box.y0 - 1 or box.y1 > axes_box.y1 + 1
-        return (_count_inside(curves, box) + _MARKER_WEIGHT * _count_inside(markers, box)
+        return (count_curves(box) + _MARKER_WEIGHT * _count_inside(markers, box)
                 + _TEXT_WEIGHT * sum(box.overlaps(t) for t in obstacles) + 10 * _TEXT_WEIGHT * outside)
 
-    def search():
+    def search(compact: bool, spots=None):
+        if not _sync_entries(legend, state, compact):
+            return None
         size, best = _size(legend, state, renderer), None
-        for spot in _spots(state, size, axes_box):
+        for spot in _spots(state, size, axes_box) if spots is None else spots:
             box = _box_at(legend, spot, size, axes_box, renderer)
             score = badness(box)
             if best is None or score < best[0]:
-                best = (score, spot, box)
+                best = (score, spot, box, compact)
             if score == 0:
                 break
         return best
 
-    best, state.compact = search(), False
-    if best[0] > 0 and state.optional and _sync_entries(legend, state, True):
-        compact = search()
-        if compact[0] < best[0]:
-            best, state.compact = compact, True
-        else:
-            _sync_entries(legend, state, False)
+    # Cheapest first, so a slider step usually tries one or two places: the whole legend at its
+    # own or its current place, the compact one where it is, then a search of every place.
+    def better(a, b):
+        return a if b is None or a[0] <= b[0] else b
+
+    best = search(False, [(state.preferred, None), state.spot])
+    if best[0] > 0 and state.compact and state.optional:
+        best = better(best, search(True, [state.spot]))
+    if best[0] > 0:
+        best = better(best, search(False))
+    if best[0] > 0 and state.optional:
+        best = better(best, search(True))
+    state.compact = best[3]
+    _sync_entries(legend, state, state.compact)
     if best[1] != state.spot:
         state.spot = loc, point = best[1]
         legend.set_loc(loc)
@@ -165,11 +185,48 @@ def _sync_entries(legend, state, compact: bool) -> bool:
 
 
 def _size(legend, state, renderer) -> Bbox:
-    # The legend's size changes only with its texts (its layout costs ~3 ms: not on every step).
+    # The legend's size changes only with its texts (its layout costs ~3 ms: not on every step);
+    # the last few sizes are kept (a legend may switch between its whole and compact forms).
     key = (state.texts, renderer.dpi)
-    if key != state.size_key:
-        state.size_key, state.size = key, legend.get_window_extent(renderer).frozen()
-    return state.size
+    if key not in state.sizes:
+        if len(state.sizes) >= 4:
+            state.sizes.pop(next(iter(state.sizes)))
+        state.sizes[key] = legend.get_window_extent(renderer).frozen()
+    return state.sizes[key]
+
+
+class _PointCounter:
+    """How many of ``points`` lie in a box: a summed-area table over the axes at 2-pixel cells (tens of boxes per update).
+
+    Whether a box is clear is exact: points only in the cells along its edge are counted one by one.
+    """
+
+    _CELL = 2.0
+
+    def __init__(self, points: np.ndarray, axes_box: Bbox):
+        self.points, self.x0, self.y0 = points, axes_box.x0, axes_box.y0
+        nx, ny = max(1, int(np.ceil(axes_box.width / self._CELL))), max(1, int(np.ceil(axes_box.height / self._CELL)))
+        counts = np.zeros((ny + 1, nx + 1))
+        if points.size:
+            ix = np.floor((points[:, 0] - self.x0) / self._CELL).astype(int)
+            iy = np.floor((points[:, 1] - self.y0) / self._CELL).astype(int)
+            keep = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+            np.add.at(counts, (iy[keep] + 1, ix[keep] + 1), 1)
+        self.table = counts.cumsum(0).cumsum(1)
+        self.nx, self.ny = nx, ny
+
+    def __call__(self, box: Bbox) -> int:
+        def cells(lower, upper):  # the sum over the cells with index ranges [i0, i1) x [j0, j1)
+            i0, i1 = (int(np.clip(f((v - self.x0) / self._CELL), 0, self.nx)) for f, v in ((lower, box.x0), (upper, box.x1)))
+            j0, j1 = (int(np.clip(f((v - self.y0) / self._CELL), 0, self.ny)) for f, v in ((lower, box.y0), (upper, box.y1)))
+            t = self.table
+            return int(round(t[j1, i1] - t[j0, i1] - t[j1, i0] + t[j0, i0])) if i1 > i0 and j1 > j0 else 0
+
+        if cells(np.ceil, np.floor) > 0:  # cells wholly inside hold points: not clear (the count ranks boxes)
+            return cells(np.floor, np.ceil)
+        if cells(np.floor, np.ceil) == 0:  # no point in any cell the box touches: clear
+            return 0
+        return _count_inside(self.points, box)  # points only near the edge: count them exactly
 
 
 def _box_at(legend, spot, size: Bbox, axes_box: Bbox, renderer) -> Bbox:
