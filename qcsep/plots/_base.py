@@ -23,6 +23,8 @@ from matplotlib.figure import Figure
 
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
+from qcsep.plots._legends import arrange_legend, make_legend, reset_legend
+from qcsep.plots._style import CONTACT_LABEL, SEPARATION_LABEL
 from qcsep.suspension import Suspension
 
 
@@ -100,11 +102,13 @@ class LiveFigure:
         self.figure = new_figure(figure, figsize)
         self.artists: dict[str, Any] = {}
         self.data: Any = None
-        self._legend_handles: list = []
+        self._legend_axes: list = []  # the axes whose legend _legend made
         self._build()
         self.update()
         freeze_layout(self.figure)
-        # Labels are placed against the final layout (they avoid curves and the legend in display space).
+        # Labels and legends are placed against the final layout (they avoid curves in display space).
+        for ax in self._legend_axes:
+            reset_legend(ax)
         self._draw(self.data)
         self._sync_legend()
 
@@ -173,26 +177,21 @@ class LiveFigure:
 
     # --- helpers
     def _legend(self, handles: list, ax=None, **kwargs) -> None:
-        """Make a legend once; :meth:`update` later only rewrites its texts (labels may carry values)."""
+        """Make the one legend of ``ax`` (default: the main axes), with an entry for every handle.
+
+        Each update then only rewrites its texts, hides the entries of handles not drawn and moves
+        it where it hides no data (:mod:`qcsep.plots._legends`); it is never rebuilt.
+        """
         ax = self.ax if ax is None else ax
-        self._legend_handles = list(handles)
-        self._legend_kwargs = {"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs}
-        self._legend_shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
-        ax.legend(handles=self._legend_shown, **self._legend_kwargs)
+        # The zone swatches may go where the whole legend would hide data (the shading and "SZ" stay).
+        zones = [h for h in handles if h.get_label() in (CONTACT_LABEL, SEPARATION_LABEL)]
+        make_legend(ax, handles, optional=zones, **{"loc": "upper left", "fontsize": 8.5, "framealpha": 0.92, **kwargs})
+        self._legend_axes = [a for a in self._legend_axes if a is not ax] + [ax]
 
     def _sync_legend(self) -> None:
-        # The legend lists only what is drawn: a handle whose label starts with "_" is left out
-        # (the legend is rebuilt only when that set changes; otherwise only its texts are rewritten).
-        legend = self.ax.get_legend()
-        if legend is None or not self._legend_handles:
-            return
-        shown = [h for h in self._legend_handles if not h.get_label().startswith("_")]
-        if shown != self._legend_shown:
-            self._legend_shown = shown
-            self.ax.legend(handles=shown, **self._legend_kwargs)
-            return
-        for text, handle in zip(legend.get_texts(), shown):
-            text.set_text(handle.get_label())
+        # Placed here unless _draw placed it already (figures with point labels place the legend first).
+        for ax in self._legend_axes:
+            arrange_legend(ax, place=None)
 
 
 def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
