@@ -63,7 +63,8 @@ def test_legend_lists_only_what_is_drawn(fig, ds):
     for xi in (0.08, 0.3):
         fig.update(xi=xi)
         cut = ds.sel(xi=xi)
-        labels = [t.get_text().split(" (")[0] for t in fig.ax.get_legend().get_texts()]
+        # Entries not drawn stay in the legend with no text and hidden (the legend is made once).
+        labels = [t.get_text().split(" (")[0] for t in fig.ax.get_legend().get_texts() if t.get_text()]
         up, down = cut.up_kind.values, cut.down_kind.values
         expected = ["linear separation boundary"]
         expected += ["bistable: up and down sweeps differ"] * bool(cut.bistable.any())
@@ -72,7 +73,8 @@ def test_legend_lists_only_what_is_drawn(fig, ds):
         assert [s.split(" (eq. 5)")[0] for s in labels] == expected
     # Nothing but the boundary where the wheel stays on the road everywhere.
     calm = plots.atlas_figure(4.0, 0.4, alpha_values=[6.0, 8.0], r_values=[0.5, 1.0, 2.0], workers=1)
-    assert calm.counts()["bistable"] == 0 and len(calm.ax.get_legend().get_texts()) == 1
+    assert calm.counts()["bistable"] == 0 and [t.get_text() for t in calm.ax.get_legend().get_texts() if t.get_text()] == [
+        "linear separation boundary (eq. 5): separated below"]
     fig.update(xi=0.08)
 
 

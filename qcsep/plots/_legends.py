@@ -180,6 +180,10 @@ def _sync_entries(legend, state, compact: bool) -> bool:
         text.set_text(handle.get_label() if listed else "")
         texts.append(text.get_text() if listed else None)
     state.texts = tuple(texts)
+    # A column of a multi-column legend with every entry hidden is hidden too: matplotlib cannot
+    # pack a column without a visible entry.
+    for column in legend._legend_handle_box.get_children():
+        column.set_visible(any(row.get_visible() for row in column.get_children()))
     legend.set_visible(any(t is not None for t in texts))
     return legend.get_visible()
 

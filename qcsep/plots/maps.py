@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from qcsep import linear, nonlinear
@@ -444,7 +445,7 @@ class AtlasFigure(LiveFigure):
         # Fixed fractions instead of constrained layout: the legend sits below both maps, and
         # constrained layout would count it as the left map's and push the maps apart.
         self.figure.set_layout_engine("none")
-        width, gap, left, bottom, height = 0.37, 0.02, 0.085, 0.25, 0.62
+        width, gap, left, bottom, height = 0.37, 0.02, 0.085, 0.28, 0.59  # room for 3 legend rows below
         up = self.figure.add_axes((left, bottom, width, height))
         down = self.figure.add_axes((left + width + gap, bottom, width, height), sharey=up)
         cax = self.figure.add_axes((left + 2 * width + gap + 0.015, bottom, 0.015, height))
@@ -469,7 +470,12 @@ class AtlasFigure(LiveFigure):
         bar = self.figure.colorbar(ScalarMappable(self._norm, self._cmap), cax=cax)
         bar.set_label("flight fraction\n(share of the period with the tire off the road)", fontsize=9)
         self._bistable_handle = Patch(facecolor="white", edgecolor="k", hatch="xxx", label="bistable: up and down sweeps differ")
-        handles = [a["up_boundary"], self._bistable_handle, a["up_period_n"], *(a[f"up_{k}"] for k, *_ in _NON_PERIODIC)]
+        # Legend keys stand apart from the maps' artists (a kind may be drawn on the down map only,
+        # with no data on the up map's line): each lists what either map draws.
+        self._keys = {"period_n": Line2D([], [], marker="o", ms=6, mfc="white", mec="k", mew=1.1, ls="none", label="_period_n")}
+        for kind, _, marker, color in _NON_PERIODIC:
+            self._keys[kind] = Line2D([], [], marker=marker, ms=6, mfc=color, mec="k", mew=0.7, ls="none", label=f"_{kind}")
+        handles = [a["up_boundary"], self._bistable_handle, *self._keys.values()]
         ncols = 3 if self.figure.get_figwidth() >= 9.0 else 2  # a narrow figure: two columns fit
         self._legend(handles, loc="lower center", bbox_to_anchor=(0.5, 0.01), bbox_transform=self.figure.transFigure, ncols=ncols,
                      fontsize=8, framealpha=1.0)
@@ -504,9 +510,9 @@ class AtlasFigure(LiveFigure):
         # The legend lists only what is drawn (a label starting with "_" is left out).
         n_bistable = int(np.count_nonzero(c["bistable"]))
         self._bistable_handle.set_label(f"bistable: up and down sweeps differ ({_cells(n_bistable)})" if n_bistable else "_bistable")
-        a["up_period_n"].set_label(f"period n ≥ 2 ({_cells(counts['period_n'])})" if counts["period_n"] else "_period_n")
+        self._keys["period_n"].set_label(f"period n ≥ 2 ({_cells(counts['period_n'])})" if counts["period_n"] else "_period_n")
         for name, *_ in _NON_PERIODIC:
-            a[f"up_{name}"].set_label(f"{name} ({_cells(counts[name])})" if counts[name] else f"_{name}")
+            self._keys[name].set_label(f"{name} ({_cells(counts[name])})" if counts[name] else f"_{name}")
         source = "computed" if d.computed else "from the given dataset"
         self.title.set_text(f"nonlinear separation atlas ({d.alpha.size} x {d.r.size} cells, {source}): "
                             + _params_text(eps=d.eps, xi=d.xi, y0=d.y0))
