@@ -70,7 +70,6 @@ import numpy as np
 from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array
 from qcsep.attractors import attractors as find_attractors
 from qcsep.linear import is_separated, relative_amplitude
-from qcsep.nonlinear import frequency_sweep
 from qcsep.suspension import Suspension
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -138,22 +137,24 @@ def _require():
 def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
     """Up and down sweeps of every row (one alpha, all r); arrays of shape (alpha.size, r.size), r ascending.
 
-    The one seam of the nonlinear work: a batched engine (qcsep._batch) replaces the loop over
-    rows here, with the same results.
+    The one seam of the nonlinear work: the batched row engine (:func:`qcsep._rows.sweep_lanes`)
+    advances all 2 alpha.size sweeps (each row up and down) together, one r at a time, with the
+    results of ``frequency_sweep(..., "up")`` and ``(..., "down")`` on each row.
     """
-    shape = (alpha.size, r.size)
-    dtypes = {"max_xt": float, "flight_fraction": float, "period": float, "converged": bool, "kind": np.int8}
-    out = {f"{d}_{name}": np.empty(shape, dtype=dtype) for d in ("up", "down") for name, dtype in dtypes.items()}
-    for i, a in enumerate(alpha):
-        car = Suspension(float(a), eps, xi, y0)
-        for direction in ("up", "down"):
-            sweep = frequency_sweep(car, r, direction, progress=False)
-            order = slice(None) if direction == "up" else slice(None, None, -1)  # back to ascending r
-            out[f"{direction}_max_xt"][i] = sweep.max_xt[order]
-            out[f"{direction}_flight_fraction"][i] = sweep.flight_fraction[order]
-            out[f"{direction}_period"][i] = sweep.period_multiple[order]
-            out[f"{direction}_converged"][i] = sweep.converged[order]
-            out[f"{direction}_kind"][i] = [_KIND_CODE[k] for k in sweep.kind[order]]
+    from qcsep._rows import sweep_lanes
+
+    r = np.sort(np.asarray(r, dtype=float))
+    lanes = np.concatenate([alpha, alpha]).astype(float)
+    paths = np.concatenate([np.broadcast_to(r, (alpha.size, r.size)), np.broadcast_to(r[::-1], (alpha.size, r.size))])
+    res = sweep_lanes(eps, xi, lanes, paths, y0)
+    out = {}
+    for direction, rows, order in (("up", slice(0, alpha.size), slice(None)), ("down", slice(alpha.size, None), slice(None, None, -1))):
+        out[f"{direction}_max_xt"] = res["max_xt"][rows, order].copy()
+        out[f"{direction}_flight_fraction"] = res["flight_fraction"][rows, order].copy()
+        out[f"{direction}_period"] = res["period"][rows, order].copy()
+        out[f"{direction}_converged"] = res["converged"][rows, order].copy()
+        kinds = res["kind"][rows, order]
+        out[f"{direction}_kind"] = np.vectorize(_KIND_CODE.__getitem__, otypes=[np.int8])(kinds).reshape(kinds.shape)
     return out
 
 
