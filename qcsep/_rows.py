@@ -35,42 +35,153 @@ from qcsep.suspension import Suspension
 _jit = numba.njit(cache=True, nogil=True)
 
 #: Lane outcomes of :func:`_advance`.
-ACCEPTED, SCALAR = 0, 1
+ACCEPTED, SCALAR, NEXT = 0, 1, 2
 _TOL, _MAX_PERIODS, _MAX_MULTIPLE = 1e-10, 2000, 8  # frequency_sweep's defaults
 
 
 @_jit
-def _solve4(a, b):
-    """x with a x = b (4x4), Gaussian elimination with partial pivoting; ok False for a zero pivot."""
-    m = a.copy()
-    x = b.copy()
-    for k in range(4):
-        p = k
-        for i in range(k + 1, 4):
-            if abs(m[i, k]) > abs(m[p, k]):
-                p = i
-        if m[p, k] == 0.0:
-            return x, False
-        if p != k:
+def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, seed, tol, rec, plain):
+    """One seed of ``settle`` at n = 1: (ACCEPTED, orbit, max of Xt - 1, time in flight), NEXT or SCALAR.
+
+    NEXT: no verified orbit, or one the motion cannot be seen to reach without integrating it
+    (unstable, or neutral with the start off it): ``settle`` goes on to its next seed. SCALAR: the
+    motion was integrated and did not follow the orbit.
+    """
+    rec_time, counts, top_val, top_coef, top_hi, top_u, contact = rec[0], rec[6], rec[7], rec[8], rec[9], rec[10], rec[11]
+    phis = np.empty((0, 7, 7))
+    vs = np.empty((1, 7))
+    phi = np.empty((7, 7))
+    z = np.zeros(4)
+    bound = 1e6 * (1.0 + y0) * max(1.0, r)
+    # -- Newton shooting (qcsep._orbits._newton, n = 1)
+    v = v_start.copy()
+    for i in range(4):
+        v[i] = seed[i] / sc[i]
+    best, worse, found, closure = math.inf, 0, False, math.inf
+    for _ in range(_NEWTON_ITER):
+        zmax, finite = 0.0, True
+        for i in range(4):
+            zi = v[i] * sc[i]
+            finite = finite and math.isfinite(zi)
+            zmax = max(zmax, abs(zi))
+        if not (finite and zmax <= bound):
+            break
+        rec_time[:] = 0.0
+        counts[:] = 0
+        top_val[:] = -np.inf
+        top_coef[:, :] = 0.0
+        top_hi[:] = 1.0
+        top_u[:] = 0.0
+        contact[0] = 0.0
+        phi[:, :] = 0.0
+        for i in range(7):
+            phi[i, i] = 1.0
+        v_end = v.copy()
+        acc = 0.0
+        for i in range(7):
+            acc += row[i] * v_end[i]
+        mode0 = 0 if acc < 0.0 else 1
+        _, status, _ = _kernels.run_periods(S, v_end, mode0, 1, 0.0, period, n, phi, True, False, phis, vs,
+                                            v_start, rec, 1, h, hh, chunk)
+        if status != _kernels.OK:
+            break
+        res = np.empty(4)
+        closure = 0.0
+        for i in range(4):
+            res[i] = v_end[i] - v[i]
+            closure = max(closure, abs(res[i] * sc[i])) if math.isfinite(res[i] * sc[i]) else math.inf
+        if not math.isfinite(closure):
+            break
+        if closure <= tol:
+            found = True
+            break
+        worse = worse + 1 if closure >= best else 0
+        best = min(best, closure)
+        if worse >= 2:
+            break
+        jm = np.empty((4, 4))
+        for i in range(4):
             for j in range(4):
-                m[k, j], m[p, j] = m[p, j], m[k, j]
-            x[k], x[p] = x[p], x[k]
-        for i in range(k + 1, 4):
-            f = m[i, k] / m[k, k]
-            for j in range(k, 4):
-                m[i, j] -= f * m[k, j]
-            x[i] -= f * x[k]
-    for k in range(3, -1, -1):
-        acc = x[k]
-        for j in range(k + 1, 4):
-            acc -= m[k, j] * x[j]
-        x[k] = acc / m[k, k]
-    return x, True
+                jm[i, j] = phi[i, j] - (1.0 if i == j else 0.0)
+        try:
+            dv = np.linalg.solve(jm, -res)  # LAPACK gesv, as numpy's in _orbits._newton
+        except Exception:  # a singular Jacobian
+            break
+        good = True
+        for i in range(4):
+            good = good and math.isfinite(dv[i])
+        if not good:
+            break
+        v = v.copy()
+        for i in range(4):
+            v[i] += dv[i]
+    if not found:
+        return NEXT, z, 0.0, 0.0
+    # -- verification (qcsep._orbits._verified): the mean tire force, the multipliers
+    mean_force = -a2 * contact[0] / period
+    if not abs(mean_force - a2) <= (1.0 + eps) * closure / period + 1e-9 * a2:
+        return NEXT, z, 0.0, 0.0
+    jac = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            jac[i, j] = phi[i, j] * sc[i] / sc[j]
+    mmax = np.abs(np.linalg.eigvals(jac.astype(np.complex128))).max()
+    z = np.empty(4)
+    for i in range(4):
+        z[i] = v[i] * sc[i]
+    hi, lo = _kernels.extremes(top_val, top_coef, top_hi, top_u)
+    flight = rec_time[1]
+    # -- does the motion from z0 reach it? (qcsep._orbits._follows)
+    e0 = z0 - z
+    d0 = np.abs(e0).max()
+    if mmax > 1.0 + STABILITY_MARGIN:
+        return NEXT, z, 0.0, 0.0  # unstable: rounding carries any motion off it
+    reached = d0 <= 100 * tol
+    if not reached:
+        if not mmax < 1.0 - STABILITY_MARGIN:
+            return NEXT, z, 0.0, 0.0  # neutral, and the start is not on it
+        predicted = np.empty((_FOLLOW_MAX_BLOCKS + 1, 4))
+        predicted[0] = e0
+        count = 0
+        for k in range(1, _FOLLOW_MAX_BLOCKS + 1):
+            for i in range(4):
+                acc = 0.0
+                for j in range(4):
+                    acc += jac[i, j] * predicted[k - 1, j]
+                predicted[k, i] = acc
+            count = k
+            if np.abs(predicted[k]).max() <= 0.5 * d0:
+                break
+        theta = 0.5 * (1.0 - np.abs(predicted[count]).max() / d0)
+        reached = theta > 0.0
+        w = v_start.copy()
+        for i in range(4):
+            w[i] = z0[i] / sc[i]
+        acc = 0.0
+        for i in range(7):
+            acc += row[i] * w[i]
+        mode = 0 if acc < 0.0 else 1
+        for k in range(1, count + 1):
+            if not reached:
+                break
+            mode, status, _ = _kernels.run_periods(S, w, mode, 1, 0.0, period, n, phi, False, False, phis, vs,
+                                                   v_start, plain, 0, h, hh, chunk)
+            if status != _kernels.OK:
+                reached = False
+                break
+            dev = 0.0
+            for i in range(4):
+                dev = max(dev, abs(w[i] * sc[i] - z[i] - predicted[k, i]))
+            if not dev <= theta * d0 + 10 * tol:
+                reached = False
+    if not reached:
+        return SCALAR, z, 0.0, 0.0  # the motion was followed and did not arrive: settle looks again later
+    return ACCEPTED, z, hi, flight
 
 
 @_jit
-def _advance(mats, scale, r, y0, a2, eps, z0, seed, tol, out):
-    """One r-step of every lane: the fast path of ``settle`` (first seed, period 1) or SCALAR.
+def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, out):
+    """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
     ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4).
@@ -94,9 +205,6 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, tol, out):
     rec = (rec_time, ev_t, ev_m, st_t, st_z, st_m, counts, top_val, top_coef, top_hi, top_u, contact, rec_scale)
     plain = (np.zeros(2), ev_t, ev_m, st_t, st_z, st_m, np.zeros(2, dtype=np.int64), np.full(6, -np.inf),
              np.zeros((6, 25)), np.ones(6), np.zeros(6), np.zeros(1), rec_scale)
-    phis = np.empty((0, 7, 7))
-    vs = np.empty((1, 7))
-    phi = np.empty((7, 7))
     for lane in range(lanes):
         out[lane, 0] = SCALAR
         sc = scale[lane]
@@ -120,128 +228,13 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, tol, out):
         v_start = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0]) / sc
         chunk = min(_CHUNK, n)
         S = _kernels.build(m, row, hh, chunk)
-        bound = 1e6 * (1.0 + y0) * max(1.0, r[lane])
-        # -- Newton shooting (qcsep._orbits._newton, n = 1)
-        v = v_start.copy()
-        for i in range(4):
-            v[i] = seed[lane, i] / sc[i]
-        best, worse, found, closure = math.inf, 0, False, math.inf
-        for _ in range(_NEWTON_ITER):
-            zmax, finite = 0.0, True
-            for i in range(4):
-                zi = v[i] * sc[i]
-                finite = finite and math.isfinite(zi)
-                zmax = max(zmax, abs(zi))
-            if not (finite and zmax <= bound):
-                break
-            rec_time[:] = 0.0
-            counts[:] = 0
-            top_val[:] = -np.inf
-            top_coef[:, :] = 0.0
-            top_hi[:] = 1.0
-            top_u[:] = 0.0
-            contact[0] = 0.0
-            phi[:, :] = 0.0
-            for i in range(7):
-                phi[i, i] = 1.0
-            v_end = v.copy()
-            acc = 0.0
-            for i in range(7):
-                acc += row[i] * v_end[i]
-            mode0 = 0 if acc < 0.0 else 1
-            _, status, _ = _kernels.run_periods(S, v_end, mode0, 1, 0.0, period, n, phi, True, False, phis, vs,
-                                                v_start, rec, 1, h, hh, chunk)
-            if status != _kernels.OK:
-                break
-            res = np.empty(4)
-            closure = 0.0
-            for i in range(4):
-                res[i] = v_end[i] - v[i]
-                closure = max(closure, abs(res[i] * sc[i])) if math.isfinite(res[i] * sc[i]) else math.inf
-            if not math.isfinite(closure):
-                break
-            if closure <= tol:
-                found = True
-                break
-            worse = worse + 1 if closure >= best else 0
-            best = min(best, closure)
-            if worse >= 2:
-                break
-            jm = np.empty((4, 4))
-            for i in range(4):
-                for j in range(4):
-                    jm[i, j] = phi[i, j] - (1.0 if i == j else 0.0)
-            dv, ok = _solve4(jm, -res)
-            if not ok:
-                break
-            good = True
-            for i in range(4):
-                good = good and math.isfinite(dv[i])
-            if not good:
-                break
-            v = v.copy()
-            for i in range(4):
-                v[i] += dv[i]
-        if not found:
-            continue
-        # -- verification (qcsep._orbits._verified): the mean tire force, the multipliers
-        mean_force = -a2[lane] * contact[0] / period
-        if not abs(mean_force - a2[lane]) <= (1.0 + eps[lane]) * closure / period + 1e-9 * a2[lane]:
-            continue
-        jac = np.empty((4, 4))
-        for i in range(4):
-            for j in range(4):
-                jac[i, j] = phi[i, j] * sc[i] / sc[j]
-        mmax = np.abs(np.linalg.eigvals(jac.astype(np.complex128))).max()
-        z = np.empty(4)
-        for i in range(4):
-            z[i] = v[i] * sc[i]
-        hi, lo = _kernels.extremes(top_val, top_coef, top_hi, top_u)
-        flight = rec_time[1]
-        # -- does the motion from z0 reach it? (qcsep._orbits._follows)
-        e0 = z0[lane] - z
-        d0 = np.abs(e0).max()
-        if mmax > 1.0 + STABILITY_MARGIN:
-            continue  # unstable
-        reached = d0 <= 100 * tol
-        if not reached:
-            if not mmax < 1.0 - STABILITY_MARGIN:
-                continue  # neutral, and the start is not on it
-            predicted = np.empty((_FOLLOW_MAX_BLOCKS + 1, 4))
-            predicted[0] = e0
-            count = 0
-            for k in range(1, _FOLLOW_MAX_BLOCKS + 1):
-                for i in range(4):
-                    acc = 0.0
-                    for j in range(4):
-                        acc += jac[i, j] * predicted[k - 1, j]
-                    predicted[k, i] = acc
-                count = k
-                if np.abs(predicted[k]).max() <= 0.5 * d0:
-                    break
-            theta = 0.5 * (1.0 - np.abs(predicted[count]).max() / d0)
-            reached = theta > 0.0
-            w = v_start.copy()
-            for i in range(4):
-                w[i] = z0[lane, i] / sc[i]
-            acc = 0.0
-            for i in range(7):
-                acc += row[i] * w[i]
-            mode = 0 if acc < 0.0 else 1
-            for k in range(1, count + 1):
-                if not reached:
-                    break
-                mode, status, _ = _kernels.run_periods(S, w, mode, 1, 0.0, period, n, phi, False, False, phis, vs,
-                                                       v_start, plain, 0, h, hh, chunk)
-                if status != _kernels.OK:
-                    reached = False
-                    break
-                dev = 0.0
-                for i in range(4):
-                    dev = max(dev, abs(w[i] * sc[i] - z[i] - predicted[k, i]))
-                if not dev <= theta * d0 + 10 * tol:
-                    reached = False
-        if not reached:
+        z = np.zeros(4)
+        code, z, hi, flight = _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane],
+                                     z0[lane], seed[lane], tol, rec, plain)
+        if code == NEXT and has_guess[lane]:  # settle's second seed: the start itself
+            code, z, hi, flight = _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane],
+                                         z0[lane], z0[lane], tol, rec, plain)
+        if code != ACCEPTED:
             continue
         out[lane, 0] = ACCEPTED
         out[lane, 1:5] = z
@@ -266,77 +259,95 @@ def _mode_matrices(alpha: np.ndarray, eps: float, xi: float, y0: float, r: np.nd
     return mats
 
 
-class _Lane:
-    """The continuation state of one sweep (what ``frequency_sweep`` carries from one r to the next)."""
-
-    __slots__ = ("susp", "z", "history", "last_flight", "last_n")
-
-    def __init__(self, susp: Suspension):
-        self.susp, self.z, self.history, self.last_flight, self.last_n = susp, None, [], None, None
-
-    def start_and_guess(self, ri: float):
-        """(start, predictor or None) at ``ri``: frequency_sweep's rule."""
-        if self.z is None:
-            from qcsep.nonlinear import _SWEEP_START_ADVICE
-
-            self.z = linear_steady_start(self.susp, ri, _SWEEP_START_ADVICE)
-            return self.z, None
-        guess = None
-        if self.last_n == 1:  # frequency_sweep: history[-1][1] is z
-            if self.last_flight == 0.0:
-                try:
-                    guess = linear_steady_start(self.susp, ri)
-                except ValueError:
-                    guess = None
-            elif len(self.history) >= 2:
-                (r1, z1), (r2, z2) = self.history[-2:]
-                guess = z2 + (z2 - z1) * (ri - r2) / (r2 - r1)
-        return self.z, guess
-
-    def done(self, ri: float, z: np.ndarray, n, flight: float) -> None:
-        self.z, self.last_n, self.last_flight = z, n, flight
-        self.history = [*self.history[-1:], (ri, z)] if n == 1 else []
+def _linear_starts(alpha: np.ndarray, eps: float, xi: float, y0: float, r: np.ndarray):
+    """``linear_steady_start`` of every lane (L, 4), and where it exists (False at an undamped resonance)."""
+    a2 = alpha**2
+    d = 1.0 + 2j * xi * r
+    mat = np.empty((r.size, 2, 2), dtype=complex)
+    mat[:, 0, 0], mat[:, 0, 1] = d - r * r, -d
+    mat[:, 1, 0], mat[:, 1, 1] = -eps * d, eps * d + a2 - r * r
+    ok = np.abs(np.linalg.det(mat)) > 1e-14 * np.abs(mat).max(axis=(1, 2)) ** 2
+    rhs = np.zeros((r.size, 2, 1), dtype=complex)
+    rhs[:, 1, 0] = a2 * y0
+    mat[~ok] = np.eye(2)  # (no solve at a resonance: those lanes get no start from here)
+    amp = np.linalg.solve(mat, rhs)[:, :, 0]
+    zs, zu = amp[:, 0], amp[:, 1]
+    return np.stack([zs.real, zu.real, -r * zs.imag, -r * zu.imag], axis=1), ok
 
 
 def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y0: float) -> dict[str, np.ndarray]:
     """Sweeps of lanes ``alpha[l]`` along ``r_paths[l]`` (L, K), all advanced one r at a time.
 
     Returns arrays (L, K) in path order: max_xt, flight_fraction, period (NaN: none), converged,
-    kind (strings of :attr:`qcsep.Sweep.kind`). Equal to ``frequency_sweep`` of each lane.
+    kind (strings of :attr:`qcsep.Sweep.kind`), each equal to the lane's ``frequency_sweep``.
+    The continuation state of each lane is what ``frequency_sweep`` carries from one r to the
+    next: the state it ended in, and its last two period-1 orbits (the predictor's history).
     """
+    alpha = np.asarray(alpha, dtype=float)
     lanes, steps = r_paths.shape
     cars = [Suspension(float(a), eps, xi, y0) for a in alpha]
-    state = [_Lane(c) for c in cars]
     out = dict(max_xt=np.empty((lanes, steps)), flight_fraction=np.empty((lanes, steps)), period=np.empty((lanes, steps)),
                converged=np.empty((lanes, steps), dtype=bool), kind=np.empty((lanes, steps), dtype="<U14"))
-    a2 = np.asarray(alpha, float) ** 2
+    a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
     window = WINDOW if xi > 0 else _MAX_MULTIPLE
+    z = np.empty((lanes, 4))
+    hist_r, hist_z, hist_len = np.empty((lanes, 2)), np.empty((lanes, 2, 4)), np.zeros(lanes, dtype=int)
+    last_n, last_flight = np.zeros(lanes, dtype=int), np.zeros(lanes)  # last_n 0: no period found
+    res = np.empty((lanes, 8))
     for k in range(steps):
         rk = np.ascontiguousarray(r_paths[:, k], dtype=float)
-        z0 = np.empty((lanes, 4))
-        seed = np.empty((lanes, 4))
-        guesses = []
-        for lane, st in enumerate(state):
-            z, guess = st.start_and_guess(float(rk[lane]))
-            z0[lane] = z
-            seed[lane] = z if guess is None else guess
-            guesses.append(guess)
-        mats = _mode_matrices(np.asarray(alpha, float), eps, xi, y0, rk)
-        scale = np.stack([scipy.linalg.lapack.dgebal(np.abs(m[0]) + np.abs(m[1]), scale=1, permute=0)[3] for m in mats])
-        res = _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, _TOL, np.empty((lanes, 8)))
-        for lane, st in enumerate(state):
-            ri = float(rk[lane])
-            if res[lane, 0] == ACCEPTED:
-                z = res[lane, 1:5].copy()
-                max_xt, flight, n, conv, kind = res[lane, 5], res[lane, 6], 1, True, "periodic"
-            else:
-                ss = _steady(_System(cars[lane], ri), z0[lane], _TOL, _MAX_PERIODS, _MAX_MULTIPLE, guesses[lane], window)
-                z, max_xt, flight, n, conv, kind = ss.state, ss.max_xt, ss.flight_fraction, ss.period_multiple, ss.converged, ss.kind
-            st.done(ri, z, n, flight)
-            out["max_xt"][lane, k] = max_xt
-            out["flight_fraction"][lane, k] = flight
-            out["period"][lane, k] = np.nan if n is None else n
-            out["converged"][lane, k] = conv
-            out["kind"][lane, k] = kind
+        linear, exists = _linear_starts(alpha, eps, xi, y0, rk)
+        has_guess = np.zeros(lanes, dtype=bool)
+        guess = np.empty((lanes, 4))
+        if k == 0:
+            for lane in np.flatnonzero(~exists):  # frequency_sweep's error at an undamped resonance
+                from qcsep.nonlinear import _SWEEP_START_ADVICE
+
+                linear_steady_start(cars[lane], float(rk[lane]), _SWEEP_START_ADVICE)
+            z[:] = linear
+        else:
+            # The predictor of frequency_sweep, after a period-1 orbit: the linear orbit while the
+            # branch is in contact, else the secant through the last two orbits.
+            after = last_n == 1
+            use_linear = after & (last_flight == 0.0)
+            secant = after & ~use_linear & (hist_len >= 2)
+            has_guess = (use_linear & exists) | secant
+            guess[use_linear] = linear[use_linear]
+            if secant.any():
+                r1, r2 = hist_r[secant, 0][:, None], hist_r[secant, 1][:, None]
+                z1, z2 = hist_z[secant, 0], hist_z[secant, 1]
+                guess[secant] = z2 + (z2 - z1) * (rk[secant][:, None] - r2) / (r2 - r1)
+        z0 = z.copy()
+        seed = np.where(has_guess[:, None], guess, z0)
+        mats = _mode_matrices(alpha, eps, xi, y0, rk)
+        absm = np.abs(mats[:, 0]) + np.abs(mats[:, 1])
+        scale = np.stack([scipy.linalg.lapack.dgebal(m, scale=1, permute=0)[3] for m in absm])
+        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, _TOL, res)
+        fast = res[:, 0] == ACCEPTED
+        n_k = np.where(fast, 1, 0)
+        z[fast] = res[fast, 1:5]
+        out["max_xt"][:, k] = res[:, 5]
+        out["flight_fraction"][:, k] = res[:, 6]
+        out["period"][:, k] = 1.0
+        out["converged"][:, k] = True
+        out["kind"][:, k] = "periodic"
+        for lane in np.flatnonzero(~fast):
+            ss = _steady(_System(cars[lane], float(rk[lane])), z0[lane], _TOL, _MAX_PERIODS, _MAX_MULTIPLE,
+                         guess[lane] if has_guess[lane] else None, window)
+            z[lane] = ss.state
+            n_k[lane] = ss.period_multiple or 0
+            out["max_xt"][lane, k] = ss.max_xt
+            out["flight_fraction"][lane, k] = ss.flight_fraction
+            out["period"][lane, k] = math.nan if ss.period_multiple is None else ss.period_multiple
+            out["converged"][lane, k] = ss.converged
+            out["kind"][lane, k] = ss.kind
+        last_n, last_flight = n_k, out["flight_fraction"][:, k].copy()
+        # history = [*history[-1:], (r, z)] after a period-1 orbit, else []
+        one = n_k == 1
+        keep = one & (hist_len >= 1)
+        hist_r[keep, 0], hist_z[keep, 0] = hist_r[keep, hist_len[keep] - 1], hist_z[keep, hist_len[keep] - 1]
+        slot = np.where(keep, 1, 0)
+        hist_r[one, slot[one]], hist_z[one, slot[one]] = rk[one], z[one]
+        hist_len = np.where(one, slot + 1, 0)
     return out
