@@ -3,21 +3,22 @@
 Measured, on this machine, in one process (plus the worker processes it starts):
 
 1. Per-steady-state throughput of ``qcsep.atlas`` (default local execution: a process per core)
-   against ``qcsep.frequency_sweep`` run row by row in this process (up and down), on the same
-   rows: 8 alpha in [1, 10] x 200 r in [0.1, 10] at (eps, xi) = (4, 0.2). Goal >= 8x.
+   against ``qcsep.frequency_sweep`` run row by row in one process (up and down), on the same
+   rows: 8 alpha in [1, 10] x 200 r in [0.1, 10] at (eps, xi) = (4, 0.2). Two baselines:
+   (a) the issue's, ``frequency_sweep`` as it was when issue 13 was filed (the pure-Python
+   propagator of commit 9191729, exported with ``git archive`` and run in a subprocess), and
+   (b) ``frequency_sweep`` of this tree (the compiled propagator). Goal >= 8x.
 2. The 200 x 200 (alpha, r) atlas at (eps 4, xi 0.2), both directions (80,000 steady states). Goal < 10 s.
 3. Scaling: the 40 x 200 atlas with 1 and 2 local workers, and on a dask.distributed
    LocalCluster of 2 worker processes (numbers checked identical to the local run).
 4. The local scheduler: the kept process pool (cold, then warm) against Dask's "processes"
    scheduler (dask.compute over delayed blocks) on the same tasks.
-5. The batched propagator (qcsep._batch.BatchSystem) against the scalar one: period maps with
-   monodromy per cell and second, 16 and 200 cells (alpha in [1, 10], eps 4, xi 0.2) at r =
-   0.5, 2 and 6, started on the steady states; and the set-up (matrices, Taylor stacks) per cell.
+5. The batched row engine (qcsep._rows) in this process against frequency_sweep in this
+   process, CPU per steady state, and the share of cells it hands to the scalar path.
 6. Peak memory (ru_maxrss) of this process and of the largest worker.
 
-Times are wall-clock medians or minima as stated; the machine is shared, so the load average is
-printed with the results. Nothing here fails on a missed goal: the goals of issue 13 wait for
-the batched continuation (see docs/benchmarks.md).
+Times are wall-clock minima (of 2) unless stated; CPU counts every process. The machine is
+shared, so the load average is printed with each result. Nothing here fails on a missed goal.
 
 Run: ``.venv/bin/python bench/bench_atlas.py`` (``--quick`` skips the 200 x 200 atlas).
 """
@@ -25,20 +26,22 @@ Run: ``.venv/bin/python bench/bench_atlas.py`` (``--quick`` skips the 200 x 200 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import resource
-import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
 import qcsep
-from qcsep._batch import BatchSystem
 
-try:
-    from qcsep._propagator import _Recorder, _System
-except ImportError:
-    from qcsep.nonlinear import _Recorder, _System
+ROOT = Path(__file__).resolve().parents[1]
+#: main when issue 13 was filed: frequency_sweep on the pure-Python propagator (before numba).
+ISSUE_COMMIT = "9191729"
 
 EPS, XI = 4.0, 0.2
 R_ROW = np.linspace(0.1, 10.0, 200)
@@ -107,20 +110,60 @@ def sweep_rows(alpha, r):
         qcsep.frequency_sweep(car, r, "down", progress=False)
 
 
+_BASELINE = """
+import json, sys, time
+import numpy as np
+import qcsep
+assert qcsep.__file__.startswith(sys.argv[1]), qcsep.__file__
+alpha, r = np.linspace(1.0, 10.0, 8), np.linspace(0.1, 10.0, 200)
+qcsep.frequency_sweep(qcsep.Suspension(3.0, 4.0, 0.2), r[:3], progress=False)  # one-off set-up
+wall, cpu = time.perf_counter(), time.process_time()
+for a in alpha:
+    car = qcsep.Suspension(float(a), 4.0, 0.2)
+    qcsep.frequency_sweep(car, r, "up", progress=False)
+    qcsep.frequency_sweep(car, r, "down", progress=False)
+print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() - cpu)))
+"""
+
+
+def issue_baseline() -> tuple[float, float]:
+    """(wall, CPU) of the 8 x 200 rows with frequency_sweep at ISSUE_COMMIT, in a subprocess."""
+    with tempfile.TemporaryDirectory() as tmp:
+        archive = subprocess.run(["git", "-C", str(ROOT), "archive", ISSUE_COMMIT, "qcsep"], check=True, capture_output=True).stdout
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive, check=True)
+        env = dict(os.environ, PYTHONPATH=tmp)
+        out = subprocess.run([sys.executable, "-c", _BASELINE, tmp], env=env, cwd=tmp, check=True, capture_output=True, text=True)
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    return res["wall"], res["cpu"]
+
+
 def throughput(results: dict) -> None:
     alpha = np.linspace(1.0, 10.0, 8)
-    qcsep.frequency_sweep(qcsep.Suspension(3.0, EPS, XI), R_ROW[:3], progress=False)  # one-off lambdify
+    states = 2 * alpha.size * R_ROW.size
+    old_wall, old_cpu = issue_baseline()
+    qcsep.frequency_sweep(qcsep.Suspension(3.0, EPS, XI), R_ROW[:3], progress=False)  # one-off set-up
     cpu0 = time.process_time()
     _, base = timed(lambda: sweep_rows(alpha, R_ROW), repeats=2)
     base_cpu = (time.process_time() - cpu0) / 2
     qcsep.atlas(alpha[:2], R_ROW[:4], EPS, XI, chunk=1, progress=False)  # start the pool (measured in 4)
-    _, fast = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, chunk=1, progress=False), repeats=2)
-    states = 2 * alpha.size * R_ROW.size
+    fast, cpus = [], []
+    for _ in range(2):
+        c0 = cpu_seconds()
+        _, (t,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, progress=False))
+        fast.append(t)
+        cpus.append(cpu_seconds() - c0)
     b, a = min(base), min(fast)
-    results["throughput"] = (states / b, states / a, b / a)
-    print(f"1. throughput, {states} steady states: frequency_sweep in this process {states / b:.0f}/s ({b:.2f} s wall, "
-          f"{base_cpu:.2f} s CPU: {base_cpu / states * 1e3:.2f} ms per steady state); "
-          f"atlas on {os.cpu_count()} local processes {states / a:.0f}/s ({a:.2f} s): ratio {b / a:.2f}x (goal >= 8x)  [{load()}]")
+    cpu = min(cpus)
+    results["throughput"] = (old_wall / a, b / a)
+    print(f"1. throughput, {states} steady states (8 x 200 rows, up and down):\n"
+          f"   (a) frequency_sweep at {ISSUE_COMMIT} (issue 13's baseline, pure Python): {states / old_wall:.0f}/s "
+          f"({old_wall:.2f} s wall, {old_cpu:.2f} s CPU = {old_cpu / states * 1e3:.3f} ms per steady state)\n"
+          f"   (b) frequency_sweep of this tree (compiled propagator): {states / b:.0f}/s ({b:.2f} s wall, "
+          f"{base_cpu:.2f} s CPU = {base_cpu / states * 1e3:.3f} ms per steady state)\n"
+          f"   atlas on {os.cpu_count()} local processes: {states / a:.0f}/s ({a:.2f} s wall, {cpu:.2f} s CPU in all "
+          f"processes = {cpu / states * 1e3:.3f} ms per steady state)\n"
+          f"   ratio vs (a) {old_wall / a:.1f}x wall ({old_cpu / cpu:.1f}x CPU), vs (b) {b / a:.1f}x wall "
+          f"({base_cpu / cpu:.1f}x CPU); goal >= 8x  [{load()}]")
 
 
 def big_atlas(results: dict, n_alpha: int, n_r: int) -> None:
@@ -175,37 +218,40 @@ def schedulers(results: dict) -> None:
           f"this process alone {serial[0]:.2f} s  [{load()}]")
 
 
-def batched(results: dict) -> None:
-    rows = []
-    for r in (0.5, 2.0, 6.0):
-        for cells in (16, 200):
-            alpha = np.linspace(1.0, 1.0 + 9.0 * (cells - 1) / 199, cells)
-            cars = [qcsep.Suspension(float(a), EPS, XI) for a in alpha]
-            steady = [qcsep.steady_state(c, r) for c in cars]
-            z = np.array([s.state for s in steady])
-            flying = sum(s.flight_fraction > 0 for s in steady)
-            systems = [_System(c, r) for c in cars]
-            starts = [(s, s.to_balanced(zz)) for s, zz in zip(systems, z)]
+def engine(results: dict) -> None:
+    """The row engine in this process (qcsep.atlas._sweep_rows) against frequency_sweep, on the same rows."""
+    rows_module = __import__("qcsep._rows", fromlist=["_steady"])
+    sweep_rows_engine = __import__("qcsep.atlas", fromlist=["_sweep_rows"])._sweep_rows
+    lines = []
+    for eps, xi, n_alpha in ((EPS, XI, 16), (8.0, 0.08, 8), (8.0, 0.02, 4)):
+        alpha = np.linspace(1.0, 10.0, n_alpha)
+        states = 2 * n_alpha * R_ROW.size
+        scalar_calls = [0]
+        steady = rows_module._steady
 
-            def scalar():
-                for s, v in starts:
-                    s.period_map(v, s.mode_of(v), _Recorder(), np.eye(7))
+        def counted(*args, **kw):
+            scalar_calls[0] += 1
+            return steady(*args, **kw)
 
-            batch = BatchSystem(alpha, EPS, XI, 1.0, r)
-            v0 = batch.to_balanced(z)
-            m0 = batch.mode_of(v0)
-            _, ts = cpu_timed(scalar, repeats=7)
-            _, tb = cpu_timed(lambda: batch.period_map(v0, m0, monodromy=True), repeats=7)
-            _, ts_build = cpu_timed(lambda: [_System(c, r) for c in cars], repeats=5)
-            _, tb_build = cpu_timed(lambda: BatchSystem(alpha, EPS, XI, 1.0, r), repeats=5)
-            s_map, b_map = min(ts) / cells * 1e6, min(tb) / cells * 1e6
-            s_set, b_set = min(ts_build) / cells * 1e6, min(tb_build) / cells * 1e6
-            rows.append((r, cells, flying, batch.n, s_map, b_map, s_set, b_set))
-    results["batched"] = rows
-    print("5. period map with monodromy, per cell (us CPU; best of 7) and set-up per cell (us CPU; best of 5):")
-    print("   | r | cells | in flight | steps n | scalar map | batched map | ratio | scalar set-up | batched set-up | ratio |")
-    for r, cells, flying, n, s_map, b_map, s_set, b_set in rows:
-        print(f"   | {r} | {cells} | {flying} | {n} | {s_map:.1f} | {b_map:.1f} | {s_map / b_map:.1f}x | {s_set:.0f} | {b_set:.0f} | {s_set / b_set:.1f}x |")
+        rows_module._steady = counted
+        try:
+            _, te = cpu_timed(lambda: sweep_rows_engine(eps, xi, alpha, R_ROW, 1.0))
+        finally:
+            rows_module._steady = steady
+
+        def sweeps():
+            for a in alpha:
+                car = qcsep.Suspension(float(a), eps, xi)
+                qcsep.frequency_sweep(car, R_ROW, "up", progress=False)
+                qcsep.frequency_sweep(car, R_ROW, "down", progress=False)
+
+        _, ts = cpu_timed(sweeps)
+        lines.append((eps, xi, n_alpha, states, ts[0] / states * 1e6, te[0] / states * 1e6, ts[0] / te[0], scalar_calls[0] / states))
+    results["engine"] = lines
+    print("5. one process, CPU per steady state (us): frequency_sweep vs the row engine; share of cells on the scalar path")
+    print("   | (eps, xi) | rows x r | frequency_sweep | row engine | ratio | scalar path |")
+    for eps, xi, n_alpha, states, s_us, e_us, ratio, share in lines:
+        print(f"   | ({eps:g}, {xi:g}) | {n_alpha} x {R_ROW.size} | {s_us:.0f} | {e_us:.0f} | {ratio:.1f}x | {100 * share:.1f} % |")
     print(f"   [{load()}]")
 
 
@@ -224,7 +270,7 @@ def main() -> None:
     print(f"qcsep {qcsep.__version__}, {os.cpu_count()} cores, {load()}")
     results: dict = {}
     throughput(results)
-    batched(results)
+    engine(results)
     schedulers(results)
     scaling(results)
     if not args.quick:

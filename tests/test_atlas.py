@@ -158,6 +158,36 @@ def test_bistable_band_of_the_hopping_wheel():
     assert (hop[(r > 0.40) & (r < 0.57)] > 0.3).all() and (ds.up_flight_fraction.values.ravel()[r < 0.57] == 0).all()
 
 
+@pytest.mark.parametrize(
+    "eps, xi, alpha, r",
+    [
+        (8.0, 0.08, [3.0, 4.0], np.linspace(0.3, 0.8, 12)),  # the bistable band: the sweeps jump branches
+        (8.0, 0.02, [7.0], np.linspace(0.2, 8.0, 20)),  # low damping: chaotic cells, period-n, long transients
+    ],
+)
+def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, xi, alpha, r):
+    # The row engine takes a cell on its compiled path only when settle's first try gives a
+    # period-1 orbit; every other cell goes to the scalar path (qcsep._rows._steady). Both kinds
+    # occur on these rows (counted), and every cell equals frequency_sweep, bit for bit here.
+    rows = importlib.import_module("qcsep._rows")
+    calls = []
+    steady = rows._steady
+    monkeypatch.setattr(rows, "_steady", lambda *a, **k: calls.append(a[0].r) or steady(*a, **k))
+    out = atlas_module._sweep_rows(eps, xi, np.asarray(alpha), r, 1.0)
+    cells = 2 * len(alpha) * r.size
+    assert 0 < len(calls) < cells  # both paths were taken
+    for i, a in enumerate(alpha):
+        car = qcsep.Suspension(a, eps, xi)
+        for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
+            sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
+            np.testing.assert_array_equal(out[f"{direction}_max_xt"][i], sweep.max_xt[order])
+            np.testing.assert_array_equal(out[f"{direction}_flight_fraction"][i], sweep.flight_fraction[order])
+            np.testing.assert_array_equal(out[f"{direction}_period"][i], sweep.period_multiple[order])
+            np.testing.assert_array_equal(out[f"{direction}_converged"][i], sweep.converged[order])
+            names = ["periodic", "quasi-periodic", "chaotic", "unconverged"]
+            assert [names[c] for c in out[f"{direction}_kind"][i]] == sweep.kind[order].tolist()
+
+
 def test_local_processes_give_the_same_numbers(grid_atlas):
     pooled = qcsep.atlas(**GRID, chunk=1, workers=2, progress=False)
     xr.testing.assert_identical(pooled, grid_atlas)
