@@ -24,7 +24,6 @@ import math
 
 import numba
 import numpy as np
-import scipy.linalg.lapack
 
 from qcsep import _kernels
 from qcsep._orbits import STABILITY_MARGIN, _FOLLOW_MAX_BLOCKS, _NEWTON_ITER, linear_steady_start
@@ -259,20 +258,63 @@ def _mode_matrices(alpha: np.ndarray, eps: float, xi: float, y0: float, r: np.nd
     return mats
 
 
-def _linear_starts(alpha: np.ndarray, eps: float, xi: float, y0: float, r: np.ndarray):
+@_jit
+def _linear_starts(alpha, eps, xi, y0, r):
     """``linear_steady_start`` of every lane (L, 4), and where it exists (False at an undamped resonance)."""
-    a2 = alpha**2
-    d = 1.0 + 2j * xi * r
-    mat = np.empty((r.size, 2, 2), dtype=complex)
-    mat[:, 0, 0], mat[:, 0, 1] = d - r * r, -d
-    mat[:, 1, 0], mat[:, 1, 1] = -eps * d, eps * d + a2 - r * r
-    ok = np.abs(np.linalg.det(mat)) > 1e-14 * np.abs(mat).max(axis=(1, 2)) ** 2
-    rhs = np.zeros((r.size, 2, 1), dtype=complex)
-    rhs[:, 1, 0] = a2 * y0
-    mat[~ok] = np.eye(2)  # (no solve at a resonance: those lanes get no start from here)
-    amp = np.linalg.solve(mat, rhs)[:, :, 0]
-    zs, zu = amp[:, 0], amp[:, 1]
-    return np.stack([zs.real, zu.real, -r * zs.imag, -r * zu.imag], axis=1), ok
+    lanes = r.size
+    out = np.zeros((lanes, 4))
+    ok = np.zeros(lanes, dtype=np.bool_)
+    mat = np.empty((2, 2), dtype=np.complex128)
+    rhs = np.zeros(2, dtype=np.complex128)
+    for lane in range(lanes):
+        a2, rl = alpha[lane] ** 2, r[lane]
+        d = 1.0 + 2j * xi * rl
+        mat[0, 0], mat[0, 1] = d - rl * rl, -d
+        mat[1, 0], mat[1, 1] = -eps * d, eps * d + a2 - rl * rl
+        big = max(max(abs(mat[0, 0]), abs(mat[0, 1])), max(abs(mat[1, 0]), abs(mat[1, 1])))
+        if not abs(mat[0, 0] * mat[1, 1] - mat[0, 1] * mat[1, 0]) > 1e-14 * big**2:
+            continue
+        ok[lane] = True
+        rhs[1] = a2 * y0
+        amp = np.linalg.solve(mat, rhs)  # LAPACK gesv, as linear.steady_state_amplitudes
+        zs, zu = amp[0], amp[1]
+        out[lane, 0], out[lane, 1], out[lane, 2], out[lane, 3] = zs.real, zu.real, -rl * zs.imag, -rl * zu.imag
+    return out, ok
+
+
+def _gebal():
+    """LAPACK dgebal (scaling only) callable from compiled code: the balancing of ``_System``.
+
+    Compiled without the on-disk cache: the routine's address (scipy's LAPACK) is a constant of
+    the compiled code and differs between processes.
+    """
+    import ctypes
+
+    from numba.extending import get_cython_function_address
+
+    dgebal = ctypes.CFUNCTYPE(None, *([ctypes.c_void_p] * 8))(get_cython_function_address("scipy.linalg.cython_lapack", "dgebal"))
+
+    @numba.njit(nogil=True)
+    def balance(mats):
+        lanes = mats.shape[0]
+        out = np.empty((lanes, 7))
+        job = np.array([ord("S")], dtype=np.uint8)
+        n = np.array([7], dtype=np.int32)
+        ilo, ihi, info = np.zeros(1, np.int32), np.zeros(1, np.int32), np.zeros(1, np.int32)
+        scale = np.empty(7)
+        a = np.empty((7, 7))
+        for lane in range(lanes):
+            for i in range(7):
+                for j in range(7):  # column-major |M_contact| + |M_flight|
+                    a[j, i] = abs(mats[lane, 0, i, j]) + abs(mats[lane, 1, i, j])
+            dgebal(job.ctypes, n.ctypes, a.ctypes, n.ctypes, ilo.ctypes, ihi.ctypes, scale.ctypes, info.ctypes)
+            out[lane] = scale
+        return out
+
+    return balance
+
+
+_balance = None
 
 
 def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y0: float) -> dict[str, np.ndarray]:
@@ -283,6 +325,9 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
     The continuation state of each lane is what ``frequency_sweep`` carries from one r to the
     next: the state it ended in, and its last two period-1 orbits (the predictor's history).
     """
+    global _balance
+    if _balance is None:
+        _balance = _gebal()
     alpha = np.asarray(alpha, dtype=float)
     lanes, steps = r_paths.shape
     cars = [Suspension(float(a), eps, xi, y0) for a in alpha]
@@ -297,7 +342,7 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
     res = np.empty((lanes, 8))
     for k in range(steps):
         rk = np.ascontiguousarray(r_paths[:, k], dtype=float)
-        linear, exists = _linear_starts(alpha, eps, xi, y0, rk)
+        linear, exists = _linear_starts(alpha, float(eps), float(xi), float(y0), rk)
         has_guess = np.zeros(lanes, dtype=bool)
         guess = np.empty((lanes, 4))
         if k == 0:
@@ -321,8 +366,7 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
         z0 = z.copy()
         seed = np.where(has_guess[:, None], guess, z0)
         mats = _mode_matrices(alpha, eps, xi, y0, rk)
-        absm = np.abs(mats[:, 0]) + np.abs(mats[:, 1])
-        scale = np.stack([scipy.linalg.lapack.dgebal(m, scale=1, permute=0)[3] for m in absm])
+        scale = _balance(mats)
         _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, _TOL, res)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)

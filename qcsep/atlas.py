@@ -14,9 +14,9 @@ along r stays inside a task, so the numbers do not depend on where a task runs.
 
 * ``client=None`` (default): no server. The tasks go to a pool of local processes, one per
   core (``workers=`` sets how many; ``workers=1`` computes in this process). The pool is
-  started on first use and kept for later calls. Threads would not help: the work is
-  Python-bound. As with every process pool, a *script* that calls :func:`atlas` must do so
-  under ``if __name__ == "__main__":``.
+  started on first use and kept for later calls. Threads would not help: much of the work
+  is still Python (the scalar path of the cells the row engine hands over). As with every
+  process pool, a *script* that calls :func:`atlas` must do so under ``if __name__ == "__main__":``.
 * ``client=dask.distributed.Client(...)``: the same tasks go to the cluster's workers with
   ``client.map``; the results are identical to the local ones (same tasks, same code).
 
@@ -83,7 +83,9 @@ DIMS = ("eps", "xi", "alpha", "r")
 #: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
 BISTABLE_RTOL = 1e-6
 #: Largest default number of alpha values (r-rows) per task; smaller alpha axes are cut into
-#: about 8 tasks per (eps, xi), so small atlases use every core. It depends on the grid only,
+#: about 4 tasks per (eps, xi), so small atlases use every core while each task still batches a
+#: few rows (the row engine advances all rows of a task together, so more rows per task cost
+#: less per steady state). It depends on the grid only,
 #: never on the machine, so a cluster and a laptop compute the same blocks.
 DEFAULT_CHUNK = 16
 #: The ``up_kind`` / ``down_kind`` codes: ``KINDS[code]`` is the :attr:`qcsep.Sweep.kind` of the
@@ -236,7 +238,7 @@ def _axis(name: str, values) -> np.ndarray:
 def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
     grid_alpha = _axis("alpha", alpha)
     if chunk is None:
-        chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 8))
+        chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 4))
     return _Grid(
         alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
         y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
@@ -378,7 +380,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     client : dask.distributed.Client or None
         Run the tasks on this Dask cluster; None runs them in local processes.
     chunk : int, optional
-        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, ceil(alpha.size / 8))``.
+        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, ceil(alpha.size / 4))``.
     workers : int, optional
         Local processes when ``client`` is None (default: one per core; 1 = this process).
     progress : bool, default True
