@@ -222,6 +222,7 @@ def engine(results: dict) -> None:
     """The row engine in this process (qcsep.atlas._sweep_rows) against frequency_sweep, on the same rows."""
     rows_module = __import__("qcsep._rows", fromlist=["_steady"])
     sweep_rows_engine = __import__("qcsep.atlas", fromlist=["_sweep_rows"])._sweep_rows
+    sweep_rows_engine(EPS, XI, np.array([2.0, 6.0]), R_ROW[:4], 1.0)  # load the compiled kernels (numba cache)
     lines = []
     for eps, xi, n_alpha in ((EPS, XI, 16), (8.0, 0.08, 8), (8.0, 0.02, 4)):
         alpha = np.linspace(1.0, 10.0, n_alpha)

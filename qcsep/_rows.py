@@ -24,6 +24,7 @@ import math
 
 import numba
 import numpy as np
+import scipy.linalg.lapack
 
 from qcsep import _kernels
 from qcsep._orbits import STABILITY_MARGIN, _FOLLOW_MAX_BLOCKS, _NEWTON_ITER, linear_steady_start
@@ -282,41 +283,6 @@ def _linear_starts(alpha, eps, xi, y0, r):
     return out, ok
 
 
-def _gebal():
-    """LAPACK dgebal (scaling only) callable from compiled code: the balancing of ``_System``.
-
-    Compiled without the on-disk cache: the routine's address (scipy's LAPACK) is a constant of
-    the compiled code and differs between processes.
-    """
-    import ctypes
-
-    from numba.extending import get_cython_function_address
-
-    dgebal = ctypes.CFUNCTYPE(None, *([ctypes.c_void_p] * 8))(get_cython_function_address("scipy.linalg.cython_lapack", "dgebal"))
-
-    @numba.njit(nogil=True)
-    def balance(mats):
-        lanes = mats.shape[0]
-        out = np.empty((lanes, 7))
-        job = np.array([ord("S")], dtype=np.uint8)
-        n = np.array([7], dtype=np.int32)
-        ilo, ihi, info = np.zeros(1, np.int32), np.zeros(1, np.int32), np.zeros(1, np.int32)
-        scale = np.empty(7)
-        a = np.empty((7, 7))
-        for lane in range(lanes):
-            for i in range(7):
-                for j in range(7):  # column-major |M_contact| + |M_flight|
-                    a[j, i] = abs(mats[lane, 0, i, j]) + abs(mats[lane, 1, i, j])
-            dgebal(job.ctypes, n.ctypes, a.ctypes, n.ctypes, ilo.ctypes, ihi.ctypes, scale.ctypes, info.ctypes)
-            out[lane] = scale
-        return out
-
-    return balance
-
-
-_balance = None
-
-
 def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y0: float) -> dict[str, np.ndarray]:
     """Sweeps of lanes ``alpha[l]`` along ``r_paths[l]`` (L, K), all advanced one r at a time.
 
@@ -325,9 +291,6 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
     The continuation state of each lane is what ``frequency_sweep`` carries from one r to the
     next: the state it ended in, and its last two period-1 orbits (the predictor's history).
     """
-    global _balance
-    if _balance is None:
-        _balance = _gebal()
     alpha = np.asarray(alpha, dtype=float)
     lanes, steps = r_paths.shape
     cars = [Suspension(float(a), eps, xi, y0) for a in alpha]
@@ -366,7 +329,10 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
         z0 = z.copy()
         seed = np.where(has_guess[:, None], guess, z0)
         mats = _mode_matrices(alpha, eps, xi, y0, rk)
-        scale = _balance(mats)
+        # LAPACK's balancing, as in _System (a compiled call would need numba to compile it in every
+        # process, ~4 s: its address cannot go into the on-disk cache).
+        absm = np.abs(mats[:, 0]) + np.abs(mats[:, 1])
+        scale = np.stack([scipy.linalg.lapack.dgebal(m, scale=1, permute=0)[3] for m in absm])
         _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, _TOL, res)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
