@@ -14,9 +14,9 @@ along r stays inside a task, so the numbers do not depend on where a task runs.
 
 * ``client=None`` (default): no server. The tasks go to a pool of local processes, one per
   core (``workers=`` sets how many; ``workers=1`` computes in this process). The pool is
-  started on first use and kept for later calls. Threads would not help: the work is
-  Python-bound. As with every process pool, a *script* that calls :func:`atlas` must do so
-  under ``if __name__ == "__main__":``.
+  started on first use and kept for later calls. Threads would not help: much of the work
+  is still Python (the scalar path of the cells the row engine hands over). As with every
+  process pool, a *script* that calls :func:`atlas` must do so under ``if __name__ == "__main__":``.
 * ``client=dask.distributed.Client(...)``: the same tasks go to the cluster's workers with
   ``client.map``; the results are identical to the local ones (same tasks, same code).
 
@@ -70,7 +70,6 @@ import numpy as np
 from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array
 from qcsep.attractors import attractors as find_attractors
 from qcsep.linear import is_separated, relative_amplitude
-from qcsep.nonlinear import frequency_sweep
 from qcsep.suspension import Suspension
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -84,7 +83,9 @@ DIMS = ("eps", "xi", "alpha", "r")
 #: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
 BISTABLE_RTOL = 1e-6
 #: Largest default number of alpha values (r-rows) per task; smaller alpha axes are cut into
-#: about 8 tasks per (eps, xi), so small atlases use every core. It depends on the grid only,
+#: about 4 tasks per (eps, xi), so small atlases use every core while each task still batches a
+#: few rows (the row engine advances all rows of a task together, so more rows per task cost
+#: less per steady state). It depends on the grid only,
 #: never on the machine, so a cluster and a laptop compute the same blocks.
 DEFAULT_CHUNK = 16
 #: The ``up_kind`` / ``down_kind`` codes: ``KINDS[code]`` is the :attr:`qcsep.Sweep.kind` of the
@@ -138,22 +139,24 @@ def _require():
 def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
     """Up and down sweeps of every row (one alpha, all r); arrays of shape (alpha.size, r.size), r ascending.
 
-    The one seam of the nonlinear work: a batched engine (qcsep._batch) replaces the loop over
-    rows here, with the same results.
+    The one seam of the nonlinear work: the batched row engine (:func:`qcsep._rows.sweep_lanes`)
+    advances all 2 alpha.size sweeps (each row up and down) together, one r at a time, with the
+    results of ``frequency_sweep(..., "up")`` and ``(..., "down")`` on each row.
     """
-    shape = (alpha.size, r.size)
-    dtypes = {"max_xt": float, "flight_fraction": float, "period": float, "converged": bool, "kind": np.int8}
-    out = {f"{d}_{name}": np.empty(shape, dtype=dtype) for d in ("up", "down") for name, dtype in dtypes.items()}
-    for i, a in enumerate(alpha):
-        car = Suspension(float(a), eps, xi, y0)
-        for direction in ("up", "down"):
-            sweep = frequency_sweep(car, r, direction, progress=False)
-            order = slice(None) if direction == "up" else slice(None, None, -1)  # back to ascending r
-            out[f"{direction}_max_xt"][i] = sweep.max_xt[order]
-            out[f"{direction}_flight_fraction"][i] = sweep.flight_fraction[order]
-            out[f"{direction}_period"][i] = sweep.period_multiple[order]
-            out[f"{direction}_converged"][i] = sweep.converged[order]
-            out[f"{direction}_kind"][i] = [_KIND_CODE[k] for k in sweep.kind[order]]
+    from qcsep._rows import sweep_lanes
+
+    r = np.sort(np.asarray(r, dtype=float))
+    lanes = np.concatenate([alpha, alpha]).astype(float)
+    paths = np.concatenate([np.broadcast_to(r, (alpha.size, r.size)), np.broadcast_to(r[::-1], (alpha.size, r.size))])
+    res = sweep_lanes(eps, xi, lanes, paths, y0)
+    out = {}
+    for direction, rows, order in (("up", slice(0, alpha.size), slice(None)), ("down", slice(alpha.size, None), slice(None, None, -1))):
+        out[f"{direction}_max_xt"] = res["max_xt"][rows, order].copy()
+        out[f"{direction}_flight_fraction"] = res["flight_fraction"][rows, order].copy()
+        out[f"{direction}_period"] = res["period"][rows, order].copy()
+        out[f"{direction}_converged"] = res["converged"][rows, order].copy()
+        kinds = res["kind"][rows, order]
+        out[f"{direction}_kind"] = np.vectorize(_KIND_CODE.__getitem__, otypes=[np.int8])(kinds).reshape(kinds.shape)
     return out
 
 
@@ -235,7 +238,7 @@ def _axis(name: str, values) -> np.ndarray:
 def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
     grid_alpha = _axis("alpha", alpha)
     if chunk is None:
-        chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 8))
+        chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 4))
     return _Grid(
         alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
         y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
@@ -377,7 +380,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     client : dask.distributed.Client or None
         Run the tasks on this Dask cluster; None runs them in local processes.
     chunk : int, optional
-        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, ceil(alpha.size / 8))``.
+        Alpha values (r-rows) per task, default ``min(DEFAULT_CHUNK, ceil(alpha.size / 4))``.
     workers : int, optional
         Local processes when ``client`` is None (default: one per core; 1 = this process).
     progress : bool, default True
