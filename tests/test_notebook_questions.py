@@ -209,3 +209,145 @@ def test_12_attractor_counts():
     for z0 in starts:
         last = poincare(CAR_12, 0.3, z0, 40)[-1]
         assert max_xt(CAR_12, 0.3, last, 1, points=4001) < 1.0
+
+
+# --------------------------------------------------------------------------- exercise answers
+# What the solution cells of notebooks 02-07 and 10 show, pinned here (the cells only print it).
+
+
+def _alpha_b_reference(r, eps, xi):
+    """Every alpha with printed eq. (5) = 1 at r, by a scan and brentq."""
+    a = np.geomspace(0.05, 20 * r + 20, 20001)
+    g = lambda alpha: eq5_printed(r, alpha, eps, xi) - 1  # noqa: E731
+    v = g(a)
+    idx = np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)[0]
+    return [brentq(g, a[i], a[i + 1], xtol=1e-14) for i in idx]
+
+
+def test_02_exercise_1_s_of_fig_2():
+    (r_s,) = separation_points_brute_force(6, 4, 0.4, r_max=60.0)[0]
+    assert abs(r_s - 4.39574) < 5e-6
+    np.testing.assert_allclose(qcsep.separation_points(qcsep.Suspension(6, 4, 0.4)), [r_s], atol=1e-9)
+
+
+def test_02_exercise_2_qcsep_counts_change_at_the_reference_xi_star():
+    r_low = np.linspace(0.5, 1.5, 20001)
+    xi_star = brentq(lambda xi: np.sqrt(eq5_printed(r_low, 6, 4, xi)).max() - 1, 0.01, 0.2, xtol=1e-9)
+    count = lambda xi: len(qcsep.separation_points(qcsep.Suspension(6, 4, xi)))  # noqa: E731
+    assert count(0.01) == 3 and count(xi_star - 1e-4) == 3 and count(xi_star + 1e-4) == 1 and count(0.4) == 1
+
+
+def test_03_exercise_1_s_at_r_5_is_qcsep_last_point():
+    (alpha_5,) = _alpha_b_reference(5.0, 4, 0.4)
+    assert abs(eq5_printed(5.0, alpha_5, 4, 0.4) - 1) < 1e-10
+    assert abs(qcsep.separation_points(qcsep.Suspension(alpha_5, 4, 0.4))[-1] - 5.0) < 1e-9
+
+
+def test_03_exercise_2_tire_for_alpha_10():
+    ms, ks = 400, 25_600
+    kt = 10**2 * ks * 50 / ms  # alpha^2 = (ms / mu) kt / ks solved by hand: 320 kN/m
+    assert kt == 320_000
+    car = qcsep.QuarterCar(ms=ms, mu=50, ks=ks, kt=kt, cs=1920)
+    assert abs(car.nondimensional().alpha - 10) < 1e-12
+
+
+def test_04_exercise_1_p_by_hand():
+    r, a, e, x = 3.0, 2.0, 4.0, 0.4
+    z1, z2 = r**2 * (r**2 - a**2) + (a**2 - (1 + e) * r**2), 2 * r * x * (a**2 - (1 + e) * r**2)
+    assert math.isclose(z1, 4) and math.isclose(z2, -98.4)  # the hand values the solution prints
+    xt = math.sqrt(eq5_printed(r, a, e, x))
+    assert xt > 1  # separated
+    assert abs(float(qcsep.relative_amplitude(3, qcsep.Suspension(2, 4, 0.4))) - xt) < 1e-12
+
+
+def test_04_exercise_2_alpha_b_at_r_3_grows_with_damping_from_3():
+    xis = [0.0, 0.2, 0.4, 1.0, 2.0]
+    ref = [_alpha_b_reference(3.0, 4, xi) for xi in xis]
+    assert all(len(roots) == 1 for roots in ref)
+    ref = [roots[0] for roots in ref]
+    assert abs(ref[0] - 3) < 1e-9 and abs(ref[2] - 3.96) < 5e-3 and abs(ref[-1] - 8.07) < 5e-3  # the solution's numbers
+    assert np.all(np.diff(ref) > 0)
+    np.testing.assert_allclose(qcsep.separation_boundary(3.0, 4, np.array(xis)), ref, rtol=1e-9)
+    xi = np.linspace(0, 2, 201)
+    assert np.all(eq5_printed(3.0, 0.99 * ref[0], 4, xi) > 1)  # below alpha = 3: separated for every xi
+
+
+def _has_gap(eps, xi, r_grid=np.linspace(0.2, 3.0, 20001)):
+    return bool(np.isnan(qcsep.separation_boundary(r_grid, eps, xi)).any())
+
+
+@pytest.mark.parametrize("eps", [4, 20])
+def test_05_and_06_exercise_1_the_branches_join_at_the_formula_xi_c(eps):
+    xi_c = (1 - 1 / math.sqrt(1 + eps)) / 2
+    assert _has_gap(eps, xi_c - 0.005) and not _has_gap(eps, xi_c + 0.005)
+    # Independently: just below xi_c some r has no alpha with eq. (5) = 1, just above every r has one.
+    r = np.linspace(0.2, 3.0, 141)
+    assert any(not _alpha_b_reference(ri, eps, xi_c - 0.005) for ri in r)
+    assert all(_alpha_b_reference(ri, eps, xi_c + 0.005) for ri in r)
+
+
+def test_06_exercise_1_symbolic_xi_c_20():
+    import sympy as sp
+
+    from qcsep import symbolic as S
+
+    assert abs(float(sp.N(S.critical_damping_expr().subs(S.eps, 20))) - (1 - 1 / math.sqrt(21)) / 2) < 1e-12
+
+
+@pytest.mark.parametrize(("alpha", "eps", "xi"), [(2.5, 4, 0.2)] + [(3.0, e, 0.3) for e in (2.0, 4.0, 8.0, 12.0, 20.0)])  # Fig. 6
+def test_05_and_06_exercise_2_separation_points_match_the_printed_eq_5(alpha, eps, xi):
+    ref = separation_points_brute_force(alpha, eps, xi, r_max=60.0)[0]
+    np.testing.assert_allclose(qcsep.separation_points(qcsep.Suspension(alpha, eps, xi)), ref, atol=1e-7)
+
+
+def test_07_exercise_1_largest_contact_y0_at_r_4():
+    car = qcsep.Suspension(6, 4, 0.4)
+    y0_max = 1 / math.sqrt(eq5_printed(4.0, 6, 4, 0.4))
+    assert qcsep.steady_state(car.replace(y0=0.99 * y0_max), 4.0).flight_fraction == 0
+    assert qcsep.steady_state(car.replace(y0=1.01 * y0_max), 4.0).flight_fraction > 0
+
+
+def test_07_exercise_2_free_flight_of_the_centre_of_mass():
+    # In flight the tire force is zero, so eqs. (1)-(2) give eps Xs'' + Xu'' = -alpha^2 (gravity, nondimensional).
+    car = qcsep.Suspension(6, 4, 0.4)
+    resp = qcsep.simulate(car, 6.0, periods=1, initial=qcsep.steady_state(car, 6.0).state, samples_per_period=512)
+    lift, land = resp.events[0].time, resp.events[1].time
+    inside = (resp.t > lift + 1e-3) & (resp.t < land - 1e-3)
+    accel = 2 * np.polyfit(resp.t[inside], car.eps * resp.xs[inside] + resp.xu[inside], 2)[0]
+    assert abs(accel + car.alpha**2) < 1e-6
+
+
+def _preset_speeds(name, wavelength, amplitude_mm):
+    p = qcsep.preset(name)
+    return _speeds(p.ms, p.mu, p.ks, p.kt, p.cs, wavelength, amplitude_mm)
+
+
+def test_10_exercise_1_sedan_keeps_contact_up_to_the_critical_amplitude():
+    s = qcsep.preset("sedan")
+    eps, alpha, xi = s.ms / s.mu, math.sqrt(s.ms / s.mu * s.kt / s.ks), s.cs / (2 * math.sqrt(s.ks * s.ms))
+    r = np.linspace(0.01, 40, 400001)
+    peak = math.sqrt(eq5_printed(r, alpha, eps, xi).max())
+    amplitude_max = 1e3 * (s.ms + s.mu) * 9.81 / s.kt / peak
+    for wavelength in (0.5, 1.0, 5.0):
+        assert _preset_speeds("sedan", wavelength, 0.999 * amplitude_max).size == 0
+        assert _preset_speeds("sedan", wavelength, 1.001 * amplitude_max).size == 2
+        assert qcsep.separation_speeds(s, wavelength, 0.999 * amplitude_max).size == 0
+        assert qcsep.separation_speeds(s, wavelength, 1.001 * amplitude_max).size == 2
+
+
+def test_10_exercise_2_speeds_scale_with_wavelength():
+    v1, v3 = _preset_speeds("compact", 1.0, 10.0), _preset_speeds("compact", 3.0, 10.0)
+    assert v1.size > 0
+    np.testing.assert_allclose(v3, 3 * v1, rtol=1e-12)
+    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 1.0, 10.0), v1, rtol=1e-7)
+    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 3.0, 10.0), v3, rtol=1e-7)
+
+
+@pytest.mark.parametrize("amplitude", [20.0, 5.0])
+def test_10_exercise_3_odd_count_of_speeds_iff_y0_above_1(amplitude):
+    p = qcsep.preset("race_car")
+    y0 = amplitude / (1e3 * (p.ms + p.mu) * 9.81 / p.kt)
+    ref = _preset_speeds("race_car", 1.0, amplitude)
+    assert (ref.size % 2 == 1) == (y0 > 1)
+    assert (y0 > 1) == (amplitude == 20.0)  # one case of each
+    np.testing.assert_allclose(qcsep.separation_speeds(p, 1.0, amplitude), ref, rtol=1e-7)
