@@ -21,6 +21,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
+import interact  # noqa: E402
 import lab  # noqa: E402
 from bench_browser_latency import BASELINE, open_page  # noqa: E402
 
@@ -40,9 +41,9 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 context = browser.new_context(viewport={"width": 1400, "height": 1000})
                 page = context.new_page()
                 open_page(page, server, name)
-                lab.poll(lambda: slider in lab.slider_names(page), 30, f"slider {slider} of {name}", 0.2)
+                lab.poll(lambda: slider in interact.slider_names(page), 30, f"slider {slider} of {name}", 0.2)
                 back = "ArrowLeft" if key == "ArrowRight" else "ArrowRight"
-                times = [lab.burst_settle(page, slider, key if k % 2 == 0 else back, args.presses, text) for k in range(args.repeat)]
+                times = [interact.burst_settle(page, slider, key if k % 2 == 0 else back, args.presses, text) for k in range(args.repeat)]
                 median = statistics.median(times)
                 verdict = "ok" if median <= GOAL_S else f"MISSES the {GOAL_S} s goal"
                 if median > GOAL_S:

@@ -22,7 +22,8 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "browser"))
-import lab  # noqa: E402  (tests/browser/lab.py: servers and page helpers shared with the browser tests)
+import interact  # noqa: E402  (tests/browser/interact.py: figure, slider and timing helpers)
+import lab  # noqa: E402  (tests/browser/lab.py: servers and pages, shared with the browser tests)
 
 BASELINE = [
     "%matplotlib widget\nimport numpy as np, matplotlib.pyplot as plt, ipywidgets as widgets",
@@ -49,8 +50,8 @@ NONLINEAR_NOTEBOOKS = ["02_frequency_response.ipynb", "07_time_response.ipynb", 
 
 def measure(page, slider: str, moves: int) -> list[float]:
     keys = ["ArrowRight"] * (moves // 2) + ["ArrowLeft"] * (moves - moves // 2)
-    lab.key_to_figure_latency(page, slider, keys[0])  # warm-up: first draws pay for imports and caches
-    return [lab.key_to_figure_latency(page, slider, key) for key in keys]
+    interact.key_to_figure_latency(page, slider, keys[0])  # warm-up: first draws pay for imports and caches
+    return [interact.key_to_figure_latency(page, slider, key) for key in keys]
 
 
 def open_page(page, server, name: str) -> None:
@@ -60,7 +61,7 @@ def open_page(page, server, name: str) -> None:
         lab.assert_no_errors(page, name)
     else:
         lab.open_in_voila(page, server, name)
-    lab.assert_figures_rendered(page)
+    interact.assert_figures_rendered(page)
 
 
 def summary(values: list[float]) -> tuple[float, float]:
@@ -115,14 +116,14 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 # Voila renders widgets a moment after it finished executing: wait for them (longer for a
                 # notebook that showed sliders in the first server, where their absence is an error).
                 try:
-                    lab.poll(lambda: lab.slider_names(page), 30 if name in with_sliders else 5,
+                    lab.poll(lambda: interact.slider_names(page), 30 if name in with_sliders else 5,
                              f"the sliders of {name} in {kind}", 0.2)
                 except AssertionError:
                     if name in with_sliders:
                         raise
                     context.close()
                     continue
-                sliders = [s for s in lab.slider_names(page) if s != "baseline"]
+                sliders = [s for s in interact.slider_names(page) if s != "baseline"]
                 with_sliders.add(name)
                 slider = sliders[0]
                 median, p90 = summary(measure(page, slider, args.moves))

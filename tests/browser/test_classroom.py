@@ -19,6 +19,7 @@ import nbformat
 import pytest
 from nbclient import NotebookClient
 
+import interact
 import lab
 
 pytestmark = pytest.mark.browser
@@ -95,13 +96,13 @@ def assert_page_shows(page, state: dict) -> None:
     panel = state.get("panel")
     if panel is None:
         return
-    on_page = lab.slider_names(page)
+    on_page = interact.slider_names(page)
     for slider, value in panel["values"].items():
         if slider.replace("_", "-") not in on_page:
             continue  # a choice (the road panel's car, road class), shown in the readout checked below
-        shown = lab.slider_value(page, slider.replace("_", "-"))
+        shown = interact.slider_value(page, slider.replace("_", "-"))
         assert abs(shown - value) <= 0.51 * 10 ** -_decimals(page, slider), (slider, shown, value)
-    assert re.sub(r"\s+", " ", lab.readout_text(page)).strip() == _text(panel["readout"])
+    assert re.sub(r"\s+", " ", interact.readout_text(page)).strip() == _text(panel["readout"])
 
 
 @pytest.mark.slow
@@ -111,7 +112,7 @@ def test_run_all_in_lab_ends_in_the_headless_state(name, lab_session, lab_page):
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
-    lab.assert_figures_rendered(lab_page)
+    interact.assert_figures_rendered(lab_page)
     time.sleep(2.0)  # late echoes from the browser would arrive now (the bug of issue 12, item 1)
     assert _qcsep_json(lab_page.evaluate(_KERNEL_EXEC_JS, STATE_CODE)) == expected
     assert_page_shows(lab_page, expected)
@@ -123,7 +124,7 @@ def test_explorer_app_in_voila_starts_in_the_headless_state(voila_server, page):
     Lab API to ask the kernel; the readout is the kernel's own text, computed from its slider values)."""
     expected = headless_state("09_explorer.ipynb")
     lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
-    lab.assert_figures_rendered(page)
+    interact.assert_figures_rendered(page)
     time.sleep(2.0)
     lab.assert_no_errors(page)
     assert_page_shows(page, expected)
@@ -140,16 +141,16 @@ def _decimals(page, slider: str) -> int:
 def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_session, lab_page):
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
-    lab.assert_figures_rendered(lab_page)
-    settle = min(lab.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2))  # the better of two bursts: the machine is shared
+    interact.assert_figures_rendered(lab_page)
+    settle = min(interact.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2))  # the better of two bursts: the machine is shared
     assert settle <= 1.5, f"{name}: the figures settled {settle:.2f} s after the last press"
 
 
 @pytest.mark.slow
 def test_thirty_presses_settle_within_1_5_s_in_voila(voila_server, page):
     lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
-    lab.assert_figures_rendered(page)
-    settle = min(lab.burst_settle(page, "r", "ArrowRight", expected_text="at r = {:.2f}") for _ in range(2))
+    interact.assert_figures_rendered(page)
+    settle = min(interact.burst_settle(page, "r", "ArrowRight", expected_text="at r = {:.2f}") for _ in range(2))
     assert settle <= 1.5, f"explorer in Voila: the figures settled {settle:.2f} s after the last press"
 
 
@@ -168,7 +169,7 @@ def test_explorer_fits_a_projector_in_voila(width, height, voila_server, browser
     try:
         page = context.new_page()
         lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
-        lab.assert_figures_rendered(page)
+        interact.assert_figures_rendered(page)
         page.wait_for_timeout(1000)
         ARTIFACTS.mkdir(exist_ok=True)
         page.screenshot(path=str(ARTIFACTS / f"explorer_{width}x{height}.png"))
@@ -194,14 +195,14 @@ def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_sessi
     name = "09_explorer.ipynb"
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
-    lab.assert_figures_rendered(lab_page)
+    interact.assert_figures_rendered(lab_page)
     for round_, key in enumerate(["ArrowRight", "ArrowRight", "ArrowLeft"]):
-        lab.press_alternately(lab_page, ["alpha", "eps"], presses=6, key=key)
-        alpha, eps = lab.slider_value(lab_page, "alpha"), lab.slider_value(lab_page, "eps")
-        (s,) = lab.eq5_separation_points(alpha, eps, 0.4)
-        lab.poll(lambda: f"S: r = {s:.5f}" in lab.readout_text(lab_page), 20,
+        interact.press_alternately(lab_page, ["alpha", "eps"], presses=6, key=key)
+        alpha, eps = interact.slider_value(lab_page, "alpha"), interact.slider_value(lab_page, "eps")
+        (s,) = interact.eq5_separation_points(alpha, eps, 0.4)
+        lab.poll(lambda: f"S: r = {s:.5f}" in interact.readout_text(lab_page), 20,
                  f"round {round_}: the readout to show S = {s:.5f} of (alpha, eps) = ({alpha}, {eps}); it shows "
-                 + lab.readout_text(lab_page)[:160])
+                 + interact.readout_text(lab_page)[:160])
         kernel = kernel_slider_values(lab_page)
         assert (kernel["alpha"], kernel["eps"]) == (alpha, eps)
     assert (alpha, eps) == (6.03, 4.3)  # 3 presses each right, right, left: every press arrived
@@ -214,18 +215,18 @@ def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(l
     name = "09_explorer.ipynb"
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
-    lab.assert_figures_rendered(lab_page)
+    interact.assert_figures_rendered(lab_page)
     for value in (2.5, 9.25):
-        pictures = lab.figure_snapshots(lab_page)
-        lab.type_slider_value(lab_page, "alpha", value)
-        lab.poll(lambda: lab.slider_value(lab_page, "alpha") == value, 10, f"the alpha slider to print {value}")
-        points = lab.eq5_separation_points(value, 4.0, 0.4)
+        pictures = interact.figure_snapshots(lab_page)
+        interact.type_slider_value(lab_page, "alpha", value)
+        lab.poll(lambda: interact.slider_value(lab_page, "alpha") == value, 10, f"the alpha slider to print {value}")
+        points = interact.eq5_separation_points(value, 4.0, 0.4)
         expected = "separation points S: r = " + ", ".join(f"{p:.5f}" for p in points)
-        lab.poll(lambda: expected in lab.readout_text(lab_page), 30,
+        lab.poll(lambda: expected in interact.readout_text(lab_page), 30,
                  f"the readout to show {expected!r} after typing alpha = {value}")
         assert kernel_slider_values(lab_page)["alpha"] == value
         # Fig. 2, the map (P moved) and the time response all redraw (a canvas may arrive after the readout).
-        lab.poll(lambda: all(a != b for a, b in zip(pictures, lab.figure_snapshots(lab_page))), 30,
+        lab.poll(lambda: all(a != b for a, b in zip(pictures, interact.figure_snapshots(lab_page))), 30,
                  f"all three figures to change after typing alpha = {value}")
     lab.assert_no_errors(lab_page, name)
 
@@ -249,7 +250,7 @@ def test_notebook_07_play_controls_sit_on_the_car_with_tooltips(lab_session, bro
         name = "07_time_response.ipynb"
         lab.open_notebook(page, lab_session, name)
         lab.run_all_and_wait(page, name)
-        lab.assert_figures_rendered(page)
+        interact.assert_figures_rendered(page)
         page.locator(".qcsep-play-button").first.scroll_into_view_if_needed()
         info = page.evaluate(_PLAYER_JS)
         assert all(info["titles"]) and len(set(info["titles"])) == 3, info["titles"]
@@ -257,9 +258,9 @@ def test_notebook_07_play_controls_sit_on_the_car_with_tooltips(lab_session, bro
         assert 0 <= gap < 40, f"the Play controls end {gap:.0f} px above the animation"
         ARTIFACTS.mkdir(exist_ok=True)
         page.screenshot(path=str(ARTIFACTS / "notebook07_player_1280x720.png"))
-        frame = lambda: int(lab.slider_value(page, "frame"))  # noqa: E731
+        frame = lambda: int(interact.slider_value(page, "frame"))  # noqa: E731
         page.locator(".qcsep-play-button").first.click()
-        lab.wait_for_change(frame, 0, 10, "the frame to advance after pressing play")
+        interact.wait_for_change(frame, 0, 10, "the frame to advance after pressing play")
         page.locator(".qcsep-play-button").first.click()  # pause
         time.sleep(0.5)
         paused = frame()

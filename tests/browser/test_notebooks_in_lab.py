@@ -6,7 +6,7 @@ For each ``notebooks/*.ipynb``: open it, run all cells, wait for the idle kernel
   inside Output widgets, widgets that failed to render);
 - every figure drew something (ipympl canvases and inline images are not blank);
 - the ``.qcsep-readout`` of each panel agrees with the paper's eq. (5) for the car its sliders show
-  (separation points by brute-force sign changes + brentq, in :mod:`lab`; |Xt| and its verdict at a ratio;
+  (separation points by brute-force sign changes + brentq, in :mod:`interact`; |Xt| and its verdict at a ratio;
   flight in the switching model exactly where eq. (5) says separated), to the printed precision;
 - for each ``qcsep-slider-<name>`` slider: two arrow-key presses on its handle change the slider's printed
   value, change a figure, change the readout, and the readout still agrees with eq. (5).
@@ -23,6 +23,7 @@ import re
 
 import pytest
 
+import interact
 import lab
 
 NOTEBOOK_PATHS = sorted(lab.NOTEBOOKS.glob("*.ipynb"))
@@ -69,14 +70,14 @@ def _corners(params: dict[str, float], tols: dict[str, float]) -> list[dict[str,
 
 def _amplitude_range(r: float, r_tol: float, params, tols) -> tuple[float, float]:
     """min and max of y0 |Xt/Y0| (printed eq. 5) over the rounding of r and of the car's printed values."""
-    values = [car["y0"] * math.sqrt(lab.eq5_amplitude_squared(car["r"], car["alpha"], car["eps"], car["xi"]))
+    values = [car["y0"] * math.sqrt(interact.eq5_amplitude_squared(car["r"], car["alpha"], car["eps"], car["xi"]))
               for car in _corners({**params, "r": r}, {**tols, "r": r_tol})]
     return min(values), max(values)
 
 
 def _points_range(alpha_key: str, params, tols) -> tuple[list[float], list[float]] | None:
     """Per-point min and max of the eq. (5) separation points over the rounding box (None: count changes)."""
-    lists = [lab.eq5_separation_points(car[alpha_key], car["eps"], car["xi"], car["y0"])
+    lists = [interact.eq5_separation_points(car[alpha_key], car["eps"], car["xi"], car["y0"])
              for car in _corners(params, tols)]
     if len({len(points) for points in lists}) != 1:
         return None
@@ -107,7 +108,7 @@ def readout_problems(text: str, params: dict[str, float], tols: dict[str, float]
     problems = []
     alpha_keys = ["alpha"] + (["alpha_ref"] if "alpha_ref" in params else [])
     ranges = {key: _points_range(key, params, tols) for key in alpha_keys}
-    nominal = {key: lab.eq5_separation_points(params[key], params["eps"], params["xi"], params["y0"])
+    nominal = {key: interact.eq5_separation_points(params[key], params["eps"], params["xi"], params["y0"])
                for key in alpha_keys}
     shown = {key: f"{key} = {params[key]}: r = {[round(e, 6) for e in nominal[key]] or 'none'}" for key in alpha_keys}
     lists = printed_lists(text)
@@ -162,12 +163,12 @@ def current_parameters(scope, fixed: dict[str, float]) -> tuple[dict[str, float]
     ``scope`` (exact: each slider prints its value at its step), else from ``fixed``, else as the readout
     prints it (a dimensional panel, rounded); None when there is no car to check."""
     values, tols = dict(fixed), {}
-    for name in lab.slider_names(scope):
+    for name in interact.slider_names(scope):
         key = name.replace("-", "_")
         if key in PARAMETERS or key in ("alpha_ref", "r"):
-            values[key] = lab.slider_value(scope, name)
+            values[key] = interact.slider_value(scope, name)
     if not any(name in values for name in PARAMETERS):
-        printed = PRINTED_CAR.search(lab.readout_text(scope))
+        printed = PRINTED_CAR.search(interact.readout_text(scope))
         if printed:
             for name, text in zip(PARAMETERS, printed.groups()):
                 values[name], tols[name] = _number(text)
@@ -182,13 +183,13 @@ def check_readout(scope, fixed: dict[str, float], after: str, timeout: float = 3
     """Wait until the readout in ``scope`` agrees with eq. (5) for the car's current values."""
     def problems():
         car = current_parameters(scope, fixed)  # re-read: a dimensional readout prints the car
-        return readout_problems(lab.readout_text(scope), *car) if car else []
+        return readout_problems(interact.readout_text(scope), *car) if car else []
 
     try:
         lab.poll(lambda: not problems(), timeout, "the readout to agree with eq. (5)", interval=0.1)
     except AssertionError:
         raise AssertionError(f"{after}, with {current_parameters(scope, fixed)}: readout "
-                             f"{lab.readout_text(scope)!r}: " + "; ".join(problems())) from None
+                             f"{interact.readout_text(scope)!r}: " + "; ".join(problems())) from None
 
 
 def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, timeout: float = 60.0, car: bool = True) -> None:
@@ -200,20 +201,20 @@ def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, ti
     handle = scope.locator(f".qcsep-slider-{name} .noUi-handle").first
     now, top = (float(handle.get_attribute(a)) for a in ("aria-valuenow", "aria-valuemax"))
     key = "ArrowLeft" if now >= top else "ArrowRight"  # a slider at its maximum can only go down
-    pictures_before = lab.figure_snapshots(scope)
-    readout_before = lab.readout_text(scope)
-    value_before = lab.slider_value(scope, name)
+    pictures_before = interact.figure_snapshots(scope)
+    readout_before = interact.readout_text(scope)
+    value_before = interact.slider_value(scope, name)
 
-    lab.move_slider(scope, name, presses, key)
+    interact.move_slider(scope, name, presses, key)
 
-    value_after = lab.wait_for_change(lambda: lab.slider_value(scope, name), value_before, 10,
+    value_after = interact.wait_for_change(lambda: interact.slider_value(scope, name), value_before, 10,
                                       f"slider {name} to move from {value_before}")
     moved = f"slider {name} moved {value_before} -> {value_after}"
     if pictures_before:
-        lab.wait_for_change(lambda: lab.figure_snapshots(scope), pictures_before, timeout,
+        interact.wait_for_change(lambda: interact.figure_snapshots(scope), pictures_before, timeout,
                             f"a figure to change after {moved}")
     if readout_before and name not in NOT_CAR_SLIDERS:
-        lab.wait_for_change(lambda: lab.readout_text(scope), readout_before, timeout,
+        interact.wait_for_change(lambda: interact.readout_text(scope), readout_before, timeout,
                             f"the readout to change after {moved}")
     if readout_before and car:
         check_readout(scope, fixed, moved, timeout)
@@ -227,15 +228,15 @@ def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
-    lab.assert_figures_rendered(lab_page)
+    interact.assert_figures_rendered(lab_page)
     mentioned = lab.notebook_slider_names(notebook)
-    on_page = lab.slider_names(lab_page)
+    on_page = interact.slider_names(lab_page)
     assert set(mentioned) <= set(on_page), f"sliders named in the source but not on the page: {mentioned}"
-    for scope in lab.panels(lab_page) if on_page else []:
+    for scope in interact.panels(lab_page) if on_page else []:
         car = "qcsep-map-panel" not in (scope.get_attribute("class") or "").split()
         if car and scope.locator(lab.READOUT_SELECTOR).count():
             check_readout(scope, {}, "after running all cells")
-        for slider in lab.slider_names(scope):
+        for slider in interact.slider_names(scope):
             check_slider(scope, slider, {}, car=car)
 
 
@@ -286,15 +287,15 @@ def test_harness_checks_a_slider_notebook(lab_session, lab_page):
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
-    assert lab.assert_figures_rendered(lab_page) == 1
-    assert lab.slider_names_on_page(lab_page) == ["alpha"]
+    assert interact.assert_figures_rendered(lab_page) == 1
+    assert interact.slider_names_on_page(lab_page) == ["alpha"]
     fixed = {"eps": 4.0, "xi": 0.4, "y0": 1.0}
     check_readout(lab_page, fixed, "after running all cells")
     check_slider(lab_page, "alpha", fixed, presses=3)
-    assert lab.slider_value(lab_page, "alpha") == pytest.approx(6.3)
+    assert interact.slider_value(lab_page, "alpha") == pytest.approx(6.3)
     # The check can fail: the readout for alpha = 6.3 is not the one for alpha = 6.
-    assert readout_problems(lab.readout_text(lab_page), {**fixed, "alpha": 6.0})
-    assert not readout_problems(lab.readout_text(lab_page), {**fixed, "alpha": 6.3})
+    assert readout_problems(interact.readout_text(lab_page), {**fixed, "alpha": 6.0})
+    assert not readout_problems(interact.readout_text(lab_page), {**fixed, "alpha": 6.3})
 
 
 def test_harness_reports_errors_and_blank_figures(lab_session, lab_page):
@@ -312,21 +313,21 @@ def test_harness_reports_errors_and_blank_figures(lab_session, lab_page):
     assert any("ZeroDivisionError" in p for p in problems), problems
     assert any("UserWarning" in p for p in problems), problems
     with pytest.raises(AssertionError, match="blank: canvas 0"):
-        lab.assert_figures_rendered(lab_page, timeout=3)
+        interact.assert_figures_rendered(lab_page, timeout=3)
 
 
 def test_harness_drives_voila(voila_server, page):
     """The Voila fixture serves a slider notebook as an app the same helpers can drive (for the explorer)."""
     name = lab.write_notebook(voila_server.root / "_harness_voila.ipynb", *lab.DEMO_SLIDER_NOTEBOOK)
     lab.open_in_voila(page, voila_server, name)
-    lab.poll(lambda: lab.slider_names(page) == ["alpha"], 30, "the slider to render in Voila")
-    assert lab.assert_figures_rendered(page) == 1
+    lab.poll(lambda: interact.slider_names(page) == ["alpha"], 30, "the slider to render in Voila")
+    assert interact.assert_figures_rendered(page) == 1
     assert page.locator(".jp-InputArea").count() == 0  # Voila shows outputs, never code
     lab.assert_no_errors(page)
     fixed = {"eps": 4.0, "xi": 0.4, "y0": 1.0}
     check_readout(page, fixed, "after loading")
     check_slider(page, "alpha", fixed, presses=2)
-    assert lab.slider_value(page, "alpha") == pytest.approx(6.2)
+    assert interact.slider_value(page, "alpha") == pytest.approx(6.2)
 
 
 # --------------------------------------------------------------------------------------------- app
@@ -336,8 +337,8 @@ def test_explorer_app_in_voila(voila_server, page):
     """What `make app` serves: the explorer dashboard as a Voila app, driven by the keyboard."""
     lab.open_in_voila(page, voila_server, "09_explorer.ipynb")
     expected = ["alpha", "eps", "r", "xi", "y0"]
-    lab.poll(lambda: sorted(lab.slider_names(page)) == expected, 60, "the explorer's five sliders in Voila")
-    assert lab.assert_figures_rendered(page) == 3  # frequency response, separation map, time response
+    lab.poll(lambda: sorted(interact.slider_names(page)) == expected, 60, "the explorer's five sliders in Voila")
+    assert interact.assert_figures_rendered(page) == 3  # frequency response, separation map, time response
     assert page.locator(".cm-editor, .jp-CodeMirrorEditor").count() == 0  # an app: outputs only, no code
     lab.assert_no_errors(page)
     check_readout(page, {}, "after loading the app")
