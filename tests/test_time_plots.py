@@ -257,3 +257,26 @@ def test_min_tire_force_in_contact_is_eq5s():
     expected = CAR[0] ** 2 * (1.0 - printed_xt(4.0, 6, 4, 0.4))  # the linear response, in contact
     assert fig.min_tire_force() == pytest.approx(expected, abs=1e-8)
     assert f"{expected:.3f}" in fig.artists["summary"].get_text()
+
+
+# Notebook 07's output area in JupyterLab at 1280 x 720 with the file browser open (Playwright, issue 12):
+# a wider canvas is cut at its right, where the legend and the summary box are.
+LAB_OUTPUT_WIDTH_1280 = 848
+
+
+@pytest.mark.parametrize("params", [dict(r=6.0), dict(r=10.0), dict(r=4.0), dict(alpha=1.0, eps=20.0, xi=0.0, y0=2.0, r=0.1)])
+def test_time_response_panel_fits_lab_at_1280_and_its_box_is_inside_the_figure(params):
+    panel = widgets.time_response_panel(animation=False)
+    panel.set(**params)
+    fig = panel.figures[0]
+    figure = fig.figure
+    figure.canvas.draw()
+    renderer = figure.canvas.get_renderer()
+    assert figure.bbox.width <= LAB_OUTPUT_WIDTH_1280 - 40  # room for ipympl's toolbar on the right
+    box = fig.artists["summary"].get_bbox_patch().get_window_extent(renderer)
+    legend = fig.ax.get_legend().get_window_extent(renderer)
+    for name, bb in (("summary box", box), ("legend", legend)):
+        assert figure.bbox.x0 <= bb.x0 and bb.x1 <= figure.bbox.x1 and figure.bbox.y0 <= bb.y0 and bb.y1 <= figure.bbox.y1, (name, bb)
+        for ax in (fig.ax, fig.ax_force):
+            assert not bb.overlaps(ax.bbox), (name, "covers the curves")
+    assert not box.overlaps(legend)

@@ -170,7 +170,7 @@ def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = paper
 
 
 def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
-                        animation: bool = True, figsize=(9.5, 5.6), animation_figsize=(4.2, 5.6),
+                        animation: bool = True, figsize=(8.0, 5.6), animation_figsize=(4.2, 5.6),
                         continuous_update: bool = False) -> SliderPanel:
     """Time histories (:func:`qcsep.plots.time_response_figure`) with sliders alpha, eps, xi, Y0, r.
 
@@ -192,7 +192,9 @@ def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0,
     animation : bool, default True
         Add the animated quarter car and its player.
     figsize, animation_figsize : (float, float)
-        Inches, of the time response and of the animation.
+        Inches (100 px each), of the time response and of the animation. The default 800 px
+        fits a notebook's output area in JupyterLab at 1280 x 720 with the file browser open
+        (848 px): a wider canvas is cut at the right, where its legend and summary box are.
     continuous_update : bool, default False
         Each step re-simulates (~0.1 s with the redraws): on release by default.
 
