@@ -168,7 +168,7 @@ def test_bistable_band_of_the_hopping_wheel():
 def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, xi, alpha, r):
     # The row engine takes a cell on its compiled path only when settle's first try gives a
     # period-1 orbit; every other cell goes to the scalar path (qcsep._rows._steady). Both kinds
-    # occur on these rows (counted), and every cell equals frequency_sweep, bit for bit here.
+    # occur on these rows (counted), and every cell equals frequency_sweep.
     rows = importlib.import_module("qcsep._rows")
     calls = []
     steady = rows._steady
@@ -180,8 +180,10 @@ def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, x
         car = qcsep.Suspension(a, eps, xi)
         for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
             sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
-            np.testing.assert_array_equal(out[f"{direction}_max_xt"][i], sweep.max_xt[order])
-            np.testing.assert_array_equal(out[f"{direction}_flight_fraction"][i], sweep.flight_fraction[order])
+            # The engine's compiled shooting and the scalar one round differently (last bits):
+            # equal to 1e-9 as issue 13 asks, and the same periods, kinds and convergence.
+            np.testing.assert_allclose(out[f"{direction}_max_xt"][i], sweep.max_xt[order], rtol=0, atol=1e-9)
+            np.testing.assert_allclose(out[f"{direction}_flight_fraction"][i], sweep.flight_fraction[order], rtol=0, atol=1e-9)
             np.testing.assert_array_equal(out[f"{direction}_period"][i], sweep.period_multiple[order])
             np.testing.assert_array_equal(out[f"{direction}_converged"][i], sweep.converged[order])
             names = ["periodic", "quasi-periodic", "chaotic", "unconverged"]
