@@ -244,8 +244,15 @@ def write_figures(
     talk = style == "talk"
     figsize = (width, width * (9.0 / 16.0 if talk else DEFAULT_FIGSIZE[1] / DEFAULT_FIGSIZE[0]))
     written = []
+    import matplotlib
+
     for name in names:
-        fig = _build(name, figsize, nonlinear, talk)
+        # Built at the dpi it is saved at: text is measured, laid out and kept clear of curves at the
+        # pixel size it is drawn with (at 150-240 dpi hinting makes text a few % wider than at 100,
+        # enough to push a legend beside the axes out of the picture). The paper's Figs. 1-6 keep the
+        # notebooks' layout in paper style (the pixel references of tests/test_paper_figure_pixels.py).
+        with matplotlib.rc_context({"figure.dpi": dpi} if talk or name not in PAPER else {}):
+            fig = _build(name, figsize, nonlinear, talk)
         for fmt in formats:
             path = out / f"{name}.{fmt}"
             _save_atomically(fig, path, fmt, dpi)

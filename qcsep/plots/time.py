@@ -322,15 +322,19 @@ class TwoWaySpringFigure(LiveFigure):
     def _build(self) -> None:
         ax_f, ax_x = self.figure.subplots(2, 1, sharex=True)
         a = self.artists
-        ax_f.set_ylabel("tire force / static wheel load\n" r"$F_t / (m_s + m_u) g = 1 - X_t$ in contact")
-        ax_x.set_ylabel("relative tire displacement\n" r"$X_t = X_u - Y$ (static tire deflections)")
+        if self.figure.get_figheight() >= 5.0:
+            ax_f.set_ylabel("tire force / static wheel load\n" r"$F_t / (m_s + m_u) g = 1 - X_t$ in contact")
+            ax_x.set_ylabel("relative tire displacement\n" r"$X_t = X_u - Y$ (static tire deflections)")
+        else:  # a short figure (a 16:9 slide): the two-line labels would run into each other
+            ax_f.set_ylabel(r"tire force $F_t / (m_s + m_u) g$")
+            ax_x.set_ylabel(r"$X_t = X_u - Y$ (static deflections)")
         ax_x.set_xlabel(r"time $t / T$ (forcing periods, $T = 2\pi / r$)")
         for ax in (ax_f, ax_x):
             ax.grid(True, color="0.92")
             a.setdefault("flight", []).append(_separation_collection(ax, transform=ax.get_xaxis_transform()))
         ax_f.axhline(0.0, color="k", lw=1.0, zorder=2)
         ax_f.axhline(1.0, color="0.5", lw=0.8, ls=(0, (1, 2)), zorder=1)
-        a["force_linear"] = ax_f.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear model): pulls the wheel down")[0]
+        a["force_linear"] = ax_f.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear): pulls the wheel down")[0]
         a["force_negative"] = PolyCollection([], facecolors=[_tint(OKABE_ITO["vermillion"], 0.35)], linewidths=0.0, zorder=2.5, label="the pull a real tire cannot give")
         ax_f.add_collection(a["force_negative"], autolim=False)
         a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
@@ -363,7 +367,8 @@ class TwoWaySpringFigure(LiveFigure):
         ax_f.set_ylim(lo - 0.1 * (2.0 - lo), max(2.0, float(lin_force.max()) * 1.05, float(resp.tire_force.max() / car.alpha**2) * 1.05))
         ax_x.set_ylim(min(float(d.lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(d.lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
         ax_f.set_title(f"steady state at r = {d.r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
-                       + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5)
+                       + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5,
+                       loc="left")  # from the axes' left edge: wider than the axes, it runs on over the legends' column
 
 
 def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, periods: int = 3, figure: Figure | None = None,
