@@ -1,7 +1,7 @@
 """Issue 12 in a real browser: state after Run All, slider bursts, the explorer on a projector.
 
-* After Run All in JupyterLab every slider notebook ends in the state a headless run (nbclient) ends in:
-  the kernel's slider values are the headless ones, and the page's slider readouts show them.
+* The explorer served by Voila starts in the state a headless run (nbclient) ends in (the same check after
+  Run All in JupyterLab is part of tests/browser/test_notebooks_in_lab.py, which runs every notebook there).
 * 30 fast arrow presses: every figure shows the final value within 1.5 s of the last press (03 and 09).
 * The explorer in Voila at 1280 x 720 and 1920 x 1080: every slider and all three figures inside the
   window (no scrolling), figures not overlapping; screenshots saved to test-artifacts/.
@@ -9,113 +9,18 @@
 
 from __future__ import annotations
 
-import html
-import json
-import re
 import time
 from pathlib import Path
 
-import nbformat
 import pytest
-from nbclient import NotebookClient
 
 import interact
 import lab
+from state import assert_page_shows, headless_state, kernel_slider_values
 
 pytestmark = pytest.mark.browser
 
-def _notebooks_with_state() -> list[str]:
-    """Every notebook that keeps a slider panel or a figure in a name (``x = widgets.*_panel(`` /
-    ``x = plots.*_figure(``), i.e. has state a browser run could change: a new one (12, ...) is covered
-    without editing this list. (01 only displays a static figure.)"""
-    made = re.compile(r"^\s*\w+\s*=\s*(?:widgets\.\w+_panel|plots\.\w+_figure)\(", re.M)
-    return [path.name for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
-            if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")]
-
-
-STATE_NOTEBOOKS = _notebooks_with_state()
-# The kernel's state, printed: every panel's slider values and readout, every figure's scalar parameters.
-STATE_CODE = """
-import json as _j, math as _m
-from qcsep.plots import LiveFigure as _F
-from qcsep.widgets import SliderPanel as _P
-def _plain(_v):
-    if isinstance(_v, float):
-        return "nan" if _m.isnan(_v) else repr(_v)
-    return _v if isinstance(_v, (int, str, bool, type(None))) else None
-_state = {}
-for _n, _v in sorted(globals().items()):
-    if _n.startswith("_"):
-        continue
-    if isinstance(_v, _P):
-        _state[_n] = {"values": _v.values(), "readout": _v.readout.value}
-    elif isinstance(_v, _F):
-        _state[_n] = {"params": {_k: _plain(_x) for _k, _x in _v.params.items() if _plain(_x) is not None}}
-print("QCSEP" + _j.dumps(_state))
-"""
-VALUES_CODE = "import json as _j; print('QCSEP' + _j.dumps(panel.values()))"
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
-
-
-def _qcsep_json(text: str):
-    return json.loads(text.split("QCSEP", 1)[1])
-
-
-def headless_state(name: str) -> dict:
-    """The state a headless run (nbclient, as nbval) ends in: :data:`STATE_CODE` appended to the notebook."""
-    nb = nbformat.read(lab.NOTEBOOKS / name, as_version=4)
-    nb.cells.append(nbformat.v4.new_code_cell(STATE_CODE))
-    NotebookClient(nb, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(lab.NOTEBOOKS)}}).execute()
-    return _qcsep_json("".join(o.get("text", "") for o in nb.cells[-1].outputs))
-
-
-_KERNEL_EXEC_JS = """
-async (code) => {
-  const w = window.jupyterapp.shell.currentWidget;
-  const future = w.sessionContext.session.kernel.requestExecute({code, store_history: false});
-  let text = '';
-  future.onIOPub = (msg) => { if (msg.header.msg_type === 'stream') text += msg.content.text; };
-  await future.done;
-  return text;
-}
-"""
-
-
-def kernel_slider_values(page) -> dict[str, float]:
-    return _qcsep_json(page.evaluate(_KERNEL_EXEC_JS, VALUES_CODE))
-
-
-def _text(readout_html: str) -> str:
-    """A readout's HTML as the page's text shows it, whitespace collapsed (tags separate words)."""
-    return re.sub(r"\s+", " ", html.unescape(re.sub(r"<[^>]+>", " ", readout_html))).strip()
-
-
-def assert_page_shows(page, state: dict) -> None:
-    """The page's sliders print the panel's values (to their printed precision) and its readout is the panel's."""
-    assert state, "no panel or figure in the notebook's state"
-    panel = state.get("panel")
-    if panel is None:
-        return
-    on_page = interact.slider_names(page)
-    for slider, value in panel["values"].items():
-        if slider.replace("_", "-") not in on_page:
-            continue  # a choice (the road panel's car, road class), shown in the readout checked below
-        shown = interact.slider_value(page, slider.replace("_", "-"))
-        assert abs(shown - value) <= 0.51 * 10 ** -_decimals(page, slider), (slider, shown, value)
-    assert re.sub(r"\s+", " ", interact.readout_text(page)).strip() == _text(panel["readout"])
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("name", STATE_NOTEBOOKS)
-def test_run_all_in_lab_ends_in_the_headless_state(name, lab_session, lab_page):
-    expected = headless_state(name)
-    lab.open_notebook(lab_page, lab_session, name)
-    lab.run_all_and_wait(lab_page, name)
-    lab.assert_no_errors(lab_page, name)
-    interact.assert_figures_rendered(lab_page)
-    time.sleep(2.0)  # late echoes from the browser would arrive now (the bug of issue 12, item 1)
-    assert _qcsep_json(lab_page.evaluate(_KERNEL_EXEC_JS, STATE_CODE)) == expected
-    assert_page_shows(lab_page, expected)
 
 
 @pytest.mark.slow
@@ -128,11 +33,6 @@ def test_explorer_app_in_voila_starts_in_the_headless_state(voila_server, page):
     time.sleep(2.0)
     lab.assert_no_errors(page)
     assert_page_shows(page, expected)
-
-
-def _decimals(page, slider: str) -> int:
-    text = page.locator(f".qcsep-slider-{slider.replace('_', '-')} .widget-readout").first.inner_text().strip()
-    return len(text.split(".")[1]) if "." in text else 0
 
 
 @pytest.mark.slow

@@ -2,6 +2,9 @@
 
 For each ``notebooks/*.ipynb``: open it, run all cells, wait for the idle kernel, then assert
 
+- a notebook that keeps a panel or figure in a name ends in exactly the state a headless run (nbclient, as
+  nbval) ends in: the kernel's slider values, readouts and figure parameters, and the page shows them
+  (:mod:`state`; issue 12);
 - no error output (error outputs in the notebook model, stderr with a traceback, exception or warning, also
   inside Output widgets, widgets that failed to render);
 - every figure drew something (ipympl canvases and inline images are not blank);
@@ -20,11 +23,13 @@ from __future__ import annotations
 
 import math
 import re
+import time
 
 import pytest
 
 import interact
 import lab
+import state
 
 NOTEBOOK_PATHS = sorted(lab.NOTEBOOKS.glob("*.ipynb"))
 PARAMETERS = ("alpha", "eps", "xi", "y0")
@@ -226,9 +231,16 @@ def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, ti
 def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
     name = notebook.name
     lab.open_notebook(lab_page, lab_session, name)
+    expected = state.headless_state(name) if name in state.STATE_NOTEBOOKS else None
     lab.run_all_and_wait(lab_page, name)
     lab.assert_no_errors(lab_page, name)
     interact.assert_figures_rendered(lab_page)
+    if expected is not None:
+        # Issue 12: Run All in the browser ends in the state a headless run (nbval's) ends in: the
+        # kernel's panels and figures, and what the page shows. Checked before any slider moves.
+        time.sleep(2.0)  # late echoes from the browser would arrive now (the lost-change bug of issue 12)
+        assert state.kernel_state(lab_page) == expected
+        state.assert_page_shows(lab_page, expected)
     mentioned = lab.notebook_slider_names(notebook)
     on_page = interact.slider_names(lab_page)
     assert set(mentioned) <= set(on_page), f"sliders named in the source but not on the page: {mentioned}"
