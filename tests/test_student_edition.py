@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import nbformat
 import pytest
 
 from qcsep import student
@@ -56,9 +57,21 @@ def test_student_edition_runs_under_nbval(tmp_path):
     out = tmp_path / "student"
     student.write_student_edition(out)
     (tmp_path / "pytest.ini").write_text("[pytest]\n")
+    # A notebook without solution cells has in the student edition the very code cells it has in
+    # notebooks/, which nbval runs in this suite already: checked here, and only the notebooks that
+    # lose solutions run again (it keeps CI under 20 minutes).
+    changed = []
+    for path in sorted(out.glob("*.ipynb")):
+        source = nbformat.read(ROOT / "notebooks" / path.name, as_version=4)
+        if any("solution" in cell.metadata.get("tags", []) for cell in source.cells):
+            changed.append(str(path))
+        else:
+            code = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
+            assert code == [c.source for c in source.cells if c.cell_type == "code"], path.name
+    assert len(changed) >= 7  # 02-07, 10, 12 have exercises with solutions
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
-                             "-c", str(tmp_path / "pytest.ini"), "--rootdir", str(tmp_path), str(out)],
+                             "-c", str(tmp_path / "pytest.ini"), "--rootdir", str(tmp_path), *changed],
                             capture_output=True, text=True, env=env, cwd=tmp_path, timeout=1200)
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-2000:]
     assert " passed" in result.stdout and "failed" not in result.stdout
