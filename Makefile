@@ -65,8 +65,13 @@ bench: $(STAMP)
 figures: $(LAB_STAMP)
 	$(PY) -m qcsep figures --out figures --format png,svg,pdf
 
+# A projector dashboard, not Lab: its own port (Voila's 8866, so Lab on 8888 can run beside it), a random token in
+# the URL it prints (any local user could otherwise run code in its kernels), loopback only unless asked:
+# make app APP_IP=0.0.0.0 serves the class network (the token still guards it), APP_PORT=... another port.
+APP_PORT ?= 8866
+APP_IP ?= 127.0.0.1
 app: $(APP_STAMP)
-	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
+	$(VENV)/bin/voila notebooks/09_explorer.ipynb --token --Voila.ip=$(APP_IP) --port=$(APP_PORT)
 
 student: $(LAB_STAMP)
 	$(PY) -m qcsep student --out student

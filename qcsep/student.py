@@ -1,6 +1,8 @@
 """The student edition of the notebooks: solution cells removed, every output cleared.
 
-A solution is a cell tagged ``solution`` (the collapsed *Solution* note and its hidden code cell).
+A solution is a cell tagged ``solution`` (the collapsed *Solution* note and its hidden code cell); a cell
+tagged ``instructor`` (advice on the solutions, such as the index's "For instructors" section) is dropped too,
+since what it tells about solutions is not true of the student edition.
 The notebooks are read and written as plain JSON (nbformat 4), so nothing beyond the standard
 library is needed.
 """
@@ -14,10 +16,49 @@ from pathlib import Path
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
 SOLUTION_TAG = "solution"
+INSTRUCTOR_TAG = "instructor"
+#: Cells the student edition leaves out.
+DROPPED_TAGS = frozenset({SOLUTION_TAG, INSTRUCTOR_TAG})
+
+
+def _tags(cell: dict) -> list[str]:
+    return cell.get("metadata", {}).get("tags", [])
+
+
+def notebooks_with_solutions(notebooks: str | Path = NOTEBOOKS) -> list[str]:
+    """The file names of the notebooks in ``notebooks`` that hold a solution cell, in name order.
+
+    Read from the notebooks themselves (cells tagged ``solution``), so the index's list of exercises
+    with solutions cannot go out of date.
+
+    Parameters
+    ----------
+    notebooks : str or Path
+        A folder of ``*.ipynb`` files (default: the ``notebooks/`` folder of this checkout).
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> for name, tags in [("01_a.ipynb", []), ("02_b.ipynb", ["solution"])]:
+    ...     _ = (folder / name).write_text(json.dumps({"cells": [{"cell_type": "code", "metadata": {"tags": tags}}]}))
+    >>> notebooks_with_solutions(folder)
+    ['02_b.ipynb']
+    """
+    names = []
+    for path in sorted(Path(notebooks).glob("*.ipynb")):
+        cells = json.loads(path.read_text(encoding="utf-8")).get("cells", [])
+        if any(SOLUTION_TAG in _tags(cell) for cell in cells):
+            names.append(path.name)
+    return names
 
 
 def student_notebook(notebook: dict) -> dict:
-    """A copy of one notebook (nbformat-4 JSON) without solution cells and without any output.
+    """A copy of one notebook (nbformat-4 JSON) without solution and instructor cells and without any output.
 
     Parameters
     ----------
@@ -39,7 +80,7 @@ def student_notebook(notebook: dict) -> dict:
     """
     cells = []
     for cell in notebook["cells"]:
-        if SOLUTION_TAG in cell.get("metadata", {}).get("tags", []):
+        if DROPPED_TAGS.intersection(_tags(cell)):
             continue
         cell = json.loads(json.dumps(cell))
         if cell["cell_type"] == "code":

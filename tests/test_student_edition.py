@@ -38,11 +38,27 @@ def test_student_edition_drops_solutions_and_outputs(tmp_path):
     assert [p.name for p in written] == [p.name for p in sources]
     for src, dest in zip(sources, written):
         before, after = _cells(src), _cells(dest)
-        kept = [c for c in before if "solution" not in c["metadata"].get("tags", [])]
+        kept = [c for c in before if not {"solution", "instructor"} & set(c["metadata"].get("tags", []))]
         assert [c["source"] for c in after] == [c["source"] for c in kept]
         assert all(c.get("outputs", []) == [] for c in after)
         text = ["".join(c["source"]).lstrip() for c in after if c["cell_type"] == "code" or "Solution</summary>" in "".join(c["source"])]
         assert not any(t.startswith("<details><summary>Solution") or "capture_output() as solution_" in t for t in text), dest.name
+
+
+def test_student_index_gives_no_advice_about_solutions_it_does_not_have(tmp_path):
+    student.write_student_edition(tmp_path)
+    text = (tmp_path / "00_index.ipynb").read_text(encoding="utf-8")
+    assert "solution_N.show()" not in text and "capture_output" not in text
+    # The instructor edition keeps the advice and lists the notebooks with solutions, every one of them:
+    # the list printed in the stored index (nbval re-checks it) against a scan of the cells written here.
+    source = _cells(ROOT / "notebooks" / "00_index.ipynb")
+    assert any("solution_N.show()" in "".join(c["source"]) for c in source if "instructor" in c["metadata"].get("tags", []))
+    printed = "".join("".join(o.get("text", "")) for c in source if "instructor" in c["metadata"].get("tags", [])
+                      for o in c.get("outputs", []))
+    scanned = [p.name for p in sorted((ROOT / "notebooks").glob("*.ipynb"))
+               if any("solution" in c["metadata"].get("tags", []) for c in _cells(p))]
+    assert printed.strip() == ", ".join(scanned)
+    assert "12_true_separation_map.ipynb" in scanned
 
 
 def test_student_edition_rejects_bad_folders(tmp_path):
@@ -63,12 +79,12 @@ def test_student_edition_runs_under_nbval(tmp_path):
     changed = []
     for path in sorted(out.glob("*.ipynb")):
         source = nbformat.read(ROOT / "notebooks" / path.name, as_version=4)
-        if any("solution" in cell.metadata.get("tags", []) for cell in source.cells):
+        if any({"solution", "instructor"} & set(cell.metadata.get("tags", [])) for cell in source.cells):
             changed.append(str(path))
         else:
             code = [c.source for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
             assert code == [c.source for c in source.cells if c.cell_type == "code"], path.name
-    assert len(changed) >= 7  # 02-07, 10, 12 have exercises with solutions
+    assert len(changed) >= 8  # 02-07, 10, 12 have exercises with solutions; 00 loses its instructor section
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
                              "-c", str(tmp_path / "pytest.ini"), "--rootdir", str(tmp_path), *changed],
