@@ -9,60 +9,37 @@ A nondimensional 2-DOF quarter car with an in-contact and a free-flight state
 array([4.3957])
 """
 
-from qcsep.linear import (
-    ContactInterval,
-    UndampedResonanceError,
-    contact_intervals,
-    critical_damping,
-    damping_invariant_points,
-    is_separated,
-    relative_amplitude,
-    separation_band,
-    separation_boundary,
-    separation_points,
-    separation_points_many,
-    steady_state_amplitudes,
-)
-from qcsep.nonlinear import (
-    PoincareSamples,
-    Response,
-    SteadyState,
-    Sweep,
-    SwitchEvent,
-    frequency_sweep,
-    poincare_samples,
-    simulate,
-    steady_state,
-)
-from qcsep.attractors import Attractor, attractors
-from qcsep.suspension import Suspension
-# The atlas needs the optional extra "atlas" (xarray, dask, zarr) only when it is called.
-from qcsep.atlas import atlas, atlas_to_zarr
-from qcsep.road import (
-    ISO_BAND,
-    ROAD_CLASSES,
-    LiftOffComparison,
-    LiftOffRate,
-    RoadEvent,
-    RoadProfile,
-    RoadResponse,
-    dynamic_load_coefficient,
-    iso8608_profile,
-    iso8608_psd,
-    lift_off_probability,
-    lift_off_monte_carlo,
-    lift_off_rate,
-    simulate_road,
-)
-from qcsep.dimensional import (
-    PRESETS,
-    QuarterCar,
-    Scales,
-    frequency_ratio,
-    preset,
-    road_speed_kmh,
-    separation_speeds,
-)
+import importlib
+from typing import Any
+
+# `import qcsep` is instant: each public name is imported from its module on first use (PEP 562), so
+# sympy (the linear closed forms), scipy.linalg and numba (the switching model), and the atlas stack
+# (xarray, dask, zarr, only when called) load when a notebook first needs them, not at `import qcsep`.
+#: The public names, by the module that defines them.
+_PUBLIC = {
+    "qcsep.linear": (
+        "ContactInterval", "UndampedResonanceError", "contact_intervals", "critical_damping",
+        "damping_invariant_points", "is_separated", "relative_amplitude", "separation_band", "separation_boundary",
+        "separation_points", "separation_points_many", "steady_state_amplitudes"
+    ),
+    "qcsep.nonlinear": (
+        "PoincareSamples", "Response", "SteadyState", "Sweep", "SwitchEvent", "frequency_sweep", "poincare_samples",
+        "simulate", "steady_state"
+    ),
+    "qcsep.attractors": ("Attractor", "attractors"),
+    "qcsep.suspension": ("Suspension",),
+    "qcsep.atlas": ("atlas", "atlas_to_zarr"),
+    "qcsep.road": (
+        "ISO_BAND", "ROAD_CLASSES", "LiftOffComparison", "LiftOffRate", "RoadEvent", "RoadProfile", "RoadResponse",
+        "dynamic_load_coefficient", "iso8608_profile", "iso8608_psd", "lift_off_probability", "lift_off_monte_carlo",
+        "lift_off_rate", "simulate_road"
+    ),
+    "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh", "separation_speeds"),
+}
+_MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
+#: Subpackages and modules reachable as attributes (``qcsep.plots``), imported on first use as well.
+_SUBMODULES = ("attractors", "atlas", "dimensional", "linear", "nonlinear", "paper", "plots", "road", "student",
+               "suspension", "symbolic", "widgets")
 
 __all__ = [
     "Suspension",
@@ -114,3 +91,18 @@ __all__ = [
     "simulate_road",
 ]
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str) -> Any:
+    if name in _MODULE_OF:
+        value = getattr(importlib.import_module(_MODULE_OF[name]), name)
+    elif name in _SUBMODULES:
+        value = importlib.import_module(f"{__name__}.{name}")
+    else:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__, *_SUBMODULES})
