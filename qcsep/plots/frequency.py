@@ -37,6 +37,24 @@ _MOTION_MARKERS = {
 _FOOT = 0.03  # height of those marks, in axes units
 
 
+#: Tops the y axis takes when it follows the data (|Xt| in static deflections): round numbers, so it moves in steps.
+_Y_TOPS = (1.6, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0)
+#: An undamped car's resonance peaks are infinite: its axis stops at 6, which keeps the threshold y = 1 readable.
+_Y_TOP_UNDAMPED = 6.0
+_HEADROOM = 1.1  # the top is at least 10 % above the highest point drawn
+_SHRINK_BELOW = 0.5  # ... and moves down only when everything drawn is under half of it
+
+
+def _following_top(current: float, peak: float, cap: float) -> float:
+    """The y-axis top for data reaching ``peak``: up a step as soon as the data would leave the axes, down only
+    when they use less than half of it (hysteresis, so the axis does not jump on every slider step)."""
+    wanted = next((t for t in _Y_TOPS if t >= _HEADROOM * peak), _Y_TOPS[-1])
+    wanted = min(wanted, cap)
+    if _HEADROOM * peak > current or _HEADROOM * peak < _SHRINK_BELOW * current:
+        return wanted
+    return min(current, cap)
+
+
 def _check_title(title) -> bool | str:
     return check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
 
@@ -170,9 +188,28 @@ class FrequencyResponseFigure(LiveFigure):
         self._legend([*self._curve_handles(), a["threshold"], *_zone_legend_handles()])
 
     def _default_y_max(self) -> float:
+        # The first top (the paper's figures are drawn with it); later draws follow the data from there.
         car = checked_car(self.params)
         peak = float(np.nanmax(car.y0 * linear.relative_amplitude(self.r_grid, car)))
         return float(np.clip(1.25 * peak, 1.6, 6.0))
+
+    def _curves(self, d: FrequencyResponseData) -> list[ResponseCurve]:
+        return [d.curve]
+
+    def _data_peak(self, d: FrequencyResponseData) -> float:
+        """The highest finite point the figure draws."""
+        values = [c.amplitude for c in self._curves(d)]
+        if d.sweep is not None:
+            kind = np.asarray(d.sweep.kind)
+            values.append(np.asarray(d.sweep.max_xt)[kind == "periodic"])
+        if d.design_xt is not None:
+            values.append(np.array([d.design_xt]))
+        finite = np.concatenate([np.ravel(v) for v in values])
+        finite = finite[np.isfinite(finite) & (finite < _DRAW_CEILING)]
+        return float(finite.max()) if finite.size else 1.0
+
+    def _y_cap(self, d: FrequencyResponseData) -> float:
+        return _Y_TOP_UNDAMPED if any(c.car.xi == 0 for c in self._curves(d)) else _Y_TOPS[-1]
 
     # The curves of one car; Fig. 3 overrides these for two.
     def _build_curves(self, ax) -> None:
@@ -200,6 +237,9 @@ class FrequencyResponseFigure(LiveFigure):
         return [self.artists[n] for n in names]
 
     def _draw(self, d: FrequencyResponseData) -> None:
+        if self._y_max is None:
+            # The axis follows the data (the curves, the switching model's max Xt, the design point), in steps.
+            self.ax.set_ylim(0.0, _following_top(self.ax.get_ylim()[1], self._data_peak(d), self._y_cap(d)))
         anchors = self._draw_curves(d)
         self._draw_zones(d)
         self._draw_design(d)
@@ -209,7 +249,28 @@ class FrequencyResponseFigure(LiveFigure):
         # the point labels where they cover no curve, no zone label and no other label.
         curves = curve_points(self.ax)
         place_corner_text(self.ax, self.artists["points_box"], curves=curves)
+        self._clear_zone_labels_of(self.artists["points_box"], d)
         _place_labels(self.ax, self.artists["point_labels"], anchors)
+
+    def _clear_zone_labels_of(self, box, d: FrequencyResponseData) -> None:
+        # The axis follows the data, so the box of values can land at the top, where "SZ" stands: move that
+        # label along its zone off the box (and off the curves), or hide it (the legend explains the hatching).
+        if not box.get_visible() or not box.get_text():
+            return
+        renderer, curves = self.figure.canvas.get_renderer(), curve_points(self.ax)
+        blocked = box.get_window_extent(renderer)
+        zones = [iv for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
+        for text, iv in zip(self.artists["zone_labels"], zones):
+            if not text.get_visible() or not text.get_window_extent(renderer).overlaps(blocked):
+                continue
+            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
+                text.set_x(iv.r_start + f * (iv.r_end - iv.r_start))
+                at = text.get_window_extent(renderer)
+                on_curve = np.any((curves[:, 0] > at.x0) & (curves[:, 0] < at.x1) & (curves[:, 1] > at.y0) & (curves[:, 1] < at.y1))
+                if not on_curve and not at.overlaps(blocked):
+                    break
+            else:
+                text.set_visible(False)
 
     def _draw_curves(self, d: FrequencyResponseData) -> list[tuple[float, float]]:
         a, points = self.artists, d.curve.shown
@@ -307,7 +368,11 @@ def frequency_response_figure(
     nonlinear_max_periods : int, default 2000
         The sweep's limit of forcing periods per frequency ratio.
     y_max : float, optional
-        Top of the y axis, > 0; default from the curve's peak (1.6 to 6).
+        Top of the y axis, > 0, fixed. Default: the axis follows what is drawn (the curves, the
+        switching model's max Xt, the design point), in steps of 1.6, 2, 2.5, 3, 4, 5, 6, 8, 10 with
+        10 % headroom; it grows as soon as the data would leave it and shrinks only when they use less
+        than half of it (so it does not jump on every slider step). An undamped car (ξ = 0, infinite
+        resonance peaks) stops at 6.
     title : bool or str, default True
         False for none, or a replacement for "Fig. 2  relative frequency response".
     figure : matplotlib.figure.Figure, optional
@@ -372,6 +437,9 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
         grid = np.linspace(0.0, self.r_max, 801)
         peak = max(float(np.nanmax(car.y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self.params["alpha_ref"])))
         return float(np.clip(1.2 * peak, 1.6, 6.0))
+
+    def _curves(self, d: FrequencyResponseData) -> list[ResponseCurve]:
+        return [d.reference, d.curve]
 
     def _build_curves(self, ax) -> None:
         a = self.artists
