@@ -10,6 +10,8 @@ array([4.3957])
 """
 
 import importlib
+import sys
+import types
 from typing import Any
 
 # `import qcsep` is instant: each public name is imported from its module on first use (PEP 562), so
@@ -106,3 +108,16 @@ def __getattr__(name: str) -> Any:
 
 def __dir__() -> list[str]:
     return sorted({*globals(), *__all__, *_SUBMODULES})
+
+
+class _Package(types.ModuleType):
+    """The package's module type: importing the module ``qcsep.atlas`` (or ``qcsep.attractors``) binds it on
+    the package, which would hide the function of the same name; the function keeps the name."""
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name in _MODULE_OF and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
