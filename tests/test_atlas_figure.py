@@ -182,6 +182,37 @@ def test_the_button_computes_the_fine_atlas_with_progress(panel):
     assert panel.figure.params["xi"] == 0.1
 
 
+def test_the_fine_atlas_bar_moves_during_the_first_run_and_the_title_names_it(panel, monkeypatch):
+    from qcsep.widgets import atlas as atlas_widget
+
+    seen = []  # (rows asked for, bar value and label while they compute)
+    real = atlas_widget.atlas
+
+    def recording(rows, *args, **kwargs):
+        seen.append((len(rows), panel.progress.value, panel.progress.description))
+        return real(rows, *args, **kwargs)
+
+    monkeypatch.setattr(atlas_widget, "atlas", recording)
+    panel.workers = 1
+    panel.button.click()
+    # One row per worker first (the call that also starts the workers), then two per worker; the bar
+    # advances after each call, and says it is starting until the first one returns.
+    assert seen == [(1, 0, "starting"), (2, 1, "fine atlas")]
+    assert panel.progress.value == 3 and panel.progress.description == "fine atlas"
+    title = panel.figure.title.get_text()
+    assert "(3 x 5 cells, fine atlas)" in title and "given dataset" not in title
+
+
+def test_pieces_of_the_fine_atlas_cover_every_row_once():
+    from qcsep.widgets.atlas import _pieces
+
+    for rows in (1, 2, 3, 19, 40):
+        for workers in (1, 2, 4):
+            pieces = _pieces(rows, workers)
+            assert sum(pieces) == rows and all(p > 0 for p in pieces)
+            assert pieces[0] == min(rows, workers) and all(p <= 2 * workers for p in pieces)
+
+
 def test_the_panel_checks_its_options():
     from qcsep import widgets
 

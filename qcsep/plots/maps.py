@@ -10,7 +10,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from qcsep import linear, nonlinear
-from qcsep._validate import check_integer, check_parameter, check_real_array
+from qcsep._validate import check_instance, check_integer, check_parameter, check_real_array
 from qcsep.nonlinear import PoincareSamples, Sweep
 from qcsep.plots._artists import _boundary_line, _runs, _separation_collection
 from qcsep.plots._base import LiveFigure
@@ -337,6 +337,7 @@ class AtlasFigure(LiveFigure):
     def __init__(self, eps=None, xi=None, y0=None, *, dataset=None, alpha_values=None, r_values=None, workers=None,
                  figure=None, figsize=(10.0, 5.2)):
         self.dataset = None if dataset is None else self._checked_dataset(dataset)
+        self.dataset_source = "read from a dataset"
         ds = self.dataset
         self.alpha_values = np.asarray(ds.alpha.values if ds is not None else _r_values(alpha_values, ATLAS_ALPHA), float)
         self.r_values = np.asarray(ds.r.values if ds is not None else _r_values(r_values, ATLAS_R), float)
@@ -359,12 +360,14 @@ class AtlasFigure(LiveFigure):
     def _checked(self, params):
         return {k: check_parameter(k, v) for k, v in params.items()}
 
-    def use_dataset(self, dataset, *, alpha_values=None, r_values=None) -> "AtlasFigure":
+    def use_dataset(self, dataset, *, alpha_values=None, r_values=None, source: str = "read from a dataset") -> "AtlasFigure":
         """Draw from ``dataset`` (a :func:`qcsep.atlas` result, e.g. a finer one) from now on, and update.
 
         With ``dataset=None`` the figure computes again, on ``alpha_values`` x ``r_values``
-        (default: the current grid). Returns ``self``.
+        (default: the current grid). ``source`` says in the title where the dataset came from
+        (the notebook-12 panel: "fine atlas"). Returns ``self``.
         """
+        self.dataset_source = check_instance("source", source, str)
         if dataset is None:
             self.dataset = None
             self.alpha_values = np.asarray(_r_values(alpha_values, self.alpha_values), float)
@@ -513,7 +516,7 @@ class AtlasFigure(LiveFigure):
         self._keys["period_n"].set_label(f"period n ≥ 2 ({_cells(counts['period_n'])})" if counts["period_n"] else "_period_n")
         for name, *_ in _NON_PERIODIC:
             self._keys[name].set_label(f"{name} ({_cells(counts[name])})" if counts[name] else f"_{name}")
-        source = "computed" if d.computed else "from the given dataset"
+        source = "computed" if d.computed else self.dataset_source
         self.title.set_text(f"nonlinear separation atlas ({d.alpha.size} x {d.r.size} cells, {source}): "
                             + _params_text(eps=d.eps, xi=d.xi, y0=d.y0))
 

@@ -14,6 +14,39 @@ from matplotlib.figure import Figure
 
 from qcsep import plots
 
+def fit_width_css(scope: str) -> str:
+    """A ``<style>`` that scales the figures inside the CSS class ``scope`` down to their output area's width.
+
+    An ipympl canvas (or inline PNG) keeps its aspect ratio and is never drawn above its own size; the
+    ipympl toolbar is hidden, since its zoom and pan would read mouse positions of the unscaled canvas.
+    Text scales with the figure: a figure meant for this must be drawn with text that stays readable
+    at the narrowest width it is shown at.
+
+    Parameters
+    ----------
+    scope : str
+        The CSS class of the widget whose figures scale.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> "max-width: 100%" in fit_width_css("qcsep-map-panel")
+    True
+    """
+    s = f".{scope}"
+    return (f"<style>{s} .jupyter-matplotlib-figure, {s} .jupyter-matplotlib-canvas-container, "
+            f"{s} .jupyter-matplotlib-canvas-div {{ width: auto !important; height: auto !important; max-width: 100%; }}\n"
+            f"{s} .jupyter-matplotlib-canvas-div {{ display: inline-block !important; position: relative !important; }}\n"
+            f"{s} .jupyter-matplotlib-canvas-div canvas:first-child, {s} .qcsep-figure img {{ position: relative !important; "
+            "display: block; width: auto !important; height: auto !important; max-width: 100% !important; }\n"
+            f"{s} .jupyter-matplotlib-canvas-div canvas + canvas {{ position: absolute !important; left: 0 !important; "
+            "top: 0 !important; width: 100% !important; height: 100% !important; }\n"
+            f"{s} .jupyter-matplotlib-toolbar {{ display: none !important; }}</style>")
+
+
 def _ipython():
     try:
         from IPython import get_ipython

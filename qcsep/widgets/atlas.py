@@ -16,7 +16,7 @@ import numpy as np
 from qcsep import plots
 from qcsep._validate import check_integer, check_real_array
 from qcsep.atlas import atlas
-from qcsep.widgets._display import new_figure, redraw, report_errors
+from qcsep.widgets._display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 
 #: The live (coarse) grid: 5 stiffness ratios x 11 frequency ratios, r in steps of 0.08 where the
@@ -69,6 +69,9 @@ class AtlasPanel(SliderPanel):
         self.add_controls(W.HBox([self.button, self.progress]))
         # A map over alpha and r, not one car: browser tests check its sliders and figure, not eq. (5) in the readout.
         self.widget.add_class("qcsep-map-panel")
+        # The atlas is 1000 px wide; Lab's output area at 1280 x 720 is ~850 px and does not scroll, so the
+        # figure scales to the area's width (the right map, the legend and the colour bar stay in view).
+        self.widget.children = (W.HTML(fit_width_css("qcsep-map-panel")), *self.widget.children)
         self.button.on_click(lambda _: self.compute_fine())
 
     @property
@@ -93,15 +96,20 @@ class AtlasPanel(SliderPanel):
         self.progress.value, self.progress.bar_style = 0, "info"
         try:
             with report_errors(self.errors, "The fine atlas could not be computed", on_error=self._failed):
-                step = 2 * (self.workers or 2)  # one task per row (chunk=1) keeps every worker busy
-                pieces = []
-                for start in range(0, self.fine_alpha.size, step):
+                workers = self.workers or 2
+                pieces, start = [], 0
+                # The first run also starts the worker processes (seconds): its piece is one row per worker, so
+                # the bar moves as soon as they are up; then two rows per worker (one task per row, chunk=1,
+                # keeps every worker busy).
+                self.progress.description = "starting"
+                for step in _pieces(self.fine_alpha.size, workers):
                     rows = self.fine_alpha[start:start + step]
                     pieces.append(atlas(rows, self.fine_r, values["eps"], values["xi"], chunk=1, workers=self.workers, progress=False))
-                    self.progress.value += rows.size
+                    start += step
+                    self.progress.value, self.progress.description = start, "fine atlas"
                 # Rows are independent (continuation runs along r), so the pieces are the one atlas.
                 self.fine = xarray.concat(pieces, dim="alpha", combine_attrs="override")
-                self.figure.use_dataset(self.fine)
+                self.figure.use_dataset(self.fine, source="fine atlas")
                 redraw(self.figure, self.views[0])
                 self.readout.value = self._readout_html(values)
             self.progress.bar_style = "success"
@@ -112,6 +120,13 @@ class AtlasPanel(SliderPanel):
         finally:
             self.button.disabled = False
         self.updates += 1
+
+
+def _pieces(rows: int, workers: int) -> list[int]:
+    """Rows per call of the fine atlas: one per worker first (the bar moves once the workers are up), then two."""
+    first = min(rows, workers)
+    rest = rows - first
+    return [first] + [min(2 * workers, rest - k) for k in range(0, rest, 2 * workers)]
 
 
 def atlas_panel(eps: float = 8.0, xi: float = 0.08, *, alpha_values=None, r_values=None, fine_alpha=None, fine_r=None,

@@ -10,7 +10,7 @@ import numpy as np
 
 from qcsep import linear, paper, plots
 from qcsep.suspension import Suspension
-from qcsep.widgets._display import new_figure
+from qcsep.widgets._display import fit_width_css, new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.paper_panels import TIME_R_RANGE
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value
@@ -27,18 +27,11 @@ def _fmt_r(x: float) -> str:
 #: The explorer's responsive figures: an ipympl canvas (or inline PNG) scales down, keeping its aspect
 #: ratio, to its grid cell's width and to a share of the window height (Fig. 2 and the map 38 %, the time
 #: response 28 %), never above its own size. The ipympl toolbar is hidden (its coordinates would not scale).
-EXPLORER_CSS = """<style>
-.qcsep-explorer-figures .jupyter-matplotlib-figure, .qcsep-explorer-figures .jupyter-matplotlib-canvas-container,
-.qcsep-explorer-figures .jupyter-matplotlib-canvas-div { width: auto !important; height: auto !important; max-width: 100%; }
-.qcsep-explorer-figures .jupyter-matplotlib-canvas-div { display: inline-block !important; position: relative !important; }
+EXPLORER_CSS = fit_width_css("qcsep-explorer-figures") + """<style>
 .qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {
-  position: relative !important; display: block; width: auto !important; height: auto !important;
-  max-width: 100% !important; max-height: 38vh !important; }
+  max-height: 38vh !important; }
 .qcsep-explorer-figures > :nth-child(3) .jupyter-matplotlib-canvas-div canvas:first-child,
 .qcsep-explorer-figures > :nth-child(3) img { max-height: 28vh !important; }
-.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas + canvas {
-  position: absolute !important; left: 0 !important; top: 0 !important; width: 100% !important; height: 100% !important; }
-.qcsep-explorer-figures .jupyter-matplotlib-toolbar { display: none !important; }
 </style>"""
 
 
