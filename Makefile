@@ -25,9 +25,13 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 
 # Reinstall when the project metadata changes; then compile the numba kernels once (tools/compile_kernels.py).
+# A first `make lab` takes minutes: each step says what it does and how long it takes, and pip lists what it installs.
 $(LAB_STAMP): pyproject.toml | $(PY)
+	@echo "[make lab 1/3] updating pip"
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[lab]'
+	@echo "[make lab 2/3] installing qcsep with JupyterLab (.[lab], about 1.1 GB; several minutes on a first run)"
+	$(PY) -m pip install --progress-bar on -e '.[lab]'
+	@echo "[make lab 3/3] compiling the switching model once (numba, about 2 minutes of CPU; cached for later sessions)"
 	$(PY) tools/compile_kernels.py
 	touch $@
 
@@ -50,6 +54,7 @@ ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 # Lab's root is the repository (README.md, figures/, notebooks/ in its file browser); it opens the index.
 lab: $(LAB_STAMP)
+	@echo "[make lab] starting JupyterLab at notebooks/00_index.ipynb (Ctrl-C twice to stop)"
 	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 

@@ -116,3 +116,16 @@ def test_no_notebook_links_to_a_placeholder_binder():
             assert "OWNER" not in link, (path.name, link)
     index = (ROOT / "notebooks" / "00_index.ipynb").read_text(encoding="utf-8")
     assert "make binder-link" in index
+
+
+@needs_make
+def test_a_first_make_lab_says_what_each_long_step_does():
+    # make -n -B prints the install recipe without running it: every slow command follows a line saying what it is.
+    dry = subprocess.run(["make", "-n", "-s", "-B", "-C", str(ROOT), ".venv/.installed-lab"], capture_output=True, text=True, check=True)
+    lines = dry.stdout.splitlines()
+    slow = [i for i, line in enumerate(lines) if "pip install" in line or "compile_kernels.py" in line]
+    assert len(slow) >= 3
+    for step, i in enumerate(slow, start=1):
+        assert lines[i - 1].startswith("echo ") and f"[make lab {step}/{len(slow)}]" in lines[i - 1], lines[i - 1]
+    install = next(line for line in lines if "-e '.[lab]'" in line)
+    assert "--quiet" not in install  # pip lists what it downloads and installs: the user sees it moving
