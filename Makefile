@@ -8,40 +8,59 @@ LAB_STAMP := $(VENV)/.installed-lab
 APP_STAMP := $(VENV)/.installed-app
 STAMP := $(VENV)/.installed-test
 PORT ?= 8888
+# The lock: exact versions of everything the tests, Lab, the app and Binder install (`make lock` refreshes it).
+LOCK := constraints.txt
+PIP_INSTALL = $(PY) -m pip install --quiet --constraint $(LOCK)
 
-.PHONY: lab test test-fast bench figures app student binder-link clean help
+.PHONY: lab test test-fast bench figures app student binder-link lock clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
 	@echo "make test     create .venv if needed, install, run every test (unit, doctest, notebooks, browser)"
+	@echo "make test-fast  unit, property and doctests only (no notebooks, no browser): the inner loop"
 	@echo "make bench    run the benchmarks in bench/ (ratios against a baseline measured in the same run)"
 	@echo "make figures  write every figure the notebooks show to figures/ (PNG, SVG, PDF)"
 	@echo "make app      serve the explorer dashboard with Voila"
 	@echo "make student  write the student edition (no solutions, no outputs) to student/"
 	@echo "make binder-link  print the Binder links of this repository (from git remote origin)"
+	@echo "make lock     re-resolve pyproject's bounds in a clean venv and write the pins to $(LOCK)"
 	@echo "PYTHON=...    the interpreter that creates .venv (default python3, needs >= 3.11)"
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
 
-# Reinstall when the project metadata changes; then compile the numba kernels once (tools/compile_kernels.py).
-$(LAB_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[lab]'
+# Reinstall when the project metadata or the lock changes, always at the locked versions (a new upstream
+# release changes nothing until `make lock` is run on purpose); then compile the numba kernels once
+# (tools/compile_kernels.py).
+$(LAB_STAMP): pyproject.toml $(LOCK) | $(PY)
+	$(PIP_INSTALL) pip
+	$(PIP_INSTALL) -e '.[lab]'
 	$(PY) tools/compile_kernels.py
 	touch $@
 
-$(APP_STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[lab,app]'
+$(APP_STAMP): pyproject.toml $(LOCK) | $(PY)
+	$(PIP_INSTALL) pip
+	$(PIP_INSTALL) -e '.[lab,app]'
 	$(PY) tools/compile_kernels.py
 	touch $@
 
-$(STAMP): pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,lab,app]'
+$(STAMP): pyproject.toml $(LOCK) | $(PY)
+	$(PIP_INSTALL) pip
+	$(PIP_INSTALL) -e '.[test,lab,app]'
 	$(PY) tools/compile_kernels.py
 	touch $@ $(LAB_STAMP) $(APP_STAMP)
+
+# The lock is made from pyproject's lower bounds in a throw-away venv (plain pip: resolve, install, freeze),
+# so it holds exactly what a fresh install resolves to today, for every extra the Makefile and Binder install.
+# Run it on purpose (a new upstream release, a changed bound), then `make test`, and commit both.
+LOCK_VENV := .lock-venv
+lock:
+	rm -rf $(LOCK_VENV)
+	$(PYTHON) -m venv $(LOCK_VENV)
+	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(LOCK_VENV)/bin/python -m pip install --quiet -e '.[test,lab,app]'
+	$(LOCK_VENV)/bin/python tools/write_lock.py $(LOCK)
+	rm -rf $(LOCK_VENV)
 
 install: $(STAMP)
 
@@ -53,11 +72,17 @@ lab: $(LAB_STAMP)
 	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 
-test: $(STAMP)
-	$(PY) -m pytest
+# pytest-xdist runs the suite on every core; --dist loadfile keeps a file (a notebook's cells, a module's
+# fixtures and servers) on one worker.
+TEST_WORKERS ?= auto
+PYTEST = $(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
+test: $(STAMP)
+	$(PYTEST)
+
+# The inner loop: unit, property and doctests (qcsep/ and tests/ name no notebook, so nbval runs nothing).
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not browser and not slow"
+	$(PYTEST) -m "not browser and not slow" qcsep tests
 
 bench: $(STAMP)
 	@for script in bench/bench_*.py; do echo "== $$script"; $(PY) $$script || exit 1; done
@@ -80,4 +105,4 @@ binder-link:
 		*) echo "no GitHub remote 'origin' (git remote add origin https://github.com/OWNER/qcsep.git, push, then run this again)";; esac
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis figures student test-artifacts
+	rm -rf $(VENV) $(LOCK_VENV) .pytest_cache .hypothesis figures student test-artifacts
