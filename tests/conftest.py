@@ -9,13 +9,37 @@ that keeps the skip reason. Expected failures (``xfail``) are reported as skips 
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
 
 # --doctest-modules would import each conftest.py again as a module named "conftest"; with two of them
 # (this one and tests/browser/conftest.py, no __init__.py) the second import fails with "import file
 # mismatch". They hold no doctests, so they are not collected; pytest still loads them as conftests.
 collect_ignore = ["conftest.py", "browser/conftest.py"]
+
+
+def pytest_configure(config):
+    """Compile (or load from cache) the numba kernels once, before any test runs.
+
+    ``make`` compiles them at install time, but an edited kernel invalidates numba's cache, and the first
+    test to call it would then carry a minute of compilation. Done here, in the main process before pytest-xdist
+    starts its workers, every worker loads the cached code. Skipped inside the workers themselves.
+    """
+    if hasattr(config, "workerinput"):
+        return
+    start = time.monotonic()
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "compile_kernels.py")], cwd=ROOT,
+                          capture_output=True, text=True)
+    if done.returncode != 0:  # the tests that use the kernels will show the error; do not hide it here
+        print(f"qcsep: compiling the kernels failed:\n{done.stderr[-2000:]}", file=sys.stderr)
+    else:
+        print(f"qcsep: kernels ready in {time.monotonic() - start:.1f} s ({done.stdout.strip()})", file=sys.stderr)
 
 
 def running_in_ci() -> bool:
