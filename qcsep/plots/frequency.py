@@ -257,20 +257,12 @@ class FrequencyResponseFigure(LiveFigure):
         # label along its zone off the box (and off the curves), or hide it (the legend explains the hatching).
         if not box.get_visible() or not box.get_text():
             return
-        renderer, curves = self.figure.canvas.get_renderer(), curve_points(self.ax)
+        renderer = self.figure.canvas.get_renderer()
         blocked = box.get_window_extent(renderer)
         zones = [iv for iv in d.intervals if iv.separated and iv.r_end - iv.r_start > 0.03 * self.r_max]
         for text, iv in zip(self.artists["zone_labels"], zones):
-            if not text.get_visible() or not text.get_window_extent(renderer).overlaps(blocked):
-                continue
-            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
-                text.set_x(iv.r_start + f * (iv.r_end - iv.r_start))
-                at = text.get_window_extent(renderer)
-                on_curve = np.any((curves[:, 0] > at.x0) & (curves[:, 0] < at.x1) & (curves[:, 1] > at.y0) & (curves[:, 1] < at.y1))
-                if not on_curve and not at.overlaps(blocked):
-                    break
-            else:
-                text.set_visible(False)
+            if text.get_visible() and text.get_window_extent(renderer).overlaps(blocked):
+                self._move_zone_label(text, iv, blocked)
 
     def _draw_curves(self, d: FrequencyResponseData) -> list[tuple[float, float]]:
         a, points = self.artists, d.curve.shown
@@ -303,15 +295,19 @@ class FrequencyResponseFigure(LiveFigure):
         _set_texts(texts, [(0.5 * (iv.r_start + iv.r_end), 0.97, "SZ") for iv in zones])
         # "SZ" at the top of its zone, moved along it off a curve (a resonance peak can reach the top);
         # none where the zone has no clear spot (the legend says what the hatching means).
-        renderer, curves = self.figure.canvas.get_renderer(), curve_points(self.ax)
         for text, iv in zip(texts, zones):
-            for f in (0.5, 0.3, 0.7, 0.15, 0.85):
-                text.set_x(iv.r_start + f * (iv.r_end - iv.r_start))
-                box = text.get_window_extent(renderer)
-                if not np.any((curves[:, 0] > box.x0) & (curves[:, 0] < box.x1) & (curves[:, 1] > box.y0) & (curves[:, 1] < box.y1)):
-                    break
-            else:
-                text.set_visible(False)
+            self._move_zone_label(text, iv)
+
+    def _move_zone_label(self, text, iv, blocked=None) -> None:
+        """Put a zone's "SZ" at the first spot along the zone that covers no curve (nor ``blocked``), else hide it."""
+        renderer, curves = self.figure.canvas.get_renderer(), curve_points(self.ax)
+        for f in (0.5, 0.3, 0.7, 0.15, 0.85):
+            text.set_x(iv.r_start + f * (iv.r_end - iv.r_start))
+            box = text.get_window_extent(renderer)
+            on_curve = np.any((curves[:, 0] > box.x0) & (curves[:, 0] < box.x1) & (curves[:, 1] > box.y0) & (curves[:, 1] < box.y1))
+            if not on_curve and (blocked is None or not box.overlaps(blocked)):
+                return
+        text.set_visible(False)
 
     def _draw_design(self, d: FrequencyResponseData) -> None:
         line, point = self.artists["design_line"], self.artists["design_point"]
