@@ -54,6 +54,18 @@ from qcsep.road import (
     lift_off_rate,
     simulate_road,
 )
+from qcsep.design import (
+    RideMetrics,
+    SimulationCheck,
+    SuspensionDesign,
+    comfort_label,
+    design_chart,
+    iso2631_weighting,
+    optimize_suspension,
+    pareto_front,
+    ride_metrics,
+    verify_by_simulation,
+)
 from qcsep.dimensional import (
     PRESETS,
     QuarterCar,
@@ -112,5 +124,15 @@ __all__ = [
     "lift_off_monte_carlo",
     "lift_off_rate",
     "simulate_road",
+    "iso2631_weighting",
+    "comfort_label",
+    "ride_metrics",
+    "RideMetrics",
+    "design_chart",
+    "pareto_front",
+    "optimize_suspension",
+    "SuspensionDesign",
+    "verify_by_simulation",
+    "SimulationCheck",
 ]
 __version__ = "0.1.0"
