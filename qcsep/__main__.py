@@ -91,8 +91,11 @@ FIGURES = {
     "atlas": ("the nonlinear separation atlas of (eps, xi) = (8, 0.08) over the linear boundary (takes ~10 s)", "12"),
     "lift_off_speed": ("share of time off an ISO 8608 road against speed, classes B-E, Gaussian and exact", "13"),
     "road_drive": ("the sedan on a class D road at 100 km/h: heights, tire force, lift-offs", "13"),
+    "design_chart": ("the designer's chart: comfort, lift-off and travel over (ks, cs) for the sedan, class C at 100 km/h", "14"),
 }
 PAPER = list(FIGURES)[:6]
+#: The harmonic road of the design chart (notebook 14): 10 mm ripples of 1 m wavelength, 30-80 km/h.
+DESIGN_HARMONIC = dict(amplitude_mm=10.0, wavelength_m=1.0, speed_kmh=(30.0, 80.0))
 STYLES = ("paper", "talk")
 TALK_FIGSIZE, TALK_DPI = (8.0, 4.5), 240.0
 
@@ -182,6 +185,9 @@ def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool)
         "lift_off_speed": lambda: plots.lift_off_speed_figure("sedan", classes="BCDE", length_m=1000.0, figsize=figsize),
         "road_drive": lambda: plots.road_drive_figure("sedan", "D", 100.0, length_m=5000.0, seed=1,
                                                       figsize=figsize if talk else (figsize[0], figsize[0] * 6.0 / 7.5)),
+        # As notebook 14 draws it.
+        "design_chart": lambda: plots.design_chart_figure("sedan", "C", 100.0, harmonic=DESIGN_HARMONIC,
+                                                          figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
     }
     return builders[name]()
 

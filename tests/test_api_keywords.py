@@ -37,6 +37,7 @@ FAST = {
     plots.QuarterCarAnimation: dict(periods=1),
     plots.TimeResponseFigure: dict(periods=1),
     plots.AtlasFigure: dict(alpha_values=[3.0, 6.0], r_values=[0.5, 4.0], workers=1),
+    plots.DesignChartFigure: dict(grid=30),
 }
 # The paper's parameters for each of its figures (qcsep.paper), as update() keywords.
 PAPER = {
@@ -109,6 +110,7 @@ PANELS = [
     (widgets.explorer_panel, dict(periods=1)),
     (widgets.road_panel, dict(length_m=300.0)),
     (widgets.atlas_panel, dict(alpha_values=[3.0, 6.0], r_values=[0.5, 4.0])),
+    (widgets.design_panel, dict(grid=30)),
 ]
 PANEL_IDS = [f.__name__ for f, _ in PANELS]
 

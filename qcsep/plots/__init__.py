@@ -24,7 +24,8 @@ before building a figure switches it off), ``_style`` (palette, labels), ``_arti
 (drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
 ``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit, xi_c),
 ``boundary`` (Figs. 4-6), ``time`` (time responses),
-``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``. The paper's parameters come from
+``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``, ``road`` (notebook 13),
+``design`` (the designer's chart of notebook 14). The paper's parameters come from
 :mod:`qcsep.paper`.
 
 Examples
@@ -60,6 +61,7 @@ from qcsep.plots.time import TimeResponseFigure, TwoWaySpringFigure, time_respon
 from qcsep.dimensional import SpeedInterval, speed_intervals
 from qcsep.time_history import TimeHistory, time_history
 from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
+from qcsep.plots.design import DesignChartFigure, design_chart_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 
 #: Every public figure: its class and the function that builds it (tests loop over this).
@@ -82,6 +84,7 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     AtlasFigure: atlas_figure,
     LiftOffSpeedFigure: lift_off_speed_figure,
     RoadDriveFigure: road_drive_figure,
+    DesignChartFigure: design_chart_figure,
 }
 
 __all__ = [

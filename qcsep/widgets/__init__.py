@@ -19,7 +19,7 @@ fine-atlas button is ``qcsep-fine-atlas`` and progress bar ``qcsep-atlas-progres
 Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
 (:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
 ``hold()``, :class:`AnimationPlayer`), ``paper_panels`` (one panel per paper notebook, from
-:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``), ``atlas`` (notebook 12).
+:data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``), ``atlas`` (notebook 12), ``road`` (13), ``design`` (14).
 
 Examples
 --------
@@ -53,6 +53,7 @@ from qcsep.widgets.real_car import REAL_CAR_SLIDERS, RealCarPanel, preset_slider
 # A model function the real-car panel calls, re-exported where notebook 10 first met it.
 from qcsep.dimensional import CrossCheck, cross_check
 from qcsep.widgets.road import ROAD_SPEED_RANGE, RoadPanel, road_panel
+from qcsep.widgets.design import DESIGN_SPEED_RANGE, DesignPanel, design_panel
 from qcsep.widgets.sliders import SLIDER_SPECS, SliderSpec, css_class_for, make_slider
 
 __all__ = [
@@ -87,6 +88,9 @@ __all__ = [
     "road_panel",
     "RoadPanel",
     "ROAD_SPEED_RANGE",
+    "design_panel",
+    "DesignPanel",
+    "DESIGN_SPEED_RANGE",
     "atlas_panel",
     "AtlasPanel",
     "ATLAS_XI_RANGE",

@@ -45,6 +45,9 @@ SLIDER_SPECS: dict[str, SliderSpec] = {
     "amplitude": SliderSpec("y₀", "road ampl., mm", "road amplitude (half peak-to-peak), mm", 0.5, 60.0, 0.5, ".1f"),
     "wavelength": SliderSpec("λ", "wavelength, m", "road wavelength, m", 0.2, 30.0, 0.05, ".2f"),
     "speed": SliderSpec("v", "speed, km/h", "driving speed, km/h", 0.0, 250.0, 0.5, ".1f"),
+    # The designer's chart (notebook 14).
+    "max_lift_off_probability": SliderSpec("P", "lift-off ≤", "largest Gaussian share of time with a pulling tyre", 0.0001, 0.05, 0.0001, ".4f"),
+    "travel_limit_mm": SliderSpec("s", "travel, mm", "suspension travel to the stops (3 sigma), mm", 20.0, 200.0, 1.0, ".0f"),
 }
 
 
