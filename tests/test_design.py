@@ -295,3 +295,46 @@ def test_other_bad_input():
         design.ride_metrics(qcsep.Suspension(6, 4, 0.4), "C", 80.0)
     with pytest.raises(ValueError, match="ms must be a finite real number > 0"):
         qcsep.QuarterCar(ms=0.0, mu=50, ks=25_600, kt=200_000, cs=1920)
+
+
+# --------------------------------------------------------------------------- notebook 14's questions
+
+
+def test_14_q1_dlc_doubles_per_class_and_grows_about_sqrt2_with_twice_the_speed():
+    force_c50 = reference_variances(SEDAN, "C", 50.0)[3]
+    force_c100 = reference_variances(SEDAN, "C", 100.0)[3]
+    force_d100 = reference_variances(SEDAN, "D", 100.0)[3]
+    assert math.sqrt(force_d100 / force_c100) == pytest.approx(2.0, rel=1e-9)
+    assert math.sqrt(force_c100 / force_c50) == pytest.approx(math.sqrt(2), rel=0.03)  # the notebook prints 1.4437
+
+
+def test_14_q2_dampers_for_least_dlc_and_least_a_w():
+    from scipy.optimize import minimize_scalar
+
+    def quantity(cs, index):
+        car = qcsep.QuarterCar(ms=SEDAN.ms, mu=SEDAN.mu, ks=SEDAN.ks, kt=SEDAN.kt, cs=cs)
+        return reference_variances(car, "C", 100.0)[index]
+
+    dlc = minimize_scalar(lambda cs: quantity(cs, 3), bounds=(500.0, 8000.0), method="bounded", options={"xatol": 5.0})
+    a_w = minimize_scalar(lambda cs: quantity(cs, 1), bounds=(200.0, 3000.0), method="bounded", options={"xatol": 5.0})
+    static = (SEDAN.ms + SEDAN.mu) * SEDAN.g
+    # The notebook's solution: about 2660 N s/m (DLC 0.216) and about 730 N s/m (a_w 1.06 m/s^2).
+    assert abs(dlc.x - 2660) < 40 and abs(math.sqrt(dlc.fun) / static - 0.216) < 5e-4
+    assert abs(a_w.x - 730) < 25 and abs(math.sqrt(a_w.fun) - 1.06) < 5e-3
+
+
+def test_14_q3_the_sedan_keeps_contact_on_the_harmonic_road_and_the_soft_optimum_does_not():
+    def separates(car):
+        eps = car.ms / car.mu
+        delta_mm = 1e3 * (car.ms + car.mu) * car.g / car.kt
+        omega_s = math.sqrt(car.ks / car.ms)
+        speeds = np.linspace(30.0, 80.0, 50001)
+        r = 2 * math.pi * speeds / 3.6 / (1.0 * omega_s)
+        amp2 = (10.0 / delta_mm) ** 2 * eq5_printed(r, math.sqrt(eps * car.kt / car.ks), eps, car.cs / (2 * math.sqrt(car.ks * car.ms)))
+        return bool(amp2.max() > 1)
+
+    assert not separates(SEDAN)
+    best = design.optimize_suspension(SEDAN, "C", [60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
+    # The notebook's numbers: the softest spring allowed (0.3 x the sedan's), cs about 909 N s/m.
+    assert best.car.ks == pytest.approx(0.3 * SEDAN.ks) and abs(best.car.cs - 909) < 5
+    assert separates(best.car)

@@ -18,6 +18,7 @@ from qcsep.design.chart import HOLDING_METRICS, design_chart, harmonic_separates
 from qcsep.design.metrics import RideMetrics, ride_metrics, travel_exceedance_probability
 from qcsep.design.optimize import (
     GAUSSIAN_DLC_LIMIT,
+    MIN_EXPECTED_LIFT_OFFS,
     TRAVEL_EXCEEDANCE_PROBABILITY,
     SimulationCheck,
     SuspensionDesign,
@@ -44,4 +45,5 @@ __all__ = [
     "verify_by_simulation",
     "TRAVEL_EXCEEDANCE_PROBABILITY",
     "GAUSSIAN_DLC_LIMIT",
+    "MIN_EXPECTED_LIFT_OFFS",
 ]

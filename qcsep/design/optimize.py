@@ -35,6 +35,8 @@ _ACTIVE = 1e-3  # a constraint within 0.1 % of its limit is active
 _FEASIBLE = 1e-6  # relative slack accepted as "meets the constraint" (SLSQP's own tolerance)
 #: Gaussian and exact flight shares are compared only below this DLC (notebook 13: they part above ~0.5).
 GAUSSIAN_DLC_LIMIT = 0.35
+#: A simulated share of time in flight is judged only where Rice expects this many lift-offs or more.
+MIN_EXPECTED_LIFT_OFFS = 10.0
 
 
 @dataclass(frozen=True)
@@ -300,8 +302,11 @@ class SimulationCheck:
     exact_fraction, standard_error : numpy.ndarray
         Mean share of time in flight over the simulated roads, and its standard error (the
         scatter between roads / sqrt(runs)).
+    expected_lift_offs : numpy.ndarray
+        Rice's expected number of lift-offs on all the roads simulated at that speed.
     judged : numpy.ndarray of bool
-        DLC < ``GAUSSIAN_DLC_LIMIT`` (0.35): where the Gaussian estimate is expected to hold.
+        DLC < ``GAUSSIAN_DLC_LIMIT`` (0.35), where the Gaussian estimate is expected to hold, and
+        at least ``MIN_EXPECTED_LIFT_OFFS`` (10) lift-offs expected, so that a share can be measured.
     consistent : numpy.ndarray of bool
         Where judged: |exact - Gaussian| within 3 standard errors plus 25 % of the Gaussian
         estimate (the linear model's own error at such DLC); True where not judged.
@@ -315,6 +320,7 @@ class SimulationCheck:
     gaussian_fraction: np.ndarray
     exact_fraction: np.ndarray
     standard_error: np.ndarray
+    expected_lift_offs: np.ndarray
     judged: np.ndarray
     consistent: np.ndarray
     length_m: float
@@ -328,6 +334,8 @@ class SimulationCheck:
                     f"{self.exact_fraction[i]:.2e} +- {self.standard_error[i]:.1e}")
             if self.judged[i]:
                 text += ": consistent" if self.consistent[i] else ": NOT consistent"
+            elif self.dlc[i] < GAUSSIAN_DLC_LIMIT:
+                text += f": too rare to measure (Rice expects {self.expected_lift_offs[i]:.2g} lift-offs on these roads)"
             else:
                 text += f": DLC >= {GAUSSIAN_DLC_LIMIT}, exact - Gaussian = {self.exact_fraction[i] - self.gaussian_fraction[i]:+.2e}"
             lines.append(text)
@@ -368,15 +376,17 @@ def verify_by_simulation(design: SuspensionDesign, *, length_m: float = 5000.0, 
     runs = check_integer("runs", runs, 2, 1000)
     seed = check_integer("seed", seed, 0)
     speeds = np.atleast_1d(design.metrics.speed_kmh).ravel()
-    shares = []
+    shares, km = [], 0.0
     for k in range(runs):
         mc = lift_off_monte_carlo(design.car, design.metrics.road_class, speeds, length_m=length, seed=seed + k, progress=progress)
         shares.append(mc.exact_fraction)
+        km += mc.length_m / 1e3
     shares = np.array(shares)
     exact = shares.mean(axis=0)
     se = shares.std(axis=0, ddof=1) / math.sqrt(runs)
     dlc = np.atleast_1d(design.metrics.dlc).ravel()
     gaussian = np.atleast_1d(design.metrics.lift_off_probability).ravel()
-    judged = dlc < GAUSSIAN_DLC_LIMIT
+    expected = np.atleast_1d(design.metrics.lift_offs_per_km).ravel() * km
+    judged = (dlc < GAUSSIAN_DLC_LIMIT) & (expected >= MIN_EXPECTED_LIFT_OFFS)
     consistent = ~judged | (np.abs(exact - gaussian) <= 3.0 * se + 0.25 * gaussian)
-    return SimulationCheck(speeds, dlc, gaussian, exact, se, judged, consistent, length, runs)
+    return SimulationCheck(speeds, dlc, gaussian, exact, se, expected, judged, consistent, length, runs)
