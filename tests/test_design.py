@@ -338,3 +338,26 @@ def test_14_q3_the_sedan_keeps_contact_on_the_harmonic_road_and_the_soft_optimum
     # The notebook's numbers: the softest spring allowed (0.3 x the sedan's), cs about 909 N s/m.
     assert best.car.ks == pytest.approx(0.3 * SEDAN.ks) and abs(best.car.cs - 909) < 5
     assert separates(best.car)
+
+
+def test_14_panel_redraw_path_marks_the_best_feasible_design_of_the_chart():
+    from qcsep import widgets
+
+    panel = widgets.design_panel(grid=30)
+    panel.choose(road_class="D", speed=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
+    fig = panel.figure
+    assert fig.params == dict(road_class="D", speed=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
+    # Independently of the figure: the chart's designs meeting both limits, and the least a_w among them.
+    chart = design.design_chart(SEDAN, "D", 80.0, ks_n_per_m=fig.ks, cs_n_s_per_m=fig.cs, travel_limit_m=0.06)
+    ok = (chart.lift_off_probability.values <= 0.01) & (chart.travel_exceedance_probability.values <= 2 * 0.5 * math.erfc(3 / math.sqrt(2)))
+    i, j = np.unravel_index(np.argmin(np.where(ok, chart.a_w_m_per_s2.values, np.inf)), ok.shape)
+    assert fig.artists["best"].get_xydata()[0] == pytest.approx([fig.ks[i] / 1e3, fig.cs[j]])
+    assert f"cs = {fig.cs[j]:.0f} N s/m" in panel.readout.value
+    # The lift-off line is the contour Phi(-1/DLC) = 0.01 on the chart: DLC there is 1 / 2.3263.
+    from scipy.interpolate import RegularGridInterpolator
+
+    vertices = np.concatenate(fig.artists["lift_off"].get_segments())
+    dlc_at = RegularGridInterpolator((fig.ks / 1e3, fig.cs), chart.dlc.values)(vertices)
+    assert vertices.size and np.allclose(dlc_at, 1 / 2.326348, atol=2e-3)
+    panel.choose(road_class="G")
+    assert fig.data.best is None and "no design" in panel.readout.value
