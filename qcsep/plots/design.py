@@ -21,9 +21,10 @@ from matplotlib.patches import Patch
 from matplotlib.path import Path
 
 from qcsep import design, road
-from qcsep._validate import check_instance, check_integer, check_real
-from qcsep.dimensional import PRESETS, QuarterCar, preset
+from qcsep._validate import check_integer, check_real
+from qcsep.dimensional import QuarterCar
 from qcsep.plots._base import LiveFigure
+from qcsep.plots.road import _car_name, _checked_car  # a preset name or a QuarterCar, as notebook 13 takes it
 from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_HATCH
 
 #: a_w levels drawn: the boundaries of the comfort reactions of ISO 2631-1 Annex C (m/s^2).
@@ -33,12 +34,6 @@ LIFT_OFF_COLOR = OKABE_ITO["vermillion"]
 TRAVEL_COLOR = OKABE_ITO["blue"]
 COMFORT_COLOR = "0.35"
 _DLC_LEVELS = 4
-
-
-def _checked_car(car) -> QuarterCar:
-    if isinstance(car, str):
-        return preset(car)
-    return check_instance("car", car, QuarterCar, hint=f"a QuarterCar or a preset name ({', '.join(PRESETS)})")
 
 
 @dataclass(frozen=True)
@@ -301,11 +296,6 @@ def _plain_log_ticks(ax) -> None:
         axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
         axis.set_major_formatter(fmt)
         axis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
-
-
-def _car_name(car: QuarterCar) -> str:
-    name = next((n for n, c in PRESETS.items() if c == car), None)
-    return f"{name} preset" if name else "custom car"
 
 
 def design_chart_figure(
