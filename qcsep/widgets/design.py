@@ -65,7 +65,7 @@ class DesignPanel(SliderPanel):
 
 
 def design_panel(car="sedan", road_class: str = "C", speed: float = 100.0, max_lift_off_probability: float = 1e-3,
-                 travel_limit_mm: float = 80.0, *, harmonic: dict | None = None, grid: int = 100, figsize=(10.0, 5.6)) -> DesignPanel:
+                 travel_limit_mm: float = 80.0, *, harmonic: dict | None = None, grid: int = 100, figsize=(8.2, 5.2)) -> DesignPanel:
     """Notebook 14: the designer's chart with sliders for speed, lift-off limit and travel limit, and a class choice.
 
     Parameters
