@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from qcsep._validate import check_real, check_real_array
-from qcsep.design.metrics import _check_car, _check_class, _check_travel_limit, metrics_from_variances, spectral_variances
+from qcsep.design.metrics import _check_car, _check_class, _check_travel_limit, _metrics_from_variances, _spectral_variances
 from qcsep.dimensional import BODY_FREQUENCY_RANGE_HZ, QuarterCar
 from qcsep.linear import separation_points_many
 
@@ -28,7 +28,7 @@ HOLDING_METRICS = ("dlc", "lift_off_probability")
 _MAX_DESIGNS = 4_000_000
 
 
-def check_grid(name: str, values, unit: str, *, lower: float = 0.0) -> np.ndarray:
+def _check_grid(name: str, values, unit: str, *, lower: float = 0.0) -> np.ndarray:
     """A 1-d, strictly increasing grid of at least 2 values > ``lower`` (internal)."""
     grid = check_real_array(name, values, lower=lower, inclusive=False, unit=unit)
     if grid.ndim != 1 or grid.size < 2:
@@ -40,7 +40,7 @@ def check_grid(name: str, values, unit: str, *, lower: float = 0.0) -> np.ndarra
     return grid
 
 
-def check_ks_range(name: str, ks: np.ndarray, ms: float) -> None:
+def _check_ks_range(name: str, ks: np.ndarray, ms: float) -> None:
     """Every stiffness gives a body frequency in BODY_FREQUENCY_RANGE_HZ (the range QuarterCar allows)."""
     lo, hi = (ms * (2.0 * math.pi * f) ** 2 for f in BODY_FREQUENCY_RANGE_HZ)
     if ks.min() < lo or ks.max() > hi:
@@ -186,14 +186,14 @@ def design_chart(
     road_class = _check_class(road_class)
     speed = check_real("speed_kmh", speed_kmh, lower=0.0, inclusive=False, unit="km/h")
     check_real("waviness", waviness, lower=0.0, upper=4.0, inclusive=False)
-    ks = check_grid("ks_n_per_m", ks_n_per_m, "N/m")
-    cs = check_grid("cs_n_s_per_m", cs_n_s_per_m, "N s/m")
-    check_ks_range("ks_n_per_m", ks, car.ms)
+    ks = _check_grid("ks_n_per_m", ks_n_per_m, "N/m")
+    cs = _check_grid("cs_n_s_per_m", cs_n_s_per_m, "N s/m")
+    _check_ks_range("ks_n_per_m", ks, car.ms)
     if ks.size * cs.size > _MAX_DESIGNS:
         raise ValueError(f"ks_n_per_m x cs_n_s_per_m must hold at most {_MAX_DESIGNS} designs; got {ks.size} x {cs.size}")
     limit = _check_travel_limit(travel_limit_m)
     h = _check_harmonic(harmonic)
-    metrics = metrics_from_variances(car, speed, spectral_variances(car, road_class, speed, ks, cs, waviness), limit)
+    metrics = _metrics_from_variances(car, speed, _spectral_variances(car, road_class, speed, ks, cs, waviness), limit)
     dims = ("ks_n_per_m", "cs_n_s_per_m")
     data = {name: (dims, values) for name, values in metrics.items() if name != "lift_offs_per_s"}
     if h is not None:

@@ -157,7 +157,7 @@ def _smallest_damping_ratio(ms, mu, kt, ks, cs) -> float:
     return min(body, hop)
 
 
-def spectral_variances(car: QuarterCar, road_class: str, speed_kmh: float, ks_n_per_m, cs_n_s_per_m, waviness: float = 2.0,
+def _spectral_variances(car: QuarterCar, road_class: str, speed_kmh: float, ks_n_per_m, cs_n_s_per_m, waviness: float = 2.0,
                        *, nodes_for: tuple | None = None) -> dict:
     """Variances of the in-contact responses for every design of the grid ks x cs (internal).
 
@@ -253,8 +253,8 @@ class RideMetrics:
         return np.asarray(comfort_label(self.a_w_m_per_s2))
 
 
-def metrics_from_variances(car: QuarterCar, speed_kmh: float, var: dict, travel_limit_m: float | None) -> dict:
-    """The metrics of :class:`RideMetrics` from :func:`spectral_variances` (internal)."""
+def _metrics_from_variances(car: QuarterCar, speed_kmh: float, var: dict, travel_limit_m: float | None) -> dict:
+    """The metrics of :class:`RideMetrics` from :func:`_spectral_variances` (internal)."""
     sigma_f = np.sqrt(var["force"])
     dlc = sigma_f / ((car.ms + car.mu) * car.g)
     travel = np.sqrt(var["travel"])
@@ -321,7 +321,7 @@ def ride_metrics(car: QuarterCar, road_class: str, speed_kmh, *, travel_limit_m:
     flat = speed.reshape(-1)
     rows = []
     for v in flat:
-        var = spectral_variances(car, road_class, float(v), [car.ks], [car.cs], waviness)
-        rows.append({k: float(x[0, 0]) for k, x in metrics_from_variances(car, float(v), var, limit).items()})
+        var = _spectral_variances(car, road_class, float(v), [car.ks], [car.cs], waviness)
+        rows.append({k: float(x[0, 0]) for k, x in _metrics_from_variances(car, float(v), var, limit).items()})
     arrays = {k: np.array([r[k] for r in rows]).reshape(speed.shape) for k in rows[0]}
     return RideMetrics(car=car, road_class=road_class, speed_kmh=speed, travel_limit_m=limit, **arrays)

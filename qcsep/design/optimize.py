@@ -21,8 +21,8 @@ import scipy.optimize
 import scipy.special
 
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
-from qcsep.design.chart import check_ks_range
-from qcsep.design.metrics import RideMetrics, _check_car, _check_class, _check_travel_limit, ride_metrics, spectral_variances
+from qcsep.design.chart import _check_ks_range
+from qcsep.design.metrics import RideMetrics, _check_car, _check_class, _check_travel_limit, ride_metrics, _spectral_variances
 from qcsep.dimensional import QuarterCar
 
 __all__ = ["TRAVEL_EXCEEDANCE_PROBABILITY", "SuspensionDesign", "optimize_suspension", "SimulationCheck", "verify_by_simulation"]
@@ -97,16 +97,17 @@ class _Problem:
         self.static_n = (car.ms + car.mu) * car.g
         # Nodes for the whole box: the ranges' corners set the resonance zones and the finest damping.
         self.span = (np.array(ks_bounds), np.array(cs_bounds))
+        self._seen: dict[bytes, tuple] = {}
 
     def design(self, x) -> tuple[float, float]:
-        ks, cs = np.exp(self.log_lo + self.log_span * np.clip(x, 0.0, 1.0))
+        ks, cs = np.exp(self.log_lo + self.log_span * np.clip(np.asarray(x, float)[:2], 0.0, 1.0))
         return float(ks), float(cs)
 
     def evaluate(self, ks, cs) -> tuple[np.ndarray, np.ndarray]:
         """(a_w, normalised constraint values g <= 0) of shape (S, K, C) and (S, J, K, C) for a grid."""
         a_w, g = [], []
         for v in self.speeds:
-            var = spectral_variances(self.car, self.road_class, float(v), ks, cs, self.waviness, nodes_for=self.span)
+            var = _spectral_variances(self.car, self.road_class, float(v), ks, cs, self.waviness, nodes_for=self.span)
             a_w.append(np.sqrt(var["weighted"]))
             rows = [np.sqrt(var["force"]) / self.static_n / self.dlc_max - 1.0]
             if self.travel_max is not None:
@@ -115,9 +116,13 @@ class _Problem:
         return np.array(a_w), np.array(g)
 
     def at(self, x) -> tuple[np.ndarray, np.ndarray]:
-        ks, cs = self.design(x)
-        a_w, g = self.evaluate([ks], [cs])
-        return a_w[:, 0, 0], g[:, :, 0, 0]
+        # SLSQP asks the objective's and each constraint's values at the same point: evaluate once.
+        key = np.clip(np.asarray(x, float)[:2], 0.0, 1.0).tobytes()
+        if key not in self._seen:
+            ks, cs = self.design(x)
+            a_w, g = self.evaluate([ks], [cs])
+            self._seen[key] = a_w[:, 0, 0], g[:, :, 0, 0]
+        return self._seen[key]
 
     def names(self) -> list[list[str]]:
         kinds = ["lift-off probability"] + (["travel limit"] if self.travel_max is not None else [])
@@ -210,7 +215,7 @@ def optimize_suspension(
     if ks_bounds_n_per_m is None:
         ks_bounds_n_per_m = (max(0.3 * car.ks, ks_allowed[0]), min(3.0 * car.ks, ks_allowed[1]))
     ks_bounds = _check_bounds("ks_bounds_n_per_m", ks_bounds_n_per_m, "N/m")
-    check_ks_range("ks_bounds_n_per_m", np.array(ks_bounds), car.ms)
+    _check_ks_range("ks_bounds_n_per_m", np.array(ks_bounds), car.ms)
     if cs_bounds_n_s_per_m is None:
         critical = 2.0 * math.sqrt(car.ks * car.ms)
         cs_bounds_n_s_per_m = (0.05 * critical, 1.5 * critical)
@@ -244,7 +249,9 @@ def optimize_suspension(
     feasible_grid = violation <= 0.0
     best_x, best_value = None, math.inf
     if not feasible_grid.any():
-        order = np.argsort(violation, axis=None)[:_STARTS]
+        # The violation is smooth and (in practice) has one minimum: two starts suffice, and each costs
+        # SLSQP's finite differences at every speed.
+        order = np.argsort(violation, axis=None)[:2]
         candidates = [least_violating(grid_x.reshape(-1, 2)[i]) for i in order]
         best_violation = min(candidates, key=lambda x: prob.at(x)[1].max())
         if prob.at(best_violation)[1].max() <= _FEASIBLE:
