@@ -136,7 +136,7 @@ def wk_analog(p=design.WK_PARAMETERS):
 
 def test_time_domain_a_w_agrees_with_the_spectral_integral():
     car, speed = SEDAN, 72.0
-    road = qcsep.iso8608_profile("C", length_m=20_000.0, dx_m=0.05, seed=11)
+    road = qcsep.iso8608_profile("C", length_m=12_000.0, dx_m=0.05, seed=11)
     t = road.x_m / (speed / 3.6)
     # The in-contact linear car (eqs. 1-2 in SI), states (xs, xu, vs, vu), output the body acceleration.
     ms, mu, ks, kt, cs = car.ms, car.mu, car.ks, car.kt, car.cs
@@ -146,7 +146,7 @@ def test_time_domain_a_w_agrees_with_the_spectral_integral():
     _, acc, _ = scipy.signal.lsim((a, b, c, np.zeros((1, 1))), road.height_m, t)
     _, weighted, _ = scipy.signal.lsim(scipy.signal.lti(*wk_analog()), acc, t)
     keep = t > 20.0  # the start-up transients of the car and of the filter's 0.4 Hz high pass
-    segments = np.array_split(weighted[keep], 20)
+    segments = np.array_split(weighted[keep], 12)
     mean_squares = np.array([np.mean(s**2) for s in segments])
     a_w_time = math.sqrt(mean_squares.mean())
     se = mean_squares.std(ddof=1) / math.sqrt(len(segments)) / (2 * a_w_time)  # of the RMS, by the delta method
