@@ -165,7 +165,7 @@ def design_chart(
     Returns
     -------
     xarray.Dataset
-        Dimensions ``ks_n_per_m`` and ``cs_n_s_per_m``; variables ``a_w_m_per_s2``,
+        (xarray comes with the ``atlas`` extra, which ``.[lab]`` includes.) Dimensions ``ks_n_per_m`` and ``cs_n_s_per_m``; variables ``a_w_m_per_s2``,
         ``acceleration_rms_m_per_s2``, ``travel_rms_m``, ``travel_exceedance_probability``
         (NaN without a limit), ``dlc``, ``lift_off_probability``, ``lift_offs_per_km`` and
         ``harmonic_separates`` (with ``harmonic``); the inputs as attributes.
