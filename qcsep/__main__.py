@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from qcsep import _atlas_cli
+from qcsep._files import write_atomically
 
 FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGSIZE = (7.5, 4.8)
@@ -234,7 +235,7 @@ def write_figures(
     ...     [p.name for p in paths][:2]
     ['fig1_model.svg', 'fig2_frequency_response.svg']
     """
-    if style not in STYLES:
+    if not isinstance(style, str) or style not in STYLES:
         raise ValueError(f"style must be one of {STYLES}; got {style!r}")
     names = list(PAPER if names is None else names)
     unknown = [n for n in names if n not in FIGURES]
@@ -263,39 +264,20 @@ def write_figures(
 
 
 def _save_atomically(fig, path: Path, fmt: str, dpi: float) -> None:
-    """Save to a temporary file next to ``path``, then rename it into place.
+    """Save through a temporary file next to ``path``, renamed into place (:func:`qcsep._files.write_atomically`).
 
-    os.replace swaps the directory entry: a reader sees the old file or the whole new one,
-    never half a file, and a symlink at ``path`` is replaced itself, its target left untouched.
-    The temporary file is removed on any failure, including KeyboardInterrupt.
+    A reader sees the old file or the whole new one, never half a file; a symlink at ``path`` is
+    replaced itself, its target left untouched; the temporary file is removed on any failure,
+    including KeyboardInterrupt.
     """
     import matplotlib
 
-    tmp = None
-    try:
-        # No Ctrl-C between creating the temporary file and knowing its name (it would be left).
-        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if hasattr(signal, "pthread_sigmask") else None
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-        finally:
-            if blocked is not None:
-                signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-        with os.fdopen(fd, "wb") as handle:
-            # A fixed salt makes the SVG element ids, and so the file, the same on every run.
-            with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
-                fig.savefig(handle, dpi=dpi, format=fmt, metadata=_metadata(fmt))
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a figure is an ordinary file
-        os.replace(tmp, path)
-    except BaseException:
-        if tmp is not None:
-            Path(tmp).unlink(missing_ok=True)
-        raise
+    def save(handle) -> None:
+        # A fixed salt makes the SVG element ids, and so the file, the same on every run.
+        with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
+            fig.savefig(handle, dpi=dpi, format=fmt, metadata=_metadata(fmt))
 
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    write_atomically(path, save)
 
 
 def _metadata(fmt: str) -> dict:

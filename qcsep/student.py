@@ -10,6 +10,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from qcsep._files import write_atomically
+
 #: The notebooks of a source checkout (``make student`` and ``python -m qcsep student`` read them).
 NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
 
@@ -81,7 +83,8 @@ def write_student_edition(out: str | Path, notebooks: str | Path = NOTEBOOKS) ->
     for path in paths:
         notebook = json.loads(path.read_text(encoding="utf-8"))
         dest = target / path.name
-        dest.write_text(json.dumps(student_notebook(notebook), indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
+        # Through a temporary file renamed into place: a symlink planted at the name is replaced, never written through.
+        write_atomically(dest, json.dumps(student_notebook(notebook), indent=1, ensure_ascii=False) + "\n")
         written.append(dest)
     return written
 

@@ -16,11 +16,15 @@ Every figure of :mod:`qcsep.plots` takes the same steps, written once here:
 from __future__ import annotations
 
 import io
+import os
+from pathlib import Path
 from typing import Any
 
+import matplotlib
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from qcsep._files import write_atomically
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
 from qcsep.plots._legends import arrange_legend, make_legend, reset_legend
@@ -150,8 +154,21 @@ class LiveFigure:
         return ""
 
     def savefig(self, path, **kwargs) -> None:
-        """Save with :meth:`matplotlib.figure.Figure.savefig` (no tight bounding box: the size stays figsize * dpi)."""
-        self.figure.savefig(path, **kwargs)
+        """Save with :meth:`matplotlib.figure.Figure.savefig` (no tight bounding box: the size stays figsize * dpi).
+
+        A file name is written through a temporary file renamed into place
+        (:func:`qcsep._files.write_atomically`): never half a file, and a symlink at the name is
+        replaced, not written through. An open file object is written to directly.
+        """
+        if not isinstance(path, (str, os.PathLike)):
+            self.figure.savefig(path, **kwargs)
+            return
+        path = Path(path)
+        fmt = kwargs.pop("format", None) or path.suffix[1:].lower() or None
+        if fmt is None:  # as matplotlib does: the default format, and its extension added to the name
+            fmt = matplotlib.rcParams["savefig.format"]
+            path = path.with_name(f"{path.name}.{fmt}")
+        write_atomically(path, lambda handle: self.figure.savefig(handle, format=fmt, **kwargs))
 
     def _repr_png_(self) -> bytes:
         buffer = io.BytesIO()
