@@ -28,6 +28,7 @@ __all__ = [
     "TABLE1_RANGES",
     "PARAMETERS",
     "PARAMETER_MAX",
+    "NONLINEAR_R_MAX",
     "check_real",
     "check_real_array",
     "check_integer",
@@ -49,6 +50,11 @@ TABLE1_RANGES = {
 #: xi <= 2), and every linear result is exact and warning-free up to it; beyond about 1e60 squares
 #: of the parameters overflow, so a bound with a clear message beats a numpy overflow warning.
 PARAMETER_MAX = 1e6
+
+#: Largest frequency ratio of the nonlinear (switching) model. Table 1 goes to r = 200, and far
+#: above the wheel-hop resonance the tire only follows the road (|Xt| -> 1); beyond about 1e300
+#: the propagator's matrices overflow. The linear model has no bound (its r -> infinity limit is exact).
+NONLINEAR_R_MAX = 1e6
 
 #: The rule of each model symbol: keyword arguments of :func:`check_real`.
 PARAMETERS: dict[str, dict] = {

@@ -19,6 +19,13 @@ along r stays inside a task, so the numbers do not depend on where a task runs.
   process pool, a *script* that calls :func:`atlas` must do so under ``if __name__ == "__main__":``.
 * ``client=dask.distributed.Client(...)``: the same tasks go to the cluster's workers with
   ``client.map``; the results are identical to the local ones (same tasks, same code).
+* Memory is estimated before anything is allocated: :func:`atlas` keeps the whole grid (62
+  bytes per cell), :func:`atlas_to_zarr` only the blocks being computed (about
+  ``WORK_BYTES_PER_CELL`` per cell of a block, one block per local worker). What will not fit
+  is refused with how much it needs and how to run it instead; an axis holds at most
+  ``MAX_AXIS_VALUES`` values.
+* A local worker ends as soon as its caller does (killed, out of memory): no block is computed
+  for nobody.
 
 Running on a cluster
 --------------------
@@ -63,11 +70,20 @@ import multiprocessing
 import os
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING, Iterator
 
 import numpy as np
 
-from qcsep._validate import check_instance, check_integer, check_parameter, check_parameter_array
+from qcsep._files import create_directory_atomically
+from qcsep._validate import (
+    NONLINEAR_R_MAX,
+    check_instance,
+    check_integer,
+    check_parameter,
+    check_parameter_array,
+    check_real_array,
+)
 from qcsep.attractors import attractors as find_attractors
 from qcsep.linear import is_separated, relative_amplitude
 from qcsep.suspension import Suspension
@@ -92,6 +108,15 @@ DEFAULT_CHUNK = 16
 #: cell (int8; -1 only in a store's blocks not yet written).
 KINDS = ("periodic", "quasi-periodic", "chaotic", "unconverged")
 _KIND_CODE = {kind: code for code, kind in enumerate(KINDS)}
+#: Most values of one axis. Each r value is a steady state per row and sweep (1-30 ms), so a
+#: million is already hours per row; the limit keeps a typo (``0.1:10:1000000000``) from
+#: allocating gigabytes for the axis alone.
+MAX_AXIS_VALUES = 1_000_000
+#: Peak memory per cell of a block while it is computed and pickled for its caller, in bytes,
+#: the stored variables included: the r paths of both sweeps, the row engine's results, the
+#: block and its pickle. Measured with tracemalloc: 223 bytes per cell more from a block of 4 x 800
+#: than from one of 4 x 200 at (eps, xi) = (8, 0.3); rounded up.
+WORK_BYTES_PER_CELL = 250
 _KIND_ATTRS = {"flag_values": list(range(len(KINDS))), "flag_meanings": " ".join(k.replace("-", "_") for k in KINDS)}
 
 # Format 2 with consolidated metadata: read by every zarr implementation, and xarray.open_zarr
@@ -219,7 +244,13 @@ class _Grid:
 
 
 def _axis(name: str, values) -> np.ndarray:
-    arr = check_parameter_array(name, values)
+    size = np.size(values)
+    if size > MAX_AXIS_VALUES:  # before any copy of it is made
+        raise ValueError(f"{name} must have at most MAX_AXIS_VALUES = {MAX_AXIS_VALUES} values; got {size}")
+    if name == "r":  # the nonlinear model's range (the linear one has no upper bound)
+        arr = check_real_array("r", values, lower=0.0, upper=NONLINEAR_R_MAX)
+    else:
+        arr = check_parameter_array(name, values)
     if arr.ndim > 1:
         raise ValueError(f"{name} must be a scalar or a 1-d array; got shape {arr.shape}")
     arr = arr.reshape(-1)
@@ -272,8 +303,67 @@ def _local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
         # forkserver (spawn elsewhere): no fork of a process that runs threads (Jupyter, zarr's event loop).
         methods = multiprocessing.get_all_start_methods()
         context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-        _POOL, _POOL_WORKERS = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context), workers
+        _POOL = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                                                       initializer=_die_with_parent, initargs=(os.getpid(),))
+        _POOL_WORKERS = workers
     return _POOL
+
+
+def _die_with_parent(caller_pid: int) -> None:
+    """Pool worker initializer: end this worker as soon as the process that started the pool is gone.
+
+    Without it a killed caller (SIGKILL, out of memory) left its workers computing blocks for
+    nobody. ``PR_SET_PDEATHSIG`` cannot do it: a worker's parent is the forkserver, which every
+    worker keeps alive (each holds the pipe whose end tells the forkserver that its clients are
+    gone). So a thread of the worker waits on the caller itself: on a pidfd (Linux >= 5.3), which
+    becomes readable when the caller exits, else by asking every half second whether it still
+    exists. The computation releases the GIL in the compiled kernels and every few milliseconds
+    in Python, so the thread's exit is prompt. With the workers gone the forkserver and the
+    resource tracker see their pipes close and exit too.
+    """
+    import threading
+
+    def watch() -> None:
+        try:
+            pidfd = os.pidfd_open(caller_pid)
+        except (AttributeError, OSError):  # not Linux, an old kernel, or the caller already gone
+            pidfd = None
+        if pidfd is not None:
+            import select
+
+            select.select([pidfd], [], [])
+        else:
+            import time
+
+            while True:
+                try:
+                    os.kill(caller_pid, 0)
+                except ProcessLookupError:
+                    break
+                except PermissionError:  # the number now belongs to another user's process
+                    break
+                time.sleep(0.5)
+        os._exit(1)  # the whole worker, at once: its block has no taker
+
+    threading.Thread(target=watch, name="qcsep-atlas-watch-caller", daemon=True).start()
+
+
+def _stop_workers_now() -> None:
+    """After Ctrl-C: end the pool's workers at once (their blocks are not written; a resumed run recomputes them).
+
+    ``shutdown`` alone would wait for every running block to finish.
+    """
+    global _POOL
+    pool, _POOL = _POOL, None
+    if pool is None:
+        return
+    terminate = getattr(pool, "terminate_workers", None)  # Python >= 3.14
+    if terminate is not None:
+        terminate()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Iterator[tuple[tuple, dict]]:
@@ -306,14 +396,22 @@ def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Ite
         futures = {pool.submit(_compute_block, *grid.payload(t)): t for t in tasks}
         try:
             for future in concurrent.futures.as_completed(futures):
-                task = futures[future]
+                # Dropped once taken: a finished future holds its block, and the caller keeps only
+                # what it needs (atlas_to_zarr writes each block and lets it go).
+                task = futures.pop(future)
                 try:
                     result = future.result()
                 except concurrent.futures.process.BrokenProcessPool:
                     _shutdown_pool()  # a worker died (killed, out of memory): the next call starts a new pool
                     raise
+                del future
                 bar.update((task[3] - task[2]) * grid.r.size)
                 yield task, result
+        except (KeyboardInterrupt, GeneratorExit):
+            # Ctrl-C here, or the caller stopped taking blocks (Ctrl-C or an error while writing
+            # one): the running blocks have no taker, and waiting for them would hold up the exit.
+            _stop_workers_now()
+            raise
         finally:
             for future in futures:
                 future.cancel()
@@ -330,6 +428,93 @@ def _check_execution(client, workers, progress):
         workers = check_integer("workers", workers, 1)
     check_instance("progress", progress, bool)
     return workers
+
+
+def _gigabytes(n: float) -> str:
+    return f"{n / 1e9:.3g} GB"
+
+
+def _available_memory_bytes() -> float | None:
+    """Memory this process can still allocate, as far as the system says (None where it does not).
+
+    The least of: the system's available memory (Linux ``MemAvailable``), the cgroup's limit less
+    its use (a container), and the process's own address-space and data limits (``ulimit -v`` /
+    ``-d``) less what it uses.
+    """
+    limits = []
+    try:
+        with open("/proc/meminfo") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    limits.append(int(line.split()[1]) * 1024)
+    except OSError:
+        try:
+            limits.append(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+        except (ValueError, OSError, AttributeError):
+            pass
+    try:
+        with open("/sys/fs/cgroup/memory.max") as cap, open("/sys/fs/cgroup/memory.current") as used:
+            text = cap.read().strip()
+            if text != "max":
+                limits.append(int(text) - int(used.read()))
+    except (OSError, ValueError):
+        pass
+    try:
+        import resource
+
+        status = {}
+        with open("/proc/self/status") as lines:
+            for line in lines:
+                key, _, value = line.partition(":")
+                if key in ("VmSize", "VmData"):
+                    status[key] = int(value.split()[0]) * 1024
+        for limit, key in ((resource.RLIMIT_AS, "VmSize"), (resource.RLIMIT_DATA, "VmData")):
+            soft = resource.getrlimit(limit)[0]
+            if soft != resource.RLIM_INFINITY and key in status:
+                limits.append(soft - status[key])
+    except (ImportError, OSError, ValueError):
+        pass
+    return float(max(0, min(limits))) if limits else None
+
+
+def _bytes_per_cell(grid: _Grid) -> int:
+    return sum(np.dtype(dtype).itemsize for dtype, _, _ in grid.variables.values())
+
+
+def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None:
+    """Refuse, before anything is allocated, an atlas whose memory would not fit (say how much, and what to do).
+
+    ``whole``: :func:`atlas` keeps every variable of the grid in memory; :func:`atlas_to_zarr`
+    only the blocks being computed (one per local worker) and the ``row_complete`` flags.
+    """
+    available = _available_memory_bytes()
+    if available is None:
+        return
+    per_cell = _bytes_per_cell(grid)
+    block_cells = min(grid.chunk, grid.alpha.size) * grid.r.size
+    n_tasks = grid.shape[0] * grid.shape[1] * math.ceil(grid.alpha.size / grid.chunk)
+    # Each local worker computes one block (its memory counts against the same machine; a
+    # cluster's workers have their own), and the caller receives each one and writes or copies it.
+    local = 0 if client is not None else min(n_tasks, (os.cpu_count() or 1) if workers is None else workers)
+    in_flight = max(1, local)
+    blocks = (local + 1) * block_cells * WORK_BYTES_PER_CELL
+    flags = math.prod(grid.shape[:3]) + 200 * n_tasks  # row_complete and the list of tasks
+    cells = math.prod(grid.shape)
+    need = blocks + flags + (cells * per_cell if whole else 0)
+    if need <= available:
+        return
+    size = " x ".join(f"{n} {d}" for d, n in zip(DIMS, grid.shape))
+    if whole and blocks + flags <= available:
+        raise ValueError(
+            f"an atlas of {size} = {cells} cells needs about {_gigabytes(need)} of memory and {_gigabytes(available)} "
+            "are available; compute it into a store block by block with qcsep.atlas_to_zarr(store, ...) (or "
+            "python -m qcsep atlas ... --out store.zarr), which keeps only the blocks being computed in memory, "
+            "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines")
+    raise ValueError(
+        f"a block of {min(grid.chunk, grid.alpha.size)} alpha x {grid.r.size} r values needs about "
+        f"{_gigabytes(block_cells * WORK_BYTES_PER_CELL)} while it is computed ({in_flight} at once, "
+        f"about {_gigabytes(need)} in all) and {_gigabytes(available)} are available; every block holds whole r-rows, "
+        "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)")
 
 
 def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
@@ -410,6 +595,10 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     ------
     ImportError
         Without the optional dependencies (``pip install "qcsep[atlas]"``).
+    ValueError
+        For a bad argument (the message names it), or a grid whose memory would not fit: the
+        message says how much it needs and to use :func:`atlas_to_zarr` (block by block) or a
+        cluster instead.
 
     Notes
     -----
@@ -432,6 +621,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     xarray = _require()
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
     workers = _check_execution(client, workers, progress)
+    _check_memory(grid, workers, client, whole=True)
     data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in grid.variables.items()}
     for (ie, ix, a0, a1), block in _run(grid, grid.tasks(), client, workers, progress):
         for name, values in block.items():
@@ -465,6 +655,15 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     xarray.Dataset
         The store, opened lazily (:func:`xarray.open_zarr`).
 
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it); a ``store`` path that is empty, the current
+        folder or one above it, a file, a symlink to nothing, or a folder holding anything but
+        a qcsep atlas (nothing there is touched: a new store is built under a temporary name
+        and renamed into place); a damaged store (the message says so and how to start over);
+        a block whose memory would not fit.
+
     Examples
     --------
     >>> import tempfile, xarray
@@ -476,11 +675,13 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     xarray = _require()
     import dask.array
 
+    store = _check_store(store)
     existing = _open_existing(xarray, store)
     if chunk is None and existing is not None:
         chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
     workers = _check_execution(client, workers, progress)
+    _check_memory(grid, workers, client, whole=False)
     if existing is None:
         chunks = (1, 1, grid.chunk, grid.r.size)
         template = _empty_dataset(grid, xarray, {
@@ -488,11 +689,13 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
         })
         template["row_complete"] = (DIMS[:3], dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
                                     {"long_name": "the row's variables are written (a resumed run skips complete blocks)"})
-        template.to_zarr(store, mode="w", compute=False, zarr_format=_ZARR_FORMAT)
+        _create_store(store, template)
         done = np.zeros(grid.shape[:3], dtype=bool)
     else:
-        _check_same_grid(existing, grid)
-        done = existing["row_complete"].values
+        _check_same_grid(existing, grid, store)
+        done = _read_store(store, "row_complete", lambda: existing["row_complete"].values)
+        if done.shape != grid.shape[:3] or done.dtype != bool:
+            raise _damaged(store, f"row_complete has shape {done.shape} and dtype {done.dtype}, not {grid.shape[:3]} bool")
     todo = [t for t in grid.tasks() if not done[t[0], t[1], t[2]:t[3]].all()]
     for (ie, ix, a0, a1), block in _run(grid, todo, client, workers, progress):
         region = {"eps": slice(ie, ie + 1), "xi": slice(ix, ix + 1), "alpha": slice(a0, a1), "r": slice(None)}
@@ -504,23 +707,120 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     return xarray.open_zarr(store)
 
 
-def _open_existing(xarray, store):
+_TITLE = "qcsep nonlinear separation atlas"
+
+
+def _check_store(store):
+    """A path store as a checked ``str``; any other zarr store as it is.
+
+    A path is refused when writing a store there could touch what is not qcsep's: the empty path
+    and the current folder or one above it (a store *is* a folder: zarr would have written, and
+    once emptied, the folder itself), a file, or a symlink to nothing.
+    """
+    if not isinstance(store, (str, os.PathLike)):
+        return store
+    text = os.fsdecode(os.fspath(store))
+    if not text.strip():
+        raise ValueError("store must name a folder for the atlas (e.g. 'atlas.zarr'); got an empty path, which means "
+                         "the current folder")
+    path = Path(text)
     try:
-        ds = xarray.open_zarr(store)
-    except (FileNotFoundError, KeyError, ValueError, OSError):
-        if isinstance(store, (str, os.PathLike)) and os.path.exists(store):
-            if os.path.isfile(store) or os.listdir(store):
-                # Writing a new store would delete what is there.
-                raise ValueError(f"store {os.fspath(store)!r} exists and is not a zarr store; use a new path") from None
-        return None
+        here, where = Path.cwd().resolve(), path.resolve()
+    except OSError:  # a symlink loop, or a folder deleted under the process
+        raise ValueError(f"store {text!r} cannot be resolved to a folder; use another path") from None
+    if here == where or where in here.parents:
+        raise ValueError(f"store {text!r} is the current folder or one above it; name a folder for the atlas inside it "
+                         "(e.g. 'atlas.zarr')")
+    if path.is_symlink() and not path.exists():
+        raise ValueError(f"store {text!r} is a symlink to nothing ({os.readlink(path)!r}); remove it or use another path")
+    if path.exists() and not path.is_dir():
+        raise ValueError(f"store {text!r} exists and is not a zarr store (a file); use a new path")
+    return text
+
+
+def _damaged(store, what: str) -> ValueError:
+    name = os.fspath(store) if isinstance(store, (str, os.PathLike)) else repr(store)
+    return ValueError(f"store {name!r} is a damaged qcsep atlas ({what}); to start over, delete it (or move it aside) "
+                      "and run the same call again")
+
+
+def _read_store(store, what: str, read):
+    """``read()``, with anything a damaged store raises (a missing key, a corrupt chunk) said as such."""
+    try:
+        return read()
+    except Exception as exc:  # zarr and its codecs raise KeyError, RuntimeError (blosc), ValueError, OSError, ...
+        raise _damaged(store, f"{what} cannot be read: {type(exc).__name__}: {exc}") from exc
+
+
+def _create_store(store, template) -> None:
+    """Write the new store's metadata (and coordinates); a folder is filled under a temporary name and renamed.
+
+    So a store is either absent or whole, and nothing already at the path is emptied (zarr's
+    ``mode="w"`` would delete it): a folder that is not empty is refused.
+    """
+    if not isinstance(store, str):
+        template.to_zarr(store, mode="w-", compute=False, zarr_format=_ZARR_FORMAT)
+        return
+    path = Path(store)
+    if path.is_symlink():
+        raise ValueError(f"store {store!r} is a symlink to an empty folder; give the folder itself or a new path")
+    try:
+        create_directory_atomically(
+            path, lambda folder: template.to_zarr(os.fspath(folder), mode="a", compute=False, zarr_format=_ZARR_FORMAT))
+    except FileExistsError:
+        raise ValueError(f"store {store!r} appeared while the atlas was being set up and is not empty; use a new path") from None
+
+
+def _is_zarr_group(path: Path) -> bool:
+    return (path / ".zgroup").is_file() or (path / "zarr.json").is_file()
+
+
+def _is_zarr_array(path: Path) -> bool:
+    return (path / ".zarray").is_file() or (path / "zarr.json").is_file()
+
+
+def _open_existing(xarray, store):
+    """The partly written (or complete) qcsep atlas at ``store``, or None where there is nothing yet."""
+    if isinstance(store, str):
+        path = Path(store)
+        if not path.exists() or not any(path.iterdir()):
+            return None
+        if not _is_zarr_group(path):
+            # Writing a new store would mix with (or, with zarr's mode="w", delete) what is there.
+            raise ValueError(f"store {store!r} exists and is not a zarr store; use a new path")
+        import zarr
+
+        try:
+            attrs = dict(zarr.open_group(store, mode="r").attrs)
+        except Exception as exc:
+            raise _damaged(store, f"its group metadata cannot be read: {type(exc).__name__}: {exc}") from exc
+        if attrs.get("title") != _TITLE:
+            raise ValueError(f"store {store!r} holds a zarr group that is not a qcsep atlas (no title {_TITLE!r}); use a new path")
+        # qcsep writes consolidated metadata: opened with it, xarray has no fallback to warn about.
+        ds = _read_store(store, "its consolidated metadata", lambda: xarray.open_zarr(store, consolidated=True))
+    else:
+        try:
+            ds = xarray.open_zarr(store, consolidated=True)
+        except (FileNotFoundError, KeyError, ValueError, OSError):
+            return None
+        if ds.attrs.get("title") != _TITLE:
+            raise ValueError(f"store {store!r} holds a zarr group that is not a qcsep atlas; use a new store")
     if "row_complete" not in ds:
         raise ValueError(f"store {store!r} holds something other than a partly written qcsep atlas; use a new path")
+    missing = [name for name in (*DIMS, *_VARIABLES) if name not in ds.variables]
+    if isinstance(store, str):
+        # The consolidated metadata still lists an array whose folder was deleted (it would read as all fill values).
+        missing += [name for name in (*DIMS, *_VARIABLES, "row_complete")
+                    if name not in missing and not _is_zarr_array(Path(store) / name)]
+    if missing:
+        raise _damaged(store, f"{', '.join(missing)} missing")
     return ds
 
 
-def _check_same_grid(existing, grid: _Grid) -> None:
+def _check_same_grid(existing, grid: _Grid, store) -> None:
     for name in DIMS:
-        if not np.array_equal(existing[name].values, getattr(grid, name)):
+        values = _read_store(store, f"the {name} coordinate", lambda: existing[name].values)
+        if not np.array_equal(values, getattr(grid, name)):
             raise ValueError(f"store holds an atlas with other {name} values; use a new path to compute this grid")
     if existing.attrs.get("y0") != grid.y0:
         raise ValueError(f"store holds an atlas with y0 = {existing.attrs.get('y0')!r}, not {grid.y0!r}; use a new path")
