@@ -14,6 +14,8 @@ from pathlib import Path
 import nbformat as nbf
 from nbclient import NotebookClient
 
+from qcsep._files import write_atomically
+
 
 def execute_and_strip(path: Path) -> float:
     nb = nbf.read(path, as_version=4)
@@ -36,7 +38,9 @@ def execute_and_strip(path: Path) -> float:
             cell.outputs = []
             cell.execution_count = None
     nb.metadata.pop("widgets", None)  # widget state is not reproducible and not needed
-    nbf.write(nb, path)
+    # As nbformat.write stores it (a final newline), through a temporary file renamed into place.
+    text = nbf.writes(nb)
+    write_atomically(path, text if text.endswith("\n") else text + "\n")
     return time.time() - start
 
 
