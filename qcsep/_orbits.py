@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from qcsep._propagator import _FLIGHT, _Recorder, _System
-from qcsep._validate import check_integer, check_parameter, check_parameter_array, check_real
+from qcsep._validate import NONLINEAR_R_MAX, check_integer, check_real, check_real_array
 from qcsep.linear import UndampedResonanceError, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
@@ -334,7 +334,7 @@ def initial_state(susp: Suspension, r: float, initial) -> np.ndarray:
 
 def check_r(r, what: str) -> float:
     """A frequency ratio r > 0 (r = 0 is legal in the linear model, not for a periodic forcing)."""
-    r = check_parameter("r", r)
+    r = check_real("r", r, lower=0.0, upper=NONLINEAR_R_MAX)
     if r == 0:
         raise ValueError(f"r must be a finite real number > 0 for {what}; got 0.0")
     return r
@@ -351,7 +351,7 @@ def check_limits(tol, max_periods, max_multiple, periods_limit: int) -> tuple[fl
 
 def check_r_values(r_values, max_count: int) -> np.ndarray:
     """A non-empty 1-d array of frequency ratios > 0, at most ``max_count`` of them."""
-    r = check_parameter_array("r", r_values)
+    r = check_real_array("r", r_values, lower=0.0, upper=NONLINEAR_R_MAX)
     if r.ndim != 1 or r.size == 0:
         raise ValueError(f"r_values must be a non-empty 1-d array of frequency ratios; got shape {r.shape}")
     if np.any(r == 0):

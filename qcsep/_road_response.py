@@ -16,13 +16,35 @@ from qcsep._road_propagator import CONTACT, RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
 from qcsep.dimensional import QuarterCar
 
-__all__ = ["MIN_SAMPLES_PER_WHEEL_HOP", "RoadProfile", "RoadEvent", "RoadResponse", "simulate_road"]
+__all__ = ["MIN_SAMPLES_PER_WHEEL_HOP", "SPEED_RANGE_KMH", "POSITION_MAX_M", "HEIGHT_MAX_M", "DX_MIN_M",
+           "RoadProfile", "RoadEvent", "RoadResponse", "simulate_road"]
 
 _KMH = 3.6
 #: The wheel-hop period must hold at least this many road samples, so that the linear
 #: interpolation between samples (a low-pass of sinc^2 shape) keeps 95 % of the road's
 #: spectrum near wheel hop: sinc^2(pi / 8) = 0.95.
 MIN_SAMPLES_PER_WHEEL_HOP = 8
+#: Speeds the road functions take, km/h: from 1 m per hour to 10,000 km/h (the land speed record
+#: is 1228 km/h). Far outside, the variances and time steps over- or underflow.
+SPEED_RANGE_KMH = (1e-3, 1e4)
+#: Largest |position| along a road, m: 25 times round the Earth.
+POSITION_MAX_M = 1e9
+#: Largest |road height|, m: above any road's altitude.
+HEIGHT_MAX_M = 1e4
+#: Finest sample spacing :func:`simulate_road` takes, m (a micrometre: far below a tire's
+#: contact patch; finer spacings make time steps that underflow).
+DX_MIN_M = 1e-6
+
+
+def check_speed_kmh(speed_kmh, array: bool = False):
+    """A speed (or an array of speeds, at least one) in :data:`SPEED_RANGE_KMH`."""
+    lo, hi = SPEED_RANGE_KMH
+    if not array:
+        return check_real("speed_kmh", speed_kmh, lower=lo, upper=hi, unit="km/h")
+    speed = check_real_array("speed_kmh", speed_kmh, lower=lo, upper=hi, unit="km/h")
+    if speed.size == 0:
+        raise ValueError(f"speed_kmh must hold at least one speed in [{lo:g}, {hi:g}] km/h; got an empty array")
+    return speed
 
 
 @dataclass(frozen=True)
@@ -52,8 +74,8 @@ class RoadProfile:
     height_m: np.ndarray
 
     def __post_init__(self) -> None:
-        x = check_real_array("x_m", self.x_m, unit="m")
-        h = check_real_array("height_m", self.height_m, unit="m")
+        x = check_real_array("x_m", self.x_m, lower=-POSITION_MAX_M, upper=POSITION_MAX_M, unit="m")
+        h = check_real_array("height_m", self.height_m, lower=-HEIGHT_MAX_M, upper=HEIGHT_MAX_M, unit="m")
         if x.ndim != 1 or x.size < 2:
             raise ValueError(f"x_m must be a 1-d array of at least 2 positions; got shape {x.shape}")
         if h.shape != x.shape:
@@ -168,6 +190,8 @@ class RoadResponse:
 def _check_sampling(car: QuarterCar, profile: RoadProfile, speed: float) -> float:
     steps = np.diff(profile.x_m)
     dx = profile.dx_m
+    if dx < DX_MIN_M:
+        raise ValueError(f"profile dx = {dx:g} m is finer than DX_MIN_M = {DX_MIN_M:g} m; resample the profile coarser")
     if np.abs(steps - dx).max() > 1e-6 * dx:
         raise ValueError(
             f"profile.x_m must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m); "
@@ -221,7 +245,7 @@ def simulate_road(
         Uniformly sampled, fine enough for the speed: at least
         ``MIN_SAMPLES_PER_WHEEL_HOP`` = 8 samples per wheel-hop period, dx <= v / (8 f_hop).
     speed_kmh : float
-        Constant speed in km/h, > 0.
+        Constant speed in km/h, in ``SPEED_RANGE_KMH`` (1e-3 to 1e4).
     transient_s : float or None
         Start-up time in s left out of the statistics (not out of the arrays). None: three
         time constants of the slowest in-contact mode (about 1.2 s for the sedan preset), at
@@ -257,7 +281,7 @@ def simulate_road(
     """
     car = check_instance("car", car, QuarterCar, hint="use qcsep.preset(name) or qcsep.QuarterCar(...)")
     profile = check_instance("profile", profile, RoadProfile, hint="use qcsep.iso8608_profile(...) or RoadProfile(x_m, height_m)")
-    speed = check_real("speed_kmh", speed_kmh, lower=0.0, inclusive=False, unit="km/h")
+    speed = check_speed_kmh(speed_kmh)
     dx = _check_sampling(car, profile, speed)
     susp, scales = car.nondimensional(), car.scales
     v = speed / _KMH

@@ -28,9 +28,9 @@ from typing import Literal
 import numpy as np
 from scipy.spatial import cKDTree
 
-from qcsep._orbits import check_tol, linear_steady_start, measures, settle
+from qcsep._orbits import check_r, check_tol, linear_steady_start, measures, settle
 from qcsep._propagator import _Recorder, _System
-from qcsep._validate import check_integer, check_parameter
+from qcsep._validate import check_integer, check_real_array
 from qcsep.suspension import check_suspension
 
 __all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window", "follow_motion"]
@@ -282,9 +282,7 @@ def attractors(
             "attractors needs xi > 0: undamped motion (xi = 0) never settles, so nothing attracts; "
             "use qcsep.simulate or qcsep.poincare_samples to look at undamped motion"
         )
-    r = check_parameter("r", r)
-    if r == 0:
-        raise ValueError("r must be a finite real number > 0 for a nonlinear response; got 0.0")
+    r = check_r(r, "a nonlinear response")
     tol = check_tol(tol)
     max_periods = check_integer("max_periods", max_periods, 1, 1_000_000)
     max_multiple = check_integer("max_multiple", max_multiple, 1, 64)
@@ -294,9 +292,14 @@ def attractors(
         seed = check_integer("seed", seed, 0)
         z_starts = _default_starts(susp, r, count, seed)
     else:
-        z_starts = np.asarray(starts, dtype=float)
-        if z_starts.ndim != 2 or z_starts.shape[1] != 4 or z_starts.shape[0] == 0 or not np.all(np.isfinite(z_starts)):
-            raise ValueError(f"starts must be an int or a (k, 4) array of finite states; got shape {z_starts.shape}")
+        rule = "starts must be an int (how many) or a (k, 4) array of finite states (Xs, Xu, Xs', Xu')"
+        shown = repr(starts) if len(repr(starts)) <= 60 else f"{repr(starts)[:57]}..."
+        try:  # strings, booleans, objects and ragged lists are refused here, not cast
+            z_starts = check_real_array("starts", starts)
+        except ValueError:
+            raise ValueError(f"{rule}; got {shown} of type {type(starts).__name__}") from None
+        if z_starts.ndim != 2 or z_starts.shape[1] != 4 or z_starts.shape[0] == 0:
+            raise ValueError(f"{rule}; got shape {z_starts.shape}")
     sys = _System(susp, r)
     found: list[dict] = []
     for z0 in z_starts:

@@ -45,7 +45,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from qcsep._validate import check_instance, check_parameter_array, check_real, check_real_array
+from qcsep._validate import PARAMETER_MAX, check_instance, check_parameter_array, check_real, check_real_array
 from qcsep.linear import all_contact_intervals, is_separated, separation_points
 from qcsep.nonlinear import steady_state
 from qcsep.suspension import Suspension
@@ -180,6 +180,16 @@ class QuarterCar:
         self._check_physical()
 
     def _check_physical(self) -> None:
+        # The nondimensional car must exist (qcsep._validate.PARAMETER_MAX); the message names the
+        # dimensional parameter that was given, not the ratio made of it.
+        ratios = (
+            ("cs", "the damping ratio xi = cs / (2 sqrt(ks ms))", self.cs / (2.0 * math.sqrt(self.ks) * math.sqrt(self.ms)),
+             f"cs = {self.cs:g} N s/m, ks = {self.ks:g} N/m, ms = {self.ms:g} kg. Damping is in N s/m"),
+            ("mu", "the mass ratio eps = ms / mu", self.ms / self.mu, f"mu = {self.mu:g} kg, ms = {self.ms:g} kg"),
+        )
+        for name, what, value, given in ratios:
+            if value > PARAMETER_MAX:
+                raise ValueError(f"{name} is out of range: {what} must be at most {PARAMETER_MAX:g}; got {value:.6g} ({given})")
         lo, hi = STATIC_TIRE_DEFLECTION_RANGE_MM
         delta_mm = 1e3 * (self.ms + self.mu) * self.g / self.kt
         if not lo <= delta_mm <= hi:

@@ -408,13 +408,24 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     r = check_parameter("r", r)
     suspension = check_suspension(suspension)
     a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
-    d = 1.0 + 2j * xi * r
-    mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
+    if r <= 1.0:
+        d = 1.0 + 2j * xi * r
+        mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
+        rhs = a2 * y0
+    else:
+        # Both equations divided by r^2: the same solution, with entries of order one at any r
+        # (unscaled, r^2 overflows beyond r ~ 1e154 and the determinant, of order r^4, beyond
+        # 1e77). 1 / r^2 underflows to 0 at the largest r, where it is negligible beside 1.
+        inv = 1.0 / r
+        s = inv * inv
+        d = s + 2j * xi * inv  # (1 + 2 i xi r) / r^2
+        mat = np.array([[d - 1.0, -d], [-eps * d, eps * d + a2 * s - 1.0]])
+        rhs = a2 * y0 * s
     if abs(np.linalg.det(mat)) <= 1e-14 * np.abs(mat).max() ** 2:
         raise UndampedResonanceError(
             f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear steady state"
         )
-    zs, zu = np.linalg.solve(mat, np.array([0.0, a2 * y0]))
+    zs, zu = np.linalg.solve(mat, np.array([0.0, rhs]))
     return complex(zs), complex(zu)
 
 

@@ -472,7 +472,7 @@ def frequency_sweep(
     """
     susp = check_suspension(suspension)
     r = check_r_values(r_values, MAX_SAMPLES)
-    if direction not in ("up", "down"):
+    if not isinstance(direction, str) or direction not in ("up", "down"):  # np.array(["up"]) == "up" is truthy
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
     tol, max_periods, max_multiple = check_limits(tol, max_periods, max_multiple, MAX_PERIODS)

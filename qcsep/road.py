@@ -49,7 +49,16 @@ from typing import NamedTuple
 import numpy as np
 import scipy.special
 
-from qcsep._road_response import MIN_SAMPLES_PER_WHEEL_HOP, RoadEvent, RoadProfile, RoadResponse, simulate_road
+from qcsep._road_response import (
+    DX_MIN_M,
+    MIN_SAMPLES_PER_WHEEL_HOP,
+    SPEED_RANGE_KMH,
+    RoadEvent,
+    RoadProfile,
+    RoadResponse,
+    check_speed_kmh,
+    simulate_road,
+)
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import QuarterCar
 from qcsep.linear import UndampedResonanceError, relative_amplitude
@@ -71,6 +80,8 @@ __all__ = [
     "LiftOffComparison",
     "lift_off_monte_carlo",
     "MIN_SAMPLES_PER_WHEEL_HOP",
+    "SPEED_RANGE_KMH",
+    "SPATIAL_FREQUENCY_RANGE",
 ]
 
 #: Geometric-mean Gd(n0) of each ISO 8608 class in m^3 (A = 16e-6, each class 4x the previous).
@@ -81,6 +92,9 @@ N0 = 0.1
 ISO_BAND = (0.011, 2.83)
 #: Largest number of profile samples (1000 km at 5 cm), about 160 MB of state.
 MAX_ROAD_SAMPLES = 20_000_000
+#: Spatial frequencies :func:`iso8608_psd` takes, cycles/m: wavelengths from 1 nm to a million km,
+#: far beyond any road, where Gd stays a finite, normal number for every class and waviness.
+SPATIAL_FREQUENCY_RANGE = (1e-9, 1e9)
 _KMH = 3.6
 _MAX_NODES = 2_000_000  # quadrature nodes evaluated at once (16 MB per array)
 
@@ -103,7 +117,7 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
     Parameters
     ----------
     n : float or array_like
-        Spatial frequency in cycles/m, > 0.
+        Spatial frequency in cycles/m, in ``SPATIAL_FREQUENCY_RANGE`` (1e-9 to 1e9).
     road_class : str
         ISO 8608 class, ``"A"`` (very good) to ``"H"`` (very poor).
     waviness : float, default 2.0
@@ -125,7 +139,7 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
     """
     gd0 = _check_class(road_class)
     w = _check_waviness(waviness)
-    n = check_real_array("n", n, lower=0.0, inclusive=False, unit="cycles/m")
+    n = check_real_array("n", n, lower=SPATIAL_FREQUENCY_RANGE[0], upper=SPATIAL_FREQUENCY_RANGE[1], unit="cycles/m")
     return gd0 * (n / N0) ** (-w)
 
 
@@ -148,8 +162,8 @@ def iso8608_profile(
     length_m : float
         Road length in m, > 0 (at least 2 ``dx_m``); wavelengths above it are absent.
     dx_m : float, default 0.05
-        Sample spacing in m, in (0, 0.1767]: the band's upper edge 2.83 cycles/m must lie
-        below the Nyquist frequency 1 / (2 dx).
+        Sample spacing in m, in [``DX_MIN_M``, 1 / (2 x 2.83)] = [1e-6, 0.176678]: the band's
+        upper edge 2.83 cycles/m must lie at or below the Nyquist frequency 1 / (2 dx).
     seed : int or None
         Seed of numpy's default generator; the same seed gives the same profile.
         None draws a fresh one.
@@ -176,17 +190,18 @@ def iso8608_profile(
     gd0 = _check_class(road_class)
     w = _check_waviness(waviness)
     length = check_real("length_m", length_m, lower=0.0, inclusive=False, unit="m")
-    dx = check_real("dx_m", dx_m, lower=0.0, inclusive=False, upper=1.0 / (2.0 * ISO_BAND[1]), unit="m")
+    dx = check_real("dx_m", dx_m, lower=DX_MIN_M, upper=1.0 / (2.0 * ISO_BAND[1]), unit="m")
     if seed is not None:
         seed = check_integer("seed", seed, 0)
-    n_samples = round(length / dx)
-    if n_samples < 2:
-        raise ValueError(f"length_m must be at least 2 dx_m = {2 * dx:g} m; got {length:g} m")
-    if n_samples > MAX_ROAD_SAMPLES:
+    ratio = length / dx  # may be inf (1e308 m, or dx_m = 1e-308): compared before it is rounded
+    if ratio > MAX_ROAD_SAMPLES + 0.5:
         raise ValueError(
-            f"length_m / dx_m = {n_samples} samples exceeds MAX_ROAD_SAMPLES = {MAX_ROAD_SAMPLES}; "
+            f"length_m / dx_m = {ratio:.6g} samples exceeds MAX_ROAD_SAMPLES = {MAX_ROAD_SAMPLES}; "
             f"use length_m <= {MAX_ROAD_SAMPLES * dx:g} m or a coarser dx_m"
         )
+    n_samples = round(ratio)
+    if n_samples < 2:
+        raise ValueError(f"length_m must be at least 2 dx_m = {2 * dx:g} m; got {length:g} m")
     period = n_samples * dx
     n = np.arange(n_samples // 2 + 1) / period  # cycles/m
     in_band = (n >= ISO_BAND[0]) & (n <= ISO_BAND[1])
@@ -218,7 +233,7 @@ def _force_moments(car: QuarterCar, road_class: str, speed_kmh, waviness: float)
     car = _check_car(car)
     gd0 = _check_class(road_class)
     w = _check_waviness(waviness)
-    speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, inclusive=False, unit="km/h")
+    speed = check_speed_kmh(speed_kmh, array=True)
     susp, scales = car.nondimensional(), car.scales
     v = speed.reshape(-1, 1) / _KMH
     to_r = 2.0 * math.pi * v / scales.omega_s  # r per (cycle/m), per speed
@@ -281,7 +296,7 @@ def dynamic_load_coefficient(car: QuarterCar, road_class: str, speed_kmh, wavine
     road_class : str
         ISO 8608 class ``"A"``-``"H"``.
     speed_kmh : float or array_like
-        Speed(s) in km/h, > 0.
+        Speed(s) in km/h, at least one, in ``SPEED_RANGE_KMH`` (1e-3 to 1e4).
     waviness : float, default 2.0
 
     Returns
@@ -424,7 +439,8 @@ def lift_off_monte_carlo(
     road_class : str
         ISO 8608 class ``"A"``-``"H"``.
     speed_kmh : float or array_like
-        Speeds in km/h, > 0, each at least what ``dx_m`` allows (see :func:`simulate_road`).
+        Speeds in km/h, at least one, in ``SPEED_RANGE_KMH`` and each at least what ``dx_m``
+        allows (see :func:`simulate_road`).
     length_m : float, default 2000.0
     dx_m : float, default 0.05
     seed : int, default 0
@@ -445,7 +461,7 @@ def lift_off_monte_carlo(
     (array([0.679, 0.976]), array([0.07 , 0.153]), array([0.084, 0.197]))
     """
     car = _check_car(car)
-    speed = np.atleast_1d(check_real_array("speed_kmh", speed_kmh, lower=0.0, inclusive=False, unit="km/h")).ravel()
+    speed = np.atleast_1d(check_speed_kmh(speed_kmh, array=True)).ravel()
     road = iso8608_profile(road_class, length_m, dx_m=dx_m, seed=seed, waviness=waviness)
     slowest = dx_m * MIN_SAMPLES_PER_WHEEL_HOP * car.wheel_hop_frequency_hz * _KMH
     if speed.min() < slowest:
