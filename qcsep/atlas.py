@@ -244,7 +244,10 @@ class _Grid:
 
 
 def _axis(name: str, values) -> np.ndarray:
-    size = np.size(values)
+    try:
+        size = np.size(values)
+    except (ValueError, TypeError):  # ragged: check_real_array says what is wrong
+        size = 0
     if size > MAX_AXIS_VALUES:  # before any copy of it is made
         raise ValueError(f"{name} must have at most MAX_AXIS_VALUES = {MAX_AXIS_VALUES} values; got {size}")
     if name == "r":  # the nonlinear model's range (the linear one has no upper bound)
@@ -764,6 +767,10 @@ def _create_store(store, template) -> None:
     path = Path(store)
     if path.is_symlink():
         raise ValueError(f"store {store!r} is a symlink to an empty folder; give the folder itself or a new path")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)  # as zarr did: missing parents are made (nothing is removed)
+    except OSError as exc:
+        raise ValueError(f"store {store!r}: its folder {os.fspath(path.parent)!r} cannot be made ({exc.strerror or exc})") from None
     try:
         create_directory_atomically(
             path, lambda folder: template.to_zarr(os.fspath(folder), mode="a", compute=False, zarr_format=_ZARR_FORMAT))

@@ -61,6 +61,19 @@ def test_a_new_store_is_complete_and_leaves_no_temporary_folder(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.zarr"]
 
 
+def test_missing_parent_folders_are_made(tmp_path):
+    ds = qcsep.atlas_to_zarr(tmp_path / "runs" / "today" / "a.zarr", **GRID)
+    assert bool(ds.row_complete.all())
+    assert sorted(p.name for p in (tmp_path / "runs" / "today").iterdir()) == ["a.zarr"]
+
+
+def test_a_store_under_a_file_is_refused_naming_the_store(tmp_path):
+    (tmp_path / "plain").write_text("a file")
+    with pytest.raises(ValueError, match="^store .*cannot be made"):
+        qcsep.atlas_to_zarr(tmp_path / "plain" / "a.zarr", **GRID)
+    assert (tmp_path / "plain").read_text() == "a file"
+
+
 def test_an_empty_folder_becomes_the_store(tmp_path):
     (tmp_path / "empty.zarr").mkdir()
     ds = qcsep.atlas_to_zarr(tmp_path / "empty.zarr", **GRID)
