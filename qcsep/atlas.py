@@ -826,7 +826,7 @@ def _open_existing(xarray, store):
 
 def _check_same_grid(existing, grid: _Grid, store) -> None:
     for name in DIMS:
-        values = _read_store(store, f"the {name} coordinate", lambda: existing[name].values)
+        values = _read_store(store, f"the {name} coordinate", lambda name=name: existing[name].values)
         if not np.array_equal(values, getattr(grid, name)):
             raise ValueError(f"store holds an atlas with other {name} values; use a new path to compute this grid")
     if existing.attrs.get("y0") != grid.y0:

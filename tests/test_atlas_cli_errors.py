@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("xarray")
 
-from qcsep.__main__ import main  # noqa: E402
+from qcsep.__main__ import main
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
@@ -107,7 +107,7 @@ def test_ctrl_c_is_one_line_saying_what_is_complete_and_exit_130(tmp_path):
             time.sleep(0.2)
         assert proc.poll() is None, proc.communicate()
         proc.send_signal(signal.SIGINT)
-        stdout, stderr = proc.communicate(timeout=60)
+        _, stderr = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()

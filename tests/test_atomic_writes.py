@@ -16,7 +16,6 @@ from pathlib import Path
 
 import pytest
 
-import qcsep
 from qcsep._files import create_directory_atomically, write_atomically
 
 ROOT = Path(__file__).resolve().parents[1]
