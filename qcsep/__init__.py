@@ -36,11 +36,15 @@ _PUBLIC = {
         "dynamic_load_coefficient", "iso8608_profile", "iso8608_psd", "lift_off_probability", "lift_off_monte_carlo",
         "lift_off_rate", "simulate_road"
     ),
+    "qcsep.design": (
+        "RideMetrics", "SimulationCheck", "SuspensionDesign", "comfort_label", "design_chart", "iso2631_weighting",
+        "optimize_suspension", "pareto_front", "ride_metrics", "verify_by_simulation"
+    ),
     "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh", "separation_speeds"),
 }
 _MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
 #: Subpackages and modules reachable as attributes (``qcsep.plots``), imported on first use as well.
-_SUBMODULES = ("attractors", "atlas", "dimensional", "linear", "nonlinear", "paper", "plots", "road", "student",
+_SUBMODULES = ("attractors", "atlas", "design", "dimensional", "linear", "nonlinear", "paper", "plots", "road", "student",
                "suspension", "symbolic", "widgets")
 
 __all__ = [
@@ -91,6 +95,16 @@ __all__ = [
     "lift_off_monte_carlo",
     "lift_off_rate",
     "simulate_road",
+    "iso2631_weighting",
+    "comfort_label",
+    "ride_metrics",
+    "RideMetrics",
+    "design_chart",
+    "pareto_front",
+    "optimize_suspension",
+    "SuspensionDesign",
+    "verify_by_simulation",
+    "SimulationCheck",
 ]
 __version__ = "0.1.0"
 

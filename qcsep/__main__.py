@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from qcsep import _atlas_cli
+from qcsep._files import write_atomically
 
 FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGSIZE = (7.5, 4.8)
@@ -91,8 +92,11 @@ FIGURES = {
     "atlas": ("the nonlinear separation atlas of (eps, xi) = (8, 0.08) over the linear boundary (takes ~10 s)", "12"),
     "lift_off_speed": ("share of time off an ISO 8608 road against speed, classes B-E, Gaussian and exact", "13"),
     "road_drive": ("the sedan on a class D road at 100 km/h: heights, tire force, lift-offs", "13"),
+    "design_chart": ("the designer's chart: comfort, lift-off and travel over (ks, cs) for the sedan, class C at 100 km/h", "14"),
 }
 PAPER = list(FIGURES)[:6]
+#: The harmonic road of the design chart (notebook 14): 10 mm ripples of 1 m wavelength, 30-80 km/h.
+DESIGN_HARMONIC = dict(amplitude_mm=10.0, wavelength_m=1.0, speed_kmh=(30.0, 80.0))
 STYLES = ("paper", "talk")
 TALK_FIGSIZE, TALK_DPI = (8.0, 4.5), 240.0
 
@@ -182,6 +186,9 @@ def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool)
         "lift_off_speed": lambda: plots.lift_off_speed_figure("sedan", classes="BCDE", length_m=1000.0, figsize=figsize),
         "road_drive": lambda: plots.road_drive_figure("sedan", "D", 100.0, length_m=5000.0, seed=1,
                                                       figsize=figsize if talk else (figsize[0], figsize[0] * 6.0 / 7.5)),
+        # As notebook 14 draws it.
+        "design_chart": lambda: plots.design_chart_figure("sedan", "C", 100.0, harmonic=DESIGN_HARMONIC,
+                                                          figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
     }
     return builders[name]()
 
@@ -234,7 +241,7 @@ def write_figures(
     ...     [p.name for p in paths][:2]
     ['fig1_model.svg', 'fig2_frequency_response.svg']
     """
-    if style not in STYLES:
+    if not isinstance(style, str) or style not in STYLES:
         raise ValueError(f"style must be one of {STYLES}; got {style!r}")
     names = list(PAPER if names is None else names)
     unknown = [n for n in names if n not in FIGURES]
@@ -263,39 +270,20 @@ def write_figures(
 
 
 def _save_atomically(fig, path: Path, fmt: str, dpi: float) -> None:
-    """Save to a temporary file next to ``path``, then rename it into place.
+    """Save through a temporary file next to ``path``, renamed into place (:func:`qcsep._files.write_atomically`).
 
-    os.replace swaps the directory entry: a reader sees the old file or the whole new one,
-    never half a file, and a symlink at ``path`` is replaced itself, its target left untouched.
-    The temporary file is removed on any failure, including KeyboardInterrupt.
+    A reader sees the old file or the whole new one, never half a file; a symlink at ``path`` is
+    replaced itself, its target left untouched; the temporary file is removed on any failure,
+    including KeyboardInterrupt.
     """
     import matplotlib
 
-    tmp = None
-    try:
-        # No Ctrl-C between creating the temporary file and knowing its name (it would be left).
-        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT}) if hasattr(signal, "pthread_sigmask") else None
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-        finally:
-            if blocked is not None:
-                signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-        with os.fdopen(fd, "wb") as handle:
-            # A fixed salt makes the SVG element ids, and so the file, the same on every run.
-            with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
-                fig.savefig(handle, dpi=dpi, format=fmt, metadata=_metadata(fmt))
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes it private; a figure is an ordinary file
-        os.replace(tmp, path)
-    except BaseException:
-        if tmp is not None:
-            Path(tmp).unlink(missing_ok=True)
-        raise
+    def save(handle) -> None:
+        # A fixed salt makes the SVG element ids, and so the file, the same on every run.
+        with matplotlib.rc_context({"svg.hashsalt": "qcsep"}):
+            fig.savefig(handle, dpi=dpi, format=fmt, metadata=_metadata(fmt))
 
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
+    write_atomically(path, save)
 
 
 def _metadata(fmt: str) -> dict:
