@@ -5,7 +5,7 @@ a cubic at y0 = 1, a quartic otherwise. Its expanded coefficients cancel badly n
 (close pairs of roots) and at small y0, so they only give the critical points (roots of dP/ds);
 the roots themselves come from P evaluated in the forms of :mod:`qcsep.stable_forms`, bracketed
 between consecutive critical points (where P is monotone) and found by Newton with bisection as
-the fallback (issue 11).
+the fallback.
 """
 
 from __future__ import annotations

@@ -413,7 +413,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
     Notes
     -----
-    The steady states are those of :func:`qcsep.frequency_sweep` and share its limits (issue 9):
+    The steady states are those of :func:`qcsep.frequency_sweep` and share its limits:
     its ``converged``, ``period`` and ``kind`` labels are what the sweep reports. A sweep sees at
     most two of the responses of a cell (one per direction); ``n_attractors`` counts those the
     motion from 24 spread starts settles on.

@@ -35,7 +35,7 @@ __all__ = [
 # relative to its modulus.
 _REAL_ROOT_TOL = 1e-7
 # Cars per batch in separation_points_many: large enough that numpy's per-call overhead is
-# negligible, small enough that the working arrays stay bounded (issue 11: 10^7 cars).
+# negligible, small enough that the working arrays stay bounded (10^7 cars at once).
 _CHUNK = 1 << 16
 # Below this r, s^4 cannot overflow and relative_amplitude skips the homogeneous coordinates.
 _R_GROUPED_MAX = 1e30
@@ -84,7 +84,7 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     if r.size and r.max() > _R_GROUPED_MAX:
         x, w = _homogeneous_coordinates(r)
         num, den = stable_forms.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
-    else:  # the same form at m = 1, scalar coefficients grouped (speed: issue 2's benchmark)
+    else:  # the same form at m = 1, scalar coefficients grouped (speed: bench/bench_linear.py)
         x = r * r
         k_d = 4.0 * xi * xi
         num, den = stable_forms.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
@@ -173,7 +173,7 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
     """
     alpha, eps, xi, y0 = (x.ravel() for x in _broadcast_checked(alpha=alpha, eps=eps, xi=xi, y0=y0))
     s_roots = np.full((alpha.size, MAX_SEPARATION_POINTS), np.nan)
-    # In chunks, so memory stays bounded for any number of cars (issue 11: 10^7 cars).
+    # In chunks, so memory stays bounded for any number of cars (10^7 at once).
     for start in range(0, alpha.size, _CHUNK):
         rows = slice(start, start + _CHUNK)
         s_roots[rows] = squared_separation_points(alpha[rows], eps[rows], xi[rows], y0[rows])

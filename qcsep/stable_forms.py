@@ -1,7 +1,7 @@
 """Forms of :mod:`qcsep.symbolic`'s expressions without cancellation or overflow, and their numeric versions.
 
 The expanded polynomials of :mod:`qcsep.symbolic` are right in exact arithmetic but lose digits
-in floating point (issue 11): the s^4 terms of Y0^2 |N|^2 and |D|^2 cancel as r -> oo,
+in floating point: the s^4 terms of Y0^2 |N|^2 and |D|^2 cancel as r -> oo,
 2 - 2 eps - 4 + 2 + 2 eps cancels in the boundary at r = 1, and s^4 overflows for r >~ 1e77.
 The forms here are built from factors that are each a difference of two numbers only where the
 quantity itself vanishes (a resonance, the boundary's own zero), and each is proved equal to the

@@ -15,7 +15,7 @@ The derivation follows the paper:
   at Y0 = 1 once the trivial root alpha = 0 is removed, quadratic otherwise);
 * the critical damping xi_c(eps) below which the boundary splits into two branches (Fig. 5);
 * forms of all of these without cancellation or overflow, each proved equal to the derived
-  expression, are in :mod:`qcsep.stable_forms` (issue 11); those are what :mod:`qcsep.linear` evaluates.
+  expression, are in :mod:`qcsep.stable_forms`; those are what :mod:`qcsep.linear` evaluates.
 """
 
 from __future__ import annotations

@@ -148,7 +148,7 @@ def test_contact_cells_are_the_linear_response(grid_atlas):
 
 def test_bistable_band_of_the_hopping_wheel():
     # (alpha, eps, xi) = (3, 8, 0.08): swept down, the wheel keeps hopping to r ~ 0.356, below the
-    # linear separation point 0.586, while swept up it stays on the road (issues 9 and 13).
+    # linear separation point 0.586, while swept up it stays on the road.
     r = np.round(np.arange(0.30, 0.625, 0.01), 10)
     ds = qcsep.atlas(3.0, r, 8.0, 0.08, progress=False)
     band = ds.bistable.values.ravel()
@@ -181,7 +181,7 @@ def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, x
         for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
             sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
             # The engine's compiled shooting and the scalar one round differently (last bits):
-            # equal to 1e-9 as issue 13 asks, and the same periods, kinds and convergence.
+            # equal to 1e-9, and the same periods, kinds and convergence.
             np.testing.assert_allclose(out[f"{direction}_max_xt"][i], sweep.max_xt[order], rtol=0, atol=1e-9)
             np.testing.assert_allclose(out[f"{direction}_flight_fraction"][i], sweep.flight_fraction[order], rtol=0, atol=1e-9)
             np.testing.assert_array_equal(out[f"{direction}_period"][i], sweep.period_multiple[order])

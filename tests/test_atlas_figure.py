@@ -42,7 +42,7 @@ def test_a_given_dataset_is_drawn_without_recomputing(fig, ds, monkeypatch):
 
 def test_the_bistable_band_of_the_hopping_wheel_is_hatched(fig):
     # (3, 8, 0.08): swept down the wheel hops down to r ~ 0.356, swept up it stays on the road
-    # below the linear separation point 0.586 (issue 13); at alpha = 3 the band covers 0.40-0.57.
+    # below the linear separation point 0.586; at alpha = 3 the band covers 0.40-0.57.
     band = sorted(r for a, r in fig.bistable_cells() if a == 3.0)
     assert band and all(0.35 < r < 0.586 for r in band) and {0.42, 0.46, 0.5, 0.54} <= {round(r, 2) for r in band}
     hatched = fig.artists["up_bistable"].get_paths()

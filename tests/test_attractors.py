@@ -1,4 +1,4 @@
-"""Trustworthy nonlinear answers at low damping (issue 9): verified orbits, minimal periods,
+"""Trustworthy nonlinear answers at low damping: verified orbits, minimal periods,
 starts that keep their attractor, coexisting orbits, quasi-periodic and chaotic motion.
 
 Every orbit qcsep reports is checked against tests/switching_reference.py, scipy's DOP853 split at
@@ -62,7 +62,7 @@ def test_rest_start_at_low_damping_is_the_true_orbit_not_a_runaway():
     found = steady_state(car, r, initial="rest")
     assert found.converged and found.kind == "periodic" and found.stability == "attracting"
     assert found.period_multiple == 1
-    assert found.max_xt == pytest.approx(3.3349, abs=1e-4)  # the issue: "settles at max Xt ~ 3.3"
+    assert found.max_xt == pytest.approx(3.3349, abs=1e-4)  # reported as "settles at max Xt ~ 3.3"
     assert found.flight_fraction == pytest.approx(0.492, abs=1e-3)  # "... with ~49 % flight"
     assert_true_orbit(car, r, found)
     # Its multiplier, from a finite-difference monodromy of the reference.
@@ -109,7 +109,7 @@ def test_undamped_motion_from_rest_never_converges():
     for r in rng.uniform(0.5, 9.0, 6):
         found = steady_state(car, float(r), initial="rest", max_periods=300)
         assert not found.converged and found.period_multiple is None
-    # (6, 4, 0) at r = 7.5 is chaotic: Xt from -25 to 262 in the issue.
+    # (6, 4, 0) at r = 7.5 is chaotic: Xt from -25 to 262 (as first reported).
     chaotic = steady_state(car, 7.5, initial="rest")
     # Its one 256-period window (Xt up to ~300) passes the stationarity test or not depending on
     # rounding: starts within 1e-11 of rest give "chaotic" or "unconverged" alike, in the Python

@@ -1,6 +1,6 @@
 """``python -m qcsep figures`` as a user runs it (subprocesses): bad options, bad folders, symlinks, Ctrl-C.
 
-Issue 11: every bad option ends with exit code 2 and one line naming it (no traceback, nothing
+Every bad option ends with exit code 2 and one line naming it (no traceback, nothing
 drawn); files are written atomically (temporary name in the folder, then renamed), so a planted
 symlink is replaced and its target untouched, and a SIGINT mid-run leaves only whole files and
 says what was written.

@@ -25,7 +25,7 @@ G = 9.81
 
 
 def by_hand(ms, mu, ks, kt, cs, g=G):
-    """The issue's definitions, written out independently of qcsep.dimensional."""
+    """The definitions of the nondimensional symbols, written out independently of qcsep.dimensional."""
     omega_s = math.sqrt(ks / ms)
     eps = ms / mu
     omega_u = math.sqrt(kt / mu)

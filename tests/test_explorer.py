@@ -184,7 +184,7 @@ def _box_flight_fraction(panel):
 @pytest.mark.parametrize("values", [
     dict(),  # Fig. 2's car: a period-1 steady orbit
     dict(xi=0.1, r=5.0),  # no periodic steady state found: the headline once printed the search's share, the box the window's
-    dict(xi=0.0),  # undamped (issue 12: "in flight 77.24 %" in the headline, 0.9559 in the box)
+    dict(xi=0.0),  # undamped (once "in flight 77.24 %" in the headline, 0.9559 in the box)
     dict(alpha=2.0, xi=0.2, r=1.5),  # on the road
 ])
 def test_headline_readout_and_time_figure_print_the_same_flight_share(default_panel, values):

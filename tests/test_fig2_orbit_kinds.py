@@ -1,4 +1,4 @@
-"""Fig. 2 marks the r values with no steady orbit by their kind instead of drawing a max Xt (issue 9).
+"""Fig. 2 marks the r values with no steady orbit by their kind instead of drawing a max Xt.
 
 The figure must draw what :func:`qcsep.frequency_sweep` says, computed here on its own: the solid
 curve only through periodic points, one mark per quasi-periodic, chaotic or unsettled point at the

@@ -1,4 +1,4 @@
-"""Model functions added for issue 10 (the figures and widgets call them instead of re-deriving):
+"""Model functions the figures and widgets share (the figures and widgets call them instead of re-deriving):
 linear.critical_mass_ratio, linear.all_contact_intervals, paper.printed_eq5(_roots).
 
 References: xi_c written out from the design notes, the printed eq. (5) of tests/reference.py and

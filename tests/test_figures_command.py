@@ -98,7 +98,7 @@ def test_only_picks_figures_and_talk_style_is_16_to_9(tmp_path):
 
 
 def test_the_road_figures_of_notebook_13_are_exported(tmp_path):
-    # issue 14: the road figures are exported by the figure command like every other figure.
+    # the road figures are exported by the figure command like every other figure.
     assert main(["figures", "--out", str(tmp_path), "--only", "lift_off_speed,road_drive", "--format", "png,svg"]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "lift_off_speed.png", "lift_off_speed.svg", "road_drive.png", "road_drive.svg"]

@@ -29,7 +29,7 @@ def test_relative_amplitude_equals_complex_linear_solve(r, alpha, eps, xi):
     got = float(qcsep.relative_amplitude(r, Suspension(alpha, eps, xi)))
     # Xt = Xu - 1 from the solve carries an absolute rounding error of about
     # machine epsilon times the condition number of the 2x2 system (large at r = 0
-    # for a soft tire); the relative tolerance is the 1e-10.
+    # for a soft tire); the relative tolerance is the target 1e-10.
     assert got == pytest.approx(expected, rel=1e-10, abs=1e-15 * condition)
 
 

@@ -271,11 +271,11 @@ def test_low_damping_period_multiple_is_a_real_repeat():
         (lambda: simulate(FIG2, 2.0, periods=20_000), "MAX_SAMPLES"),
         (lambda: simulate(FIG2, 2.0, periods=1e7), r"periods must be a finite real number in \(0, 1e\+06\]"),
         (lambda: simulate(FIG2, 1e-9), "MAX_STEPS_PER_PERIOD"),
-        # issue 11: an OverflowError from ceil(inf) before; now the range of r.
+        # once an OverflowError from ceil(inf) before; now the range of r.
         (lambda: simulate(FIG2, 5e-324), r"r must be >= \d"),
-        # issue 11: samples_per_period=10**30 blamed r.
+        # samples_per_period=10**30 once blamed r.
         (lambda: simulate(FIG2, 2.0, samples_per_period=10**30), r"samples_per_period must be an integer in \[1, 1000000\]"),
-        # issue 11: tol=1.0 was accepted and "converged" to a wrong orbit.
+        # tol=1.0 was once accepted and "converged" to a wrong orbit.
         (lambda: steady_state(FIG2, 2.0, tol=1.0), r"tol must be a finite real number in \(0, 1e-06\]"),
         (lambda: steady_state(FIG2, 2.0, tol=0.0), r"tol must be"),
         (lambda: frequency_sweep(FIG2, [1.0], tol=1e-3), r"tol must be"),
@@ -311,7 +311,7 @@ def test_quarter_car_instead_of_suspension_says_how_to_convert():
 
 
 def test_sweep_at_an_undamped_resonance_gives_advice_that_fits_the_sweep():
-    """issue 11: frequency_sweep advised initial='rest', a parameter it does not have."""
+    """frequency_sweep once advised initial='rest', a parameter it does not have."""
     car = Suspension(1, 2.25, 0)
     # The in-contact natural frequencies of (1, 2.25, 0) by hand: det(K - r^2 M) = 0 with
     # K = [[1, -1], [-eps, eps + a2]] is r^4 - 4.25 r^2 + 1 = 0, so r^2 = 0.25 or 4: r = 0.5 is one.
@@ -324,7 +324,7 @@ def test_sweep_at_an_undamped_resonance_gives_advice_that_fits_the_sweep():
 
 @pytest.mark.parametrize("periods", [0.003, 0.004, 0.5, 1.37, 2.0])
 def test_any_positive_span_is_honoured_exactly(periods):
-    """issue 11: periods=0.003 covered no time (NaN flight fraction), 0.004 twice the time asked."""
+    """periods=0.003 once covered no time (NaN flight fraction), 0.004 twice the time asked."""
     r = 6.0
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -340,7 +340,7 @@ def test_any_positive_span_is_honoured_exactly(periods):
 
 
 def test_simulate_output_never_exceeds_max_samples(monkeypatch):
-    """issue 11: at the limit simulate returned 2,031,251 samples: the switch instants came on top.
+    """At the limit simulate once returned 2,031,251 samples: the switch instants came on top.
 
     Checked with the limit lowered to 4,000 (the same code path as 2,000,000, in milliseconds).
     """
@@ -375,7 +375,7 @@ print(res.t.size, peak_mb() - before)
 
 @pytest.mark.slow
 def test_simulate_memory_at_the_limit_is_what_the_docs_say():
-    """issue 11: simulate near MAX_SAMPLES peaked at 520 MB; the docs now give the measured figure."""
+    """simulate near MAX_SAMPLES once peaked at 520 MB; the docs now give the measured figure."""
     import re
     import subprocess
     import sys as _sys

@@ -4,7 +4,7 @@ Each test builds the same panel as its notebook (same factory, same arguments), 
 code as a user would drag them, and checks the artists against the *printed* eq. (5) solved
 independently (:mod:`qcsep.paper`: a scan and ``brentq``) or against numbers computed by hand here.
 The notebooks themselves no longer move sliders from code, so a browser's Run All ends in the state
-the notebook sets up (issue 12, item 1).
+the notebook sets up.
 """
 
 import math

@@ -99,7 +99,7 @@ def test_07_q4_from_rest_the_wheel_lifts_off_at_r_4_below_S():
 
 def test_07_q5_low_damping_at_r_6_still_repeats_every_period():
     # Question 5: at xi = 0.1, r = 6 the wheel flies about half the time, yet the steady state
-    # still repeats every forcing period. (Before issue 9 the box read a multiple of the period.)
+    # still repeats every forcing period. (The box once read a multiple of the period.)
     car = qcsep.Suspension(6, 4, 0.1)
     st = qcsep.steady_state(car, 6.0)
     assert st.converged and st.period_multiple == 1 and 0.4 < st.flight_fraction < 0.6

@@ -1,4 +1,4 @@
-"""Issue 11, numerics at the edges: qcsep.linear against mpmath at 50 digits, far outside Table 1.
+"""Numerics at the edges: qcsep.linear against mpmath at 50 digits, far outside Table 1.
 
 The references here use neither qcsep nor its sympy derivation: |Xt/Y0| is a complex 2x2 solve of
 eqs. (1)-(2) by Cramer's rule, the separation points are the roots (mpmath.polyroots) of
@@ -6,7 +6,7 @@ y0^2 * eq. (5) - 1 built from the paper's printed Z1, Z2 and numerator, and the 
 printed closed form (y0 = 1) or the quadratic in alpha^2 of the printed eq. (5) (other y0).
 Each input is the exact binary value qcsep receives.
 
-Tolerance: 1e-9 relative (the issue's target), widened only by the problem's own condition
+Tolerance: 1e-9 relative (the target), widened only by the problem's own condition
 number kappa (how much the answer moves when the inputs move by one rounding, computed in
 mpmath), so a result is accepted when it is as good as the inputs allow: near an undamped
 resonance or at a near-tangency no double-precision method can do better than kappa * 1e-16.
@@ -183,7 +183,7 @@ def assert_close(got, want, kappa, what):
     assert abs(got - want) <= tol * abs(want), f"{what}: got {got!r}, mpmath {want!r}, kappa {kappa:.3g}, tol {tol:.3g}"
 
 
-# --- hypothesis: the extended ranges of issue 11 --------------------------------------------
+# --- hypothesis: the extended ranges --------------------------------------------------
 
 
 @settings(max_examples=400, deadline=None)
@@ -232,7 +232,7 @@ def _undecidable(r, eps, xi, y0):
     return len(states) > 1
 
 
-# --- the issue's reproducers, one test each ---------------------------------------------------
+# --- reproducers of past bugs, one test each ---------------------------------------------------
 
 TANGENT = (4.1154798477861325, 3.5690771553483867, 0.1352003826226521)
 
@@ -398,7 +398,7 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
 
 @pytest.mark.slow
 def test_separation_points_many_memory_is_bounded():
-    # Issue 11: 10^7 cars peaked at 3.4-4.3 GB (10^6 at about 430 MB). In chunks, 10^6 cars
+    # Unchunked, 10^7 cars peaked at 3.4-4.3 GB (10^6 at about 430 MB). In chunks, 10^6 cars
     # stay under 300 MB peak RSS for the whole process, imports (numpy, scipy, sympy) included.
     import subprocess
     import sys
@@ -487,7 +487,7 @@ BIG_R = np.array([0.0, 0.5, 1.0, 3.0, 1e3, 1e12])
 @pytest.mark.parametrize("name", ["alpha", "eps", "xi", "y0"])
 def test_a_parameter_beyond_its_range_is_a_value_error_naming_it(name):
     values = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
-    values[name] = 1e100  # issue 11: overflow RuntimeWarnings (or an OverflowError) before
+    values[name] = 1e100  # once: overflow RuntimeWarnings (or an OverflowError) before
     with pytest.raises(ValueError, match=rf"{name} must be a finite real number in .*1e\+06\]; got 1e\+100"):
         Suspension(**values)
     with pytest.raises(ValueError, match=rf"{name} must be"):

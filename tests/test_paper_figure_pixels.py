@@ -1,4 +1,4 @@
-"""The paper's figures keep their pixels: ``python -m qcsep figures`` against PNGs rendered before issue 10.
+"""The paper's figures keep their pixels: ``python -m qcsep figures`` against PNGs rendered before the figures were refactored.
 
 tests/data/paper_figures/ holds the output of ``python -m qcsep figures --dpi 60`` at commit
 539123e, before plots.py became a package with one figure lifecycle. A change of what a figure

@@ -276,7 +276,7 @@ def test_paper_figures_numbered_and_drawable():
         assert png[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-# --- bad options: each error names the option the caller gave (issue 11) ------------
+# --- bad options: each error names the option the caller gave ------------------
 
 
 @pytest.mark.parametrize(

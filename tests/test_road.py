@@ -1,4 +1,4 @@
-"""Tests of qcsep.road (issue 14): ISO 8608 roads, linear dynamic load, exact switching response.
+"""Tests of qcsep.road: ISO 8608 roads, linear dynamic load, exact switching response.
 
 Reference values come from independent paths written here: the ISO 8608 table typed in, a Welch
 estimate of a generated profile's PSD, a spectral integration (scipy quad) of the 2-DOF transfer

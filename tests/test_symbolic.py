@@ -85,7 +85,7 @@ def test_boundary_asymptote_is_sqrt2_r():
     assert sp.limit(S.boundary_unit_amplitude() / S.s, S.s, sp.oo) == 2
 
 
-# --- forms without cancellation (issue 11) ---------------------------------------------------
+# --- forms without cancellation ---------------------------------------------------------
 
 
 def test_high_frequency_limit_of_eq5_is_one():

@@ -247,7 +247,7 @@ def test_time_response_panel_sliders_readout_and_player():
     player.frame.value = 20
     assert anim.params["frame"] == 20 and player.frames_drawn == drawn + 1
     figures_box = next(b for b in panel.widget.children if any(panel.player.controls in getattr(c, "children", ()) for c in getattr(b, "children", ())))
-    assert figures_box is not None  # the Play controls sit right above the animation (issue 12)
+    assert figures_box is not None  # the Play controls sit right above the animation
 
 
 def test_min_tire_force_in_contact_is_eq5s():
@@ -259,7 +259,7 @@ def test_min_tire_force_in_contact_is_eq5s():
     assert f"{expected:.3f}" in fig.artists["summary"].get_text()
 
 
-# Notebook 07's output area in JupyterLab at 1280 x 720 with the file browser open (Playwright, issue 12):
+# Notebook 07's output area in JupyterLab at 1280 x 720 with the file browser open (Playwright):
 # a wider canvas is cut at its right, where the legend and the summary box are.
 LAB_OUTPUT_WIDTH_1280 = 848
 

@@ -147,7 +147,7 @@ def test_with_ipympl_the_canvas_is_the_view():
 
 @pytest.mark.parametrize("bad", ["3", None, float("nan"), True, 3j])
 def test_set_rejects_values_that_are_not_real_numbers_naming_the_slider_and_range(panel, bad):
-    # A FloatSlider would turn "3" into 3.0 and fail on None with a bare TypeError (issue 11).
+    # A FloatSlider would turn "3" into 3.0 and fail on None with a bare TypeError.
     with pytest.raises(ValueError, match=r"^alpha must be a finite real number in \[1, 10\] \(the slider's range\); got"):
         panel.set(alpha=bad)
     assert panel.sliders["alpha"].value == 6.0

@@ -1,4 +1,4 @@
-"""The state a notebook ends in, headless and in a browser (issue 12: a browser Run All must end where nbval does).
+"""The state a notebook ends in, headless and in a browser (a browser Run All must end where nbval does).
 
 :func:`headless_state` runs a notebook with nbclient (as nbval) and prints :data:`STATE_CODE`: every
 panel's slider values and readout, every figure's scalar parameters; :func:`kernel_state` asks the

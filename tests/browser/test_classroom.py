@@ -1,4 +1,4 @@
-"""Issue 12 in a real browser: state after Run All, slider bursts, the explorer on a projector.
+"""The classroom in a real browser: state after Run All, slider bursts, the explorer on a projector.
 
 * The explorer served by Voila starts in the state a headless run (nbclient) ends in (the same check after
   Run All in JupyterLab is part of tests/browser/test_notebooks_in_lab.py, which runs every notebook there).
@@ -111,7 +111,7 @@ def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_sessi
 
 @pytest.mark.slow
 def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(lab_session, lab_page):
-    """The coarse jump of issue 12 (Bursts): click the number next to a slider, type a value, Enter."""
+    """The coarse jump of a slider: click the number next to a slider, type a value, Enter."""
     name = "09_explorer.ipynb"
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
@@ -143,7 +143,7 @@ _PLAYER_JS = """() => {
 
 @pytest.mark.slow
 def test_notebook_07_play_controls_sit_on_the_car_with_tooltips(lab_session, browser):
-    """Item 11 of issue 12: the Play controls sat ~600 px above the moving car and their buttons had no tooltips."""
+    """The Play controls once sat ~600 px above the moving car and their buttons had no tooltips."""
     context = browser.new_context(viewport={"width": 1280, "height": 720})
     try:
         page = context.new_page()

@@ -4,7 +4,7 @@ For each ``notebooks/*.ipynb``: open it, run all cells, wait for the idle kernel
 
 - a notebook that keeps a panel or figure in a name ends in exactly the state a headless run (nbclient, as
   nbval) ends in: the kernel's slider values, readouts and figure parameters, and the page shows them
-  (:mod:`state`; issue 12);
+  (:mod:`state`);
 - no error output (error outputs in the notebook model, stderr with a traceback, exception or warning, also
   inside Output widgets, widgets that failed to render);
 - every figure drew something (ipympl canvases and inline images are not blank);
@@ -236,9 +236,9 @@ def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
     lab.assert_no_errors(lab_page, name)
     interact.assert_figures_rendered(lab_page)
     if expected is not None:
-        # Issue 12: Run All in the browser ends in the state a headless run (nbval's) ends in: the
+        # Run All in the browser ends in the state a headless run (nbval's) ends in: the
         # kernel's panels and figures, and what the page shows. Checked before any slider moves.
-        time.sleep(2.0)  # late echoes from the browser would arrive now (the lost-change bug of issue 12)
+        time.sleep(2.0)  # late echoes from the browser would arrive now (a slider change once got lost that way)
         assert state.kernel_state(lab_page) == expected
         state.assert_page_shows(lab_page, expected)
     mentioned = lab.notebook_slider_names(notebook)

@@ -1,4 +1,4 @@
-"""The test servers are not open to other local users: a random token, XSRF checks on (issue 11).
+"""The test servers are not open to other local users: a random token, XSRF checks on.
 
 Without a token and with XSRF checks off, any local user could run code in the kernels (or, through a
 page that posts to 127.0.0.1, any web site open in a local browser) while the tests run.
