@@ -7,9 +7,10 @@ PY := $(VENV)/bin/python
 LAB_STAMP := $(VENV)/.installed-lab
 APP_STAMP := $(VENV)/.installed-app
 STAMP := $(VENV)/.installed-test
+LINT_STAMP := $(VENV)/.installed-lint
 PORT ?= 8888
 
-.PHONY: lab test test-fast bench figures app student binder-link clean help
+.PHONY: lab test test-fast bench figures app student binder-link lint clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
@@ -18,6 +19,7 @@ help:
 	@echo "make figures  write every figure the notebooks show to figures/ (PNG, SVG, PDF)"
 	@echo "make app      serve the explorer dashboard with Voila"
 	@echo "make student  write the student edition (no solutions, no outputs) to student/"
+	@echo "make lint     ruff check, ruff format --check and mypy on the model modules"
 	@echo "make binder-link  print the Binder links of this repository (from git remote origin)"
 	@echo "PYTHON=...    the interpreter that creates .venv (default python3, needs >= 3.11)"
 
@@ -45,6 +47,10 @@ $(STAMP): pyproject.toml | $(PY)
 
 install: $(STAMP)
 
+$(LINT_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[lint]'
+	touch $@
+
 # JupyterLab refuses to run as root without --allow-root (containers, CI machines).
 ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
@@ -71,6 +77,11 @@ app: $(APP_STAMP)
 student: $(LAB_STAMP)
 	$(PY) -m qcsep student --out student
 
+lint: $(LINT_STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+	$(VENV)/bin/mypy
+
 # Binder builds any public GitHub repository: the links follow from `git remote get-url origin`.
 binder-link:
 	@url=$$(git remote get-url origin 2>/dev/null | sed -E 's#^git@github.com:#https://github.com/#; s#\.git$$##'); \
@@ -80,4 +91,4 @@ binder-link:
 		*) echo "no GitHub remote 'origin' (git remote add origin https://github.com/OWNER/qcsep.git, push, then run this again)";; esac
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis figures student test-artifacts
+	rm -rf $(VENV) .pytest_cache .hypothesis .mypy_cache .ruff_cache figures student test-artifacts

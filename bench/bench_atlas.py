@@ -251,7 +251,7 @@ def engine(results: dict) -> None:
     results["engine"] = lines
     print("5. one process, CPU per steady state (us): frequency_sweep vs the row engine; share of cells on the scalar path")
     print("   | (eps, xi) | rows x r | frequency_sweep | row engine | ratio | scalar path |")
-    for eps, xi, n_alpha, states, s_us, e_us, ratio, share in lines:
+    for eps, xi, n_alpha, _states, s_us, e_us, ratio, share in lines:
         print(f"   | ({eps:g}, {xi:g}) | {n_alpha} x {R_ROW.size} | {s_us:.0f} | {e_us:.0f} | {ratio:.1f}x | {100 * share:.1f} % |")
     print(f"   [{load()}]")
 

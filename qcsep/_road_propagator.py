@@ -110,7 +110,7 @@ class RoadSystem:
             # Within a block, Z[j] = A^j z0 + sum_{i<j} A^(j-1-i) B u_i: a block lower-triangular
             # Toeplitz matrix, rows (j, state), columns (i, input); row j = c is the block's end.
             kernel = p[:c] @ b  # (c, 4, 3)
-            toeplitz = np.zeros((c + 1, 4, c, 3))
+            toeplitz: np.ndarray = np.zeros((c + 1, 4, c, 3))  # reshaped to (c + 1, 4, 3c) below
             for j in range(1, c + 1):
                 toeplitz[j, :, :j, :] = kernel[j - 1 :: -1].transpose(1, 0, 2)
             toeplitz = toeplitz.reshape(c + 1, 4, 3 * c)

@@ -21,8 +21,11 @@ from __future__ import annotations
 
 import math
 import numbers
+from typing import TypeVar
 
 import numpy as np
+
+T = TypeVar("T")
 
 __all__ = [
     "TABLE1_RANGES",
@@ -114,7 +117,7 @@ def check_real(
     try:
         x = float(value)
     except OverflowError:  # an int beyond the float range, e.g. 10**400
-        raise ValueError(f"{rule}; got an integer too large for a float ({len(str(abs(int(value))))} digits)") from None
+        raise ValueError(f"{rule}; got an integer too large for a float ({len(str(abs(math.trunc(value))))} digits)") from None
     if not math.isfinite(x) or x < lower or (x == lower and not inclusive) or x > upper:
         raise ValueError(f"{rule}; got {x!r}")
     return x
@@ -203,7 +206,7 @@ def check_parameter_array(name: str, value: object) -> np.ndarray:
     return check_real_array(name, value, **PARAMETERS[name])
 
 
-def check_instance(name: str, value: object, expected: type | tuple[type, ...], hint: str = "") -> object:
+def check_instance(name: str, value: object, expected: type[T] | tuple[type[T], ...], hint: str = "") -> T:
     """Return ``value`` if it is an instance of ``expected``, else raise a ``TypeError`` that says so.
 
     Parameters

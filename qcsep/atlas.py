@@ -63,7 +63,8 @@ import multiprocessing
 import os
 import sys
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -332,7 +333,7 @@ def _check_execution(client, workers, progress):
     return workers
 
 
-def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
+def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     # The package is imported before any of its modules; reading it here keeps qcsep -> atlas one way.
     version = sys.modules["qcsep"].__version__
     coords = {"eps": grid.eps, "xi": grid.xi, "alpha": grid.alpha, "r": grid.r}
@@ -361,7 +362,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
 
 
 def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None,
-          progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
+          progress: bool = True, attractors: bool = False) -> xarray.Dataset:
     """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
 
     For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
@@ -443,7 +444,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
 
 def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None,
-                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
+                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> xarray.Dataset:
     """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
 
     Each block's variables are written as soon as it is computed, then its rows are marked in

@@ -77,7 +77,7 @@ class Attractor:
     lyapunov: float
     state: np.ndarray = field(repr=False)
     basin_share: float = 0.0
-    samples: np.ndarray = field(repr=False, default=None)  # Poincare samples (k, 4): its points
+    samples: np.ndarray | None = field(repr=False, default=None)  # Poincare samples (k, 4): its points
 
 
 def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):

@@ -146,7 +146,7 @@ def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
     return np.where(r > 0, margin, -1.0)
 
 
-def _broadcast_checked(**arrays) -> list[np.ndarray]:
+def _broadcast_checked(**arrays) -> tuple[np.ndarray, ...]:
     return np.broadcast_arrays(*(check_parameter_array(name, value) for name, value in arrays.items()))
 
 

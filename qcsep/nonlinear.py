@@ -23,7 +23,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple, Sequence
+from typing import Literal, NamedTuple
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -249,8 +250,8 @@ class Sweep:
     converged: np.ndarray
     linear_max_xt: np.ndarray
     direction: str
-    kind: np.ndarray = field(default=None)
-    state: np.ndarray = field(default=None, repr=False)
+    kind: np.ndarray | None = field(default=None)
+    state: np.ndarray | None = field(default=None, repr=False)
 
 
 class PoincareSamples(NamedTuple):
@@ -320,7 +321,6 @@ def simulate(
     spp = check_integer("samples_per_period", samples_per_period, 1, MAX_STEPS_PER_PERIOD)
     z0 = initial_state(susp, r, initial)
     sys = _System(susp, r, min_steps=max(_MIN_STEPS, spp))
-    span = periods * sys.period
     n_steps = periods * sys.n
     if n_steps + 1 > MAX_SAMPLES:
         raise ValueError(
@@ -496,6 +496,7 @@ def frequency_sweep(
         elif history and history[-1][1] is z:
             # Shooting starts from a prediction along the branch followed so far: the linear
             # orbit while that branch is in contact, else a secant through the last two orbits.
+            assert last is not None  # history holds an orbit only once one was found
             if last.flight_fraction == 0.0:
                 try:
                     guess = linear_steady_start(susp, ri)

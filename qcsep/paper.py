@@ -12,7 +12,7 @@ Fig. 3 "decreases the stiffness ratio" from alpha = 6) and reproduce its separat
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from scipy.optimize import brentq
@@ -46,7 +46,7 @@ FIG2 = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
 FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)  # alpha_ref: Fig. 2's car, for S1
 FIG4 = dict(eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0)  # the design point P(r = 3, alpha = 2)
 FIG5 = dict(alpha=2.0, eps=4.0, xi=0.2, y0=1.0)
-FIG6 = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
+FIG6: dict[str, Any] = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
 #: r1, r2, r3 of Fig. 5 as printed; eq. (5) gives 0.55108, 1.07009, 2.39817.
 PAPER_FIG5_POINTS = (0.6, 1.0, 2.6)
 
@@ -143,7 +143,7 @@ def paper_checks() -> list[PaperCheck]:
     return checks
 
 
-def printed_eq5(r, alpha: float, eps: float, xi: float) -> np.ndarray:
+def printed_eq5(r, alpha: float | np.ndarray, eps: float | np.ndarray, xi: float | np.ndarray) -> np.ndarray:
     """|Xt/Y0|^2 exactly as the paper prints eq. (5), with its Z1 and Z2 (not :mod:`qcsep.linear`).
 
     The notebooks check :mod:`qcsep.linear` against this independent transcription.

@@ -21,7 +21,8 @@ The derivation follows the paper:
 from __future__ import annotations
 
 import functools
-from typing import Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -267,7 +268,8 @@ def critical_damping_expr() -> sp.Expr:
 # --------------------------------------------------------------------------------------
 # Lambdified numeric forms, built once per process.
 
-Fn = Callable[..., object]
+# A lambdified expression: numpy in, numpy out (a scalar, an array or a list of them, as sympy built it).
+Fn = Callable[..., Any]
 
 
 def _lambdify(args: tuple, expr: sp.Expr) -> Fn:

@@ -8,6 +8,9 @@ resonance has no linear steady state) or no periodic steady state was found.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
 
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.linear import UndampedResonanceError
@@ -108,6 +111,7 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
         # xi = 0 exactly at a resonance of the in-contact car: no linear steady state exists.
         start, note = "rest", "no linear steady state at this undamped resonance: shown from rest"
         steady = steady_state(suspension, r, initial="rest")
+    state: np.ndarray | Literal["steady", "rest"]  # simulate() starts from a state vector or from a named start
     if start == "steady":
         if not steady.converged:
             note = f"no periodic steady state found in {steady.periods_integrated} periods: the window starts where the search ended"

@@ -272,7 +272,10 @@ def test_04_exercise_2_alpha_b_at_r_3_grows_with_damping_from_3():
     assert np.all(eq5_printed(3.0, 0.99 * ref[0], 4, xi) > 1)  # below alpha = 3: separated for every xi
 
 
-def _has_gap(eps, xi, r_grid=np.linspace(0.2, 3.0, 20001)):
+_GAP_GRID = np.linspace(0.2, 3.0, 20001)
+
+
+def _has_gap(eps, xi, r_grid=_GAP_GRID):
     return bool(np.isnan(qcsep.separation_boundary(r_grid, eps, xi)).any())
 
 

@@ -312,7 +312,7 @@ def test_separation_points_at_a_tiny_road_amplitude():
     got = qcsep.separation_points(Suspension(6, 4, 0, 1e-9))
     want = separation_points_mp(6, 4, 0, 1e-9)
     assert got.size == len(want) == 4
-    for value, (root, kappa) in zip(got, want):
+    for value, (root, _kappa) in zip(got, want):
         assert abs(value - root) <= RTOL * root, (got, want)
 
 

@@ -67,7 +67,6 @@ def test_road_drive_figure_shades_every_flight_of_the_window():
     x0, x1 = data.window
     assert x1 - x0 == pytest.approx(50.0)
     response = data.response
-    v = 60.0 / 3.6
     # Flights from the switch events themselves, cut to the window.
     expected = []
     since = None

@@ -38,7 +38,7 @@ array([3.02689])
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
@@ -84,7 +84,7 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     RoadDriveFigure: road_drive_figure,
 }
 
-__all__ = [
+__all__ = [  # noqa: PLE0604  (built from FIGURES: a figure added there is public at once)
     "LiveFigure",
     "FIGURES",
     *(cls.__name__ for cls in FIGURES),

@@ -12,7 +12,7 @@ every artist directly (for comparing pixels, or to rule the cache out when debug
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 from matplotlib.backends.backend_agg import RendererAgg

@@ -394,7 +394,6 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
             a["linear" + key].set_label(f"linear, eq. (5): α = {curve.car.alpha:g}" + (" (reference)" if key else ""))
             a["separation_points" + key].set_data(points, np.ones_like(points))
             suffixes = [""] if points.size == 1 else list("abcd")
-            dy = 1.04 if key else 0.90
             va_name = name.translate(_SUBSCRIPTS)
             labels += [(p, 1.0, f"{va_name}{sfx}  r = {_fmt(p)}") for p, sfx in zip(points, suffixes)]
         _set_texts(a["point_labels"], labels)

@@ -359,7 +359,7 @@ class AtlasFigure(LiveFigure):
     def _checked(self, params):
         return {k: check_parameter(k, v) for k, v in params.items()}
 
-    def use_dataset(self, dataset, *, alpha_values=None, r_values=None) -> "AtlasFigure":
+    def use_dataset(self, dataset, *, alpha_values=None, r_values=None) -> AtlasFigure:
         """Draw from ``dataset`` (a :func:`qcsep.atlas` result, e.g. a finer one) from now on, and update.
 
         With ``dataset=None`` the figure computes again, on ``alpha_values`` x ``r_values``

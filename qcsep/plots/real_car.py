@@ -159,7 +159,7 @@ class RealCarFigure(LiveFigure):
         a["map_contact"] = _contact_background(ax_m)
         a["map_separation"] = _separation_collection(ax_m)
         a["boundary"] = ax_m.plot([], [], "k-", lw=1.8, zorder=3, label="separation boundary (eq. 5, this road)")[0]
-        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=r"this car's $\alpha$, 0 to %g km/h" % self.speed_max)[0]
+        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=rf"this car's $\alpha$, 0 to {self.speed_max:g} km/h")[0]
         a["map_points"] = ax_m.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=5, label="separation points")[0]
         a["car"] = ax_m.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="the car at the chosen speed")[0]
         ax_m.legend(handles=[a["boundary"], a["car_line"], a["map_points"], a["car"]], loc="upper left", fontsize=7.5, framealpha=0.92)

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Callable
+from collections.abc import Callable
 
 from lab import CANVAS_SELECTOR, INLINE_IMAGE_SELECTOR, READOUT_SELECTOR, poll
 

@@ -41,7 +41,7 @@ import urllib.request
 import uuid
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator
 
 REPO = Path(__file__).resolve().parents[2]
 # QCSEP_NOTEBOOKS points the suite at another folder (e.g. drafts outside the repo, where nbval cannot see them).
