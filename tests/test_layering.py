@@ -1,4 +1,4 @@
-"""The layers of ../shared/architecture.md, read from the source with ast (nothing is imported).
+"""The layers of docs/architecture.md, read from the source with ast (nothing is imported).
 
 widgets -> plots -> model -> _validate: model modules import no presentation code, plots no
 ipywidgets, no import circles among qcsep's modules, no module over the size limit.
