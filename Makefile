@@ -7,10 +7,11 @@ PY := $(VENV)/bin/python
 LAB_STAMP := $(VENV)/.installed-lab
 APP_STAMP := $(VENV)/.installed-app
 STAMP := $(VENV)/.installed-test
+DOCS_STAMP := $(VENV)/.installed-docs
 LINT_STAMP := $(VENV)/.installed-lint
 PORT ?= 8888
 
-.PHONY: lab test test-fast bench figures app student binder-link lint clean help
+.PHONY: lab test test-fast bench figures app student binder-link docs lint clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
@@ -19,6 +20,7 @@ help:
 	@echo "make figures  write every figure the notebooks show to figures/ (PNG, SVG, PDF)"
 	@echo "make app      serve the explorer dashboard with Voila"
 	@echo "make student  write the student edition (no solutions, no outputs) to student/"
+	@echo "make docs     build the documentation site into docs/_build/html (notebooks executed, warnings are errors, links checked)"
 	@echo "make lint     ruff check, ruff format --check and mypy on the model modules"
 	@echo "make binder-link  print the Binder links of this repository (from git remote origin)"
 	@echo "PYTHON=...    the interpreter that creates .venv (default python3, needs >= 3.11)"
@@ -46,6 +48,12 @@ $(STAMP): pyproject.toml | $(PY)
 	touch $@ $(LAB_STAMP) $(APP_STAMP)
 
 install: $(STAMP)
+
+$(DOCS_STAMP): pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[docs]'
+	$(PY) tools/compile_kernels.py
+	touch $@
 
 $(LINT_STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[lint]'
@@ -77,6 +85,12 @@ app: $(APP_STAMP)
 student: $(LAB_STAMP)
 	$(PY) -m qcsep student --out student
 
+# The site: Sphinx executes every notebook (two at a time) and fails on any warning; then every internal link
+# and anchor of the built pages is checked. Incremental: a second run re-reads (and re-executes) only what changed.
+docs: $(DOCS_STAMP)
+	$(PY) -m sphinx -b html -W --keep-going -j 2 docs docs/_build/html
+	$(PY) tools/check_docs_links.py docs/_build/html
+
 lint: $(LINT_STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
@@ -91,4 +105,4 @@ binder-link:
 		*) echo "no GitHub remote 'origin' (git remote add origin https://github.com/OWNER/qcsep.git, push, then run this again)";; esac
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis .mypy_cache .ruff_cache figures student test-artifacts
+	rm -rf $(VENV) .pytest_cache .hypothesis .mypy_cache .ruff_cache figures student test-artifacts docs/_build docs/notebooks docs/api/generated

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import base64
+import io
+import os
 import traceback
 from contextlib import contextmanager
-from typing import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 
 import ipywidgets as W
 import matplotlib
@@ -106,6 +108,47 @@ def redraw(fig: plots.LiveFigure, view: W.Widget) -> None:
     else:
         png = base64.b64encode(fig._repr_png_()).decode("ascii")
         view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)
+
+
+#: Set to 1 in the environment (the documentation build does) and a panel's display also carries a PNG of its
+#: figures, which a static page shows where it cannot run the widgets; like ipympl's own PNG of a canvas.
+STATIC_SNAPSHOT_VARIABLE = "QCSEP_STATIC_SNAPSHOTS"
+
+
+def with_static_snapshot(bundle: dict, figures: Sequence[plots.LiveFigure]) -> dict:
+    """``bundle`` (a widget's display data) plus ``image/png``: the figures stacked, when the environment asks.
+
+    Parameters
+    ----------
+    bundle : dict
+        The mime bundle of the panel's widget (``widget._repr_mimebundle_()``).
+    figures : sequence of LiveFigure
+        The figures to show, top to bottom, in their current state.
+
+    Returns
+    -------
+    dict
+        ``bundle`` unchanged unless ``QCSEP_STATIC_SNAPSHOTS=1``; then a copy with the PNG added.
+
+    Examples
+    --------
+    >>> from qcsep.plots import frequency_response_figure
+    >>> from qcsep import Suspension
+    >>> fig = frequency_response_figure(Suspension(6, 4, 0.4), nonlinear=False)
+    >>> sorted(with_static_snapshot({"text/plain": "VBox()"}, [fig]))  # not asked for: unchanged
+    ['text/plain']
+    """
+    if os.environ.get(STATIC_SNAPSHOT_VARIABLE) != "1" or not figures:
+        return bundle
+    import matplotlib.image as mpimg
+    import numpy as np
+
+    pictures = [mpimg.imread(io.BytesIO(fig._repr_png_()), format="png")[..., :3] for fig in figures]
+    width = max(picture.shape[1] for picture in pictures)
+    padded = [np.pad(p, ((0, 0), (0, width - p.shape[1]), (0, 0)), constant_values=1.0) for p in pictures]
+    buffer = io.BytesIO()
+    mpimg.imsave(buffer, np.clip(np.vstack(padded), 0.0, 1.0), format="png")
+    return {**bundle, "image/png": base64.b64encode(buffer.getvalue()).decode("ascii")}
 
 
 def view_for(fig: plots.LiveFigure) -> W.Widget:

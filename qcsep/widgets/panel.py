@@ -37,13 +37,13 @@ import html
 import threading
 import time
 from contextlib import contextmanager
-from typing import Iterator, Sequence
+from collections.abc import Iterator, Sequence
 
 import ipywidgets as W
 import numpy as np
 
 from qcsep import plots
-from qcsep.widgets._display import redraw, report_errors, view_for
+from qcsep.widgets._display import redraw, report_errors, view_for, with_static_snapshot
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_for, make_slider
 
 
@@ -152,9 +152,9 @@ class SliderPanel:
             slider.observe(self._on_change, names="value")
         self.refresh()
 
-    # Displaying the panel displays its widget.
+    # Displaying the panel displays its widget (and, for a static page, a PNG of its figures).
     def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
+        return with_static_snapshot(self.widget._repr_mimebundle_(**kwargs), self.figures)
 
     def add_controls(self, *controls: W.Widget) -> None:
         """Show more controls (e.g. an animation player's) right under the sliders."""
@@ -366,7 +366,7 @@ class AnimationPlayer:
         self.show(0)
 
     def _repr_mimebundle_(self, **kwargs):
-        return self.widget._repr_mimebundle_(**kwargs)
+        return with_static_snapshot(self.widget._repr_mimebundle_(**kwargs), [self.anim] if self.view is not None and self.view in self.widget.children else [])
 
     def _stop(self, _button=None) -> None:
         self.play_button.value = False  # pauses the Play timer (jslinked to its "playing")
