@@ -1,7 +1,7 @@
 """The documentation site's own machinery: the internal-link check, the course's notebook list, the static
 snapshot a panel adds for a static page, and a page for every public name.
 
-The site itself (built by ``make docs``) is opened in a real browser by tests/browser/test_docs_site.py.
+The site itself (built by ``make docs``) is opened in a real browser by tests/browser/test_site_in_browser.py.
 """
 
 from __future__ import annotations

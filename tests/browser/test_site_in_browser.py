@@ -61,8 +61,10 @@ def _open(browser, site_url: str, path: str, width: int, height: int):
 
     page.route("**/*", route)
     page.on("requestfailed", lambda request: failed.append(request.url) if request.url.startswith(site_url) else None)
-    page.goto(f"{site_url}/{path}", wait_until="load")
-    page.wait_for_load_state("networkidle")
+    page.goto(f"{site_url}/{path}", wait_until="load", timeout=60_000)
+    # Every image has finished (loaded or failed: the test tells which), lazy ones included once scrolled to.
+    page.evaluate("() => Array.from(document.images).forEach(img => { img.loading = 'eager'; })")
+    page.wait_for_function("() => Array.from(document.images).every(img => img.complete)", timeout=60_000)
     return context, page, outside, failed
 
 
