@@ -15,13 +15,14 @@ The derivation follows the paper:
   at Y0 = 1 once the trivial root alpha = 0 is removed, quadratic otherwise);
 * the critical damping xi_c(eps) below which the boundary splits into two branches (Fig. 5);
 * forms of all of these without cancellation or overflow, each proved equal to the derived
-  expression, are in :mod:`qcsep.stable_forms` (issue 11); those are what :mod:`qcsep.linear` evaluates.
+  expression, are in :mod:`qcsep.stable_forms`; those are what :mod:`qcsep.linear` evaluates.
 """
 
 from __future__ import annotations
 
 import functools
-from typing import Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -267,7 +268,8 @@ def critical_damping_expr() -> sp.Expr:
 # --------------------------------------------------------------------------------------
 # Lambdified numeric forms, built once per process.
 
-Fn = Callable[..., object]
+# A lambdified expression: numpy in, numpy out (a scalar, an array or a list of them, as sympy built it).
+Fn = Callable[..., Any]
 
 
 def _lambdify(args: tuple, expr: sp.Expr) -> Fn:

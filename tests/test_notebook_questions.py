@@ -99,7 +99,7 @@ def test_07_q4_from_rest_the_wheel_lifts_off_at_r_4_below_S():
 
 def test_07_q5_low_damping_at_r_6_still_repeats_every_period():
     # Question 5: at xi = 0.1, r = 6 the wheel flies about half the time, yet the steady state
-    # still repeats every forcing period. (Before issue 9 the box read a multiple of the period.)
+    # still repeats every forcing period. (The box once read a multiple of the period.)
     car = qcsep.Suspension(6, 4, 0.1)
     st = qcsep.steady_state(car, 6.0)
     assert st.converged and st.period_multiple == 1 and 0.4 < st.flight_fraction < 0.6
@@ -272,7 +272,10 @@ def test_04_exercise_2_alpha_b_at_r_3_grows_with_damping_from_3():
     assert np.all(eq5_printed(3.0, 0.99 * ref[0], 4, xi) > 1)  # below alpha = 3: separated for every xi
 
 
-def _has_gap(eps, xi, r_grid=np.linspace(0.2, 3.0, 20001)):
+_GAP_GRID = np.linspace(0.2, 3.0, 20001)
+
+
+def _has_gap(eps, xi, r_grid=_GAP_GRID):
     return bool(np.isnan(qcsep.separation_boundary(r_grid, eps, xi)).any())
 
 

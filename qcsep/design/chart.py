@@ -106,6 +106,7 @@ def harmonic_separates(car: QuarterCar, ks_n_per_m, cs_n_s_per_m, *, amplitude_m
     """
     car = _check_car(car)
     h = _check_harmonic(dict(amplitude_mm=amplitude_mm, wavelength_m=wavelength_m, speed_kmh=speed_kmh))
+    assert h is not None  # a road was given, so the check returns it
     ks = check_real_array("ks_n_per_m", ks_n_per_m, lower=0.0, inclusive=False, unit="N/m").ravel()
     cs = check_real_array("cs_n_s_per_m", cs_n_s_per_m, lower=0.0, unit="N s/m").ravel()
     return _harmonic_separates(car, ks, cs, h)
