@@ -22,7 +22,8 @@ import shutil
 import signal
 import tempfile
 from pathlib import Path
-from typing import BinaryIO, Callable
+from typing import BinaryIO
+from collections.abc import Callable
 
 __all__ = ["write_atomically", "create_directory_atomically"]
 

@@ -71,7 +71,8 @@ import os
 import sys
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Iterator
+from typing import TYPE_CHECKING
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -520,7 +521,7 @@ def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None
         "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)")
 
 
-def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
+def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     # The package is imported before any of its modules; reading it here keeps qcsep -> atlas one way.
     version = sys.modules["qcsep"].__version__
     coords = {"eps": grid.eps, "xi": grid.xi, "alpha": grid.alpha, "r": grid.r}
@@ -549,7 +550,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> "xarray.Dataset":
 
 
 def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None,
-          progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
+          progress: bool = True, attractors: bool = False) -> xarray.Dataset:
     """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
 
     For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
@@ -605,7 +606,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
     Notes
     -----
-    The steady states are those of :func:`qcsep.frequency_sweep` and share its limits (issue 9):
+    The steady states are those of :func:`qcsep.frequency_sweep` and share its limits:
     its ``converged``, ``period`` and ``kind`` labels are what the sweep reports. A sweep sees at
     most two of the responses of a cell (one per direction); ``n_attractors`` counts those the
     motion from 24 spread starts settles on.
@@ -636,7 +637,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 
 
 def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None,
-                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> "xarray.Dataset":
+                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> xarray.Dataset:
     """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
 
     Each block's variables are written as soon as it is computed, then its rows are marked in
