@@ -49,7 +49,7 @@ def test_unknown_name_is_an_attribute_error():
     import qcsep
 
     with pytest.raises(AttributeError, match="no attribute 'separation_pionts'"):
-        qcsep.separation_pionts
+        _ = qcsep.separation_pionts
 
 
 def test_functions_named_like_their_modules_keep_the_name_after_the_module_is_imported():
