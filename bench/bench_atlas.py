@@ -96,7 +96,7 @@ def peak_rss_mb() -> tuple[float, float]:
 
 
 def shutdown_pool() -> None:
-    __import__("qcsep.atlas", fromlist=["_shutdown_pool"])._shutdown_pool()
+    __import__("qcsep._atlas_execution", fromlist=["shutdown_pool"]).shutdown_pool()
 
 
 def load() -> str:
@@ -205,7 +205,7 @@ def schedulers(results: dict) -> None:
 
     atlas_module = __import__("qcsep.atlas", fromlist=["_grid"])
     alpha = np.linspace(1.0, 10.0, 8)
-    atlas_module._shutdown_pool()
+    __import__("qcsep._atlas_execution", fromlist=["shutdown_pool"]).shutdown_pool()
     _, (cold,) = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False))
     _, warm = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False), repeats=2)
     grid = atlas_module._grid(alpha, R_ROW[::4], EPS, XI, 1.0, 1)

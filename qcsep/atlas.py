@@ -62,21 +62,16 @@ zarr); ``import qcsep`` works without them.
 
 from __future__ import annotations
 
-import atexit
-import concurrent.futures
-import concurrent.futures.process
 import math
-import multiprocessing
 import os
 import sys
 from dataclasses import dataclass
-from pathlib import Path
 from typing import TYPE_CHECKING
-from collections.abc import Iterator
 
 import numpy as np
 
-from qcsep._files import create_directory_atomically
+from qcsep import _atlas_store
+from qcsep._atlas_execution import available_memory_bytes, gigabytes, run_blocks
 from qcsep._validate import (
     NONLINEAR_R_MAX,
     check_instance,
@@ -95,7 +90,7 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["atlas", "atlas_to_zarr", "BISTABLE_RTOL", "DIMS", "KINDS"]
 
 #: Dimensions of every atlas, in this order (scalar inputs become length-1 dimensions).
-DIMS = ("eps", "xi", "alpha", "r")
+DIMS = _atlas_store.DIMS
 #: Up and down steady states count as different orbits (``bistable``) when their max Xt differ
 #: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
 BISTABLE_RTOL = 1e-6
@@ -120,9 +115,6 @@ MAX_AXIS_VALUES = 1_000_000
 WORK_BYTES_PER_CELL = 250
 _KIND_ATTRS = {"flag_values": list(range(len(KINDS))), "flag_meanings": " ".join(k.replace("-", "_") for k in KINDS)}
 
-# Format 2 with consolidated metadata: read by every zarr implementation, and xarray.open_zarr
-# opens it without a fallback warning (format 3 has no consolidated metadata in its spec yet).
-_ZARR_FORMAT = 2
 _EXTRA_HINT = 'qcsep.atlas needs the optional dependencies xarray, dask[distributed] and zarr: pip install "qcsep[atlas]"'
 
 _VARIABLES = {
@@ -282,147 +274,6 @@ def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
 
 
 # --------------------------------------------------------------------------- execution
-
-_POOL: concurrent.futures.ProcessPoolExecutor | None = None
-_POOL_WORKERS = 0
-
-
-def _shutdown_pool() -> None:
-    global _POOL
-    if _POOL is not None:
-        _POOL.shutdown(wait=True, cancel_futures=True)
-        _POOL = None
-
-
-# Before the interpreter tears modules down (a pool collected later prints a traceback on 3.11).
-atexit.register(_shutdown_pool)
-
-
-def _local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
-    """The module's process pool, started on first use and kept (its start-up imports numpy and qcsep)."""
-    global _POOL, _POOL_WORKERS
-    # A pool whose worker died (killed, out of memory) cannot take tasks any more: replace it.
-    if _POOL is None or _POOL_WORKERS != workers or getattr(_POOL, "_broken", False):
-        _shutdown_pool()
-        # forkserver (spawn elsewhere): no fork of a process that runs threads (Jupyter, zarr's event loop).
-        methods = multiprocessing.get_all_start_methods()
-        context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-        _POOL = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                                                       initializer=_die_with_parent, initargs=(os.getpid(),))
-        _POOL_WORKERS = workers
-    return _POOL
-
-
-def _die_with_parent(caller_pid: int) -> None:
-    """Pool worker initializer: end this worker as soon as the process that started the pool is gone.
-
-    Without it a killed caller (SIGKILL, out of memory) left its workers computing blocks for
-    nobody. ``PR_SET_PDEATHSIG`` cannot do it: a worker's parent is the forkserver, which every
-    worker keeps alive (each holds the pipe whose end tells the forkserver that its clients are
-    gone). So a thread of the worker waits on the caller itself: on a pidfd (Linux >= 5.3), which
-    becomes readable when the caller exits, else by asking every half second whether it still
-    exists. The computation releases the GIL in the compiled kernels and every few milliseconds
-    in Python, so the thread's exit is prompt. With the workers gone the forkserver and the
-    resource tracker see their pipes close and exit too.
-    """
-    import threading
-
-    def watch() -> None:
-        try:
-            pidfd = os.pidfd_open(caller_pid)
-        except (AttributeError, OSError):  # not Linux, an old kernel, or the caller already gone
-            pidfd = None
-        if pidfd is not None:
-            import select
-
-            select.select([pidfd], [], [])
-        else:
-            import time
-
-            while True:
-                try:
-                    os.kill(caller_pid, 0)
-                except ProcessLookupError:
-                    break
-                except PermissionError:  # the number now belongs to another user's process
-                    break
-                time.sleep(0.5)
-        os._exit(1)  # the whole worker, at once: its block has no taker
-
-    threading.Thread(target=watch, name="qcsep-atlas-watch-caller", daemon=True).start()
-
-
-def _stop_workers_now() -> None:
-    """After Ctrl-C: end the pool's workers at once (their blocks are not written; a resumed run recomputes them).
-
-    ``shutdown`` alone would wait for every running block to finish.
-    """
-    global _POOL
-    pool, _POOL = _POOL, None
-    if pool is None:
-        return
-    terminate = getattr(pool, "terminate_workers", None)  # Python >= 3.14
-    if terminate is not None:
-        terminate()
-        return
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
-        process.terminate()
-    pool.shutdown(wait=True, cancel_futures=True)
-
-
-def _run(grid: _Grid, tasks, client, workers: int | None, progress: bool) -> Iterator[tuple[tuple, dict]]:
-    """Yield (task, block result) in completion order, locally or on a Dask cluster."""
-    from tqdm.auto import tqdm
-
-    if not tasks:
-        return
-    bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas",
-               disable=not progress, leave=False)
-    try:
-        if client is not None:
-            from distributed import as_completed
-
-            futures = client.map(_compute_block, *zip(*(grid.payload(t) for t in tasks)), pure=False)
-            index = {f.key: t for f, t in zip(futures, tasks)}
-            for future, result in as_completed(futures, with_results=True):
-                task = index[future.key]
-                bar.update((task[3] - task[2]) * grid.r.size)
-                yield task, result
-            return
-        workers = (os.cpu_count() or 1) if workers is None else workers
-        if workers == 1 or len(tasks) == 1:
-            for task in tasks:
-                result = _compute_block(*grid.payload(task))
-                bar.update((task[3] - task[2]) * grid.r.size)
-                yield task, result
-            return
-        pool = _local_pool(workers)
-        futures = {pool.submit(_compute_block, *grid.payload(t)): t for t in tasks}
-        try:
-            for future in concurrent.futures.as_completed(futures):
-                # Dropped once taken: a finished future holds its block, and the caller keeps only
-                # what it needs (atlas_to_zarr writes each block and lets it go).
-                task = futures.pop(future)
-                try:
-                    result = future.result()
-                except concurrent.futures.process.BrokenProcessPool:
-                    _shutdown_pool()  # a worker died (killed, out of memory): the next call starts a new pool
-                    raise
-                del future
-                bar.update((task[3] - task[2]) * grid.r.size)
-                yield task, result
-        except (KeyboardInterrupt, GeneratorExit):
-            # Ctrl-C here, or the caller stopped taking blocks (Ctrl-C or an error while writing
-            # one): the running blocks have no taker, and waiting for them would hold up the exit.
-            _stop_workers_now()
-            raise
-        finally:
-            for future in futures:
-                future.cancel()
-    finally:
-        bar.close()
-
-
 def _check_execution(client, workers, progress):
     if client is not None:
         from distributed import Client
@@ -432,53 +283,6 @@ def _check_execution(client, workers, progress):
         workers = check_integer("workers", workers, 1)
     check_instance("progress", progress, bool)
     return workers
-
-
-def _gigabytes(n: float) -> str:
-    return f"{n / 1e9:.3g} GB"
-
-
-def _available_memory_bytes() -> float | None:
-    """Memory this process can still allocate, as far as the system says (None where it does not).
-
-    The least of: the system's available memory (Linux ``MemAvailable``), the cgroup's limit less
-    its use (a container), and the process's own address-space and data limits (``ulimit -v`` /
-    ``-d``) less what it uses.
-    """
-    limits = []
-    try:
-        with open("/proc/meminfo") as meminfo:
-            for line in meminfo:
-                if line.startswith("MemAvailable:"):
-                    limits.append(int(line.split()[1]) * 1024)
-    except OSError:
-        try:
-            limits.append(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
-        except (ValueError, OSError, AttributeError):
-            pass
-    try:
-        with open("/sys/fs/cgroup/memory.max") as cap, open("/sys/fs/cgroup/memory.current") as used:
-            text = cap.read().strip()
-            if text != "max":
-                limits.append(int(text) - int(used.read()))
-    except (OSError, ValueError):
-        pass
-    try:
-        import resource
-
-        status = {}
-        with open("/proc/self/status") as lines:
-            for line in lines:
-                key, _, value = line.partition(":")
-                if key in ("VmSize", "VmData"):
-                    status[key] = int(value.split()[0]) * 1024
-        for limit, key in ((resource.RLIMIT_AS, "VmSize"), (resource.RLIMIT_DATA, "VmData")):
-            soft = resource.getrlimit(limit)[0]
-            if soft != resource.RLIM_INFINITY and key in status:
-                limits.append(soft - status[key])
-    except (ImportError, OSError, ValueError):
-        pass
-    return float(max(0, min(limits))) if limits else None
 
 
 def _bytes_per_cell(grid: _Grid) -> int:
@@ -491,7 +295,7 @@ def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None
     ``whole``: :func:`atlas` keeps every variable of the grid in memory; :func:`atlas_to_zarr`
     only the blocks being computed (one per local worker) and the ``row_complete`` flags.
     """
-    available = _available_memory_bytes()
+    available = available_memory_bytes()
     if available is None:
         return
     per_cell = _bytes_per_cell(grid)
@@ -510,14 +314,14 @@ def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None
     size = " x ".join(f"{n} {d}" for d, n in zip(DIMS, grid.shape))
     if whole and blocks + flags <= available:
         raise ValueError(
-            f"an atlas of {size} = {cells} cells needs about {_gigabytes(need)} of memory and {_gigabytes(available)} "
+            f"an atlas of {size} = {cells} cells needs about {gigabytes(need)} of memory and {gigabytes(available)} "
             "are available; compute it into a store block by block with qcsep.atlas_to_zarr(store, ...) (or "
             "python -m qcsep atlas ... --out store.zarr), which keeps only the blocks being computed in memory, "
             "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines")
     raise ValueError(
         f"a block of {min(grid.chunk, grid.alpha.size)} alpha x {grid.r.size} r values needs about "
-        f"{_gigabytes(block_cells * WORK_BYTES_PER_CELL)} while it is computed ({in_flight} at once, "
-        f"about {_gigabytes(need)} in all) and {_gigabytes(available)} are available; every block holds whole r-rows, "
+        f"{gigabytes(block_cells * WORK_BYTES_PER_CELL)} while it is computed ({in_flight} at once, "
+        f"about {gigabytes(need)} in all) and {gigabytes(available)} are available; every block holds whole r-rows, "
         "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)")
 
 
@@ -535,7 +339,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
         {name: (DIMS, values, attrs(name)) for name, values in data.items()},
         coords=coords,
         attrs={
-            "title": "qcsep nonlinear separation atlas",
+            "title": _atlas_store.TITLE,
             "y0": grid.y0,
             "qcsep_version": version,
             "alpha_chunk": grid.chunk,
@@ -627,7 +431,7 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
     workers = _check_execution(client, workers, progress)
     _check_memory(grid, workers, client, whole=True)
     data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in grid.variables.items()}
-    for (ie, ix, a0, a1), block in _run(grid, grid.tasks(), client, workers, progress):
+    for (ie, ix, a0, a1), block in run_blocks(_compute_block, grid, grid.tasks(), client, workers, progress):
         for name, values in block.items():
             data[name][ie, ix, a0:a1] = values
     return _empty_dataset(grid, xarray, data)
@@ -679,8 +483,8 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     xarray = _require()
     import dask.array
 
-    store = _check_store(store)
-    existing = _open_existing(xarray, store)
+    store = _atlas_store.check_store(store)
+    existing = _atlas_store.open_existing(xarray, store, _VARIABLES)
     if chunk is None and existing is not None:
         chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
@@ -693,15 +497,15 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
         })
         template["row_complete"] = (DIMS[:3], dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
                                     {"long_name": "the row's variables are written (a resumed run skips complete blocks)"})
-        _create_store(store, template)
+        _atlas_store.create_store(store, template)
         done = np.zeros(grid.shape[:3], dtype=bool)
     else:
-        _check_same_grid(existing, grid, store)
-        done = _read_store(store, "row_complete", lambda: existing["row_complete"].values)
+        _atlas_store.check_same_grid(existing, grid, store)
+        done = _atlas_store.read_store(store, "row_complete", lambda: existing["row_complete"].values)
         if done.shape != grid.shape[:3] or done.dtype != bool:
-            raise _damaged(store, f"row_complete has shape {done.shape} and dtype {done.dtype}, not {grid.shape[:3]} bool")
+            raise _atlas_store.damaged(store, f"row_complete has shape {done.shape} and dtype {done.dtype}, not {grid.shape[:3]} bool")
     todo = [t for t in grid.tasks() if not done[t[0], t[1], t[2]:t[3]].all()]
-    for (ie, ix, a0, a1), block in _run(grid, todo, client, workers, progress):
+    for (ie, ix, a0, a1), block in run_blocks(_compute_block, grid, todo, client, workers, progress):
         region = {"eps": slice(ie, ie + 1), "xi": slice(ix, ix + 1), "alpha": slice(a0, a1), "r": slice(None)}
         part = xarray.Dataset({name: (DIMS, values[None, None]) for name, values in block.items()})
         part.to_zarr(store, region=region)
@@ -711,129 +515,3 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     return xarray.open_zarr(store)
 
 
-_TITLE = "qcsep nonlinear separation atlas"
-
-
-def _check_store(store):
-    """A path store as a checked ``str``; any other zarr store as it is.
-
-    A path is refused when writing a store there could touch what is not qcsep's: the empty path
-    and the current folder or one above it (a store *is* a folder: zarr would have written, and
-    once emptied, the folder itself), a file, or a symlink to nothing.
-    """
-    if not isinstance(store, (str, os.PathLike)):
-        return store
-    text = os.fsdecode(os.fspath(store))
-    if not text.strip():
-        raise ValueError("store must name a folder for the atlas (e.g. 'atlas.zarr'); got an empty path, which means "
-                         "the current folder")
-    path = Path(text)
-    try:
-        here, where = Path.cwd().resolve(), path.resolve()
-    except OSError:  # a symlink loop, or a folder deleted under the process
-        raise ValueError(f"store {text!r} cannot be resolved to a folder; use another path") from None
-    if here == where or where in here.parents:
-        raise ValueError(f"store {text!r} is the current folder or one above it; name a folder for the atlas inside it "
-                         "(e.g. 'atlas.zarr')")
-    if path.is_symlink() and not path.exists():
-        raise ValueError(f"store {text!r} is a symlink to nothing ({os.readlink(path)!r}); remove it or use another path")
-    if path.exists() and not path.is_dir():
-        raise ValueError(f"store {text!r} exists and is not a zarr store (a file); use a new path")
-    return text
-
-
-def _damaged(store, what: str) -> ValueError:
-    name = os.fspath(store) if isinstance(store, (str, os.PathLike)) else repr(store)
-    return ValueError(f"store {name!r} is a damaged qcsep atlas ({what}); to start over, delete it (or move it aside) "
-                      "and run the same call again")
-
-
-def _read_store(store, what: str, read):
-    """``read()``, with anything a damaged store raises (a missing key, a corrupt chunk) said as such."""
-    try:
-        return read()
-    except Exception as exc:  # zarr and its codecs raise KeyError, RuntimeError (blosc), ValueError, OSError, ...
-        raise _damaged(store, f"{what} cannot be read: {type(exc).__name__}: {exc}") from exc
-
-
-def _create_store(store, template) -> None:
-    """Write the new store's metadata (and coordinates); a folder is filled under a temporary name and renamed.
-
-    So a store is either absent or whole, and nothing already at the path is emptied (zarr's
-    ``mode="w"`` would delete it): a folder that is not empty is refused.
-    """
-    if not isinstance(store, str):
-        template.to_zarr(store, mode="w-", compute=False, zarr_format=_ZARR_FORMAT)
-        return
-    path = Path(store)
-    if path.is_symlink():
-        raise ValueError(f"store {store!r} is a symlink to an empty folder; give the folder itself or a new path")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)  # as zarr did: missing parents are made (nothing is removed)
-    except OSError as exc:
-        raise ValueError(f"store {store!r}: its folder {os.fspath(path.parent)!r} cannot be made ({exc.strerror or exc})") from None
-    try:
-        create_directory_atomically(
-            path, lambda folder: template.to_zarr(os.fspath(folder), mode="a", compute=False, zarr_format=_ZARR_FORMAT))
-    except FileExistsError:
-        raise ValueError(f"store {store!r} appeared while the atlas was being set up and is not empty; use a new path") from None
-
-
-def _is_zarr_group(path: Path) -> bool:
-    return (path / ".zgroup").is_file() or (path / "zarr.json").is_file()
-
-
-def _is_zarr_array(path: Path) -> bool:
-    return (path / ".zarray").is_file() or (path / "zarr.json").is_file()
-
-
-def _open_existing(xarray, store):
-    """The partly written (or complete) qcsep atlas at ``store``, or None where there is nothing yet."""
-    if isinstance(store, str):
-        path = Path(store)
-        if not path.exists() or not any(path.iterdir()):
-            return None
-        if not _is_zarr_group(path):
-            # Writing a new store would mix with (or, with zarr's mode="w", delete) what is there.
-            raise ValueError(f"store {store!r} exists and is not a zarr store; use a new path")
-        import zarr
-
-        try:
-            attrs = dict(zarr.open_group(store, mode="r").attrs)
-        except Exception as exc:
-            raise _damaged(store, f"its group metadata cannot be read: {type(exc).__name__}: {exc}") from exc
-        if attrs.get("title") != _TITLE:
-            raise ValueError(f"store {store!r} holds a zarr group that is not a qcsep atlas (no title {_TITLE!r}); use a new path")
-        # qcsep writes consolidated metadata: opened with it, xarray has no fallback to warn about.
-        ds = _read_store(store, "its consolidated metadata", lambda: xarray.open_zarr(store, consolidated=True))
-    else:
-        try:
-            ds = xarray.open_zarr(store, consolidated=True)
-        except (FileNotFoundError, KeyError, ValueError, OSError):
-            return None
-        if ds.attrs.get("title") != _TITLE:
-            raise ValueError(f"store {store!r} holds a zarr group that is not a qcsep atlas; use a new store")
-    if "row_complete" not in ds:
-        raise ValueError(f"store {store!r} holds something other than a partly written qcsep atlas; use a new path")
-    missing = [name for name in (*DIMS, *_VARIABLES) if name not in ds.variables]
-    if isinstance(store, str):
-        # The consolidated metadata still lists an array whose folder was deleted (it would read as all fill values).
-        missing += [name for name in (*DIMS, *_VARIABLES, "row_complete")
-                    if name not in missing and not _is_zarr_array(Path(store) / name)]
-    if missing:
-        raise _damaged(store, f"{', '.join(missing)} missing")
-    return ds
-
-
-def _check_same_grid(existing, grid: _Grid, store) -> None:
-    for name in DIMS:
-        values = _read_store(store, f"the {name} coordinate", lambda name=name: existing[name].values)
-        if not np.array_equal(values, getattr(grid, name)):
-            raise ValueError(f"store holds an atlas with other {name} values; use a new path to compute this grid")
-    if existing.attrs.get("y0") != grid.y0:
-        raise ValueError(f"store holds an atlas with y0 = {existing.attrs.get('y0')!r}, not {grid.y0!r}; use a new path")
-    if bool(existing.attrs.get("attractors", 0)) != grid.attractors:
-        have = "with" if existing.attrs.get("attractors", 0) else "without"
-        raise ValueError(f"store holds an atlas {have} n_attractors; resume with attractors={not grid.attractors}, or use a new path")
-    if int(existing.attrs.get("alpha_chunk", -1)) != grid.chunk:
-        raise ValueError(f"store is chunked with chunk = {existing.attrs.get('alpha_chunk')!r}; resume with that chunk")

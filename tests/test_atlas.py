@@ -16,6 +16,7 @@ from reference import eq5_printed
 
 xr = pytest.importorskip("xarray")
 atlas_module = importlib.import_module("qcsep.atlas")  # qcsep.atlas itself is the function
+atlas_execution = importlib.import_module("qcsep._atlas_execution")
 cli = importlib.import_module("qcsep._atlas_cli")
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -378,7 +379,7 @@ def test_a_killed_local_worker_leaves_only_finished_blocks_marked(tmp_path):
     def kill_one_worker():
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
-            pool = atlas_module._POOL
+            pool = atlas_execution._POOL
             procs = list(getattr(pool, "_processes", None) or {})
             try:  # zarr directly: the store may still be half created
                 complete = int(zarr.open_group(store, mode="r")["row_complete"][:].sum())
@@ -390,7 +391,7 @@ def test_a_killed_local_worker_leaves_only_finished_blocks_marked(tmp_path):
                 return
             time.sleep(0.02)
 
-    atlas_module._shutdown_pool()
+    atlas_execution.shutdown_pool()
     killer = threading.Thread(target=kill_one_worker)
     killer.start()
     try:
