@@ -14,7 +14,7 @@ PORT ?= 8888
 LOCK := constraints.txt
 PIP_INSTALL = $(PY) -m pip install --quiet --constraint $(LOCK)
 
-.PHONY: lab test test-fast bench figures app student binder-link docs lint lock clean help
+.PHONY: install lab test test-fast bench figures app student binder-link docs lint lock clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
@@ -48,11 +48,12 @@ $(APP_STAMP): pyproject.toml $(LOCK) | $(PY)
 	$(PY) tools/compile_kernels.py
 	touch $@
 
+# The test environment is the whole toolchain: every extra, so CI's lint, docs and tests share one install.
 $(STAMP): pyproject.toml $(LOCK) | $(PY)
 	$(PIP_INSTALL) pip
-	$(PIP_INSTALL) -e '.[test,lab,app]'
+	$(PIP_INSTALL) -e '.[test,lab,app,docs,lint]'
 	$(PY) tools/compile_kernels.py
-	touch $@ $(LAB_STAMP) $(APP_STAMP)
+	touch $@ $(LAB_STAMP) $(APP_STAMP) $(DOCS_STAMP) $(LINT_STAMP)
 
 # The lock is made from pyproject's lower bounds in a throw-away venv (plain pip: resolve, install, freeze),
 # so it holds exactly what a fresh install resolves to today, for every extra the Makefile and Binder install.
@@ -62,7 +63,7 @@ lock:
 	rm -rf $(LOCK_VENV)
 	$(PYTHON) -m venv $(LOCK_VENV)
 	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(LOCK_VENV)/bin/python -m pip install --quiet -e '.[test,lab,app]'
+	$(LOCK_VENV)/bin/python -m pip install --quiet -e '.[test,lab,app,docs,lint]'
 	$(LOCK_VENV)/bin/python tools/write_lock.py $(LOCK)
 	rm -rf $(LOCK_VENV)
 

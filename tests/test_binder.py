@@ -77,7 +77,7 @@ def test_lock_says_where_it_comes_from_and_pins_every_dependency():
     pins = _lock_pins()
     # Every requirement of qcsep and of each extra the Makefile or Binder installs is pinned.
     requirements = [Requirement(r) for r in metadata.requires("qcsep") or []]
-    extras = {"lab", "app", "test", "atlas"}
+    extras = {"lab", "app", "test", "atlas", "docs", "lint"}
     wanted = {
         canonicalize_name(req.name)
         for req in requirements
