@@ -35,10 +35,14 @@ $(PY):
 
 # Reinstall when the project metadata or the lock changes, always at the locked versions (a new upstream
 # release changes nothing until `make lock` is run on purpose); then compile the numba kernels once
-# (tools/compile_kernels.py).
+# (tools/compile_kernels.py). A first `make lab` takes minutes: each step says what it does and how long it
+# takes, and pip (not quiet here) lists what it installs.
 $(LAB_STAMP): pyproject.toml $(LOCK) | $(PY)
+	@echo "[make lab 1/3] updating pip"
 	$(PIP_INSTALL) pip
-	$(PIP_INSTALL) -e '.[lab]'
+	@echo "[make lab 2/3] installing qcsep with JupyterLab (.[lab], about 1.1 GB; several minutes on a first run)"
+	$(PY) -m pip install --constraint $(LOCK) --progress-bar on -e '.[lab]'
+	@echo "[make lab 3/3] compiling the switching model once (numba, about 2 minutes of CPU; cached for later sessions)"
 	$(PY) tools/compile_kernels.py
 	touch $@
 
@@ -84,6 +88,7 @@ ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 # Lab's root is the repository (README.md, figures/, notebooks/ in its file browser); it opens the index.
 lab: $(LAB_STAMP)
+	@echo "[make lab] starting JupyterLab at notebooks/00_index.ipynb (Ctrl-C twice to stop)"
 	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 
@@ -105,8 +110,13 @@ bench: $(STAMP)
 figures: $(LAB_STAMP)
 	$(PY) -m qcsep figures --out figures --format png,svg,pdf
 
+# A projector dashboard, not Lab: its own port (Voila's 8866, so Lab on 8888 can run beside it), a random token in
+# the URL it prints (any local user could otherwise run code in its kernels), loopback only unless asked:
+# make app APP_IP=0.0.0.0 serves the class network (the token still guards it), APP_PORT=... another port.
+APP_PORT ?= 8866
+APP_IP ?= 127.0.0.1
 app: $(APP_STAMP)
-	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
+	$(VENV)/bin/voila notebooks/09_explorer.ipynb --token --Voila.ip=$(APP_IP) --port=$(APP_PORT)
 
 student: $(LAB_STAMP)
 	$(PY) -m qcsep student --out student
