@@ -74,7 +74,8 @@ def test_legend_lists_only_what_is_drawn(fig, ds):
     # Nothing but the boundary where the wheel stays on the road everywhere.
     calm = plots.atlas_figure(4.0, 0.4, alpha_values=[6.0, 8.0], r_values=[0.5, 1.0, 2.0], workers=1)
     assert calm.counts()["bistable"] == 0 and [t.get_text() for t in calm.ax.get_legend().get_texts() if t.get_text()] == [
-        "linear separation boundary (eq. 5): separated below"]
+        "linear separation boundary (eq. 5): separated below"
+    ]
     fig.update(xi=0.08)
 
 
@@ -89,7 +90,8 @@ def test_marked_cells_follow_the_kinds_of_the_sweeps():
     periodic_n = r[(up.kind == "periodic") & (up.period_multiple >= 2)]
     np.testing.assert_allclose(np.sort(fig.artists["up_period_n"].get_data()[0]), np.sort(periodic_n))
     assert fig.counts()["chaotic"] == int((up.kind == "chaotic").sum()) + int(
-        (qcsep.frequency_sweep(car, r, "down", progress=False).kind == "chaotic").sum())
+        (qcsep.frequency_sweep(car, r, "down", progress=False).kind == "chaotic").sum()
+    )
 
 
 def test_use_dataset_switches_to_a_finer_grid(ds):
@@ -130,12 +132,12 @@ def test_no_text_leaves_the_figure_or_overlaps_another(ds):
     for name, box in boxes.items():
         assert frame.x0 <= box.x0 and box.x1 <= frame.x1 and frame.y0 <= box.y0 and box.y1 <= frame.y1, name
     names = list(boxes)
-    clashes = [(a, b) for i, a in enumerate(names) for b in names[i + 1:] if boxes[a].overlaps(boxes[b])]
+    clashes = [(a, b) for i, a in enumerate(names) for b in names[i + 1 :] if boxes[a].overlaps(boxes[b])]
     assert clashes == []
 
 
 def test_the_figures_command_exports_it(tmp_path, monkeypatch):
-    import qcsep.plots.maps as maps
+    import qcsep.plots.atlas_map as maps
 
     # The command's own grid is ~10 s; the export path is what is tested here.
     monkeypatch.setattr(maps, "ATLAS_ALPHA", np.array([3.0]))

@@ -43,7 +43,14 @@ from collections.abc import Callable
 
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
-from qcsep.plots.boundary import MassRatioSeriesFigure, SeparationBoundaryFigure, TwoBranchesFigure, mass_ratio_series_figure, separation_boundary_figure, two_branches_figure
+from qcsep.plots.boundary import (
+    MassRatioSeriesFigure,
+    SeparationBoundaryFigure,
+    TwoBranchesFigure,
+    mass_ratio_series_figure,
+    separation_boundary_figure,
+    two_branches_figure,
+)
 from qcsep.plots.frequency import FrequencyResponseFigure, StiffnessRatioFigure, frequency_response_figure, stiffness_ratio_figure
 from qcsep.plots.insights import (
     CriticalDampingFigure,
@@ -53,10 +60,12 @@ from qcsep.plots.insights import (
     damping_invariant_figure,
     high_frequency_figure,
 )
-from qcsep.plots.maps import AtlasFigure, BifurcationFigure, HysteresisFigure, atlas_figure, bifurcation_figure, hysteresis_figure
+from qcsep.plots.atlas_map import AtlasFigure, atlas_figure
+from qcsep.plots.maps import BifurcationFigure, HysteresisFigure, bifurcation_figure, hysteresis_figure
 from qcsep.plots.model import ModelFigure, QuarterCarAnimation, model_figure, quarter_car_animation
 from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, real_car_figure
 from qcsep.plots.time import TimeResponseFigure, TwoWaySpringFigure, time_response_figure, two_way_spring_figure
+
 # Model functions the figures draw, re-exported here where notebooks first met them.
 from qcsep.dimensional import SpeedInterval, speed_intervals
 from qcsep.time_history import TimeHistory, time_history
