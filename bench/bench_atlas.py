@@ -155,15 +155,17 @@ def throughput(results: dict) -> None:
     b, a = min(base), min(fast)
     cpu = min(cpus)
     results["throughput"] = (old_wall / a, b / a)
-    print(f"1. throughput, {states} steady states (8 x 200 rows, up and down):\n"
-          f"   (a) frequency_sweep at {ISSUE_COMMIT} (issue 13's baseline, pure Python): {states / old_wall:.0f}/s "
-          f"({old_wall:.2f} s wall, {old_cpu:.2f} s CPU = {old_cpu / states * 1e3:.3f} ms per steady state)\n"
-          f"   (b) frequency_sweep of this tree (compiled propagator): {states / b:.0f}/s ({b:.2f} s wall, "
-          f"{base_cpu:.2f} s CPU = {base_cpu / states * 1e3:.3f} ms per steady state)\n"
-          f"   atlas on {os.cpu_count()} local processes: {states / a:.0f}/s ({a:.2f} s wall, {cpu:.2f} s CPU in all "
-          f"processes = {cpu / states * 1e3:.3f} ms per steady state)\n"
-          f"   ratio vs (a) {old_wall / a:.1f}x wall ({old_cpu / cpu:.1f}x CPU), vs (b) {b / a:.1f}x wall "
-          f"({base_cpu / cpu:.1f}x CPU); goal >= 8x  [{load()}]")
+    print(
+        f"1. throughput, {states} steady states (8 x 200 rows, up and down):\n"
+        f"   (a) frequency_sweep at {ISSUE_COMMIT} (issue 13's baseline, pure Python): {states / old_wall:.0f}/s "
+        f"({old_wall:.2f} s wall, {old_cpu:.2f} s CPU = {old_cpu / states * 1e3:.3f} ms per steady state)\n"
+        f"   (b) frequency_sweep of this tree (compiled propagator): {states / b:.0f}/s ({b:.2f} s wall, "
+        f"{base_cpu:.2f} s CPU = {base_cpu / states * 1e3:.3f} ms per steady state)\n"
+        f"   atlas on {os.cpu_count()} local processes: {states / a:.0f}/s ({a:.2f} s wall, {cpu:.2f} s CPU in all "
+        f"processes = {cpu / states * 1e3:.3f} ms per steady state)\n"
+        f"   ratio vs (a) {old_wall / a:.1f}x wall ({old_cpu / cpu:.1f}x CPU), vs (b) {b / a:.1f}x wall "
+        f"({base_cpu / cpu:.1f}x CPU); goal >= 8x  [{load()}]"
+    )
 
 
 def big_atlas(results: dict, n_alpha: int, n_r: int) -> None:
@@ -172,10 +174,12 @@ def big_atlas(results: dict, n_alpha: int, n_r: int) -> None:
     ds, (t,) = timed(lambda: qcsep.atlas(alpha, r, EPS, XI, progress=False))
     cpu = cpu_seconds() - cpu0
     results["big"] = (t, cpu)
-    print(f"2. {n_alpha} x {n_r} atlas (eps {EPS}, xi {XI}, up and down, {2 * n_alpha * n_r} steady states): "
-          f"{t:.1f} s wall (goal < 10 s), {cpu:.1f} s CPU in all processes "
-          f"({cpu / (2 * n_alpha * n_r) * 1e3:.2f} ms per steady state); converged {float(ds.up_converged.mean()):.3f} up, {float(ds.down_converged.mean()):.3f} down; "
-          f"bistable cells {int(ds.bistable.sum())}; flight cells {int((ds.up_flight_fraction > 0).sum())}  [{load()}]")
+    print(
+        f"2. {n_alpha} x {n_r} atlas (eps {EPS}, xi {XI}, up and down, {2 * n_alpha * n_r} steady states): "
+        f"{t:.1f} s wall (goal < 10 s), {cpu:.1f} s CPU in all processes "
+        f"({cpu / (2 * n_alpha * n_r) * 1e3:.2f} ms per steady state); converged {float(ds.up_converged.mean()):.3f} up, {float(ds.down_converged.mean()):.3f} down; "
+        f"bistable cells {int(ds.bistable.sum())}; flight cells {int((ds.up_flight_fraction > 0).sum())}  [{load()}]"
+    )
 
 
 def scaling(results: dict) -> None:
@@ -195,9 +199,11 @@ def scaling(results: dict) -> None:
         remote, (tc,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, client=client, progress=False))
     xr.testing.assert_identical(one, remote)
     results["scaling"] = (t1, t2, tc)
-    print(f"3. 40 x 200 atlas: 1 worker {t1:.2f} s wall ({c1 - c0:.2f} s CPU), 2 workers {t2:.2f} s wall "
-          f"({c2 - c1:.2f} s CPU in all processes; speed-up {t1 / t2:.2f}x wall), "
-          f"LocalCluster of 2 processes {tc:.2f} s (+ {started:.1f} s to start it); all three identical  [{load()}]")
+    print(
+        f"3. 40 x 200 atlas: 1 worker {t1:.2f} s wall ({c1 - c0:.2f} s CPU), 2 workers {t2:.2f} s wall "
+        f"({c2 - c1:.2f} s CPU in all processes; speed-up {t1 / t2:.2f}x wall), "
+        f"LocalCluster of 2 processes {tc:.2f} s (+ {started:.1f} s to start it); all three identical  [{load()}]"
+    )
 
 
 def schedulers(results: dict) -> None:
@@ -213,9 +219,11 @@ def schedulers(results: dict) -> None:
     _, dask_times = timed(lambda: dask.compute(*blocks, scheduler="processes", num_workers=os.cpu_count()), repeats=2)
     _, serial = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, workers=1, progress=False))
     results["schedulers"] = (cold, min(warm), min(dask_times), serial[0])
-    print(f"4. 8 x 50 atlas, 8 tasks: kept process pool {cold:.2f} s cold, {min(warm):.2f} s warm; "
-          f"dask 'processes' scheduler {min(dask_times):.2f} s (best of 2, {', '.join(f'{x:.2f}' for x in dask_times)}); "
-          f"this process alone {serial[0]:.2f} s  [{load()}]")
+    print(
+        f"4. 8 x 50 atlas, 8 tasks: kept process pool {cold:.2f} s cold, {min(warm):.2f} s warm; "
+        f"dask 'processes' scheduler {min(dask_times):.2f} s (best of 2, {', '.join(f'{x:.2f}' for x in dask_times)}); "
+        f"this process alone {serial[0]:.2f} s  [{load()}]"
+    )
 
 
 def engine(results: dict) -> None:

@@ -51,8 +51,10 @@ def main() -> int:
     per_cell = (peak_large - peak_small) / cells
     stored_per_cell = stored / (ALPHA.size * SIZES[1])
     limit = atlas_module.WORK_BYTES_PER_CELL
-    print(f"peaks {peak_small} B ({ALPHA.size} x {SIZES[0]}) and {peak_large} B ({ALPHA.size} x {SIZES[1]}): "
-          f"{per_cell:.0f} bytes per cell, of which {stored_per_cell:.0f} stored; WORK_BYTES_PER_CELL = {limit}")
+    print(
+        f"peaks {peak_small} B ({ALPHA.size} x {SIZES[0]}) and {peak_large} B ({ALPHA.size} x {SIZES[1]}): "
+        f"{per_cell:.0f} bytes per cell, of which {stored_per_cell:.0f} stored; WORK_BYTES_PER_CELL = {limit}"
+    )
     ok = stored_per_cell < per_cell <= limit
     print("target met" if ok else "TARGET MISSED: raise WORK_BYTES_PER_CELL to what is measured")
     return 0 if ok else 1

@@ -33,8 +33,10 @@ GOAL_S = 1.5
 def run(args, browser, root: Path, tmp: Path) -> list:
     """Every case in every server; returns the (server, notebook) pairs that missed the goal."""
     missed = []
-    print(f"burst settle: {args.presses} arrow presses, last keydown -> last changed figure frame, "
-          f"Chromium {browser.version}, median (min-max) of {args.repeat} bursts, seconds")
+    print(
+        f"burst settle: {args.presses} arrow presses, last keydown -> last changed figure frame, "
+        f"Chromium {browser.version}, median (min-max) of {args.repeat} bursts, seconds"
+    )
     for kind in args.servers.split(","):
         with lab.jupyter_server(kind, root, tmp / f"jupyter-{kind}") as server:
             for name, slider, key, text in [("_bench_baseline.ipynb", "baseline", "ArrowRight", None), *CASES]:

@@ -73,9 +73,12 @@ def main() -> int:
     parser.add_argument("--notebook", action="append", help="notebook in notebooks/ (repeatable)")
     parser.add_argument("--moves", type=int, default=20)
     parser.add_argument("--servers", default="lab,voila")
-    parser.add_argument("--nonlinear", action="append", default=list(NONLINEAR_NOTEBOOKS),
-                        help="notebook whose figure includes the nonlinear curve (goal 400 ms, not 150 ms); "
-                             f"default {', '.join(NONLINEAR_NOTEBOOKS)}")
+    parser.add_argument(
+        "--nonlinear",
+        action="append",
+        default=list(NONLINEAR_NOTEBOOKS),
+        help=f"notebook whose figure includes the nonlinear curve (goal 400 ms, not 150 ms); default {', '.join(NONLINEAR_NOTEBOOKS)}",
+    )
     parser.add_argument("--check", action="store_true", help="exit 1 when a median misses its goal")
     args = parser.parse_args()
 
@@ -95,8 +98,7 @@ def run(args, browser, root: Path, tmp: Path) -> list:
         candidates = args.notebook
     else:
         candidates = [p.name for p in sorted(lab.NOTEBOOKS.glob("*.ipynb"))] or ["_bench_demo_slider.ipynb"]
-    print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, "
-          f"Chromium {browser.version}, median / p90 in ms")
+    print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, Chromium {browser.version}, median / p90 in ms")
     with_sliders: set[str] = set()
     first_server_done = False
     for kind in args.servers.split(","):
@@ -116,8 +118,7 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 # Voila renders widgets a moment after it finished executing: wait for them (longer for a
                 # notebook that showed sliders in the first server, where their absence is an error).
                 try:
-                    lab.poll(lambda: interact.slider_names(page), 30 if name in with_sliders else 5,
-                             f"the sliders of {name} in {kind}", 0.2)
+                    lab.poll(lambda: interact.slider_names(page), 30 if name in with_sliders else 5, f"the sliders of {name} in {kind}", 0.2)
                 except AssertionError:
                     if name in with_sliders:
                         raise
@@ -132,8 +133,7 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 if median >= goal:
                     missed.append((kind, name))
                 label = f"{name} [{slider}]"
-                print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   "
-                      f"x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
+                print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
                 context.close()
                 if kind == "lab":
                     lab.shutdown_sessions(server)

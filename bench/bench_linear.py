@@ -58,8 +58,10 @@ def main() -> int:
     hand = best_time(lambda: eq5_by_hand(r, 6.0, 4.0, 0.4), repeat=15)
     ratio = ours / hand
     same = np.allclose(qcsep.relative_amplitude(r, car), eq5_by_hand(r, 6.0, 4.0, 0.4), rtol=1e-12)
-    print(f"relative_amplitude, 1e6 points: {ours * 1e3:.2f} ms; hand-written eq. (5): {hand * 1e3:.2f} ms; "
-          f"ratio {ratio:.2f} (target <= 1.3); equal to 1e-12: {same}")
+    print(
+        f"relative_amplitude, 1e6 points: {ours * 1e3:.2f} ms; hand-written eq. (5): {hand * 1e3:.2f} ms; "
+        f"ratio {ratio:.2f} (target <= 1.3); equal to 1e-12: {same}"
+    )
     if ratio > 1.3 or not same:
         failures.append("relative_amplitude ratio")
 
@@ -72,12 +74,13 @@ def main() -> int:
     start = time.perf_counter()
     rows = [qcsep.separation_points(Suspension(a, e, x)) for a, e, x in zip(alpha, eps, xi)]
     loop_time = time.perf_counter() - start
-    equal = all(np.array_equal(many[i, : row.size], row) and np.isnan(many[i, row.size :]).all()
-                for i, row in enumerate(rows))
+    equal = all(np.array_equal(many[i, : row.size], row) and np.isnan(many[i, row.size :]).all() for i, row in enumerate(rows))
     counts = np.bincount(np.count_nonzero(~np.isnan(many), axis=1), minlength=4)
-    print(f"separation_points_many, {n} suspensions: {many_time * 1e3:.1f} ms (target < 50 ms); "
-          f"row-by-row loop {loop_time * 1e3:.0f} ms ({loop_time / many_time:.0f}x); equal row by row: {equal}; "
-          f"suspensions with 1/3 separation points: {counts[1]}/{counts[3]}")
+    print(
+        f"separation_points_many, {n} suspensions: {many_time * 1e3:.1f} ms (target < 50 ms); "
+        f"row-by-row loop {loop_time * 1e3:.0f} ms ({loop_time / many_time:.0f}x); equal row by row: {equal}; "
+        f"suspensions with 1/3 separation points: {counts[1]}/{counts[3]}"
+    )
     if many_time > 0.050 or not equal:
         failures.append("separation_points_many")
 
@@ -107,9 +110,11 @@ def main() -> int:
     vertices = np.concatenate(lines)
     worst = float(tree.query(vertices / [dr, da])[0].max())
     speedup = contour_time / closed_time
-    print(f"separation_boundary, 2000 r: {closed_time * 1e3:.3f} ms; contour of eq. (5) on 800x800: "
-          f"{contour_time * 1e3:.1f} ms; speed-up {speedup:.0f}x (target >= 50x); "
-          f"contour vertices within {worst:.3f} grid cells of the closed form (target <= 1)")
+    print(
+        f"separation_boundary, 2000 r: {closed_time * 1e3:.3f} ms; contour of eq. (5) on 800x800: "
+        f"{contour_time * 1e3:.1f} ms; speed-up {speedup:.0f}x (target >= 50x); "
+        f"contour vertices within {worst:.3f} grid cells of the closed form (target <= 1)"
+    )
     if speedup < 50 or worst > 1.0:
         failures.append("separation_boundary")
 

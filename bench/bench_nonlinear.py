@@ -91,9 +91,7 @@ def baseline_max_xt(car: qcsep.Suspension, r: float, periods: int, start: np.nda
     best = -math.inf
     while t < t_end:
         gap.direction = 1.0 if contact else -1.0
-        sol = solve_ivp(
-            rhs(contact), (t, t_end), z, method="RK45", rtol=1e-8, atol=1e-10, max_step=period / 20, events=[gap, gap_rate]
-        )
+        sol = solve_ivp(rhs(contact), (t, t_end), z, method="RK45", rtol=1e-8, atol=1e-10, max_step=period / 20, events=[gap, gap_rate])
         peaks_t, peaks_z = sol.t_events[1], sol.y_events[1]
         for tp, zp in zip(peaks_t, peaks_z):
             if tp >= t_last:
@@ -163,15 +161,21 @@ def main() -> int:
     ratio_fixed = per_r_base / per_r_fixed
 
     print(f"car (alpha, eps, xi, y0) = ({CAR.alpha:g}, {CAR.eps:g}, {CAR.xi:g}, {CAR.y0:g}); r: 200 values in [0.1, 10]")
-    print(f"frequency_sweep, 200 r: median {sweep_s:.3f} s of 5 (min {min(times):.3f}, max {max(times):.3f}); "
-          f"{1e3 * per_r_sweep:.2f} ms per r; converged {int(sweep.converged.sum())}/200; "
-          f"flight at {int((sweep.flight_fraction > 0).sum())} r")
-    print(f"peak memory (ru_maxrss, whole process incl. imports): {peak_mb:.0f} MB, of which numba and its "
-          f"compiled kernels added {numba_runtime_mb:.0f} MB: "
-          f"{peak_mb - numba_runtime_mb:.0f} MB without it")
+    print(
+        f"frequency_sweep, 200 r: median {sweep_s:.3f} s of 5 (min {min(times):.3f}, max {max(times):.3f}); "
+        f"{1e3 * per_r_sweep:.2f} ms per r; converged {int(sweep.converged.sum())}/200; "
+        f"flight at {int((sweep.flight_fraction > 0).sum())} r"
+    )
+    print(
+        f"peak memory (ru_maxrss, whole process incl. imports): {peak_mb:.0f} MB, of which numba and its "
+        f"compiled kernels added {numba_runtime_mb:.0f} MB: "
+        f"{peak_mb - numba_runtime_mb:.0f} MB without it"
+    )
     print(f"baseline solve_ivp RK45, {BASELINE_PERIODS} periods, 20 r: {per_r_base:.3f} s per r")
-    print(f"qcsep propagator, same {BASELINE_PERIODS} periods, 20 r: {1e3 * per_r_fixed:.2f} ms per r "
-          f"(ratio {ratio_fixed:.0f}x); |max Xt - baseline| <= {agree_fixed:.1e}")
+    print(
+        f"qcsep propagator, same {BASELINE_PERIODS} periods, 20 r: {1e3 * per_r_fixed:.2f} ms per r "
+        f"(ratio {ratio_fixed:.0f}x); |max Xt - baseline| <= {agree_fixed:.1e}"
+    )
     print(f"ratio per frequency, baseline / frequency_sweep: {ratio:.0f}x; |max Xt - baseline| <= {agree_sweep:.1e}")
     checks = {
         f"ratio >= {TARGET_RATIO:g}x": ratio >= TARGET_RATIO,
@@ -233,13 +237,19 @@ def low_damping() -> dict[str, bool]:
     per_r_base, per_r_base_cpu = float(np.mean(base)), float(np.mean(base_cpu))
     ratio = per_r_base / (sweep_s / LOW_R.size)
     ratio_cpu = per_r_base_cpu / (sweep_cpu / LOW_R.size)
-    print(f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep best of {LOW_REPEATS}: {sweep_s:.3f} s wall "
-          f"(median {statistics.median(walls):.3f}), {sweep_cpu:.3f} s CPU; {1e3 * sweep_s / LOW_R.size:.1f} ms per r; "
-          f"kinds {kinds}")
-    print(f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
-          f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}")
-    print(f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s wall, "
-          f"{per_r_base_cpu:.3f} s CPU per r; ratio per r {ratio:.0f}x (wall), {ratio_cpu:.0f}x (CPU)")
+    print(
+        f"car (6, 4, 0.05), 61 r in [0.1, 10]: frequency_sweep best of {LOW_REPEATS}: {sweep_s:.3f} s wall "
+        f"(median {statistics.median(walls):.3f}), {sweep_cpu:.3f} s CPU; {1e3 * sweep_s / LOW_R.size:.1f} ms per r; "
+        f"kinds {kinds}"
+    )
+    print(
+        f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
+        f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}"
+    )
+    print(
+        f"baseline solve_ivp RK45 from rest, {BASELINE_PERIODS} periods, {len(base)} r: {per_r_base:.3f} s wall, "
+        f"{per_r_base_cpu:.3f} s CPU per r; ratio per r {ratio:.0f}x (wall), {ratio_cpu:.0f}x (CPU)"
+    )
     attractor_s = []
     for r in ATTRACTOR_R:
         start = time.perf_counter()

@@ -94,14 +94,29 @@ def baseline_step():
 
 def cases():
     yield "baseline: set_ydata + draw, no qcsep", baseline_step(), sweep_values(0, 1), None
-    yield "Fig. 2 linear (alpha)", figure_step(plots.frequency_response_figure(nonlinear=False, figsize=FIGSIZE), "alpha"), sweep_values(5, 7), LINEAR_TARGET_MS
+    yield (
+        "Fig. 2 linear (alpha)",
+        figure_step(plots.frequency_response_figure(nonlinear=False, figsize=FIGSIZE), "alpha"),
+        sweep_values(5, 7),
+        LINEAR_TARGET_MS,
+    )
     fig2 = plots.frequency_response_figure(nonlinear=True, figsize=FIGSIZE)
     yield "Fig. 2 with nonlinear curve, 61 r (alpha)", figure_step(fig2, "alpha"), sweep_values(5, 7), NONLINEAR_TARGET_MS
     yield "Fig. 3 (alpha)", figure_step(plots.stiffness_ratio_figure(figsize=FIGSIZE), "alpha"), sweep_values(3, 5), LINEAR_TARGET_MS
     yield "Fig. 4 (alpha of P)", figure_step(plots.separation_boundary_figure(figsize=FIGSIZE), "alpha"), sweep_values(1.5, 5), LINEAR_TARGET_MS
-    yield "Fig. 4 (xi: boundary recomputed)", figure_step(plots.separation_boundary_figure(figsize=FIGSIZE), "xi"), sweep_values(0.2, 0.6), LINEAR_TARGET_MS
+    yield (
+        "Fig. 4 (xi: boundary recomputed)",
+        figure_step(plots.separation_boundary_figure(figsize=FIGSIZE), "xi"),
+        sweep_values(0.2, 0.6),
+        LINEAR_TARGET_MS,
+    )
     yield "Fig. 5 (alpha)", figure_step(plots.two_branches_figure(figsize=FIGSIZE), "alpha"), sweep_values(1.5, 3.5), LINEAR_TARGET_MS
-    yield "Fig. 6 (xi: all five boundaries)", figure_step(plots.mass_ratio_series_figure(alpha=3.0, figsize=FIGSIZE), "xi"), sweep_values(0.2, 0.4), LINEAR_TARGET_MS
+    yield (
+        "Fig. 6 (xi: all five boundaries)",
+        figure_step(plots.mass_ratio_series_figure(alpha=3.0, figsize=FIGSIZE), "xi"),
+        sweep_values(0.2, 0.4),
+        LINEAR_TARGET_MS,
+    )
     yield "panel 04: Fig. 4 + response (alpha)", panel_step(widgets.separation_boundary_panel(), "alpha"), sweep_values(1.5, 5), None
     yield "panel 05: Fig. 5 + response (alpha)", panel_step(widgets.two_branches_panel(), "alpha"), sweep_values(1.5, 3.5), None
     yield "panel 06: Fig. 6 + response (xi)", panel_step(widgets.mass_ratio_series_panel(), "xi"), sweep_values(0.2, 0.4), None
@@ -124,7 +139,9 @@ def main(argv=None) -> int:
     print("| update + Agg draw | median CPU ms | median wall ms | 90th pct wall ms | CPU / baseline | target ms (CPU) | ok |")
     print("| --- | --- | --- | --- | --- | --- | --- |")
     for label, cpu, wall, p90, ratio, target, ok in rows:
-        print(f"| {label} | {cpu:.1f} | {wall:.1f} | {p90:.1f} | {ratio:.1f}x | {'' if target is None else f'{target:.0f}'} | {'yes' if ok else 'NO'} |")
+        print(
+            f"| {label} | {cpu:.1f} | {wall:.1f} | {p90:.1f} | {ratio:.1f}x | {'' if target is None else f'{target:.0f}'} | {'yes' if ok else 'NO'} |"
+        )
     return 1 if failed else 0
 
 

@@ -63,8 +63,9 @@ def baseline(car: qcsep.QuarterCar, profile: qcsep.RoadProfile, speed_kmh: float
 
     up.direction, down.direction = 1.0, -1.0
     t_end = float(t_road[-1])
-    sol = solve_ivp(rhs, (0.0, t_end), [y_road[0], y_road[0], 0.0, 0.0], events=(up, down), rtol=1e-8,
-                    atol=1e-11, max_step=0.5 * float(np.diff(t_road).min()))
+    sol = solve_ivp(
+        rhs, (0.0, t_end), [y_road[0], y_road[0], 0.0, 0.0], events=(up, down), rtol=1e-8, atol=1e-11, max_step=0.5 * float(np.diff(t_road).min())
+    )
     switches = sorted([(t, 1) for t in sol.t_events[0]] + [(t, -1) for t in sol.t_events[1]])
     flown, since = 0.0, None
     for t, kind in switches:

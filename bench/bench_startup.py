@@ -29,8 +29,7 @@ FIGURE_TYPES = ("image/png", "application/vnd.jupyter.widget-view+json", "image/
 
 def import_seconds(module: str, repeat: int) -> list[float]:
     code = f"import time; t = time.perf_counter(); import {module}; print(time.perf_counter() - t)"
-    return [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
-            for _ in range(repeat)]
+    return [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout) for _ in range(repeat)]
 
 
 def first_figure_seconds(name: str) -> tuple[float, int]:
@@ -55,8 +54,9 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()
     base, ours = import_seconds("numpy", args.repeat), import_seconds("qcsep", args.repeat)
-    print(f"import numpy (baseline) {statistics.median(base):.3f} s, import qcsep {statistics.median(ours):.3f} s "
-          f"(median of {args.repeat}; goal < 1 s)")
+    print(
+        f"import numpy (baseline) {statistics.median(base):.3f} s, import qcsep {statistics.median(ours):.3f} s (median of {args.repeat}; goal < 1 s)"
+    )
     names = args.notebook or sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
     for name in names:
         seconds, index = first_figure_seconds(name)

@@ -27,14 +27,7 @@ author = "the qcsep developers"
 copyright = "the qcsep developers, MIT licence"
 release = version = getattr(qcsep, "__version__", "0.1.0")
 
-extensions = [
-    "myst_nb",
-    "sphinx.ext.autodoc",
-    "sphinx.ext.autosummary",
-    "numpydoc",
-    "sphinx.ext.mathjax",
-    "qcsep_course",
-]
+extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.autosummary", "numpydoc", "sphinx.ext.mathjax", "qcsep_course"]
 
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "**.ipynb_checkpoints", "img/README*"]
 templates_path = ["_templates"]
@@ -65,10 +58,7 @@ nb_merge_streams = True
 # An executed ipympl figure carries a widget view, a PNG and HTML. The widget view needs widget JavaScript
 # from a CDN at view time (nothing shows offline); its PNG is the figure in its final state, so a static page
 # shows that, and a widget with no static form (a slider box) shows nothing instead of its Python repr.
-nb_mime_priority_overrides = [
-    ("html", "application/vnd.jupyter.widget-view+json", None),
-    ("html", "image/png", 1),
-]
+nb_mime_priority_overrides = [("html", "application/vnd.jupyter.widget-view+json", None), ("html", "image/png", 1)]
 nb_render_markdown_format = "myst"
 nb_ipywidgets_js: dict = {}  # widget views are not rendered (above), so no widget JavaScript is loaded
 # The kernels inherit this: a slider panel's display then also carries a PNG of its figures in their final state
@@ -83,17 +73,7 @@ html_css_files = ["qcsep.css"]
 html_show_sourcelink = False
 # Pages without children have nothing to list in the left sidebar: no empty "Section Navigation" there.
 html_sidebars = {
-    page: []
-    for page in (
-        "index",
-        "getting-started",
-        "instructors",
-        "designers",
-        "design-notes",
-        "architecture",
-        "benchmarks",
-        "contributing",
-    )
+    page: [] for page in ("index", "getting-started", "instructors", "designers", "design-notes", "architecture", "benchmarks", "contributing")
 }
 html_last_updated_fmt = None
 
@@ -109,9 +89,7 @@ html_theme_options = {
 }
 if GITHUB_SLUG:  # a Binder launch button on each notebook page, only where the repository is known
     html_theme_options["secondary_sidebar_items"]["notebooks/*"] = ["binder-launch", "page-toc"]
-    html_theme_options["icon_links"] = [
-        {"name": "GitHub", "url": f"https://github.com/{GITHUB_SLUG}", "icon": "fa-brands fa-github"},
-    ]
+    html_theme_options["icon_links"] = [{"name": "GitHub", "url": f"https://github.com/{GITHUB_SLUG}", "icon": "fa-brands fa-github"}]
 
 
 # Docstrings write absolute values as plain text, |Xt/Y0|, which reST would read as a substitution reference.

@@ -20,32 +20,80 @@ from typing import Any
 #: The public names, by the module that defines them.
 _PUBLIC = {
     "qcsep.linear": (
-        "ContactInterval", "UndampedResonanceError", "contact_intervals", "critical_damping",
-        "damping_invariant_points", "is_separated", "relative_amplitude", "separation_band", "separation_boundary",
-        "separation_points", "separation_points_many", "steady_state_amplitudes"
+        "ContactInterval",
+        "UndampedResonanceError",
+        "contact_intervals",
+        "critical_damping",
+        "damping_invariant_points",
+        "is_separated",
+        "relative_amplitude",
+        "separation_band",
+        "separation_boundary",
+        "separation_points",
+        "separation_points_many",
+        "steady_state_amplitudes",
     ),
     "qcsep.nonlinear": (
-        "PoincareSamples", "Response", "SteadyState", "Sweep", "SwitchEvent", "frequency_sweep", "poincare_samples",
-        "simulate", "steady_state"
+        "PoincareSamples",
+        "Response",
+        "SteadyState",
+        "Sweep",
+        "SwitchEvent",
+        "frequency_sweep",
+        "poincare_samples",
+        "simulate",
+        "steady_state",
     ),
     "qcsep.attractors": ("Attractor", "attractors"),
     "qcsep.suspension": ("Suspension",),
     "qcsep.atlas": ("atlas", "atlas_to_zarr"),
     "qcsep.road": (
-        "ISO_BAND", "ROAD_CLASSES", "LiftOffComparison", "LiftOffRate", "RoadEvent", "RoadProfile", "RoadResponse",
-        "dynamic_load_coefficient", "iso8608_profile", "iso8608_psd", "lift_off_probability", "lift_off_monte_carlo",
-        "lift_off_rate", "simulate_road"
+        "ISO_BAND",
+        "ROAD_CLASSES",
+        "LiftOffComparison",
+        "LiftOffRate",
+        "RoadEvent",
+        "RoadProfile",
+        "RoadResponse",
+        "dynamic_load_coefficient",
+        "iso8608_profile",
+        "iso8608_psd",
+        "lift_off_probability",
+        "lift_off_monte_carlo",
+        "lift_off_rate",
+        "simulate_road",
     ),
     "qcsep.design": (
-        "RideMetrics", "SimulationCheck", "SuspensionDesign", "comfort_label", "design_chart", "iso2631_weighting",
-        "optimize_suspension", "pareto_front", "ride_metrics", "verify_by_simulation"
+        "RideMetrics",
+        "SimulationCheck",
+        "SuspensionDesign",
+        "comfort_label",
+        "design_chart",
+        "iso2631_weighting",
+        "optimize_suspension",
+        "pareto_front",
+        "ride_metrics",
+        "verify_by_simulation",
     ),
     "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh", "separation_speeds"),
 }
 _MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
 #: Subpackages and modules reachable as attributes (``qcsep.plots``), imported on first use as well.
-_SUBMODULES = ("attractors", "atlas", "design", "dimensional", "linear", "nonlinear", "paper", "plots", "road", "student",
-               "suspension", "symbolic", "widgets")
+_SUBMODULES = (
+    "attractors",
+    "atlas",
+    "design",
+    "dimensional",
+    "linear",
+    "nonlinear",
+    "paper",
+    "plots",
+    "road",
+    "student",
+    "suspension",
+    "symbolic",
+    "widgets",
+)
 
 __all__ = [
     "Suspension",

@@ -125,22 +125,33 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m qcsep", description="Tire-road separation of a nondimensional quarter car.")
     parser.add_argument("--version", action="version", version=f"qcsep {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    fig = sub.add_parser("figures", help="write every figure the notebooks show (--list names them)",
-                         formatter_class=argparse.RawDescriptionHelpFormatter,
-                         description="Write every figure the notebooks show, or those --only names:\n" + _figure_list())
+    fig = sub.add_parser(
+        "figures",
+        help="write every figure the notebooks show (--list names them)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Write every figure the notebooks show, or those --only names:\n" + _figure_list(),
+    )
     fig.add_argument("--version", action="version", version=f"qcsep {__version__}")
     fig.add_argument("--list", action="store_true", help="print the figure names and exit")
     fig.add_argument("--only", type=_names, default=None, help="comma-separated figure names, or 'paper' for Figs. 1-6 (default: all)")
-    fig.add_argument("--style", choices=STYLES, default="paper",
-                     help=f"paper (default) or talk: 16:9 slides, {TALK_FIGSIZE[0]:g} x {TALK_FIGSIZE[1]:g} in at {TALK_DPI:g} dpi, text sized for a projector")
+    fig.add_argument(
+        "--style",
+        choices=STYLES,
+        default="paper",
+        help=f"paper (default) or talk: 16:9 slides, {TALK_FIGSIZE[0]:g} x {TALK_FIGSIZE[1]:g} in at {TALK_DPI:g} dpi, text sized for a projector",
+    )
     fig.add_argument("--out", type=_out_folder, help="output folder (created if missing); required unless --list")
     fig.add_argument("--format", type=_formats, default=["png"], help="comma-separated: png,svg,pdf (default png)")
     fig.add_argument(
-        "--dpi", type=_in_range(*DPI_RANGE, "dots per inch"), default=None,
+        "--dpi",
+        type=_in_range(*DPI_RANGE, "dots per inch"),
+        default=None,
         help=f"raster resolution, {DPI_RANGE[0]:g}-{DPI_RANGE[1]:g} (default {DEFAULT_DPI}; talk {TALK_DPI:g})",
     )
     fig.add_argument(
-        "--width", type=_in_range(*WIDTH_RANGE, "inches"), default=None,
+        "--width",
+        type=_in_range(*WIDTH_RANGE, "inches"),
+        default=None,
         help=f"figure width in inches, {WIDTH_RANGE[0]:g}-{WIDTH_RANGE[1]:g} (default {DEFAULT_FIGSIZE[0]}; talk {TALK_FIGSIZE[0]:g})",
     )
     fig.add_argument("--no-nonlinear", action="store_true", help="leave the switching model's curve out of Fig. 2 (faster)")
@@ -171,8 +182,17 @@ def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool)
         return plots.time_response_figure(car, r=4.0, initial="rest", periods=6, figsize=figsize)
     if name == "real_car_sedan":
         sedan = preset("sedan")
-        return plots.real_car_figure(ms=sedan.ms, mu=sedan.mu, ks=sedan.ks / 1e3, kt=sedan.kt / 1e3, cs=sedan.cs, amplitude=20.0,
-                                     wavelength=1.0, speed=60.0, figsize=(figsize[0], figsize[1] if talk else figsize[0] * 8.0 / 7.5))
+        return plots.real_car_figure(
+            ms=sedan.ms,
+            mu=sedan.mu,
+            ks=sedan.ks / 1e3,
+            kt=sedan.kt / 1e3,
+            cs=sedan.cs,
+            amplitude=20.0,
+            wavelength=1.0,
+            speed=60.0,
+            figsize=(figsize[0], figsize[1] if talk else figsize[0] * 8.0 / 7.5),
+        )
     builders = {
         "damping_invariant": lambda: plots.damping_invariant_figure(alpha=9, eps=8, figsize=figsize),
         "high_frequency": lambda: plots.high_frequency_figure(alpha=6, eps=4, xi=0.4, figsize=figsize),
@@ -184,11 +204,13 @@ def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool)
         "atlas": lambda: plots.atlas_figure(8.0, 0.08, workers=1, figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
         # As notebook 13 draws them (same roads: the profiles are seeded).
         "lift_off_speed": lambda: plots.lift_off_speed_figure("sedan", classes="BCDE", length_m=1000.0, figsize=figsize),
-        "road_drive": lambda: plots.road_drive_figure("sedan", "D", 100.0, length_m=5000.0, seed=1,
-                                                      figsize=figsize if talk else (figsize[0], figsize[0] * 6.0 / 7.5)),
+        "road_drive": lambda: plots.road_drive_figure(
+            "sedan", "D", 100.0, length_m=5000.0, seed=1, figsize=figsize if talk else (figsize[0], figsize[0] * 6.0 / 7.5)
+        ),
         # As notebook 14 draws it.
-        "design_chart": lambda: plots.design_chart_figure("sedan", "C", 100.0, harmonic=DESIGN_HARMONIC,
-                                                          figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
+        "design_chart": lambda: plots.design_chart_figure(
+            "sedan", "C", 100.0, harmonic=DESIGN_HARMONIC, figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)
+        ),
     }
     return builders[name]()
 
@@ -341,8 +363,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args.dpi = args.dpi if args.dpi is not None else (TALK_DPI if talk else DEFAULT_DPI)
     names = args.only if args.only is not None else list(FIGURES)
     if args.width * args.dpi > MAX_PIXELS_WIDE:
-        print(f"{prog}: error: --width {args.width:g} at --dpi {args.dpi:g} is {args.width * args.dpi:.0f} pixels wide; "
-              f"at most {MAX_PIXELS_WIDE}", file=sys.stderr)
+        print(
+            f"{prog}: error: --width {args.width:g} at --dpi {args.dpi:g} is {args.width * args.dpi:.0f} pixels wide; at most {MAX_PIXELS_WIDE}",
+            file=sys.stderr,
+        )
         return EXIT_USAGE
     problem = _check_out(args.out)
     if problem:
@@ -373,16 +397,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, request_stop) if in_main_thread else None
     try:
-        write_figures(args.out, args.format, args.dpi, args.width, nonlinear=not args.no_nonlinear, on_written=report,
-                      names=names, style=args.style)
+        write_figures(args.out, args.format, args.dpi, args.width, nonlinear=not args.no_nonlinear, on_written=report, names=names, style=args.style)
     except KeyboardInterrupt:
-        print(f"{prog}: interrupted: {len(written)} of {total} files written, each complete; "
-              "no partial file left", file=sys.stderr)
+        print(f"{prog}: interrupted: {len(written)} of {total} files written, each complete; no partial file left", file=sys.stderr)
         return EXIT_INTERRUPTED
     except OSError as exc:  # disk full, a folder where a figure should go, ...
         where = f" ({exc.filename})" if exc.filename else ""
-        print(f"{prog}: error: {exc.strerror or exc}{where}; {len(written)} of {total} files written, "
-              "each complete", file=sys.stderr)
+        print(f"{prog}: error: {exc.strerror or exc}{where}; {len(written)} of {total} files written, each complete", file=sys.stderr)
         return 1
     finally:
         finished.append(True)

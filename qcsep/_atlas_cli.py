@@ -22,8 +22,17 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as the figures command
 PROG = "python -m qcsep atlas"
 #: The option of each parameter of :func:`qcsep.atlas_to_zarr` (its messages start with the parameter's name).
-OPTIONS = {"alpha": "--alpha", "r": "--r", "eps": "--eps", "xi": "--xi", "y0": "--y0", "store": "--out",
-           "chunk": "--chunk", "workers": "--workers", "attractors": "--attractors"}
+OPTIONS = {
+    "alpha": "--alpha",
+    "r": "--r",
+    "eps": "--eps",
+    "xi": "--xi",
+    "y0": "--y0",
+    "store": "--out",
+    "chunk": "--chunk",
+    "workers": "--workers",
+    "attractors": "--attractors",
+}
 
 
 def parse_values(text: str) -> np.ndarray:
@@ -62,13 +71,12 @@ def parse_values(text: str) -> np.ndarray:
             return np.linspace(float(start), float(stop), n)
         return np.array([float(part) for part in text.split(",")])
     except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a number, a comma-separated list or start:stop:count (count >= 1); got {text!r}"
-        ) from None
+        raise argparse.ArgumentTypeError(f"expected a number, a comma-separated list or start:stop:count (count >= 1); got {text!r}") from None
 
 
 def _grid_axis(name: str):
     """The argparse type of ``--name``: parsed and checked as :func:`qcsep.atlas` checks it, so a bad value is named at once."""
+
     def parse(text: str) -> np.ndarray:
         from qcsep.atlas import _axis
 
@@ -122,8 +130,9 @@ def add_subcommand(subparsers) -> argparse.ArgumentParser:
     cmd.add_argument("--chunk", type=_count("chunk"), default=None, help="alpha values per task and zarr chunk")
     cmd.add_argument("--workers", type=_count("workers"), default=None, help="local processes (default: one per core)")
     cmd.add_argument("--no-progress", action="store_true", help="no progress bar")
-    cmd.add_argument("--attractors", action="store_true",
-                     help="also count each cell's coexisting attractors (n_attractors; costly: 0.1-1.5 s per cell)")
+    cmd.add_argument(
+        "--attractors", action="store_true", help="also count each cell's coexisting attractors (n_attractors; costly: 0.1-1.5 s per cell)"
+    )
     return cmd
 
 
@@ -162,15 +171,24 @@ def run(args: argparse.Namespace) -> int:
             except (OSError, ValueError, TypeError) as exc:
                 return _error(f"--scheduler {args.scheduler}: cannot connect ({exc})")
         try:
-            ds = atlas_to_zarr(out, args.alpha, args.r, args.eps, args.xi, args.y0, client=client,
-                               chunk=args.chunk, workers=args.workers, progress=not args.no_progress,
-                               attractors=args.attractors)
+            ds = atlas_to_zarr(
+                out,
+                args.alpha,
+                args.r,
+                args.eps,
+                args.xi,
+                args.y0,
+                client=client,
+                chunk=args.chunk,
+                workers=args.workers,
+                progress=not args.no_progress,
+                attractors=args.attractors,
+            )
         finally:
             if client is not None:
                 client.close()
     except KeyboardInterrupt:
-        print(f"{PROG}: interrupted: {_rows_complete(out)} in {out}, each written whole; run the same command "
-              "again to resume", file=sys.stderr)
+        print(f"{PROG}: interrupted: {_rows_complete(out)} in {out}, each written whole; run the same command again to resume", file=sys.stderr)
         return EXIT_INTERRUPTED
     except (ValueError, TypeError, ImportError) as exc:
         message = " ".join(str(exc).split())  # one line

@@ -37,8 +37,7 @@ def local_pool(workers: int) -> concurrent.futures.ProcessPoolExecutor:
         # forkserver (spawn elsewhere): no fork of a process that runs threads (Jupyter, zarr's event loop).
         methods = multiprocessing.get_all_start_methods()
         context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-        _POOL = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context,
-                                                       initializer=die_with_parent, initargs=(os.getpid(),))
+        _POOL = concurrent.futures.ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=die_with_parent, initargs=(os.getpid(),))
         _POOL_WORKERS = workers
     return _POOL
 
@@ -106,8 +105,7 @@ def run_blocks(compute, grid, tasks, client, workers: int | None, progress: bool
 
     if not tasks:
         return
-    bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas",
-               disable=not progress, leave=False)
+    bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas", disable=not progress, leave=False)
     try:
         if client is not None:
             from distributed import as_completed
@@ -198,5 +196,3 @@ def available_memory_bytes() -> float | None:
     except (ImportError, OSError, ValueError):
         pass
     return float(max(0, min(limits))) if limits else None
-
-

@@ -33,16 +33,14 @@ def check_store(store):
         return store
     text = os.fsdecode(os.fspath(store))
     if not text.strip():
-        raise ValueError("store must name a folder for the atlas (e.g. 'atlas.zarr'); got an empty path, which means "
-                         "the current folder")
+        raise ValueError("store must name a folder for the atlas (e.g. 'atlas.zarr'); got an empty path, which means the current folder")
     path = Path(text)
     try:
         here, where = Path.cwd().resolve(), path.resolve()
     except OSError:  # a symlink loop, or a folder deleted under the process
         raise ValueError(f"store {text!r} cannot be resolved to a folder; use another path") from None
     if here == where or where in here.parents:
-        raise ValueError(f"store {text!r} is the current folder or one above it; name a folder for the atlas inside it "
-                         "(e.g. 'atlas.zarr')")
+        raise ValueError(f"store {text!r} is the current folder or one above it; name a folder for the atlas inside it (e.g. 'atlas.zarr')")
     if path.is_symlink() and not path.exists():
         raise ValueError(f"store {text!r} is a symlink to nothing ({os.readlink(path)!r}); remove it or use another path")
     if path.exists() and not path.is_dir():
@@ -52,8 +50,7 @@ def check_store(store):
 
 def damaged(store, what: str) -> ValueError:
     name = os.fspath(store) if isinstance(store, (str, os.PathLike)) else repr(store)
-    return ValueError(f"store {name!r} is a damaged qcsep atlas ({what}); to start over, delete it (or move it aside) "
-                      "and run the same call again")
+    return ValueError(f"store {name!r} is a damaged qcsep atlas ({what}); to start over, delete it (or move it aside) and run the same call again")
 
 
 def read_store(store, what: str, read):
@@ -81,8 +78,7 @@ def create_store(store, template) -> None:
     except OSError as exc:
         raise ValueError(f"store {store!r}: its folder {os.fspath(path.parent)!r} cannot be made ({exc.strerror or exc})") from None
     try:
-        create_directory_atomically(
-            path, lambda folder: template.to_zarr(os.fspath(folder), mode="a", compute=False, zarr_format=ZARR_FORMAT))
+        create_directory_atomically(path, lambda folder: template.to_zarr(os.fspath(folder), mode="a", compute=False, zarr_format=ZARR_FORMAT))
     except FileExistsError:
         raise ValueError(f"store {store!r} appeared while the atlas was being set up and is not empty; use a new path") from None
 
@@ -126,8 +122,7 @@ def open_existing(xarray, store, variables):
     missing = [name for name in (*DIMS, *variables) if name not in ds.variables]
     if isinstance(store, str):
         # The consolidated metadata still lists an array whose folder was deleted (it would read as all fill values).
-        missing += [name for name in (*DIMS, *variables, "row_complete")
-                    if name not in missing and not _is_zarr_array(Path(store) / name)]
+        missing += [name for name in (*DIMS, *variables, "row_complete") if name not in missing and not _is_zarr_array(Path(store) / name)]
     if missing:
         raise damaged(store, f"{', '.join(missing)} missing")
     return ds

@@ -46,8 +46,7 @@ def _restore(mask) -> None:
         signal.pthread_sigmask(signal.SIG_SETMASK, mask)
 
 
-def write_atomically(path: str | os.PathLike, content: bytes | str | Callable[[BinaryIO], None],
-                     encoding: str = "utf-8") -> Path:
+def write_atomically(path: str | os.PathLike, content: bytes | str | Callable[[BinaryIO], None], encoding: str = "utf-8") -> Path:
     """Write ``content`` to ``path`` through a temporary file in the same folder, then rename it into place.
 
     Parameters

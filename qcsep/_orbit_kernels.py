@@ -59,8 +59,9 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
         for i in range(7):
             gap += row[i] * v[i]
         w = v.copy()
-        mode, status, _ = run_periods(S, w, 0 if gap < 0.0 else 1, n, 0.0, period, steps, phi, True, False,
-                                      np.empty((0, 7, 7)), vs, v_start, rec, POLYS, h, hh, chunk)
+        mode, status, _ = run_periods(
+            S, w, 0 if gap < 0.0 else 1, n, 0.0, period, steps, phi, True, False, np.empty((0, 7, 7)), vs, v_start, rec, POLYS, h, hh, chunk
+        )
         if status != OK:
             return status, math.inf, used
         used += n

@@ -99,8 +99,25 @@ def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
     rec = _Recorder(polys=True, events=False)
     v = np.array(v, dtype=float)
     phi, vs = np.empty((7, 7)), np.empty((n, 7))
-    status, closure, used = _orbit_kernels.newton(sys.stacks, v, n, tol, _state_bound(sys), sys.scale[:4], sys.row, _NEWTON_ITER,
-                                            sys.period, sys.n, phi, vs, sys.v_period_start, rec.arrays, sys.h, sys.hh, sys.chunk)
+    status, closure, used = _orbit_kernels.newton(
+        sys.stacks,
+        v,
+        n,
+        tol,
+        _state_bound(sys),
+        sys.scale[:4],
+        sys.row,
+        _NEWTON_ITER,
+        sys.period,
+        sys.n,
+        phi,
+        vs,
+        sys.v_period_start,
+        rec.arrays,
+        sys.h,
+        sys.hh,
+        sys.chunk,
+    )
     if status == 3:
         raise RuntimeError(f"more than 64 switches in one step at r = {sys.r:g}")
     if status:
@@ -342,11 +359,7 @@ def check_r(r, what: str) -> float:
 
 def check_limits(tol, max_periods, max_multiple, periods_limit: int) -> tuple[float, int, int]:
     """The search limits of steady_state and frequency_sweep, each checked against its range."""
-    return (
-        check_tol(tol),
-        check_integer("max_periods", max_periods, 1, periods_limit),
-        check_integer("max_multiple", max_multiple, 1, 64),
-    )
+    return (check_tol(tol), check_integer("max_periods", max_periods, 1, periods_limit), check_integer("max_multiple", max_multiple, 1, 64))
 
 
 def check_r_values(r_values, max_count: int) -> np.ndarray:

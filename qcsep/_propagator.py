@@ -179,8 +179,9 @@ class _System:
         v, out, phi = self._call(rec, v, phi, kernel)
         return v, out[0], phi
 
-    def periods(self, v: np.ndarray, mode: int, count: int, rec: _Recorder, phi: np.ndarray | None = None, *,
-                each_phi: bool = False, t0: float = 0.0):
+    def periods(
+        self, v: np.ndarray, mode: int, count: int, rec: _Recorder, phi: np.ndarray | None = None, *, each_phi: bool = False, t0: float = 0.0
+    ):
         """``count`` forcing periods from phase 0 (forcing states reset exactly after each).
 
         Returns (v, mode, phi, states after each period (count, 7) balanced, per-period monodromy
@@ -193,8 +194,26 @@ class _System:
             phi = np.eye(7)
 
         def kernel(v1, p1, use_phi):
-            return _kernels.run_periods(self.stacks, v1, mode, count, t0, self.period, self.n, p1, use_phi, each_phi, phis, vs,
-                                        self.v_period_start, rec.arrays, rec.flags, self.h, self.hh, self.chunk)
+            return _kernels.run_periods(
+                self.stacks,
+                v1,
+                mode,
+                count,
+                t0,
+                self.period,
+                self.n,
+                p1,
+                use_phi,
+                each_phi,
+                phis,
+                vs,
+                self.v_period_start,
+                rec.arrays,
+                rec.flags,
+                self.h,
+                self.hh,
+                self.chunk,
+            )
 
         v, out, phi = self._call(rec, v, phi, kernel)
         return v, out[0], phi, vs, (phis if each_phi else None)
@@ -264,11 +283,28 @@ class _Recorder:
     never written cost no memory, so a generous capacity is free.
     """
 
-    __slots__ = ("states", "polys", "flags", "time", "ev_t", "ev_m", "st_t", "st_z", "st_m", "counts",
-                 "top_val", "top_coef", "top_hi", "top_u", "contact", "limit", "scale", "arrays")
+    __slots__ = (
+        "states",
+        "polys",
+        "flags",
+        "time",
+        "ev_t",
+        "ev_m",
+        "st_t",
+        "st_z",
+        "st_m",
+        "counts",
+        "top_val",
+        "top_coef",
+        "top_hi",
+        "top_u",
+        "contact",
+        "limit",
+        "scale",
+        "arrays",
+    )
 
-    def __init__(self, states: bool = False, polys: bool = False, *, events: bool | None = None, capacity: int = 0,
-                 limit: int = 0, scale=None):
+    def __init__(self, states: bool = False, polys: bool = False, *, events: bool | None = None, capacity: int = 0, limit: int = 0, scale=None):
         self.states, self.polys = states, polys
         if events is None:
             events = states or polys
@@ -292,8 +328,21 @@ class _Recorder:
         self._pack()
 
     def _pack(self) -> None:
-        self.arrays = (self.time, self.ev_t, self.ev_m, self.st_t, self.st_z, self.st_m, self.counts,
-                       self.top_val, self.top_coef, self.top_hi, self.top_u, self.contact, self.scale)
+        self.arrays = (
+            self.time,
+            self.ev_t,
+            self.ev_m,
+            self.st_t,
+            self.st_z,
+            self.st_m,
+            self.counts,
+            self.top_val,
+            self.top_coef,
+            self.top_hi,
+            self.top_u,
+            self.contact,
+            self.scale,
+        )
 
     def save(self):
         return [a.copy() for a in (self.time, self.counts, self.top_val, self.top_coef, self.top_hi, self.top_u, self.contact)]
@@ -362,8 +411,19 @@ class _Recorder:
 
 # The buffers of a plain recorder (never written: its flags are 0), in the order of _Recorder.arrays
 # without its own time and counts.
-_NO_BUFFERS = (np.empty(0), np.empty(0, dtype=np.int64), np.empty(0), np.empty((4, 0)), np.empty(0, dtype=np.int8),
-               np.full(6, -np.inf), np.zeros((6, _DEGREE + 1)), np.ones(6), np.zeros(6), np.zeros(1), np.ones(4))
+_NO_BUFFERS = (
+    np.empty(0),
+    np.empty(0, dtype=np.int64),
+    np.empty(0),
+    np.empty((4, 0)),
+    np.empty(0, dtype=np.int8),
+    np.full(6, -np.inf),
+    np.zeros((6, _DEGREE + 1)),
+    np.ones(6),
+    np.zeros(6),
+    np.zeros(1),
+    np.ones(4),
+)
 
 
 def flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:

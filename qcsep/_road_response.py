@@ -16,8 +16,17 @@ from qcsep._road_propagator import CONTACT, RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
 from qcsep.dimensional import QuarterCar
 
-__all__ = ["MIN_SAMPLES_PER_WHEEL_HOP", "SPEED_RANGE_KMH", "POSITION_MAX_M", "HEIGHT_MAX_M", "DX_MIN_M",
-           "RoadProfile", "RoadEvent", "RoadResponse", "simulate_road"]
+__all__ = [
+    "MIN_SAMPLES_PER_WHEEL_HOP",
+    "SPEED_RANGE_KMH",
+    "POSITION_MAX_M",
+    "HEIGHT_MAX_M",
+    "DX_MIN_M",
+    "RoadProfile",
+    "RoadEvent",
+    "RoadResponse",
+    "simulate_road",
+]
 
 _KMH = 3.6
 #: The wheel-hop period must hold at least this many road samples, so that the linear
@@ -193,10 +202,7 @@ def _check_sampling(car: QuarterCar, profile: RoadProfile, speed: float) -> floa
     if dx < DX_MIN_M:
         raise ValueError(f"profile dx = {dx:g} m is finer than DX_MIN_M = {DX_MIN_M:g} m; resample the profile coarser")
     if np.abs(steps - dx).max() > 1e-6 * dx:
-        raise ValueError(
-            f"profile.x_m must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m); "
-            "resample the profile first"
-        )
+        raise ValueError(f"profile.x_m must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m); resample the profile first")
     f_hop = car.wheel_hop_frequency_hz
     dx_max = speed / _KMH / (MIN_SAMPLES_PER_WHEEL_HOP * f_hop)
     if dx > dx_max:
@@ -221,11 +227,7 @@ def _default_transient_s(susp, omega_s: float, duration_s: float) -> float:
 
 
 def simulate_road(
-    car: QuarterCar,
-    profile: RoadProfile,
-    speed_kmh: float,
-    transient_s: float | None = None,
-    progress: bool | None = None,
+    car: QuarterCar, profile: RoadProfile, speed_kmh: float, transient_s: float | None = None, progress: bool | None = None
 ) -> RoadResponse:
     """The exact switching response of a quarter car driven over a road at constant speed.
 
@@ -324,10 +326,7 @@ def simulate_road(
     force = static_load * np.maximum(0.0, 1.0 - (wheel_all - road_all))
     force[~contact] = 0.0
     x0 = float(profile.x_m[0])
-    events = [
-        RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, "lift-off" if old == CONTACT else "touch-down")
-        for ts, old in switches
-    ]
+    events = [RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, "lift-off" if old == CONTACT else "touch-down") for ts, old in switches]
     return RoadResponse(
         car=car,
         speed_kmh=speed,

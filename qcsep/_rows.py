@@ -81,8 +81,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
         for i in range(7):
             acc += row[i] * v_end[i]
         mode0 = 0 if acc < 0.0 else 1
-        _, status, _ = _kernels.run_periods(S, v_end, mode0, 1, 0.0, period, n, phi, True, False, phis, vs,
-                                            v_start, rec, 1, h, hh, chunk)
+        _, status, _ = _kernels.run_periods(S, v_end, mode0, 1, 0.0, period, n, phi, True, False, phis, vs, v_start, rec, 1, h, hh, chunk)
         if status != _kernels.OK:
             break
         res = np.empty(4)
@@ -164,8 +163,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
         for k in range(1, count + 1):
             if not reached:
                 break
-            mode, status, _ = _kernels.run_periods(S, w, mode, 1, 0.0, period, n, phi, False, False, phis, vs,
-                                                   v_start, plain, 0, h, hh, chunk)
+            mode, status, _ = _kernels.run_periods(S, w, mode, 1, 0.0, period, n, phi, False, False, phis, vs, v_start, plain, 0, h, hh, chunk)
             if status != _kernels.OK:
                 reached = False
                 break
@@ -203,8 +201,21 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, out):
     contact = np.zeros(1)
     rec_scale = np.ones(4)
     rec = (rec_time, ev_t, ev_m, st_t, st_z, st_m, counts, top_val, top_coef, top_hi, top_u, contact, rec_scale)
-    plain = (np.zeros(2), ev_t, ev_m, st_t, st_z, st_m, np.zeros(2, dtype=np.int64), np.full(6, -np.inf),
-             np.zeros((6, 25)), np.ones(6), np.zeros(6), np.zeros(1), rec_scale)
+    plain = (
+        np.zeros(2),
+        ev_t,
+        ev_m,
+        st_t,
+        st_z,
+        st_m,
+        np.zeros(2, dtype=np.int64),
+        np.full(6, -np.inf),
+        np.zeros((6, 25)),
+        np.ones(6),
+        np.zeros(6),
+        np.zeros(1),
+        rec_scale,
+    )
     for lane in range(lanes):
         out[lane, 0] = SCALAR
         sc = scale[lane]
@@ -229,11 +240,13 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, out):
         chunk = min(_CHUNK, n)
         S = _kernels.build(m, row, hh, chunk)
         z = np.zeros(4)
-        code, z, hi, flight = _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane],
-                                     z0[lane], seed[lane], tol, rec, plain)
+        code, z, hi, flight = _shoot(
+            S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane], z0[lane], seed[lane], tol, rec, plain
+        )
         if code == NEXT and has_guess[lane]:  # settle's second seed: the start itself
-            code, z, hi, flight = _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane],
-                                         z0[lane], z0[lane], tol, rec, plain)
+            code, z, hi, flight = _shoot(
+                S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane], z0[lane], z0[lane], tol, rec, plain
+            )
         if code != ACCEPTED:
             continue
         out[lane, 0] = ACCEPTED
@@ -294,8 +307,13 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
     alpha = np.asarray(alpha, dtype=float)
     lanes, steps = r_paths.shape
     cars = [Suspension(float(a), eps, xi, y0) for a in alpha]
-    out = dict(max_xt=np.empty((lanes, steps)), flight_fraction=np.empty((lanes, steps)), period=np.empty((lanes, steps)),
-               converged=np.empty((lanes, steps), dtype=bool), kind=np.empty((lanes, steps), dtype="<U14"))
+    out = dict(
+        max_xt=np.empty((lanes, steps)),
+        flight_fraction=np.empty((lanes, steps)),
+        period=np.empty((lanes, steps)),
+        converged=np.empty((lanes, steps), dtype=bool),
+        kind=np.empty((lanes, steps), dtype="<U14"),
+    )
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
     window = WINDOW if xi > 0 else _MAX_MULTIPLE
@@ -343,8 +361,9 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
         out["converged"][:, k] = True
         out["kind"][:, k] = "periodic"
         for lane in np.flatnonzero(~fast):
-            ss = _steady(_System(cars[lane], float(rk[lane])), z0[lane], _TOL, _MAX_PERIODS, _MAX_MULTIPLE,
-                         guess[lane] if has_guess[lane] else None, window)
+            ss = _steady(
+                _System(cars[lane], float(rk[lane])), z0[lane], _TOL, _MAX_PERIODS, _MAX_MULTIPLE, guess[lane] if has_guess[lane] else None, window
+            )
             z[lane] = ss.state
             n_k[lane] = ss.period_multiple or 0
             out["max_xt"][lane, k] = ss.max_xt

@@ -41,13 +41,7 @@ __all__ = [
 ]
 
 # Typical ranges of Table 1 of the paper; used in messages and as slider ranges.
-TABLE1_RANGES = {
-    "alpha": (1.0, 10.0),
-    "eps": (2.0, 20.0),
-    "xi": (0.0, 2.0),
-    "r": (0.0, 200.0),
-    "y0": (1.0, 1.0),
-}
+TABLE1_RANGES = {"alpha": (1.0, 10.0), "eps": (2.0, 20.0), "xi": (0.0, 2.0), "r": (0.0, 200.0), "y0": (1.0, 1.0)}
 
 #: Largest allowed alpha, eps, xi and y0. Far beyond any car (Table 1: alpha <= 10, eps <= 20,
 #: xi <= 2), and every linear result is exact and warning-free up to it; beyond about 1e60 squares
@@ -81,13 +75,7 @@ def _rule(name: str, lower: float, upper: float, inclusive: bool, unit: str | No
 
 
 def check_real(
-    name: str,
-    value: object,
-    *,
-    lower: float = -math.inf,
-    upper: float = math.inf,
-    inclusive: bool = True,
-    unit: str | None = None,
+    name: str, value: object, *, lower: float = -math.inf, upper: float = math.inf, inclusive: bool = True, unit: str | None = None
 ) -> float:
     """Return ``value`` as a float, or raise ``ValueError`` naming ``name``, its range and unit.
 
@@ -130,13 +118,7 @@ def check_real(
 
 
 def check_real_array(
-    name: str,
-    value: object,
-    *,
-    lower: float = -math.inf,
-    upper: float = math.inf,
-    inclusive: bool = True,
-    unit: str | None = None,
+    name: str, value: object, *, lower: float = -math.inf, upper: float = math.inf, inclusive: bool = True, unit: str | None = None
 ) -> np.ndarray:
     """Array form of :func:`check_real`: a float array (scalars become 0-d arrays).
 
@@ -236,8 +218,10 @@ def check_instance(name: str, value: object, expected: type[T] | tuple[type[T], 
     types = expected if isinstance(expected, tuple) else (expected,)
     # qcsep's own classes by their public path (qcsep.Suspension), others by module and name.
     wanted = " or ".join(
-        t.__qualname__ if t.__module__ == "builtins"
-        else f"qcsep.{t.__qualname__}" if t.__module__.startswith("qcsep")
+        t.__qualname__
+        if t.__module__ == "builtins"
+        else f"qcsep.{t.__qualname__}"
+        if t.__module__.startswith("qcsep")
         else f"{t.__module__}.{t.__qualname__}"
         for t in types
     )

@@ -72,14 +72,7 @@ import numpy as np
 
 from qcsep import _atlas_store
 from qcsep._atlas_execution import available_memory_bytes, gigabytes, run_blocks
-from qcsep._validate import (
-    NONLINEAR_R_MAX,
-    check_instance,
-    check_integer,
-    check_parameter,
-    check_parameter_array,
-    check_real_array,
-)
+from qcsep._validate import NONLINEAR_R_MAX, check_instance, check_integer, check_parameter, check_parameter_array, check_real_array
 from qcsep.attractors import attractors as find_attractors
 from qcsep.linear import is_separated, relative_amplitude
 from qcsep.suspension import Suspension
@@ -134,9 +127,7 @@ _VARIABLES = {
     "bistable": ("bool", False, "both sweeps converged to different orbits (max Xt differ by > BISTABLE_RTOL)"),
 }
 #: Only with ``attractors=True``.
-_ATTRACTOR_VARIABLES = {
-    "n_attractors": ("i2", -1, "number of coexisting attractors (len(qcsep.attractors(car, r))); 0 at xi = 0"),
-}
+_ATTRACTOR_VARIABLES = {"n_attractors": ("i2", -1, "number of coexisting attractors (len(qcsep.attractors(car, r))); 0 at xi = 0")}
 _UNITS = {"linear_max_xt": "static tire deflections", "up_max_xt": "static tire deflections", "down_max_xt": "static tire deflections"}
 
 
@@ -189,8 +180,7 @@ def _count_attractors(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y
     return counts
 
 
-def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float,
-                   attractors: bool = False) -> dict[str, np.ndarray]:
+def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float, attractors: bool = False) -> dict[str, np.ndarray]:
     """Every atlas variable on one block of rows, shape (alpha.size, r.size). Runs on a worker."""
     out = _sweep_rows(eps, xi, alpha, r, y0)
     if attractors:
@@ -223,9 +213,12 @@ class _Grid:
 
     def tasks(self) -> list[tuple[int, int, int, int]]:
         """(eps index, xi index, first alpha index, end alpha index) of every block."""
-        return [(ie, ix, a0, min(a0 + self.chunk, self.alpha.size))
-                for ie in range(self.eps.size) for ix in range(self.xi.size)
-                for a0 in range(0, self.alpha.size, self.chunk)]
+        return [
+            (ie, ix, a0, min(a0 + self.chunk, self.alpha.size))
+            for ie in range(self.eps.size)
+            for ix in range(self.xi.size)
+            for a0 in range(0, self.alpha.size, self.chunk)
+        ]
 
     def payload(self, task) -> tuple:
         ie, ix, a0, a1 = task
@@ -267,8 +260,12 @@ def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
     if chunk is None:
         chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 4))
     return _Grid(
-        alpha=grid_alpha, r=_axis("r", r), eps=_axis("eps", eps), xi=_axis("xi", xi),
-        y0=check_parameter("y0", y0), chunk=check_integer("chunk", chunk, 1),
+        alpha=grid_alpha,
+        r=_axis("r", r),
+        eps=_axis("eps", eps),
+        xi=_axis("xi", xi),
+        y0=check_parameter("y0", y0),
+        chunk=check_integer("chunk", chunk, 1),
         attractors=check_instance("attractors", attractors, bool),
     )
 
@@ -317,12 +314,14 @@ def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None
             f"an atlas of {size} = {cells} cells needs about {gigabytes(need)} of memory and {gigabytes(available)} "
             "are available; compute it into a store block by block with qcsep.atlas_to_zarr(store, ...) (or "
             "python -m qcsep atlas ... --out store.zarr), which keeps only the blocks being computed in memory, "
-            "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines")
+            "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines"
+        )
     raise ValueError(
         f"a block of {min(grid.chunk, grid.alpha.size)} alpha x {grid.r.size} r values needs about "
         f"{gigabytes(block_cells * WORK_BYTES_PER_CELL)} while it is computed ({in_flight} at once, "
         f"about {gigabytes(need)} in all) and {gigabytes(available)} are available; every block holds whole r-rows, "
-        "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)")
+        "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)"
+    )
 
 
 def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
@@ -332,8 +331,11 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     variables = grid.variables
 
     def attrs(name):
-        return {"long_name": variables[name][2], **({"units": _UNITS[name]} if name in _UNITS else {}),
-                **(_KIND_ATTRS if name.endswith("_kind") else {})}
+        return {
+            "long_name": variables[name][2],
+            **({"units": _UNITS[name]} if name in _UNITS else {}),
+            **(_KIND_ATTRS if name.endswith("_kind") else {}),
+        }
 
     ds = xarray.Dataset(
         {name: (DIMS, values, attrs(name)) for name, values in data.items()},
@@ -353,8 +355,9 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     return ds
 
 
-def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None,
-          progress: bool = True, attractors: bool = False) -> xarray.Dataset:
+def atlas(
+    alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None, progress: bool = True, attractors: bool = False
+) -> xarray.Dataset:
     """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
 
     For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
@@ -440,8 +443,20 @@ def atlas(alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, w
 # --------------------------------------------------------------------------- storage
 
 
-def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None,
-                  workers: int | None = None, progress: bool = True, attractors: bool = False) -> xarray.Dataset:
+def atlas_to_zarr(
+    store,
+    alpha,
+    r,
+    eps,
+    xi,
+    y0=1.0,
+    *,
+    client=None,
+    chunk: int | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    attractors: bool = False,
+) -> xarray.Dataset:
     """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
 
     Each block's variables are written as soon as it is computed, then its rows are marked in
@@ -492,11 +507,14 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
     _check_memory(grid, workers, client, whole=False)
     if existing is None:
         chunks = (1, 1, grid.chunk, grid.r.size)
-        template = _empty_dataset(grid, xarray, {
-            name: dask.array.full(grid.shape, fill, dtype=dtype, chunks=chunks) for name, (dtype, fill, _) in grid.variables.items()
-        })
-        template["row_complete"] = (DIMS[:3], dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
-                                    {"long_name": "the row's variables are written (a resumed run skips complete blocks)"})
+        template = _empty_dataset(
+            grid, xarray, {name: dask.array.full(grid.shape, fill, dtype=dtype, chunks=chunks) for name, (dtype, fill, _) in grid.variables.items()}
+        )
+        template["row_complete"] = (
+            DIMS[:3],
+            dask.array.zeros(grid.shape[:3], dtype=bool, chunks=chunks[:3]),
+            {"long_name": "the row's variables are written (a resumed run skips complete blocks)"},
+        )
         _atlas_store.create_store(store, template)
         done = np.zeros(grid.shape[:3], dtype=bool)
     else:
@@ -504,7 +522,7 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
         done = _atlas_store.read_store(store, "row_complete", lambda: existing["row_complete"].values)
         if done.shape != grid.shape[:3] or done.dtype != bool:
             raise _atlas_store.damaged(store, f"row_complete has shape {done.shape} and dtype {done.dtype}, not {grid.shape[:3]} bool")
-    todo = [t for t in grid.tasks() if not done[t[0], t[1], t[2]:t[3]].all()]
+    todo = [t for t in grid.tasks() if not done[t[0], t[1], t[2] : t[3]].all()]
     for (ie, ix, a0, a1), block in run_blocks(_compute_block, grid, todo, client, workers, progress):
         region = {"eps": slice(ie, ie + 1), "xi": slice(ix, ix + 1), "alpha": slice(a0, a1), "r": slice(None)}
         part = xarray.Dataset({name: (DIMS, values[None, None]) for name, values in block.items()})
@@ -513,5 +531,3 @@ def atlas_to_zarr(store, alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int |
         flag = xarray.Dataset({"row_complete": (DIMS[:3], np.ones((1, 1, a1 - a0), dtype=bool))})
         flag.to_zarr(store, region={k: region[k] for k in DIMS[:3]})
     return xarray.open_zarr(store)
-
-

@@ -138,8 +138,15 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
         kind = classify_motion(lyap, samples)
         if (kind is not None and kind == previous) or followed >= max_periods:
             return dict(
-                r=sys.r, period_multiple=None, converged=False, state=sys.to_physical(v), periods_integrated=used,
-                max_multiplier=math.nan, kind=kind or "unconverged", stability=None, lyapunov=lyap,
+                r=sys.r,
+                period_multiple=None,
+                converged=False,
+                state=sys.to_physical(v),
+                periods_integrated=used,
+                max_multiplier=math.nan,
+                kind=kind or "unconverged",
+                stability=None,
+                lyapunov=lyap,
                 **measures(sys, rec, window),
             )
         previous = kind
@@ -149,8 +156,15 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
         used += cost
         followed += k
     return dict(
-        r=sys.r, period_multiple=orbit.n, converged=True, state=orbit.z, periods_integrated=used,
-        max_multiplier=orbit.max_multiplier, kind="periodic", stability=orbit.stability, lyapunov=orbit.lyapunov,
+        r=sys.r,
+        period_multiple=orbit.n,
+        converged=True,
+        state=orbit.z,
+        periods_integrated=used,
+        max_multiplier=orbit.max_multiplier,
+        kind="periodic",
+        stability=orbit.stability,
+        lyapunov=orbit.lyapunov,
         **measures(sys, orbit.rec, orbit.n),
     )
 
@@ -185,7 +199,7 @@ def _stationary(samples: np.ndarray) -> bool:
 
 
 def classify_motion(lyapunov: float, samples: np.ndarray) -> str | None:
-    """"chaotic", "quasi-periodic" or None (not settled) for a motion that did not become periodic.
+    """ "chaotic", "quasi-periodic" or None (not settled) for a motion that did not become periodic.
 
     A window shorter than 32 periods, or whose two halves cover visibly different regions (a long
     transient, e.g. a high bounce still decaying), is not classified.
@@ -323,9 +337,22 @@ def _add_orbit(sys: _System, orbit, found: list[dict], orbits: list) -> int:
             return j
     m = measures(sys, orbit.rec, orbit.n)
     found.append(
-        dict(kind="periodic", period=orbit.n, max_xt=m["max_xt"], min_xt=m["min_xt"], flight_fraction=m["flight_fraction"],
-             max_multiplier=orbit.max_multiplier, lyapunov=orbit.lyapunov, state=orbit.z, samples=orbit.points,
-             count=0, orbit=orbit, tree=None, delta=None, scale=None)
+        dict(
+            kind="periodic",
+            period=orbit.n,
+            max_xt=m["max_xt"],
+            min_xt=m["min_xt"],
+            flight_fraction=m["flight_fraction"],
+            max_multiplier=orbit.max_multiplier,
+            lyapunov=orbit.lyapunov,
+            state=orbit.z,
+            samples=orbit.points,
+            count=0,
+            orbit=orbit,
+            tree=None,
+            delta=None,
+            scale=None,
+        )
     )
     return len(found) - 1
 
@@ -357,8 +384,21 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
     delta = 3.0 * float(np.quantile(d[:, 1], 0.9))  # a few point spacings: "on the cloud"
     m = measures(sys, rec, window)
     found.append(
-        dict(kind=kind, period=None, max_xt=m["max_xt"], min_xt=m["min_xt"], flight_fraction=m["flight_fraction"],
-             max_multiplier=math.nan, lyapunov=lyap, state=samples[-1], samples=samples,
-             count=0, orbit=None, tree=tree, delta=delta, scale=scale)
+        dict(
+            kind=kind,
+            period=None,
+            max_xt=m["max_xt"],
+            min_xt=m["min_xt"],
+            flight_fraction=m["flight_fraction"],
+            max_multiplier=math.nan,
+            lyapunov=lyap,
+            state=samples[-1],
+            samples=samples,
+            count=0,
+            orbit=None,
+            tree=tree,
+            delta=delta,
+            scale=scale,
+        )
     )
     return len(found) - 1

@@ -183,8 +183,12 @@ class QuarterCar:
         # The nondimensional car must exist (qcsep._validate.PARAMETER_MAX); the message names the
         # dimensional parameter that was given, not the ratio made of it.
         ratios = (
-            ("cs", "the damping ratio xi = cs / (2 sqrt(ks ms))", self.cs / (2.0 * math.sqrt(self.ks) * math.sqrt(self.ms)),
-             f"cs = {self.cs:g} N s/m, ks = {self.ks:g} N/m, ms = {self.ms:g} kg. Damping is in N s/m"),
+            (
+                "cs",
+                "the damping ratio xi = cs / (2 sqrt(ks ms))",
+                self.cs / (2.0 * math.sqrt(self.ks) * math.sqrt(self.ms)),
+                f"cs = {self.cs:g} N s/m, ks = {self.ks:g} N/m, ms = {self.ms:g} kg. Damping is in N s/m",
+            ),
             ("mu", "the mass ratio eps = ms / mu", self.ms / self.mu, f"mu = {self.mu:g} kg, ms = {self.ms:g} kg"),
         )
         for name, what, value, given in ratios:
@@ -212,9 +216,7 @@ class QuarterCar:
     @property
     def scales(self) -> Scales:
         """The :class:`Scales` (omega_s, delta, ms) of this car."""
-        return Scales(
-            omega_s=math.sqrt(self.ks / self.ms), delta=(self.ms + self.mu) * self.g / self.kt, ms=self.ms
-        )
+        return Scales(omega_s=math.sqrt(self.ks / self.ms), delta=(self.ms + self.mu) * self.g / self.kt, ms=self.ms)
 
     @property
     def body_frequency_hz(self) -> float:
@@ -252,12 +254,7 @@ class QuarterCar:
         """
         eps = self.ms / self.mu
         y0 = 1.0 if amplitude_mm is None else _amplitude_ratio(amplitude_mm, self.scales)
-        return Suspension(
-            alpha=math.sqrt(eps * self.kt / self.ks),
-            eps=eps,
-            xi=self.cs / (2.0 * math.sqrt(self.ks * self.ms)),
-            y0=y0,
-        )
+        return Suspension(alpha=math.sqrt(eps * self.kt / self.ks), eps=eps, xi=self.cs / (2.0 * math.sqrt(self.ks * self.ms)), y0=y0)
 
     @classmethod
     def from_nondimensional(cls, suspension: Suspension, scales: Scales) -> QuarterCar:
@@ -294,14 +291,7 @@ class QuarterCar:
         a2, eps, xi = suspension.alpha**2, suspension.eps, suspension.xi
         ws, ms = scales.omega_s, scales.ms
         ks = ms * ws * ws
-        return cls(
-            ms=ms,
-            mu=ms / eps,
-            ks=ks,
-            kt=a2 * ks / eps,
-            cs=2.0 * xi * ms * ws,
-            g=a2 * ws * ws * scales.delta / (1.0 + eps),
-        )
+        return cls(ms=ms, mu=ms / eps, ks=ks, kt=a2 * ks / eps, cs=2.0 * xi * ms * ws, g=a2 * ws * ws * scales.delta / (1.0 + eps))
 
 
 def _amplitude_ratio(amplitude_mm: float, scales: Scales) -> float:
@@ -318,9 +308,7 @@ _PRESET_VALUES = {
 }
 
 #: Read-only mapping of preset name to :class:`QuarterCar`; see :func:`preset` for the values.
-PRESETS: Mapping[str, QuarterCar] = types.MappingProxyType(
-    {name: QuarterCar(*values) for name, values in _PRESET_VALUES.items()}
-)
+PRESETS: Mapping[str, QuarterCar] = types.MappingProxyType({name: QuarterCar(*values) for name, values in _PRESET_VALUES.items()})
 
 
 def preset(name: str) -> QuarterCar:
@@ -475,11 +463,7 @@ def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float)
     >>> separation_speeds(preset("truck_axle"), wavelength_m=10.0, amplitude_mm=30.0).round(1)
     array([ 49.2,  55.3, 286.6])
     """
-    hint = (
-        "For a Suspension with Scales, pass QuarterCar.from_nondimensional(suspension, scales)."
-        if isinstance(car, Suspension)
-        else ""
-    )
+    hint = "For a Suspension with Scales, pass QuarterCar.from_nondimensional(suspension, scales)." if isinstance(car, Suspension) else ""
     car = check_instance("car", car, QuarterCar, hint)
     r = separation_points(car.nondimensional(amplitude_mm=amplitude_mm))
     return road_speed_kmh(r, wavelength_m, car.scales)

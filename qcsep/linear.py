@@ -422,9 +422,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
         mat = np.array([[d - 1.0, -d], [-eps * d, eps * d + a2 * s - 1.0]])
         rhs = a2 * y0 * s
     if abs(np.linalg.det(mat)) <= 1e-14 * np.abs(mat).max() ** 2:
-        raise UndampedResonanceError(
-            f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear steady state"
-        )
+        raise UndampedResonanceError(f"r = {r:g} is an undamped resonance of the in-contact car (xi = 0): it has no linear steady state")
     zs, zu = np.linalg.solve(mat, np.array([0.0, rhs]))
     return complex(zs), complex(zu)
 

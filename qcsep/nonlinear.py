@@ -265,13 +265,7 @@ class PoincareSamples(NamedTuple):
     xt: np.ndarray
 
 
-def simulate(
-    suspension: Suspension,
-    r: float,
-    periods: float = 20,
-    initial: InitialState = "steady",
-    samples_per_period: int = 128,
-) -> Response:
+def simulate(suspension: Suspension, r: float, periods: float = 20, initial: InitialState = "steady", samples_per_period: int = 128) -> Response:
     """Time response of the switching quarter car under the road Y = y0 cos(r tau).
 
     Parameters
@@ -355,12 +349,7 @@ def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_mult
 
 
 def steady_state(
-    suspension: Suspension,
-    r: float,
-    initial: InitialState = "steady",
-    tol: float = 1e-10,
-    max_periods: int = 2000,
-    max_multiple: int = 8,
+    suspension: Suspension, r: float, initial: InitialState = "steady", tol: float = 1e-10, max_periods: int = 2000, max_multiple: int = 8
 ) -> SteadyState:
     """The steady response that the motion from ``initial`` settles on, at one frequency ratio.
 
@@ -514,24 +503,11 @@ def frequency_sweep(
         converged[i] = last.converged
         kind[i] = last.kind
         states[i] = last.state
-    return Sweep(
-        r=r,
-        converged=converged,
-        linear_max_xt=susp.y0 * relative_amplitude(r, susp),
-        direction=direction,
-        kind=kind,
-        state=states,
-        **out,
-    )
+    return Sweep(r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(r, susp), direction=direction, kind=kind, state=states, **out)
 
 
 def poincare_samples(
-    suspension: Suspension,
-    r_values,
-    transient: int = 200,
-    samples: int = 64,
-    initial: InitialState = "steady",
-    progress: bool | None = None,
+    suspension: Suspension, r_values, transient: int = 200, samples: int = 64, initial: InitialState = "steady", progress: bool | None = None
 ) -> PoincareSamples:
     """Xt once per forcing period after a transient, for a bifurcation diagram.
 
@@ -572,10 +548,7 @@ def poincare_samples(
     if r.size * samples > MAX_SAMPLES:
         raise ValueError(f"len(r_values) * samples = {r.size * samples} exceeds MAX_SAMPLES = {MAX_SAMPLES}")
     if r.size * (transient + samples) > MAX_PERIODS:
-        raise ValueError(
-            f"len(r_values) * (transient + samples) = {r.size * (transient + samples)} periods exceeds "
-            f"MAX_PERIODS = {MAX_PERIODS}"
-        )
+        raise ValueError(f"len(r_values) * (transient + samples) = {r.size * (transient + samples)} periods exceeds MAX_PERIODS = {MAX_PERIODS}")
     xt = np.empty((r.size, samples))
     z = initial_state(susp, float(r[0]), initial)
     for i, ri in enumerate(progress_bar(r, r.size, "Poincare samples", progress)):

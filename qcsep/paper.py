@@ -96,23 +96,32 @@ def paper_checks() -> list[PaperCheck]:
     checks: list[PaperCheck] = []
 
     (s_fig2,) = linear.separation_points(FIGURE_PARAMETERS["Fig. 2"])
-    checks.append(PaperCheck("Fig. 2", "separation point S", "r = 4.4", f"r = {s_fig2:.5f}",
-                             _close(s_fig2, 4.4), "alpha = 6, eps = 4, xi = 0.4 (inferred)"))
+    checks.append(
+        PaperCheck("Fig. 2", "separation point S", "r = 4.4", f"r = {s_fig2:.5f}", _close(s_fig2, 4.4), "alpha = 6, eps = 4, xi = 0.4 (inferred)")
+    )
 
     (s2,) = linear.separation_points(FIGURE_PARAMETERS["Fig. 3"])
-    checks.append(PaperCheck("Fig. 3", "S2 (alpha = 4)", "r = 3.0", f"r = {s2:.5f}", _close(s2, 3.0),
-                             "lower stiffness ratio separates earlier (S1 = S of Fig. 2)"))
+    checks.append(
+        PaperCheck(
+            "Fig. 3", "S2 (alpha = 4)", "r = 3.0", f"r = {s2:.5f}", _close(s2, 3.0), "lower stiffness ratio separates earlier (S1 = S of Fig. 2)"
+        )
+    )
 
     p_car = FIGURE_PARAMETERS["Fig. 4"]
     p_amp = float(linear.relative_amplitude(3.0, p_car))
     xi_all = np.linspace(0.0, 2.0, 2001)
     separated_for_all_xi = bool(np.all(linear.is_separated(3.0, 2.0, 4.0, xi_all)))
     alpha_b = float(linear.separation_boundary(3.0, 4.0, 0.4))
-    checks.append(PaperCheck(
-        "Fig. 4", "P(r = 3, alpha = 2) in contact", "in contact", f"|Xt| = {p_amp:.3f}: separated",
-        p_amp < 1,
-        f"alpha_b(3) = {alpha_b:.4f} > 2, and P separates for every xi in [0, 2]: {separated_for_all_xi}",
-    ))
+    checks.append(
+        PaperCheck(
+            "Fig. 4",
+            "P(r = 3, alpha = 2) in contact",
+            "in contact",
+            f"|Xt| = {p_amp:.3f}: separated",
+            p_amp < 1,
+            f"alpha_b(3) = {alpha_b:.4f} > 2, and P separates for every xi in [0, 2]: {separated_for_all_xi}",
+        )
+    )
 
     fig5 = FIGURE_PARAMETERS["Fig. 5"]
     points = linear.separation_points(fig5)
@@ -122,24 +131,33 @@ def paper_checks() -> list[PaperCheck]:
             # Which stiffness ratio would put the third separation point at the paper's 2.6?
             alpha_26 = float(linear.separation_boundary(2.6, fig5.eps, fig5.xi))
             note = f"r = 2.6 lies on the boundary of alpha = {alpha_26:.4f}, not 2"
-        checks.append(PaperCheck("Fig. 5", f"{name} (alpha = 2)", f"r = {paper:.1f}", f"r = {value:.5f}",
-                                 _close(value, paper), note))
+        checks.append(PaperCheck("Fig. 5", f"{name} (alpha = 2)", f"r = {paper:.1f}", f"r = {value:.5f}", _close(value, paper), note))
 
     # The mass ratio at which xi_c(eps) = 0.3 (xi_c grows with eps): 5.25.
     eps_split = float(linear.critical_mass_ratio(FIG6["xi"]))
     two_branches = [bool(float(linear.critical_damping(e)) > FIG6["xi"]) for e in FIG6["eps_values"]]
-    checks.append(PaperCheck(
-        "Fig. 6", "two branches at xi = 0.3", "series of curves", f"for eps > {eps_split:.5f}",
-        two_branches == [False, False, True, True, True],
-        f"two branches where xi_c(eps) > 0.3; for eps = 2, 4, 8, 12, 20: {two_branches}",
-    ))
+    checks.append(
+        PaperCheck(
+            "Fig. 6",
+            "two branches at xi = 0.3",
+            "series of curves",
+            f"for eps > {eps_split:.5f}",
+            two_branches == [False, False, True, True, True],
+            f"two branches where xi_c(eps) > 0.3; for eps = 2, 4, 8, 12, 20: {two_branches}",
+        )
+    )
 
     first = [float(linear.separation_points(Suspension(a, 4.0, 0.4))[0]) for a in (2.0, 4.0, 6.0, 8.0, 10.0)]
-    checks.append(PaperCheck(
-        "Sec. 4", "stiffer tire widens the contact zone", "yes", "yes" if np.all(np.diff(first) > 0) else "no",
-        bool(np.all(np.diff(first) > 0)),
-        "first separation point for alpha = 2, 4, 6, 8, 10 (eps 4, xi 0.4): " + ", ".join(f"{v:.3f}" for v in first),
-    ))
+    checks.append(
+        PaperCheck(
+            "Sec. 4",
+            "stiffer tire widens the contact zone",
+            "yes",
+            "yes" if np.all(np.diff(first) > 0) else "no",
+            bool(np.all(np.diff(first) > 0)),
+            "first separation point for alpha = 2, 4, 6, 8, 10 (eps 4, xi 0.4): " + ", ".join(f"{v:.3f}" for v in first),
+        )
+    )
     return checks
 
 

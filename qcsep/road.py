@@ -143,9 +143,7 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
     return gd0 * (n / N0) ** (-w)
 
 
-def iso8608_profile(
-    road_class: str, length_m: float, dx_m: float = 0.05, seed: int | None = None, waviness: float = 2.0
-) -> RoadProfile:
+def iso8608_profile(road_class: str, length_m: float, dx_m: float = 0.05, seed: int | None = None, waviness: float = 2.0) -> RoadProfile:
     """A random road profile with the ISO 8608 PSD of a class over the band 0.011-2.83 cycles/m.
 
     A sum of harmonics at the spatial frequencies k / L of the band, each with the amplitude

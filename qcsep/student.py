@@ -134,8 +134,10 @@ def main(argv: list[str] | None = None) -> int:
     """``python -m qcsep.student --out DIR [--notebooks DIR]`` (``make student``)."""
     import argparse
 
-    parser = argparse.ArgumentParser(prog="python -m qcsep.student", description="Write the student edition of the notebooks: "
-                                     "solution cells (tag 'solution') removed, every output cleared.")
+    parser = argparse.ArgumentParser(
+        prog="python -m qcsep.student",
+        description="Write the student edition of the notebooks: solution cells (tag 'solution') removed, every output cleared.",
+    )
     parser.add_argument("--out", required=True, help="folder to write (created if needed)")
     parser.add_argument("--notebooks", default=str(NOTEBOOKS), help="the instructor edition (default: %(default)s)")
     args = parser.parse_args(argv)

@@ -352,4 +352,3 @@ def numeric_damping_invariant_coefficients() -> Fn:
     """Numeric coefficients (highest first) of :func:`damping_invariant_polynomial`, f(alpha, eps)."""
     args = (alpha, eps)
     return _lambdify_broadcast(args, damping_invariant_polynomial().all_coeffs())
-

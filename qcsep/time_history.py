@@ -52,6 +52,7 @@ class TimeHistory:
         """(start, end) of every flight in the window (:attr:`qcsep.Response.flight_intervals`)."""
         return self.response.flight_intervals
 
+
 def _check_initial(initial) -> str:
     if not isinstance(initial, str) or initial not in TIME_INITIAL:
         raise ValueError(f"initial must be one of {TIME_INITIAL}; got {initial!r}")

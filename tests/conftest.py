@@ -34,8 +34,7 @@ def pytest_configure(config):
     if hasattr(config, "workerinput"):
         return
     start = time.monotonic()
-    done = subprocess.run([sys.executable, str(ROOT / "tools" / "compile_kernels.py")], cwd=ROOT,
-                          capture_output=True, text=True)
+    done = subprocess.run([sys.executable, str(ROOT / "tools" / "compile_kernels.py")], cwd=ROOT, capture_output=True, text=True)
     if done.returncode != 0:  # the tests that use the kernels will show the error; do not hide it here
         print(f"qcsep: compiling the kernels failed:\n{done.stderr[-2000:]}", file=sys.stderr)
     else:
@@ -51,12 +50,7 @@ def running_in_ci() -> bool:
 def pytest_runtest_makereport(item, call):
     outcome = yield
     report = outcome.get_result()
-    if (
-        report.skipped
-        and not hasattr(report, "wasxfail")
-        and item.get_closest_marker("browser") is not None
-        and running_in_ci()
-    ):
+    if report.skipped and not hasattr(report, "wasxfail") and item.get_closest_marker("browser") is not None and running_in_ci():
         # longrepr of a skip is (path, lineno, reason); keep the reason in the failure message.
         reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
         report.outcome = "failed"

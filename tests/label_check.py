@@ -46,8 +46,14 @@ def collisions(figure, *, curve_min_points=10, pad=0.5, legend_tolerance=0):
             for j in range(i + 1, len(texts)):
                 if boxes[i].overlaps(boxes[j]):
                     found.append(f"texts {texts[i].get_text()!r} and {texts[j].get_text()!r} overlap")
-        curves = [line for line in ax.get_lines() if isinstance(line, Line2D) and line.get_visible() and line.get_linestyle() not in ("None", "none", "")
-                  and len(np.atleast_1d(line.get_xdata())) >= curve_min_points]
+        curves = [
+            line
+            for line in ax.get_lines()
+            if isinstance(line, Line2D)
+            and line.get_visible()
+            and line.get_linestyle() not in ("None", "none", "")
+            and len(np.atleast_1d(line.get_xdata())) >= curve_min_points
+        ]
         axes_box = ax.get_window_extent(renderer)
         for line in curves:
             dense = _dense_points(line)

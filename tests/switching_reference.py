@@ -76,8 +76,9 @@ def reference(car, r: float, z0, t_end: float, t_eval=None):
     events, out = [], np.full((4, t_eval.size), np.nan)
     while t < t_end:
         gap.direction = 1.0 if contact else -1.0
-        sol = solve_ivp(rhs(car, r, contact), (t, t_end), z, method="DOP853", rtol=1e-11, atol=1e-13,
-                        max_step=period / 32, dense_output=True, events=gap)
+        sol = solve_ivp(
+            rhs(car, r, contact), (t, t_end), z, method="DOP853", rtol=1e-11, atol=1e-13, max_step=period / 32, dense_output=True, events=gap
+        )
         t_stop = float(sol.t_events[0][0]) if sol.status == 1 else float(sol.t[-1])
         if sol.status == 1 and t_stop - t < 1e-10:
             # The crossing just taken, seen again: step over it in the same phase.

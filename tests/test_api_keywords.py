@@ -18,7 +18,7 @@ def documented(obj) -> set[str]:
     start = lines.index("Parameters") + 2
     assert set(lines[start - 1]) == {"-"}, f"{obj.__qualname__}: no numpydoc Parameters section"
     names = set()
-    for line, following in zip(lines[start:], lines[start + 1:] + [""]):
+    for line, following in zip(lines[start:], lines[start + 1 :] + [""]):
         if set(following) == {"-"}:  # the next section's title
             break
         if line and not line.startswith(" "):

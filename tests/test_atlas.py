@@ -119,8 +119,10 @@ def test_attractor_atlas_round_trips_through_zarr(attractor_atlas, tmp_path):
 
 def test_cli_attractors_flag(tmp_path):
     out = tmp_path / "cli.zarr"
-    assert cli.main(["--alpha", "3", "--r", "0.45", "--eps", "8", "--xi", "0.08", "--out", str(out),
-                     "--workers", "1", "--no-progress", "--attractors"]) == 0
+    assert (
+        cli.main(["--alpha", "3", "--r", "0.45", "--eps", "8", "--xi", "0.08", "--out", str(out), "--workers", "1", "--no-progress", "--attractors"])
+        == 0
+    )
     stored = xr.open_zarr(out)
     assert int(stored.n_attractors.values.item()) == len(qcsep.attractors(qcsep.Suspension(3.0, 8.0, 0.08), 0.45))
 
@@ -206,8 +208,26 @@ def test_a_dask_cluster_gives_the_same_numbers(grid_atlas, tmp_path):
             assert len(client.scheduler_info()["workers"]) == 2
         # The command line's --scheduler reaches the same cluster.
         out = tmp_path / "cluster.zarr"
-        assert cli.main(["--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
-                         "--out", str(out), "--scheduler", cluster.scheduler_address, "--no-progress"]) == 0
+        assert (
+            cli.main(
+                [
+                    "--alpha",
+                    "2:3:3",
+                    "--r",
+                    "0.3,0.45,0.8,1.5",
+                    "--eps",
+                    "8",
+                    "--xi",
+                    "0.08,0.2",
+                    "--out",
+                    str(out),
+                    "--scheduler",
+                    cluster.scheduler_address,
+                    "--no-progress",
+                ]
+            )
+            == 0
+        )
     xr.testing.assert_identical(remote, grid_atlas)
     stored = xr.open_zarr(out).drop_vars("row_complete").load()
     xr.testing.assert_identical(stored, qcsep.atlas(**SMALL, workers=1, progress=False))
@@ -239,8 +259,27 @@ def test_cli_writes_a_store_that_open_zarr_reads(tmp_path, capsys):
     from qcsep.__main__ import main as qcsep_main
 
     out = tmp_path / "cli.zarr"
-    assert qcsep_main(["atlas", "--alpha", "2:3:3", "--r", "0.3,0.45,0.8,1.5", "--eps", "8", "--xi", "0.08,0.2",
-                     "--out", str(out), "--workers", "1", "--no-progress"]) == 0
+    assert (
+        qcsep_main(
+            [
+                "atlas",
+                "--alpha",
+                "2:3:3",
+                "--r",
+                "0.3,0.45,0.8,1.5",
+                "--eps",
+                "8",
+                "--xi",
+                "0.08,0.2",
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+                "--no-progress",
+            ]
+        )
+        == 0
+    )
     assert "6 of 6 rows complete" in capsys.readouterr().out
     ds = xr.open_zarr(out)
     xr.testing.assert_identical(ds.drop_vars("row_complete").load(), qcsep.atlas(**SMALL, workers=1, progress=False))
@@ -353,8 +392,9 @@ def test_core_imports_without_the_atlas_extra():
             raise SystemExit("no ImportError")
         """
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
-                          env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, env={"PYTHONPATH": str(ROOT), "PATH": "/usr/bin:/bin"}, timeout=120
+    )
     assert done.returncode == 0, done.stderr
     assert 'pip install "qcsep[atlas]"' in done.stdout
 

@@ -79,9 +79,12 @@ def test_a_store_of_another_grid_is_one_line_naming_out(capsys, tmp_path):
 
 def test_a_bad_value_from_the_command_line_exits_2_without_a_traceback(tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "3,2", "--r", "0.5", "--eps", "8", "--xi", "0.1",
-         "--out", str(tmp_path / "a.zarr")],
-        capture_output=True, text=True, env=ENV, cwd=ROOT, timeout=300,
+        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "3,2", "--r", "0.5", "--eps", "8", "--xi", "0.1", "--out", str(tmp_path / "a.zarr")],
+        capture_output=True,
+        text=True,
+        env=ENV,
+        cwd=ROOT,
+        timeout=300,
     )
     assert_one_line_naming(done.returncode, done.stderr, "--alpha")
 
@@ -92,9 +95,32 @@ def test_ctrl_c_is_one_line_saying_what_is_complete_and_exit_130(tmp_path):
 
     out = tmp_path / "a.zarr"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "2:4:12", "--r", "0.3:3:200", "--eps", "8", "--xi", "0.08",
-         "--chunk", "1", "--workers", "2", "--no-progress", "--out", str(out)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
+        [
+            sys.executable,
+            "-m",
+            "qcsep",
+            "atlas",
+            "--alpha",
+            "2:4:12",
+            "--r",
+            "0.3:3:200",
+            "--eps",
+            "8",
+            "--xi",
+            "0.08",
+            "--chunk",
+            "1",
+            "--workers",
+            "2",
+            "--no-progress",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        cwd=ROOT,
     )
     try:
         deadline = time.monotonic() + 240

@@ -27,6 +27,7 @@ GIB = 2**30
 
 def limit_data(extra_bytes: int):
     """A preexec_fn: the child may allocate ``extra_bytes`` of data beyond what Python and qcsep take (~1-2 GB)."""
+
     def apply():
         import resource
 
@@ -36,8 +37,9 @@ def limit_data(extra_bytes: int):
 
 
 def run_python(code: str, *, preexec_fn=None, timeout=300) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, env=ENV,
-                          cwd=ROOT, timeout=timeout, preexec_fn=preexec_fn)
+    return subprocess.run(
+        [sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True, env=ENV, cwd=ROOT, timeout=timeout, preexec_fn=preexec_fn
+    )
 
 
 def test_an_atlas_too_large_for_memory_is_refused_before_it_is_allocated():
@@ -87,9 +89,13 @@ def test_a_billion_r_values_are_refused_in_one_line_before_they_are_made(tmp_pat
     # np.linspace of 1e9 values alone is 8 GB: the old command allocated 7.45 GiB and died with a traceback.
     out = tmp_path / "atlas.zarr"
     done = subprocess.run(
-        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "3", "--r", "0.1:10:1000000000", "--eps", "8", "--xi", "0.1",
-         "--out", str(out)],
-        capture_output=True, text=True, env=ENV, cwd=ROOT, timeout=300, preexec_fn=limit_data(GIB),
+        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "3", "--r", "0.1:10:1000000000", "--eps", "8", "--xi", "0.1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        env=ENV,
+        cwd=ROOT,
+        timeout=300,
+        preexec_fn=limit_data(GIB),
     )
     assert done.returncode == 2, done
     assert "Traceback" not in done.stderr
@@ -141,9 +147,31 @@ def alive(pid: int) -> bool:
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="PR_SET_PDEATHSIG and /proc are Linux's")
 def test_pool_workers_die_with_the_atlas_command_after_sigkill(tmp_path):
     proc = subprocess.Popen(
-        [sys.executable, "-m", "qcsep", "atlas", "--alpha", "2:4:12", "--r", "0.3:3:300", "--eps", "8", "--xi", "0.08",
-         "--chunk", "1", "--workers", "2", "--no-progress", "--out", str(tmp_path / "a.zarr")],
-        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV, cwd=ROOT,
+        [
+            sys.executable,
+            "-m",
+            "qcsep",
+            "atlas",
+            "--alpha",
+            "2:4:12",
+            "--r",
+            "0.3:3:300",
+            "--eps",
+            "8",
+            "--xi",
+            "0.08",
+            "--chunk",
+            "1",
+            "--workers",
+            "2",
+            "--no-progress",
+            "--out",
+            str(tmp_path / "a.zarr"),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env=ENV,
+        cwd=ROOT,
     )
     try:
         # Wait for the forkserver and both workers (and whatever else the pool starts) to be up and busy.

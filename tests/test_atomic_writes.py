@@ -85,8 +85,9 @@ def test_the_student_edition_replaces_a_planted_symlink(tmp_path):
     out = tmp_path / "student"
     out.mkdir()
     link, target = plant_symlink(out, "00_index.ipynb")
-    result = subprocess.run([sys.executable, "-m", "qcsep", "student", "--out", str(out)], capture_output=True,
-                            text=True, env=ENV, cwd=tmp_path, timeout=300)
+    result = subprocess.run(
+        [sys.executable, "-m", "qcsep", "student", "--out", str(out)], capture_output=True, text=True, env=ENV, cwd=tmp_path, timeout=300
+    )
     assert result.returncode == 0, result.stderr
     assert target.read_text() == "the user's own file"
     assert not link.is_symlink()
@@ -99,8 +100,7 @@ def test_write_student_edition_through_the_api_replaces_a_symlink(tmp_path):
 
     source = tmp_path / "instructor"
     source.mkdir()
-    notebook = {"cells": [{"cell_type": "markdown", "metadata": {}, "source": "hi"}], "metadata": {}, "nbformat": 4,
-                "nbformat_minor": 5}
+    notebook = {"cells": [{"cell_type": "markdown", "metadata": {}, "source": "hi"}], "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
     (source / "01_a.ipynb").write_text(json.dumps(notebook))
     out = tmp_path / "out"
     out.mkdir()

@@ -261,12 +261,7 @@ def test_attractors_are_reproducible_with_a_seed():
 
 @pytest.mark.slow
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(
-    alpha=st.floats(1.5, 9.0),
-    eps=st.floats(2.0, 16.0),
-    xi=st.floats(0.005, 0.06),
-    r_share=st.floats(0.3, 2.0),
-)
+@given(alpha=st.floats(1.5, 9.0), eps=st.floats(2.0, 16.0), xi=st.floats(0.005, 0.06), r_share=st.floats(0.3, 2.0))
 def test_every_converged_low_damping_orbit_is_a_true_orbit(alpha, eps, xi, r_share):
     car = Suspension(alpha, eps, xi)
     points = qcsep.separation_points(car)

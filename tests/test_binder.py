@@ -97,8 +97,7 @@ def test_lock_says_where_it_comes_from_and_pins_every_dependency():
 def test_the_tests_run_in_the_locked_environment():
     pins = _lock_pins()
     installed = _installed()
-    mismatched = {name: (pin, installed[name]) for name, pin in pins.items()
-                  if name in installed and installed[name] != pin}
+    mismatched = {name: (pin, installed[name]) for name, pin in pins.items() if name in installed and installed[name] != pin}
     assert not mismatched, (
         f"installed versions differ from constraints.txt (lock, installed): {mismatched}; "
         "reinstall with `make test` (it installs with --constraint constraints.txt)"

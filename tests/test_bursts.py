@@ -167,6 +167,7 @@ def test_alternating_presses_on_two_sliders_on_two_threads_end_on_the_last_car()
                     panel.sliders[name].value = value
                 await asyncio.sleep(0.09)  # past the quiet time: redraws start while presses keep coming
             await asyncio.sleep(panel_module.MAX_WAIT_SECONDS + 1.5)
+
         return script
 
     _on_loop_threads(presser(0), presser(1))

@@ -24,9 +24,7 @@ FAST = ["--only", "paper", "--format", "svg", "--dpi", "60", "--width", "6", "--
 
 
 def run(*args, timeout=300):
-    return subprocess.run(
-        [sys.executable, "-m", "qcsep", *args], capture_output=True, text=True, timeout=timeout, env=ENV, cwd=ROOT
-    )
+    return subprocess.run([sys.executable, "-m", "qcsep", *args], capture_output=True, text=True, timeout=timeout, env=ENV, cwd=ROOT)
 
 
 def assert_one_line_error(result, *needles):
@@ -119,7 +117,11 @@ def test_existing_files_are_replaced_whole(tmp_path):
 def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        cwd=ROOT,
     )
     listed = []
     deadline = time.monotonic() + 240
@@ -154,7 +156,11 @@ def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
 def test_a_second_ctrl_c_stops_at_once_and_removes_the_temporary_file(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV, cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=ENV,
+        cwd=ROOT,
     )
     assert proc.stdout.readline().startswith("wrote ")
     proc.send_signal(signal.SIGINT)

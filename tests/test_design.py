@@ -17,10 +17,43 @@ SEDAN = qcsep.preset("sedan")
 
 # ISO 2631-1:1997 Table 3, W_k (weighting factor x 1000) at the nominal one-third-octave frequencies.
 TABLE3_WK = {
-    0.1: 31.2, 0.125: 48.6, 0.16: 79.0, 0.2: 121, 0.25: 182, 0.315: 263, 0.4: 352, 0.5: 418, 0.63: 459, 0.8: 477,
-    1.0: 482, 1.25: 484, 1.6: 494, 2.0: 531, 2.5: 631, 3.15: 804, 4.0: 967, 5.0: 1039, 6.3: 1054, 8.0: 1036,
-    10.0: 988, 12.5: 902, 16.0: 768, 20.0: 636, 25.0: 513, 31.5: 405, 40.0: 314, 50.0: 246, 63.0: 186, 80.0: 132,
-    100.0: 88.7, 125.0: 54.0, 160.0: 28.5, 200.0: 15.2, 250.0: 7.90, 315.0: 3.98, 400.0: 1.95,
+    0.1: 31.2,
+    0.125: 48.6,
+    0.16: 79.0,
+    0.2: 121,
+    0.25: 182,
+    0.315: 263,
+    0.4: 352,
+    0.5: 418,
+    0.63: 459,
+    0.8: 477,
+    1.0: 482,
+    1.25: 484,
+    1.6: 494,
+    2.0: 531,
+    2.5: 631,
+    3.15: 804,
+    4.0: 967,
+    5.0: 1039,
+    6.3: 1054,
+    8.0: 1036,
+    10.0: 988,
+    12.5: 902,
+    16.0: 768,
+    20.0: 636,
+    25.0: 513,
+    31.5: 405,
+    40.0: 314,
+    50.0: 246,
+    63.0: 186,
+    80.0: 132,
+    100.0: 88.7,
+    125.0: 54.0,
+    160.0: 28.5,
+    200.0: 15.2,
+    250.0: 7.90,
+    315.0: 3.98,
+    400.0: 1.95,
 }
 
 
@@ -46,12 +79,20 @@ def test_wk_limits_and_complex_response():
     assert abs(design.iso2631_weighting(1.0) - (2.37 / 3.35) ** 2) < 0.02
 
 
-@pytest.mark.parametrize("a_w, label", [
-    (0.0, "not uncomfortable"), (0.3149, "not uncomfortable"), (0.315, "a little uncomfortable"),
-    (0.5, "a little uncomfortable to fairly uncomfortable"), (0.7, "fairly uncomfortable"),
-    (1.0, "uncomfortable"), (1.3, "uncomfortable to very uncomfortable"), (2.2, "very uncomfortable to extremely uncomfortable"),
-    (10.0, "extremely uncomfortable"),
-])
+@pytest.mark.parametrize(
+    "a_w, label",
+    [
+        (0.0, "not uncomfortable"),
+        (0.3149, "not uncomfortable"),
+        (0.315, "a little uncomfortable"),
+        (0.5, "a little uncomfortable to fairly uncomfortable"),
+        (0.7, "fairly uncomfortable"),
+        (1.0, "uncomfortable"),
+        (1.3, "uncomfortable to very uncomfortable"),
+        (2.2, "very uncomfortable to extremely uncomfortable"),
+        (10.0, "extremely uncomfortable"),
+    ],
+)
 def test_comfort_label_annex_c(a_w, label):
     assert design.comfort_label(a_w) == label
 
@@ -70,8 +111,8 @@ def reference_variances(car, road_class, speed_kmh):
     def responses(log_n):
         n = math.exp(log_n)
         w = 2 * math.pi * v * n
-        xs, xu = np.linalg.solve(-w**2 * m + 1j * w * c + k, np.array([0.0, car.kt]))
-        acc = -w**2 * xs
+        xs, xu = np.linalg.solve(-(w**2) * m + 1j * w * c + k, np.array([0.0, car.kt]))
+        acc = -(w**2) * xs
         wk = design.iso2631_weighting(v * n)
         force = car.kt * (1.0 - xu)
         g = gd0 * (n / 0.1) ** -2 * n  # dn = n d(ln n)
@@ -80,8 +121,15 @@ def reference_variances(car, road_class, speed_kmh):
     lo, hi = math.log(qcsep.ISO_BAND[0]), math.log(qcsep.ISO_BAND[1])
     out = []
     for i in range(5):
-        val, _ = scipy.integrate.quad(lambda x: responses(x)[i], lo, hi, limit=2000, epsabs=0, epsrel=1e-10,
-                                      points=[math.log(f / v) for f in (car.body_frequency_hz, car.wheel_hop_frequency_hz)])
+        val, _ = scipy.integrate.quad(
+            lambda x: responses(x)[i],
+            lo,
+            hi,
+            limit=2000,
+            epsabs=0,
+            epsrel=1e-10,
+            points=[math.log(f / v) for f in (car.body_frequency_hz, car.wheel_hop_frequency_hz)],
+        )
         out.append(val)
     return out
 
@@ -128,9 +176,13 @@ def wk_analog(p=design.WK_PARAMETERS):
     """W_k as one analogue transfer function (numerator, denominator), multiplied out from Annex A."""
     w = {k: 2 * math.pi * p[k] for k in ("f1", "f2", "f3", "f4", "f5", "f6")}
     q1 = 1 / math.sqrt(2)
-    num = np.polymul(np.polymul([1, 0, 0], [w["f2"] ** 2]), np.polymul(np.array([1, w["f3"]]) * w["f4"] ** 2 / w["f3"], [1, w["f5"] / p["Q5"], w["f5"] ** 2]))
-    den = np.polymul(np.polymul([1, w["f1"] / q1, w["f1"] ** 2], [1, w["f2"] / q1, w["f2"] ** 2]),
-                     np.polymul([1, w["f4"] / p["Q4"], w["f4"] ** 2], [1, w["f6"] / p["Q6"], w["f6"] ** 2]))
+    num = np.polymul(
+        np.polymul([1, 0, 0], [w["f2"] ** 2]), np.polymul(np.array([1, w["f3"]]) * w["f4"] ** 2 / w["f3"], [1, w["f5"] / p["Q5"], w["f5"] ** 2])
+    )
+    den = np.polymul(
+        np.polymul([1, w["f1"] / q1, w["f1"] ** 2], [1, w["f2"] / q1, w["f2"] ** 2]),
+        np.polymul([1, w["f4"] / p["Q4"], w["f4"] ** 2], [1, w["f6"] / p["Q6"], w["f6"] ** 2]),
+    )
     return num, den
 
 
@@ -185,8 +237,9 @@ def test_harmonic_separation_matches_a_dense_speed_scan_of_the_printed_eq5():
 
 
 def test_pareto_front_is_the_brute_force_nondominated_set():
-    chart = design.design_chart(SEDAN, "C", 100.0, ks_n_per_m=np.linspace(10e3, 60e3, 15),
-                                cs_n_s_per_m=np.geomspace(300.0, 8000.0, 17), travel_limit_m=0.05)
+    chart = design.design_chart(
+        SEDAN, "C", 100.0, ks_n_per_m=np.linspace(10e3, 60e3, 15), cs_n_s_per_m=np.geomspace(300.0, 8000.0, 17), travel_limit_m=0.05
+    )
     front = design.pareto_front(chart, "dlc", max_travel_exceedance_probability=0.01)
     a = chart.a_w_m_per_s2.values.ravel()
     d = chart.dlc.values.ravel()
@@ -214,8 +267,9 @@ def brute_force(car, road_class, speeds, p_max, limit, p_travel, ks_bounds, cs_b
 def test_optimum_beats_every_feasible_grid_point(road_class, speeds, p_max, limit):
     best = design.optimize_suspension(SEDAN, road_class, speeds, max_lift_off_probability=p_max, travel_limit_m=limit)
     assert best.feasible
-    worst, ok, step = brute_force(SEDAN, road_class, speeds, p_max, limit, design.TRAVEL_EXCEEDANCE_PROBABILITY,
-                                  best.ks_bounds_n_per_m, best.cs_bounds_n_s_per_m)
+    worst, ok, step = brute_force(
+        SEDAN, road_class, speeds, p_max, limit, design.TRAVEL_EXCEEDANCE_PROBABILITY, best.ks_bounds_n_per_m, best.cs_bounds_n_s_per_m
+    )
     assert ok.any()
     # No feasible grid point is better than the optimum by more than a fraction of the grid's step in a_w.
     assert worst[ok].min() >= best.worst_a_w_m_per_s2 - 0.1 * step, (worst[ok].min(), best.worst_a_w_m_per_s2, step)
@@ -248,33 +302,39 @@ def test_monte_carlo_at_the_optimum_is_consistent_with_the_gaussian_estimate():
 # --------------------------------------------------------------------------- bad input
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(ks_n_per_m=[]), "ks_n_per_m must be a 1-d grid of at least 2"),
-    (dict(ks_n_per_m=[30e3, 20e3]), "ks_n_per_m must be strictly increasing"),
-    (dict(ks_n_per_m=[-1.0, 20e3]), "ks_n_per_m must be a finite real number > 0"),
-    (dict(ks_n_per_m=[1e3, 20e3]), r"ks_n_per_m must lie in \[1421"),
-    (dict(cs_n_s_per_m=[0.0, 1000.0]), "cs_n_s_per_m must be a finite real number > 0"),
-    (dict(cs_n_s_per_m=[[1.0, 2.0]]), "cs_n_s_per_m must be a 1-d grid"),
-    (dict(road_class="Z"), "road_class must be one of the ISO 8608 classes"),
-    (dict(speed_kmh=0.0), "speed_kmh must be a finite real number > 0"),
-    (dict(travel_limit_m=-0.1), "travel_limit_m must be a finite real number in"),
-    (dict(harmonic=dict(amplitude_mm=5.0)), "harmonic must be a dict with the keys"),
-    (dict(harmonic=dict(amplitude_mm=5.0, wavelength_m=1.0, speed_kmh=(90, 30))), "low < high"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(ks_n_per_m=[]), "ks_n_per_m must be a 1-d grid of at least 2"),
+        (dict(ks_n_per_m=[30e3, 20e3]), "ks_n_per_m must be strictly increasing"),
+        (dict(ks_n_per_m=[-1.0, 20e3]), "ks_n_per_m must be a finite real number > 0"),
+        (dict(ks_n_per_m=[1e3, 20e3]), r"ks_n_per_m must lie in \[1421"),
+        (dict(cs_n_s_per_m=[0.0, 1000.0]), "cs_n_s_per_m must be a finite real number > 0"),
+        (dict(cs_n_s_per_m=[[1.0, 2.0]]), "cs_n_s_per_m must be a 1-d grid"),
+        (dict(road_class="Z"), "road_class must be one of the ISO 8608 classes"),
+        (dict(speed_kmh=0.0), "speed_kmh must be a finite real number > 0"),
+        (dict(travel_limit_m=-0.1), "travel_limit_m must be a finite real number in"),
+        (dict(harmonic=dict(amplitude_mm=5.0)), "harmonic must be a dict with the keys"),
+        (dict(harmonic=dict(amplitude_mm=5.0, wavelength_m=1.0, speed_kmh=(90, 30))), "low < high"),
+    ],
+)
 def test_design_chart_bad_input(kwargs, match):
     args = dict(road_class="C", speed_kmh=80.0, ks_n_per_m=[20e3, 30e3], cs_n_s_per_m=[1000.0, 2000.0]) | kwargs
     with pytest.raises(ValueError, match=match):
         design.design_chart(SEDAN, args.pop("road_class"), args.pop("speed_kmh"), **args)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(max_lift_off_probability=0.0), "max_lift_off_probability must be a finite real number in"),
-    (dict(max_lift_off_probability=0.7), "max_lift_off_probability must be a finite real number in"),
-    (dict(max_travel_exceedance_probability=1.0), r"max_travel_exceedance_probability must be a finite real number in \(0, 1\)"),
-    (dict(ks_bounds_n_per_m=(30e3, 20e3)), "ks_bounds_n_per_m must have low < high"),
-    (dict(cs_bounds_n_s_per_m=(0.0, 20e3)), "cs_bounds_n_s_per_m low must be a finite real number > 0"),
-    (dict(speeds_kmh=[]), "speeds_kmh must hold at least one speed"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(max_lift_off_probability=0.0), "max_lift_off_probability must be a finite real number in"),
+        (dict(max_lift_off_probability=0.7), "max_lift_off_probability must be a finite real number in"),
+        (dict(max_travel_exceedance_probability=1.0), r"max_travel_exceedance_probability must be a finite real number in \(0, 1\)"),
+        (dict(ks_bounds_n_per_m=(30e3, 20e3)), "ks_bounds_n_per_m must have low < high"),
+        (dict(cs_bounds_n_s_per_m=(0.0, 20e3)), "cs_bounds_n_s_per_m low must be a finite real number > 0"),
+        (dict(speeds_kmh=[]), "speeds_kmh must hold at least one speed"),
+    ],
+)
 def test_optimize_bad_input(kwargs, match):
     args = dict(speeds_kmh=[80.0]) | kwargs
     with pytest.raises(ValueError, match=match):
@@ -289,8 +349,9 @@ def test_other_bad_input():
     with pytest.raises(ValueError, match="holding must be one of"):
         design.pareto_front(design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), "comfort")
     with pytest.raises(ValueError, match="needs a chart with travel_limit_m"):
-        design.pareto_front(design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]),
-                            max_travel_exceedance_probability=0.01)
+        design.pareto_front(
+            design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), max_travel_exceedance_probability=0.01
+        )
     with pytest.raises(TypeError, match="car must be a qcsep.QuarterCar"):
         design.ride_metrics(qcsep.Suspension(6, 4, 0.4), "C", 80.0)
     with pytest.raises(ValueError, match="ms must be a finite real number > 0"):

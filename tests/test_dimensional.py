@@ -29,13 +29,7 @@ def by_hand(ms, mu, ks, kt, cs, g=G):
     omega_s = math.sqrt(ks / ms)
     eps = ms / mu
     omega_u = math.sqrt(kt / mu)
-    return dict(
-        omega_s=omega_s,
-        alpha=omega_u / omega_s,
-        eps=eps,
-        xi=cs / (2 * math.sqrt(ks * ms)),
-        delta=(ms + mu) * g / kt,
-    )
+    return dict(omega_s=omega_s, alpha=omega_u / omega_s, eps=eps, xi=cs / (2 * math.sqrt(ks * ms)), delta=(ms + mu) * g / kt)
 
 
 def r_of_speed(speed_kmh, wavelength_m, ms, ks):
@@ -120,9 +114,7 @@ def test_round_trip_nondimensional_dimensional_nondimensional(alpha, eps, xi, ms
 def test_nondimensional_agrees_with_the_definitions_for_random_cars():
     rng = np.random.default_rng(6)
     for _ in range(200):
-        values = dict(
-            ms=rng.uniform(100, 5000), mu=rng.uniform(20, 600), ks=0.0, kt=rng.uniform(1e5, 2e6), cs=rng.uniform(0, 2e4)
-        )
+        values = dict(ms=rng.uniform(100, 5000), mu=rng.uniform(20, 600), ks=0.0, kt=rng.uniform(1e5, 2e6), cs=rng.uniform(0, 2e4))
         values["ks"] = values["ms"] * (2 * math.pi * rng.uniform(0.5, 4.0)) ** 2
         if not plausible({**values, "g": G}):
             continue
@@ -293,33 +285,18 @@ SEDAN_SCALES = Scales(omega_s=8.0, delta=0.0220725, ms=400.0)
 @pytest.mark.parametrize(
     "call, message",
     [
-        (
-            lambda: frequency_ratio(-1.0, 2.0, SEDAN_SCALES),
-            r"^speed_kmh must be a finite real number >= 0 \(km/h\); got -1\.0 \(1 invalid entry\)$",
-        ),
+        (lambda: frequency_ratio(-1.0, 2.0, SEDAN_SCALES), r"^speed_kmh must be a finite real number >= 0 \(km/h\); got -1\.0 \(1 invalid entry\)$"),
         (lambda: frequency_ratio([10.0, np.nan], 2.0, SEDAN_SCALES), r"^speed_kmh .*got nan \(1 invalid entry\)$"),
         (lambda: frequency_ratio("fast", 2.0, SEDAN_SCALES), r"^speed_kmh .*got an array of dtype <U4$"),
-        (
-            lambda: frequency_ratio(50.0, 0.0, SEDAN_SCALES),
-            r"^wavelength_m must be a finite real number > 0 \(m\); got 0\.0$",
-        ),
+        (lambda: frequency_ratio(50.0, 0.0, SEDAN_SCALES), r"^wavelength_m must be a finite real number > 0 \(m\); got 0\.0$"),
         (lambda: road_speed_kmh(-0.5, 2.0, SEDAN_SCALES), r"^r must be a finite real number >= 0; got .*-0\.5"),
         (lambda: road_speed_kmh(1.0, -2.0, SEDAN_SCALES), r"^wavelength_m must be .* > 0 \(m\); got -2\.0$"),
-        (
-            lambda: separation_speeds(preset("sedan"), 2.0, -10.0),
-            r"^amplitude_mm must be a finite real number > 0 \(mm\); got -10\.0$",
-        ),
+        (lambda: separation_speeds(preset("sedan"), 2.0, -10.0), r"^amplitude_mm must be a finite real number > 0 \(mm\); got -10\.0$"),
         (lambda: separation_speeds(preset("sedan"), 2.0, 0.0), r"^amplitude_mm must be .* > 0 \(mm\); got 0\.0$"),
         (lambda: preset("sedan").nondimensional(amplitude_mm=float("nan")), r"^amplitude_mm .*got nan$"),
-        (
-            lambda: Scales(omega_s=-8.0, delta=0.02, ms=400.0),
-            r"^omega_s must be a finite real number > 0 \(rad/s\); got -8\.0$",
-        ),
+        (lambda: Scales(omega_s=-8.0, delta=0.02, ms=400.0), r"^omega_s must be a finite real number > 0 \(rad/s\); got -8\.0$"),
         (lambda: Scales(omega_s=8.0, delta=0.0, ms=400.0), r"^delta must be a finite real number > 0 \(m\); got 0\.0$"),
-        (
-            lambda: Scales(omega_s=8.0, delta=0.02, ms=None),
-            r"^ms must be a finite real number > 0 \(kg\); got None of type NoneType$",
-        ),
+        (lambda: Scales(omega_s=8.0, delta=0.02, ms=None), r"^ms must be a finite real number > 0 \(kg\); got None of type NoneType$"),
     ],
 )
 def test_bad_road_and_scale_input_is_rejected_with_a_clear_message(call, message):
@@ -402,11 +379,7 @@ def test_separation_speeds_against_printed_eq5_and_a_brute_force_speed_scan(name
 
 
 @settings(max_examples=150, deadline=None)
-@given(
-    name=st.sampled_from(list(PRESETS)),
-    wavelength=st.floats(0.3, 30.0),
-    amplitude=st.floats(0.5, 60.0),
-)
+@given(name=st.sampled_from(list(PRESETS)), wavelength=st.floats(0.3, 30.0), amplitude=st.floats(0.5, 60.0))
 def test_separation_speeds_are_where_the_contact_state_changes(name, wavelength, amplitude):
     car = preset(name)
     speeds = separation_speeds(car, wavelength_m=wavelength, amplitude_mm=amplitude)
@@ -416,11 +389,7 @@ def test_separation_speeds_are_where_the_contact_state_changes(name, wavelength,
     def separated(v):
         return y0**2 * eq5_printed(r_of_speed(v, wavelength, car.ms, car.ks), p["alpha"], p["eps"], p["xi"]) > 1.0
 
-    np.testing.assert_allclose(
-        y0**2 * eq5_printed(r_of_speed(speeds, wavelength, car.ms, car.ks), p["alpha"], p["eps"], p["xi"]),
-        1.0,
-        rtol=1e-8,
-    )
+    np.testing.assert_allclose(y0**2 * eq5_printed(r_of_speed(speeds, wavelength, car.ms, car.ks), p["alpha"], p["eps"], p["xi"]), 1.0, rtol=1e-8)
     # Contact at (almost) standstill, then the state alternates between consecutive speeds.
     edges = np.concatenate([[0.0], speeds, [2 * speeds[-1] + 100.0 if speeds.size else 1e4]])
     mids = 0.5 * (edges[:-1] + edges[1:])
@@ -431,9 +400,7 @@ def test_separation_speeds_are_where_the_contact_state_changes(name, wavelength,
 def test_separation_speeds_of_a_suspension_with_scales_use_the_inverse():
     suspension, scales = from_si(**SEDAN, amplitude_mm=10.0)
     car = QuarterCar.from_nondimensional(suspension, scales)
-    np.testing.assert_allclose(
-        separation_speeds(car, 5.0, 20.0), separation_speeds(preset("sedan"), 5.0, 20.0), rtol=1e-12
-    )
+    np.testing.assert_allclose(separation_speeds(car, 5.0, 20.0), separation_speeds(preset("sedan"), 5.0, 20.0), rtol=1e-12)
     # And the same points in r: qcsep.separation_points of the nondimensional car.
     r = qcsep.separation_points(preset("sedan").nondimensional(amplitude_mm=20.0))
     np.testing.assert_allclose(frequency_ratio(separation_speeds(car, 5.0, 20.0), 5.0, scales), r, rtol=1e-12)

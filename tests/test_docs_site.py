@@ -49,8 +49,7 @@ def test_link_check_finds_each_kind_of_broken_link_and_nothing_else(tmp_path):
     )
     (site / "img.png").write_bytes(b"\x89PNG")
     (site / "sub" / "page.html").write_text(
-        '<h2 id="part">Part</h2><a name="old">legacy anchor</a>'
-        '<a href="../index.html#top">up</a><script src="../_static/x.js"></script>'
+        '<h2 id="part">Part</h2><a name="old">legacy anchor</a><a href="../index.html#top">up</a><script src="../_static/x.js"></script>'
     )
     (site / "sub" / "index.html").write_text("<p>folder index</p>")
     (site / "_static" / "template.html").write_text('<link href="{{ pathto(x) }}">')  # theme fragment: skipped
@@ -83,12 +82,7 @@ def test_the_course_lists_notebooks_by_glob():
 
 
 def _notebook(markdown: str) -> dict:
-    return {
-        "cells": [{"cell_type": "markdown", "id": "a", "metadata": {}, "source": markdown}],
-        "metadata": {},
-        "nbformat": 4,
-        "nbformat_minor": 5,
-    }
+    return {"cells": [{"cell_type": "markdown", "id": "a", "metadata": {}, "source": markdown}], "metadata": {}, "nbformat": 4, "nbformat_minor": 5}
 
 
 @pytest.mark.parametrize("slug", [None, "someone/qcsep"])

@@ -139,9 +139,11 @@ def test_one_slider_move_updates_all_three_figures(default_panel):
 
 def test_bad_values_raise_and_are_shown(default_panel):
     panel = default_panel
-    for bad, match in [(dict(alpha=0.5), "alpha = 0.5 is outside the slider range"),
-                       (dict(r=0.0), "r = 0.0 is outside the slider range"),
-                       (dict(speed=3.0), "no slider for")]:
+    for bad, match in [
+        (dict(alpha=0.5), "alpha = 0.5 is outside the slider range"),
+        (dict(r=0.0), "r = 0.0 is outside the slider range"),
+        (dict(speed=3.0), "no slider for"),
+    ]:
         with pytest.raises(ValueError, match=match):
             panel.set(**bad)
         shown = "".join(o.get("text", "") for o in panel.errors.outputs)
@@ -181,12 +183,15 @@ def _box_flight_fraction(panel):
     return float(re.search(r"flight fraction\s+([0-9.]+)", box).group(1))
 
 
-@pytest.mark.parametrize("values", [
-    dict(),  # Fig. 2's car: a period-1 steady orbit
-    dict(xi=0.1, r=5.0),  # no periodic steady state found: the headline once printed the search's share, the box the window's
-    dict(xi=0.0),  # undamped (once "in flight 77.24 %" in the headline, 0.9559 in the box)
-    dict(alpha=2.0, xi=0.2, r=1.5),  # on the road
-])
+@pytest.mark.parametrize(
+    "values",
+    [
+        dict(),  # Fig. 2's car: a period-1 steady orbit
+        dict(xi=0.1, r=5.0),  # no periodic steady state found: the headline once printed the search's share, the box the window's
+        dict(xi=0.0),  # undamped (once "in flight 77.24 %" in the headline, 0.9559 in the box)
+        dict(alpha=2.0, xi=0.2, r=1.5),  # on the road
+    ],
+)
 def test_headline_readout_and_time_figure_print_the_same_flight_share(default_panel, values):
     panel = default_panel
     panel.set(**values)

@@ -32,8 +32,9 @@ def test_critical_mass_ratio_edges_and_arrays():
         linear.critical_mass_ratio(-0.1)
 
 
-@pytest.mark.parametrize("car", [Suspension(6, 4, 0.4), Suspension(2, 4, 0.2), Suspension(9, 8, 0.0), Suspension(3, 12, 0.3, y0=0.6),
-                                 Suspension(2, 4, 0.2, y0=1.5)])
+@pytest.mark.parametrize(
+    "car", [Suspension(6, 4, 0.4), Suspension(2, 4, 0.2), Suspension(9, 8, 0.0), Suspension(3, 12, 0.3, y0=0.6), Suspension(2, 4, 0.2, y0=1.5)]
+)
 def test_all_contact_intervals_cover_zero_to_infinity_as_eq5_says(car):
     intervals = linear.all_contact_intervals(car)
     roots, _ = separation_points_brute_force(car.alpha, car.eps, car.xi, car.y0)

@@ -10,14 +10,7 @@ import pytest
 
 from qcsep.__main__ import main
 
-NAMES = [
-    "fig1_model",
-    "fig2_frequency_response",
-    "fig3_stiffness_ratio",
-    "fig4_separation_boundary",
-    "fig5_two_branches",
-    "fig6_mass_ratio_series",
-]
+NAMES = ["fig1_model", "fig2_frequency_response", "fig3_stiffness_ratio", "fig4_separation_boundary", "fig5_two_branches", "fig6_mass_ratio_series"]
 
 
 def png_size(path: Path) -> tuple[int, int]:
@@ -100,8 +93,7 @@ def test_only_picks_figures_and_talk_style_is_16_to_9(tmp_path):
 def test_the_road_figures_of_notebook_13_are_exported(tmp_path):
     # the road figures are exported by the figure command like every other figure.
     assert main(["figures", "--out", str(tmp_path), "--only", "lift_off_speed,road_drive", "--format", "png,svg"]) == 0
-    assert sorted(p.name for p in tmp_path.iterdir()) == [
-        "lift_off_speed.png", "lift_off_speed.svg", "road_drive.png", "road_drive.svg"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lift_off_speed.png", "lift_off_speed.svg", "road_drive.png", "road_drive.svg"]
     assert all(p.stat().st_size > 10_000 for p in tmp_path.iterdir())
 
 

@@ -53,12 +53,15 @@ def test_the_undamped_resonance_is_still_found_after_scaling():
             qcsep.steady_state_amplitudes(float(np.sqrt(r2)), undamped)
 
 
-@pytest.mark.parametrize("call", [
-    lambda: qcsep.simulate(CAR, 1e308),
-    lambda: qcsep.steady_state(CAR, 1e308),
-    lambda: qcsep.frequency_sweep(CAR, [1.0, 1e308]),
-    lambda: qcsep.attractors(CAR, 1e308),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: qcsep.simulate(CAR, 1e308),
+        lambda: qcsep.steady_state(CAR, 1e308),
+        lambda: qcsep.frequency_sweep(CAR, [1.0, 1e308]),
+        lambda: qcsep.attractors(CAR, 1e308),
+    ],
+)
 def test_the_nonlinear_model_refuses_r_beyond_its_range(call):
     with pytest.raises(ValueError, match=r"^r must be a finite real number in \[0, 1e\+06\]"):
         call()
@@ -155,12 +158,15 @@ def test_road_statistics_at_the_ends_of_the_speed_range_are_finite_without_warni
     assert np.all(np.isfinite(values)) and np.all(values >= 0)
 
 
-@pytest.mark.parametrize("call", [
-    lambda: qcsep.dynamic_load_coefficient(SEDAN, "C", []),
-    lambda: qcsep.lift_off_probability(SEDAN, "C", np.array([])),
-    lambda: qcsep.lift_off_rate(SEDAN, "C", []),
-    lambda: qcsep.lift_off_monte_carlo(SEDAN, "C", [], length_m=100.0),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: qcsep.dynamic_load_coefficient(SEDAN, "C", []),
+        lambda: qcsep.lift_off_probability(SEDAN, "C", np.array([])),
+        lambda: qcsep.lift_off_rate(SEDAN, "C", []),
+        lambda: qcsep.lift_off_monte_carlo(SEDAN, "C", [], length_m=100.0),
+    ],
+)
 def test_an_empty_speed_array_says_so(call):
     with pytest.raises(ValueError, match="^speed_kmh must hold at least one speed"):
         call()

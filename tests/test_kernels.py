@@ -53,11 +53,14 @@ def test_a_graze_above_rounding_gives_its_exit_and_a_double_root_is_not_lost():
     assert _kernels.exit_brackets(q, False)[2] == 0
 
 
-@pytest.mark.parametrize("car, r, z0", [
-    (qcsep.Suspension(6, 4, 0.4), 6.0, [0.0, 0.0, 0.0, 0.0]),  # hopping
-    (qcsep.Suspension(3, 8, 0.08), 1.0, [2.0, 5.0, -1.0, 3.0]),  # a high flight
-    (qcsep.Suspension(6, 4, 0.05), 0.3, [0.1, 0.2, 0.0, 0.0]),  # contact, many steps per period
-])
+@pytest.mark.parametrize(
+    "car, r, z0",
+    [
+        (qcsep.Suspension(6, 4, 0.4), 6.0, [0.0, 0.0, 0.0, 0.0]),  # hopping
+        (qcsep.Suspension(3, 8, 0.08), 1.0, [2.0, 5.0, -1.0, 3.0]),  # a high flight
+        (qcsep.Suspension(6, 4, 0.05), 0.3, [0.1, 0.2, 0.0, 0.0]),  # contact, many steps per period
+    ],
+)
 def test_recorded_extremes_flight_time_and_contact_integral_match_the_reference(car, r, z0):
     sys = _System(car, r)
     periods = 3

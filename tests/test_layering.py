@@ -76,7 +76,7 @@ def test_no_import_circles():
     def visit(node, path):
         for nxt in sorted(graph[node]):
             if nxt in path:
-                circles.append(path[path.index(nxt):] + [nxt])
+                circles.append(path[path.index(nxt) :] + [nxt])
             elif nxt not in done:
                 visit(nxt, path + [nxt])
         done.add(node)

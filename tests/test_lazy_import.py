@@ -55,8 +55,17 @@ def test_unknown_name_is_an_attribute_error():
 def test_functions_named_like_their_modules_keep_the_name_after_the_module_is_imported():
     # qcsep.atlas and qcsep.attractors are functions in modules of the same name; importing those modules
     # (as qcsep.widgets does) must not replace the functions by the modules.
-    done = subprocess.run([sys.executable, "-c", "import qcsep, qcsep.atlas, qcsep.attractors, qcsep.widgets\n"
-                           "print(callable(qcsep.atlas), callable(qcsep.attractors), qcsep.atlas.__module__)"],
-                          capture_output=True, text=True, check=True, cwd=ROOT,
-                          env={**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")})
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import qcsep, qcsep.atlas, qcsep.attractors, qcsep.widgets\n"
+            "print(callable(qcsep.atlas), callable(qcsep.attractors), qcsep.atlas.__module__)",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+        env={**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")},
+    )
     assert done.stdout.split() == ["True", "True", "qcsep.atlas"]

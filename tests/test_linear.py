@@ -116,10 +116,7 @@ def test_separation_points_equal_brute_force_other_amplitudes(alpha, eps, xi, y0
     _assert_same_roots(got, alpha, eps, xi, y0)
 
 
-@pytest.mark.parametrize(
-    "alpha, eps, xi",
-    [(2, 4, 0.2), (1.5, 10, 0.05), (3, 20, 0.1), (2.5, 8, 0.0), (1, 2, 0.01)],
-)
+@pytest.mark.parametrize("alpha, eps, xi", [(2, 4, 0.2), (1.5, 10, 0.05), (3, 20, 0.1), (2.5, 8, 0.0), (1, 2, 0.01)])
 def test_three_root_cases_equal_brute_force(alpha, eps, xi):
     got = qcsep.separation_points(Suspension(alpha, eps, xi))
     assert got.size == 3
@@ -234,9 +231,7 @@ def test_band_iff_separated_any_amplitude(r, alpha, eps, xi, y0):
 
 def test_boundary_unit_amplitude_equals_the_general_quadratic():
     r = np.linspace(0, 30, 3001)
-    np.testing.assert_allclose(
-        qcsep.separation_boundary(r, 4.0, 0.2), qcsep.separation_band(r, 4.0, 0.2, 1.0)[1], rtol=1e-9, equal_nan=True
-    )
+    np.testing.assert_allclose(qcsep.separation_boundary(r, 4.0, 0.2), qcsep.separation_band(r, 4.0, 0.2, 1.0)[1], rtol=1e-9, equal_nan=True)
 
 
 def test_boundary_passes_through_the_separation_points():

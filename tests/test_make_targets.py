@@ -89,8 +89,7 @@ def test_make_app_server_refuses_requests_without_its_token(tmp_path):
 
 
 @needs_make
-@pytest.mark.parametrize("remote, slug", [("git@github.com:someone/qcsep.git", "someone/qcsep"),
-                                          ("https://github.com/a-b/c.d.git", "a-b/c.d")])
+@pytest.mark.parametrize("remote, slug", [("git@github.com:someone/qcsep.git", "someone/qcsep"), ("https://github.com/a-b/c.d.git", "a-b/c.d")])
 def test_make_binder_link_prints_links_of_the_origin_remote(tmp_path, remote, slug):
     shutil.copy(ROOT / "Makefile", tmp_path / "Makefile")
     subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)

@@ -85,10 +85,7 @@ def _random_cases(n: int, seed: int):
     cases = []
     while len(cases) < n:
         car = Suspension(
-            alpha=float(rng.uniform(1, 10)),
-            eps=float(rng.uniform(2, 20)),
-            xi=float(rng.uniform(0, 2)),
-            y0=float(rng.choice([1.0, 1.0, 0.5, 2.0])),
+            alpha=float(rng.uniform(1, 10)), eps=float(rng.uniform(2, 20)), xi=float(rng.uniform(0, 2)), y0=float(rng.choice([1.0, 1.0, 0.5, 2.0]))
         )
         points = qcsep.separation_points(car)
         r = float(rng.uniform(0.5, 1.5) * points[0]) if points.size else float(rng.uniform(0.3, 8))

@@ -110,9 +110,11 @@ def _expected_verdict(alpha, eps, xi, y0, r):
 
 def _artist_data(panel):
     f, m, t = panel.figures
-    return [(f.artists["linear"].get_ydata().copy(), np.array(f.artists["design_line"].get_xdata(), float)),
-            (m.artists["separation_zone"].get_paths()[0].vertices.copy(), m.artists["design_point"].get_xydata().copy()),
-            (t.artists["xt"].get_ydata().copy(), t.artists["xs"].get_ydata().copy())]
+    return [
+        (f.artists["linear"].get_ydata().copy(), np.array(f.artists["design_line"].get_xdata(), float)),
+        (m.artists["separation_zone"].get_paths()[0].vertices.copy(), m.artists["design_point"].get_xydata().copy()),
+        (t.artists["xt"].get_ydata().copy(), t.artists["xs"].get_ydata().copy()),
+    ]
 
 
 @pytest.mark.slow

@@ -32,13 +32,15 @@ def _displayed_objects(cells):
 def test_no_later_cell_moves_a_displayed_panel(path):
     cells = [c for c in nbformat.read(path, as_version=4).cells if c.cell_type == "code"]
     for index, name in _displayed_objects(cells):
-        later = [c.source for c in cells[index + 1:] if _moves(name).search(c.source)]
+        later = [c.source for c in cells[index + 1 :] if _moves(name).search(c.source)]
         assert not later, f"{path.name}: a later cell moves the displayed {name!r}: {later[0][:120]!r}"
 
 
 def test_the_check_sees_a_moved_panel():
-    cells = [nbformat.v4.new_code_cell('panel = widgets.road_panel("sedan", "D", 100.0)\npanel'),
-             nbformat.v4.new_code_cell('panel.choose(preset="truck_axle", road_class="E", speed=70.0)')]
+    cells = [
+        nbformat.v4.new_code_cell('panel = widgets.road_panel("sedan", "D", 100.0)\npanel'),
+        nbformat.v4.new_code_cell('panel.choose(preset="truck_axle", road_class="E", speed=70.0)'),
+    ]
     assert list(_displayed_objects(cells)) == [(0, "panel")]
     assert _moves("panel").search(cells[1].source)
     assert _moves("panel").search("panel.sliders['xi'].value = 0.1")

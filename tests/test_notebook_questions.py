@@ -83,6 +83,7 @@ def _switching_rhs(alpha, eps, xi, y0, r):
         fs = (xu - xs) + 2 * xi * (vu - vs)  # suspension force on the body, eq. (1)
         tire = alpha**2 * max(0.0, 1.0 - (xu - y)) - alpha**2  # unilateral tire about the static load, eqs. (2)-(3)
         return [vs, fs, vu, -eps * fs + tire]
+
     return rhs
 
 

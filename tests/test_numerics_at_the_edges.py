@@ -410,8 +410,7 @@ def test_separation_points_many_memory_is_bounded():
     # inherits only the small process's few MB.
     launcher = "import subprocess, sys; sys.exit(subprocess.run([sys.executable, '-c', sys.argv[1]]).returncode)"
     result = subprocess.run(
-        [sys.executable, "-c", launcher, MEMORY_SCRIPT], capture_output=True, text=True, timeout=600,
-        env={**os.environ, "PYTHONPATH": str(root)},
+        [sys.executable, "-c", launcher, MEMORY_SCRIPT], capture_output=True, text=True, timeout=600, env={**os.environ, "PYTHONPATH": str(root)}
     )
     assert result.returncode == 0, result.stderr
     peak_mb = int(result.stdout.split()[-1]) / 1024
@@ -471,8 +470,13 @@ def test_ipympl_canvas_warns_exactly_the_filtered_deprecation():
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[1]
-    result = subprocess.run([sys.executable, "-c", IPYMPL_SCRIPT, str(root / "pyproject.toml")],
-                            capture_output=True, text=True, timeout=300, env={**os.environ, "PYTHONPATH": str(root)})
+    result = subprocess.run(
+        [sys.executable, "-c", IPYMPL_SCRIPT, str(root / "pyproject.toml")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "PYTHONPATH": str(root)},
+    )
     assert result.returncode == 0, result.stderr
     caught, ok = result.stdout.splitlines()[-2:]
     assert caught == repr([("DeprecationWarning", "Passing unrecognized arguments to super(Toolbar).__init__().")])

@@ -26,8 +26,14 @@ def rendered(tmp_path_factory):
 
 
 def test_every_paper_figure_has_a_baseline():
-    assert NAMES == ["fig1_model", "fig2_frequency_response", "fig3_stiffness_ratio", "fig4_separation_boundary",
-                     "fig5_two_branches", "fig6_mass_ratio_series"]
+    assert NAMES == [
+        "fig1_model",
+        "fig2_frequency_response",
+        "fig3_stiffness_ratio",
+        "fig4_separation_boundary",
+        "fig5_two_branches",
+        "fig6_mass_ratio_series",
+    ]
 
 
 @pytest.mark.parametrize("name", NAMES)

@@ -63,8 +63,7 @@ def test_fig2_marks_S_at_the_paper_value_and_brute_force_root(fig2):
 
 
 @pytest.mark.parametrize(
-    "changes",
-    [dict(alpha=4.0), dict(alpha=2.0, xi=0.2), dict(xi=0.0, alpha=9.0, eps=8.0), dict(y0=0.5), dict(y0=1.7, eps=12.0)],
+    "changes", [dict(alpha=4.0), dict(alpha=2.0, xi=0.2), dict(xi=0.0, alpha=9.0, eps=8.0), dict(y0=0.5), dict(y0=1.7, eps=12.0)]
 )
 def test_fig2_update_moves_S_as_eq5_says_without_new_artists(fig2, changes):
     fig2.update(alpha=6, eps=4, xi=0.4, y0=1)

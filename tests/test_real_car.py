@@ -101,7 +101,16 @@ def test_dropdown_sets_the_car_and_follows_the_sliders(panel):
 
 
 def test_sliders_have_physical_units_and_css_classes(panel):
-    for name, unit in [("ms", "kg"), ("mu", "kg"), ("ks", "N/mm"), ("kt", "N/mm"), ("cs", "N s/m"), ("amplitude", "mm"), ("wavelength", "m"), ("speed", "km/h")]:
+    for name, unit in [
+        ("ms", "kg"),
+        ("mu", "kg"),
+        ("ks", "N/mm"),
+        ("kt", "N/mm"),
+        ("cs", "N s/m"),
+        ("amplitude", "mm"),
+        ("wavelength", "m"),
+        ("speed", "km/h"),
+    ]:
         slider = panel.sliders[name]
         assert unit in slider.description, slider.description
         assert f"qcsep-slider-{name}" in slider._dom_classes

@@ -17,15 +17,7 @@ import scipy.signal
 import scipy.stats
 
 import qcsep
-from qcsep.road import (
-    RoadProfile,
-    dynamic_load_coefficient,
-    iso8608_profile,
-    iso8608_psd,
-    lift_off_probability,
-    lift_off_rate,
-    simulate_road,
-)
+from qcsep.road import RoadProfile, dynamic_load_coefficient, iso8608_profile, iso8608_psd, lift_off_probability, lift_off_rate, simulate_road
 
 # ISO 8608, Table 1: geometric mean of Gd(n0) per class, in 1e-6 m^3, n0 = 0.1 cycles/m.
 ISO_TABLE = {"A": 16, "B": 64, "C": 256, "D": 1024, "E": 4096, "F": 16384, "G": 65536, "H": 262144}
@@ -93,15 +85,13 @@ def _reference_moments(car, gd0, speed_kmh, waviness=2.0):
 
     out = []
     for power in (0, 2):
-        val, _ = scipy.integrate.quad(f, math.log(0.011), math.log(2.83), args=(power,), points=pts, limit=400,
-                                      epsabs=0.0, epsrel=1e-10)
+        val, _ = scipy.integrate.quad(f, math.log(0.011), math.log(2.83), args=(power,), points=pts, limit=400, epsabs=0.0, epsrel=1e-10)
         out.append(math.sqrt(val))
     return out
 
 
 @pytest.mark.parametrize(
-    "car_name, road_class, speed",
-    [("sedan", "C", 100.0), ("compact", "B", 30.0), ("truck_axle", "D", 80.0), ("race_car", "A", 200.0)],
+    "car_name, road_class, speed", [("sedan", "C", 100.0), ("compact", "B", 30.0), ("truck_axle", "D", 80.0), ("race_car", "A", 200.0)]
 )
 def test_dlc_and_gaussian_probability_match_an_independent_spectral_integration(car_name, road_class, speed):
     car = qcsep.preset(car_name)
@@ -166,8 +156,7 @@ def _solve_ivp_reference(car, profile, speed_kmh):
     lift_off.direction, touch_down.direction = 1.0, -1.0
     z0 = [y_road[0], y_road[0], 0.0, 0.0]
     sol = scipy.integrate.solve_ivp(
-        rhs, (0.0, float(t_road[-1])), z0, events=(lift_off, touch_down), rtol=1e-9, atol=1e-12,
-        max_step=0.5 * float(np.diff(t_road).min()),
+        rhs, (0.0, float(t_road[-1])), z0, events=(lift_off, touch_down), rtol=1e-9, atol=1e-12, max_step=0.5 * float(np.diff(t_road).min())
     )
     assert sol.status == 0
     ups, downs = sol.t_events

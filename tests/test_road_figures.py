@@ -103,8 +103,7 @@ def test_road_panel_shows_the_three_answers_and_follows_its_controls():
     panel.choose(preset="truck_axle", road_class="E", speed=70.0)
     assert panel.updates == updates + 1
     assert panel.figure.params["road_class"] == "E" and panel.figure.params["speed"] == 70.0
-    assert panel.answers()["dlc"] == pytest.approx(
-        float(qcsep.dynamic_load_coefficient(qcsep.preset("truck_axle"), "E", 70.0)))
+    assert panel.answers()["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("truck_axle"), "E", 70.0)))
     panel.road_class.value = "B"  # as a click would
     assert panel.figure.params["road_class"] == "B" and panel.updates == updates + 2
     with pytest.raises(ValueError):

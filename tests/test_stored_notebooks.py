@@ -28,8 +28,9 @@ def _tool():
 def test_stored_notebook_has_no_stray_outputs(path):
     notebook = json.loads(path.read_text(encoding="utf-8"))
     problems = _tool().stray_outputs(notebook)
-    assert not problems, (f"{path.name} was saved with outputs ({'; '.join(problems)}); "
-                          f"fix: .venv/bin/python tools/clean_notebooks.py notebooks/{path.name}")
+    assert not problems, (
+        f"{path.name} was saved with outputs ({'; '.join(problems)}); fix: .venv/bin/python tools/clean_notebooks.py notebooks/{path.name}"
+    )
     checked = [c for c in notebook["cells"] if c["cell_type"] == "code" and "nbval-check-output" in c["metadata"].get("tags", [])]
     # nbval compares these outputs, so each keeps one, numbered 1, 2, ... as tools/execute_notebooks.py stores them.
     assert [c["execution_count"] for c in checked] == list(range(1, len(checked) + 1)), path.name
@@ -46,8 +47,14 @@ def test_clean_tool_check_fails_on_a_lab_saved_notebook_and_fixes_it(tmp_path):
     notebook = json.loads(source.read_text(encoding="utf-8"))
     # What Lab's autosave writes after Run All: outputs and counts on every cell, the widget state.
     code = [c for c in notebook["cells"] if c["cell_type"] == "code"]
-    plain = {"cell_type": "code", "id": "stray", "metadata": {}, "execution_count": 7, "source": ["1 + 1"],
-             "outputs": [{"output_type": "execute_result", "execution_count": 7, "metadata": {}, "data": {"text/plain": ["2"]}}]}
+    plain = {
+        "cell_type": "code",
+        "id": "stray",
+        "metadata": {},
+        "execution_count": 7,
+        "source": ["1 + 1"],
+        "outputs": [{"output_type": "execute_result", "execution_count": 7, "metadata": {}, "data": {"text/plain": ["2"]}}],
+    }
     notebook["cells"].append(plain)
     notebook["metadata"]["widgets"] = {"application/vnd.jupyter.widget-state+json": {"state": {}}}
     dirty = tmp_path / "00_index.ipynb"

@@ -53,10 +53,8 @@ def test_student_index_gives_no_advice_about_solutions_it_does_not_have(tmp_path
     # the list printed in the stored index (nbval re-checks it) against a scan of the cells written here.
     source = _cells(ROOT / "notebooks" / "00_index.ipynb")
     assert any("solution_N.show()" in "".join(c["source"]) for c in source if "instructor" in c["metadata"].get("tags", []))
-    printed = "".join("".join(o.get("text", "")) for c in source if "instructor" in c["metadata"].get("tags", [])
-                      for o in c.get("outputs", []))
-    scanned = [p.name for p in sorted((ROOT / "notebooks").glob("*.ipynb"))
-               if any("solution" in c["metadata"].get("tags", []) for c in _cells(p))]
+    printed = "".join("".join(o.get("text", "")) for c in source if "instructor" in c["metadata"].get("tags", []) for o in c.get("outputs", []))
+    scanned = [p.name for p in sorted((ROOT / "notebooks").glob("*.ipynb")) if any("solution" in c["metadata"].get("tags", []) for c in _cells(p))]
     assert printed.strip() == ", ".join(scanned)
     assert "12_true_separation_map.ipynb" in scanned
 
@@ -86,8 +84,27 @@ def test_student_edition_runs_under_nbval(tmp_path):
             assert code == [c.source for c in source.cells if c.cell_type == "code"], path.name
     assert len(changed) >= 8  # 02-07, 10, 12 have exercises with solutions; 00 loses its instructor section
     env = {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
-    result = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "--nbval-lax", "--nbval-current-env",
-                             "-c", str(tmp_path / "pytest.ini"), "--rootdir", str(tmp_path), *changed],
-                            capture_output=True, text=True, env=env, cwd=tmp_path, timeout=1200)
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pytest",
+            "-q",
+            "-p",
+            "no:cacheprovider",
+            "--nbval-lax",
+            "--nbval-current-env",
+            "-c",
+            str(tmp_path / "pytest.ini"),
+            "--rootdir",
+            str(tmp_path),
+            *changed,
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=1200,
+    )
     assert result.returncode == 0, result.stdout[-4000:] + result.stderr[-2000:]
     assert " passed" in result.stdout and "failed" not in result.stdout

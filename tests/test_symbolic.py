@@ -40,12 +40,7 @@ def test_transfer_function_matches_design_notes_form():
 
 def test_separation_cubic_matches_design_notes():
     s, a, e, x = S.s, S.alpha, S.eps, S.xi
-    notes = (
-        2 * s**3
-        + (8 * (1 + e) * x**2 - 2 * e - 4 - a**2) * s**2
-        + (2 * a**2 - 4 * a**2 * x**2 + 2 * (1 + e)) * s
-        - a**2
-    )
+    notes = 2 * s**3 + (8 * (1 + e) * x**2 - 2 * e - 4 - a**2) * s**2 + (2 * a**2 - 4 * a**2 * x**2 + 2 * (1 + e)) * s - a**2
     assert sp.expand(S.separation_polynomial(unit_amplitude=True).as_expr() - notes) == 0
 
 

@@ -28,8 +28,9 @@ def reference(alpha, eps, xi, y0, r, z0, t_eval):
     def switch(t, z):
         return z[1] - y0 * np.cos(r * t) - 1.0
 
-    sol = solve_ivp(rhs, (t_eval[0], t_eval[-1]), z0, method="DOP853", rtol=1e-12, atol=1e-13,
-                    dense_output=True, events=switch, max_step=(2 * np.pi / r) / 64)
+    sol = solve_ivp(
+        rhs, (t_eval[0], t_eval[-1]), z0, method="DOP853", rtol=1e-12, atol=1e-13, dense_output=True, events=switch, max_step=(2 * np.pi / r) / 64
+    )
     z = sol.sol(t_eval)
     xt = z[1] - y0 * np.cos(r * t_eval)
     # direction of each switch from the slope of Xt: rising = lift-off
@@ -68,8 +69,9 @@ def fig6():
 def test_flight_shading_is_the_intervals_between_the_switch_events(fig6):
     fig6.update(r=6.0)
     resp = fig6.history.response
-    expected = intervals_from([e.time for e in resp.events if e.kind == "lift-off"],
-                              [e.time for e in resp.events if e.kind == "touch-down"], resp.t[0], resp.t[-1])
+    expected = intervals_from(
+        [e.time for e in resp.events if e.kind == "lift-off"], [e.time for e in resp.events if e.kind == "touch-down"], resp.t[0], resp.t[-1]
+    )
     assert len(expected) == 4  # one flight per forcing period, 4 periods
     assert np.allclose(fig6.flight_intervals(), expected, rtol=0, atol=1e-12)
     # the same shading in the force panel
@@ -246,7 +248,9 @@ def test_time_response_panel_sliders_readout_and_player():
     drawn = player.frames_drawn
     player.frame.value = 20
     assert anim.params["frame"] == 20 and player.frames_drawn == drawn + 1
-    figures_box = next(b for b in panel.widget.children if any(panel.player.controls in getattr(c, "children", ()) for c in getattr(b, "children", ())))
+    figures_box = next(
+        b for b in panel.widget.children if any(panel.player.controls in getattr(c, "children", ()) for c in getattr(b, "children", ()))
+    )
     assert figures_box is not None  # the Play controls sit right above the animation
 
 

@@ -17,10 +17,7 @@ from pathlib import Path
 
 
 def main(path: str) -> None:
-    frozen = subprocess.run(
-        [sys.executable, "-m", "pip", "freeze", "--all", "--exclude-editable"],
-        capture_output=True, text=True, check=True,
-    ).stdout
+    frozen = subprocess.run([sys.executable, "-m", "pip", "freeze", "--all", "--exclude-editable"], capture_output=True, text=True, check=True).stdout
     # pip, setuptools and wheel are pinned too (--all), so `pip install -c` also fixes the installer.
     pins = sorted((line for line in frozen.splitlines() if "==" in line), key=str.lower)
     header = [

@@ -31,9 +31,7 @@ EXECUTION_WORKERS = int(os.environ.get("QCSEP_DOCS_WORKERS", max(2, os.cpu_count
 def github_slug() -> str | None:
     """``owner/name`` of the repository's GitHub remote ``origin``, or None (then no launch buttons)."""
     try:
-        url = subprocess.run(
-            ["git", "remote", "get-url", "origin"], cwd=ROOT, capture_output=True, text=True, check=False
-        ).stdout.strip()
+        url = subprocess.run(["git", "remote", "get-url", "origin"], cwd=ROOT, capture_output=True, text=True, check=False).stdout.strip()
     except OSError:
         return None
     match = re.match(r"(?:https://github\.com/|git@github\.com:)([\w.-]+/[\w.-]+?)(?:\.git)?/?$", url)
@@ -65,9 +63,7 @@ def _execute(source: str, text: str, target: str) -> tuple[str, float]:
 
     start = time.perf_counter()
     notebook = nbformat.reads(text, as_version=4)
-    nbclient.NotebookClient(
-        notebook, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(Path(source).parent)}}
-    ).execute()
+    nbclient.NotebookClient(notebook, timeout=900, kernel_name="python3", resources={"metadata": {"path": str(Path(source).parent)}}).execute()
     notebook.metadata["qcsep_docs"] = {"source_sha256": _source_digest(text)}
     Path(target).write_text(nbformat.writes(notebook), encoding="utf-8")
     return Path(source).name, time.perf_counter() - start

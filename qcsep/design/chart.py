@@ -55,8 +55,7 @@ def _check_harmonic(harmonic) -> dict | None:
     if harmonic is None:
         return None
     if not isinstance(harmonic, dict) or set(harmonic) != {"amplitude_mm", "wavelength_m", "speed_kmh"}:
-        raise ValueError("harmonic must be a dict with the keys amplitude_mm, wavelength_m and speed_kmh=(low, high); "
-                         f"got {harmonic!r}")
+        raise ValueError(f"harmonic must be a dict with the keys amplitude_mm, wavelength_m and speed_kmh=(low, high); got {harmonic!r}")
     band = harmonic["speed_kmh"]
     if isinstance(band, (str, bytes)) or not hasattr(band, "__len__") or len(band) != 2:
         raise ValueError(f"harmonic['speed_kmh'] must be a pair (low, high) of speeds in km/h; got {band!r}")
@@ -199,12 +198,20 @@ def design_chart(
     data = {name: (dims, values) for name, values in metrics.items() if name != "lift_offs_per_s"}
     if h is not None:
         data["harmonic_separates"] = (dims, _harmonic_separates(car, ks, cs, h))
-    attrs = dict(road_class=road_class, speed_kmh=speed, waviness=waviness, ms=car.ms, mu=car.mu, kt=car.kt, g=car.g,
-                 car_ks_n_per_m=car.ks, car_cs_n_s_per_m=car.cs,
-                 travel_limit_m=np.nan if limit is None else limit)
+    attrs = dict(
+        road_class=road_class,
+        speed_kmh=speed,
+        waviness=waviness,
+        ms=car.ms,
+        mu=car.mu,
+        kt=car.kt,
+        g=car.g,
+        car_ks_n_per_m=car.ks,
+        car_cs_n_s_per_m=car.cs,
+        travel_limit_m=np.nan if limit is None else limit,
+    )
     if h is not None:
-        attrs.update(harmonic_amplitude_mm=h["amplitude_mm"], harmonic_wavelength_m=h["wavelength_m"],
-                     harmonic_speed_kmh=list(h["speed_kmh"]))
+        attrs.update(harmonic_amplitude_mm=h["amplitude_mm"], harmonic_wavelength_m=h["wavelength_m"], harmonic_speed_kmh=list(h["speed_kmh"]))
     return xr.Dataset(data, coords={"ks_n_per_m": ks, "cs_n_s_per_m": cs}, attrs=attrs)
 
 
@@ -259,6 +266,7 @@ def pareto_front(chart, holding: str = "dlc", *, max_travel_exceedance_probabili
     # On the front: strictly better road holding than every design with less (or equal) a_w.
     front = order[np.concatenate([[True], road[order][1:] < best[:-1]])] if order.size else order
     pick = {name: chart[name].values[keep][front] for name in ("a_w_m_per_s2", "dlc", "lift_off_probability", "travel_rms_m")}
-    return xr.Dataset({name: ("design", v) for name, v in pick.items()}
-                      | {"ks_n_per_m": ("design", kk[keep][front]), "cs_n_s_per_m": ("design", cc[keep][front])},
-                      attrs=dict(holding=holding, **{k: chart.attrs[k] for k in ("road_class", "speed_kmh")}))
+    return xr.Dataset(
+        {name: ("design", v) for name, v in pick.items()} | {"ks_n_per_m": ("design", kk[keep][front]), "cs_n_s_per_m": ("design", cc[keep][front])},
+        attrs=dict(holding=holding, **{k: chart.attrs[k] for k in ("road_class", "speed_kmh")}),
+    )

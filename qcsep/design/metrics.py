@@ -158,8 +158,9 @@ def _smallest_damping_ratio(ms, mu, kt, ks, cs) -> float:
     return min(body, hop)
 
 
-def _spectral_variances(car: QuarterCar, road_class: str, speed_kmh: float, ks_n_per_m, cs_n_s_per_m, waviness: float = 2.0,
-                       *, nodes_for: tuple | None = None) -> dict:
+def _spectral_variances(
+    car: QuarterCar, road_class: str, speed_kmh: float, ks_n_per_m, cs_n_s_per_m, waviness: float = 2.0, *, nodes_for: tuple | None = None
+) -> dict:
     """Variances of the in-contact responses for every design of the grid ks x cs (internal).
 
     ``nodes_for=(ks_range, cs_range)`` builds the quadrature for those ranges instead of the
@@ -264,8 +265,9 @@ def _metrics_from_variances(car: QuarterCar, speed_kmh: float, var: dict, travel
         a_w_m_per_s2=np.sqrt(var["weighted"]),
         acceleration_rms_m_per_s2=np.sqrt(var["acceleration"]),
         travel_rms_m=travel,
-        travel_exceedance_probability=(np.full(travel.shape, np.nan) if travel_limit_m is None
-                                       else 2.0 * scipy.special.ndtr(-travel_limit_m / travel)),
+        travel_exceedance_probability=(
+            np.full(travel.shape, np.nan) if travel_limit_m is None else 2.0 * scipy.special.ndtr(-travel_limit_m / travel)
+        ),
         dlc=dlc,
         lift_off_probability=scipy.special.ndtr(-1.0 / dlc),
         lift_offs_per_s=per_s,
@@ -317,8 +319,9 @@ def ride_metrics(car: QuarterCar, road_class: str, speed_kmh, *, travel_limit_m:
     speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, inclusive=False, unit="km/h")
     limit = _check_travel_limit(travel_limit_m)
     if car.cs == 0.0:
-        raise UndampedResonanceError("cs = 0: the undamped car's resonances lie in the road band, so every response variance "
-                                     "is infinite; give the car some damping (cs > 0)")
+        raise UndampedResonanceError(
+            "cs = 0: the undamped car's resonances lie in the road band, so every response variance is infinite; give the car some damping (cs > 0)"
+        )
     flat = speed.reshape(-1)
     rows = []
     for v in flat:

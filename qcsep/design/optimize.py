@@ -76,8 +76,7 @@ class SuspensionDesign:
     cs_bounds_n_s_per_m: tuple[float, float]
 
     def __str__(self) -> str:
-        head = (f"ks = {self.car.ks / 1e3:.2f} N/mm, cs = {self.car.cs:.0f} N s/m: worst a_w = "
-                f"{self.worst_a_w_m_per_s2:.3f} m/s^2")
+        head = f"ks = {self.car.ks / 1e3:.2f} N/mm, cs = {self.car.cs:.0f} N s/m: worst a_w = {self.worst_a_w_m_per_s2:.3f} m/s^2"
         if self.feasible:
             return head + (f"; active: {', '.join(self.active)}" if self.active else "; no constraint active")
         return head + f"; infeasible, binding: {self.binding}"
@@ -203,7 +202,9 @@ def optimize_suspension(
         raise ValueError("speeds_kmh must hold at least one speed (km/h); got none")
     p_max = check_real("max_lift_off_probability", max_lift_off_probability, lower=0.0, upper=0.5, inclusive=False)
     if p_max >= 0.5:
-        raise ValueError(f"max_lift_off_probability must be a finite real number in (0, 0.5) (a Gaussian never pulls more than half the time); got {p_max!r}")
+        raise ValueError(
+            f"max_lift_off_probability must be a finite real number in (0, 0.5) (a Gaussian never pulls more than half the time); got {p_max!r}"
+        )
     limit = _check_travel_limit(travel_limit_m)
     p_travel = check_real("max_travel_exceedance_probability", max_travel_exceedance_probability, lower=0.0, upper=1.0, inclusive=False)
     if p_travel >= 1.0:
@@ -232,18 +233,29 @@ def optimize_suspension(
 
     def polish_feasible(x0):
         # Epigraph form: minimise t with t >= a_w at every speed, g <= 0; variables (x1, x2, t).
-        cons = [{"type": "ineq", "fun": lambda z: z[2] - prob.at(z[:2])[0]},
-                {"type": "ineq", "fun": lambda z: -prob.at(z[:2])[1].ravel()}]
+        cons = [{"type": "ineq", "fun": lambda z: z[2] - prob.at(z[:2])[0]}, {"type": "ineq", "fun": lambda z: -prob.at(z[:2])[1].ravel()}]
         z0 = np.append(x0, prob.at(x0)[0].max())
-        res = scipy.optimize.minimize(lambda z: z[2], z0, method="SLSQP", constraints=cons,
-                                      bounds=[(0.0, 1.0), (0.0, 1.0), (None, None)], options={"ftol": 1e-12, "maxiter": 200})
+        res = scipy.optimize.minimize(
+            lambda z: z[2],
+            z0,
+            method="SLSQP",
+            constraints=cons,
+            bounds=[(0.0, 1.0), (0.0, 1.0), (None, None)],
+            options={"ftol": 1e-12, "maxiter": 200},
+        )
         return np.clip(res.x[:2], 0.0, 1.0)
 
     def least_violating(x0):
         cons = [{"type": "ineq", "fun": lambda z: z[2] - prob.at(z[:2])[1].ravel()}]
         z0 = np.append(x0, prob.at(x0)[1].max())
-        res = scipy.optimize.minimize(lambda z: z[2], z0, method="SLSQP", constraints=cons,
-                                      bounds=[(0.0, 1.0), (0.0, 1.0), (None, None)], options={"ftol": 1e-12, "maxiter": 200})
+        res = scipy.optimize.minimize(
+            lambda z: z[2],
+            z0,
+            method="SLSQP",
+            constraints=cons,
+            bounds=[(0.0, 1.0), (0.0, 1.0), (None, None)],
+            options={"ftol": 1e-12, "maxiter": 200},
+        )
         return np.clip(res.x[:2], 0.0, 1.0)
 
     feasible_grid = violation <= 0.0
@@ -338,8 +350,10 @@ class SimulationCheck:
         """One line per speed: the two shares, and the verdict or the difference."""
         lines = []
         for i, v in enumerate(self.speed_kmh):
-            text = (f"{v:g} km/h: DLC {self.dlc[i]:.3f}, Gaussian {self.gaussian_fraction[i]:.2e}, exact "
-                    f"{self.exact_fraction[i]:.2e} +- {self.standard_error[i]:.1e}")
+            text = (
+                f"{v:g} km/h: DLC {self.dlc[i]:.3f}, Gaussian {self.gaussian_fraction[i]:.2e}, exact "
+                f"{self.exact_fraction[i]:.2e} +- {self.standard_error[i]:.1e}"
+            )
             if self.judged[i]:
                 text += ": consistent" if self.consistent[i] else ": NOT consistent"
             elif self.dlc[i] < GAUSSIAN_DLC_LIMIT:
@@ -350,8 +364,9 @@ class SimulationCheck:
         return "\n".join(lines)
 
 
-def verify_by_simulation(design: SuspensionDesign, *, length_m: float = 5000.0, runs: int = 4, seed: int = 0,
-                         progress: bool | None = None) -> SimulationCheck:
+def verify_by_simulation(
+    design: SuspensionDesign, *, length_m: float = 5000.0, runs: int = 4, seed: int = 0, progress: bool | None = None
+) -> SimulationCheck:
     """Drive the chosen design, exactly (switching, :func:`qcsep.simulate_road`), over long random roads.
 
     Parameters

@@ -40,8 +40,18 @@ from qcsep._validate import check_real_array
 __all__ = ["WK_PARAMETERS", "COMFORT_REACTIONS", "iso2631_weighting", "comfort_label"]
 
 #: ISO 2631-1 Table A.2, weighting W_k: corner frequencies (Hz) and quality factors.
-WK_PARAMETERS = {"f1": 0.4, "f2": 100.0, "Q1": 1.0 / math.sqrt(2.0), "f3": 12.5, "f4": 12.5, "Q4": 0.63,
-                 "f5": 2.37, "Q5": 0.91, "f6": 3.35, "Q6": 0.91}
+WK_PARAMETERS = {
+    "f1": 0.4,
+    "f2": 100.0,
+    "Q1": 1.0 / math.sqrt(2.0),
+    "f3": 12.5,
+    "f4": 12.5,
+    "Q4": 0.63,
+    "f5": 2.37,
+    "Q5": 0.91,
+    "f6": 3.35,
+    "Q6": 0.91,
+}
 _CURVES = {"Wk": WK_PARAMETERS}
 
 #: ISO 2631-1 Annex C: (reaction, lower a_w, upper a_w) in m/s^2; neighbouring ranges overlap.

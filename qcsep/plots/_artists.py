@@ -13,14 +13,10 @@ from qcsep import linear
 from qcsep.plots._legends import _text_box, arrange_legend, curve_points
 from qcsep.plots._style import CONTACT_COLOR, CONTACT_FILL, OKABE_ITO, SEPARATION_COLOR, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH
 
+
 def _interval_rectangles(intervals: Iterable[linear.ContactInterval], separated: bool) -> list[np.ndarray]:
     """Rectangles (x in data, y in axes units) over the r-intervals with the given state."""
-    return [
-        np.array([[iv.r_start, 0.0], [iv.r_end, 0.0], [iv.r_end, 1.0], [iv.r_start, 1.0]])
-        for iv in intervals
-        if iv.separated == separated
-    ]
-
+    return [np.array([[iv.r_start, 0.0], [iv.r_end, 0.0], [iv.r_end, 1.0], [iv.r_start, 1.0]]) for iv in intervals if iv.separated == separated]
 
 
 def _separation_collection(ax, transform=None) -> PolyCollection:
@@ -89,7 +85,6 @@ def _flight_rects(intervals: list[tuple[float, float]]) -> list[np.ndarray]:
     return [np.array([[a, 0.0], [b, 0.0], [b, 1.0], [a, 1.0]]) for a, b in intervals]
 
 
-
 def _spring(x: float, y_bottom: float, y_top: float, width: float = 0.18, coils: int = 6) -> tuple[np.ndarray, np.ndarray]:
     """A zig-zag spring between two heights, with straight end pieces."""
     length = y_top - y_bottom
@@ -136,8 +131,20 @@ def _car_parts(ax, wheel_h: float, body_h: float) -> dict:
     return parts
 
 
-def _place_car(parts: dict, road_top: float, tire_bottom: float, wheel_bottom: float, body_bottom: float,
-               wheel_h: float, body_h: float, *, in_contact: bool, show_gap: bool, gap_x: float = -0.3, gap_label_x: float = -1.28) -> None:
+def _place_car(
+    parts: dict,
+    road_top: float,
+    tire_bottom: float,
+    wheel_bottom: float,
+    body_bottom: float,
+    wheel_h: float,
+    body_h: float,
+    *,
+    in_contact: bool,
+    show_gap: bool,
+    gap_x: float = -0.3,
+    gap_label_x: float = -1.28,
+) -> None:
     """Move the artists of :func:`_car_parts`: the tire spans tire_bottom..wheel_bottom, the suspension wheel top..body."""
     wheel_top = wheel_bottom + wheel_h
     parts["tire"].set_data(*_spring(0.0, tire_bottom, wheel_bottom, width=0.22))
@@ -168,8 +175,11 @@ def _place_car(parts: dict, road_top: float, tire_bottom: float, wheel_bottom: f
 
 
 # Where a label may go around its anchor point: (ha, va, dx, dy) with offsets in points, nearest first.
-_LABEL_SPOTS = [(ha, va, sx * dx, sy * dy) for dx, dy in ((5, 5), (5, 16), (14, 30), (5, 46), (40, 5), (40, 46), (90, 20), (90, 80), (5, 90), (5, 130), (0, 24), (0, 60), (60, 5), (60, 60))
-                for ha, va, sx, sy in (("left", "bottom", 1, 1), ("right", "bottom", -1, 1), ("left", "top", 1, -1), ("right", "top", -1, -1))]
+_LABEL_SPOTS = [
+    (ha, va, sx * dx, sy * dy)
+    for dx, dy in ((5, 5), (5, 16), (14, 30), (5, 46), (40, 5), (40, 46), (90, 20), (90, 80), (5, 90), (5, 130), (0, 24), (0, 60), (60, 5), (60, 60))
+    for ha, va, sx, sy in (("left", "bottom", 1, 1), ("right", "bottom", -1, 1), ("left", "top", 1, -1), ("right", "top", -1, -1))
+]
 
 
 def _place_labels(ax, texts: Sequence, anchors: Sequence[tuple[float, float]], short: Sequence[str] | None = None) -> None:

@@ -134,8 +134,12 @@ def arrange_legend(ax, renderer=None, curves: np.ndarray | None = None, ignore=(
 
     def badness(box):
         outside = box.x0 < axes_box.x0 - 1 or box.x1 > axes_box.x1 + 1 or box.y0 < axes_box.y0 - 1 or box.y1 > axes_box.y1 + 1
-        return (count_curves(box) + _MARKER_WEIGHT * _count_inside(markers, box)
-                + _TEXT_WEIGHT * sum(box.overlaps(t) for t in obstacles) + 10 * _TEXT_WEIGHT * outside)
+        return (
+            count_curves(box)
+            + _MARKER_WEIGHT * _count_inside(markers, box)
+            + _TEXT_WEIGHT * sum(box.overlaps(t) for t in obstacles)
+            + 10 * _TEXT_WEIGHT * outside
+        )
 
     def search(compact: bool, spots=None):
         if not _sync_entries(legend, state, compact):
@@ -284,11 +288,16 @@ def place_corner_text(ax, text, renderer=None, curves: np.ndarray | None = None,
     markers = _marker_points(ax)
     (hx, hy), ha, va = _CORNER_HOMES.setdefault(text, (text.get_position(), text.get_ha(), text.get_va()))
     flip_ha, flip_va = {"left": "right", "right": "left"}, {"bottom": "top", "top": "bottom"}
-    spots = [((1 - hx if fx else hx, 1 - hy if fy else hy), flip_ha.get(ha, ha) if fx else ha, flip_va.get(va, va) if fy else va)
-             for fx, fy in ((False, False), (False, True), (True, False), (True, True))]
+    spots = [
+        ((1 - hx if fx else hx, 1 - hy if fy else hy), flip_ha.get(ha, ha) if fx else ha, flip_va.get(va, va) if fy else va)
+        for fx, fy in ((False, False), (False, True), (True, False), (True, True))
+    ]
     margin = 0.015
-    spots += [((margin + i * (1 - 2 * margin) / (_GRID - 1), margin + j * (1 - 2 * margin) / (_GRID - 1)), "left", "bottom")
-              for j in range(_GRID) for i in range(_GRID - 1)]
+    spots += [
+        ((margin + i * (1 - 2 * margin) / (_GRID - 1), margin + j * (1 - 2 * margin) / (_GRID - 1)), "left", "bottom")
+        for j in range(_GRID)
+        for i in range(_GRID - 1)
+    ]
     axes_box = ax.get_window_extent(renderer)
 
     def search():

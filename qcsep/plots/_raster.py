@@ -21,6 +21,7 @@ from matplotlib.figure import Figure
 #: Whether :func:`install` caches anything; False draws every artist directly.
 ENABLED = True
 
+
 class _RasterCache:
     """Draw one artist on Agg from a cached bitmap while its ``signature()`` is unchanged.
 
@@ -73,9 +74,19 @@ def _axis_signature(axis) -> Callable[[], tuple]:
     label = axis.label
 
     def signature():
-        return (tuple(axis.axes.get_position().bounds), tuple(axis.axes.viewLim.bounds), tuple(axis.get_majorticklocs()),
-                tuple(axis.get_minorticklocs()), id(axis.get_major_formatter()), id(axis.get_minor_formatter()),
-                str(axis.get_tick_params()), label.get_text(), label.get_color(), label.get_fontsize(), label.get_visible())
+        return (
+            tuple(axis.axes.get_position().bounds),
+            tuple(axis.axes.viewLim.bounds),
+            tuple(axis.get_majorticklocs()),
+            tuple(axis.get_minorticklocs()),
+            id(axis.get_major_formatter()),
+            id(axis.get_minor_formatter()),
+            str(axis.get_tick_params()),
+            label.get_text(),
+            label.get_color(),
+            label.get_fontsize(),
+            label.get_visible(),
+        )
 
     return signature
 
@@ -84,9 +95,19 @@ def _text_signature(text) -> Callable[[], tuple]:
     def signature():
         patch = text.get_bbox_patch()
         box = None if patch is None else (patch.get_facecolor(), patch.get_edgecolor(), patch.get_linewidth(), str(patch.get_boxstyle()))
-        return (text.get_text(), tuple(text.get_transform().transform(text.get_unitless_position())), text.get_color(),
-                text.get_alpha(), hash(text.get_fontproperties()), text.get_ha(), text.get_va(), text.get_rotation(),
-                text.get_linespacing(), text.get_wrap(), box)
+        return (
+            text.get_text(),
+            tuple(text.get_transform().transform(text.get_unitless_position())),
+            text.get_color(),
+            text.get_alpha(),
+            hash(text.get_fontproperties()),
+            text.get_ha(),
+            text.get_va(),
+            text.get_rotation(),
+            text.get_linespacing(),
+            text.get_wrap(),
+            box,
+        )
 
     return signature
 
@@ -100,8 +121,14 @@ def _legend_signature(legend) -> Callable[[], tuple]:
     def signature():
         if legend._loc in (0, "best"):
             return (object(),)
-        return (tuple(legend.axes.get_position().bounds), legend._loc, tuple(legend.get_bbox_to_anchor().bounds),
-                tuple(t.get_text() for t in legend.get_texts()), tuple(row.get_visible() for row in rows), legend.get_title().get_text())
+        return (
+            tuple(legend.axes.get_position().bounds),
+            legend._loc,
+            tuple(legend.get_bbox_to_anchor().bounds),
+            tuple(t.get_text() for t in legend.get_texts()),
+            tuple(row.get_visible() for row in rows),
+            legend.get_title().get_text(),
+        )
 
     return signature
 

@@ -10,19 +10,19 @@ from matplotlib.figure import Figure
 
 from qcsep import linear, paper
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real, check_real_array
-from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _place_labels, _runs, _separation_collection, _set_texts, _text_pool
+from qcsep.plots._artists import (
+    _band_polygons,
+    _boundary_line,
+    _contact_background,
+    _place_labels,
+    _runs,
+    _separation_collection,
+    _set_texts,
+    _text_pool,
+)
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._legends import place_corner_text
-from qcsep.plots._style import (
-    _MAX_POINTS,
-    _SUBSCRIPTS,
-    ALPHA_LABEL,
-    OKABE_ITO,
-    R_LABEL,
-    _fmt,
-    _params_text,
-    _zone_legend_handles,
-)
+from qcsep.plots._style import _MAX_POINTS, _SUBSCRIPTS, ALPHA_LABEL, OKABE_ITO, R_LABEL, _fmt, _params_text, _zone_legend_handles
 from qcsep.suspension import Suspension
 
 
@@ -118,9 +118,13 @@ class SeparationBoundaryFigure(_BoundaryPlane):
     number = 4
     name = "fig4_separation_boundary"
 
-    def __init__(self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True):
+    def __init__(
+        self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True
+    ):
         self._paper_note = bool(check_instance("paper_note", paper_note, (bool, np.bool_)))
-        super().__init__(dict(eps=eps, xi=xi, y0=y0, r=r, alpha=alpha), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        super().__init__(
+            dict(eps=eps, xi=xi, y0=y0, r=r, alpha=alpha), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize
+        )
 
     def _compute(self, params) -> BoundaryData:
         car = checked_car(params)
@@ -141,8 +145,9 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         ax, a = self._build_plane()
         a["boundary"] = ax.plot([], [], "k-", lw=2.0, zorder=3, label=r"separation boundary $\alpha_b(r)$ (eq. 5 with $|X_t| = 1$)")[0]
         a["design_point"] = ax.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="design point P")[0]
-        a["design_label"] = ax.text(0, 0, "", fontsize=9, zorder=7, va="bottom",
-                                    bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.5", alpha=0.95))
+        a["design_label"] = ax.text(
+            0, 0, "", fontsize=9, zorder=7, va="bottom", bbox=dict(boxstyle="round,pad=0.3", fc="white", ec="0.5", alpha=0.95)
+        )
         self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
 
     def _draw(self, d: BoundaryData) -> None:
@@ -161,9 +166,20 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         self.ax.set_title("Fig. 4  separation boundary: " + _params_text(eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
 
-def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, r_max: float = 8.0,
-                               alpha_max: float = 10.0, n_points: int = 601, paper_note: bool = True, figure: Figure | None = None,
-                               figsize=(7.5, 4.8)) -> SeparationBoundaryFigure:
+def separation_boundary_figure(
+    eps: float = 4.0,
+    xi: float = 0.4,
+    y0: float = 1.0,
+    r: float = 3.0,
+    alpha: float = 2.0,
+    *,
+    r_max: float = 8.0,
+    alpha_max: float = 10.0,
+    n_points: int = 601,
+    paper_note: bool = True,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+) -> SeparationBoundaryFigure:
     """Fig. 4: contact and separation zones in the (r, alpha) plane, and a design point P.
 
     The wheel separates below the boundary alpha_b(r) (low stiffness ratio), as eq. (5)
@@ -200,8 +216,9 @@ def separation_boundary_figure(eps: float = 4.0, xi: float = 0.4, y0: float = 1.
     >>> fig.update(alpha=5).verdict()[1]
     False
     """
-    return SeparationBoundaryFigure(eps, xi, y0, r, alpha, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure,
-                                    figsize=figsize, paper_note=paper_note)
+    return SeparationBoundaryFigure(
+        eps, xi, y0, r, alpha, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize, paper_note=paper_note
+    )
 
 
 @dataclass(frozen=True)
@@ -224,18 +241,39 @@ class TwoBranchesFigure(_BoundaryPlane):
     number = 5
     name = "fig5_two_branches"
 
-    def __init__(self, alpha=2.0, eps=4.0, xi=0.2, y0=1.0, *, r_max=4.0, alpha_max=6.0, n_points=801, figure=None, figsize=(7.5, 4.8),
-                 paper_points=paper.PAPER_FIG5_POINTS):
+    def __init__(
+        self,
+        alpha=2.0,
+        eps=4.0,
+        xi=0.2,
+        y0=1.0,
+        *,
+        r_max=4.0,
+        alpha_max=6.0,
+        n_points=801,
+        figure=None,
+        figsize=(7.5, 4.8),
+        paper_points=paper.PAPER_FIG5_POINTS,
+    ):
         self._paper_points = tuple(float(p) for p in check_real_array("paper_points", paper_points, lower=0.0).ravel())
-        super().__init__(dict(alpha=alpha, eps=eps, xi=xi, y0=y0), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize)
+        super().__init__(
+            dict(alpha=alpha, eps=eps, xi=xi, y0=y0), r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize
+        )
 
     def _compute(self, params) -> TwoBranchesData:
         car = checked_car(params)
         band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
         is_paper = (car.alpha, car.eps, car.xi, car.y0) == tuple(paper.FIG5[k] for k in ("alpha", "eps", "xi", "y0"))
         points = linear.separation_points(car)
-        return TwoBranchesData(band, car, points[points <= self.r_max], points, linear.contact_intervals(car, self.r_max),
-                               float(linear.critical_damping(car.eps)), self._paper_points if is_paper else ())
+        return TwoBranchesData(
+            band,
+            car,
+            points[points <= self.r_max],
+            points,
+            linear.contact_intervals(car, self.r_max),
+            float(linear.critical_damping(car.eps)),
+            self._paper_points if is_paper else (),
+        )
 
     def suspension(self) -> Suspension:
         """The car whose horizontal line is drawn."""
@@ -258,11 +296,24 @@ class TwoBranchesFigure(_BoundaryPlane):
         printed = ", ".join(f"{p:.1f}" for p in self._paper_points)
         self._paper_label = f"the paper's r₁, r₂, r₃ ({printed})"
         a["paper_points"] = ax.plot([], [], "x", ms=8, mew=2.0, color=OKABE_ITO["reddish_purple"], zorder=6.5, label=self._paper_label)[0]
-        a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7,
-                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
-        a["intervals_text"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
-                                      bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
-        self._legend([a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8)
+        a["point_labels"] = _text_pool(
+            ax, _MAX_POINTS, fontsize=8.5, ha="center", va="top", zorder=7, bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85)
+        )
+        a["intervals_text"] = ax.text(
+            0.985,
+            0.03,
+            "",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=8.5,
+            family="monospace",
+            zorder=7,
+            bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95),
+        )
+        self._legend(
+            [a["boundary_low"], a["boundary_high"], a["design_line"], a["intersections"], a["paper_points"], *_zone_legend_handles()], fontsize=8
+        )
 
     def _draw(self, d: TwoBranchesData) -> None:
         self._draw_zones(d.band)
@@ -295,7 +346,9 @@ class TwoBranchesFigure(_BoundaryPlane):
         lines = [f"α = {car.alpha:g}: r from 0 to {self.r_max:g}"]
         lines += [f"{'separated ' if iv.separated else 'in contact'} {iv.r_start:8.5f} < r < {iv.r_end:8.5f}" for iv in d.intervals]
         a["intervals_text"].set_text("\n".join(lines))
-        short = [f"α = {car.alpha:g}, r in [0, {self.r_max:g}]:"] + [f"{'separated' if iv.separated else 'contact':9} {iv.r_start:.5f}-{iv.r_end:.5f}" for iv in d.intervals]
+        short = [f"α = {car.alpha:g}, r in [0, {self.r_max:g}]:"] + [
+            f"{'separated' if iv.separated else 'contact':9} {iv.r_start:.5f}-{iv.r_end:.5f}" for iv in d.intervals
+        ]
         # The box of intervals where it covers no curve (shorter if need be), then the legend and the point labels around it.
         place_corner_text(self.ax, a["intervals_text"], shorter="\n".join(short))
         _place_labels(self.ax, a["point_labels"], [(p, car.alpha) for p in d.points], short=names)  # the values are in the box too
@@ -303,9 +356,19 @@ class TwoBranchesFigure(_BoundaryPlane):
         self.ax.set_title(f"Fig. 5  {branches} (ξc = {d.xi_c:.5f}): " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0), fontsize=10)
 
 
-def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, r_max: float = 4.0, alpha_max: float = 6.0,
-                        n_points: int = 801, paper_points: Sequence[float] = paper.PAPER_FIG5_POINTS, figure: Figure | None = None,
-                        figsize=(7.5, 4.8)) -> TwoBranchesFigure:
+def two_branches_figure(
+    alpha: float = 2.0,
+    eps: float = 4.0,
+    xi: float = 0.2,
+    y0: float = 1.0,
+    *,
+    r_max: float = 4.0,
+    alpha_max: float = 6.0,
+    n_points: int = 801,
+    paper_points: Sequence[float] = paper.PAPER_FIG5_POINTS,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+) -> TwoBranchesFigure:
     """Fig. 5: the two branches of the boundary below xi_c, cut by a line at alpha.
 
     Marks the separation points of the car (alpha, eps, xi, y0) on the line, prints its
@@ -340,8 +403,9 @@ def two_branches_figure(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y
     >>> print(fig.summary())
     xi_c = 0.27639; r = 0.55108, 1.07009, 2.39817
     """
-    return TwoBranchesFigure(alpha, eps, xi, y0, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize,
-                             paper_points=paper_points)
+    return TwoBranchesFigure(
+        alpha, eps, xi, y0, r_max=r_max, alpha_max=alpha_max, n_points=n_points, figure=figure, figsize=figsize, paper_points=paper_points
+    )
 
 
 @dataclass(frozen=True)
@@ -375,8 +439,20 @@ class MassRatioSeriesFigure(_BoundaryPlane):
         (OKABE_ITO["yellow"], "-"),
     )
 
-    def __init__(self, xi=0.3, eps_values=paper.FIG6["eps_values"], eps=None, y0=1.0, alpha=None, *, r_max=7.0, alpha_max=10.0, n_points=701,
-                 figure=None, figsize=(7.5, 4.8)):
+    def __init__(
+        self,
+        xi=0.3,
+        eps_values=paper.FIG6["eps_values"],
+        eps=None,
+        y0=1.0,
+        alpha=None,
+        *,
+        r_max=7.0,
+        alpha_max=10.0,
+        n_points=701,
+        figure=None,
+        figsize=(7.5, 4.8),
+    ):
         eps_values = tuple(float(e) for e in check_real_array("eps_values", eps_values, lower=0.0, inclusive=False).ravel())
         if not 1 <= len(eps_values) <= len(self._STYLES):
             raise ValueError(f"eps_values must hold 1 to {len(self._STYLES)} mass ratios; got {len(eps_values)}")
@@ -410,7 +486,9 @@ class MassRatioSeriesFigure(_BoundaryPlane):
 
     def _build(self) -> None:
         ax, a = self._build_plane()
-        a["boundaries"] = [ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3, label=f"ε = {e:g}")[0] for (c, ls), e in zip(self._STYLES, self.eps_values)]
+        a["boundaries"] = [
+            ax.plot([], [], color=c, ls=ls, lw=1.7, zorder=3, label=f"ε = {e:g}")[0] for (c, ls), e in zip(self._STYLES, self.eps_values)
+        ]
         a["highlight"] = ax.plot([], [], color="k", lw=3.2, alpha=0.35, zorder=2.8, solid_capstyle="round", label="zones shaded")[0]
         a["design_line"] = ax.axhline(np.nan, color=OKABE_ITO["bluish_green"], lw=1.3, zorder=2.5, label=r"line at the car's $\alpha$")
         a["intersections"] = ax.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=6)[0]

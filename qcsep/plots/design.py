@@ -89,8 +89,11 @@ class DesignChartFigure(LiveFigure):
             if not isinstance(harmonic, dict):
                 raise ValueError(f"harmonic must be a dict(amplitude_mm=, wavelength_m=, speed_kmh=(low, high)); got {harmonic!r}")
             self._separates = design.harmonic_separates(self.car, self.ks, self.cs, **harmonic)
-        super().__init__(dict(road_class=road_class, speed=speed, max_lift_off_probability=max_lift_off_probability,
-                              travel_limit_mm=travel_limit_mm), figure=figure, figsize=figsize)
+        super().__init__(
+            dict(road_class=road_class, speed=speed, max_lift_off_probability=max_lift_off_probability, travel_limit_mm=travel_limit_mm),
+            figure=figure,
+            figsize=figsize,
+        )
 
     @property
     def ax_chart(self):
@@ -117,8 +120,7 @@ class DesignChartFigure(LiveFigure):
 
     def _compute(self, params) -> DesignChartData:
         limit = params["travel_limit_mm"] / 1e3
-        chart = design.design_chart(self.car, params["road_class"], params["speed"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs,
-                                    travel_limit_m=limit)
+        chart = design.design_chart(self.car, params["road_class"], params["speed"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs, travel_limit_m=limit)
         p_travel = design.TRAVEL_EXCEEDANCE_PROBABILITY
         p = params["max_lift_off_probability"]
         lift = chart.lift_off_probability.values
@@ -140,7 +142,13 @@ class DesignChartFigure(LiveFigure):
         dlc_max = -1.0 / float(_ndtri(p))
         travel_max = limit / float(_ndtri(1.0 - 0.5 * p_travel))
         return DesignChartData(
-            car=self.car, chart=chart, front=front, feasible=feasible, best=best, best_metrics=best_metrics, dlc_max=dlc_max,
+            car=self.car,
+            chart=chart,
+            front=front,
+            feasible=feasible,
+            best=best,
+            best_metrics=best_metrics,
+            dlc_max=dlc_max,
             comfort_lines={lv: _lines(comfort, lv) for lv in COMFORT_LEVELS},
             lift_off_lines=_lines(dlc_gen, dlc_max),
             dlc_lines={lv: _lines(dlc_gen, lv) for lv in dlc_levels},
@@ -168,12 +176,38 @@ class DesignChartFigure(LiveFigure):
         ax.add_collection(a["harmonic"])
         a["comfort"] = LineCollection([], colors=COMFORT_COLOR, linewidths=0.9, zorder=2)
         ax.add_collection(a["comfort"])
-        a["comfort_labels"] = [ax.text(0, 0, "", fontsize=7.5, color=COMFORT_COLOR, ha="center", va="center", zorder=5, visible=False,
-                                       bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8)) for _ in COMFORT_LEVELS]
+        a["comfort_labels"] = [
+            ax.text(
+                0,
+                0,
+                "",
+                fontsize=7.5,
+                color=COMFORT_COLOR,
+                ha="center",
+                va="center",
+                zorder=5,
+                visible=False,
+                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8),
+            )
+            for _ in COMFORT_LEVELS
+        ]
         a["dlc"] = LineCollection([], colors=LIFT_OFF_COLOR, linewidths=0.7, linestyles=(0, (4, 3)), zorder=2)
         ax.add_collection(a["dlc"])
-        a["dlc_labels"] = [ax.text(0, 0, "", fontsize=7, color=LIFT_OFF_COLOR, ha="center", va="center", zorder=5, visible=False,
-                                   bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8)) for _ in range(_DLC_LEVELS + 2)]
+        a["dlc_labels"] = [
+            ax.text(
+                0,
+                0,
+                "",
+                fontsize=7,
+                color=LIFT_OFF_COLOR,
+                ha="center",
+                va="center",
+                zorder=5,
+                visible=False,
+                bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8),
+            )
+            for _ in range(_DLC_LEVELS + 2)
+        ]
         a["lift_off"] = LineCollection([], colors=LIFT_OFF_COLOR, linewidths=2.2, zorder=3)
         ax.add_collection(a["lift_off"])
         a["travel"] = LineCollection([], colors=TRAVEL_COLOR, linewidths=2.2, linestyles=(0, (6, 2)), zorder=3)
@@ -202,7 +236,9 @@ class DesignChartFigure(LiveFigure):
             Line2D([], [], color=OKABE_ITO["black"], lw=2.0, label="Pareto front (within the travel limit)"),
         ]
         if self.harmonic is not None:
-            handles.insert(1, Patch(facecolor="none", edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="separates on the harmonic road (eq. 5)"))
+            handles.insert(
+                1, Patch(facecolor="none", edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="separates on the harmonic road (eq. 5)")
+            )
         self.figure.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
 
     def _draw(self, data: DesignChartData) -> None:
@@ -247,8 +283,9 @@ class DesignChartFigure(LiveFigure):
         )
         if data.best is not None:
             m = data.best_metrics
-            a["title2"].set_text(f"best feasible: {data.best[0] / 1e3:.1f} N/mm, {data.best[1]:.0f} N s/m\n"
-                                 f"a_w {m['a_w_m_per_s2']:.2f} m/s², DLC {m['dlc']:.3f}")
+            a["title2"].set_text(
+                f"best feasible: {data.best[0] / 1e3:.1f} N/mm, {data.best[1]:.0f} N s/m\na_w {m['a_w_m_per_s2']:.2f} m/s², DLC {m['dlc']:.3f}"
+            )
         else:
             a["title2"].set_text("no design on the chart\nmeets both limits")
 
@@ -257,8 +294,10 @@ class DesignChartFigure(LiveFigure):
         if d.best is None:
             return "no design on the chart meets the lift-off and travel limits"
         m = d.best_metrics
-        return (f"best feasible design: ks = {d.best[0] / 1e3:.1f} N/mm, cs = {d.best[1]:.0f} N s/m: a_w = {m['a_w_m_per_s2']:.3f} m/s^2, "
-                f"DLC = {m['dlc']:.3f}, lift-off {m['lift_off_probability']:.2e}")
+        return (
+            f"best feasible design: ks = {d.best[0] / 1e3:.1f} N/mm, cs = {d.best[1]:.0f} N s/m: a_w = {m['a_w_m_per_s2']:.3f} m/s^2, "
+            f"DLC = {m['dlc']:.3f}, lift-off {m['lift_off_probability']:.2e}"
+        )
 
 
 def _ndtri(p):
@@ -346,5 +385,4 @@ def design_chart_figure(
     >>> fig.update(road_class="F").data.best is None  # no design keeps a rough road's lift-off below 1e-3
     True
     """
-    return DesignChartFigure(car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid,
-                             figure=figure, figsize=figsize)
+    return DesignChartFigure(car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=figure, figsize=figsize)

@@ -102,9 +102,21 @@ class FrequencyResponseFigure(LiveFigure):
     number = 2
     name = "fig2_frequency_response"
 
-    def __init__(self, suspension: Suspension, *, r_max: float = 10.0, n_points: int = 801, nonlinear: bool = True,
-                 nonlinear_points: int = 61, nonlinear_max_periods: int = 2000, r: float | None = None, y_max: float | None = None,
-                 figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+    def __init__(
+        self,
+        suspension: Suspension,
+        *,
+        r_max: float = 10.0,
+        n_points: int = 801,
+        nonlinear: bool = True,
+        nonlinear_points: int = 61,
+        nonlinear_max_periods: int = 2000,
+        r: float | None = None,
+        y_max: float | None = None,
+        figure: Figure | None = None,
+        figsize=(7.5, 4.8),
+        title: bool | str = True,
+    ):
         check_instance("suspension", suspension, Suspension)
         self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
         self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
@@ -178,8 +190,15 @@ class FrequencyResponseFigure(LiveFigure):
         a["contact_zone"] = _contact_background(ax)
         a["separation_zone"] = _separation_collection(ax, transform=ax.get_xaxis_transform())
         a["zone_labels"] = _text_pool(
-            ax, _MAX_POINTS, transform=ax.get_xaxis_transform(), ha="center", va="top", fontsize=12,
-            fontweight="bold", color=OKABE_ITO["vermillion"], zorder=4,
+            ax,
+            _MAX_POINTS,
+            transform=ax.get_xaxis_transform(),
+            ha="center",
+            va="top",
+            fontsize=12,
+            fontweight="bold",
+            color=OKABE_ITO["vermillion"],
+            zorder=4,
         )
         a["threshold"] = ax.axhline(1.0, color="0.35", ls="--", lw=1.0, zorder=2, label=THRESHOLD_LABEL)
         self._build_curves(ax)
@@ -217,8 +236,7 @@ class FrequencyResponseFigure(LiveFigure):
         a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
         if self.nonlinear:
             a["nonlinear"] = ax.plot(
-                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2,
-                label=r"nonlinear (switching): $\max X_t$ in steady state",
+                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2, label=r"nonlinear (switching): $\max X_t$ in steady state"
             )[0]
             # r values with no steady orbit have no steady max Xt to draw: they are marked by kind
             # along the foot of the axes (x in data, y in axes units) instead.
@@ -228,8 +246,18 @@ class FrequencyResponseFigure(LiveFigure):
                 a[name] = ax.plot([], [], marker=marker, color=colour, mfc=face, label=label, **foot)[0]
         a["separation_points"] = ax.plot([], [], "o", mfc="white", mec="k", mew=1.5, ms=7, zorder=6, label="_S")[0]
         a["point_labels"] = _text_pool(ax, _MAX_POINTS, fontsize=10, ha="left", va="bottom", zorder=6)
-        a["points_box"] = ax.text(0.985, 0.03, "", transform=ax.transAxes, ha="right", va="bottom", fontsize=8.5, family="monospace", zorder=7,
-                                  bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95))
+        a["points_box"] = ax.text(
+            0.985,
+            0.03,
+            "",
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=8.5,
+            family="monospace",
+            zorder=7,
+            bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5", alpha=0.95),
+        )
 
     def _curve_handles(self) -> list:
         # Every kind of motion has an entry; the legend lists only the kinds drawn (an empty line is not listed).
@@ -390,8 +418,19 @@ def frequency_response_figure(
     3
     """
     car = Suspension(**paper.FIG2) if suspension is None else suspension
-    return FrequencyResponseFigure(car, r_max=r_max, n_points=n_points, nonlinear=nonlinear, nonlinear_points=nonlinear_points,
-                                   nonlinear_max_periods=nonlinear_max_periods, r=r, y_max=y_max, figure=figure, figsize=figsize, title=title)
+    return FrequencyResponseFigure(
+        car,
+        r_max=r_max,
+        n_points=n_points,
+        nonlinear=nonlinear,
+        nonlinear_points=nonlinear_points,
+        nonlinear_max_periods=nonlinear_max_periods,
+        r=r,
+        y_max=y_max,
+        figure=figure,
+        figsize=figsize,
+        title=title,
+    )
 
 
 class StiffnessRatioFigure(FrequencyResponseFigure):
@@ -404,11 +443,34 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
     number = 3
     name = "fig3_stiffness_ratio"
 
-    def __init__(self, alpha: float, alpha_ref: float, eps: float, xi: float, y0: float = 1.0, *, r_max: float = 10.0, n_points: int = 801,
-                 r: float | None = None, y_max: float | None = None, figure: Figure | None = None, figsize=(7.5, 4.8), title: bool | str = True):
+    def __init__(
+        self,
+        alpha: float,
+        alpha_ref: float,
+        eps: float,
+        xi: float,
+        y0: float = 1.0,
+        *,
+        r_max: float = 10.0,
+        n_points: int = 801,
+        r: float | None = None,
+        y_max: float | None = None,
+        figure: Figure | None = None,
+        figsize=(7.5, 4.8),
+        title: bool | str = True,
+    ):
         self._alpha_ref = alpha_ref
-        super().__init__(Suspension(alpha, eps, xi, y0), r_max=r_max, n_points=n_points, nonlinear=False, r=r, y_max=y_max,
-                         figure=figure, figsize=figsize, title=title)
+        super().__init__(
+            Suspension(alpha, eps, xi, y0),
+            r_max=r_max,
+            n_points=n_points,
+            nonlinear=False,
+            r=r,
+            y_max=y_max,
+            figure=figure,
+            figsize=figsize,
+            title=title,
+        )
 
     def _checked(self, params):
         params = super()._checked({**params, "alpha_ref": params.get("alpha_ref", self._alpha_ref)})
@@ -465,8 +527,9 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
 
     def _title_text(self, d: FrequencyResponseData) -> str:
         car, ref = d.curve.car, d.reference.car
-        return ("Fig. 3  two stiffness ratios, zones of the softer car: "
-                + _params_text(alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
+        return "Fig. 3  two stiffness ratios, zones of the softer car: " + _params_text(
+            alpha=car.alpha, alpha_ref=ref.alpha, eps=car.eps, xi=car.xi, y0=car.y0
+        )
 
 
 def stiffness_ratio_figure(
@@ -508,5 +571,6 @@ def stiffness_ratio_figure(
     >>> fig.separation_points_ref().round(5), fig.separation_points().round(5)
     (array([4.39574]), array([3.02689]))
     """
-    return StiffnessRatioFigure(alpha, alpha_ref, eps, xi, y0, r_max=r_max, n_points=n_points, r=r, y_max=y_max, figure=figure,
-                                figsize=figsize, title=title)
+    return StiffnessRatioFigure(
+        alpha, alpha_ref, eps, xi, y0, r_max=r_max, n_points=n_points, r=r, y_max=y_max, figure=figure, figsize=figsize, title=title
+    )

@@ -47,8 +47,18 @@ class DampingInvariantFigure(LiveFigure):
 
     name = "damping_invariant_points"
 
-    def __init__(self, alpha=9.0, eps=8.0, xi_values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *, r_max=10.0, y_max=3.0, n_points=2001,
-                 figure=None, figsize=(7.5, 4.8)):
+    def __init__(
+        self,
+        alpha=9.0,
+        eps=8.0,
+        xi_values=(0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0),
+        *,
+        r_max=10.0,
+        y_max=3.0,
+        n_points=2001,
+        figure=None,
+        figsize=(7.5, 4.8),
+    ):
         self.xi_values = tuple(float(x) for x in check_real_array("xi_values", xi_values, lower=0.0).ravel())
         if not 1 <= len(self.xi_values) <= len(_XI_LINE_STYLES):
             raise ValueError(f"xi_values must hold 1 to {len(_XI_LINE_STYLES)} damping ratios; got {len(self.xi_values)}")
@@ -83,11 +93,14 @@ class DampingInvariantFigure(LiveFigure):
         ax.set_ylabel(r"amplitude ratio $|X_t/Y_0|$ (eq. 5)")
         ax.grid(True, color="0.9")
         ax.axhline(1.0, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1, label=r"$|X_t/Y_0| = 1$ (separation at $Y_0 = 1$)")
-        a["curves"] = [ax.plot([], [], color=c, ls=ls, lw=1.5, zorder=2, label=f"ξ = {x:g}")[0]
-                       for c, ls, x in zip(_cividis(len(self.xi_values)), _XI_LINE_STYLES, self.xi_values)]
+        a["curves"] = [
+            ax.plot([], [], color=c, ls=ls, lw=1.5, zorder=2, label=f"ξ = {x:g}")[0]
+            for c, ls, x in zip(_cividis(len(self.xi_values)), _XI_LINE_STYLES, self.xi_values)
+        ]
         a["points"] = ax.plot([], [], "o", ms=10, mfc="none", mec=OKABE_ITO["vermillion"], mew=2.2, zorder=5, label="damping-invariant points")[0]
-        a["point_labels"] = _text_pool(ax, 4, fontsize=8.5, zorder=6, ha="left", va="bottom",
-                                       bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
+        a["point_labels"] = _text_pool(
+            ax, 4, fontsize=8.5, zorder=6, ha="left", va="bottom", bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95)
+        )
         self._legend([*a["curves"], a["points"], ax.get_lines()[0]], loc="upper right", fontsize=7.5, ncols=2)
 
     def _draw(self, d: DampingInvariantData) -> None:
@@ -102,9 +115,17 @@ class DampingInvariantFigure(LiveFigure):
         self.ax.set_title("every damping ratio gives a curve through the same points: " + _params_text(alpha=d.alpha, eps=d.eps), fontsize=9.5)
 
 
-def damping_invariant_figure(alpha: float = 9.0, eps: float = 8.0, xi_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0), *,
-                             r_max: float = 10.0, y_max: float = 3.0, n_points: int = 2001, figure: Figure | None = None,
-                             figsize=(7.5, 4.8)) -> DampingInvariantFigure:
+def damping_invariant_figure(
+    alpha: float = 9.0,
+    eps: float = 8.0,
+    xi_values: Sequence[float] = (0.0, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0),
+    *,
+    r_max: float = 10.0,
+    y_max: float = 3.0,
+    n_points: int = 2001,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.8),
+) -> DampingInvariantFigure:
     """Eq. (5) for many damping ratios, with the damping-invariant points marked.
 
     Parameters
@@ -174,8 +195,15 @@ class HighFrequencyFigure(LiveFigure):
         ax1.set_ylabel(r"excess over 1: $|X_t/Y_0| - 1$")
         a["excess"] = ax1.plot([], [], color=CONTACT_COLOR, lw=2.0, label=r"eq. (5), where $|X_t/Y_0| > 1$")[0]
         a["excess_asymptote"] = ax1.plot([], [], color="k", ls="--", lw=1.2, label=r"$\alpha^2 / r^2$")[0]
-        a["below_one"] = PolyCollection([], facecolors=[CONTACT_FILL], edgecolors=[CONTACT_COLOR], linewidths=0.8, zorder=0.5,
-                                        transform=ax1.get_xaxis_transform(), label=r"$|X_t/Y_0| < 1$: in contact")
+        a["below_one"] = PolyCollection(
+            [],
+            facecolors=[CONTACT_FILL],
+            edgecolors=[CONTACT_COLOR],
+            linewidths=0.8,
+            zorder=0.5,
+            transform=ax1.get_xaxis_transform(),
+            label=r"$|X_t/Y_0| < 1$: in contact",
+        )
         ax1.add_collection(a["below_one"], autolim=False)
         self._legend([a["excess"], a["excess_asymptote"], a["below_one"]], loc="lower left", fontsize=7.5, framealpha=None)
         ax2.set_ylabel(ALPHA_LABEL + "\n" + r"on the boundary, $\alpha_b(r)$ at $Y_0 = 1$")
@@ -197,11 +225,23 @@ class HighFrequencyFigure(LiveFigure):
         a["boundary_asymptote"].set_data(r, np.sqrt(2.0) * r)
         ax2.set_xlim(r[0], r[-1])
         ax2.set_ylim(0.5 * r[0], 2.0 * np.sqrt(2.0) * r[-1])
-        self.figure.suptitle("Y₀ = 1: at high r the tire force swings more than the static load, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi), fontsize=9.5)
+        self.figure.suptitle(
+            "Y₀ = 1: at high r the tire force swings more than the static load, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi),
+            fontsize=9.5,
+        )
 
 
-def high_frequency_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, *, r_min: float = 2.0, r_max: float = 200.0, n_points: int = 800,
-                          figure: Figure | None = None, figsize=(9.0, 4.2)) -> HighFrequencyFigure:
+def high_frequency_figure(
+    alpha: float = 6.0,
+    eps: float = 4.0,
+    xi: float = 0.4,
+    *,
+    r_min: float = 2.0,
+    r_max: float = 200.0,
+    n_points: int = 800,
+    figure: Figure | None = None,
+    figsize=(9.0, 4.2),
+) -> HighFrequencyFigure:
     """The high-frequency limit: |Xt/Y0| - 1 ~ alpha^2 / r^2 > 0 and alpha_b(r) ~ sqrt(2) r.
 
     Left: the excess of eq. (5) over 1 on log axes with its asymptote alpha^2 / r^2 (from
@@ -285,16 +325,26 @@ class CriticalDampingFigure(LiveFigure):
         ax.grid(True, color="0.92")
         xi_c = linear.critical_damping(self.eps_grid)
         a["one_zone"] = ax.fill_between(self.eps_grid, xi_c, 0.6, color=CONTACT_FILL, zorder=0.2, label="ξ ≥ ξc: one boundary curve (Fig. 4)")
-        a["two_zone"] = ax.fill_between(self.eps_grid, 0.0, xi_c, facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, lw=0, zorder=0.2,
-                                        label="ξ < ξc: two branches and a contact gap (Fig. 5)")
+        a["two_zone"] = ax.fill_between(
+            self.eps_grid,
+            0.0,
+            xi_c,
+            facecolor=SEPARATION_FILL,
+            edgecolor=SEPARATION_EDGE,
+            hatch=SEPARATION_HATCH,
+            lw=0,
+            zorder=0.2,
+            label="ξ < ξc: two branches and a contact gap (Fig. 5)",
+        )
         a["curve"] = ax.plot(self.eps_grid, xi_c, "k-", lw=2.0, zorder=3, label=r"$\xi_c(\varepsilon) = (1 - 1/\sqrt{1+\varepsilon})/2$")[0]
         ax.axhline(0.5, color="k", lw=0.8, ls=(0, (1, 2)), zorder=1)
         ax.text(self.eps_max * 0.99, 0.505, "limit ½ as ε → ∞", ha="right", va="bottom", fontsize=8)
         a["xi_line"] = ax.axhline(self.params["xi"], color=OKABE_ITO["bluish_green"], lw=1.5, zorder=2.5, label="ξ of Fig. 6")
         a["series"] = ax.plot([], [], "o", ms=7, mec="k", mfc="white", zorder=5, label="Fig. 6's mass ratios")[0]
         a["crossing"] = ax.plot([], [], "v", ms=9, color=OKABE_ITO["vermillion"], mec="k", zorder=6, label="ξc(ε) = ξ")[0]
-        a["crossing_label"] = ax.text(0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top",
-                                      bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95))
+        a["crossing_label"] = ax.text(
+            0, 0, "", fontsize=8.5, zorder=7, ha="left", va="top", bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.6", alpha=0.95)
+        )
         self._legend([a["curve"], a["one_zone"], a["two_zone"], a["xi_line"], a["series"], a["crossing"]], loc="upper left", fontsize=7.5)
 
     def _draw(self, d: CriticalDampingData) -> None:
@@ -313,8 +363,15 @@ class CriticalDampingFigure(LiveFigure):
         self.ax.set_title("critical damping ξc(ε): where the separation boundary splits", fontsize=10)
 
 
-def critical_damping_figure(xi: float = 0.3, eps_values: Sequence[float] = paper.FIG6["eps_values"], *, eps_max: float = 25.0, n_points: int = 600,
-                            figure: Figure | None = None, figsize=(7.5, 4.6)) -> CriticalDampingFigure:
+def critical_damping_figure(
+    xi: float = 0.3,
+    eps_values: Sequence[float] = paper.FIG6["eps_values"],
+    *,
+    eps_max: float = 25.0,
+    n_points: int = 600,
+    figure: Figure | None = None,
+    figsize=(7.5, 4.6),
+) -> CriticalDampingFigure:
     """xi_c(eps) in the (eps, xi) plane, with Fig. 6's damping ratio and mass ratios on it.
 
     Parameters

@@ -71,8 +71,17 @@ class ModelFigure(LiveFigure):
             tire_bottom = self._ROAD + 0.03 + lift
             wheel_bottom = tire_bottom + self._TIRE_LEN
             body_bottom = wheel_bottom + self._WHEEL_H + self._SUSP_LEN
-            _place_car(parts, self._ROAD + 0.03, tire_bottom, wheel_bottom, body_bottom, self._WHEEL_H, self._BODY_H,
-                       in_contact=state == "contact", show_gap=state == "flight")
+            _place_car(
+                parts,
+                self._ROAD + 0.03,
+                tire_bottom,
+                wheel_bottom,
+                body_bottom,
+                self._WHEEL_H,
+                self._BODY_H,
+                in_contact=state == "contact",
+                show_gap=state == "flight",
+            )
 
 
 def model_figure(gap: float = 0.35, *, figure: Figure | None = None, figsize=(8.0, 5.0)) -> ModelFigure:
@@ -136,12 +145,28 @@ class QuarterCarAnimation(LiveFigure):
     number = 0
     name = "quarter_car_animation"
 
-    _ROAD, _TIRE_LEN, _WHEEL_H, _SUSP_LEN, _BODY_H = ModelFigure._ROAD, ModelFigure._TIRE_LEN, ModelFigure._WHEEL_H, ModelFigure._SUSP_LEN, ModelFigure._BODY_H
+    _ROAD, _TIRE_LEN, _WHEEL_H, _SUSP_LEN, _BODY_H = (
+        ModelFigure._ROAD,
+        ModelFigure._TIRE_LEN,
+        ModelFigure._WHEEL_H,
+        ModelFigure._SUSP_LEN,
+        ModelFigure._BODY_H,
+    )
     _XLIM = (-1.35, 1.45)
     _WAVELENGTH = 4.0  # drawing units per road wavelength (longer than the view, so the wave reads as a gentle road)
 
-    def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady", frames_per_period: int = 36,
-                 scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)):
+    def __init__(
+        self,
+        suspension: Suspension,
+        r: float,
+        *,
+        periods: float = 4,
+        initial: str = "steady",
+        frames_per_period: int = 36,
+        scale: float | None = None,
+        figure: Figure | None = None,
+        figsize=(4.2, 5.6),
+    ):
         check_instance("suspension", suspension, Suspension)
         self.periods = _check_periods(periods)
         self.initial = _check_initial(initial)
@@ -238,8 +263,16 @@ class QuarterCarAnimation(LiveFigure):
         a["scale_bar"] = ax.plot([], [], color="k", lw=2.0, solid_capstyle="butt")[0]
         a["scale_label"] = ax.text(0, 0, "", fontsize=8, va="center", ha="left")
         a["clock"] = ax.text(0.0, 1.01, "", transform=ax.transAxes, fontsize=9, va="bottom", ha="left", family="monospace")
-        a["note"] = ax.text(0.0, -0.01, "displacements to scale (bar = 1 δ);\nsizes of masses and springs not to scale",
-                            transform=ax.transAxes, fontsize=7.5, va="top", ha="left", color="0.3")
+        a["note"] = ax.text(
+            0.0,
+            -0.01,
+            "displacements to scale (bar = 1 δ);\nsizes of masses and springs not to scale",
+            transform=ax.transAxes,
+            fontsize=7.5,
+            va="top",
+            ha="left",
+            color="0.3",
+        )
 
     def _draw(self, d: AnimationFrame) -> None:
         st, m = d.state, d.motion
@@ -258,15 +291,26 @@ class QuarterCarAnimation(LiveFigure):
         # In contact the tire spring is compressed by (1 - Xt) δ; in flight it has its free length TIRE_LEN + δ.
         tire_bottom = road_top if in_contact else wheel_bottom - self._TIRE_LEN - s
         body_bottom = self._ROAD + 0.03 + self._TIRE_LEN + self._WHEEL_H + self._SUSP_LEN + s * st["xs"]
-        _place_car(parts, road_top, tire_bottom, wheel_bottom, body_bottom, self._WHEEL_H, self._BODY_H,
-                   in_contact=in_contact, show_gap=not in_contact, gap_x=0.0, gap_label_x=0.12)
+        _place_car(
+            parts,
+            road_top,
+            tire_bottom,
+            wheel_bottom,
+            body_bottom,
+            self._WHEEL_H,
+            self._BODY_H,
+            in_contact=in_contact,
+            show_gap=not in_contact,
+            gap_x=0.0,
+            gap_label_x=0.12,
+        )
         if not in_contact:
             parts["gap_label"].set_text(f"gap {st['xt'] - 1:.2f} δ")
         x_bar, y_bar = self._XLIM[0] + 0.05, m.road_bottom + 0.12
         a["scale_bar"].set_data([x_bar, x_bar], [y_bar, y_bar + s])
         a["scale_label"].set_position((x_bar + 0.06, y_bar + s / 2))
         a["scale_label"].set_text("1 δ")
-        state = f"IN FLIGHT, gap {st['xt'] - 1:.3f} δ" if not in_contact else f"in contact, force {st['tire_force'] / d.alpha ** 2:.2f} × static"
+        state = f"IN FLIGHT, gap {st['xt'] - 1:.3f} δ" if not in_contact else f"in contact, force {st['tire_force'] / d.alpha**2:.2f} × static"
         a["clock"].set_text(f"τ = {st['tau']:7.3f}  ({st['tau'] * r / (2 * np.pi):5.2f} T)\nr = {r:g}: {state}")
 
     def to_animation(self, interval: float = 60, frames: Sequence[int] | None = None):
@@ -281,8 +325,17 @@ class QuarterCarAnimation(LiveFigure):
         return FuncAnimation(self.figure, lambda k: self.update(frame=int(k)) and [], frames=frames, interval=interval, blit=False)
 
 
-def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, *, periods: float = 4, initial: str = "steady",
-                          frames_per_period: int = 36, scale: float | None = None, figure: Figure | None = None, figsize=(4.2, 5.6)) -> QuarterCarAnimation:
+def quarter_car_animation(
+    suspension: Suspension | None = None,
+    r: float = 6.0,
+    *,
+    periods: float = 4,
+    initial: str = "steady",
+    frames_per_period: int = 36,
+    scale: float | None = None,
+    figure: Figure | None = None,
+    figsize=(4.2, 5.6),
+) -> QuarterCarAnimation:
     """The quarter car (drawn as in Fig. 1) moving through the time response of :func:`time_history`.
 
     ``update(frame=k)`` moves body, wheel and road to frame k (τ = k T / frames_per_period
@@ -322,4 +375,6 @@ def quarter_car_animation(suspension: Suspension | None = None, r: float = 6.0, 
     True
     """
     car = Suspension(**paper.FIG2) if suspension is None else suspension
-    return QuarterCarAnimation(car, r, periods=periods, initial=initial, frames_per_period=frames_per_period, scale=scale, figure=figure, figsize=figsize)
+    return QuarterCarAnimation(
+        car, r, periods=periods, initial=initial, frames_per_period=frames_per_period, scale=scale, figure=figure, figsize=figsize
+    )

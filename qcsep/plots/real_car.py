@@ -12,7 +12,17 @@ from qcsep._validate import check_integer, check_real
 from qcsep.dimensional import QuarterCar, Scales, SpeedInterval, frequency_ratio, road_speed_kmh, speed_intervals
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure
-from qcsep.plots._style import _DRAW_CEILING, _MAX_POINTS, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, THRESHOLD_LABEL, _params_text, _zone_legend_handles
+from qcsep.plots._style import (
+    _DRAW_CEILING,
+    _MAX_POINTS,
+    ALPHA_LABEL,
+    CONTACT_COLOR,
+    OKABE_ITO,
+    R_LABEL,
+    THRESHOLD_LABEL,
+    _params_text,
+    _zone_legend_handles,
+)
 from qcsep.plots.boundary import _band_with_edges
 from qcsep.suspension import Suspension
 
@@ -98,8 +108,23 @@ class RealCarFigure(LiveFigure):
         separated = bool(linear.is_separated(r_car, car.alpha, car.eps, car.xi, car.y0))
         points = linear.separation_points(car)
         band = _band_with_edges(np.linspace(0.0, r_max, self.n_points), car.eps, car.xi, car.y0)
-        return RealCarData(dict(params), qc, car, scales, kmh_per_r, r_max, speeds, intervals, xt, r_car, xt_car, separated, band,
-                           points[points <= r_max], max(10.0, 1.35 * car.alpha))
+        return RealCarData(
+            dict(params),
+            qc,
+            car,
+            scales,
+            kmh_per_r,
+            r_max,
+            speeds,
+            intervals,
+            xt,
+            r_car,
+            xt_car,
+            separated,
+            band,
+            points[points <= r_max],
+            max(10.0, 1.35 * car.alpha),
+        )
 
     # --- queries
     def quarter_car(self) -> QuarterCar:
@@ -150,8 +175,15 @@ class RealCarFigure(LiveFigure):
         a["response"] = ax_v.plot([], [], color=CONTACT_COLOR, lw=2.0, zorder=3, label=r"linear $|X_t| = Y_0 |X_t/Y_0|$ (eq. 5)")[0]
         a["speed_marker"] = ax_v.axvline(self.params["speed"], color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
         a["speed_points"] = ax_v.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5, label="separation speeds")[0]
-        a["speed_labels"] = _text_pool(ax_v, _MAX_POINTS, fontsize=8.5, ha="center", va="bottom", zorder=6,
-                                       bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85))
+        a["speed_labels"] = _text_pool(
+            ax_v,
+            _MAX_POINTS,
+            fontsize=8.5,
+            ha="center",
+            va="bottom",
+            zorder=6,
+            bbox=dict(boxstyle="round,pad=0.2", fc="white", ec="none", alpha=0.85),
+        )
         self._legend([a["response"], a["threshold"], a["speed_marker"], a["speed_points"], *_zone_legend_handles()], loc="upper right", fontsize=7.5)
         # Bottom: the separation map of this car's eps, xi and Y0, with the car's line and the car at its speed.
         ax_m.set_xlabel(R_LABEL)
@@ -159,7 +191,9 @@ class RealCarFigure(LiveFigure):
         a["map_contact"] = _contact_background(ax_m)
         a["map_separation"] = _separation_collection(ax_m)
         a["boundary"] = ax_m.plot([], [], "k-", lw=1.8, zorder=3, label="separation boundary (eq. 5, this road)")[0]
-        a["car_line"] = ax_m.plot([], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=rf"this car's $\alpha$, 0 to {self.speed_max:g} km/h")[0]
+        a["car_line"] = ax_m.plot(
+            [], [], color=OKABE_ITO["bluish_green"], lw=1.4, zorder=3.5, label=rf"this car's $\alpha$, 0 to {self.speed_max:g} km/h"
+        )[0]
         a["map_points"] = ax_m.plot([], [], "o", ms=6, mfc="white", mec="k", mew=1.4, zorder=5, label="separation points")[0]
         a["car"] = ax_m.plot([], [], "D", ms=8, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="the car at the chosen speed")[0]
         ax_m.legend(handles=[a["boundary"], a["car_line"], a["map_points"], a["car"]], loc="upper left", fontsize=7.5, framealpha=0.92)
@@ -177,8 +211,13 @@ class RealCarFigure(LiveFigure):
         ax_v = self.ax_speed
         finite_top = float(np.max(d.xt[np.isfinite(d.xt)])) if np.isfinite(d.xt).any() else 2.0
         ax_v.set_ylim(0.0, max(1.6, min(1.15 * finite_top, 6.0)))
-        a["speed_separation"].set_verts([np.array([[iv.v_start, 0.0], [min(iv.v_end, self.speed_max), 0.0], [min(iv.v_end, self.speed_max), 1.0], [iv.v_start, 1.0]])
-                                         for iv in d.intervals if iv.separated and iv.v_start < self.speed_max])
+        a["speed_separation"].set_verts(
+            [
+                np.array([[iv.v_start, 0.0], [min(iv.v_end, self.speed_max), 0.0], [min(iv.v_end, self.speed_max), 1.0], [iv.v_start, 1.0]])
+                for iv in d.intervals
+                if iv.separated and iv.v_start < self.speed_max
+            ]
+        )
         shown = d.speeds[d.speeds <= self.speed_max]
         a["speed_marker"].set_xdata([p["speed"], p["speed"]])
         a["speed_points"].set_data(shown, np.ones_like(shown))
@@ -200,7 +239,8 @@ class RealCarFigure(LiveFigure):
         a["map_points"].set_data(d.points, np.full_like(d.points, car.alpha))
         a["car"].set_data([d.r_car], [car.alpha])
         ax_m.set_title(
-            "separation map: " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+            "separation map: "
+            + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
             + f";  ωs = {d.scales.omega_s:.3f} rad/s, δ = {d.scales.delta_mm:.2f} mm",
             fontsize=9.5,
         )

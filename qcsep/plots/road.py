@@ -88,8 +88,7 @@ class LiftOffSpeedFigure(LiveFigure):
         car = params["car"]
         fine = np.linspace(self.speeds.min(), self.speeds.max(), 200)
         gaussian = {c: road.lift_off_probability(car, c, fine) for c in self.classes}
-        exact = {c: road.lift_off_monte_carlo(car, c, self.speeds, length_m=params["length_m"], seed=params["seed"])
-                 for c in self.classes}
+        exact = {c: road.lift_off_monte_carlo(car, c, self.speeds, length_m=params["length_m"], seed=params["seed"]) for c in self.classes}
         return LiftOffSpeedData(car, fine, gaussian, exact)
 
     def _build(self) -> None:
@@ -258,9 +257,19 @@ class RoadDriveFigure(LiveFigure):
             if xb >= x0 and xa <= x1:
                 flights.append((max(xa, x0), min(xb, x1)))
         return RoadDriveData(
-            car, road_class, speed, dlc, float(road.lift_off_probability(car, road_class, speed)), float(rate.per_km),
-            response, (x0, x1), response.x_m[inside], 1e3 * response.road_m[inside], 1e3 * response.wheel_m[inside],
-            response.tire_force_n[inside] / static, flights,
+            car,
+            road_class,
+            speed,
+            dlc,
+            float(road.lift_off_probability(car, road_class, speed)),
+            float(rate.per_km),
+            response,
+            (x0, x1),
+            response.x_m[inside],
+            1e3 * response.road_m[inside],
+            1e3 * response.wheel_m[inside],
+            response.tire_force_n[inside] / static,
+            flights,
         )
 
     def _build(self) -> None:
@@ -283,8 +292,9 @@ class RoadDriveFigure(LiveFigure):
         a["static"] = ax_f.axhline(1.0, color="0.5", lw=0.9, ls=":")
         a["zero"] = ax_f.axhline(0.0, color="k", lw=0.9)
         a["force"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=1.2, label="tire force (0 in the air)")[0]
-        a["flight_marks"] = ax_f.plot([], [], ls="none", marker="v", ms=6, color=SEPARATION_COLOR, zorder=4,
-                                      label="a flight (lift-off to touch-down)")[0]
+        a["flight_marks"] = ax_f.plot(
+            [], [], ls="none", marker="v", ms=6, color=SEPARATION_COLOR, zorder=4, label="a flight (lift-off to touch-down)"
+        )[0]
         ax_f.legend(handles=[a["force"], a["flight_marks"]], loc="upper right", fontsize=8)
         a["answer"] = ax_r.set_title("", fontsize=8.5, loc="left")
 
@@ -311,17 +321,21 @@ class RoadDriveFigure(LiveFigure):
     @staticmethod
     def summary_line(data: RoadDriveData) -> str:
         r = data.response
-        return (f"{_car_name(data.car)}, ISO 8608 class {data.road_class}, {data.speed:g} km/h: DLC = {data.dlc:.3f}\n"
-                f"off the road: Gaussian {100 * data.gaussian:.2f} %, exact {100 * r.flight_fraction:.2f} %;  "
-                f"lift-offs per km: Rice {data.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f}")
+        return (
+            f"{_car_name(data.car)}, ISO 8608 class {data.road_class}, {data.speed:g} km/h: DLC = {data.dlc:.3f}\n"
+            f"off the road: Gaussian {100 * data.gaussian:.2f} %, exact {100 * r.flight_fraction:.2f} %;  "
+            f"lift-offs per km: Rice {data.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f}"
+        )
 
     def summary(self) -> str:
         d, r = self.data, self.data.response
         km = r.duration_s * d.speed / 3.6 / 1e3
         air = f"mean airtime {1e3 * r.airtimes_s.mean():.1f} ms" if r.airtimes_s.size else "no flight"
-        return (f"{_car_title(d.car)}\nISO 8608 class {d.road_class} at {d.speed:g} km/h over {km:.2f} km: "
-                f"DLC = {d.dlc:.3f}\nshare of time off the road: Gaussian {d.gaussian:.4f}, exact {r.flight_fraction:.4f}\n"
-                f"lift-offs per km: Rice {d.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f} ({r.lift_offs} lift-offs, {air})")
+        return (
+            f"{_car_title(d.car)}\nISO 8608 class {d.road_class} at {d.speed:g} km/h over {km:.2f} km: "
+            f"DLC = {d.dlc:.3f}\nshare of time off the road: Gaussian {d.gaussian:.4f}, exact {r.flight_fraction:.4f}\n"
+            f"lift-offs per km: Rice {d.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f} ({r.lift_offs} lift-offs, {air})"
+        )
 
 
 _FIXED_WIDTH = FuncFormatter(lambda value, _: f"{value:g}".replace("-", "\u2212").rjust(5, "\u2007"))

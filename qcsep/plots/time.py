@@ -14,16 +14,7 @@ from qcsep._validate import check_instance, check_integer, check_parameter
 from qcsep.nonlinear import Response
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
 from qcsep.plots._base import LiveFigure, checked_car
-from qcsep.plots._style import (
-    CONTACT_COLOR,
-    OKABE_ITO,
-    SEPARATION_EDGE,
-    SEPARATION_FILL,
-    SEPARATION_HATCH,
-    THRESHOLD_LABEL,
-    _params_text,
-    _tint,
-)
+from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH, THRESHOLD_LABEL, _params_text, _tint
 from qcsep.suspension import Suspension
 from qcsep.time_history import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
 
@@ -36,9 +27,6 @@ _INITIAL_TEXT = {
     "rest": "from rest (static equilibrium at τ = 0)",
     "linear": "from the linear steady state at τ = 0",
 }
-
-
-
 
 
 def _time_params_text(car: Suspension, r: float) -> str:
@@ -73,8 +61,18 @@ class TimeResponseFigure(LiveFigure):
         "xt": dict(color="k", lw=2.0, ls="--", label="relative tire displacement Xt = Xu − Y"),
     }
 
-    def __init__(self, suspension: Suspension, r: float, *, periods: float = 4, initial: str = "steady",
-                 samples_per_period: int = 128, figure: Figure | None = None, figsize=(9.5, 5.6), title: bool | str = True):
+    def __init__(
+        self,
+        suspension: Suspension,
+        r: float,
+        *,
+        periods: float = 4,
+        initial: str = "steady",
+        samples_per_period: int = 128,
+        figure: Figure | None = None,
+        figsize=(9.5, 5.6),
+        title: bool | str = True,
+    ):
         check_instance("suspension", suspension, Suspension)
         self.periods = _check_periods(periods)
         self.initial = _check_initial(initial)
@@ -123,7 +121,7 @@ class TimeResponseFigure(LiveFigure):
         hist, resp, r = d.history, d.history.response, d.r
         if not resp.events and bool(resp.contact.all()):
             fmin = d.min_tire_force
-            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / d.car.alpha ** 2:.3f} × static load)"
+            text = f"r = {r:.3f}: in contact (min tire force {fmin:.4f} = {fmin / d.car.alpha**2:.3f} × static load)"
         else:
             ups = d.lift_offs
             shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
@@ -166,21 +164,40 @@ class TimeResponseFigure(LiveFigure):
         a["threshold"] = top.axhline(1.0, color="0.35", ls=":", lw=1.2, zorder=2, label="Xt = 1: tire force reaches zero")
         for key in ("road", "xu", "xs", "xt"):
             a[key] = top.plot([], [], zorder=3, **self._STYLE[key])[0]
-        a["lift_off"] = top.plot([], [], ls="none", marker="^", ms=8, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6, label="lift-off (Xt rises through 1)")[0]
-        a["touch_down"] = top.plot([], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)")[0]
+        a["lift_off"] = top.plot(
+            [], [], ls="none", marker="^", ms=8, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6, label="lift-off (Xt rises through 1)"
+        )[0]
+        a["touch_down"] = top.plot(
+            [], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)"
+        )[0]
         a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
         a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
-        a["static_load"] = bottom.axhline(np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (the car's weight)")
+        a["static_load"] = bottom.axhline(
+            np.nan, color=OKABE_ITO["bluish_green"], ls="--", lw=1.2, zorder=2, label="static load α² (the car's weight)"
+        )
         a["lift_off_force"] = bottom.plot([], [], ls="none", marker="^", ms=7, mfc=OKABE_ITO["vermillion"], mec="k", zorder=6)[0]
         a["touch_down_force"] = bottom.plot([], [], ls="none", marker="v", ms=7, mfc="white", mec="k", mew=1.4, zorder=6)[0]
-        a["summary"] = bottom.text(1.02, 1.0, "\n" * 5 + " " * 34, transform=bottom.transAxes, ha="left", va="top", fontsize=8.5,
-                                   family="monospace", bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5"))
+        a["summary"] = bottom.text(
+            1.02,
+            1.0,
+            "\n" * 5 + " " * 34,
+            transform=bottom.transAxes,
+            ha="left",
+            va="top",
+            fontsize=8.5,
+            family="monospace",
+            bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="0.5"),
+        )
         top.set_ylabel(DISPLACEMENT_LABEL)
         bottom.set_ylabel(TIRE_FORCE_LABEL, fontsize=9)
         bottom.set_xlabel(TAU_LABEL)
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
-        self._legend([a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch,
-                      a["lift_off"], a["touch_down"]], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+        self._legend(
+            [a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch, a["lift_off"], a["touch_down"]],
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+            fontsize=8,
+        )
 
     def _draw(self, d: TimeResponseData) -> None:
         resp, a = d.history.response, self.artists
@@ -213,9 +230,17 @@ class TimeResponseFigure(LiveFigure):
             top.set_title(f"{self._title}, {_INITIAL_TEXT[d.history.start]}\n{_time_params_text(d.car, d.r)}", fontsize=10)
 
 
-def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
-                         samples_per_period: int = 128, title: bool | str = True, figure: Figure | None = None,
-                         figsize=(9.5, 5.6)) -> TimeResponseFigure:
+def time_response_figure(
+    suspension: Suspension | None = None,
+    *,
+    r: float = 6.0,
+    periods: float = 4,
+    initial: str = "steady",
+    samples_per_period: int = 128,
+    title: bool | str = True,
+    figure: Figure | None = None,
+    figsize=(9.5, 5.6),
+) -> TimeResponseFigure:
     """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
 
     Top: body Xs, wheel Xu, road Y and the relative tire displacement Xt = Xu − Y with the
@@ -258,8 +283,9 @@ def time_response_figure(suspension: Suspension | None = None, *, r: float = 6.0
     r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T
     """
     car = Suspension(**paper.FIG2) if suspension is None else suspension
-    return TimeResponseFigure(car, r, periods=periods, initial=initial, samples_per_period=samples_per_period,
-                              figure=figure, figsize=figsize, title=title)
+    return TimeResponseFigure(
+        car, r, periods=periods, initial=initial, samples_per_period=samples_per_period, figure=figure, figsize=figsize, title=title
+    )
 
 
 # --------------------------------------------------------------------------------------
@@ -316,8 +342,10 @@ class TwoWaySpringFigure(LiveFigure):
 
     def summary(self) -> str:
         d = self.data
-        return (f"linear tire force min {float(np.min(1.0 - d.lin_xt)):.4f} (a pull), unilateral min {float(d.response.tire_force.min()):.4f}; "
-                f"flight fraction {d.response.flight_fraction:.4f}")
+        return (
+            f"linear tire force min {float(np.min(1.0 - d.lin_xt)):.4f} (a pull), unilateral min {float(d.response.tire_force.min()):.4f}; "
+            f"flight fraction {d.response.flight_fraction:.4f}"
+        )
 
     def _build(self) -> None:
         ax_f, ax_x = self.figure.subplots(2, 1, sharex=True)
@@ -334,8 +362,12 @@ class TwoWaySpringFigure(LiveFigure):
             a.setdefault("flight", []).append(_separation_collection(ax, transform=ax.get_xaxis_transform()))
         ax_f.axhline(0.0, color="k", lw=1.0, zorder=2)
         ax_f.axhline(1.0, color="0.5", lw=0.8, ls=(0, (1, 2)), zorder=1)
-        a["force_linear"] = ax_f.plot([], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear): pulls the wheel down")[0]
-        a["force_negative"] = PolyCollection([], facecolors=[_tint(OKABE_ITO["vermillion"], 0.35)], linewidths=0.0, zorder=2.5, label="the pull a real tire cannot give")
+        a["force_linear"] = ax_f.plot(
+            [], [], color=OKABE_ITO["vermillion"], ls="--", lw=1.8, zorder=3, label="two-way spring (linear): pulls the wheel down"
+        )[0]
+        a["force_negative"] = PolyCollection(
+            [], facecolors=[_tint(OKABE_ITO["vermillion"], 0.35)], linewidths=0.0, zorder=2.5, label="the pull a real tire cannot give"
+        )
         ax_f.add_collection(a["force_negative"], autolim=False)
         a["force_true"] = ax_f.plot([], [], color=CONTACT_COLOR, lw=2.2, zorder=4, label="unilateral tire (simulate): never below 0")[0]
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label="tire in the air (simulated)")
@@ -365,14 +397,21 @@ class TwoWaySpringFigure(LiveFigure):
         ax_f.set_xlim(0.0, self.periods)
         lo = min(float(lin_force.min()), 0.0)
         ax_f.set_ylim(lo - 0.1 * (2.0 - lo), max(2.0, float(lin_force.max()) * 1.05, float(resp.tire_force.max() / car.alpha**2) * 1.05))
-        ax_x.set_ylim(min(float(d.lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(d.lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1)
-        ax_f.set_title(f"steady state at r = {d.r:g}, " + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
-                       + f": in the air {100 * resp.flight_fraction:.0f} % of the time", fontsize=9.5,
-                       loc="left")  # from the axes' left edge: wider than the axes, it runs on over the legends' column
+        ax_x.set_ylim(
+            min(float(d.lin_xt.min()), float(resp.xt.min())) * 1.1 - 0.1, max(float(d.lin_xt.max()), float(resp.xt.max()), 1.0) * 1.15 + 0.1
+        )
+        ax_f.set_title(
+            f"steady state at r = {d.r:g}, "
+            + _params_text(alpha=car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
+            + f": in the air {100 * resp.flight_fraction:.0f} % of the time",
+            fontsize=9.5,
+            loc="left",
+        )  # from the axes' left edge: wider than the axes, it runs on over the legends' column
 
 
-def two_way_spring_figure(alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, periods: int = 3, figure: Figure | None = None,
-                          figsize=(7.5, 6.0)) -> TwoWaySpringFigure:
+def two_way_spring_figure(
+    alpha: float = 6.0, eps: float = 4.0, xi: float = 0.4, r: float = 6.0, *, periods: int = 3, figure: Figure | None = None, figsize=(7.5, 6.0)
+) -> TwoWaySpringFigure:
     """A linear (two-way) tire spring against the real, unilateral one, over a few steady periods.
 
     The linear model's tire force, relative to the static load, is 1 - Xt: beyond a

@@ -50,6 +50,7 @@ from qcsep.widgets.paper_panels import (
     two_branches_panel,
 )
 from qcsep.widgets.real_car import REAL_CAR_SLIDERS, RealCarPanel, preset_slider_values, real_car_panel
+
 # A model function the real-car panel calls, re-exported where notebook 10 first met it.
 from qcsep.dimensional import CrossCheck, cross_check
 from qcsep.widgets.road import ROAD_SPEED_RANGE, RoadPanel, road_panel

@@ -16,6 +16,7 @@ from matplotlib.figure import Figure
 
 from qcsep import plots
 
+
 def fit_width_css(scope: str) -> str:
     """A ``<style>`` that scales the figures inside the CSS class ``scope`` down to their output area's width.
 
@@ -39,14 +40,16 @@ def fit_width_css(scope: str) -> str:
     True
     """
     s = f".{scope}"
-    return (f"<style>{s} .jupyter-matplotlib-figure, {s} .jupyter-matplotlib-canvas-container, "
-            f"{s} .jupyter-matplotlib-canvas-div {{ width: auto !important; height: auto !important; max-width: 100%; }}\n"
-            f"{s} .jupyter-matplotlib-canvas-div {{ display: inline-block !important; position: relative !important; }}\n"
-            f"{s} .jupyter-matplotlib-canvas-div canvas:first-child, {s} .qcsep-figure img {{ position: relative !important; "
-            "display: block; width: auto !important; height: auto !important; max-width: 100% !important; }\n"
-            f"{s} .jupyter-matplotlib-canvas-div canvas + canvas {{ position: absolute !important; left: 0 !important; "
-            "top: 0 !important; width: 100% !important; height: 100% !important; }\n"
-            f"{s} .jupyter-matplotlib-toolbar {{ display: none !important; }}</style>")
+    return (
+        f"<style>{s} .jupyter-matplotlib-figure, {s} .jupyter-matplotlib-canvas-container, "
+        f"{s} .jupyter-matplotlib-canvas-div {{ width: auto !important; height: auto !important; max-width: 100%; }}\n"
+        f"{s} .jupyter-matplotlib-canvas-div {{ display: inline-block !important; position: relative !important; }}\n"
+        f"{s} .jupyter-matplotlib-canvas-div canvas:first-child, {s} .qcsep-figure img {{ position: relative !important; "
+        "display: block; width: auto !important; height: auto !important; max-width: 100% !important; }\n"
+        f"{s} .jupyter-matplotlib-canvas-div canvas + canvas {{ position: absolute !important; left: 0 !important; "
+        "top: 0 !important; width: 100% !important; height: 100% !important; }\n"
+        f"{s} .jupyter-matplotlib-toolbar {{ display: none !important; }}</style>"
+    )
 
 
 def _ipython():

@@ -58,12 +58,16 @@ class AtlasPanel(SliderPanel):
         self.fine = None
         self.fine_alpha, self.fine_r, self.workers = fine_alpha, fine_r, workers
         self.coarse_alpha, self.coarse_r = figure.alpha_values, figure.r_values
-        self.button = W.Button(description="compute a fine atlas", icon="th",
-                               tooltip=f"{fine_alpha.size} x {fine_r.size} cells at the sliders' eps and xi (tens of seconds)",
-                               layout=W.Layout(width="16em"))
+        self.button = W.Button(
+            description="compute a fine atlas",
+            icon="th",
+            tooltip=f"{fine_alpha.size} x {fine_r.size} cells at the sliders' eps and xi (tens of seconds)",
+            layout=W.Layout(width="16em"),
+        )
         self.button.add_class("qcsep-fine-atlas")
-        self.progress = W.IntProgress(value=0, min=0, max=int(fine_alpha.size), description="fine atlas",
-                                      style={"description_width": "6em"}, layout=W.Layout(width="24em"))
+        self.progress = W.IntProgress(
+            value=0, min=0, max=int(fine_alpha.size), description="fine atlas", style={"description_width": "6em"}, layout=W.Layout(width="24em")
+        )
         self.progress.add_class("qcsep-atlas-progress")
         super().__init__([figure], ["eps", "xi"], ranges={"xi": ATLAS_XI_RANGE}, continuous_update=False)
         self.add_controls(W.HBox([self.button, self.progress]))
@@ -103,7 +107,7 @@ class AtlasPanel(SliderPanel):
                 # keeps every worker busy).
                 self.progress.description = "starting"
                 for step in _pieces(self.fine_alpha.size, workers):
-                    rows = self.fine_alpha[start:start + step]
+                    rows = self.fine_alpha[start : start + step]
                     pieces.append(atlas(rows, self.fine_r, values["eps"], values["xi"], chunk=1, workers=self.workers, progress=False))
                     start += step
                     self.progress.value, self.progress.description = start, "fine atlas"
@@ -129,8 +133,17 @@ def _pieces(rows: int, workers: int) -> list[int]:
     return [first] + [min(2 * workers, rest - k) for k in range(0, rest, 2 * workers)]
 
 
-def atlas_panel(eps: float = 8.0, xi: float = 0.08, *, alpha_values=None, r_values=None, fine_alpha=None, fine_r=None,
-                workers: int | None = None, figsize=(10.0, 5.2)) -> AtlasPanel:
+def atlas_panel(
+    eps: float = 8.0,
+    xi: float = 0.08,
+    *,
+    alpha_values=None,
+    r_values=None,
+    fine_alpha=None,
+    fine_r=None,
+    workers: int | None = None,
+    figsize=(10.0, 5.2),
+) -> AtlasPanel:
     """Notebook 12: the nonlinear separation atlas over the linear boundary, sliders eps and xi, a fine-atlas button.
 
     Parameters
@@ -162,6 +175,13 @@ def atlas_panel(eps: float = 8.0, xi: float = 0.08, *, alpha_values=None, r_valu
     """
     fine_alpha, fine_r = _grid_values("fine_alpha", fine_alpha, FINE_ALPHA), _grid_values("fine_r", fine_r, FINE_R)
     workers = None if workers is None else check_integer("workers", workers, 1)
-    fig = plots.atlas_figure(eps, xi, alpha_values=LIVE_ALPHA if alpha_values is None else alpha_values,
-                             r_values=LIVE_R if r_values is None else r_values, workers=1, figure=new_figure(figsize), figsize=figsize)
+    fig = plots.atlas_figure(
+        eps,
+        xi,
+        alpha_values=LIVE_ALPHA if alpha_values is None else alpha_values,
+        r_values=LIVE_R if r_values is None else r_values,
+        workers=1,
+        figure=new_figure(figsize),
+        figsize=figsize,
+    )
     return AtlasPanel(fig, fine_alpha=fine_alpha, fine_r=fine_r, workers=workers)

@@ -24,8 +24,12 @@ class DesignPanel(SliderPanel):
     """
 
     def __init__(self, figure: plots.DesignChartFigure):
-        self.road_class = W.ToggleButtons(options=list(road.ROAD_CLASSES), value=figure.params["road_class"],
-                                          description="ISO 8608 class", style={"description_width": "8.5em", "button_width": "2.6em"})
+        self.road_class = W.ToggleButtons(
+            options=list(road.ROAD_CLASSES),
+            value=figure.params["road_class"],
+            description="ISO 8608 class",
+            style={"description_width": "8.5em", "button_width": "2.6em"},
+        )
         self.road_class.add_class("qcsep-road-class")
         super().__init__([figure], ["speed", "max_lift_off_probability", "travel_limit_mm"], ranges={"speed": DESIGN_SPEED_RANGE})
         self.road_class.observe(self._on_choice, names="value")
@@ -59,13 +63,24 @@ class DesignPanel(SliderPanel):
             self.refresh()
 
     def _readout_html(self, values: dict) -> str:
-        title = html.escape(f"ISO 8608 class {values['road_class']} at {values['speed']:g} km/h, lift-off ≤ "
-                            f"{values['max_lift_off_probability']:g}, travel {values['travel_limit_mm']:g} mm")
+        title = html.escape(
+            f"ISO 8608 class {values['road_class']} at {values['speed']:g} km/h, lift-off ≤ "
+            f"{values['max_lift_off_probability']:g}, travel {values['travel_limit_mm']:g} mm"
+        )
         return f"<b>{title}</b><br>{html.escape(self.figure.summary())}"
 
 
-def design_panel(car="sedan", road_class: str = "C", speed: float = 100.0, max_lift_off_probability: float = 1e-3,
-                 travel_limit_mm: float = 80.0, *, harmonic: dict | None = None, grid: int = 100, figsize=(8.2, 5.2)) -> DesignPanel:
+def design_panel(
+    car="sedan",
+    road_class: str = "C",
+    speed: float = 100.0,
+    max_lift_off_probability: float = 1e-3,
+    travel_limit_mm: float = 80.0,
+    *,
+    harmonic: dict | None = None,
+    grid: int = 100,
+    figsize=(8.2, 5.2),
+) -> DesignPanel:
     """Notebook 14: the designer's chart with sliders for speed, lift-off limit and travel limit, and a class choice.
 
     Parameters
@@ -99,6 +114,7 @@ def design_panel(car="sedan", road_class: str = "C", speed: float = 100.0, max_l
     >>> panel.figure.params["road_class"], panel.figure.data.best is not None
     ('B', True)
     """
-    fig = plots.design_chart_figure(car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid,
-                                    figure=new_figure(figsize), figsize=figsize)
+    fig = plots.design_chart_figure(
+        car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=new_figure(figsize), figsize=figsize
+    )
     return DesignPanel(fig)

@@ -27,12 +27,15 @@ def _fmt_r(x: float) -> str:
 #: The explorer's responsive figures: an ipympl canvas (or inline PNG) scales down, keeping its aspect
 #: ratio, to its grid cell's width and to a share of the window height (Fig. 2 and the map 38 %, the time
 #: response 28 %), never above its own size. The ipympl toolbar is hidden (its coordinates would not scale).
-EXPLORER_CSS = fit_width_css("qcsep-explorer-figures") + """<style>
+EXPLORER_CSS = (
+    fit_width_css("qcsep-explorer-figures")
+    + """<style>
 .qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {
   max-height: 38vh !important; }
 .qcsep-explorer-figures > :nth-child(3) .jupyter-matplotlib-canvas-div canvas:first-child,
 .qcsep-explorer-figures > :nth-child(3) img { max-height: 28vh !important; }
 </style>"""
+)
 
 
 class ExplorerPanel(SliderPanel):
@@ -72,17 +75,27 @@ class ExplorerPanel(SliderPanel):
             slider.style.description_width = "7em"
         self.readout.layout = W.Layout(margin="0.6em 0 0 0.2em")
         self.errors.layout = W.Layout(width="100%")
-        title = W.HTML("<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
-                       "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>")
-        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout],
-                          layout=W.Layout(flex="0 0 21em", width="21em", margin="0 0.8em 0 0"))
+        title = W.HTML(
+            "<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
+            "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>"
+        )
+        controls = W.VBox(
+            [title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(flex="0 0 21em", width="21em", margin="0 0.8em 0 0")
+        )
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):
             view.layout.grid_area = area
             view.layout.min_width = "0"
-        figures_box = W.GridBox(self.views, layout=W.Layout(flex="1 1 0%", min_width="0", grid_gap="0.3em 0.5em",
-                                                            grid_template_columns="minmax(0, 1fr) minmax(0, 1fr)",
-                                                            grid_template_areas='"response map" "time time"'))
+        figures_box = W.GridBox(
+            self.views,
+            layout=W.Layout(
+                flex="1 1 0%",
+                min_width="0",
+                grid_gap="0.3em 0.5em",
+                grid_template_columns="minmax(0, 1fr) minmax(0, 1fr)",
+                grid_template_areas='"response map" "time time"',
+            ),
+        )
         figures_box.add_class("qcsep-explorer-figures")
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
         self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
@@ -194,8 +207,10 @@ class ExplorerPanel(SliderPanel):
         if self.undamped():
             # No steady state attracts at xi = 0: the window depends on where the simulation started, so it
             # is described as one start, not as the car's answer (the time figure's box prints the same share).
-            switching = (f"switching model at ξ = 0: no attracting steady state (undamped); the time response "
-                         f"shows one start, in flight {self._window_flight_fraction():.4f} of its window")
+            switching = (
+                f"switching model at ξ = 0: no attracting steady state (undamped); the time response "
+                f"shows one start, in flight {self._window_flight_fraction():.4f} of its window"
+            )
         else:
             switching = "switching model, " + self.time_response.summary()
         return [
@@ -209,13 +224,23 @@ class ExplorerPanel(SliderPanel):
         verdict = verdict[0].upper() + verdict[1:]
         colour = "#A64B00" if self.separation_intervals() else "#005A8C"  # dark Okabe-Ito orange / blue
         details = "".join(f"<li>{html.escape(line)}</li>" for line in self.details())
-        return (f"<div class='qcsep-verdict' style='font-size:1.3em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
-                f"<ul style='font-size:0.92em;line-height:1.35;margin:0.4em 0 0 0;padding-left:1.1em'>{details}</ul>")
+        return (
+            f"<div class='qcsep-verdict' style='font-size:1.3em;font-weight:bold;color:{colour};line-height:1.3'>{verdict}</div>"
+            f"<ul style='font-size:0.92em;line-height:1.35;margin:0.4em 0 0 0;padding-left:1.1em'>{details}</ul>"
+        )
 
 
-def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, r_max: float = 10.0,
-                   response_figsize=(6.2, 3.6), map_figsize=(6.2, 3.6), time_figsize=(12.4, 3.7),
-                   continuous_update: bool = False) -> ExplorerPanel:
+def explorer_panel(
+    suspension: Suspension | None = None,
+    *,
+    r: float = 6.0,
+    periods: float = 4,
+    r_max: float = 10.0,
+    response_figsize=(6.2, 3.6),
+    map_figsize=(6.2, 3.6),
+    time_figsize=(12.4, 3.7),
+    continuous_update: bool = False,
+) -> ExplorerPanel:
     """Notebook 09 and ``make app``: the whole story of one car on one screen.
 
     Sliders alpha, eps, xi, Y0 and r (CSS classes ``qcsep-slider-alpha``, ``-eps``, ``-xi``,
@@ -265,8 +290,18 @@ def explorer_panel(suspension: Suspension | None = None, *, r: float = 6.0, peri
     check_slider_value("r", r, *EXPLORER_R_RANGE)
     figures = [
         plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
-        plots.separation_boundary_figure(car.eps, car.xi, car.y0, r, car.alpha, r_max=r_max, alpha_max=SLIDER_SPECS["alpha"].high,
-                                         paper_note=False, figure=new_figure(map_figsize), figsize=map_figsize),
+        plots.separation_boundary_figure(
+            car.eps,
+            car.xi,
+            car.y0,
+            r,
+            car.alpha,
+            r_max=r_max,
+            alpha_max=SLIDER_SPECS["alpha"].high,
+            paper_note=False,
+            figure=new_figure(map_figsize),
+            figsize=map_figsize,
+        ),
         plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
     ]
     # The full tire-force label is taller than the force axes of a short figure and runs into the

@@ -116,8 +116,15 @@ class SliderPanel:
     #: Quiet time after the last slider change before a redraw, in a kernel (a slow panel waits longer).
     coalesce_seconds = COALESCE_SECONDS
 
-    def __init__(self, figures: Sequence[plots.LiveFigure], names: Sequence[str], *, ranges: dict | None = None, continuous_update: bool = True,
-                 header: Sequence[W.Widget] = ()):
+    def __init__(
+        self,
+        figures: Sequence[plots.LiveFigure],
+        names: Sequence[str],
+        *,
+        ranges: dict | None = None,
+        continuous_update: bool = True,
+        header: Sequence[W.Widget] = (),
+    ):
         self.figures = list(figures)
         ranges = dict(ranges or {})
         self.sliders: dict[str, W.FloatSlider] = {}
@@ -332,41 +339,64 @@ class AnimationPlayer:
     frames_drawn : int
     """
 
-    def __init__(self, anim: plots.QuarterCarAnimation, *, view: W.Widget | None = None, errors: W.Output | None = None, interval: int = 60,
-                 lock: threading.RLock | None = None):
+    def __init__(
+        self,
+        anim: plots.QuarterCarAnimation,
+        *,
+        view: W.Widget | None = None,
+        errors: W.Output | None = None,
+        interval: int = 60,
+        lock: threading.RLock | None = None,
+    ):
         self.anim = anim
         self._lock = lock if lock is not None else threading.RLock()
         # The Play widget's own buttons carry no tooltips (ipywidgets 8 renders none), so it runs hidden, as the
         # browser-side timer, and the visible buttons are ours, each with its tooltip, linked to it in the browser.
-        self.play = W.Play(value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True,
-                           description="play", layout=W.Layout(display="none"))
+        self.play = W.Play(
+            value=0, min=0, max=anim.n_frames - 1, step=1, interval=int(interval), repeat=True, description="play", layout=W.Layout(display="none")
+        )
         self.play.add_class("qcsep-play")
-        self.play_button = W.ToggleButton(value=False, description="▶ play", icon="", layout=W.Layout(width="6.5em"),
-                                          tooltip="play the animation; click again to pause (the frames run in the browser)")
+        self.play_button = W.ToggleButton(
+            value=False,
+            description="▶ play",
+            icon="",
+            layout=W.Layout(width="6.5em"),
+            tooltip="play the animation; click again to pause (the frames run in the browser)",
+        )
         self.stop_button = W.Button(description="■ stop", layout=W.Layout(width="6em"), tooltip="stop: pause and go back to frame 0")
-        self.repeat_button = W.ToggleButton(value=True, description="↻ repeat", layout=W.Layout(width="7em"),
-                                            tooltip="repeat: start again from frame 0 at the end")
+        self.repeat_button = W.ToggleButton(
+            value=True, description="↻ repeat", layout=W.Layout(width="7em"), tooltip="repeat: start again from frame 0 at the end"
+        )
         for button, name in ((self.play_button, "play"), (self.stop_button, "stop"), (self.repeat_button, "repeat")):
             button.add_class(f"qcsep-{name}-button")
         W.jslink((self.play_button, "value"), (self.play, "playing"))
         W.jslink((self.repeat_button, "value"), (self.play, "repeat"))
         self.stop_button.on_click(self._stop)
-        self.frame = W.IntSlider(value=0, min=0, max=anim.n_frames - 1, step=1, description="frame",
-                                 tooltip="the animation frame (drag, or the arrow keys)", continuous_update=True, layout=W.Layout(width="18em"))
+        self.frame = W.IntSlider(
+            value=0,
+            min=0,
+            max=anim.n_frames - 1,
+            step=1,
+            description="frame",
+            tooltip="the animation frame (drag, or the arrow keys)",
+            continuous_update=True,
+            layout=W.Layout(width="18em"),
+        )
         self.frame.add_class(css_class_for("frame"))
         W.jslink((self.play, "value"), (self.frame, "value"))
         own_view = view is None
         self.view = view_for(anim) if own_view else view
         self.errors = errors if errors is not None else W.Output()
         self.frames_drawn = 0
-        self.controls = W.HBox([self.play, self.play_button, self.stop_button, self.repeat_button, self.frame],
-                               layout=W.Layout(align_items="center"))
+        self.controls = W.HBox([self.play, self.play_button, self.stop_button, self.repeat_button, self.frame], layout=W.Layout(align_items="center"))
         self.widget = W.VBox([self.controls, self.view, self.errors] if own_view else [self.controls])
         self.frame.observe(self._on_frame, names="value")
         self.show(0)
 
     def _repr_mimebundle_(self, **kwargs):
-        return with_static_snapshot(self.widget._repr_mimebundle_(**kwargs), [self.anim] if self.view is not None and self.view in self.widget.children else [])
+        return with_static_snapshot(
+            self.widget._repr_mimebundle_(**kwargs), [self.anim] if self.view is not None and self.view in self.widget.children else []
+        )
 
     def _stop(self, _button=None) -> None:
         self.play_button.value = False  # pauses the Play timer (jslinked to its "playing")

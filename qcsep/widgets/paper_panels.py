@@ -31,17 +31,25 @@ def _panel(fig: plots.LiveFigure, *, companion: bool = True, figsize=(6.4, 4.3),
     figures = [fig]
     if kind is not None and check_instance("companion", companion, bool):
         p = fig.params
-        figures.append(plots.frequency_response_figure(
-            Suspension(p["alpha"], p["eps"], p["xi"], p["y0"]), r_max=fig.r_max, nonlinear=False, r=p["r"] if kind == "point" else None,
-            figure=new_figure(figsize), figsize=figsize, title="frequency response of the car on the line",
-        ))
+        figures.append(
+            plots.frequency_response_figure(
+                Suspension(p["alpha"], p["eps"], p["xi"], p["y0"]),
+                r_max=fig.r_max,
+                nonlinear=False,
+                r=p["r"] if kind == "point" else None,
+                figure=new_figure(figsize),
+                figsize=figsize,
+                title="frequency response of the car on the line",
+            )
+        )
     if kind == "point":
         ranges = {"r": (0.0, fig.r_max), **(ranges or {})}
     return SliderPanel(figures, names, ranges=ranges, **options)
 
 
-def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear: bool = True, r_max: float = 10.0, figsize=(7.5, 4.8),
-                             continuous_update: bool | None = None) -> SliderPanel:
+def frequency_response_panel(
+    suspension: Suspension | None = None, *, nonlinear: bool = True, r_max: float = 10.0, figsize=(7.5, 4.8), continuous_update: bool | None = None
+) -> SliderPanel:
     """Fig. 2 with sliders for alpha, eps, xi and Y0.
 
     Parameters
@@ -65,7 +73,9 @@ def frequency_response_panel(suspension: Suspension | None = None, *, nonlinear:
     return _panel(fig, continuous_update=not fig.nonlinear if continuous_update is None else continuous_update)
 
 
-def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)) -> SliderPanel:
+def stiffness_ratio_panel(
+    alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)
+) -> SliderPanel:
     """Fig. 3 with sliders for both stiffness ratios, eps, xi and Y0.
 
     Parameters
@@ -88,8 +98,9 @@ def stiffness_ratio_panel(alpha: float = 4.0, alpha_ref: float = 6.0, eps: float
     return _panel(plots.stiffness_ratio_figure(alpha, alpha_ref, eps, xi, y0, figure=new_figure(figsize), figsize=figsize))
 
 
-def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3),
-                              companion: bool = True) -> SliderPanel:
+def separation_boundary_panel(
+    eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, r: float = 3.0, alpha: float = 2.0, *, figsize=(6.4, 4.3), companion: bool = True
+) -> SliderPanel:
     """Fig. 4 with a movable design point P (sliders r, alpha) and sliders eps, xi, Y0.
 
     Parameters
@@ -116,7 +127,9 @@ def separation_boundary_panel(eps: float = 4.0, xi: float = 0.4, y0: float = 1.0
     return _panel(fig, companion=companion, figsize=figsize)
 
 
-def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+def two_branches_panel(
+    alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0: float = 1.0, *, figsize=(6.4, 4.3), companion: bool = True
+) -> SliderPanel:
     """Fig. 5 with sliders alpha (the horizontal line), eps, xi and Y0.
 
     Parameters
@@ -141,8 +154,16 @@ def two_branches_panel(alpha: float = 2.0, eps: float = 4.0, xi: float = 0.2, y0
     return _panel(plots.two_branches_figure(alpha, eps, xi, y0, figure=new_figure(figsize), figsize=figsize), companion=companion, figsize=figsize)
 
 
-def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = paper.FIG6["eps_values"], eps: float = 8.0, y0: float = 1.0,
-                            alpha: float = 3.0, *, figsize=(6.4, 4.3), companion: bool = True) -> SliderPanel:
+def mass_ratio_series_panel(
+    xi: float = 0.3,
+    eps_values: Sequence[float] = paper.FIG6["eps_values"],
+    eps: float = 8.0,
+    y0: float = 1.0,
+    alpha: float = 3.0,
+    *,
+    figsize=(6.4, 4.3),
+    companion: bool = True,
+) -> SliderPanel:
     """Fig. 6 with sliders xi (all curves), eps (the shaded one), alpha (a car's line) and Y0.
 
     Parameters
@@ -167,9 +188,17 @@ def mass_ratio_series_panel(xi: float = 0.3, eps_values: Sequence[float] = paper
     return _panel(fig, companion=companion, figsize=figsize)
 
 
-def time_response_panel(suspension: Suspension | None = None, *, r: float = 6.0, periods: float = 4, initial: str = "steady",
-                        animation: bool = True, figsize=(8.0, 5.6), animation_figsize=(4.2, 5.6),
-                        continuous_update: bool = False) -> SliderPanel:
+def time_response_panel(
+    suspension: Suspension | None = None,
+    *,
+    r: float = 6.0,
+    periods: float = 4,
+    initial: str = "steady",
+    animation: bool = True,
+    figsize=(8.0, 5.6),
+    animation_figsize=(4.2, 5.6),
+    continuous_update: bool = False,
+) -> SliderPanel:
     """Time histories (:func:`qcsep.plots.time_response_figure`) with sliders alpha, eps, xi, Y0, r.
 
     With ``animation`` the quarter car is drawn beside them

@@ -43,8 +43,13 @@ class RealCarPanel(SliderPanel):
     """
 
     def __init__(self, figure: plots.RealCarFigure, preset: str | None):
-        self.preset = W.Dropdown(options=[*dimensional.PRESETS, CUSTOM], value=preset or CUSTOM, description="preset car",
-                                 style={"description_width": "8.5em"}, layout=W.Layout(width="26em"))
+        self.preset = W.Dropdown(
+            options=[*dimensional.PRESETS, CUSTOM],
+            value=preset or CUSTOM,
+            description="preset car",
+            style={"description_width": "8.5em"},
+            layout=W.Layout(width="26em"),
+        )
         self.preset.add_class("qcsep-preset")
         super().__init__([figure], REAL_CAR_SLIDERS, continuous_update=True, header=[self.preset])
         # Labels with units ("cₛ damper, N s/m") need a wider description than the paper's symbols.
@@ -105,7 +110,9 @@ class RealCarPanel(SliderPanel):
         return f"<b>{params}</b><br>{nondim}<pre class='qcsep-answer' style='margin:0.3em 0'>{html.escape(self.answer_text())}</pre>"
 
 
-def real_car_panel(preset: str | None = "sedan", *, amplitude: float = 20.0, wavelength: float = 1.0, speed: float = 60.0, figsize=(7.5, 8.0), **car) -> RealCarPanel:
+def real_car_panel(
+    preset: str | None = "sedan", *, amplitude: float = 20.0, wavelength: float = 1.0, speed: float = 60.0, figsize=(7.5, 8.0), **car
+) -> RealCarPanel:
     """Notebook 10: a real car on a washboard road, with sliders in physical units.
 
     Parameters

@@ -26,11 +26,20 @@ class RoadPanel(SliderPanel):
     """
 
     def __init__(self, figure: plots.RoadDriveFigure, preset: str):
-        self.preset = W.Dropdown(options=list(dimensional.PRESETS), value=preset, description="preset car",
-                                 style={"description_width": "8.5em"}, layout=W.Layout(width="26em"))
+        self.preset = W.Dropdown(
+            options=list(dimensional.PRESETS),
+            value=preset,
+            description="preset car",
+            style={"description_width": "8.5em"},
+            layout=W.Layout(width="26em"),
+        )
         self.preset.add_class("qcsep-preset")
-        self.road_class = W.ToggleButtons(options=list(road.ROAD_CLASSES), value=figure.params["road_class"],
-                                          description="ISO 8608 class", style={"description_width": "8.5em", "button_width": "2.6em"})
+        self.road_class = W.ToggleButtons(
+            options=list(road.ROAD_CLASSES),
+            value=figure.params["road_class"],
+            description="ISO 8608 class",
+            style={"description_width": "8.5em", "button_width": "2.6em"},
+        )
         self.road_class.add_class("qcsep-road-class")
         super().__init__([figure], ["speed"], ranges={"speed": ROAD_SPEED_RANGE}, continuous_update=False)
         self.preset.observe(self._on_choice, names="value")
@@ -67,8 +76,13 @@ class RoadPanel(SliderPanel):
     def answers(self) -> dict[str, float]:
         """DLC, the Gaussian share of time off the road, the exact one, and lift-offs per km (Rice, exact)."""
         d = self.figure.data
-        return {"dlc": d.dlc, "gaussian": d.gaussian, "exact": d.response.flight_fraction,
-                "rice_per_km": d.rice_per_km, "exact_per_km": d.response.lift_offs_per_km}
+        return {
+            "dlc": d.dlc,
+            "gaussian": d.gaussian,
+            "exact": d.response.flight_fraction,
+            "rice_per_km": d.rice_per_km,
+            "exact_per_km": d.response.lift_offs_per_km,
+        }
 
     def _readout_html(self, values: dict) -> str:
         a = self.answers()
@@ -83,8 +97,9 @@ class RoadPanel(SliderPanel):
         return f"<b>{title}</b><table class='qcsep-answer'><tr>{head}</tr><tr>{body}</tr></table>"
 
 
-def road_panel(preset: str = "sedan", road_class: str = "D", speed: float = 100.0, *, length_m: float = 2000.0,
-               seed: int = 0, figsize=(7.5, 6.0)) -> RoadPanel:
+def road_panel(
+    preset: str = "sedan", road_class: str = "D", speed: float = 100.0, *, length_m: float = 2000.0, seed: int = 0, figsize=(7.5, 6.0)
+) -> RoadPanel:
     """Notebook 13: a preset car on an ISO 8608 road; DLC, the Gaussian estimate and the exact answer side by side.
 
     Parameters

@@ -10,6 +10,7 @@ import ipywidgets as W
 
 from qcsep._validate import TABLE1_RANGES, check_real
 
+
 @dataclass(frozen=True)
 class SliderSpec:
     """How a parameter is shown as a slider: symbol, short label, meaning, range, step, format."""

@@ -85,8 +85,7 @@ def _new_page(browser):
 
 
 def _failed(request) -> bool:
-    return any(getattr(request.node, f"rep_{when}", None) is not None
-               and getattr(request.node, f"rep_{when}").failed for when in ("setup", "call"))
+    return any(getattr(request.node, f"rep_{when}", None) is not None and getattr(request.node, f"rep_{when}").failed for when in ("setup", "call"))
 
 
 def _save_artifacts(request, page, console: list[str]) -> None:

@@ -51,8 +51,7 @@ def canvas_snapshot(scope, index: int = 0) -> str:
 def figure_snapshots(scope) -> list[str]:
     """Every figure in ``scope`` as data: canvas PNG data URLs, then inline images' ``src``."""
     canvases, images = figure_locators(scope)
-    return (canvases.evaluate_all("els => els.map(c => c.toDataURL())")
-            + images.evaluate_all("els => els.map(i => i.src)"))
+    return canvases.evaluate_all("els => els.map(c => c.toDataURL())") + images.evaluate_all("els => els.map(i => i.src)")
 
 
 def assert_figures_rendered(scope, timeout: float = 30.0, min_ink: float = 0.002) -> int:
@@ -60,9 +59,9 @@ def assert_figures_rendered(scope, timeout: float = 30.0, min_ink: float = 0.002
 
     Also waits for widgets still saying "Loading widget..." to render (a widget that never renders fails).
     """
+
     def settled():
-        loading = [t for t in scope.locator(".jp-OutputArea-output").all_inner_texts()
-                   if t.strip() == "Loading widget..."]
+        loading = [t for t in scope.locator(".jp-OutputArea-output").all_inner_texts() if t.strip() == "Loading widget..."]
         return not loading
 
     poll(settled, timeout, "every widget to render (some still say 'Loading widget...')", interval=0.2)
@@ -203,8 +202,7 @@ def key_to_figure_latency(scope, name: str, key: str = "ArrowRight", settle: flo
     handle.focus()
     page.evaluate(_LATENCY_ARM_JS, CANVAS_SELECTOR)
     page.keyboard.press(key)
-    page.wait_for_function("() => window.__qcsepLatency.t1 !== null || window.__qcsepLatency.timedOut",
-                           timeout=20_000, polling=50)
+    page.wait_for_function("() => window.__qcsepLatency.t1 !== null || window.__qcsepLatency.timedOut", timeout=20_000, polling=50)
     state = page.evaluate("() => window.__qcsepLatency")
     if state["timedOut"]:
         raise AssertionError(f"no figure changed within 15 s of pressing {key} on slider {name}")
@@ -235,8 +233,7 @@ _BURST_ARM_JS = """
 """
 
 
-def burst_settle(scope, slider: str, key: str, presses: int = 30, expected_text: str | None = None,
-                 timeout: float = 30.0) -> float:
+def burst_settle(scope, slider: str, key: str, presses: int = 30, expected_text: str | None = None, timeout: float = 30.0) -> float:
     """Seconds from the last of ``presses`` fast arrow presses on ``slider`` to the last frame in which a figure
     changed, once the readout shows ``expected_text.format(final value)`` (if given) and no figure changed for 1 s.
 
@@ -282,8 +279,7 @@ def eq5_amplitude_squared(r, alpha: float, eps: float, xi: float):
         return num / (z1 * z1 + z2 * z2)
 
 
-def eq5_separation_points(alpha: float, eps: float, xi: float, y0: float = 1.0,
-                          r_max: float | None = None, n: int = 200_001) -> list[float]:
+def eq5_separation_points(alpha: float, eps: float, xi: float, y0: float = 1.0, r_max: float | None = None, n: int = 200_001) -> list[float]:
     """Separation ratios: sign changes of y0 |Xt/Y0| - 1 on a fine grid, each polished with brentq.
 
     A brute-force reference for the readout; not the closed-form root finder of :mod:`qcsep.linear`.

@@ -107,8 +107,7 @@ class Server:
 
     def request(self, path: str, method: str = "GET", timeout: float = 10.0):
         """A REST call authenticated by the token header; returns the open response."""
-        request = urllib.request.Request(f"{self.url}{path}", method=method,
-                                         headers={"Authorization": f"token {self.token}"})
+        request = urllib.request.Request(f"{self.url}{path}", method=method, headers={"Authorization": f"token {self.token}"})
         return urllib.request.urlopen(request, timeout=timeout)
 
     def log_tail(self, n: int = 60) -> str:
@@ -185,6 +184,7 @@ def _die_with_parent() -> None:  # runs in the child between fork and exec
 def _sigterm_as_interrupt() -> Iterator[None]:
     """While a server runs, SIGTERM (``timeout``, CI cancelling) acts like Ctrl-C: pytest then runs its
     teardown and stops the server, instead of dying at once and leaving it behind."""
+
     def interrupt(signum, frame):
         raise KeyboardInterrupt(f"signal {signum}")
 
@@ -213,8 +213,12 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
         if workdir is None:
             workdir = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix=f"qcsep-{kind}-")))
         env = dict(os.environ)
-        for var, sub in [("JUPYTER_CONFIG_DIR", "config"), ("JUPYTER_RUNTIME_DIR", "runtime"),
-                         ("JUPYTER_DATA_DIR", "data"), ("IPYTHONDIR", "ipython")]:
+        for var, sub in [
+            ("JUPYTER_CONFIG_DIR", "config"),
+            ("JUPYTER_RUNTIME_DIR", "runtime"),
+            ("JUPYTER_DATA_DIR", "data"),
+            ("IPYTHONDIR", "ipython"),
+        ]:
             (workdir / sub).mkdir(parents=True, exist_ok=True)
             env[var] = str(workdir / sub)
         env["JUPYTER_PLATFORM_DIRS"] = "1"  # silences jupyter_core's deprecation notice in the log
@@ -224,16 +228,35 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
             _lab_user_settings(workdir / "config")
             # JupyterLab refuses to start as root without --allow-root (containers, CI): pass it only then.
             as_root = ["--allow-root"] if hasattr(os, "geteuid") and os.geteuid() == 0 else []
-            cmd = [sys.executable, "-m", "jupyterlab", "--no-browser", *as_root,
-                   "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-                   f"--IdentityProvider.token={token}", "--ServerApp.password=",
-                   f"--ServerApp.root_dir={root}", "--LabApp.expose_app_in_browser=True",
-                   "--LabApp.news_url=None",
-                   "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"]
+            cmd = [
+                sys.executable,
+                "-m",
+                "jupyterlab",
+                "--no-browser",
+                *as_root,
+                "--ServerApp.ip=127.0.0.1",
+                f"--ServerApp.port={port}",
+                "--ServerApp.port_retries=0",
+                f"--IdentityProvider.token={token}",
+                "--ServerApp.password=",
+                f"--ServerApp.root_dir={root}",
+                "--LabApp.expose_app_in_browser=True",
+                "--LabApp.news_url=None",
+                "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+            ]
             ready = f"http://127.0.0.1:{port}/api/status"
         elif kind == "voila":
-            cmd = [sys.executable, "-m", "voila", str(root), f"--port={port}", "--no-browser",
-                   "--Voila.ip=127.0.0.1", "--Voila.port_retries=0", f"--Voila.token={token}"]
+            cmd = [
+                sys.executable,
+                "-m",
+                "voila",
+                str(root),
+                f"--port={port}",
+                "--no-browser",
+                "--Voila.ip=127.0.0.1",
+                "--Voila.port_retries=0",
+                f"--Voila.token={token}",
+            ]
             ready = f"http://127.0.0.1:{port}/"
         else:
             raise ValueError(f"kind must be 'lab' or 'voila', got {kind!r}")
@@ -242,9 +265,16 @@ def jupyter_server(kind: str, root: Path, workdir: Path | None = None, timeout: 
         stack.enter_context(_sigterm_as_interrupt())
         # Own process group (so _stop reaches the server's children); dies with us even if we are SIGKILLed
         # (its kernels follow: ipykernel exits when its parent goes).
-        process = subprocess.Popen(cmd, cwd=root, env=env, stdout=log_file, stderr=subprocess.STDOUT,
-                                   stdin=subprocess.DEVNULL, start_new_session=True,
-                                   preexec_fn=_die_with_parent if sys.platform == "linux" else None)
+        process = subprocess.Popen(
+            cmd,
+            cwd=root,
+            env=env,
+            stdout=log_file,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+            preexec_fn=_die_with_parent if sys.platform == "linux" else None,
+        )
         stack.callback(_stop, process)
         _wait_until_answering(ready, process, log, timeout, token)
         yield Server(kind, f"http://127.0.0.1:{port}", root, log, process, token)
@@ -370,8 +400,7 @@ def run_all_and_wait(page, name: str, timeout: float = RUN_TIMEOUT_S) -> dict:
 
     state = poll(finished, timeout, f"all cells of {name} to run", interval=0.25)
     if not state["errors"] and state["unexecuted"]:
-        raise AssertionError(f"{name}: run finished ({state['run']}) but code cells {state['unexecuted']} "
-                             "never executed")
+        raise AssertionError(f"{name}: run finished ({state['run']}) but code cells {state['unexecuted']} never executed")
     return state
 
 
@@ -398,12 +427,17 @@ def assert_no_errors(page, name: str | None = None) -> None:
 
 def write_notebook(path, *sources: str) -> str:
     """A minimal nbformat-4 notebook with these code cells; returns its file name."""
-    cells = [{"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [],
-              "source": source} for source in sources]
-    path.write_text(json.dumps({
-        "cells": cells, "nbformat": 4, "nbformat_minor": 5,
-        "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
-    }))
+    cells = [{"cell_type": "code", "execution_count": None, "metadata": {}, "outputs": [], "source": source} for source in sources]
+    path.write_text(
+        json.dumps(
+            {
+                "cells": cells,
+                "nbformat": 4,
+                "nbformat_minor": 5,
+                "metadata": {"kernelspec": {"name": "python3", "display_name": "Python 3", "language": "python"}},
+            }
+        )
+    )
     return path.name
 
 
@@ -441,8 +475,12 @@ def open_in_voila(page, server: Server, name: str, timeout: float = RUN_TIMEOUT_
     """
     page.goto(server.page_url(f"/voila/render/{name}"), wait_until="domcontentloaded")
     # Voila 0.5 shows "Running ..." in #loading while it executes cells and removes it when done.
-    poll(lambda: page.evaluate("() => document.readyState === 'complete' && !document.getElementById('loading')"),
-         timeout, f"Voila to render {name}", 0.2)
+    poll(
+        lambda: page.evaluate("() => document.readyState === 'complete' && !document.getElementById('loading')"),
+        timeout,
+        f"Voila to render {name}",
+        0.2,
+    )
 
 
 class NoChromium(RuntimeError):

@@ -24,8 +24,11 @@ def _notebooks_with_state() -> list[str]:
     ``x = plots.*_figure(``), i.e. has state a browser run could change: a new one (12, ...) is covered
     without editing this list. (01 only displays a static figure.)"""
     made = re.compile(r"^\s*\w+\s*=\s*(?:widgets\.\w+_panel|plots\.\w+_figure)\(", re.M)
-    return [path.name for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
-            if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")]
+    return [
+        path.name
+        for path in sorted(lab.NOTEBOOKS.glob("*.ipynb"))
+        if any(made.search(cell.source) for cell in nbformat.read(path, as_version=4).cells if cell.cell_type == "code")
+    ]
 
 
 STATE_NOTEBOOKS = _notebooks_with_state()

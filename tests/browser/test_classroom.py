@@ -36,13 +36,17 @@ def test_explorer_app_in_voila_starts_in_the_headless_state(voila_server, page):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, slider, key, text", [("03_stiffness_ratio.ipynb", "xi", "ArrowLeft", "ξ = {:.2f}"),
-                                                     ("09_explorer.ipynb", "r", "ArrowRight", "at r = {:.2f}")])
+@pytest.mark.parametrize(
+    "name, slider, key, text",
+    [("03_stiffness_ratio.ipynb", "xi", "ArrowLeft", "ξ = {:.2f}"), ("09_explorer.ipynb", "r", "ArrowRight", "at r = {:.2f}")],
+)
 def test_thirty_presses_settle_within_1_5_s_in_lab(name, slider, key, text, lab_session, lab_page):
     lab.open_notebook(lab_page, lab_session, name)
     lab.run_all_and_wait(lab_page, name)
     interact.assert_figures_rendered(lab_page)
-    settle = min(interact.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2))  # the better of two bursts: the machine is shared
+    settle = min(
+        interact.burst_settle(lab_page, slider, key, expected_text=text) for _ in range(2)
+    )  # the better of two bursts: the machine is shared
     assert settle <= 1.5, f"{name}: the figures settled {settle:.2f} s after the last press"
 
 
@@ -100,9 +104,11 @@ def test_alternating_presses_on_two_sliders_end_on_the_last_car_in_lab(lab_sessi
         interact.press_alternately(lab_page, ["alpha", "eps"], presses=6, key=key)
         alpha, eps = interact.slider_value(lab_page, "alpha"), interact.slider_value(lab_page, "eps")
         (s,) = interact.eq5_separation_points(alpha, eps, 0.4)
-        lab.poll(lambda: f"S: r = {s:.5f}" in interact.readout_text(lab_page), 20,
-                 f"round {round_}: the readout to show S = {s:.5f} of (alpha, eps) = ({alpha}, {eps}); it shows "
-                 + interact.readout_text(lab_page)[:160])
+        lab.poll(
+            lambda: f"S: r = {s:.5f}" in interact.readout_text(lab_page),
+            20,
+            f"round {round_}: the readout to show S = {s:.5f} of (alpha, eps) = ({alpha}, {eps}); it shows " + interact.readout_text(lab_page)[:160],
+        )
         kernel = kernel_slider_values(lab_page)
         assert (kernel["alpha"], kernel["eps"]) == (alpha, eps)
     assert (alpha, eps) == (6.03, 4.3)  # 3 presses each right, right, left: every press arrived
@@ -122,12 +128,14 @@ def test_a_value_typed_into_the_slider_readout_moves_kernel_and_figures_in_lab(l
         lab.poll(lambda: interact.slider_value(lab_page, "alpha") == value, 10, f"the alpha slider to print {value}")
         points = interact.eq5_separation_points(value, 4.0, 0.4)
         expected = "separation points S: r = " + ", ".join(f"{p:.5f}" for p in points)
-        lab.poll(lambda: expected in interact.readout_text(lab_page), 30,
-                 f"the readout to show {expected!r} after typing alpha = {value}")
+        lab.poll(lambda: expected in interact.readout_text(lab_page), 30, f"the readout to show {expected!r} after typing alpha = {value}")
         assert kernel_slider_values(lab_page)["alpha"] == value
         # Fig. 2, the map (P moved) and the time response all redraw (a canvas may arrive after the readout).
-        lab.poll(lambda: all(a != b for a, b in zip(pictures, interact.figure_snapshots(lab_page))), 30,
-                 f"all three figures to change after typing alpha = {value}")
+        lab.poll(
+            lambda: all(a != b for a, b in zip(pictures, interact.figure_snapshots(lab_page))),
+            30,
+            f"all three figures to change after typing alpha = {value}",
+        )
     lab.assert_no_errors(lab_page, name)
 
 

@@ -60,8 +60,7 @@ def _number(text: str) -> tuple[float, float]:
 
 
 def printed_lists(text: str) -> list[list[tuple[float, float]]]:
-    return [[] if m.group(1) == "none" else [_number(x) for x in m.group(1).split(", ")]
-            for m in R_LIST.finditer(text)]
+    return [[] if m.group(1) == "none" else [_number(x) for x in m.group(1).split(", ")] for m in R_LIST.finditer(text)]
 
 
 def _corners(params: dict[str, float], tols: dict[str, float]) -> list[dict[str, float]]:
@@ -75,15 +74,16 @@ def _corners(params: dict[str, float], tols: dict[str, float]) -> list[dict[str,
 
 def _amplitude_range(r: float, r_tol: float, params, tols) -> tuple[float, float]:
     """min and max of y0 |Xt/Y0| (printed eq. 5) over the rounding of r and of the car's printed values."""
-    values = [car["y0"] * math.sqrt(interact.eq5_amplitude_squared(car["r"], car["alpha"], car["eps"], car["xi"]))
-              for car in _corners({**params, "r": r}, {**tols, "r": r_tol})]
+    values = [
+        car["y0"] * math.sqrt(interact.eq5_amplitude_squared(car["r"], car["alpha"], car["eps"], car["xi"]))
+        for car in _corners({**params, "r": r}, {**tols, "r": r_tol})
+    ]
     return min(values), max(values)
 
 
 def _points_range(alpha_key: str, params, tols) -> tuple[list[float], list[float]] | None:
     """Per-point min and max of the eq. (5) separation points over the rounding box (None: count changes)."""
-    lists = [interact.eq5_separation_points(car[alpha_key], car["eps"], car["xi"], car["y0"])
-             for car in _corners(params, tols)]
+    lists = [interact.eq5_separation_points(car[alpha_key], car["eps"], car["xi"], car["y0"]) for car in _corners(params, tols)]
     if len({len(points) for points in lists}) != 1:
         return None
     return [min(column) for column in zip(*lists)], [max(column) for column in zip(*lists)]
@@ -113,8 +113,7 @@ def readout_problems(text: str, params: dict[str, float], tols: dict[str, float]
     problems = []
     alpha_keys = ["alpha"] + (["alpha_ref"] if "alpha_ref" in params else [])
     ranges = {key: _points_range(key, params, tols) for key in alpha_keys}
-    nominal = {key: interact.eq5_separation_points(params[key], params["eps"], params["xi"], params["y0"])
-               for key in alpha_keys}
+    nominal = {key: interact.eq5_separation_points(params[key], params["eps"], params["xi"], params["y0"]) for key in alpha_keys}
     shown = {key: f"{key} = {params[key]}: r = {[round(e, 6) for e in nominal[key]] or 'none'}" for key in alpha_keys}
     lists = printed_lists(text)
 
@@ -123,12 +122,12 @@ def readout_problems(text: str, params: dict[str, float], tols: dict[str, float]
 
     for printed in lists:
         if not any(matches(printed, key) for key in alpha_keys):
-            problems.append(f"printed r = {[v for v, _ in printed] or 'none'} is not the eq. (5) list of "
-                            + " or ".join(shown.values()))
+            problems.append(f"printed r = {[v for v, _ in printed] or 'none'} is not the eq. (5) list of " + " or ".join(shown.values()))
     if lists:
         for key in alpha_keys:
             if not any(matches(printed, key) for printed in lists):
                 problems.append(f"no printed list for {shown[key]}")
+
     def ratio(printed: str) -> tuple[float, float]:
         r, r_tol = _number(printed)
         if "r" in params and abs(r - params["r"]) <= r_tol:  # the r slider's exact value, printed rounded
@@ -186,6 +185,7 @@ def current_parameters(scope, fixed: dict[str, float]) -> tuple[dict[str, float]
 
 def check_readout(scope, fixed: dict[str, float], after: str, timeout: float = 30.0) -> None:
     """Wait until the readout in ``scope`` agrees with eq. (5) for the car's current values."""
+
     def problems():
         car = current_parameters(scope, fixed)  # re-read: a dimensional readout prints the car
         return readout_problems(interact.readout_text(scope), *car) if car else []
@@ -193,8 +193,9 @@ def check_readout(scope, fixed: dict[str, float], after: str, timeout: float = 3
     try:
         lab.poll(lambda: not problems(), timeout, "the readout to agree with eq. (5)", interval=0.1)
     except AssertionError:
-        raise AssertionError(f"{after}, with {current_parameters(scope, fixed)}: readout "
-                             f"{interact.readout_text(scope)!r}: " + "; ".join(problems())) from None
+        raise AssertionError(
+            f"{after}, with {current_parameters(scope, fixed)}: readout {interact.readout_text(scope)!r}: " + "; ".join(problems())
+        ) from None
 
 
 def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, timeout: float = 60.0, car: bool = True) -> None:
@@ -212,15 +213,12 @@ def check_slider(scope, name: str, fixed: dict[str, float], presses: int = 2, ti
 
     interact.move_slider(scope, name, presses, key)
 
-    value_after = interact.wait_for_change(lambda: interact.slider_value(scope, name), value_before, 10,
-                                      f"slider {name} to move from {value_before}")
+    value_after = interact.wait_for_change(lambda: interact.slider_value(scope, name), value_before, 10, f"slider {name} to move from {value_before}")
     moved = f"slider {name} moved {value_before} -> {value_after}"
     if pictures_before:
-        interact.wait_for_change(lambda: interact.figure_snapshots(scope), pictures_before, timeout,
-                            f"a figure to change after {moved}")
+        interact.wait_for_change(lambda: interact.figure_snapshots(scope), pictures_before, timeout, f"a figure to change after {moved}")
     if readout_before and name not in NOT_CAR_SLIDERS:
-        interact.wait_for_change(lambda: interact.readout_text(scope), readout_before, timeout,
-                            f"the readout to change after {moved}")
+        interact.wait_for_change(lambda: interact.readout_text(scope), readout_before, timeout, f"the readout to change after {moved}")
     if readout_before and car:
         check_readout(scope, fixed, moved, timeout)
     lab.assert_no_errors(scope)
@@ -255,19 +253,28 @@ def test_notebook_runs_clean_in_lab(notebook, lab_session, lab_page):
 # --------------------------------------------------------------------------------------------- harness
 # Readouts as qcsep.widgets printed them in notebooks 05, 07, 09 and 10 (car: alpha, eps, xi, y0).
 RECORDED_READOUTS = [
-    ({"alpha": 2.0, "eps": 4.0, "xi": 0.2, "y0": 1.0},
-     "α = 2.00 · ε = 4.0 · ξ = 0.20 · Y₀ = 1.00\nxi_c = 0.27639; r = 0.55108, 1.07009, 2.39817\n"
-     "separation points S: r = 0.55108, 1.07009, 2.39817"),
-    ({"alpha": 6.0, "eps": 4.0, "xi": 0.4, "y0": 1.0, "r": 6.0},
-     "α = 6.00 · ε = 4.0 · ξ = 0.40 · Y₀ = 1.00 · r = 6.00\nr = 6.000: flight fraction 0.3845, lift-off at "
-     "τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T"),
-    ({"alpha": 6.0, "eps": 4.0, "xi": 0.4, "y0": 1.0, "r": 6.0},
-     "Separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time\n"
-     "separation points S: r = 4.39574\nat r = 6.00: |Xt| = 1.9990 (linear, eq. 5) > 1: the linear wheel would "
-     "pull on the road\nswitching model, r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208"),
-    ({}, "mₛ = 4500 · y₀ = 30.0 · v = 52.0\nα = 6.0000, ε = 9.0000, ξ = 0.1500, Y₀ = 1.1009\n"
-         "road λ = 10 m, amplitude 30 mm: separation speeds 49.2, 55.3, 286.6 km/h\n"
-         "at 52 km/h: r = 0.9076, |Xt| = 1.1338 -> wheel leaves the road"),
+    (
+        {"alpha": 2.0, "eps": 4.0, "xi": 0.2, "y0": 1.0},
+        "α = 2.00 · ε = 4.0 · ξ = 0.20 · Y₀ = 1.00\nxi_c = 0.27639; r = 0.55108, 1.07009, 2.39817\n"
+        "separation points S: r = 0.55108, 1.07009, 2.39817",
+    ),
+    (
+        {"alpha": 6.0, "eps": 4.0, "xi": 0.4, "y0": 1.0, "r": 6.0},
+        "α = 6.00 · ε = 4.0 · ξ = 0.40 · Y₀ = 1.00 · r = 6.00\nr = 6.000: flight fraction 0.3845, lift-off at "
+        "τ = 0.208, 1.255, 2.302, 3.349; steady orbit of period 1 T",
+    ),
+    (
+        {"alpha": 6.0, "eps": 4.0, "xi": 0.4, "y0": 1.0, "r": 6.0},
+        "Separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time\n"
+        "separation points S: r = 4.39574\nat r = 6.00: |Xt| = 1.9990 (linear, eq. 5) > 1: the linear wheel would "
+        "pull on the road\nswitching model, r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208",
+    ),
+    (
+        {},
+        "mₛ = 4500 · y₀ = 30.0 · v = 52.0\nα = 6.0000, ε = 9.0000, ξ = 0.1500, Y₀ = 1.1009\n"
+        "road λ = 10 m, amplitude 30 mm: separation speeds 49.2, 55.3, 286.6 km/h\n"
+        "at 52 km/h: r = 0.9076, |Xt| = 1.1338 -> wheel leaves the road",
+    ),
     # Y0 printed with 3 significant digits: the check must allow for that rounding.
     ({}, "α = 2.0077, ε = 8.9841, ξ = 0.1500, Y₀ = 0.0822\nat 52 km/h: r = 0.9084, |Xt| = 0.0932 -> in contact"),
 ]
@@ -282,11 +289,16 @@ def test_readout_checker_accepts_right_and_rejects_wrong_readouts(params, text):
     car = (params, tols)
     assert readout_problems(text, *car) == []
     # Change one printed digit of each checked number in turn: the checker must notice every one.
-    checked = [m.span(g) for rx, groups in ((R_LIST, [1]), (XT_AT_R, [2]), (INTERVAL, [1]))
-               for m in rx.finditer(text) for g in groups if m.group(g)[-1:].isdigit()]
+    checked = [
+        m.span(g)
+        for rx, groups in ((R_LIST, [1]), (XT_AT_R, [2]), (INTERVAL, [1]))
+        for m in rx.finditer(text)
+        for g in groups
+        if m.group(g)[-1:].isdigit()
+    ]
     assert checked or "flight fraction" in text
     for _, end in checked:
-        wrong = text[:end - 1] + str((int(text[end - 1]) + 3) % 10) + text[end:]
+        wrong = text[: end - 1] + str((int(text[end - 1]) + 3) % 10) + text[end:]
         assert readout_problems(wrong, *car), wrong
     # A verdict or a flight that contradicts eq. (5) is caught too.
     for right, wrong in (("> 1", "< 1"), ("leaves the road", "in contact"), ("fraction 0.3845", "fraction 0.0")):

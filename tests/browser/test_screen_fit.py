@@ -40,8 +40,7 @@ def _smallest_atlas_text_px() -> float:
 
     figure = widgets.atlas_panel().figure.figure
     figure.canvas.draw()
-    texts = [t for t in figure.findobj(lambda a: hasattr(a, "get_fontsize") and hasattr(a, "get_text"))
-             if t.get_visible() and t.get_text().strip()]
+    texts = [t for t in figure.findobj(lambda a: hasattr(a, "get_fontsize") and hasattr(a, "get_text")) if t.get_visible() and t.get_text().strip()]
     return min(t.get_fontsize() for t in texts) * figure.dpi / 72
 
 
