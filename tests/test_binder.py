@@ -66,9 +66,10 @@ def test_every_install_of_the_makefile_goes_through_the_lock():
     assert re.search(r"^PIP_INSTALL = .*pip install .*--constraint \$\(LOCK\)", makefile, flags=re.M)
     recipes = [line.strip() for line in makefile.splitlines() if line.startswith("\t")]
     # `make lock` alone resolves afresh (in its throw-away venv); every other install is constrained.
-    unlocked = [line for line in recipes if "pip install" in line and "$(LOCK_VENV)" not in line]
+    installs = [line for line in recipes if "pip install" in line or "$(PIP_INSTALL)" in line]
+    unlocked = [line for line in installs if "$(LOCK_VENV)" not in line and "$(PIP_INSTALL)" not in line and "--constraint $(LOCK)" not in line]
     assert not unlocked, f"Makefile installs without the lock: {unlocked}"
-    assert sum("$(PIP_INSTALL) -e" in line for line in recipes) >= 3  # lab, app, test
+    assert sum(" -e '.[" in line for line in installs if "$(LOCK_VENV)" not in line) >= 3  # lab, app, test
 
 
 def test_lock_says_where_it_comes_from_and_pins_every_dependency():
