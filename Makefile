@@ -92,10 +92,10 @@ lab: $(LAB_STAMP)
 	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 
-# pytest-xdist runs the suite on every core; --dist loadfile keeps a file (a notebook's cells, a module's
-# fixtures and servers) on one worker.
+# pytest-xdist runs the suite on every core; --dist loadgroup with the groups of tests/conftest.py keeps a file
+# (a notebook's cells, a module's fixtures and servers) on one worker, except the Lab Run-All tests, spread one by one.
 TEST_WORKERS ?= auto
-PYTEST = $(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
+PYTEST = $(PY) -m pytest -n $(TEST_WORKERS) --dist loadgroup
 
 test: $(STAMP)
 	$(PYTEST)

@@ -41,6 +41,21 @@ def pytest_configure(config):
         print(f"qcsep: kernels ready in {time.monotonic() - start:.1f} s ({done.stdout.strip()})", file=sys.stderr)
 
 
+#: Files whose tests pytest-xdist may hand to its workers one by one: each test stands alone (one notebook's Run All
+#: in Lab, about half a minute each), and kept together they were the longest stretch of one worker.
+SPREAD_FILES = {"test_notebooks_in_lab.py"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``--dist loadgroup``, keep every other file on one worker: a notebook's cells share one kernel under
+    nbval, and a module's fixtures (servers, computed atlases) are built once."""
+    if not config.pluginmanager.hasplugin("xdist"):
+        return
+    for item in items:
+        if item.path.name not in SPREAD_FILES:
+            item.add_marker(pytest.mark.xdist_group(str(item.path)))
+
+
 def running_in_ci() -> bool:
     """True when the environment says CI (``CI=true``, as ``.ci/run`` exports)."""
     return os.environ.get("CI", "").strip().lower() in {"1", "true", "yes"}
