@@ -21,8 +21,9 @@ import math
 import numba
 import numpy as np
 
-# The named contracts at the compiled boundary (status table, recorder buffers), in one place.
-from qcsep.switching.contracts import (
+# The named contracts at the compiled boundary (status table, recorder buffers), in one place; the
+# kernels' callers read them from here too.
+from qcsep.switching.contracts import (  # noqa: F401
     CANCEL,
     MAX_SWITCHES_PER_STEP,
     NOT_CONVERGED,

@@ -85,7 +85,7 @@ class Attractor:
     lyapunov: float
     state: np.ndarray = field(repr=False)
     basin_share: float = 0.0
-    samples: np.ndarray = field(repr=False, default=None)  # Poincare samples (k, 4): its points
+    samples: np.ndarray | None = field(repr=False, default=None)  # Poincare samples (k, 4): its points
 
 
 class Attractors(tuple):

@@ -23,20 +23,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple, Sequence
+from typing import Literal, NamedTuple
+from collections.abc import Sequence
 
 import numpy as np
 
 from qcsep import _orbits
 from qcsep._orbits import (
-    _SWEEP_START_ADVICE,
-    UNDAMPED_SWEEP_WINDOW,
     check_limits,
     check_r,
     check_r_values,
     initial_state,
     progress_bar,
-    sweep_window,
 )
 from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
@@ -258,8 +256,8 @@ class Sweep:
     converged: np.ndarray
     linear_max_xt: np.ndarray
     direction: str
-    kind: np.ndarray = field(default=None)
-    state: np.ndarray = field(default=None, repr=False)
+    kind: np.ndarray | None = field(default=None)
+    state: np.ndarray | None = field(default=None, repr=False)
 
 
 class PoincareSamples(NamedTuple):
@@ -329,7 +327,6 @@ def simulate(
     spp = check_integer("samples_per_period", samples_per_period, 1, MAX_STEPS_PER_PERIOD)
     z0 = initial_state(susp, r, initial)
     sys = _System(susp, r, min_steps=max(_MIN_STEPS, spp))
-    span = periods * sys.period
     n_steps = periods * sys.n
     if n_steps + 1 > MAX_SAMPLES:
         raise ValueError(

@@ -41,7 +41,7 @@ def shares_sum_to_one(found) -> bool:
     return abs(sum(a.basin_share for a in found) + found.unsettled_share - 1.0) <= 1e-12
 
 
-# --------------------------------------------------------------------------- item 1: periods by recurrence
+# --------------------------------------------------------------------------- periods by recurrence
 
 
 @pytest.mark.slow
@@ -58,7 +58,7 @@ def test_period_17_is_periodic_not_quasi_periodic():
     assert shares_sum_to_one(found)
 
 
-# --------------------------------------------------------------------------- item 2: the orbit the motion reaches
+# --------------------------------------------------------------------------- the orbit the motion reaches
 
 
 @pytest.mark.slow
@@ -74,7 +74,7 @@ def test_start_is_assigned_to_the_orbit_its_motion_reaches():
     assert float(np.abs(orbit_points - late).max(axis=1).min()) < 1e-6
 
 
-# --------------------------------------------------------------------------- item 3: stationary windows only
+# --------------------------------------------------------------------------- stationary windows only
 
 
 @pytest.mark.slow
@@ -109,7 +109,7 @@ def test_balance_identity_separates_a_steady_window_from_a_drifting_one():
     assert not is_stationary(win)
 
 
-# --------------------------------------------------------------------------- item 4: atlas rows are sweeps
+# --------------------------------------------------------------------------- atlas rows are sweeps
 
 
 def _assert_rows_equal_sweeps(eps, xi, alphas, r):

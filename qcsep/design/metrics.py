@@ -136,14 +136,15 @@ def _nodes(car: QuarterCar, speed: float, ks: np.ndarray, cs: np.ndarray, road_c
         edges.append(hi)
         widths.append(_COARSE_PANEL)
     x, wq = np.polynomial.legendre.leggauss(_GAUSS_ORDER)
-    log_n, weight = [], []
+    log_n_parts: list[np.ndarray] = []
+    weight_parts: list[np.ndarray] = []
     for a, b, width in zip(edges[:-1], edges[1:], widths):
         panels = max(1, math.ceil((b - a) / width))
         left = a + (b - a) * np.arange(panels) / panels
         h = (b - a) / panels
-        log_n.append((left[:, None] + 0.5 * h * (x + 1.0)).ravel())
-        weight.append(np.tile(0.5 * h * wq, panels))
-    log_n, weight = np.concatenate(log_n), np.concatenate(weight)
+        log_n_parts.append((left[:, None] + 0.5 * h * (x + 1.0)).ravel())
+        weight_parts.append(np.tile(0.5 * h * wq, panels))
+    log_n, weight = np.concatenate(log_n_parts), np.concatenate(weight_parts)
     n = np.exp(log_n)
     weight = weight * n * iso8608_psd(n, road_class, waviness)
     return 2.0 * math.pi * v * n, v * n, weight

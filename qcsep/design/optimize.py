@@ -268,6 +268,7 @@ def optimize_suspension(
             if gx.max() <= _FEASIBLE and value.max() < best_value:
                 best_x, best_value = x, value.max()
     feasible = best_value < math.inf
+    assert best_x is not None  # a feasible optimum, or else the least violating point
     ks, cs = prob.design(best_x)
     chosen = QuarterCar(ms=car.ms, mu=car.mu, ks=ks, kt=car.kt, cs=cs, g=car.g)
     a_x, g_x = prob.at(best_x)
@@ -388,9 +389,9 @@ def verify_by_simulation(design: SuspensionDesign, *, length_m: float = 5000.0, 
         mc = lift_off_monte_carlo(design.car, design.metrics.road_class, speeds, length_m=length, seed=seed + k, progress=progress)
         shares.append(mc.exact_fraction)
         km += mc.length_m / 1e3
-    shares = np.array(shares)
-    exact = shares.mean(axis=0)
-    se = shares.std(axis=0, ddof=1) / math.sqrt(runs)
+    share_rows = np.array(shares)  # (runs, speeds)
+    exact = share_rows.mean(axis=0)
+    se = share_rows.std(axis=0, ddof=1) / math.sqrt(runs)
     dlc = np.atleast_1d(design.metrics.dlc).ravel()
     gaussian = np.atleast_1d(design.metrics.lift_off_probability).ravel()
     expected = np.atleast_1d(design.metrics.lift_offs_per_km).ravel() * km

@@ -25,7 +25,7 @@ from qcsep._validate import check_integer, check_real
 from qcsep.dimensional import QuarterCar
 from qcsep.plots._base import LiveFigure
 from qcsep.plots.road import _car_name, _checked_car  # a preset name or a QuarterCar, as notebook 13 takes it
-from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_HATCH
+from qcsep.plots._style import OKABE_ITO, SEPARATION_EDGE, SEPARATION_HATCH
 
 #: a_w levels drawn: the boundaries of the comfort reactions of ISO 2631-1 Annex C (m/s^2).
 COMFORT_LEVELS = (0.315, 0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0, 2.5)
