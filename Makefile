@@ -14,7 +14,7 @@ PORT ?= 8888
 LOCK := constraints.txt
 PIP_INSTALL = $(PY) -m pip install --quiet --constraint $(LOCK)
 
-.PHONY: lab test test-fast bench figures app student binder-link docs lint lock clean help
+.PHONY: install lab test test-fast bench figures app student binder-link docs lint lock clean help
 
 help:
 	@echo "make lab      create .venv, install, open JupyterLab at notebooks/00_index.ipynb"
@@ -35,10 +35,14 @@ $(PY):
 
 # Reinstall when the project metadata or the lock changes, always at the locked versions (a new upstream
 # release changes nothing until `make lock` is run on purpose); then compile the numba kernels once
-# (tools/compile_kernels.py).
+# (tools/compile_kernels.py). A first `make lab` takes minutes: each step says what it does and how long it
+# takes, and pip (not quiet here) lists what it installs.
 $(LAB_STAMP): pyproject.toml $(LOCK) | $(PY)
+	@echo "[make lab 1/3] updating pip"
 	$(PIP_INSTALL) pip
-	$(PIP_INSTALL) -e '.[lab]'
+	@echo "[make lab 2/3] installing qcsep with JupyterLab (.[lab], about 1.1 GB; several minutes on a first run)"
+	$(PY) -m pip install --constraint $(LOCK) --progress-bar on -e '.[lab]'
+	@echo "[make lab 3/3] compiling the switching model once (numba, about 2 minutes of CPU; cached for later sessions)"
 	$(PY) tools/compile_kernels.py
 	touch $@
 
@@ -48,11 +52,12 @@ $(APP_STAMP): pyproject.toml $(LOCK) | $(PY)
 	$(PY) tools/compile_kernels.py
 	touch $@
 
+# The test environment is the whole toolchain: every extra, so CI's lint, docs and tests share one install.
 $(STAMP): pyproject.toml $(LOCK) | $(PY)
 	$(PIP_INSTALL) pip
-	$(PIP_INSTALL) -e '.[test,lab,app]'
+	$(PIP_INSTALL) -e '.[test,lab,app,docs,lint]'
 	$(PY) tools/compile_kernels.py
-	touch $@ $(LAB_STAMP) $(APP_STAMP)
+	touch $@ $(LAB_STAMP) $(APP_STAMP) $(DOCS_STAMP) $(LINT_STAMP)
 
 # The lock is made from pyproject's lower bounds in a throw-away venv (plain pip: resolve, install, freeze),
 # so it holds exactly what a fresh install resolves to today, for every extra the Makefile and Binder install.
@@ -62,7 +67,7 @@ lock:
 	rm -rf $(LOCK_VENV)
 	$(PYTHON) -m venv $(LOCK_VENV)
 	$(LOCK_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(LOCK_VENV)/bin/python -m pip install --quiet -e '.[test,lab,app]'
+	$(LOCK_VENV)/bin/python -m pip install --quiet -e '.[test,lab,app,docs,lint]'
 	$(LOCK_VENV)/bin/python tools/write_lock.py $(LOCK)
 	rm -rf $(LOCK_VENV)
 
@@ -83,6 +88,7 @@ ROOT_FLAG := $(if $(filter 0,$(shell id -u)),--allow-root,)
 
 # Lab's root is the repository (README.md, figures/, notebooks/ in its file browser); it opens the index.
 lab: $(LAB_STAMP)
+	@echo "[make lab] starting JupyterLab at notebooks/00_index.ipynb (Ctrl-C twice to stop)"
 	$(VENV)/bin/jupyter lab $(ROOT_FLAG) --ServerApp.root_dir=. --ServerApp.port=$(PORT) \
 		--LabApp.default_url=/lab/tree/notebooks/00_index.ipynb
 
@@ -104,8 +110,13 @@ bench: $(STAMP)
 figures: $(LAB_STAMP)
 	$(PY) -m qcsep figures --out figures --format png,svg,pdf
 
+# A projector dashboard, not Lab: its own port (Voila's 8866, so Lab on 8888 can run beside it), a random token in
+# the URL it prints (any local user could otherwise run code in its kernels), loopback only unless asked:
+# make app APP_IP=0.0.0.0 serves the class network (the token still guards it), APP_PORT=... another port.
+APP_PORT ?= 8866
+APP_IP ?= 127.0.0.1
 app: $(APP_STAMP)
-	$(VENV)/bin/voila notebooks/09_explorer.ipynb --port=$(PORT)
+	$(VENV)/bin/voila notebooks/09_explorer.ipynb --token --Voila.ip=$(APP_IP) --port=$(APP_PORT)
 
 student: $(LAB_STAMP)
 	$(PY) -m qcsep student --out student
