@@ -231,10 +231,13 @@ def optimize_suspension(
     violation = g.max(axis=(0, 1))
     grid_x = np.stack(np.meshgrid(u, u, indexing="ij"), axis=-1)  # (K, C, 2)
 
-    def polish_feasible(x0):
-        # Epigraph form: minimise t with t >= a_w at every speed, g <= 0; variables (x1, x2, t).
-        cons = [{"type": "ineq", "fun": lambda z: z[2] - prob.at(z[:2])[0]}, {"type": "ineq", "fun": lambda z: -prob.at(z[:2])[1].ravel()}]
-        z0 = np.append(x0, prob.at(x0)[0].max())
+    def minimise_bound(x0, objective_values, constraint_values):
+        # Epigraph form: minimise t over (x1, x2, t) with t >= objective_values(x) at every entry and
+        # constraint_values(x) <= 0; SLSQP from x0 with t starting at the objective's worst value there.
+        cons = [{"type": "ineq", "fun": lambda z: z[2] - objective_values(z[:2]).ravel()}]
+        if constraint_values is not None:
+            cons.append({"type": "ineq", "fun": lambda z: -constraint_values(z[:2]).ravel()})
+        z0 = np.append(x0, objective_values(x0).max())
         res = scipy.optimize.minimize(
             lambda z: z[2],
             z0,
@@ -245,18 +248,13 @@ def optimize_suspension(
         )
         return np.clip(res.x[:2], 0.0, 1.0)
 
+    def polish_feasible(x0):
+        # The worst a_w over the speeds, subject to every constraint.
+        return minimise_bound(x0, lambda x: prob.at(x)[0], lambda x: prob.at(x)[1])
+
     def least_violating(x0):
-        cons = [{"type": "ineq", "fun": lambda z: z[2] - prob.at(z[:2])[1].ravel()}]
-        z0 = np.append(x0, prob.at(x0)[1].max())
-        res = scipy.optimize.minimize(
-            lambda z: z[2],
-            z0,
-            method="SLSQP",
-            constraints=cons,
-            bounds=[(0.0, 1.0), (0.0, 1.0), (None, None)],
-            options={"ftol": 1e-12, "maxiter": 200},
-        )
-        return np.clip(res.x[:2], 0.0, 1.0)
+        # No design is feasible: the smallest worst violation of the constraints.
+        return minimise_bound(x0, lambda x: prob.at(x)[1], None)
 
     feasible_grid = violation <= 0.0
     best_x, best_value = None, math.inf
