@@ -46,9 +46,18 @@ def pytest_configure(config):
 SPREAD_FILES = {"test_notebooks_in_lab.py"}
 
 
+#: Doctests that are integration checks, not unit examples: the panels' examples build live widgets and figures, and
+#: atlas_to_zarr's writes a store through a process pool. ``make test`` runs them; ``make test-fast`` leaves them out.
+SLOW_DOCTEST_PREFIXES = ("qcsep.widgets.", "qcsep.atlas.atlas_to_zarr")
+
+
+@pytest.hookimpl(tryfirst=True)  # before the ``-m`` deselection reads the markers
 def pytest_collection_modifyitems(config, items):
-    """Under ``--dist loadgroup``, keep every other file on one worker: a notebook's cells share one kernel under
-    nbval, and a module's fixtures (servers, computed atlases) are built once."""
+    """Mark the slow doctests (see SLOW_DOCTEST_PREFIXES); under ``--dist loadgroup``, keep every other file on one
+    worker: a notebook's cells share one kernel under nbval, and a module's fixtures (servers, atlases) are built once."""
+    for item in items:
+        if isinstance(item, pytest.DoctestItem) and item.name.startswith(SLOW_DOCTEST_PREFIXES):
+            item.add_marker(pytest.mark.slow)
     if not config.pluginmanager.hasplugin("xdist"):
         return
     for item in items:

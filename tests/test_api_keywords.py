@@ -84,6 +84,7 @@ def test_every_parameter_is_documented(cls, build):
     assert set(parameters(cls.__init__)) <= doc, sorted(set(parameters(cls.__init__)) - doc)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cls, build", FIGURES, ids=IDS)
 def test_build_then_update_at_the_paper_parameters(cls, build):
     fig = build(**FAST.get(cls, {}))
@@ -128,6 +129,7 @@ def test_panel_factory_keywords_documented_and_checked(factory, fast):
         factory(figsise=(5, 3))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("factory, fast", PANELS, ids=PANEL_IDS)
 def test_panel_build_then_set_at_the_paper_parameters(factory, fast):
     panel = factory(**fast)

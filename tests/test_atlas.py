@@ -193,6 +193,7 @@ def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, x
             assert [names[c] for c in out[f"{direction}_kind"][i]] == sweep.kind[order].tolist()
 
 
+@pytest.mark.slow
 def test_local_processes_give_the_same_numbers(grid_atlas):
     pooled = qcsep.atlas(**GRID, chunk=1, workers=2, progress=False)
     xr.testing.assert_identical(pooled, grid_atlas)

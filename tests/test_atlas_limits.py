@@ -42,6 +42,7 @@ def run_python(code: str, *, preexec_fn=None, timeout=300) -> subprocess.Complet
     )
 
 
+@pytest.mark.slow
 def test_an_atlas_too_large_for_memory_is_refused_before_it_is_allocated():
     # 1e4 x 1e4 cells: 6.2 GB of variables. With ~1 GB to spare the old code died of a MemoryError
     # in np.full; now the estimate refuses it and says how to compute it instead.
@@ -63,6 +64,7 @@ def test_an_atlas_too_large_for_memory_is_refused_before_it_is_allocated():
     assert "atlas_to_zarr" in message and "cluster" in message, message
 
 
+@pytest.mark.slow
 def test_a_block_too_large_for_memory_is_refused_by_atlas_to_zarr(tmp_path):
     # Every block holds whole r-rows: 16 rows of a million r values are 4 GB each, however the store is written.
     store = tmp_path / "big.zarr"
@@ -85,6 +87,7 @@ def test_a_block_too_large_for_memory_is_refused_by_atlas_to_zarr(tmp_path):
     assert not store.exists()  # refused before the store was made
 
 
+@pytest.mark.slow
 def test_a_billion_r_values_are_refused_in_one_line_before_they_are_made(tmp_path):
     # np.linspace of 1e9 values alone is 8 GB: the old command allocated 7.45 GiB and died with a traceback.
     out = tmp_path / "atlas.zarr"

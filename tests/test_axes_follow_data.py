@@ -27,6 +27,7 @@ def explorer():
     return widgets.explorer_panel()
 
 
+@pytest.mark.slow
 def test_explorer_fig2_holds_a_car_that_used_to_run_off_the_top(explorer):
     fig = explorer.frequency_response
     explorer.set(eps=3.0, xi=0.35)
@@ -55,6 +56,7 @@ def test_axis_has_hysteresis_small_steps_keep_it_big_drops_shrink_it():
     assert _top(fig) == shrunk
 
 
+@pytest.mark.slow
 def test_undamped_companion_keeps_a_readable_finite_axis():
     panel = widgets.separation_boundary_panel()
     response = panel.figures[1]

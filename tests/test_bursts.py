@@ -16,6 +16,9 @@ from reference import separation_points_brute_force
 from qcsep import widgets
 from qcsep.widgets import panel as panel_module
 
+# Integration checks (bursts of slider changes on threads, with real redraw times): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 
 def _burst(panel, name, values, *, pause=0.0):
     async def run():

@@ -86,6 +86,7 @@ def test_out_not_writable(folder):
     assert_one_line_error(run("figures", "--out", folder, *FAST), "--out", folder, "not a writable folder")
 
 
+@pytest.mark.slow
 def test_files_are_listed_as_written_and_no_temporary_file_remains(tmp_path):
     result = run("figures", "--out", str(tmp_path), *FAST)
     assert result.returncode == 0, result.stderr
@@ -94,6 +95,7 @@ def test_files_are_listed_as_written_and_no_temporary_file_remains(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(Path(line.split()[1]).name for line in lines)
 
 
+@pytest.mark.slow
 def test_a_planted_symlink_is_replaced_and_its_target_untouched(tmp_path):
     out = tmp_path / "figs"
     out.mkdir()
@@ -107,6 +109,7 @@ def test_a_planted_symlink_is_replaced_and_its_target_untouched(tmp_path):
     assert not figure.is_symlink() and b"<svg" in figure.read_bytes()[:2000]
 
 
+@pytest.mark.slow
 def test_existing_files_are_replaced_whole(tmp_path):
     stale = tmp_path / "fig2_frequency_response.svg"
     stale.write_text("old")
@@ -114,6 +117,7 @@ def test_existing_files_are_replaced_whole(tmp_path):
     assert stale.read_bytes().rstrip().endswith(b"</svg>")
 
 
+@pytest.mark.slow
 def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],
@@ -153,6 +157,7 @@ def test_ctrl_c_mid_run_leaves_only_whole_files_and_says_so(tmp_path):
             assert data.rstrip().endswith(b"</svg>")
 
 
+@pytest.mark.slow
 def test_a_second_ctrl_c_stops_at_once_and_removes_the_temporary_file(tmp_path):
     proc = subprocess.Popen(
         [sys.executable, "-m", "qcsep", "figures", "--out", str(tmp_path), "--only", "paper", "--format", "png,svg,pdf", "--dpi", "80"],

@@ -186,6 +186,7 @@ def wk_analog(p=design.WK_PARAMETERS):
     return num, den
 
 
+@pytest.mark.slow
 def test_time_domain_a_w_agrees_with_the_spectral_integral():
     car, speed = SEDAN, 72.0
     road = qcsep.iso8608_profile("C", length_m=12_000.0, dx_m=0.05, seed=11)
@@ -263,6 +264,7 @@ def brute_force(car, road_class, speeds, p_max, limit, p_travel, ks_bounds, cs_b
     return worst, ok, max(step)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("road_class, speeds, p_max, limit", [("C", [60.0, 120.0], 1e-3, 0.05), ("C", [50.0, 90.0, 130.0], 1e-4, None)])
 def test_optimum_beats_every_feasible_grid_point(road_class, speeds, p_max, limit):
     best = design.optimize_suspension(SEDAN, road_class, speeds, max_lift_off_probability=p_max, travel_limit_m=limit)
@@ -369,6 +371,7 @@ def test_14_q1_dlc_doubles_per_class_and_grows_about_sqrt2_with_twice_the_speed(
     assert math.sqrt(force_c100 / force_c50) == pytest.approx(math.sqrt(2), rel=0.03)  # the notebook prints 1.4437
 
 
+@pytest.mark.slow
 def test_14_q2_dampers_for_least_dlc_and_least_a_w():
     from scipy.optimize import minimize_scalar
 

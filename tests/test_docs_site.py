@@ -124,6 +124,7 @@ def test_a_panel_shows_no_snapshot_unless_the_documentation_build_asks(monkeypat
     assert "image/png" not in panel._repr_mimebundle_()
 
 
+@pytest.mark.slow
 def test_a_panel_snapshot_stacks_its_figures_in_their_current_state(monkeypatch):
     monkeypatch.setenv(_display.STATIC_SNAPSHOT_VARIABLE, "1")
     panel = widgets.explorer_panel()

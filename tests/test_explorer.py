@@ -10,6 +10,9 @@ from reference import eq5_printed, separation_points_brute_force
 
 from qcsep import widgets
 
+# Integration checks (the explorer panel built and driven): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 DEFAULT = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0, r=6.0)
 
 

@@ -10,6 +10,9 @@ import pytest
 
 from qcsep.__main__ import main
 
+# Integration checks (the figures command writes every figure in every format): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 NAMES = ["fig1_model", "fig2_frequency_response", "fig3_stiffness_ratio", "fig4_separation_boundary", "fig5_two_branches", "fig6_mass_ratio_series"]
 
 

@@ -10,6 +10,9 @@ from label_check import collisions
 from qcsep import plots
 from qcsep._validate import TABLE1_RANGES
 
+# Integration checks (every slider end of every panel drawn and checked for collisions): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 A_LO, A_HI = TABLE1_RANGES["alpha"]
 X_LO, X_HI = TABLE1_RANGES["xi"]
 E_LO, E_HI = TABLE1_RANGES["eps"]

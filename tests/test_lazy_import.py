@@ -26,6 +26,7 @@ def test_import_qcsep_loads_no_heavy_library():
     assert _loaded_after("import qcsep") == set()
 
 
+@pytest.mark.slow
 def test_a_linear_answer_does_not_load_the_switching_model_or_plotting():
     loaded = _loaded_after("import qcsep\nqcsep.separation_points(qcsep.Suspension(alpha=6, eps=4, xi=0.4))")
     assert "sympy" in loaded  # the closed forms are derived on first use
@@ -52,6 +53,7 @@ def test_unknown_name_is_an_attribute_error():
         _ = qcsep.separation_pionts
 
 
+@pytest.mark.slow
 def test_functions_named_like_their_modules_keep_the_name_after_the_module_is_imported():
     # qcsep.atlas and qcsep.attractors are functions in modules of the same name; importing those modules
     # (as qcsep.widgets does) must not replace the functions by the modules.

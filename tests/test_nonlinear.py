@@ -96,6 +96,7 @@ def _random_cases(n: int, seed: int):
     return cases
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("car, r, initial", _random_cases(6, seed=20240603))
 def test_trajectory_and_switch_times_match_solve_ivp(car, r, initial):
     res = simulate(car, r, periods=20, initial=initial, samples_per_period=32)

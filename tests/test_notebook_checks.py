@@ -16,6 +16,9 @@ import qcsep
 from qcsep import widgets
 from qcsep.paper import printed_eq5, printed_eq5_roots
 
+# Integration checks (each notebook's panel driven through its redraw path): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 
 def test_02_frequency_response_redraw_path():
     car = qcsep.Suspension(alpha=6, eps=4, xi=0.4)

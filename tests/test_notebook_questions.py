@@ -162,6 +162,7 @@ def _down_states(r):
     return dict(zip(np.round(sweep.r, 2), sweep.state))
 
 
+@pytest.mark.slow
 def test_12_the_wheel_keeps_hopping_down_to_0_36_and_contact_coexists():
     # The notebook prints: swept down, hopping down to r = 0.36; the sweeps differ for 0.36-0.59.
     from switching_reference import linear_start, max_xt
@@ -200,6 +201,7 @@ def test_12_period_7_at_r_4_3_and_quasi_periodic_at_4_5():
     assert np.abs(samples).max() < 50
 
 
+@pytest.mark.slow
 def test_12_attractor_counts():
     # The notebook prints {'r = 0.3': 1, 'r = 0.45': 2}. At 0.45 the two orbits of the band test
     # coexist; at 0.3 the motion from a spread of starts (rest, the linear orbit, high flights)

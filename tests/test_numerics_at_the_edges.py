@@ -200,6 +200,7 @@ def test_relative_amplitude_equals_mpmath(r, alpha, eps, xi):
     assert_close(got, float(want), kappa_of(amplitude_mp, (r, alpha, eps, xi)), "relative_amplitude")
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(alpha=alphas, eps=epss, xi=xis, y0=y0s)
 def test_separation_points_equal_mpmath(alpha, eps, xi, y0):

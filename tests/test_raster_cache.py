@@ -28,6 +28,7 @@ CASES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, build, changes", CASES, ids=[c[0] for c in CASES])
 def test_cached_draws_match_uncached_draws(monkeypatch, name, build, changes):
     cached = build()

@@ -268,6 +268,7 @@ def test_min_tire_force_in_contact_is_eq5s():
 LAB_OUTPUT_WIDTH_1280 = 848
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("params", [dict(r=6.0), dict(r=10.0), dict(r=4.0), dict(alpha=1.0, eps=20.0, xi=0.0, y0=2.0, r=0.1)])
 def test_time_response_panel_fits_lab_at_1280_and_its_box_is_inside_the_figure(params):
     panel = widgets.time_response_panel(animation=False)

@@ -12,6 +12,9 @@ from test_plots import brute_points, printed_xt
 from qcsep import widgets
 from qcsep._validate import TABLE1_RANGES
 
+# Integration checks (every panel built and driven): `make test` runs them, the fast inner loop does not.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture
 def panel():
