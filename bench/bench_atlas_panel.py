@@ -1,4 +1,4 @@
-"""Benchmark of notebook 12's atlas panel (issue 13): the time of a slider move, and of the figures command's atlas.
+"""Benchmark of notebook 12's atlas panel: the time of a slider move, and of the figures command's atlas.
 
 Measured in this process: :func:`qcsep.widgets.atlas_panel` built with its default live grid
 (5 x 11 cells, computed in this process), then one ``panel.set(eps=, xi=)`` per slider position

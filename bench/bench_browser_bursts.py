@@ -4,10 +4,10 @@ For notebooks 03 (linear, Fig. 3) and 09 (the explorer: switching model, three f
 Voila, in headless Chromium: focus a slider's handle, press an arrow key 30 times as fast as Playwright
 sends them, and measure inside the page (``performance.now()``) from the last keydown to the last
 animation frame in which a figure changed, once the readout shows the final value (and no figure changed
-for 1 s). Before issue 12 every press queued its own recompute; now the kernel coalesces a burst.
+for 1 s). Before the burst coalescing, every press queued its own recompute; now the kernel coalesces a burst.
 
 Baseline, same run and server: the same 30 presses on a slider whose callback only swaps a precomputed
-line (no qcsep computation; see bench_browser_latency.py). Goal (issue 12): settle within 1.5 s.
+line (no qcsep computation; see bench_browser_latency.py). Goal: settle within 1.5 s.
 
     .venv/bin/python bench/bench_browser_bursts.py [--presses 30] [--servers lab,voila] [--repeat 3]
 """

@@ -1,4 +1,4 @@
-"""Benchmarks of the linear API (issues 2 and 11), each against a baseline measured in the same run.
+"""Benchmarks of the linear API, each against a baseline measured in the same run.
 
 1. relative_amplitude on 10^6 points against a hand-written numpy expression of eq. (5):
    ratio at most 1.3.

@@ -1,4 +1,4 @@
-"""Benchmark of one slider update (issue 4): ``LiveFigure.update(...)`` plus an Agg draw.
+"""Benchmark of one slider update: ``LiveFigure.update(...)`` plus an Agg draw.
 
 For each figure of :mod:`qcsep.plots` (and each two-figure slider panel of notebooks 04-06),
 a slider is moved through 21 values back and forth; each step is timed from the update call

@@ -1,4 +1,4 @@
-"""Benchmark of qcsep.road (issue 14): the exact switching car on a random road, per km.
+"""Benchmark of qcsep.road: the exact switching car on a random road, per km.
 
 Measured in one run, on the same machine, for the sedan preset at 100 km/h on ISO 8608 roads
 sampled every 5 cm (one road interval = 1.8 ms):
