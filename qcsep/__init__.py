@@ -75,6 +75,12 @@ _PUBLIC = {
         "ride_metrics",
         "verify_by_simulation",
     ),
+    "qcsep.tyre_damping": (
+        "separation_boundary_with_tyre_damping",
+        "separation_points_with_tyre_damping",
+        "tyre_force_amplitude",
+        "typical_tyre_damping",
+    ),
     "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh", "separation_speeds"),
 }
 _MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
@@ -92,6 +98,7 @@ _SUBMODULES = (
     "student",
     "suspension",
     "symbolic",
+    "tyre_damping",
     "widgets",
 )
 

@@ -71,6 +71,7 @@ from qcsep.dimensional import SpeedInterval, speed_intervals
 from qcsep.time_history import TimeHistory, time_history
 from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
 from qcsep.plots.design import DesignChartFigure, design_chart_figure
+from qcsep.plots.parts import TyreDampingBoundaryFigure, tyre_damping_boundary_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 
 #: Every public figure: its class and the function that builds it (tests loop over this).
@@ -94,6 +95,7 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     LiftOffSpeedFigure: lift_off_speed_figure,
     RoadDriveFigure: road_drive_figure,
     DesignChartFigure: design_chart_figure,
+    TyreDampingBoundaryFigure: tyre_damping_boundary_figure,
 }
 
 __all__ = [  # noqa: PLE0604  (built from FIGURES: a figure added there is public at once)
