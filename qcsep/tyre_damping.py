@@ -55,7 +55,7 @@ def check_tyre_damping(value: object) -> float:
     return check_real("tyre_damping", value, lower=0.0, upper=TYRE_DAMPING_MAX)
 
 
-def typical_tyre_damping(ct_n_s_per_m: float, kt_n_per_m: float, body_frequency_hz: float) -> float:
+def typical_tyre_damping(ct_n_s_per_m: float, kt_n_per_m: float, *, body_frequency_hz: float) -> float:
     """eta_t = ct omega_s / kt of a tyre in SI units.
 
     Measured passenger-car tyres have ct of the order of 100-500 N s/m at kt about 200 kN/m (rolling tyres damp
@@ -76,7 +76,7 @@ def typical_tyre_damping(ct_n_s_per_m: float, kt_n_per_m: float, body_frequency_
 
     Examples
     --------
-    >>> round(typical_tyre_damping(300, 200e3, 1.2), 4)
+    >>> round(typical_tyre_damping(300, 200e3, body_frequency_hz=1.2), 4)
     0.0113
     """
     ct = check_real("ct_n_s_per_m", ct_n_s_per_m, lower=0.0, unit="N s/m")
@@ -188,12 +188,12 @@ def boundary_coefficients(s, eps, xi, eta, y0):
     return p * p + s * rr * rr, 2 * (p * q + s * rr * ss), n * (1 - y0 * y0 * (1 + eta * eta * s))
 
 
-def _separation_quintic(suspension: Suspension, eta: float) -> np.polynomial.Polynomial:
+def _separation_quintic(car: Suspension, eta: float) -> np.polynomial.Polynomial:
     """The separation polynomial in s of one car, -(c2 a^2 + c1 a + c0), built exactly from its factors."""
     poly = np.polynomial.Polynomial
     s = poly([0.0, 1.0])
-    c2, c1, c0 = boundary_coefficients(s, suspension.eps, suspension.xi, eta, suspension.y0)
-    a = suspension.alpha**2
+    c2, c1, c0 = boundary_coefficients(s, car.eps, car.xi, eta, car.y0)
+    a = car.alpha**2
     return -(c2 * a * a + c1 * a + c0)
 
 
@@ -201,16 +201,17 @@ def _separation_quintic(suspension: Suspension, eta: float) -> np.polynomial.Pol
 # Public answers
 
 
-def tyre_force_amplitude(r, suspension: Suspension, tyre_damping: float) -> np.ndarray:
+def tyre_force_amplitude(car: Suspension, r, *, tyre_damping: float) -> np.ndarray:
     """|F/Y0|: the in-contact dynamic tyre force per road amplitude, in static loads (the wheel separates at y0 |F/Y0| = 1).
 
     Without tyre damping this is the paper's |Xt/Y0| (eq. 5).
 
     Parameters
     ----------
+    car : Suspension
+        The nondimensional car (alpha, eps, xi, y0).
     r : float or array_like
         Frequency ratio, in [0, 1e6].
-    suspension : Suspension
     tyre_damping : float
         eta_t = ct omega_s / kt, in [0, 1].
 
@@ -221,19 +222,19 @@ def tyre_force_amplitude(r, suspension: Suspension, tyre_damping: float) -> np.n
     Examples
     --------
     >>> car = Suspension(alpha=6, eps=4, xi=0.4)
-    >>> round(float(tyre_force_amplitude(4.39574, car, 0.0)), 5)  # Fig. 2's S: |Xt/Y0| = 1
+    >>> round(float(tyre_force_amplitude(car, 4.39574, tyre_damping=0.0)), 5)  # Fig. 2's S: |Xt/Y0| = 1
     1.0
-    >>> round(float(tyre_force_amplitude(4.39574, car, 0.02)), 4)  # it damps the wheel hop more than it adds
+    >>> round(float(tyre_force_amplitude(car, 4.39574, tyre_damping=0.02)), 4)  # it damps the wheel hop more than it adds
     0.9197
     """
-    suspension = check_suspension(suspension)
+    car = check_suspension(car, "car")
     eta = check_tyre_damping(tyre_damping)
     r = check_real_array("r", r, lower=0.0, upper=R_MAX)
     if eta == 0.0:
         from qcsep.linear import relative_amplitude
 
-        return np.asarray(relative_amplitude(r, suspension), dtype=float)
-    alpha2, eps, xi = suspension.alpha**2, suspension.eps, suspension.xi
+        return np.asarray(relative_amplitude(r, car), dtype=float)
+    alpha2, eps, xi = car.alpha**2, car.eps, car.xi
     d = 1 + 2j * xi * r
     k = alpha2 * (1 + 1j * eta * r)
     s = r * r
@@ -241,7 +242,7 @@ def tyre_force_amplitude(r, suspension: Suspension, tyre_damping: float) -> np.n
     return np.abs((1 + 1j * eta * r) * xt)
 
 
-def separation_points_with_tyre_damping(suspension: Suspension, tyre_damping: float) -> np.ndarray:
+def separation_points_with_tyre_damping(car: Suspension, tyre_damping: float) -> np.ndarray:
     """Every r > 0 where the linear tyre force reaches the static load, y0 |F/Y0| = 1.
 
     The roots of the separation quintic in s = r^2: the roots of its derivative cut (0, oo) into intervals on
@@ -250,7 +251,8 @@ def separation_points_with_tyre_damping(suspension: Suspension, tyre_damping: fl
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
+        The nondimensional car (alpha, eps, xi, y0).
     tyre_damping : float
         eta_t = ct omega_s / kt, in [0, 1]; 0 gives :func:`qcsep.separation_points` exactly.
 
@@ -269,15 +271,15 @@ def separation_points_with_tyre_damping(suspension: Suspension, tyre_damping: fl
     >>> separation_points_with_tyre_damping(car.replace(y0=0.5), 0.02).round(2)  # the damper's own lift-off
     array([86.08])
     """
-    suspension = check_suspension(suspension)
+    car = check_suspension(car, "car")
     eta = check_tyre_damping(tyre_damping)
     if eta == 0.0:
         from qcsep.linear import separation_points
 
-        return separation_points(suspension)
+        return separation_points(car)
     from scipy.optimize import brentq
 
-    g = _separation_quintic(suspension, eta)
+    g = _separation_quintic(car, eta)
     coef = g.coef
     # Cauchy's bound: every root has |s| < 1 + max |c_k / c_n|.
     bound = 1.0 + float(np.max(np.abs(coef[:-1] / coef[-1])))
@@ -296,7 +298,7 @@ def separation_points_with_tyre_damping(suspension: Suspension, tyre_damping: fl
     return np.sqrt(np.unique(np.asarray(roots, dtype=float)))
 
 
-def separation_boundary_with_tyre_damping(r, eps, xi, tyre_damping: float, y0=1.0) -> np.ndarray:
+def separation_boundary_with_tyre_damping(r, *, eps, xi, tyre_damping: float, y0=1.0) -> np.ndarray:
     """Closed-form separation boundary alpha_b(r) of a car with tyre damping (Figs. 4-6 with a tyre damper).
 
     The wheel separates at r iff c2 alpha^4 + c1 alpha^2 + c0 < 0 (:func:`boundary_coefficients`), a quadratic
@@ -319,9 +321,9 @@ def separation_boundary_with_tyre_damping(r, eps, xi, tyre_damping: float, y0=1.
 
     Examples
     --------
-    >>> round(float(separation_boundary_with_tyre_damping(4.39574, 4, 0.4, 0.0)), 4)  # Fig. 2's S
+    >>> round(float(separation_boundary_with_tyre_damping(4.39574, eps=4, xi=0.4, tyre_damping=0.0)), 4)  # Fig. 2's S
     6.0
-    >>> round(float(separation_boundary_with_tyre_damping(4.39574, 4, 0.4, 0.02)), 4)  # a softer tyre may separate
+    >>> round(float(separation_boundary_with_tyre_damping(4.39574, eps=4, xi=0.4, tyre_damping=0.02)), 4)  # a softer tyre may separate
     5.7636
     """
     eta = check_tyre_damping(tyre_damping)

@@ -75,7 +75,7 @@ def test_force_amplitude_equals_a_complex_linear_solve(car, eta):
     r = np.concatenate([np.geomspace(1e-3, 300, 60), [1.0, car.alpha]])
     expected = force_by_linear_solve(r, car.alpha, car.eps, car.xi, eta)
     # xu - 1 in the reference cancels at small r (xu -> 1), so its error there is absolute, ~1e-16
-    np.testing.assert_allclose(td.tyre_force_amplitude(r, car, eta), expected, rtol=1e-11, atol=1e-14)
+    np.testing.assert_allclose(td.tyre_force_amplitude(car, r, tyre_damping=eta), expected, rtol=1e-11, atol=1e-14)
 
 
 def test_force_amplitude_in_the_time_domain():
@@ -95,7 +95,7 @@ def test_force_amplitude_in_the_time_domain():
     t = np.linspace(79 * period, 80 * period, 4001)
     xs, vs, xu, vu = sol.sol(t)
     force = (xu - np.cos(r * t)) + eta * (vu + r * np.sin(r * t))
-    assert np.max(force) == pytest.approx(float(td.tyre_force_amplitude(r, car, eta)), rel=1e-7)
+    assert np.max(force) == pytest.approx(float(td.tyre_force_amplitude(car, r, tyre_damping=eta)), rel=1e-7)
 
 
 @pytest.mark.parametrize("eta", [0.005, 0.03])
@@ -121,7 +121,7 @@ def test_the_boundary_separates_the_plane_where_the_linear_solve_says(eta):
     rng = np.random.default_rng(7)
     for _ in range(40):
         r, eps, xi = rng.uniform(0.2, 12), rng.uniform(2, 20), rng.uniform(0, 1)
-        alpha_b = float(td.separation_boundary_with_tyre_damping(r, eps, xi, eta))
+        alpha_b = float(td.separation_boundary_with_tyre_damping(r, eps=eps, xi=xi, tyre_damping=eta))
         if np.isnan(alpha_b):  # contact for every alpha: check a spread of them
             assert all(force_by_linear_solve(r, a, eps, xi, eta) < 1 for a in np.geomspace(0.1, 100, 30))
             continue
@@ -135,10 +135,11 @@ def test_without_tyre_damping_every_answer_is_the_paper_cars_bit_for_bit():
     for car in CARS:
         from qcsep import relative_amplitude
 
-        assert np.array_equal(td.tyre_force_amplitude(r, car, 0.0), relative_amplitude(r, car))
+        assert np.array_equal(td.tyre_force_amplitude(car, r, tyre_damping=0.0), relative_amplitude(r, car))
         assert np.array_equal(td.separation_points_with_tyre_damping(car, 0.0), separation_points(car))
         np.testing.assert_array_equal(
-            td.separation_boundary_with_tyre_damping(r, car.eps, car.xi, 0.0, car.y0), separation_boundary(r, car.eps, car.xi, car.y0)
+            td.separation_boundary_with_tyre_damping(r, eps=car.eps, xi=car.xi, tyre_damping=0.0, y0=car.y0),
+            separation_boundary(r, car.eps, car.xi, car.y0),
         )
 
 
@@ -146,13 +147,13 @@ def test_a_little_tyre_damping_moves_the_boundary_a_little():
     """Continuity: eta_t -> 0 approaches the paper's boundary (away from its double roots)."""
     r = np.linspace(0.3, 10, 50)
     paper = separation_boundary(r, 4, 0.4)
-    near = td.separation_boundary_with_tyre_damping(r, 4, 0.4, 1e-7)
+    near = td.separation_boundary_with_tyre_damping(r, eps=4, xi=0.4, tyre_damping=1e-7)
     ok = np.isfinite(paper)
     np.testing.assert_allclose(near[ok], paper[ok], rtol=1e-5)
 
 
 def test_typical_tyre_damping_is_ct_omega_s_over_kt():
-    assert td.typical_tyre_damping(300, 200e3, 1.2) == pytest.approx(300 * 2 * np.pi * 1.2 / 200e3)
+    assert td.typical_tyre_damping(300, 200e3, body_frequency_hz=1.2) == pytest.approx(300 * 2 * np.pi * 1.2 / 200e3)
 
 
 @pytest.mark.parametrize("bad", [-0.1, 1.5, float("nan"), "0.1", None, True])
@@ -160,24 +161,24 @@ def test_bad_tyre_damping_is_refused_naming_it(bad):
     with pytest.raises(ValueError, match=r"tyre_damping must be a finite real number in \[0, 1\]"):
         td.separation_points_with_tyre_damping(Suspension(6, 4, 0.4), bad)
     with pytest.raises(ValueError, match="tyre_damping"):
-        td.separation_boundary_with_tyre_damping(2.0, 4, 0.4, bad)
+        td.separation_boundary_with_tyre_damping(2.0, eps=4, xi=0.4, tyre_damping=bad)
 
 
 def test_bad_r_and_car_are_refused_naming_them():
     with pytest.raises(ValueError, match=r"^r must be"):
-        td.tyre_force_amplitude(2e6, Suspension(6, 4, 0.4), 0.01)
+        td.tyre_force_amplitude(Suspension(6, 4, 0.4), 2e6, tyre_damping=0.01)
     with pytest.raises(ValueError, match=r"^eps must be"):
-        td.separation_boundary_with_tyre_damping(2.0, -4, 0.4, 0.01)
-    with pytest.raises(TypeError, match="suspension"):
-        td.tyre_force_amplitude(2.0, (6, 4, 0.4), 0.01)
+        td.separation_boundary_with_tyre_damping(2.0, eps=-4, xi=0.4, tyre_damping=0.01)
+    with pytest.raises(TypeError, match="car"):
+        td.tyre_force_amplitude((6, 4, 0.4), 2.0, tyre_damping=0.01)
     with pytest.raises(ValueError, match="ct_n_s_per_m"):
-        td.typical_tyre_damping(-1, 200e3, 1.2)
+        td.typical_tyre_damping(-1, 200e3, body_frequency_hz=1.2)
 
 
 def test_undamped_suspension_and_r_zero_behave():
     car = Suspension(6, 4, 0.0)
-    assert float(td.tyre_force_amplitude(0.0, car, 0.02)) == 0.0
-    assert np.isnan(td.separation_boundary_with_tyre_damping(0.0, 4, 0.0, 0.02))
+    assert float(td.tyre_force_amplitude(car, 0.0, tyre_damping=0.02)) == 0.0
+    assert np.isnan(td.separation_boundary_with_tyre_damping(0.0, eps=4, xi=0.0, tyre_damping=0.02))
     points = td.separation_points_with_tyre_damping(car, 0.02)
     expected = brute_force_points(car, 0.02, 100.0)
     np.testing.assert_allclose(points, expected, rtol=1e-9)
