@@ -75,7 +75,8 @@ BODY_FREQUENCY_RANGE_HZ = (0.3, 20.0)
 # g in m/s^2 (the Moon's 1.62 is fine; 9810 is g in mm/s^2).
 GRAVITY_MAX = 100.0
 
-_KMH_PER_M_PER_S = 3.6
+#: km/h in one m/s: the one conversion of speeds the package uses.
+KMH_PER_M_PER_S = 3.6
 
 
 @dataclass(frozen=True)
@@ -397,7 +398,7 @@ def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarra
     speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, unit="km/h")
     wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
     scales = _check_scales(scales)
-    return 2.0 * np.pi * (speed / _KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
+    return 2.0 * np.pi * (speed / KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
 
 
 def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
@@ -427,7 +428,7 @@ def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
     r = check_parameter_array("r", r)
     wavelength = check_real("wavelength_m", wavelength_m, lower=0.0, inclusive=False, unit="m")
     scales = _check_scales(scales)
-    return _KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
+    return KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
 
 
 def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> np.ndarray:

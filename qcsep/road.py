@@ -60,7 +60,7 @@ from qcsep._road_response import (
     simulate_road,
 )
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
-from qcsep.dimensional import QuarterCar
+from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 from qcsep.linear import UndampedResonanceError, relative_amplitude
 
 __all__ = [
@@ -95,7 +95,6 @@ MAX_ROAD_SAMPLES = 20_000_000
 #: Spatial frequencies :func:`iso8608_psd` takes, cycles/m: wavelengths from 1 nm to a million km,
 #: far beyond any road, where Gd stays a finite, normal number for every class and waviness.
 SPATIAL_FREQUENCY_RANGE = (1e-9, 1e9)
-_KMH = 3.6
 _MAX_NODES = 2_000_000  # quadrature nodes evaluated at once (16 MB per array)
 
 
@@ -233,7 +232,7 @@ def _force_moments(car: QuarterCar, road_class: str, speed_kmh, waviness: float)
     w = _check_waviness(waviness)
     speed = check_speed_kmh(speed_kmh, array=True)
     susp, scales = car.nondimensional(), car.scales
-    v = speed.reshape(-1, 1) / _KMH
+    v = speed.reshape(-1, 1) / KMH_PER_M_PER_S
     to_r = 2.0 * math.pi * v / scales.omega_s  # r per (cycle/m), per speed
     lo, hi = np.log(ISO_BAND[0] * to_r), np.log(ISO_BAND[1] * to_r)  # (S, 1)
     r_res, zeta = _resonances(susp)
@@ -377,7 +376,7 @@ def lift_off_rate(car: QuarterCar, road_class: str, speed_kmh, waviness: float =
     """
     speed, sigma, sigma_dot = _force_moments(car, road_class, speed_kmh, waviness)
     per_s = sigma_dot / sigma * np.exp(-0.5 / sigma**2) / (2.0 * math.pi)
-    return LiftOffRate(per_s=per_s, per_km=per_s * 1e3 / (speed / _KMH))
+    return LiftOffRate(per_s=per_s, per_km=per_s * 1e3 / (speed / KMH_PER_M_PER_S))
 
 
 # --------------------------------------------------------------------------- linear against exact
@@ -461,7 +460,7 @@ def lift_off_monte_carlo(
     car = _check_car(car)
     speed = np.atleast_1d(check_speed_kmh(speed_kmh, array=True)).ravel()
     road = iso8608_profile(road_class, length_m, dx_m=dx_m, seed=seed, waviness=waviness)
-    slowest = dx_m * MIN_SAMPLES_PER_WHEEL_HOP * car.wheel_hop_frequency_hz * _KMH
+    slowest = dx_m * MIN_SAMPLES_PER_WHEEL_HOP * car.wheel_hop_frequency_hz * KMH_PER_M_PER_S
     if speed.min() < slowest:
         raise ValueError(
             f"speed_kmh must be >= {slowest:.3g} km/h for dx_m = {dx_m:g} m (the wheel hop at "
@@ -483,7 +482,7 @@ def lift_off_monte_carlo(
         speed_kmh=speed,
         dlc=sigma,
         gaussian_fraction=scipy.special.ndtr(-1.0 / sigma),
-        rice_per_km=rice * 1e3 / (speed / _KMH),
+        rice_per_km=rice * 1e3 / (speed / KMH_PER_M_PER_S),
         exact_fraction=exact_fraction,
         exact_per_km=exact_per_km,
     )

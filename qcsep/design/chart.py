@@ -17,12 +17,11 @@ import numpy as np
 
 from qcsep._validate import check_real, check_real_array
 from qcsep.design.metrics import _check_car, _check_class, _check_travel_limit, _metrics_from_variances, _spectral_variances
-from qcsep.dimensional import BODY_FREQUENCY_RANGE_HZ, QuarterCar
+from qcsep.dimensional import BODY_FREQUENCY_RANGE_HZ, KMH_PER_M_PER_S, QuarterCar
 from qcsep.linear import separation_points_many
 
 __all__ = ["design_chart", "pareto_front", "harmonic_separates", "HOLDING_METRICS"]
 
-_KMH = 3.6
 #: The road-holding measures :func:`pareto_front` can trade against comfort.
 HOLDING_METRICS = ("dlc", "lift_off_probability")
 _MAX_DESIGNS = 4_000_000
@@ -119,7 +118,7 @@ def _harmonic_separates(car: QuarterCar, ks: np.ndarray, cs: np.ndarray, h: dict
     xi = cc / (2.0 * np.sqrt(kk * car.ms))
     points = separation_points_many(alpha, eps, xi, h["amplitude_mm"] / delta_mm)  # (n, 4), NaN-padded
     omega_s = np.sqrt(kk.ravel() / car.ms)
-    to_r = 2.0 * math.pi / (h["wavelength_m"] * omega_s) / _KMH
+    to_r = 2.0 * math.pi / (h["wavelength_m"] * omega_s) / KMH_PER_M_PER_S
     r_lo, r_hi = h["speed_kmh"][0] * to_r, h["speed_kmh"][1] * to_r
     starts, ends = points[:, 0::2], points[:, 1::2]
     ends = np.where(np.isnan(ends) & ~np.isnan(starts), np.inf, ends)  # an unpaired last point: separated beyond it

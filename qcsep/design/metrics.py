@@ -39,13 +39,12 @@ from threadpoolctl import threadpool_limits
 
 from qcsep._validate import check_instance, check_real, check_real_array
 from qcsep.design.weighting import comfort_label, iso2631_weighting
-from qcsep.dimensional import QuarterCar
+from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 from qcsep.linear import UndampedResonanceError
 from qcsep.road import ISO_BAND, ROAD_CLASSES, iso8608_psd
 
 __all__ = ["RideMetrics", "ride_metrics", "travel_exceedance_probability"]
 
-_KMH = 3.6
 _GAUSS_ORDER = 4
 _MAX_PANEL = 0.05  # in ln n, near the resonances
 _COARSE_PANEL = 0.25  # in ln n, away from them: the integrands vary there on scales of _MARGIN or more
@@ -113,7 +112,7 @@ def _nodes(car: QuarterCar, speed: float, ks: np.ndarray, cs: np.ndarray, road_c
     damping ratio of the grid) only there, with a margin, and coarse elsewhere. Against panels
     of 0.002 everywhere the metrics agree to about 5e-5 (relative).
     """
-    v = speed / _KMH
+    v = speed / KMH_PER_M_PER_S
     lo, hi = math.log(ISO_BAND[0]), math.log(ISO_BAND[1])
     zeta = _smallest_damping_ratio(car.ms, car.mu, car.kt, ks, cs)
     fine = min(_MAX_PANEL, _FINE_FACTOR * zeta)
@@ -271,7 +270,7 @@ def _metrics_from_variances(car: QuarterCar, speed_kmh: float, var: dict, travel
         dlc=dlc,
         lift_off_probability=scipy.special.ndtr(-1.0 / dlc),
         lift_offs_per_s=per_s,
-        lift_offs_per_km=per_s * 1e3 / (speed_kmh / _KMH),
+        lift_offs_per_km=per_s * 1e3 / (speed_kmh / KMH_PER_M_PER_S),
     )
 
 
