@@ -12,9 +12,10 @@ from typing import NamedTuple
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from qcsep._result_plots import PlotsRoadResponse
 from qcsep._road_propagator import CONTACT, RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
-from qcsep.dimensional import QuarterCar
+from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 
 __all__ = [
     "MIN_SAMPLES_PER_WHEEL_HOP",
@@ -28,7 +29,6 @@ __all__ = [
     "simulate_road",
 ]
 
-_KMH = 3.6
 #: The wheel-hop period must hold at least this many road samples, so that the linear
 #: interpolation between samples (a low-pass of sinc^2 shape) keeps 95 % of the road's
 #: spectrum near wheel hop: sinc^2(pi / 8) = 0.95.
@@ -116,7 +116,7 @@ class RoadEvent(NamedTuple):
 
 
 @dataclass(frozen=True)
-class RoadResponse:
+class RoadResponse(PlotsRoadResponse):
     """The exact switching response of a quarter car driven over a road profile.
 
     Attributes
@@ -193,7 +193,7 @@ class RoadResponse:
     @property
     def lift_offs_per_km(self) -> float:
         """Lift-offs per km of road after the transient."""
-        return self.lift_offs / (self.duration_s * self.speed_kmh / _KMH / 1e3)
+        return self.lift_offs / (self.duration_s * self.speed_kmh / KMH_PER_M_PER_S / 1e3)
 
 
 def _check_sampling(car: QuarterCar, profile: RoadProfile, speed: float) -> float:
@@ -204,13 +204,13 @@ def _check_sampling(car: QuarterCar, profile: RoadProfile, speed: float) -> floa
     if np.abs(steps - dx).max() > 1e-6 * dx:
         raise ValueError(f"profile.x_m must be uniformly spaced (steps from {steps.min():g} to {steps.max():g} m); resample the profile first")
     f_hop = car.wheel_hop_frequency_hz
-    dx_max = speed / _KMH / (MIN_SAMPLES_PER_WHEEL_HOP * f_hop)
+    dx_max = speed / KMH_PER_M_PER_S / (MIN_SAMPLES_PER_WHEEL_HOP * f_hop)
     if dx > dx_max:
         raise ValueError(
             f"profile dx = {dx:g} m is too coarse for speed_kmh = {speed:g}: the wheel-hop frequency "
             f"{f_hop:.3g} Hz needs at least {MIN_SAMPLES_PER_WHEEL_HOP} road samples per period, "
             f"dx <= v / ({MIN_SAMPLES_PER_WHEEL_HOP} f_hop) = {dx_max:.3g} m (or drive faster than "
-            f"{dx * MIN_SAMPLES_PER_WHEEL_HOP * f_hop * _KMH:.3g} km/h)"
+            f"{dx * MIN_SAMPLES_PER_WHEEL_HOP * f_hop * KMH_PER_M_PER_S:.3g} km/h)"
         )
     return dx
 
@@ -286,7 +286,7 @@ def simulate_road(
     speed = check_speed_kmh(speed_kmh)
     dx = _check_sampling(car, profile, speed)
     susp, scales = car.nondimensional(), car.scales
-    v = speed / _KMH
+    v = speed / KMH_PER_M_PER_S
     duration = profile.length_m / v
     if transient_s is None:
         transient = _default_transient_s(susp, scales.omega_s, duration)

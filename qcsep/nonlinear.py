@@ -30,6 +30,7 @@ import numpy as np
 
 from qcsep import _orbits
 from qcsep._orbits import check_limits, check_r, check_r_values, initial_state, linear_steady_start, progress_bar
+from qcsep._result_plots import PlotsResponse, PlotsSteadyState, PlotsSweep
 from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
 from qcsep.attractors import follow_motion
@@ -77,7 +78,7 @@ class SwitchEvent(NamedTuple):
 
 
 @dataclass(frozen=True)
-class Response:
+class Response(PlotsResponse):
     """A time response of the switching quarter car.
 
     Attributes
@@ -155,7 +156,7 @@ class Response:
 
 
 @dataclass(frozen=True)
-class SteadyState:
+class SteadyState(PlotsSteadyState):
     """The steady (post-transient) response at one frequency ratio.
 
     Attributes
@@ -214,10 +215,12 @@ class SteadyState:
     kind: str = "periodic"
     stability: str | None = field(default="attracting", repr=False)
     lyapunov: float = field(default=math.nan, repr=False)
+    #: The car (set by :func:`steady_state`), so that the result can draw itself.
+    suspension: Suspension | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
-class Sweep:
+class Sweep(PlotsSweep):
     """Steady states over a sweep of frequency ratios (the solid curve of Fig. 2).
 
     Attributes
@@ -252,6 +255,8 @@ class Sweep:
     direction: str
     kind: np.ndarray | None = field(default=None)
     state: np.ndarray | None = field(default=None, repr=False)
+    #: The car (set by :func:`frequency_sweep`), so that the result can draw itself.
+    suspension: Suspension | None = field(default=None, repr=False, compare=False)
 
 
 class PoincareSamples(NamedTuple):
@@ -345,7 +350,7 @@ def simulate(suspension: Suspension, r: float, periods: float = 20, initial: Ini
 
 def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None, window=WINDOW) -> SteadyState:
     """The steady state the motion from the physical start z0 reaches; ``guess`` only seeds shooting."""
-    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window))
+    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window), suspension=sys.susp)
 
 
 def steady_state(
@@ -503,7 +508,16 @@ def frequency_sweep(
         converged[i] = last.converged
         kind[i] = last.kind
         states[i] = last.state
-    return Sweep(r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(r, susp), direction=direction, kind=kind, state=states, **out)
+    return Sweep(
+        r=r,
+        converged=converged,
+        linear_max_xt=susp.y0 * relative_amplitude(r, susp),
+        direction=direction,
+        kind=kind,
+        state=states,
+        suspension=susp,
+        **out,
+    )
 
 
 def poincare_samples(

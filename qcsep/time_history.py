@@ -35,9 +35,10 @@ class TimeHistory:
     start : str
         What was simulated; differs from ``initial`` only at an undamped resonance, where no
         linear steady state exists and the car starts from rest (``note`` says so).
-    steady : qcsep.nonlinear.SteadyState
+    steady : qcsep.nonlinear.SteadyState or None
         The steady state of the switching model at this r (from the linear steady state for
-        ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence.
+        ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence;
+        None for a response drawn as it was simulated (``initial == start == "given"``).
     note : str
         "" or why the history is not what was asked for.
     """
@@ -45,7 +46,7 @@ class TimeHistory:
     response: Response
     initial: str
     start: str
-    steady: SteadyState
+    steady: SteadyState | None
     note: str
 
     def flight_intervals(self) -> list[tuple[float, float]]:

@@ -25,7 +25,8 @@ before building a figure switches it off), ``_style`` (palette, labels), ``_arti
 ``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit, xi_c),
 ``boundary`` (Figs. 4-6), ``time`` (time responses),
 ``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``, ``road`` (notebook 13),
-``design`` (the designer's chart of notebook 14). The paper's parameters come from
+``design`` (the designer's chart of notebook 14), ``results`` (the figures of computed results:
+``Sweep.plot()`` and the like). The paper's parameters come from
 :mod:`qcsep.paper`.
 
 Examples

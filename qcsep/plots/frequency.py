@@ -116,8 +116,11 @@ class FrequencyResponseFigure(LiveFigure):
         figure: Figure | None = None,
         figsize=(7.5, 4.8),
         title: bool | str = True,
+        sweep: Sweep | None = None,
     ):
         check_instance("suspension", suspension, Suspension)
+        # A sweep computed already (Sweep.plot()) is drawn for as long as the car is its own.
+        self._given = None if sweep is None else check_instance("sweep", sweep, Sweep)
         self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
         self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
         self.nonlinear = bool(check_instance("nonlinear", nonlinear, (bool, np.bool_)))
@@ -142,7 +145,9 @@ class FrequencyResponseFigure(LiveFigure):
         if self.nonlinear:
             # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
             previous = self.data
-            if previous is not None and previous.curve.car == car:
+            if self._given is not None and self._given.suspension == car:
+                sweep = self._given
+            elif previous is not None and previous.curve.car == car:
                 sweep = previous.sweep
             else:
                 sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)

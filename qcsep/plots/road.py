@@ -16,7 +16,7 @@ from matplotlib.ticker import FuncFormatter
 
 from qcsep import road
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
-from qcsep.dimensional import PRESETS, QuarterCar, preset
+from qcsep.dimensional import KMH_PER_M_PER_S, PRESETS, QuarterCar, preset
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_COLOR, SEPARATION_FILL
 
@@ -194,11 +194,11 @@ def lift_off_speed_figure(
 @dataclass(frozen=True)
 class RoadDriveData:
     car: QuarterCar
-    road_class: str
+    road_class: str | None  # None: a given profile (RoadResponse.plot()), no ISO class, no linear estimates
     speed: float
-    dlc: float
-    gaussian: float
-    rice_per_km: float
+    dlc: float | None
+    gaussian: float | None
+    rice_per_km: float | None
     response: road.RoadResponse
     window: tuple  # (x0, x1) in m, the stretch drawn
     x: np.ndarray  # m, inside the window
@@ -216,10 +216,16 @@ class RoadDriveFigure(LiveFigure):
 
     name = "road_drive"
 
-    def __init__(self, car, road_class, speed, length_m, seed, window_m, *, figure=None, figsize=(7.5, 6.0)):
+    def __init__(self, car, road_class, speed, length_m, seed, window_m, *, figure=None, figsize=(7.5, 6.0), response=None):
+        # A response computed already (RoadResponse.plot()) is drawn while the car and speed are its own.
+        self._given = None if response is None else check_instance("response", response, road.RoadResponse)
         self.length_m = check_real("length_m", length_m, lower=0.0, inclusive=False, unit="m")
         self.window_m = check_real("window_m", window_m, lower=0.0, inclusive=False, upper=self.length_m, unit="m")
         super().__init__(dict(car=car, road_class=road_class, speed=speed, seed=seed), figure=figure, figsize=figsize)
+
+    def _is_given(self, params) -> bool:
+        given = self._given
+        return given is not None and params["road_class"] is None and params["car"] == given.car and params["speed"] == given.speed_kmh
 
     @property
     def ax_road(self):
@@ -233,27 +239,38 @@ class RoadDriveFigure(LiveFigure):
 
     def _checked(self, params):
         road_class = params["road_class"]
-        road.iso8608_psd(road.N0, road_class)  # the class message for an unknown class
-        return dict(
+        params = dict(
             car=_checked_car(params["car"]),
             road_class=road_class,
             speed=check_real("speed", params["speed"], lower=0.0, inclusive=False, unit="km/h"),
-            seed=check_integer("seed", params["seed"], 0),
+            seed=None if params["seed"] is None else check_integer("seed", params["seed"], 0),
         )
+        if not self._is_given(params):
+            # No class (a given road) for this car and speed: the class message asks for one.
+            road.iso8608_psd(road.N0, road_class)  # the class message for an unknown class
+            if params["seed"] is None:
+                raise ValueError("seed must be an integer >= 0 to draw a new ISO 8608 road; got None")
+        return params
 
     def _compute(self, params) -> RoadDriveData:
         car, road_class, speed = params["car"], params["road_class"], params["speed"]
-        profile = road.iso8608_profile(road_class, self.length_m, seed=params["seed"])
-        response = road.simulate_road(car, profile, speed)
-        rate = road.lift_off_rate(car, road_class, speed)
-        dlc = float(road.dynamic_load_coefficient(car, road_class, speed))
-        x0 = min(response.transient_s * speed / 3.6, self.length_m - self.window_m)
+        if self._is_given(params):
+            response = self._given
+            dlc = gaussian = rice = None
+        else:
+            profile = road.iso8608_profile(road_class, self.length_m, seed=params["seed"])
+            response = road.simulate_road(car, profile, speed)
+            rice = float(road.lift_off_rate(car, road_class, speed).per_km)
+            dlc = float(road.dynamic_load_coefficient(car, road_class, speed))
+            gaussian = float(road.lift_off_probability(car, road_class, speed))
+        start = float(response.x_m[0])
+        x0 = start + min(response.transient_s * speed / KMH_PER_M_PER_S, self.length_m - self.window_m)
         x1 = x0 + self.window_m
         inside = (response.x_m >= x0) & (response.x_m <= x1)
         static = (car.ms + car.mu) * car.g
         flights = []
         for a, b in response.flight_intervals_s:
-            xa, xb = a * speed / 3.6, b * speed / 3.6
+            xa, xb = start + a * speed / KMH_PER_M_PER_S, start + b * speed / KMH_PER_M_PER_S
             if xb >= x0 and xa <= x1:
                 flights.append((max(xa, x0), min(xb, x1)))
         return RoadDriveData(
@@ -261,8 +278,8 @@ class RoadDriveFigure(LiveFigure):
             road_class,
             speed,
             dlc,
-            float(road.lift_off_probability(car, road_class, speed)),
-            float(rate.per_km),
+            gaussian,
+            rice,
             response,
             (x0, x1),
             response.x_m[inside],
@@ -321,6 +338,11 @@ class RoadDriveFigure(LiveFigure):
     @staticmethod
     def summary_line(data: RoadDriveData) -> str:
         r = data.response
+        if data.road_class is None:
+            return (
+                f"{_car_name(data.car)}, the road given, {data.speed:g} km/h\n"
+                f"off the road (exact) {100 * r.flight_fraction:.2f} %;  lift-offs per km (exact) {r.lift_offs_per_km:.1f}"
+            )
         return (
             f"{_car_name(data.car)}, ISO 8608 class {data.road_class}, {data.speed:g} km/h: DLC = {data.dlc:.3f}\n"
             f"off the road: Gaussian {100 * data.gaussian:.2f} %, exact {100 * r.flight_fraction:.2f} %;  "
@@ -329,8 +351,14 @@ class RoadDriveFigure(LiveFigure):
 
     def summary(self) -> str:
         d, r = self.data, self.data.response
-        km = r.duration_s * d.speed / 3.6 / 1e3
+        km = r.duration_s * d.speed / KMH_PER_M_PER_S / 1e3
         air = f"mean airtime {1e3 * r.airtimes_s.mean():.1f} ms" if r.airtimes_s.size else "no flight"
+        if d.road_class is None:
+            return (
+                f"{_car_title(d.car)}\nthe road given, at {d.speed:g} km/h over {km:.2f} km\n"
+                f"share of time off the road (exact) {r.flight_fraction:.4f}\n"
+                f"lift-offs per km (exact) {r.lift_offs_per_km:.1f} ({r.lift_offs} lift-offs, {air})"
+            )
         return (
             f"{_car_title(d.car)}\nISO 8608 class {d.road_class} at {d.speed:g} km/h over {km:.2f} km: "
             f"DLC = {d.dlc:.3f}\nshare of time off the road: Gaussian {d.gaussian:.4f}, exact {r.flight_fraction:.4f}\n"

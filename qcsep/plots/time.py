@@ -26,6 +26,7 @@ _INITIAL_TEXT = {
     "steady": "steady state of the switching model",
     "rest": "from rest (static equilibrium at τ = 0)",
     "linear": "from the linear steady state at τ = 0",
+    "given": "as simulated",
 }
 
 
@@ -72,8 +73,11 @@ class TimeResponseFigure(LiveFigure):
         figure: Figure | None = None,
         figsize=(9.5, 5.6),
         title: bool | str = True,
+        history: TimeHistory | None = None,
     ):
         check_instance("suspension", suspension, Suspension)
+        # A history computed already (a result's .plot()) is drawn as long as the car and r are its own.
+        self._given = None if history is None else check_instance("history", history, TimeHistory)
         self.periods = _check_periods(periods)
         self.initial = _check_initial(initial)
         self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
@@ -88,11 +92,15 @@ class TimeResponseFigure(LiveFigure):
 
     def _compute(self, params) -> TimeResponseData:
         car = checked_car(params)
-        hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
+        given = self._given
+        if given is not None and given.response.suspension == car and given.response.r == params["r"]:
+            hist = given
+        else:
+            hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
         resp = hist.response
         points = linear.separation_points(car)
         # Exact on a steady orbit (its extremes are solved for), else the sampled minimum.
-        exact = hist.start == "steady" and hist.steady.converged
+        exact = hist.start == "steady" and hist.steady is not None and hist.steady.converged
         fmin = float(hist.steady.min_tire_force) if exact else float(resp.tire_force.min())
         ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
         downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
@@ -126,7 +134,7 @@ class TimeResponseFigure(LiveFigure):
             ups = d.lift_offs
             shown = ", ".join(f"{u:.3f}" for u in ups[:4]) + (", ..." if len(ups) > 4 else "")
             text = f"r = {r:.3f}: flight fraction {resp.flight_fraction:.4f}, lift-off at τ = {shown or 'none (starts in flight)'}"
-        if hist.start == "steady" and hist.steady.converged:
+        if hist.start == "steady" and hist.steady is not None and hist.steady.converged:
             text += f"; steady orbit of period {hist.steady.period_multiple} T"
         elif hist.start != "steady":
             text += f"; {_INITIAL_TEXT[hist.start]}"
@@ -143,7 +151,9 @@ class TimeResponseFigure(LiveFigure):
             f"  = {fmin / d.car.alpha**2:.3f} x static load",
             "first lift-off    " + (f"τ = {d.lift_offs[0]:.4f}" if d.lift_offs.size else "none"),
         ]
-        if d.history.start == "steady":
+        if steady is None:
+            lines.append("simulated response (no steady-state search)")
+        elif d.history.start == "steady":
             lines.append(f"period {steady.period_multiple} x T (T = 2π/r)" if steady.converged else "no periodic steady state")
         else:
             lines.append(f"steady state later: flight {steady.flight_fraction:.4f}" if steady.converged else "steady state later: none found")
