@@ -139,6 +139,8 @@ def _require():
         import zarr  # noqa: F401
     except ImportError as exc:
         raise ImportError(f"{_EXTRA_HINT} ({exc})") from exc
+    import qcsep.atlas_accessor  # noqa: F401  (registers ds.qcsep on every Dataset)
+
     return xarray
 
 

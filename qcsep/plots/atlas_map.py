@@ -99,6 +99,9 @@ class AtlasFigure(LiveFigure):
 
     @staticmethod
     def _checked_dataset(ds):
+        from qcsep.atlas_accessor import as_atlas  # xarray: a dataset was given, so it is loaded already
+
+        ds = as_atlas(ds)  # a .sel/.isel slice gets back its length-1 dimensions
         missing = [
             v
             for v in ("up_flight_fraction", "down_flight_fraction", "bistable", "up_kind", "down_kind", "up_period", "down_period")
