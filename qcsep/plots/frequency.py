@@ -369,6 +369,7 @@ def frequency_response_figure(
     title: bool | str = True,
     figure: Figure | None = None,
     figsize=(7.5, 4.8),
+    sweep: Sweep | None = None,
 ) -> FrequencyResponseFigure:
     """Fig. 2: the relative frequency response of one car, linear and nonlinear.
 
@@ -408,6 +409,9 @@ def frequency_response_figure(
         An empty figure to draw into (the widgets pass an ipympl one).
     figsize : (float, float)
         Size in inches of a new figure.
+    sweep : Sweep, optional
+        A computed :func:`qcsep.frequency_sweep` of this car to draw as the solid curve instead of
+        sweeping (``Sweep.plot()`` passes it); a new car is swept as usual.
 
     Returns
     -------
@@ -435,6 +439,7 @@ def frequency_response_figure(
         figure=figure,
         figsize=figsize,
         title=title,
+        sweep=sweep,
     )
 
 

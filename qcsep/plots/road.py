@@ -383,6 +383,7 @@ def road_drive_figure(
     *,
     figure=None,
     figsize=(7.5, 6.0),
+    response=None,
 ) -> RoadDriveFigure:
     """This car on this road: heights and tire force over a stretch, and the linear and exact answers.
 
@@ -407,6 +408,9 @@ def road_drive_figure(
         Stretch drawn, m (at most ``length_m``).
     figure : matplotlib.figure.Figure, optional
     figsize : (float, float)
+    response : RoadResponse, optional
+        A computed :func:`qcsep.simulate_road` of this car at this speed, drawn while ``road_class``
+        is None (``RoadResponse.plot()`` passes it); a class or another car or speed simulates anew.
 
     Returns
     -------
@@ -420,4 +424,4 @@ def road_drive_figure(
     >>> fig.update(road_class="B").data.response.lift_offs
     0
     """
-    return RoadDriveFigure(car, road_class, speed, length_m, seed, window_m, figure=figure, figsize=figsize)
+    return RoadDriveFigure(car, road_class, speed, length_m, seed, window_m, figure=figure, figsize=figsize, response=response)

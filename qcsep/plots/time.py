@@ -250,6 +250,7 @@ def time_response_figure(
     title: bool | str = True,
     figure: Figure | None = None,
     figsize=(9.5, 5.6),
+    history: TimeHistory | None = None,
 ) -> TimeResponseFigure:
     """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
 
@@ -278,6 +279,9 @@ def time_response_figure(
         An empty figure to draw into (the widgets pass an ipympl one).
     figsize : (float, float)
         Size in inches of a new figure.
+    history : TimeHistory, optional
+        A computed :func:`time_history` of this car and r to draw instead of simulating
+        (``Response.plot()`` and ``SteadyState.plot()`` pass one); another car or r is simulated as usual.
 
     Returns
     -------
@@ -294,7 +298,7 @@ def time_response_figure(
     """
     car = Suspension(**paper.FIG2) if suspension is None else suspension
     return TimeResponseFigure(
-        car, r, periods=periods, initial=initial, samples_per_period=samples_per_period, figure=figure, figsize=figsize, title=title
+        car, r, periods=periods, initial=initial, samples_per_period=samples_per_period, figure=figure, figsize=figsize, title=title, history=history
     )
 
 
