@@ -74,6 +74,7 @@ from qcsep import _atlas_store
 from qcsep._atlas_execution import available_memory_bytes, gigabytes, run_blocks
 from qcsep._validate import NONLINEAR_R_MAX, check_instance, check_integer, check_parameter, check_parameter_array, check_real_array
 from qcsep.attractors import attractors as find_attractors
+from qcsep.dimensional import QuarterCar, frequency_ratio
 from qcsep.linear import is_separated, relative_amplitude
 from qcsep.suspension import Suspension
 
@@ -240,6 +241,8 @@ def _axis(name: str, values) -> np.ndarray:
         raise ValueError(f"{name} must have at most MAX_AXIS_VALUES = {MAX_AXIS_VALUES} values; got {size}")
     if name == "r":  # the nonlinear model's range (the linear one has no upper bound)
         arr = check_real_array("r", values, lower=0.0, upper=NONLINEAR_R_MAX)
+    elif name == "speed_kmh":  # a car's speeds (atlas(car, speed_kmh=...)), turned into r afterwards
+        arr = check_real_array(name, values, lower=0.0, inclusive=False, unit="km/h")
     else:
         arr = check_parameter_array(name, values)
     if arr.ndim > 1:
@@ -357,10 +360,35 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     return ds
 
 
+def _car_axes(car: QuarterCar, given: dict, speed_kmh, wavelength_m, amplitude_mm) -> tuple[Suspension, np.ndarray, np.ndarray, float]:
+    """The car's (alpha, eps, xi, y0), its speeds and their r over a road of one wavelength, and that wavelength."""
+    extra = sorted(name for name, value in given.items() if value is not None)
+    if extra:
+        raise TypeError(f"atlas(car, ...) takes the car's own alpha, eps, xi and y0 and the speeds for r; do not pass {extra}")
+    if speed_kmh is None or wavelength_m is None:
+        raise TypeError("atlas(car, ...) needs speed_kmh= (a strictly increasing array, km/h) and wavelength_m= (the road's wavelength, m)")
+    speeds = _axis("speed_kmh", speed_kmh)
+    suspension = car.nondimensional(amplitude_mm)
+    return suspension, speeds, frequency_ratio(speeds, wavelength_m, car.scales), float(wavelength_m)
+
+
 def atlas(
-    alpha, r, eps, xi, y0=1.0, *, client=None, chunk: int | None = None, workers: int | None = None, progress: bool = True, attractors: bool = False
+    alpha,
+    r=None,
+    eps=None,
+    xi=None,
+    y0=None,
+    *,
+    speed_kmh=None,
+    wavelength_m: float | None = None,
+    amplitude_mm: float | None = None,
+    client=None,
+    chunk: int | None = None,
+    workers: int | None = None,
+    progress: bool = True,
+    attractors: bool = False,
 ) -> xarray.Dataset:
-    """Nonlinear and linear steady states on the grid eps x xi x alpha x r.
+    """Nonlinear and linear steady states on the grid eps x xi x alpha x r, or of one real car over road speeds.
 
     For every (eps, xi, alpha), two frequency sweeps of the switching model along ``r``, each
     steady state continued from the previous r: ``up_*`` in increasing r, equal to
@@ -368,13 +396,27 @@ def atlas(
     equal to ``frequency_sweep(car, r, "down")``. Where they differ the car is bistable: which
     response it shows depends on its history (hysteresis).
 
+    A designer's call takes a :class:`qcsep.QuarterCar` (SI units) instead: ``atlas(car,
+    speed_kmh=..., wavelength_m=..., amplitude_mm=...)`` converts the car to its (alpha, eps, xi)
+    and the road amplitude to y0 (:meth:`qcsep.QuarterCar.nondimensional`) and each speed to its
+    r = 2 pi v / (wavelength omega_s) (:func:`qcsep.frequency_ratio`); the Dataset is the same, with
+    a ``speed_kmh`` coordinate along ``r``.
+
     Parameters
     ----------
     alpha, r, eps, xi : float or array_like
         Stiffness ratio (> 0), frequency ratio (> 0), mass ratio (> 0), damping ratio (>= 0);
-        each a scalar or a strictly increasing 1-d array.
+        each a scalar or a strictly increasing 1-d array. Or ``alpha`` a :class:`qcsep.QuarterCar`
+        and none of the others.
     y0 : float, default 1.0
-        Road amplitude in static tire deflections (> 0).
+        Road amplitude in static tire deflections (> 0); not with a car (``amplitude_mm`` instead).
+    speed_kmh : float or array_like
+        With a car only: speeds in km/h, > 0, strictly increasing.
+    wavelength_m : float
+        With a car only: the road's wavelength in m, > 0 (a sinusoidal road y0 cos(2 pi x / wavelength)).
+    amplitude_mm : float, optional
+        With a car only: the road amplitude in mm (half its peak-to-peak height), > 0; default one
+        static tire deflection (Y0 = 1, the paper's choice).
     client : dask.distributed.Client or None
         Run the tasks on this Dask cluster; None runs them in local processes.
     chunk : int, optional
@@ -430,8 +472,26 @@ def atlas(
     >>> at = ds.sel(r=0.45).squeeze()
     >>> round(float(at.up_max_xt), 3), round(float(at.down_max_xt), 3), bool(at.bistable)
     (0.33, 12.122, True)
+    >>> from qcsep import preset  # a sedan over a 10 m wave of 10 mm: r = 2 pi v / (10 m * 8 rad/s)
+    >>> road = atlas(preset("sedan"), speed_kmh=[36, 72, 144], wavelength_m=10.0, amplitude_mm=10.0, progress=False)
+    >>> road.r.values.round(4).tolist(), road.speed_kmh.values.tolist(), road.up_flight_fraction.values.ravel().round(2).tolist()
+    ([0.7854, 1.5708, 3.1416], [36.0, 72.0, 144.0], [0.0, 0.0, 0.0])
     """
     xarray = _require()
+    speeds = None
+    if isinstance(alpha, QuarterCar):
+        car, given = alpha, dict(r=r, eps=eps, xi=xi, y0=y0)
+        susp, speeds, r, wavelength = _car_axes(car, given, speed_kmh, wavelength_m, amplitude_mm)
+        alpha, eps, xi, y0 = susp.alpha, susp.eps, susp.xi, susp.y0
+    else:
+        road = dict(speed_kmh=speed_kmh, wavelength_m=wavelength_m, amplitude_mm=amplitude_mm)
+        extra = sorted(name for name, value in road.items() if value is not None)
+        if extra:
+            raise TypeError(f"{extra} go with a QuarterCar as the first argument (atlas(car, speed_kmh=..., ...)); here r, eps, xi, y0 set the grid")
+        missing = [name for name, value in (("r", r), ("eps", eps), ("xi", xi)) if value is None]
+        if missing:
+            raise TypeError(f"atlas() needs {missing} (or a QuarterCar as the first argument and speed_kmh=, wavelength_m=)")
+        y0 = 1.0 if y0 is None else y0
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
     workers = _check_execution(client, workers, progress)
     _check_memory(grid, workers, client, whole=True)
@@ -439,7 +499,11 @@ def atlas(
     for (ie, ix, a0, a1), block in run_blocks(_compute_block, grid, grid.tasks(), client, workers, progress):
         for name, values in block.items():
             data[name][ie, ix, a0:a1] = values
-    return _empty_dataset(grid, xarray, data)
+    ds = _empty_dataset(grid, xarray, data)
+    if speeds is not None:  # the designer's axis beside r, and the road it was converted with
+        ds = ds.assign_coords(speed_kmh=("r", speeds, {"long_name": "driving speed", "units": "km/h"}))
+        ds.attrs.update(car=str(car), wavelength_m=wavelength, amplitude_mm=float(grid.y0 * car.scales.delta_mm))
+    return ds
 
 
 # --------------------------------------------------------------------------- storage
