@@ -13,6 +13,8 @@ import multiprocessing
 import os
 from collections.abc import Iterator
 
+from qcsep._progress import progress_bar
+
 _POOL: concurrent.futures.ProcessPoolExecutor | None = None
 _POOL_WORKERS = 0
 
@@ -101,11 +103,10 @@ def stop_workers_now() -> None:
 
 def run_blocks(compute, grid, tasks, client, workers: int | None, progress: bool) -> Iterator[tuple[tuple, dict]]:
     """Yield (task, ``compute(*grid.payload(task))``) in completion order, locally or on a Dask cluster."""
-    from tqdm.auto import tqdm
-
     if not tasks:
         return
-    bar = tqdm(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas", disable=not progress, leave=False)
+    # The atlas's progress is a bool (a long computation: True shows the bar at once).
+    bar = progress_bar(total=sum(a1 - a0 for _, _, a0, a1 in tasks) * grid.r.size, unit="cell", desc="atlas", progress=bool(progress))
     try:
         if client is not None:
             from distributed import as_completed

@@ -376,7 +376,6 @@ def check_r_values(r_values, max_count: int) -> np.ndarray:
 
 def progress_bar(iterable, total: int, desc: str, progress: bool | None):
     """tqdm over ``iterable`` (``progress``: True shows it at once, None after 2 s, False never)."""
-    # tqdm shows nothing for runs shorter than `delay` seconds: a slider redraw stays silent.
-    from tqdm.auto import tqdm
+    from qcsep._progress import progress_bar as policy  # the one progress-bar policy
 
-    return tqdm(iterable, total=total, desc=desc, delay=0.0 if progress else 2.0, disable=progress is False, leave=False)
+    return policy(iterable, total=total, desc=desc, progress=progress)

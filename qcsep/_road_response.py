@@ -12,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from qcsep._progress import progress_bar
 from qcsep._result_plots import PlotsRoadResponse
 from qcsep._road_propagator import CONTACT, RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
@@ -344,7 +345,4 @@ def simulate_road(
 def _progress_bar(total: int, progress: bool | None):
     if progress is False:
         return None
-    # tqdm shows nothing for runs shorter than `delay` seconds: a slider redraw stays silent.
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, desc="road", unit="step", delay=0.0 if progress else 2.0, leave=False)
+    return progress_bar(total=total, desc="road", unit="step", progress=progress)

@@ -59,6 +59,7 @@ from qcsep._road_response import (
     check_speed_kmh,
     simulate_road,
 )
+from qcsep._progress import progress_bar
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 from qcsep.linear import UndampedResonanceError, relative_amplitude
@@ -469,10 +470,8 @@ def lift_off_monte_carlo(
         )
     _, sigma, sigma_dot = _force_moments(car, road_class, speed, waviness)
     rice = sigma_dot / sigma * np.exp(-0.5 / sigma**2) / (2.0 * math.pi)
-    from tqdm.auto import tqdm
-
     exact_fraction, exact_per_km = np.empty(speed.size), np.empty(speed.size)
-    bar = tqdm(speed, desc=f"class {road_class}", delay=0.0 if progress else 2.0, disable=progress is False, leave=False)
+    bar = progress_bar(speed, desc=f"class {road_class}", progress=progress)
     for i, v in enumerate(bar):
         response = simulate_road(car, road, float(v), progress=False)
         exact_fraction[i], exact_per_km[i] = response.flight_fraction, response.lift_offs_per_km
