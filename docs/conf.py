@@ -25,9 +25,9 @@ from qcsep_course import EXECUTE, GITHUB_SLUG  # noqa: E402  (docs/_ext/qcsep_co
 project = "qcsep"
 author = "the qcsep developers"
 copyright = "the qcsep developers, MIT licence"
-release = version = getattr(qcsep, "__version__", "0.1.0")
+release = version = qcsep.__version__
 
-extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.autosummary", "numpydoc", "sphinx.ext.mathjax", "qcsep_course"]
+extensions = ["myst_nb", "sphinx.ext.autodoc", "sphinx.ext.autosummary", "numpydoc", "sphinx.ext.mathjax", "qcsep_course", "qcsep_figures"]
 
 exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "**.ipynb_checkpoints", "img/README*"]
 templates_path = ["_templates"]

@@ -97,11 +97,22 @@ _SUBMODULES = (
 
 #: Every public name once, in the order of the table above (by module).
 __all__ = list(_MODULE_OF)
-__version__ = "0.1.0"
+
+
+def _version() -> str:
+    # One home for the version: pyproject.toml, as installed (a source tree that was never installed has none).
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(__name__)
+    except PackageNotFoundError:  # pragma: no cover - only outside an installation
+        return "0+unknown"
 
 
 def __getattr__(name: str) -> Any:
-    if name in _MODULE_OF:
+    if name == "__version__":  # read on first use: importlib.metadata costs more than the rest of `import qcsep`
+        value: Any = _version()
+    elif name in _MODULE_OF:
         value = getattr(importlib.import_module(_MODULE_OF[name]), name)
     elif name in _SUBMODULES:
         value = importlib.import_module(f"{__name__}.{name}")
