@@ -29,6 +29,7 @@ from collections.abc import Callable, Sequence
 
 from qcsep import _atlas_cli
 from qcsep._files import write_atomically
+from qcsep.figure_registry import PAPER, REGISTRY
 
 FORMATS = ("png", "svg", "pdf")
 DEFAULT_FIGSIZE = (7.5, 4.8)
@@ -71,32 +72,8 @@ def _out_folder(text: str) -> Path:
     return Path(text)
 
 
-#: Every figure the notebooks show: name -> (what it is, the notebook). ``paper`` names Figs. 1-6.
-FIGURES = {
-    "fig1_model": ("Fig. 1: the quarter car in contact and in flight", "01"),
-    "fig2_frequency_response": ("Fig. 2: linear and nonlinear frequency response, S", "02"),
-    "fig3_stiffness_ratio": ("Fig. 3: a softer tire separates earlier (S1, S2)", "03"),
-    "fig4_separation_boundary": ("Fig. 4: the separation boundary and P(3, 2)", "04, 08"),
-    "fig5_two_branches": ("Fig. 5: two branches at low damping, r1-r3", "05, 08"),
-    "fig6_mass_ratio_series": ("Fig. 6: boundaries for five mass ratios", "06"),
-    "time_response_r4": ("time response of the Fig. 2 car at r = 4 (in contact)", "07"),
-    "time_response_r6": ("time response at r = 6 (flights)", "07"),
-    "time_response_from_rest": ("time response from rest at r = 4 (the transient lifts off)", "07"),
-    "real_car_sedan": ("the sedan on a 20 mm, 1 m washboard road, in km/h", "10"),
-    "damping_invariant": ("damping-invariant points", "11"),
-    "high_frequency": ("why every car separates at high r", "11"),
-    "critical_damping": ("critical damping xi_c(eps)", "11"),
-    "two_way_spring": ("a tire cannot pull: linear against unilateral", "11"),
-    "hysteresis": ("hysteresis: sweeping up and down (takes ~10 s)", "11"),
-    "bifurcation": ("a bifurcation diagram at low damping (takes ~30 s)", "11"),
-    "atlas": ("the nonlinear separation atlas of (eps, xi) = (8, 0.08) over the linear boundary (takes ~10 s)", "12"),
-    "lift_off_speed": ("share of time off an ISO 8608 road against speed, classes B-E, Gaussian and exact", "13"),
-    "road_drive": ("the sedan on a class D road at 100 km/h: heights, tire force, lift-offs", "13"),
-    "design_chart": ("the designer's chart: comfort, lift-off and travel over (ks, cs) for the sedan, class C at 100 km/h", "14"),
-}
-PAPER = list(FIGURES)[:6]
-#: The harmonic road of the design chart (notebook 14): 10 mm ripples of 1 m wavelength, 30-80 km/h.
-DESIGN_HARMONIC = dict(amplitude_mm=10.0, wavelength_m=1.0, speed_kmh=(30.0, 80.0))
+#: Every figure the notebooks show, by name: the entries of the one registry, :data:`qcsep.figure_registry.REGISTRY`.
+FIGURES = {e.name: e for e in REGISTRY}
 STYLES = ("paper", "talk")
 TALK_FIGSIZE, TALK_DPI = (8.0, 4.5), 240.0
 
@@ -116,7 +93,7 @@ def _names(text: str) -> list[str]:
 
 
 def _figure_list() -> str:
-    return "\n".join(f"  {name:26s} {what} (notebook {nb})" for name, (what, nb) in FIGURES.items())
+    return "\n".join(f"  {e.name:26s} {e.description} (notebook {e.notebook})" for e in REGISTRY)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -163,56 +140,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _build(name: str, figsize: tuple[float, float], nonlinear: bool, talk: bool):
     """The figure ``name`` of :data:`FIGURES` at ``figsize``, as its notebook draws it."""
-    from qcsep import paper, plots
-    from qcsep.dimensional import preset
-
-    if name in PAPER:
-        build = plots.PAPER_FIGURES[name]
-        if build is plots.model_figure:
-            return build(figsize=figsize if talk else (figsize[0], figsize[0] * 5.0 / 8.0))
-        if build is plots.frequency_response_figure:
-            return build(figsize=figsize, nonlinear=nonlinear, nonlinear_points=121)
-        return build(figsize=figsize)
-    car = paper.FIGURE_PARAMETERS["Fig. 2"]
-    if name == "time_response_r4":
-        return plots.time_response_figure(car, r=4.0, figsize=figsize)
-    if name == "time_response_r6":
-        return plots.time_response_figure(car, r=6.0, figsize=figsize)
-    if name == "time_response_from_rest":
-        return plots.time_response_figure(car, r=4.0, initial="rest", periods=6, figsize=figsize)
-    if name == "real_car_sedan":
-        sedan = preset("sedan")
-        return plots.real_car_figure(
-            ms=sedan.ms,
-            mu=sedan.mu,
-            ks=sedan.ks / 1e3,
-            kt=sedan.kt / 1e3,
-            cs=sedan.cs,
-            amplitude=20.0,
-            wavelength=1.0,
-            speed=60.0,
-            figsize=(figsize[0], figsize[1] if talk else figsize[0] * 8.0 / 7.5),
-        )
-    builders = {
-        "damping_invariant": lambda: plots.damping_invariant_figure(alpha=9, eps=8, figsize=figsize),
-        "high_frequency": lambda: plots.high_frequency_figure(alpha=6, eps=4, xi=0.4, figsize=figsize),
-        "critical_damping": lambda: plots.critical_damping_figure(xi=0.3, figsize=figsize),
-        "two_way_spring": lambda: plots.two_way_spring_figure(alpha=6, eps=4, xi=0.4, r=6.0, figsize=figsize),
-        "hysteresis": lambda: plots.hysteresis_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
-        "bifurcation": lambda: plots.bifurcation_figure(alpha=3, eps=8, xi=0.08, figsize=figsize),
-        # A coarse atlas (10 x 20 cells) computed in this process: a process pool's start-up would cost more than it saves.
-        "atlas": lambda: plots.atlas_figure(8.0, 0.08, workers=1, figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)),
-        # As notebook 13 draws them (same roads: the profiles are seeded).
-        "lift_off_speed": lambda: plots.lift_off_speed_figure("sedan", classes="BCDE", length_m=1000.0, figsize=figsize),
-        "road_drive": lambda: plots.road_drive_figure(
-            "sedan", "D", 100.0, length_m=5000.0, seed=1, figsize=figsize if talk else (figsize[0], figsize[0] * 6.0 / 7.5)
-        ),
-        # As notebook 14 draws it.
-        "design_chart": lambda: plots.design_chart_figure(
-            "sedan", "C", 100.0, harmonic=DESIGN_HARMONIC, figsize=figsize if talk else (figsize[0], figsize[0] * 0.56)
-        ),
-    }
-    return builders[name]()
+    return FIGURES[name].figure(figsize, nonlinear=nonlinear, talk=talk)
 
 
 def _figure_names() -> list[str]:
