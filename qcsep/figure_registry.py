@@ -27,6 +27,16 @@ def _sedan_on_a_washboard() -> dict[str, Any]:
     return dict(ms=sedan.ms, mu=sedan.mu, ks=sedan.ks / 1e3, kt=sedan.kt / 1e3, cs=sedan.cs, amplitude=20.0, wavelength=1.0, speed=60.0)
 
 
+def _low_damping(*names: str, **extra: Any) -> Callable[[], dict[str, Any]]:
+    # The notebooks' low-damping demo car, read when the figure is built (qcsep.paper loads scipy).
+    def params() -> dict[str, Any]:
+        from qcsep.paper import LOW_DAMPING
+
+        return {**{name: LOW_DAMPING[name] for name in names}, **extra}
+
+    return params
+
+
 @dataclass(frozen=True)
 class FigureEntry:
     """One figure of the figures command.
@@ -122,13 +132,13 @@ REGISTRY: tuple[FigureEntry, ...] = (
     FigureEntry(
         "two_way_spring", "two_way_spring_figure", {"alpha": 6, "eps": 4, "xi": 0.4, "r": 6.0}, "11", "a tire cannot pull: linear against unilateral"
     ),
-    FigureEntry("hysteresis", "hysteresis_figure", {"alpha": 3, "eps": 8, "xi": 0.08}, "11", "hysteresis: sweeping up and down (takes ~10 s)"),
-    FigureEntry("bifurcation", "bifurcation_figure", {"alpha": 3, "eps": 8, "xi": 0.08}, "11", "a bifurcation diagram at low damping (takes ~30 s)"),
+    FigureEntry("hysteresis", "hysteresis_figure", _low_damping("alpha", "eps", "xi"), "11", "hysteresis: sweeping up and down (takes ~10 s)"),
+    FigureEntry("bifurcation", "bifurcation_figure", _low_damping("alpha", "eps", "xi"), "11", "a bifurcation diagram at low damping (takes ~30 s)"),
     # A coarse atlas (10 x 20 cells) computed in this process: a process pool's start-up would cost more than it saves.
     FigureEntry(
         "atlas",
         "atlas_figure",
-        {"eps": 8.0, "xi": 0.08, "workers": 1},
+        _low_damping("eps", "xi", workers=1),
         "12",
         "the nonlinear separation atlas of (eps, xi) = (8, 0.08) over the linear boundary (takes ~10 s)",
         0.56,

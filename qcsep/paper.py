@@ -32,6 +32,7 @@ __all__ = [
     "FIG5",
     "FIG6",
     "PAPER_FIG5_POINTS",
+    "LOW_DAMPING",
     "printed_eq5",
     "printed_eq5_roots",
 ]
@@ -47,6 +48,10 @@ FIG3 = dict(alpha=4.0, alpha_ref=6.0, eps=4.0, xi=0.4, y0=1.0)  # alpha_ref: Fig
 FIG4 = dict(eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0)  # the design point P(r = 3, alpha = 2)
 FIG5 = dict(alpha=2.0, eps=4.0, xi=0.2, y0=1.0)
 FIG6: dict[str, Any] = dict(xi=0.3, eps_values=(2.0, 4.0, 8.0, 12.0, 20.0))
+#: The notebooks' low-damping demo car (not the paper's): a soft tire, a heavy body and little damping, so the
+#: switching model shows what eq. (5) cannot: a bistable band of the hopping wheel below r = 0.6
+#: (hysteresis, notebooks 11-12) and a period-7 orbit at r = 4.3 (the bifurcation diagram).
+LOW_DAMPING = dict(alpha=3.0, eps=8.0, xi=0.08, y0=1.0)
 #: r1, r2, r3 of Fig. 5 as printed; eq. (5) gives 0.55108, 1.07009, 2.39817.
 PAPER_FIG5_POINTS = (0.6, 1.0, 2.6)
 

@@ -11,6 +11,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from qcsep._validate import check_instance, check_integer, check_parameter
+from qcsep.paper import LOW_DAMPING as LOW
 from qcsep.plots._artists import _boundary_line, _runs
 from qcsep.plots._base import LiveFigure
 from qcsep.plots.boundary import _band_with_edges
@@ -93,7 +94,7 @@ class AtlasFigure(LiveFigure):
             raise ValueError("alpha_values and r_values come from the dataset; give one or the other")
         self.workers = None if workers is None else check_integer("workers", workers, 1)
         self._cache: dict = {}
-        defaults = (float(ds.eps[0]), float(ds.xi[0]), float(ds.attrs.get("y0", 1.0))) if ds is not None else (8.0, 0.08, 1.0)
+        defaults = (float(ds.eps[0]), float(ds.xi[0]), float(ds.attrs.get("y0", 1.0))) if ds is not None else (LOW["eps"], LOW["xi"], LOW["y0"])
         params = {k: d if v is None else v for k, v, d in zip(("eps", "xi", "y0"), (eps, xi, y0), defaults)}
         super().__init__(params, figure=figure, figsize=figsize)
 
@@ -312,7 +313,7 @@ def atlas_figure(
     ----------
     eps, xi, y0 : float, optional
         Mass ratio, damping ratio, road amplitude. Default the dataset's first (eps, xi) and its
-        y0, or (8, 0.08, 1) without a dataset.
+        y0, or those of :data:`qcsep.paper.LOW_DAMPING`, (8, 0.08, 1), without a dataset.
     dataset : xarray.Dataset, optional
         A :func:`qcsep.atlas` result to draw from (e.g. a fine one computed once); ``update`` to
         an (eps, xi) it does not hold computes an atlas on its grid. Without it, an atlas is

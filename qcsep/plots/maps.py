@@ -9,11 +9,13 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
 from qcsep import linear, nonlinear
+from qcsep.paper import LOW_DAMPING as LOW
 from qcsep._validate import check_integer, check_parameter, check_real_array
 from qcsep.nonlinear import PoincareSamples, Sweep
 from qcsep.plots._artists import _runs, _separation_collection
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import (
+    FIGSIZE,
     _DRAW_CEILING,
     CONTACT_COLOR,
     OKABE_ITO,
@@ -59,7 +61,7 @@ class HysteresisFigure(LiveFigure):
 
     name = "hysteresis"
 
-    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, figure=None, figsize=(7.5, 4.8)):
+    def __init__(self, alpha=LOW["alpha"], eps=LOW["eps"], xi=LOW["xi"], *, r_values=None, figure=None, figsize=FIGSIZE):
         self.r_values = np.sort(_r_values(r_values, np.linspace(0.3, 1.1, 33)))
         super().__init__(dict(alpha=alpha, eps=eps, xi=xi), figure=figure, figsize=figsize)
 
@@ -130,7 +132,7 @@ class HysteresisFigure(LiveFigure):
 
 
 def hysteresis_figure(
-    alpha: float = 3.0, eps: float = 8.0, xi: float = 0.08, *, r_values=None, figure: Figure | None = None, figsize=(7.5, 4.8)
+    alpha: float = LOW["alpha"], eps: float = LOW["eps"], xi: float = LOW["xi"], *, r_values=None, figure: Figure | None = None, figsize=FIGSIZE
 ) -> HysteresisFigure:
     """Upward against downward frequency sweep of the switching model (:func:`qcsep.frequency_sweep`).
 
@@ -142,7 +144,7 @@ def hysteresis_figure(
     Parameters
     ----------
     alpha, eps, xi : float
-        The car (Y0 = 1); default (3, 8, 0.08).
+        The car (Y0 = 1); default :data:`qcsep.paper.LOW_DAMPING`, (3, 8, 0.08).
     r_values : array_like, optional
         Frequency ratios; default 33 values from 0.3 to 1.1.
     figure, figsize
@@ -178,7 +180,7 @@ class BifurcationFigure(LiveFigure):
 
     name = "bifurcation"
 
-    def __init__(self, alpha=3.0, eps=8.0, xi=0.08, *, r_values=None, transient=500, samples=32, figure=None, figsize=(7.5, 4.8)):
+    def __init__(self, alpha=LOW["alpha"], eps=LOW["eps"], xi=LOW["xi"], *, r_values=None, transient=500, samples=32, figure=None, figsize=FIGSIZE):
         self.r_values = _r_values(r_values, np.linspace(3.4, 5.4, 41))
         self.transient = check_integer("transient", transient, 0)
         self.samples = check_integer("samples", samples, 1)
@@ -240,22 +242,22 @@ class BifurcationFigure(LiveFigure):
 
 
 def bifurcation_figure(
-    alpha: float = 3.0,
-    eps: float = 8.0,
-    xi: float = 0.08,
+    alpha: float = LOW["alpha"],
+    eps: float = LOW["eps"],
+    xi: float = LOW["xi"],
     *,
     r_values=None,
     transient: int = 500,
     samples: int = 32,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> BifurcationFigure:
     """A bifurcation diagram of the switching model from :func:`qcsep.poincare_samples`.
 
     Parameters
     ----------
     alpha, eps, xi : float
-        The car (Y0 = 1); default (3, 8, 0.08), which has a period-7 orbit at r = 4.3.
+        The car (Y0 = 1); default :data:`qcsep.paper.LOW_DAMPING`, (3, 8, 0.08), which has a period-7 orbit at r = 4.3.
     r_values : array_like, optional
         Frequency ratios in sweep order; default 41 values from 3.4 to 5.4.
     transient : int, default 500
