@@ -92,3 +92,23 @@ def test_the_version_is_the_one_of_pyproject():
     declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
     assert qcsep.__version__ == declared
     assert "__version__ =" not in (PACKAGE / "__init__.py").read_text()
+
+
+def test_the_low_damping_demo_car_is_the_default_of_its_figures():
+    from qcsep.paper import LOW_DAMPING
+
+    car = (LOW_DAMPING["alpha"], LOW_DAMPING["eps"], LOW_DAMPING["xi"])
+    assert car == (3.0, 8.0, 0.08)
+    for build in (plots.hysteresis_figure, plots.bifurcation_figure):
+        defaults = inspect.signature(build).parameters
+        assert tuple(defaults[k].default for k in ("alpha", "eps", "xi")) == car, build.__name__
+    assert {k: entry("atlas").params()[k] for k in ("eps", "xi")} == {"eps": 8.0, "xi": 0.08}
+
+
+def test_one_default_figure_size():
+    from qcsep.plots._style import FIGSIZE
+
+    assert FIGSIZE == (7.5, 4.8)
+    literal = [p.name for p, text in _package_sources() if p.parent.name in ("plots", "widgets") and "figsize=(7.5, 4.8)" in text]
+    assert literal == []
+    assert inspect.signature(plots.frequency_response_figure).parameters["figsize"].default is FIGSIZE

@@ -43,7 +43,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from qcsep.plots._base import LiveFigure
-from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
+from qcsep.plots._style import FIGSIZE, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
 from qcsep.plots.boundary import (
     MassRatioSeriesFigure,
     SeparationBoundaryFigure,
@@ -131,7 +131,7 @@ PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
 }
 
 
-def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
+def paper_figures(figsize: tuple[float, float] = FIGSIZE) -> dict[str, LiveFigure]:
     """Build every figure of the paper with its parameters (:data:`qcsep.paper.FIGURE_PARAMETERS`).
 
     Parameters

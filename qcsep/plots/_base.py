@@ -28,7 +28,7 @@ from qcsep._files import write_atomically
 from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
 from qcsep.plots._legends import arrange_legend, make_legend, reset_legend
-from qcsep.plots._style import CONTACT_LABEL, SEPARATION_LABEL
+from qcsep.plots._style import FIGSIZE, CONTACT_LABEL, SEPARATION_LABEL
 from qcsep.suspension import Suspension
 
 
@@ -101,7 +101,7 @@ class LiveFigure:
     number: int = 0
     name: str = "figure"
 
-    def __init__(self, params: dict[str, Any], *, figure: Figure | None = None, figsize=(7.5, 4.8)):
+    def __init__(self, params: dict[str, Any], *, figure: Figure | None = None, figsize=FIGSIZE):
         self.params: dict[str, Any] = self._checked(dict(params))
         self.figure = new_figure(figure, figsize)
         self.artists: dict[str, Any] = {}

@@ -36,6 +36,9 @@ SEPARATION_FILL = _tint(SEPARATION_COLOR, 0.28)
 # Hatch lines take the edge colour: a mid orange, visible in grey scale yet quiet.
 SEPARATION_EDGE = _tint(SEPARATION_COLOR, 0.75)
 
+#: Default size of a figure in inches (page-wide; 1125 x 720 px at 150 dpi): every builder without an aspect of its own.
+FIGSIZE = (7.5, 4.8)
+
 R_LABEL = r"frequency ratio $r = \omega/\omega_s$ (angular frequencies)"
 XT_LABEL = "relative tire displacement\n" r"$|X_t| = Y_0\,|X_t/Y_0|$ (static tire deflections)"
 ALPHA_LABEL = r"stiffness ratio $\alpha = \omega_u/\omega_s$"

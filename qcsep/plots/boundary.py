@@ -22,7 +22,7 @@ from qcsep.plots._artists import (
 )
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._legends import place_corner_text
-from qcsep.plots._style import _MAX_POINTS, _SUBSCRIPTS, ALPHA_LABEL, OKABE_ITO, R_LABEL, _fmt, _params_text, _zone_legend_handles
+from qcsep.plots._style import FIGSIZE, _MAX_POINTS, _SUBSCRIPTS, ALPHA_LABEL, OKABE_ITO, R_LABEL, _fmt, _params_text, _zone_legend_handles
 from qcsep.suspension import Suspension
 
 
@@ -119,7 +119,7 @@ class SeparationBoundaryFigure(_BoundaryPlane):
     name = "fig4_separation_boundary"
 
     def __init__(
-        self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=(7.5, 4.8), paper_note=True
+        self, eps=4.0, xi=0.4, y0=1.0, r=3.0, alpha=2.0, *, r_max=8.0, alpha_max=10.0, n_points=601, figure=None, figsize=FIGSIZE, paper_note=True
     ):
         self._paper_note = bool(check_instance("paper_note", paper_note, (bool, np.bool_)))
         super().__init__(
@@ -178,7 +178,7 @@ def separation_boundary_figure(
     n_points: int = 601,
     paper_note: bool = True,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> SeparationBoundaryFigure:
     """Fig. 4: contact and separation zones in the (r, alpha) plane, and a design point P.
 
@@ -252,7 +252,7 @@ class TwoBranchesFigure(_BoundaryPlane):
         alpha_max=6.0,
         n_points=801,
         figure=None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
         paper_points=paper.PAPER_FIG5_POINTS,
     ):
         self._paper_points = tuple(float(p) for p in check_real_array("paper_points", paper_points, lower=0.0).ravel())
@@ -367,7 +367,7 @@ def two_branches_figure(
     n_points: int = 801,
     paper_points: Sequence[float] = paper.PAPER_FIG5_POINTS,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> TwoBranchesFigure:
     """Fig. 5: the two branches of the boundary below xi_c, cut by a line at alpha.
 
@@ -451,7 +451,7 @@ class MassRatioSeriesFigure(_BoundaryPlane):
         alpha_max=10.0,
         n_points=701,
         figure=None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
     ):
         eps_values = tuple(float(e) for e in check_real_array("eps_values", eps_values, lower=0.0, inclusive=False).ravel())
         if not 1 <= len(eps_values) <= len(self._STYLES):
@@ -526,7 +526,7 @@ def mass_ratio_series_figure(
     alpha_max: float = 10.0,
     n_points: int = 701,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> MassRatioSeriesFigure:
     """Fig. 6: separation boundaries for a series of mass ratios at one damping ratio.
 

@@ -13,6 +13,7 @@ from qcsep.plots._artists import _contact_background, _interval_rectangles, _pla
 from qcsep.plots._legends import curve_points, place_corner_text
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
+    FIGSIZE,
     _DRAW_CEILING,
     _MAX_POINTS,
     _SUBSCRIPTS,
@@ -114,7 +115,7 @@ class FrequencyResponseFigure(LiveFigure):
         r: float | None = None,
         y_max: float | None = None,
         figure: Figure | None = None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
         title: bool | str = True,
         sweep: Sweep | None = None,
     ):
@@ -368,7 +369,7 @@ def frequency_response_figure(
     y_max: float | None = None,
     title: bool | str = True,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
     sweep: Sweep | None = None,
 ) -> FrequencyResponseFigure:
     """Fig. 2: the relative frequency response of one car, linear and nonlinear.
@@ -466,7 +467,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
         r: float | None = None,
         y_max: float | None = None,
         figure: Figure | None = None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
         title: bool | str = True,
     ):
         self._alpha_ref = alpha_ref
@@ -555,7 +556,7 @@ def stiffness_ratio_figure(
     y_max: float | None = None,
     title: bool | str = True,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> StiffnessRatioFigure:
     """Fig. 3: lowering the stiffness ratio moves the separation point to lower r.
 

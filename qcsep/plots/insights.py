@@ -14,6 +14,7 @@ from qcsep._validate import check_integer, check_parameter, check_real, check_re
 from qcsep.plots._artists import _place_labels, _runs, _set_texts, _text_pool
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import (
+    FIGSIZE,
     _DRAW_CEILING,
     _XI_LINE_STYLES,
     ALPHA_LABEL,
@@ -57,7 +58,7 @@ class DampingInvariantFigure(LiveFigure):
         y_max=3.0,
         n_points=2001,
         figure=None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
     ):
         self.xi_values = tuple(float(x) for x in check_real_array("xi_values", xi_values, lower=0.0).ravel())
         if not 1 <= len(self.xi_values) <= len(_XI_LINE_STYLES):
@@ -124,7 +125,7 @@ def damping_invariant_figure(
     y_max: float = 3.0,
     n_points: int = 2001,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> DampingInvariantFigure:
     """Eq. (5) for many damping ratios, with the damping-invariant points marked.
 

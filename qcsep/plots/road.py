@@ -18,7 +18,7 @@ from qcsep import road
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, PRESETS, QuarterCar, preset
 from qcsep.plots._base import LiveFigure
-from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_COLOR, SEPARATION_FILL
+from qcsep.plots._style import FIGSIZE, CONTACT_COLOR, OKABE_ITO, SEPARATION_COLOR, SEPARATION_FILL
 
 SPEED_LABEL = "driving speed $v$ (km/h)"
 SHARE_LABEL = "share of time with the wheel off the road"
@@ -72,7 +72,7 @@ class LiftOffSpeedFigure(LiveFigure):
 
     name = "road_lift_off_speed"
 
-    def __init__(self, car, classes, speeds_kmh, length_m, seed, *, figure=None, figsize=(7.5, 4.8)):
+    def __init__(self, car, classes, speeds_kmh, length_m, seed, *, figure=None, figsize=FIGSIZE):
         self.classes = _checked_classes(classes)
         self.speeds = _checked_speeds(speeds_kmh)
         super().__init__(dict(car=car, length_m=length_m, seed=seed), figure=figure, figsize=figsize)
@@ -156,7 +156,7 @@ def lift_off_speed_figure(
     seed: int = 0,
     *,
     figure=None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> LiftOffSpeedFigure:
     """Share of time with the wheel off the road against speed: linear estimate and exact simulation.
 

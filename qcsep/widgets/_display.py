@@ -15,6 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from qcsep import plots
+from qcsep.plots._style import FIGSIZE
 
 
 def fit_width_css(scope: str) -> str:
@@ -100,7 +101,7 @@ def use_widget_backend() -> str:
         return "inline"
 
 
-def new_figure(figsize: tuple[float, float] = (7.5, 4.8)) -> Figure:
+def new_figure(figsize: tuple[float, float] = FIGSIZE) -> Figure:
     """An empty figure for a panel: an ipympl canvas widget if that backend is active, else Agg.
 
     Parameters

@@ -9,6 +9,7 @@ from qcsep._validate import check_instance
 from qcsep.suspension import Suspension
 from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
+from qcsep.plots._style import FIGSIZE
 
 #: Frequency-ratio range of the time-response sliders: a time response needs r > 0.
 TIME_R_RANGE = (0.1, 10.0)
@@ -48,7 +49,7 @@ def _panel(fig: plots.LiveFigure, *, companion: bool = True, figsize=(6.4, 4.3),
 
 
 def frequency_response_panel(
-    suspension: Suspension | None = None, *, nonlinear: bool = True, r_max: float = 10.0, figsize=(7.5, 4.8), continuous_update: bool | None = None
+    suspension: Suspension | None = None, *, nonlinear: bool = True, r_max: float = 10.0, figsize=FIGSIZE, continuous_update: bool | None = None
 ) -> SliderPanel:
     """Fig. 2 with sliders for alpha, eps, xi and Y0.
 
@@ -74,7 +75,7 @@ def frequency_response_panel(
 
 
 def stiffness_ratio_panel(
-    alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=(7.5, 4.8)
+    alpha: float = 4.0, alpha_ref: float = 6.0, eps: float = 4.0, xi: float = 0.4, y0: float = 1.0, *, figsize=FIGSIZE
 ) -> SliderPanel:
     """Fig. 3 with sliders for both stiffness ratios, eps, xi and Y0.
 
