@@ -106,8 +106,8 @@ def load() -> str:
 def sweep_rows(alpha, r):
     for a in alpha:
         car = qcsep.Suspension(float(a), EPS, XI)
-        qcsep.frequency_sweep(car, r, "up", progress=False)
-        qcsep.frequency_sweep(car, r, "down", progress=False)
+        qcsep.frequency_sweep(car, r, direction="up", progress=False)
+        qcsep.frequency_sweep(car, r, direction="down", progress=False)
 
 
 _BASELINE = """
@@ -120,8 +120,8 @@ qcsep.frequency_sweep(qcsep.Suspension(3.0, 4.0, 0.2), r[:3], progress=False)  #
 wall, cpu = time.perf_counter(), time.process_time()
 for a in alpha:
     car = qcsep.Suspension(float(a), 4.0, 0.2)
-    qcsep.frequency_sweep(car, r, "up", progress=False)
-    qcsep.frequency_sweep(car, r, "down", progress=False)
+    qcsep.frequency_sweep(car, r, direction="up", progress=False)
+    qcsep.frequency_sweep(car, r, direction="down", progress=False)
 print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() - cpu)))
 """
 
@@ -251,8 +251,8 @@ def engine(results: dict) -> None:
         def sweeps():
             for a in alpha:
                 car = qcsep.Suspension(float(a), eps, xi)
-                qcsep.frequency_sweep(car, R_ROW, "up", progress=False)
-                qcsep.frequency_sweep(car, R_ROW, "down", progress=False)
+                qcsep.frequency_sweep(car, R_ROW, direction="up", progress=False)
+                qcsep.frequency_sweep(car, R_ROW, direction="down", progress=False)
 
         _, ts = cpu_timed(sweeps)
         lines.append((eps, xi, n_alpha, states, ts[0] / states * 1e6, te[0] / states * 1e6, ts[0] / te[0], scalar_calls[0] / states))

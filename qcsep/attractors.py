@@ -229,7 +229,7 @@ def _default_starts(susp, r: float, count: int, seed: int) -> np.ndarray:
 
 
 def attractors(
-    suspension,
+    car,
     r: float,
     *,
     starts: int | np.ndarray = 24,
@@ -250,7 +250,7 @@ def attractors(
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
         Must be damped (xi > 0): undamped motion never settles, so nothing attracts.
     r : float
         Frequency ratio, > 0.
@@ -290,7 +290,7 @@ def attractors(
     >>> sorted((a.kind, a.period, a.flight_fraction > 0) for a in found)
     [('periodic', 1, False), ('periodic', 1, True)]
     """
-    susp = check_suspension(suspension)
+    susp = check_suspension(car)
     if susp.xi == 0:
         raise ValueError(
             "attractors needs xi > 0: undamped motion (xi = 0) never settles, so nothing attracts; "

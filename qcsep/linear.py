@@ -53,14 +53,14 @@ def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t * t, inv * inv
 
 
-def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
+def relative_amplitude(r, car: Suspension) -> np.ndarray:
     """Linear relative tire displacement amplitude |Xt/Y0| (paper, eq. 5).
 
     Parameters
     ----------
     r : float or array_like
         Frequency ratio omega / omega_s (angular frequencies), >= 0.
-    suspension : Suspension
+    car : Suspension
         The car; ``y0`` does not enter (the ratio is independent of the road amplitude).
 
     Returns
@@ -78,8 +78,8 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     1.0
     """
     r = check_parameter_array("r", r)
-    suspension = check_suspension(suspension)
-    alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
+    car = check_suspension(car)
+    alpha, eps, xi = car.alpha, car.eps, car.xi
     s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
     if r.size and r.max() > _R_GROUPED_MAX:
         x, w = _homogeneous_coordinates(r)
@@ -180,7 +180,7 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
     return np.sqrt(s_roots, out=s_roots)
 
 
-def separation_points(suspension: Suspension) -> np.ndarray:
+def separation_points(car: Suspension) -> np.ndarray:
     """Every frequency ratio r > 0 where the wheel reaches separation, y0 * |Xt/Y0| = 1.
 
     They are the positive roots of the separation polynomial in s = r^2 (a cubic at
@@ -191,7 +191,7 @@ def separation_points(suspension: Suspension) -> np.ndarray:
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
 
     Returns
     -------
@@ -205,8 +205,8 @@ def separation_points(suspension: Suspension) -> np.ndarray:
     >>> separation_points(Suspension(alpha=2, eps=4, xi=0.2)).round(5)  # Fig. 5
     array([0.55108, 1.07009, 2.39817])
     """
-    suspension = check_suspension(suspension)
-    row = separation_points_many(suspension.alpha, suspension.eps, suspension.xi, suspension.y0)[0]
+    car = check_suspension(car)
+    row = separation_points_many(car.alpha, car.eps, car.xi, car.y0)[0]
     return row[~np.isnan(row)]
 
 
@@ -376,7 +376,7 @@ def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
     return np.sqrt(np.sort(roots.real[keep]))
 
 
-def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, complex]:
+def steady_state_amplitudes(r: float, car: Suspension) -> tuple[complex, complex]:
     """Complex amplitudes of the in-contact steady state under the road Y = y0 exp(i r tau).
 
     Solves eqs. (1)-(2) for Xs = Zs exp(i r tau), Xu = Zu exp(i r tau); the real motion under
@@ -386,7 +386,7 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     ----------
     r : float
         Frequency ratio, >= 0.
-    suspension : Suspension
+    car : Suspension
 
     Returns
     -------
@@ -406,8 +406,8 @@ def steady_state_amplitudes(r: float, suspension: Suspension) -> tuple[complex, 
     1.0
     """
     r = check_parameter("r", r)
-    suspension = check_suspension(suspension)
-    a2, eps, xi, y0 = suspension.alpha**2, suspension.eps, suspension.xi, suspension.y0
+    car = check_suspension(car)
+    a2, eps, xi, y0 = car.alpha**2, car.eps, car.xi, car.y0
     if r <= 1.0:
         d = 1.0 + 2j * xi * r
         mat = np.array([[d - r * r, -d], [-eps * d, eps * d + a2 - r * r]])
@@ -447,12 +447,12 @@ class ContactInterval(NamedTuple):
         return f"{self.r_start:9.5f} <= r <= {self.r_end:9.5f}: {state}"
 
 
-def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInterval]:
+def contact_intervals(car: Suspension, r_max: float) -> list[ContactInterval]:
     """Split 0 <= r <= r_max into contact and separation intervals.
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
     r_max : float
         Upper end of the frequency-ratio range, > 0.
 
@@ -471,11 +471,11 @@ def contact_intervals(suspension: Suspension, r_max: float) -> list[ContactInter
       2.39817 <= r <=   4.00000: separates
     """
     r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
-    suspension = check_suspension(suspension)
-    points = separation_points(suspension)
+    car = check_suspension(car)
+    points = separation_points(car)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])
-    states = is_separated(mids, suspension.alpha, suspension.eps, suspension.xi, suspension.y0)
+    states = is_separated(mids, car.alpha, car.eps, car.xi, car.y0)
     return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges[:-1], edges[1:], states)]
 
 
@@ -508,7 +508,7 @@ def critical_mass_ratio(xi) -> np.ndarray:
         return np.where(xi < 0.5, 1.0 / np.square(1.0 - 2.0 * np.minimum(xi, 0.5)) - 1.0, np.inf)
 
 
-def all_contact_intervals(suspension: Suspension) -> list[ContactInterval]:
+def all_contact_intervals(car: Suspension) -> list[ContactInterval]:
     """Split 0 <= r < inf at every separation point into contact and separation intervals.
 
     As :func:`contact_intervals`, without an upper end: the last interval, beyond the last
@@ -516,7 +516,7 @@ def all_contact_intervals(suspension: Suspension) -> list[ContactInterval]:
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
 
     Returns
     -------
@@ -530,10 +530,10 @@ def all_contact_intervals(suspension: Suspension) -> list[ContactInterval]:
       0.00000 <= r <=   4.39574: in contact
       4.39574 <= r <=       inf: separates
     """
-    points = separation_points(suspension)
+    points = separation_points(car)
     edges = np.concatenate([[0.0], points])
     # Any r beyond the last edge has the final state; 2 r_last + 1 is safely past it.
     probes = np.concatenate([0.5 * (edges[:-1] + edges[1:]), [2.0 * edges[-1] + 1.0]])
-    states = is_separated(probes, suspension.alpha, suspension.eps, suspension.xi, suspension.y0)
+    states = is_separated(probes, car.alpha, car.eps, car.xi, car.y0)
     ends = np.concatenate([points, [np.inf]])
     return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges, ends, states)]

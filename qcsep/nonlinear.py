@@ -83,7 +83,7 @@ class Response(PlotsResponse):
 
     Attributes
     ----------
-    suspension : Suspension
+    car : Suspension
     r : float
         Frequency ratio of the road.
     t : numpy.ndarray
@@ -216,7 +216,7 @@ class SteadyState(PlotsSteadyState):
     stability: str | None = field(default="attracting", repr=False)
     lyapunov: float = field(default=math.nan, repr=False)
     #: The car (set by :func:`steady_state`), so that the result can draw itself.
-    suspension: Suspension | None = field(default=None, repr=False, compare=False)
+    car: Suspension | None = field(default=None, repr=False, compare=False)
 
 
 @dataclass(frozen=True)
@@ -256,7 +256,7 @@ class Sweep(PlotsSweep):
     kind: np.ndarray | None = field(default=None)
     state: np.ndarray | None = field(default=None, repr=False)
     #: The car (set by :func:`frequency_sweep`), so that the result can draw itself.
-    suspension: Suspension | None = field(default=None, repr=False, compare=False)
+    car: Suspension | None = field(default=None, repr=False, compare=False)
 
 
 class PoincareSamples(NamedTuple):
@@ -270,12 +270,12 @@ class PoincareSamples(NamedTuple):
     xt: np.ndarray
 
 
-def simulate(suspension: Suspension, r: float, periods: float = 20, initial: InitialState = "steady", samples_per_period: int = 128) -> Response:
+def simulate(car: Suspension, r: float, *, periods: float = 20, initial: InitialState = "steady", samples_per_period: int = 128) -> Response:
     """Time response of the switching quarter car under the road Y = y0 cos(r tau).
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
     r : float
         Frequency ratio omega / omega_s (angular), > 0.
     periods : float, default 20
@@ -300,7 +300,7 @@ def simulate(suspension: Suspension, r: float, periods: float = 20, initial: Ini
         For invalid parameters, or when the output would exceed ``MAX_SAMPLES`` samples
         (grid points plus switch instants).
     TypeError
-        When ``suspension`` is not a :class:`qcsep.Suspension`.
+        When ``car`` is not a :class:`qcsep.Suspension`.
 
     Examples
     --------
@@ -314,7 +314,7 @@ def simulate(suspension: Suspension, r: float, periods: float = 20, initial: Ini
     >>> bool(above.tire_force.min() >= 0.0)
     True
     """
-    susp = check_suspension(suspension)
+    susp = check_suspension(car)
     r = check_r(r, "a time response")
     periods = check_real("periods", periods, lower=0.0, upper=MAX_PERIODS, inclusive=False)
     spp = check_integer("samples_per_period", samples_per_period, 1, MAX_STEPS_PER_PERIOD)
@@ -350,11 +350,11 @@ def simulate(suspension: Suspension, r: float, periods: float = 20, initial: Ini
 
 def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_multiple: int, guess=None, window=WINDOW) -> SteadyState:
     """The steady state the motion from the physical start z0 reaches; ``guess`` only seeds shooting."""
-    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window), suspension=sys.susp)
+    return SteadyState(**follow_motion(sys, z0, tol, max_periods, max_multiple, guess, window), car=sys.susp)
 
 
 def steady_state(
-    suspension: Suspension, r: float, initial: InitialState = "steady", tol: float = 1e-10, max_periods: int = 2000, max_multiple: int = 8
+    car: Suspension, r: float, *, initial: InitialState = "steady", tol: float = 1e-10, max_periods: int = 2000, max_multiple: int = 8
 ) -> SteadyState:
     """The steady response that the motion from ``initial`` settles on, at one frequency ratio.
 
@@ -371,7 +371,7 @@ def steady_state(
 
     Parameters
     ----------
-    suspension : Suspension
+    car : Suspension
     r : float
         Frequency ratio, > 0.
     initial : {"steady", "rest"} or array_like of 4 floats, default "steady"
@@ -402,7 +402,7 @@ def steady_state(
     >>> round(above.max_xt, 4), round(above.flight_fraction, 4), above.min_tire_force
     (2.0351, 0.3845, 0.0)
     """
-    susp = check_suspension(suspension)
+    susp = check_suspension(car)
     r = check_r(r, "a nonlinear steady state")
     tol, max_periods, max_multiple = check_limits(tol, max_periods, max_multiple, MAX_PERIODS)
     z0 = initial_state(susp, r, initial)
@@ -416,8 +416,9 @@ _SWEEP_START_ADVICE = (
 
 
 def frequency_sweep(
-    suspension: Suspension,
-    r_values,
+    car: Suspension,
+    r,
+    *,
     direction: Literal["up", "down"] = "up",
     tol: float = 1e-10,
     max_periods: int = 2000,
@@ -439,8 +440,8 @@ def frequency_sweep(
 
     Parameters
     ----------
-    suspension : Suspension
-    r_values : array_like
+    car : Suspension
+    r : array_like
         Frequency ratios, > 0; sorted ascending (``"up"``) or descending (``"down"``) first.
     direction : {"up", "down"}
     tol, max_periods, max_multiple
@@ -464,8 +465,8 @@ def frequency_sweep(
     >>> sweep.max_xt.round(3).tolist(), sweep.kind.tolist()
     ([0.45, 0.796, 1.621, 2.035], ['periodic', 'periodic', 'periodic', 'periodic'])
     """
-    susp = check_suspension(suspension)
-    r = check_r_values(r_values, MAX_SAMPLES)
+    susp = check_suspension(car)
+    r = check_r_values(r, MAX_SAMPLES)
     if not isinstance(direction, str) or direction not in ("up", "down"):  # np.array(["up"]) == "up" is truthy
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
@@ -509,19 +510,12 @@ def frequency_sweep(
         kind[i] = last.kind
         states[i] = last.state
     return Sweep(
-        r=r,
-        converged=converged,
-        linear_max_xt=susp.y0 * relative_amplitude(r, susp),
-        direction=direction,
-        kind=kind,
-        state=states,
-        suspension=susp,
-        **out,
+        r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(r, susp), direction=direction, kind=kind, state=states, car=susp, **out
     )
 
 
 def poincare_samples(
-    suspension: Suspension, r_values, transient: int = 200, samples: int = 64, initial: InitialState = "steady", progress: bool | None = None
+    car: Suspension, r, *, transient: int = 200, samples: int = 64, initial: InitialState = "steady", progress: bool | None = None
 ) -> PoincareSamples:
     """Xt once per forcing period after a transient, for a bifurcation diagram.
 
@@ -531,8 +525,8 @@ def poincare_samples(
 
     Parameters
     ----------
-    suspension : Suspension
-    r_values : array_like
+    car : Suspension
+    r : array_like
         Frequency ratios, > 0, in sweep order.
     transient : int, default 200
         Forcing periods discarded at each r.
@@ -555,14 +549,14 @@ def poincare_samples(
     >>> bool(np.ptp(ps.xt, axis=1).max() < 1e-9)  # period-1 responses: one point each
     True
     """
-    susp = check_suspension(suspension)
-    r = check_r_values(r_values, MAX_SAMPLES)
+    susp = check_suspension(car)
+    r = check_r_values(r, MAX_SAMPLES)
     transient = check_integer("transient", transient, 0)
     samples = check_integer("samples", samples, 1)
     if r.size * samples > MAX_SAMPLES:
-        raise ValueError(f"len(r_values) * samples = {r.size * samples} exceeds MAX_SAMPLES = {MAX_SAMPLES}")
+        raise ValueError(f"len(r) * samples = {r.size * samples} exceeds MAX_SAMPLES = {MAX_SAMPLES}")
     if r.size * (transient + samples) > MAX_PERIODS:
-        raise ValueError(f"len(r_values) * (transient + samples) = {r.size * (transient + samples)} periods exceeds MAX_PERIODS = {MAX_PERIODS}")
+        raise ValueError(f"len(r) * (transient + samples) = {r.size * (transient + samples)} periods exceeds MAX_PERIODS = {MAX_PERIODS}")
     xt = np.empty((r.size, samples))
     z = initial_state(susp, float(r[0]), initial)
     for i, ri in enumerate(progress_bar(r, r.size, "Poincare samples", progress)):

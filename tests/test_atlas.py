@@ -55,7 +55,7 @@ def test_every_row_equals_its_frequency_sweeps(grid_atlas):
                 cell = ds.sel(eps=eps, xi=xi, alpha=alpha)
                 car = qcsep.Suspension(alpha, eps, xi)
                 for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
-                    sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
+                    sweep = qcsep.frequency_sweep(car, r, direction=direction, progress=False)
                     np.testing.assert_allclose(cell[f"{direction}_max_xt"], sweep.max_xt[order], rtol=1e-9, atol=1e-12)
                     np.testing.assert_allclose(cell[f"{direction}_flight_fraction"], sweep.flight_fraction[order], atol=1e-9)
                     np.testing.assert_array_equal(cell[f"{direction}_period"], sweep.period_multiple[order])
@@ -182,7 +182,7 @@ def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, x
     for i, a in enumerate(alpha):
         car = qcsep.Suspension(a, eps, xi)
         for direction, order in (("up", slice(None)), ("down", slice(None, None, -1))):
-            sweep = qcsep.frequency_sweep(car, r, direction, progress=False)
+            sweep = qcsep.frequency_sweep(car, r, direction=direction, progress=False)
             # The engine's compiled shooting and the scalar one round differently (last bits):
             # equal to 1e-9, and the same periods, kinds and convergence.
             np.testing.assert_allclose(out[f"{direction}_max_xt"][i], sweep.max_xt[order], rtol=0, atol=1e-9)

@@ -84,13 +84,13 @@ def test_marked_cells_follow_the_kinds_of_the_sweeps():
     r = np.linspace(0.2, 8, 20)
     fig = plots.atlas_figure(8.0, 0.02, alpha_values=[7.0], r_values=r, workers=1)
     car = qcsep.Suspension(7.0, 8.0, 0.02)
-    up = qcsep.frequency_sweep(car, r, "up", progress=False)
+    up = qcsep.frequency_sweep(car, r, direction="up", progress=False)
     x, _ = fig.artists["up_chaotic"].get_data()
     np.testing.assert_allclose(np.sort(x), np.sort(r[up.kind == "chaotic"]))
     periodic_n = r[(up.kind == "periodic") & (up.period_multiple >= 2)]
     np.testing.assert_allclose(np.sort(fig.artists["up_period_n"].get_data()[0]), np.sort(periodic_n))
     assert fig.counts()["chaotic"] == int((up.kind == "chaotic").sum()) + int(
-        (qcsep.frequency_sweep(car, r, "down", progress=False).kind == "chaotic").sum()
+        (qcsep.frequency_sweep(car, r, direction="down", progress=False).kind == "chaotic").sum()
     )
 
 

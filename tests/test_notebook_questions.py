@@ -158,7 +158,7 @@ def test_12_linear_separation_points_of_the_hopping_car():
 
 
 def _down_states(r):
-    sweep = qcsep.frequency_sweep(CAR_12, r, "down", progress=False)
+    sweep = qcsep.frequency_sweep(CAR_12, r, direction="down", progress=False)
     return dict(zip(np.round(sweep.r, 2), sweep.state))
 
 
@@ -186,7 +186,7 @@ def test_12_the_wheel_keeps_hopping_down_to_0_36_and_contact_coexists():
 def test_12_period_7_at_r_4_3_and_quasi_periodic_at_4_5():
     # The notebook prints the up sweep from 3.6 to 5.0: period 7 at 4.3, quasi-periodic at 4.5.
     r = np.round(np.arange(3.6, 5.01, 0.1), 1)
-    sweep = qcsep.frequency_sweep(CAR_12, r, "up", progress=False)
+    sweep = qcsep.frequency_sweep(CAR_12, r, direction="up", progress=False)
     state = dict(zip(np.round(sweep.r, 1), sweep.state))
     seven = poincare(CAR_12, 4.3, state[4.3], 7)
     assert np.abs(seven[-1] - state[4.3]).max() < 1e-6  # back after seven periods

@@ -54,7 +54,7 @@ def test_sweep_plot_of_a_new_car_sweeps_it():
     sweep = qcsep.frequency_sweep(CAR, [3.0, 6.0])
     fig = sweep.plot()
     fig.update(alpha=5.0)
-    assert fig.sweep is not sweep and fig.sweep.suspension == qcsep.Suspension(5.0, 4.0, 0.4)
+    assert fig.sweep is not sweep and fig.sweep.car == qcsep.Suspension(5.0, 4.0, 0.4)
 
 
 def test_sweep_plot_refuses_what_it_cannot_honour():
@@ -63,7 +63,7 @@ def test_sweep_plot_refuses_what_it_cannot_honour():
         sweep.plot(nonlinear_points=5)
     with pytest.raises(TypeError, match="unexpected keyword"):
         sweep.plot(colour="red")
-    bare = nonlinear.Sweep(**{**sweep.__dict__, "suspension": None})
+    bare = nonlinear.Sweep(**{**sweep.__dict__, "car": None})
     with pytest.raises(ValueError, match="frequency_sweep"):
         bare.plot()
 

@@ -146,7 +146,7 @@ class FrequencyResponseFigure(LiveFigure):
         if self.nonlinear:
             # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
             previous = self.data
-            if self._given is not None and self._given.suspension == car:
+            if self._given is not None and self._given.car == car:
                 sweep = self._given
             elif previous is not None and previous.curve.car == car:
                 sweep = previous.sweep

@@ -71,8 +71,8 @@ class HysteresisFigure(LiveFigure):
     def _compute(self, params) -> HysteresisData:
         car = Suspension(params["alpha"], params["eps"], params["xi"])
         r = self.r_values
-        up = nonlinear.frequency_sweep(car, r, "up", progress=False)
-        down = nonlinear.frequency_sweep(car, r, "down", progress=False)
+        up = nonlinear.frequency_sweep(car, r, direction="up", progress=False)
+        down = nonlinear.frequency_sweep(car, r, direction="down", progress=False)
         fine = np.linspace(r[0], r[-1], 800)
         pts = linear.separation_points(car)
         return HysteresisData(

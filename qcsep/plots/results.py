@@ -45,14 +45,14 @@ def figure_of_sweep(sweep: Sweep, *, r_max: float | None = None, **kwargs) -> Fr
     [0.0, 6.0]
     """
     check_instance("sweep", sweep, Sweep)
-    if sweep.suspension is None:
-        raise ValueError("sweep holds no car (suspension is None): make it with qcsep.frequency_sweep, or call frequency_response_figure(car)")
+    if sweep.car is None:
+        raise ValueError("sweep holds no car (car is None): make it with qcsep.frequency_sweep, or call frequency_response_figure(car)")
     for name in ("nonlinear", "nonlinear_points", "sweep"):
         if name in kwargs:
             raise TypeError(f"figure_of_sweep() got an unexpected keyword argument {name!r} (the sweep is drawn as computed)")
     r = np.asarray(sweep.r, dtype=float)
     r_max = float(r.max()) if r_max is None else r_max
-    return FrequencyResponseFigure(sweep.suspension, r_max=r_max, nonlinear=True, nonlinear_points=max(r.size, 1), sweep=sweep, **kwargs)
+    return FrequencyResponseFigure(sweep.car, r_max=r_max, nonlinear=True, nonlinear_points=max(r.size, 1), sweep=sweep, **kwargs)
 
 
 def figure_of_response(response: Response, *, title: bool | str = True, figure: Figure | None = None, figsize=(9.5, 5.6)) -> TimeResponseFigure:
@@ -91,19 +91,19 @@ def figure_of_steady_state(
     True
     """
     check_instance("steady", steady, nonlinear.SteadyState)
-    if steady.suspension is None:
-        raise ValueError("steady holds no car (suspension is None): make it with qcsep.steady_state, or call time_response_figure(car, r=...)")
+    if steady.car is None:
+        raise ValueError("steady holds no car (car is None): make it with qcsep.steady_state, or call time_response_figure(car, r=...)")
     if periods is None:
         periods = max(4.0, float(steady.period_multiple or 1))
     periods = _check_periods(periods)
     spp = check_integer("samples_per_period", samples_per_period, 8)
-    response = nonlinear.simulate(steady.suspension, steady.r, periods=periods, initial=steady.state, samples_per_period=spp)
+    response = nonlinear.simulate(steady.car, steady.r, periods=periods, initial=steady.state, samples_per_period=spp)
     note = (
         "" if steady.converged else f"no periodic steady state found in {steady.periods_integrated} periods: the window starts where the search ended"
     )
     history = TimeHistory(response, "steady", "steady", steady, note)
     return TimeResponseFigure(
-        steady.suspension, steady.r, periods=periods, samples_per_period=spp, history=history, title=title, figure=figure, figsize=figsize
+        steady.car, steady.r, periods=periods, samples_per_period=spp, history=history, title=title, figure=figure, figsize=figsize
     )
 
 
