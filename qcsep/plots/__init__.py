@@ -25,7 +25,8 @@ before building a figure switches it off), ``_style`` (palette, labels), ``_arti
 ``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit, xi_c),
 ``boundary`` (Figs. 4-6), ``time`` (time responses),
 ``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``, ``road`` (notebook 13),
-``design`` (the designer's chart of notebook 14). The paper's parameters come from
+``design`` (the designer's chart of notebook 14), ``results`` (the figures of computed results:
+``Sweep.plot()`` and the like). The paper's parameters come from
 :mod:`qcsep.paper`.
 
 Examples
@@ -42,7 +43,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from qcsep.plots._base import LiveFigure
-from qcsep.plots._style import ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
+from qcsep.plots._style import FIGSIZE, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
 from qcsep.plots.boundary import (
     MassRatioSeriesFigure,
     SeparationBoundaryFigure,
@@ -132,7 +133,7 @@ PAPER_FIGURES: dict[str, Callable[..., LiveFigure]] = {
 }
 
 
-def paper_figures(figsize: tuple[float, float] = (7.5, 4.8)) -> dict[str, LiveFigure]:
+def paper_figures(figsize: tuple[float, float] = FIGSIZE) -> dict[str, LiveFigure]:
     """Build every figure of the paper with its parameters (:data:`qcsep.paper.FIGURE_PARAMETERS`).
 
     Parameters

@@ -13,6 +13,7 @@ from qcsep.plots._artists import _contact_background, _interval_rectangles, _pla
 from qcsep.plots._legends import curve_points, place_corner_text
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import (
+    FIGSIZE,
     _DRAW_CEILING,
     _MAX_POINTS,
     _SUBSCRIPTS,
@@ -114,10 +115,13 @@ class FrequencyResponseFigure(LiveFigure):
         r: float | None = None,
         y_max: float | None = None,
         figure: Figure | None = None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
         title: bool | str = True,
+        sweep: Sweep | None = None,
     ):
         check_instance("suspension", suspension, Suspension)
+        # A sweep computed already (Sweep.plot()) is drawn for as long as the car is its own.
+        self._given = None if sweep is None else check_instance("sweep", sweep, Sweep)
         self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
         self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
         self.nonlinear = bool(check_instance("nonlinear", nonlinear, (bool, np.bool_)))
@@ -142,7 +146,9 @@ class FrequencyResponseFigure(LiveFigure):
         if self.nonlinear:
             # Moving only the design ratio r leaves the car, hence the sweep (seconds at low damping), unchanged.
             previous = self.data
-            if previous is not None and previous.curve.car == car:
+            if self._given is not None and self._given.car == car:
+                sweep = self._given
+            elif previous is not None and previous.curve.car == car:
                 sweep = previous.sweep
             else:
                 sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
@@ -363,7 +369,8 @@ def frequency_response_figure(
     y_max: float | None = None,
     title: bool | str = True,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
+    sweep: Sweep | None = None,
 ) -> FrequencyResponseFigure:
     """Fig. 2: the relative frequency response of one car, linear and nonlinear.
 
@@ -403,6 +410,9 @@ def frequency_response_figure(
         An empty figure to draw into (the widgets pass an ipympl one).
     figsize : (float, float)
         Size in inches of a new figure.
+    sweep : Sweep, optional
+        A computed :func:`qcsep.frequency_sweep` of this car to draw as the solid curve instead of
+        sweeping (``Sweep.plot()`` passes it); a new car is swept as usual.
 
     Returns
     -------
@@ -430,6 +440,7 @@ def frequency_response_figure(
         figure=figure,
         figsize=figsize,
         title=title,
+        sweep=sweep,
     )
 
 
@@ -456,7 +467,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
         r: float | None = None,
         y_max: float | None = None,
         figure: Figure | None = None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
         title: bool | str = True,
     ):
         self._alpha_ref = alpha_ref
@@ -545,7 +556,7 @@ def stiffness_ratio_figure(
     y_max: float | None = None,
     title: bool | str = True,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> StiffnessRatioFigure:
     """Fig. 3: lowering the stiffness ratio moves the separation point to lower r.
 
