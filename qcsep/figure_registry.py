@@ -168,6 +168,14 @@ REGISTRY: tuple[FigureEntry, ...] = (
         "the designer's chart: comfort, lift-off and travel over (ks, cs) for the sedan, class C at 100 km/h",
         0.56,
     ),
+    # As notebook 11 draws it.
+    FigureEntry(
+        "tyre_damping_boundary",
+        "tyre_damping_boundary_figure",
+        {"eps": 4.0, "xi": 0.4},
+        "11",
+        "tyre damping moves the separation boundary (eps = 4, xi = 0.4; tyre dampings of typical size, closed form)",
+    ),
 )
 
 #: The paper's Figs. 1-6 (``--only paper``), in order.

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from qcsep import tyre_damping
 from qcsep._validate import check_integer, check_parameter, check_real, check_real_array
 from qcsep.plots._base import LiveFigure
-from qcsep.plots._style import ALPHA_LABEL, R_LABEL, SEPARATION_FILL, _cividis, _params_text, _XI_LINE_STYLES
+from qcsep.plots._style import ALPHA_LABEL, FIGSIZE, R_LABEL, SEPARATION_FILL, _cividis, _params_text, _XI_LINE_STYLES
 
 #: eta_t = ct omega_s / kt of typical passenger-car tyres (ct 100-500 N s/m, kt about 200 kN/m, body at 1-1.5 Hz),
 #: and a strongly damped one for contrast (see :func:`qcsep.tyre_damping.typical_tyre_damping`).
@@ -45,7 +45,7 @@ class TyreDampingBoundaryFigure(LiveFigure):
         alpha_max=12.0,
         n_points=601,
         figure=None,
-        figsize=(7.5, 4.8),
+        figsize=FIGSIZE,
     ):
         values = check_real_array("tyre_damping_values", tyre_damping_values, lower=0.0, upper=tyre_damping.TYRE_DAMPING_MAX).ravel()
         if not 1 <= len(values) <= len(_XI_LINE_STYLES):
@@ -113,7 +113,7 @@ def tyre_damping_boundary_figure(
     alpha_max: float = 12.0,
     n_points: int = 601,
     figure: Figure | None = None,
-    figsize=(7.5, 4.8),
+    figsize=FIGSIZE,
 ) -> TyreDampingBoundaryFigure:
     """The separation boundary of Figs. 4-6 with tyre dampers of typical size (closed form, linear model).
 
