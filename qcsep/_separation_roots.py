@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcsep import stable_forms, symbolic
+from qcsep import _numeric_forms as forms
 
 MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in s = r^2
 _ULP = np.finfo(float).eps
@@ -42,7 +42,7 @@ def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, n
     Of the two forms of :func:`qcsep.stable_forms.separation_function_forms` the one with the
     smaller terms, so the smaller rounding error, is kept point by point.
     """
-    p_a, scale_a, p_b, scale_b, dp = stable_forms.numeric_separation_function()(s, alpha, eps, xi, y0, s_1, s_2)
+    p_a, scale_a, p_b, scale_b, dp = forms.separation_function(s, alpha, eps, xi, y0, s_1, s_2)
     better_a = scale_a <= scale_b
     return np.where(better_a, p_a, p_b), dp, np.where(better_a, scale_a, scale_b)
 
@@ -58,7 +58,7 @@ def _critical_points(coeffs: np.ndarray, params: tuple) -> np.ndarray:
     roots = _quadratic_roots(deriv) if degree == 3 else _companion_roots(deriv)
     keep = (np.abs(roots.imag) <= 1e-3 * np.abs(roots)) & (roots.real > 0)
     crit = np.where(keep, roots.real, np.nan)
-    slope = stable_forms.numeric_separation_slope()
+    slope = forms.separation_slope
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for _ in range(2):
             dp, ddp = slope(crit, *(p[:, None] for p in params))
@@ -121,14 +121,14 @@ def squared_separation_points(alpha, eps, xi, y0) -> np.ndarray:
     evaluated without cancellation, not by the eigenvalues' tiny imaginary parts.
     """
     n = alpha.size
-    params = (alpha, eps, xi, y0, *stable_forms.numeric_undamped_resonances_squared()(alpha, eps))
+    params = (alpha, eps, xi, y0, *forms.undamped_resonances_squared(alpha, eps))
     crit = np.full((n, MAX_SEPARATION_POINTS - 1), np.nan)
     bound = np.empty(n)
     unit = y0 == 1.0
     # At Y0 = 1 the s^4 terms cancel: use the cubic (P / alpha^2), whose leading coefficient is 2.
     for rows, degree, fn, args in (
-        (unit, 3, symbolic.numeric_separation_coefficients(True), (alpha, eps, xi)),
-        (~unit, 4, symbolic.numeric_separation_coefficients(False), (alpha, eps, xi, y0)),
+        (unit, 3, forms.separation_coefficients_unit, (alpha, eps, xi)),
+        (~unit, 4, forms.separation_coefficients, (alpha, eps, xi, y0)),
     ):
         if not rows.any():
             continue

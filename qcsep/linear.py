@@ -1,6 +1,8 @@
 """Linear (in-contact) frequency response, exact separation points and the closed-form boundary.
 
-All formulas are lambdified from :mod:`qcsep.symbolic`; nothing here is a grid search.
+All formulas are derived with sympy in :mod:`qcsep.symbolic` and :mod:`qcsep.stable_forms`; their lambdified
+numpy code is committed as :mod:`qcsep._numeric_forms` (checked against the derivation by the tests), so no
+answer here waits for sympy. Nothing here is a grid search.
 The wheel is *separated* at a frequency ratio r when the linear relative tire displacement
 reaches the static tire deflection, y0 * |Xt/Y0| > 1 (paper, section 2.2 and eq. 5):
 beyond that the tire would have to pull on the road, which it cannot.
@@ -12,7 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from qcsep import stable_forms, symbolic
+from qcsep import _numeric_forms as forms
 from qcsep._separation_roots import MAX_SEPARATION_POINTS, squared_separation_points
 from qcsep._validate import check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension, check_suspension
@@ -80,14 +82,14 @@ def relative_amplitude(r, suspension: Suspension) -> np.ndarray:
     r = check_parameter_array("r", r)
     suspension = check_suspension(suspension)
     alpha, eps, xi = suspension.alpha, suspension.eps, suspension.xi
-    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
+    s_1, s_2 = forms.undamped_resonances_squared(alpha, eps)
     if r.size and r.max() > _R_GROUPED_MAX:
         x, w = _homogeneous_coordinates(r)
-        num, den = stable_forms.numeric_amplitude_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+        num, den = forms.amplitude_homogeneous(x, w, alpha, eps, xi, s_1, s_2)
     else:  # the same form at m = 1, scalar coefficients grouped (speed: bench/bench_linear.py)
         x = r * r
         k_d = 4.0 * xi * xi
-        num, den = stable_forms.numeric_amplitude_grouped()(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
+        num, den = forms.amplitude_grouped(x, k_d * (1.0 + eps) ** 2, k_d, 1.0 + eps, alpha * alpha, s_1, s_2)
     # den is a sum of squares: 0 only at an undamped resonance, where the answer is inf.
     with np.errstate(divide="ignore", invalid="ignore"):
         return x * np.sqrt(num / den)
@@ -129,9 +131,9 @@ def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
     the accurate form; the one with the smaller terms is used.
     """
     x, w = _homogeneous_coordinates(r)
-    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
-    s_1, s_2 = stable_forms.numeric_undamped_resonances_squared()(alpha, eps)
-    _, den2 = stable_forms.numeric_amplitude_squared_homogeneous()(x, w, alpha, eps, xi, s_1, s_2)
+    q, rr, m = forms.separation_terms_homogeneous(x, w, eps, xi)
+    s_1, s_2 = forms.undamped_resonances_squared(alpha, eps)
+    _, den2 = forms.amplitude_squared_homogeneous(x, w, alpha, eps, xi, s_1, s_2)
     # r = 0 gives beta = inf and a margin of -inf: in contact, as |Xt/Y0| = 0 there.
     with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
         beta = alpha * alpha * w / x
@@ -238,14 +240,14 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     # (qcsep.stable_forms.separation_terms_homogeneous, all terms O(1) at any r): a downward
     # parabola in beta, as Q >= 0.
     x, w = _homogeneous_coordinates(r)
-    q, rr, m = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+    q, rr, m = forms.separation_terms_homogeneous(x, w, eps, xi)
     c0 = (y0 - 1.0) * (y0 + 1.0) * m
     # Two forms of the discriminant: R^2 + Q c0 adds positive terms for y0 >= 1 (and is R^2,
     # exactly, at y0 = 1, so the gap's edges where R = 0 stay sharp); for y0 < 1 it cancels
     # where the band closes, and so does the Lagrange form y0^2 Q M - 4 xi^2 eps^2 x^3 w
     # (qcsep.stable_forms): of the two, the one with the smaller terms is kept.
     disc_direct = rr * rr + q * c0
-    disc_lagrange = stable_forms.numeric_boundary_discriminant_homogeneous()(x, w, eps, xi, y0)
+    disc_lagrange = forms.boundary_discriminant_homogeneous(x, w, eps, xi, y0)
     y2qm = y0 * y0 * q * m
     lagrange_smaller = (y0 < 1.0) & (y2qm + np.abs(disc_lagrange - y2qm) < rr * rr + q * np.abs(c0))
     disc = np.where(lagrange_smaller, disc_lagrange, disc_direct)
@@ -316,7 +318,7 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
         # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
         # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
         x, w = _homogeneous_coordinates(r)
-        q, rr, _ = stable_forms.numeric_separation_terms_homogeneous()(x, w, eps, xi)
+        q, rr, _ = forms.separation_terms_homogeneous(x, w, eps, xi)
         with np.errstate(divide="ignore", invalid="ignore"):
             beta = np.where(q > 0, 2.0 * rr / q, np.where(rr > 0, np.inf, np.nan))
         # At r = 1 exactly 2 R / Q = 2 (1 + eps) for every xi > 0, also where xi^2 underflows.
@@ -348,7 +350,7 @@ def critical_damping(eps) -> np.ndarray:
     (0.276393, 0.333333)
     """
     # eps / (2 (1 + eps + sqrt(1 + eps))): the printed form cancels for small eps.
-    return np.asarray(stable_forms.numeric_critical_damping_stable()(check_parameter_array("eps", eps)), dtype=float)
+    return np.asarray(forms.critical_damping_stable(check_parameter_array("eps", eps)), dtype=float)
 
 
 def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
@@ -370,7 +372,7 @@ def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
     array([1.2426, 7.2426])
     """
     alpha, eps = check_parameter("alpha", alpha), check_parameter("eps", eps)
-    coeffs = np.array([float(c) for c in symbolic.numeric_damping_invariant_coefficients()(alpha, eps)])
+    coeffs = np.array([float(c) for c in forms.damping_invariant_coefficients(alpha, eps)])
     roots = np.roots(coeffs)
     keep = (np.abs(roots.imag) <= _REAL_ROOT_TOL * np.abs(roots)) & (roots.real > 0)
     return np.sqrt(np.sort(roots.real[keep]))

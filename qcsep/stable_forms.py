@@ -7,7 +7,8 @@ The forms here are built from factors that are each a difference of two numbers 
 quantity itself vanishes (a resonance, the boundary's own zero), and each is proved equal to the
 expression derived from eqs. (1)-(2) in :mod:`qcsep.symbolic` when it is first built. They are
 written homogeneously in x = s / m and w = 1 / m with m = max(s, 1), so every factor is O(1) at
-any r: a polynomial p of degree k in s becomes p / m^k. :mod:`qcsep.linear` evaluates these.
+any r: a polynomial p of degree k in s becomes p / m^k. :mod:`qcsep.linear` evaluates these, through their
+lambdified code in :mod:`qcsep._numeric_forms`.
 """
 
 from __future__ import annotations

@@ -1,7 +1,9 @@
 """Symbolic derivation (sympy) of the paper's linear results, and their lambdified numeric forms.
 
-Everything numeric in :mod:`qcsep.linear` is lambdified from the expressions derived here,
-once per process (cached), so no sympy call happens in a hot path.
+Everything numeric in :mod:`qcsep.linear` is the lambdified code of the expressions derived here and in
+:mod:`qcsep.stable_forms`, written once into :mod:`qcsep._numeric_forms` (``tools/generate_numeric_forms.py``):
+the derivation takes seconds of sympy, which no figure should wait for. ``tests/test_symbolic.py`` re-derives
+and checks the committed code against it. The ``numeric_*`` functions below lambdify in-process (cached).
 
 The derivation follows the paper:
 
@@ -287,6 +289,7 @@ def _lambdify_broadcast(args: tuple, exprs: list[sp.Expr]) -> Fn:
         shape = np.broadcast_shapes(*(np.shape(v) for v in values))
         return [np.broadcast_to(np.asarray(v, dtype=float), shape) for v in fn(*values)]
 
+    evaluate.lambdified = fn  # type: ignore[attr-defined]  # sympy's code, which qcsep._numeric_codegen writes out
     return evaluate
 
 

@@ -28,7 +28,8 @@ def test_import_qcsep_loads_no_heavy_library():
 
 def test_a_linear_answer_does_not_load_the_switching_model_or_plotting():
     loaded = _loaded_after("import qcsep\nqcsep.separation_points(qcsep.Suspension(alpha=6, eps=4, xi=0.4))")
-    assert "sympy" in loaded  # the closed forms are derived on first use
+    # The closed forms run as committed numpy code (qcsep/_numeric_forms.py); sympy derives them only in the tests.
+    assert "sympy" not in loaded
     assert not {"numba", "matplotlib", "xarray", "dask", "zarr", "ipywidgets"} & loaded
 
 

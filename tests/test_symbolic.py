@@ -1,7 +1,14 @@
 """The sympy derivation agrees with the paper's printed eq. (5) and the design notes."""
 
+import inspect
+import types
+
+import numpy as np
+import pytest
 import sympy as sp
 
+from qcsep import _numeric_codegen as codegen
+from qcsep import _numeric_forms as numeric_forms
 from qcsep import stable_forms as F
 from qcsep import symbolic as S
 
@@ -109,3 +116,47 @@ def test_stable_critical_damping_equals_the_notes_form():
     notes = (1 - 1 / sp.sqrt(1 + S.eps)) / 2
     for value in [sp.Rational(1, 10**8), 4, 1000]:
         assert abs(sp.N(F.critical_damping_stable().subs(S.eps, value) - notes.subs(S.eps, value), 60)) < 1e-55
+
+
+# --- the committed numpy code of the closed forms (qcsep/_numeric_forms.py) ---------------
+
+STALE = f"qcsep/_numeric_forms.py is not what the derivation writes: run {codegen.COMMAND}"
+
+
+def _mismatches(module) -> list[str]:
+    """Forms of ``module`` whose values differ from a fresh lambdify of the derivation, at random points."""
+    rng = np.random.default_rng(20261223)
+    wrong = []
+    for form in codegen.FORMS:
+        generated = getattr(module, form.name, None)
+        if generated is None:
+            wrong.append(f"{form.name}: missing")
+            continue
+        derived = form.factory()
+        # Generic points in (0.1, 10) for every argument: x, w, s, the resonances and the car parameters alike.
+        args = rng.uniform(0.1, 10.0, size=(len(inspect.signature(generated).parameters), 500))
+        for ours, theirs in zip(generated(*args), derived(*args), strict=True):
+            if not np.allclose(ours, theirs, rtol=1e-12, atol=0.0):
+                wrong.append(f"{form.name}: differs from the derivation by up to {np.max(np.abs(ours / theirs - 1)):.1e} (relative)")
+    return wrong
+
+
+def test_committed_numeric_forms_equal_the_derivation():
+    # qcsep.linear evaluates the committed code, never sympy: it must be the derivation's, under any sympy.
+    assert _mismatches(numeric_forms) == [], STALE
+    defined = {name for name, value in vars(numeric_forms).items() if inspect.isfunction(value) and value.__module__ == numeric_forms.__name__}
+    assert {name for name in defined if not name.startswith("_")} == {form.name for form in codegen.FORMS}
+
+
+def test_the_comparison_finds_a_changed_form():
+    # The check above can fail: the module's text with one exponent changed is caught.
+    text = codegen.TARGET.read_text()
+    assert text.count("x0 = alpha**2\n") >= 1
+    changed = types.ModuleType("changed_forms")
+    exec(compile(text.replace("x0 = alpha**2\n", "x0 = alpha**2.001\n", 1), "changed_forms", "exec"), changed.__dict__)
+    assert {line.split(":")[0] for line in _mismatches(changed)} == {"separation_coefficients_unit"}
+
+
+@pytest.mark.skipif(numeric_forms.SYMPY_VERSION != sp.__version__, reason="written by another sympy: the values are compared above")
+def test_committed_numeric_forms_are_the_text_the_derivation_writes():
+    assert codegen.TARGET.read_text() == codegen.module_source(), STALE
