@@ -15,7 +15,6 @@ from __future__ import annotations
 from typing import Any, NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
 
 from qcsep import linear
 from qcsep._validate import check_parameter, check_parameter_array, check_real
@@ -228,4 +227,6 @@ def printed_eq5_roots(alpha: float, eps: float, xi: float, y0: float = 1.0, *, r
     values = excess(grid)
     finite = np.isfinite(values)
     brackets = np.nonzero(finite[:-1] & finite[1:] & (np.sign(values[:-1]) * np.sign(values[1:]) < 0))[0]
+    from scipy.optimize import brentq  # here, not at import: scipy.optimize takes a third of a second to load
+
     return np.array([brentq(lambda r: float(excess(r)), grid[i], grid[i + 1], xtol=1e-13) for i in brackets])

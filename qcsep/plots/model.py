@@ -8,7 +8,6 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
-from scipy.interpolate import CubicHermiteSpline
 
 from qcsep import paper
 from qcsep._validate import check_instance, check_integer, check_real
@@ -194,6 +193,8 @@ class QuarterCarAnimation(LiveFigure):
 
     def _motion(self, hist: TimeHistory) -> Motion:
         resp = hist.response
+        from scipy.interpolate import CubicHermiteSpline  # here: scipy.interpolate costs half a second of every import
+
         splines = (CubicHermiteSpline(resp.t, resp.xs, resp.vs), CubicHermiteSpline(resp.t, resp.xu, resp.vu))
         s = self._choose_scale(resp)
         low = self._ROAD + s * float(resp.y.min()) - 0.45
