@@ -1,15 +1,17 @@
-"""Slider latency as a user feels it: from an arrow-key press on a slider to the first changed figure frame.
+"""Slider latency as a user feels it: from an arrow-key press on a slider to the first (and the last) changed figure frame.
 
 For each slider notebook (default: every notebooks/*.ipynb with a ``qcsep-slider-*`` on the page, else a
 built-in stand-in) and each server (JupyterLab, Voila): open it in headless Chromium, then press an arrow key
 on the first slider ``--moves`` times (half right, half left) and time each press inside the page
-(``performance.now()`` at keydown to the first animation frame whose canvas pixels differ).
+(``performance.now()`` at keydown to the first animation frame whose canvas pixels differ, and to the last one
+before 0.7 s without a change: every figure redrawn; the next press waits for that).
 
 Baseline, measured in the same run and server: a slider whose callback only swaps in a precomputed line
 (``set_ydata`` + ``draw_idle``), i.e. what the browser, the widget protocol and ipympl cost with no qcsep
 computation. The ratio notebook / baseline says how much qcsep adds.
 
-Goal (issue 5): median under 150 ms for linear figures, under 400 ms with the nonlinear curve.
+Goals: median under 150 ms for linear figures, under 400 ms with the nonlinear curve; the explorer (09) within 1.3x
+the baseline; a move of notebook 12's atlas under 2 s.
 
     .venv/bin/python bench/bench_browser_latency.py [--notebook NAME ...] [--moves 20] [--servers lab,voila] [--check]
 """
@@ -48,10 +50,12 @@ LINEAR_GOAL_MS, NONLINEAR_GOAL_MS = 150.0, 400.0
 NONLINEAR_NOTEBOOKS = ["02_frequency_response.ipynb", "07_time_response.ipynb", "09_explorer.ipynb"]
 
 
-def measure(page, slider: str, moves: int) -> list[float]:
+def measure(page, slider: str, moves: int) -> tuple[list[float], list[float]]:
+    """(first changed frame, last changed frame) of each move, in ms."""
     keys = ["ArrowRight"] * (moves // 2) + ["ArrowLeft"] * (moves - moves // 2)
-    interact.key_to_figure_latency(page, slider, keys[0])  # warm-up: first draws pay for imports and caches
-    return [interact.key_to_figure_latency(page, slider, key) for key in keys]
+    interact.key_to_figure_latencies(page, slider, keys[0])  # warm-up: first draws pay for imports and caches
+    pairs = [interact.key_to_figure_latencies(page, slider, key) for key in keys]
+    return [p[0] for p in pairs], [p[1] for p in pairs]
 
 
 def open_page(page, server, name: str) -> None:
@@ -98,7 +102,10 @@ def run(args, browser, root: Path, tmp: Path) -> list:
         candidates = args.notebook
     else:
         candidates = [p.name for p in sorted(lab.NOTEBOOKS.glob("*.ipynb"))] or ["_bench_demo_slider.ipynb"]
-    print(f"browser slider latency: key press -> first changed figure frame, {args.moves} moves, Chromium {browser.version}, median / p90 in ms")
+    print(
+        f"browser slider latency: key press -> first changed figure frame (and the last), {args.moves} moves, Chromium {browser.version}, "
+        "median / p90 in ms"
+    )
     with_sliders: set[str] = set()
     first_server_done = False
     for kind in args.servers.split(","):
@@ -106,7 +113,7 @@ def run(args, browser, root: Path, tmp: Path) -> list:
             context = browser.new_context(viewport={"width": 1400, "height": 1000})
             page = context.new_page()
             open_page(page, server, "_bench_baseline.ipynb")
-            base_median, base_p90 = summary(measure(page, "baseline", args.moves))
+            base_median, base_p90 = summary(measure(page, "baseline", args.moves)[0])
             print(f"  {kind:5s} {'baseline (precomputed line)':40s} {base_median:6.0f} / {base_p90:4.0f}")
             context.close()
             for name in candidates:
@@ -127,13 +134,18 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 sliders = [s for s in interact.slider_names(page) if s != "baseline"]
                 with_sliders.add(name)
                 slider = sliders[0]
-                median, p90 = summary(measure(page, slider, args.moves))
+                first, last = measure(page, slider, args.moves)
+                median, p90 = summary(first)
+                last_median, last_p90 = summary(last)
                 goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
                 verdict = "ok" if median < goal else f"MISSES the {goal:.0f} ms goal"
                 if median >= goal:
                     missed.append((kind, name))
                 label = f"{name} [{slider}]"
-                print(f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   x{median / base_median:.1f} baseline, goal {goal:.0f}: {verdict}")
+                print(
+                    f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   x{median / base_median:.2f} baseline, goal {goal:.0f}: {verdict}; "
+                    f"every figure drawn {last_median:.0f} / {last_p90:.0f}"
+                )
                 context.close()
                 if kind == "lab":
                     lab.shutdown_sessions(server)

@@ -137,10 +137,21 @@ def _canvas_is_widget(fig: Figure) -> bool:
     return isinstance(fig.canvas, W.DOMWidget)
 
 
-def redraw(fig: plots.LiveFigure, view: W.Widget) -> None:
-    """Show the figure's current state: ``draw_idle`` on an ipympl canvas, else a fresh PNG in the ``Output`` view."""
-    if view is fig.figure.canvas:
-        fig.figure.canvas.draw_idle()
+def redraw(fig: plots.LiveFigure, view: W.Widget, *, now: bool = False) -> None:
+    """Show the figure's current state: ``draw_idle`` on an ipympl canvas, else a fresh PNG in the ``Output`` view.
+
+    ``now``: render an ipympl canvas here and send its picture to the browser at once. ``draw_idle`` only
+    asks the browser to request a picture, which the kernel answers after the whole callback returned;
+    a panel that draws several figures in one callback shows each as soon as it is drawn with ``now``.
+    """
+    canvas = fig.figure.canvas
+    if view is canvas:
+        # Pushed only once the browser's view said it is ready for pictures (ipympl stops syncing the
+        # data URL then): a picture pushed before that leaves the view with a broken image and a 0 x 0 canvas.
+        if now and not getattr(canvas, "syncing_data_url", True):
+            canvas.draw()  # ipympl renders and sends the picture (FigureCanvasWebAggCore.draw)
+        else:
+            canvas.draw_idle()
     else:
         png = base64.b64encode(fig._repr_png_()).decode("ascii")
         view.outputs = ({"output_type": "display_data", "data": {"image/png": png, "text/plain": f"<{fig.name}>"}, "metadata": {}},)

@@ -10,7 +10,7 @@ import numpy as np
 
 from qcsep import linear, paper, plots
 from qcsep.suspension import Suspension
-from qcsep.widgets._display import fit_width_css, new_figure
+from qcsep.widgets._display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.paper_panels import TIME_R_RANGE
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value
@@ -59,8 +59,13 @@ class ExplorerPanel(SliderPanel):
     #: arrow presses values reach the kernel 0.1-0.2 s apart; with 50 ms of quiet the first one started a redraw
     #: (about 1 s of rendering here, during which the last value waits), so the explorer waits 0.25 s.
     coalesce_seconds = 0.25
+    #: The order the figures are drawn in, each sent to the browser as soon as it is drawn: the map first (about
+    #: 50 ms; it is also what the first change of a burst draws at once), then Fig. 2 (the switching model's
+    #: sweep) and the time response (the longest to render). A figure whose inputs did not change is not redrawn.
+    draw_order = (1, 0, 2)
 
     def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
+        self._figure_values: list[dict | None] = [None] * len(figures)  # the inputs each figure was last drawn at
         self.status = W.HTML(layout=W.Layout(min_height="1.6em", margin="0.2em 0 0 0.5em"))
         self.status.add_class("qcsep-status")
         if len(figures) != 3:
@@ -101,6 +106,30 @@ class ExplorerPanel(SliderPanel):
         self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
         self.widget.layout = W.Layout(width="100%")
         self.widget.add_class("qcsep-explorer")
+
+    def _draw_figures(self, values: dict[str, float]) -> None:
+        for index in self.draw_order:
+            self._draw_one(index, values)
+
+    def _draw_one(self, index: int, values: dict[str, float]) -> None:
+        fig, view = self.figures[index], self.views[index]
+        wanted = {k: v for k, v in values.items() if k in fig.params}
+        if self._figure_values[index] == wanted:
+            return  # drawn at these values already (by the burst's preview, or the last redraw)
+        self._figure_values[index] = None  # until it is drawn: an update that fails is tried again
+        fig.update(**wanted)
+        redraw(fig, view, now=True)
+        self._figure_values[index] = wanted
+
+    def _preview_burst(self) -> None:
+        # The map at the new values at once; Fig. 2, the time response and the verdict after the burst's timer.
+        if not self._draw_lock.acquire(blocking=False):
+            return  # another thread is drawing: its redraw and then the burst's own show the new values
+        try:
+            with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
+                self._draw_one(self.draw_order[0], self.values())
+        finally:
+            self._draw_lock.release()
 
     def refresh(self) -> None:
         self.status.value = "<i>computing the switching model ...</i>"

@@ -244,6 +244,21 @@ class SliderPanel:
                 self.coalesced += 1
         if first:  # one timer per burst, on the loop of the thread that got its first change
             loop.call_later(self.coalesce_seconds, self._flush)
+            self._preview_burst()
+
+    def _preview_burst(self) -> None:
+        """At the first change of a burst, before its coalesced redraw: draw the cheap figures at once.
+
+        The default draws nothing; a panel with a slow redraw (the explorer) shows one cheap figure at the new
+        values right away, so a key press is seen within a frame or two, and the rest follow the burst's timer.
+        Skipped while another thread draws (that redraw is followed by the burst's own).
+        """
+
+    def _draw_figures(self, values: dict[str, float]) -> None:
+        """Push ``values`` into every figure and redraw it (inside :meth:`refresh`, which holds the lock)."""
+        for fig, view in zip(self.figures, self.views):
+            fig.update(**{k: v for k, v in values.items() if k in fig.params})
+            redraw(fig, view)
 
     def _flush(self) -> None:
         """The burst's timer: redraw once the sliders were quiet for :attr:`coalesce_seconds` (or the
@@ -287,9 +302,7 @@ class SliderPanel:
             values = self.values()
             while True:
                 with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
-                    for fig, view in zip(self.figures, self.views):
-                        fig.update(**{k: v for k, v in values.items() if k in fig.params})
-                        redraw(fig, view)
+                    self._draw_figures(values)
                     self.readout.value = self._readout_html(values)
                 self.last_error = None
                 self.errors.outputs = ()

@@ -167,9 +167,10 @@ def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, 
 
 
 _LATENCY_ARM_JS = """
-(selector) => {
-  // Arm a measurement: t0 = the next keydown, t1 = the first animation frame in which a figure differs.
-  const canvases = [...document.querySelectorAll(selector)];
+(args) => {
+  // Arm a measurement: t0 = the next keydown, t1 = the first animation frame in which a figure differs,
+  // tLast = the last frame in which one changed, once none changed for args.quiet ms (every figure drawn).
+  const canvases = [...document.querySelectorAll(args.selector)];
   const signature = () => canvases.map(c => {
     if (!c.width || !c.height) return 0;
     const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
@@ -177,12 +178,18 @@ _LATENCY_ARM_JS = """
     for (let i = 0; i < d.length; i += 4) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
     return h;
   }).join(',');
-  const base = signature(), armed = performance.now();
-  const state = window.__qcsepLatency = {t0: null, t1: null, timedOut: false};
+  let last = signature();
+  const armed = performance.now();
+  const state = window.__qcsepLatency = {t0: null, t1: null, tLast: null, done: false, timedOut: false};
   document.addEventListener('keydown', () => { state.t0 = performance.now(); }, {capture: true, once: true});
   const tick = () => {
-    if (state.t0 !== null && signature() !== base) { state.t1 = performance.now(); return; }
-    if (performance.now() - armed > 15000) { state.timedOut = true; return; }
+    const now = performance.now();
+    if (state.t0 !== null) {
+      const s = signature();
+      if (s !== last) { last = s; state.tLast = now; if (state.t1 === null) state.t1 = now; }
+      if (state.tLast !== null && now - state.tLast > args.quiet) { state.done = true; return; }
+    }
+    if (now - armed > 15000 + args.quiet) { state.timedOut = state.t1 === null; state.done = true; return; }
     requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
@@ -190,24 +197,30 @@ _LATENCY_ARM_JS = """
 """
 
 
-def key_to_figure_latency(scope, name: str, key: str = "ArrowRight", settle: float = 0.3) -> float:
-    """Milliseconds from one arrow-key press on slider ``name`` to the first frame with a changed figure.
+def key_to_figure_latencies(scope, name: str, key: str = "ArrowRight", quiet: float = 0.7) -> tuple[float, float]:
+    """Milliseconds from one arrow-key press on slider ``name`` to the first and to the last frame with a changed figure.
 
     Measured inside the page (``performance.now()`` at the keydown, then every animation frame), so the
-    number is what a user sees, not Playwright's round trips. Waits ``settle`` s afterwards so the next
-    press starts from a quiet kernel.
+    numbers are what a user sees, not Playwright's round trips. "Last" is the last change before ``quiet``
+    seconds without one: every figure of the page has then been redrawn, and the next press starts from a
+    quiet kernel.
     """
     page = _page_of(scope)
     handle = scope.locator(f".qcsep-slider-{name} .noUi-handle").first
     handle.focus()
-    page.evaluate(_LATENCY_ARM_JS, CANVAS_SELECTOR)
+    page.evaluate(_LATENCY_ARM_JS, {"selector": CANVAS_SELECTOR, "quiet": quiet * 1000})
     page.keyboard.press(key)
-    page.wait_for_function("() => window.__qcsepLatency.t1 !== null || window.__qcsepLatency.timedOut", timeout=20_000, polling=50)
+    page.wait_for_function("() => window.__qcsepLatency.done", timeout=30_000, polling=50)
     state = page.evaluate("() => window.__qcsepLatency")
     if state["timedOut"]:
         raise AssertionError(f"no figure changed within 15 s of pressing {key} on slider {name}")
-    time.sleep(settle)
-    return state["t1"] - state["t0"]
+    return state["t1"] - state["t0"], state["tLast"] - state["t0"]
+
+
+def key_to_figure_latency(scope, name: str, key: str = "ArrowRight") -> float:
+    """Milliseconds from one arrow-key press on slider ``name`` to the first frame with a changed figure
+    (:func:`key_to_figure_latencies`; returns once every figure is drawn)."""
+    return key_to_figure_latencies(scope, name, key)[0]
 
 
 _BURST_ARM_JS = """
