@@ -100,13 +100,16 @@ def use_widget_backend() -> str:
         return "inline"
 
 
-def new_figure(figsize: tuple[float, float] = (7.5, 4.8)) -> Figure:
+def new_figure(figsize: tuple[float, float] = (7.5, 4.8), *, dpi: float = 100.0) -> Figure:
     """An empty figure for a panel: an ipympl canvas widget if that backend is active, else Agg.
 
     Parameters
     ----------
     figsize : (float, float)
         Inches.
+    dpi : float, default 100
+        Pixels per inch. A figure that CSS scales to its output area (:func:`fit_width_css`) is drawn with
+        more pixels than it usually shows, so it can grow on a large screen without being blurred.
 
     Returns
     -------
@@ -121,14 +124,14 @@ def new_figure(figsize: tuple[float, float] = (7.5, 4.8)) -> Figure:
         import matplotlib.pyplot as plt
 
         with plt.ioff():  # shown only through the panel, never auto-displayed
-            fig = plt.figure(figsize=figsize)
+            fig = plt.figure(figsize=figsize, dpi=dpi)
         canvas = fig.canvas
         canvas.header_visible = False
         canvas.footer_visible = False
         canvas.toolbar_position = "right"
         canvas.resizable = False
         return fig
-    fig = Figure(figsize=figsize)
+    fig = Figure(figsize=figsize, dpi=dpi)
     FigureCanvasAgg(fig)
     return fig
 

@@ -24,16 +24,36 @@ def _fmt_r(x: float) -> str:
     return "∞" if np.isinf(x) else f"{x:.5f}".rstrip("0").rstrip(".") if x == 0 else f"{x:.5f}"
 
 
-#: The explorer's responsive figures: an ipympl canvas (or inline PNG) scales down, keeping its aspect
-#: ratio, to its grid cell's width and to a share of the window height (Fig. 2 and the map 38 %, the time
-#: response 28 %), never above its own size. The ipympl toolbar is hidden (its coordinates would not scale).
+#: Pixels per inch of Fig. 2, the map and the time response: at 1920 x 1080 their default sizes then fill the
+#: screen beside the slider column without being drawn above their own size; on smaller screens they scale down.
+EXPLORER_DPI = (130.0, 130.0, 156.0)
+#: Below this width of the explorer (CSS px) its sliders go above the figures, which then take one row each.
+NARROW_PX = 1100
+
+#: The explorer uses the screen it is given (Lab's output area or Voila's page): its text grows with the window
+#: width (13 px at 1280, 20 px from 1900), the slider column is 17 of those em wide, and the figures share the rest:
+#: Fig. 2 and the map side by side over the time response. An ipympl canvas (or inline PNG) scales down to its grid
+#: cell's width and a share of the window height (half of it, less the page's title and margins), keeping
+#: its aspect ratio and never drawn above its own size; the figures are drawn with more pixels than a 1280 x 720
+#: screen shows (:func:`explorer_panel`), so they grow up to a 1920 x 1080 projector. Narrower than
+#: :data:`NARROW_PX` (Lab at 1280 x 720 with its file browser open) the sliders go on top and every figure gets the
+#: whole width. The ipympl toolbar is hidden (its coordinates would not scale).
 EXPLORER_CSS = (
     fit_width_css("qcsep-explorer-figures")
-    + """<style>
-.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {
-  max-height: 38vh !important; }
+    + f"""<style>
+.qcsep-explorer {{ container-type: inline-size; font-size: clamp(13px, 1.05vw, 20px); }}
+.qcsep-explorer .qcsep-controls {{ --jp-widgets-font-size: 1em; --jp-widgets-inline-height: 2em;
+  --jp-widgets-slider-handle-size: 1.1em; flex: 0 0 17em !important; width: 17em !important; }}
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {{
+  max-height: calc(50vh - 80px) !important; }}
 .qcsep-explorer-figures > :nth-child(3) .jupyter-matplotlib-canvas-div canvas:first-child,
-.qcsep-explorer-figures > :nth-child(3) img { max-height: 28vh !important; }
+.qcsep-explorer-figures > :nth-child(3) img {{ max-height: calc(50vh - 50px) !important; }}
+@container (max-width: {NARROW_PX}px) {{
+  .qcsep-explorer-body {{ flex-direction: column !important; }}
+  .qcsep-explorer .qcsep-controls {{ flex: 0 0 auto !important; width: 100% !important; max-width: 34em; }}
+  .qcsep-explorer-figures {{ width: 100% !important; grid-template-columns: minmax(0, 1fr) !important;
+    grid-template-areas: "response" "map" "time" !important; }}
+}}
 </style>"""
 )
 
@@ -84,9 +104,7 @@ class ExplorerPanel(SliderPanel):
             "<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
             "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>"
         )
-        controls = W.VBox(
-            [title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(flex="0 0 21em", width="21em", margin="0 0.8em 0 0")
-        )
+        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(margin="0 0.8em 0 0"))
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):
             view.layout.grid_area = area
@@ -103,6 +121,7 @@ class ExplorerPanel(SliderPanel):
         )
         figures_box.add_class("qcsep-explorer-figures")
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
+        body.add_class("qcsep-explorer-body")
         self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
         self.widget.layout = W.Layout(width="100%")
         self.widget.add_class("qcsep-explorer")
@@ -267,7 +286,7 @@ def explorer_panel(
     r_max: float = 10.0,
     response_figsize=(6.2, 3.6),
     map_figsize=(6.2, 3.6),
-    time_figsize=(12.4, 3.7),
+    time_figsize=(10.0, 3.7),
     continuous_update: bool = False,
 ) -> ExplorerPanel:
     """Notebook 09 and ``make app``: the whole story of one car on one screen.
@@ -295,8 +314,9 @@ def explorer_panel(
     r_max : float, default 10
         Right end of the r axes of the frequency response and the map.
     response_figsize, map_figsize, time_figsize : (float, float)
-        Inches (100 px each): next to the sliders, the first two side by side and the time
-        response below them fill a 1920 x 1080 projector; on a narrower screen they wrap.
+        Inches. The figures are drawn at :data:`EXPLORER_DPI` (more pixels than a 1280 x 720 screen shows:
+        they scale down to it, and fill a 1920 x 1080 projector next to the sliders, the first two side by
+        side over the time response).
     continuous_update : bool, default False
         Each step re-runs the nonlinear sweep (0.2 s, seconds at low damping): on release.
 
@@ -318,7 +338,7 @@ def explorer_panel(
     car = Suspension(**paper.FIG2) if suspension is None else suspension
     check_slider_value("r", r, *EXPLORER_R_RANGE)
     figures = [
-        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
+        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize, dpi=EXPLORER_DPI[0]), figsize=response_figsize),
         plots.separation_boundary_figure(
             car.eps,
             car.xi,
@@ -328,10 +348,10 @@ def explorer_panel(
             r_max=r_max,
             alpha_max=SLIDER_SPECS["alpha"].high,
             paper_note=False,
-            figure=new_figure(map_figsize),
+            figure=new_figure(map_figsize, dpi=EXPLORER_DPI[1]),
             figsize=map_figsize,
         ),
-        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
+        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize, dpi=EXPLORER_DPI[2]), figsize=time_figsize),
     ]
     # The full tire-force label is taller than the force axes of a short figure and runs into the
     # displacement label; the formula stays in the legend.
