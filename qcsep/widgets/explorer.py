@@ -26,7 +26,7 @@ def _fmt_r(x: float) -> str:
 
 #: Pixels per inch of Fig. 2, the map and the time response: at 1920 x 1080 their default sizes then fill the
 #: screen beside the slider column without being drawn above their own size; on smaller screens they scale down.
-EXPLORER_DPI = (130.0, 130.0, 156.0)
+EXPLORER_DPI = (130.0, 130.0, 130.0)
 #: Below this width of the explorer (CSS px) its sliders go above the figures, which then take one row each.
 NARROW_PX = 1100
 
