@@ -6,7 +6,7 @@
    from the first code cell's start to the end of the first cell that shows a figure (an image, an ipympl
    canvas or a panel). The numba kernels must be compiled already (``tools/compile_kernels.py``).
 
-Goals (issue 23): ``import qcsep`` < 1 s; every notebook's first figure < 3 s.
+Goals: ``import qcsep`` < 1 s; every notebook's first figure < 3 s.
 
     .venv/bin/python bench/bench_startup.py [--notebook NAME ...] [--repeat 5]
 """
