@@ -10,7 +10,7 @@ import numpy as np
 
 from qcsep import linear, paper, plots
 from qcsep.suspension import Suspension
-from qcsep.widgets._display import fit_width_css, new_figure
+from qcsep.widgets._display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.paper_panels import TIME_R_RANGE
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value
@@ -24,16 +24,36 @@ def _fmt_r(x: float) -> str:
     return "∞" if np.isinf(x) else f"{x:.5f}".rstrip("0").rstrip(".") if x == 0 else f"{x:.5f}"
 
 
-#: The explorer's responsive figures: an ipympl canvas (or inline PNG) scales down, keeping its aspect
-#: ratio, to its grid cell's width and to a share of the window height (Fig. 2 and the map 38 %, the time
-#: response 28 %), never above its own size. The ipympl toolbar is hidden (its coordinates would not scale).
+#: Pixels per inch of Fig. 2, the map and the time response: at 1920 x 1080 their default sizes then fill the
+#: screen beside the slider column without being drawn above their own size; on smaller screens they scale down.
+EXPLORER_DPI = (130.0, 130.0, 130.0)
+#: Below this width of the explorer (CSS px) its sliders go above the figures, which then take one row each.
+NARROW_PX = 1100
+
+#: The explorer uses the screen it is given (Lab's output area or Voila's page): its text grows with the window
+#: width (13 px at 1280, 20 px from 1900), the slider column is 17 of those em wide, and the figures share the rest:
+#: Fig. 2 and the map side by side over the time response. An ipympl canvas (or inline PNG) scales down to its grid
+#: cell's width and a share of the window height (half of it, less the page's title and margins), keeping
+#: its aspect ratio and never drawn above its own size; the figures are drawn with more pixels than a 1280 x 720
+#: screen shows (:func:`explorer_panel`), so they grow up to a 1920 x 1080 projector. Narrower than
+#: :data:`NARROW_PX` (Lab at 1280 x 720 with its file browser open) the sliders go on top and every figure gets the
+#: whole width. The ipympl toolbar is hidden (its coordinates would not scale).
 EXPLORER_CSS = (
     fit_width_css("qcsep-explorer-figures")
-    + """<style>
-.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {
-  max-height: 38vh !important; }
+    + f"""<style>
+.qcsep-explorer {{ container-type: inline-size; font-size: clamp(13px, 1.05vw, 20px); }}
+.qcsep-explorer .qcsep-controls {{ --jp-widgets-font-size: 1em; --jp-widgets-inline-height: 2em;
+  --jp-widgets-slider-handle-size: 1.1em; flex: 0 0 17em !important; width: 17em !important; }}
+.qcsep-explorer-figures .jupyter-matplotlib-canvas-div canvas:first-child, .qcsep-explorer-figures .qcsep-figure img {{
+  max-height: calc(50vh - 80px) !important; }}
 .qcsep-explorer-figures > :nth-child(3) .jupyter-matplotlib-canvas-div canvas:first-child,
-.qcsep-explorer-figures > :nth-child(3) img { max-height: 28vh !important; }
+.qcsep-explorer-figures > :nth-child(3) img {{ max-height: calc(50vh - 50px) !important; }}
+@container (max-width: {NARROW_PX}px) {{
+  .qcsep-explorer-body {{ flex-direction: column !important; }}
+  .qcsep-explorer .qcsep-controls {{ flex: 0 0 auto !important; width: 100% !important; max-width: 34em; }}
+  .qcsep-explorer-figures {{ width: 100% !important; grid-template-columns: minmax(0, 1fr) !important;
+    grid-template-areas: "response" "map" "time" !important; }}
+}}
 </style>"""
 )
 
@@ -59,8 +79,13 @@ class ExplorerPanel(SliderPanel):
     #: arrow presses values reach the kernel 0.1-0.2 s apart; with 50 ms of quiet the first one started a redraw
     #: (about 1 s of rendering here, during which the last value waits), so the explorer waits 0.25 s.
     coalesce_seconds = 0.25
+    #: The order the figures are drawn in, each sent to the browser as soon as it is drawn: the map first (about
+    #: 50 ms; it is also what the first change of a burst draws at once), then Fig. 2 (the switching model's
+    #: sweep) and the time response (the longest to render). A figure whose inputs did not change is not redrawn.
+    draw_order = (1, 0, 2)
 
     def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
+        self._figure_values: list[dict | None] = [None] * len(figures)  # the inputs each figure was last drawn at
         self.status = W.HTML(layout=W.Layout(min_height="1.6em", margin="0.2em 0 0 0.5em"))
         self.status.add_class("qcsep-status")
         if len(figures) != 3:
@@ -79,9 +104,7 @@ class ExplorerPanel(SliderPanel):
             "<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
             "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>"
         )
-        controls = W.VBox(
-            [title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(flex="0 0 21em", width="21em", margin="0 0.8em 0 0")
-        )
+        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(margin="0 0.8em 0 0"))
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):
             view.layout.grid_area = area
@@ -98,9 +121,34 @@ class ExplorerPanel(SliderPanel):
         )
         figures_box.add_class("qcsep-explorer-figures")
         body = W.HBox([controls, figures_box], layout=W.Layout(align_items="flex-start", width="100%"))
+        body.add_class("qcsep-explorer-body")
         self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
         self.widget.layout = W.Layout(width="100%")
         self.widget.add_class("qcsep-explorer")
+
+    def _draw_figures(self, values: dict[str, float]) -> None:
+        for index in self.draw_order:
+            self._draw_one(index, values)
+
+    def _draw_one(self, index: int, values: dict[str, float]) -> None:
+        fig, view = self.figures[index], self.views[index]
+        wanted = {k: v for k, v in values.items() if k in fig.params}
+        if self._figure_values[index] == wanted:
+            return  # drawn at these values already (by the burst's preview, or the last redraw)
+        self._figure_values[index] = None  # until it is drawn: an update that fails is tried again
+        fig.update(**wanted)
+        redraw(fig, view, now=True)
+        self._figure_values[index] = wanted
+
+    def _preview_burst(self) -> None:
+        # The map at the new values at once; Fig. 2, the time response and the verdict after the burst's timer.
+        if not self._draw_lock.acquire(blocking=False):
+            return  # another thread is drawing: its redraw and then the burst's own show the new values
+        try:
+            with report_errors(self.errors, "The figure could not be updated", on_error=self._failed):
+                self._draw_one(self.draw_order[0], self.values())
+        finally:
+            self._draw_lock.release()
 
     def refresh(self) -> None:
         self.status.value = "<i>computing the switching model ...</i>"
@@ -238,7 +286,7 @@ def explorer_panel(
     r_max: float = 10.0,
     response_figsize=(6.2, 3.6),
     map_figsize=(6.2, 3.6),
-    time_figsize=(12.4, 3.7),
+    time_figsize=(10.0, 3.7),
     continuous_update: bool = False,
 ) -> ExplorerPanel:
     """Notebook 09 and ``make app``: the whole story of one car on one screen.
@@ -266,8 +314,9 @@ def explorer_panel(
     r_max : float, default 10
         Right end of the r axes of the frequency response and the map.
     response_figsize, map_figsize, time_figsize : (float, float)
-        Inches (100 px each): next to the sliders, the first two side by side and the time
-        response below them fill a 1920 x 1080 projector; on a narrower screen they wrap.
+        Inches. The figures are drawn at :data:`EXPLORER_DPI` (more pixels than a 1280 x 720 screen shows:
+        they scale down to it, and fill a 1920 x 1080 projector next to the sliders, the first two side by
+        side over the time response).
     continuous_update : bool, default False
         Each step re-runs the nonlinear sweep (0.2 s, seconds at low damping): on release.
 
@@ -289,7 +338,7 @@ def explorer_panel(
     car = Suspension(**paper.FIG2) if suspension is None else suspension
     check_slider_value("r", r, *EXPLORER_R_RANGE)
     figures = [
-        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize), figsize=response_figsize),
+        plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize, dpi=EXPLORER_DPI[0]), figsize=response_figsize),
         plots.separation_boundary_figure(
             car.eps,
             car.xi,
@@ -299,10 +348,10 @@ def explorer_panel(
             r_max=r_max,
             alpha_max=SLIDER_SPECS["alpha"].high,
             paper_note=False,
-            figure=new_figure(map_figsize),
+            figure=new_figure(map_figsize, dpi=EXPLORER_DPI[1]),
             figsize=map_figsize,
         ),
-        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize), figsize=time_figsize),
+        plots.time_response_figure(car, r=r, periods=periods, figure=new_figure(time_figsize, dpi=EXPLORER_DPI[2]), figsize=time_figsize),
     ]
     # The full tire-force label is taller than the force axes of a short figure and runs into the
     # displacement label; the formula stays in the legend.
