@@ -1,11 +1,11 @@
-"""Benchmark of the nonlinear separation atlas (issue 13), everything against baselines of the same run.
+"""Benchmark of the nonlinear separation atlas, everything against baselines of the same run.
 
 Measured, on this machine, in one process (plus the worker processes it starts):
 
 1. Per-steady-state throughput of ``qcsep.atlas`` (default local execution: a process per core)
    against ``qcsep.frequency_sweep`` run row by row in one process (up and down), on the same
    rows: 8 alpha in [1, 10] x 200 r in [0.1, 10] at (eps, xi) = (4, 0.2). Two baselines:
-   (a) the issue's, ``frequency_sweep`` as it was when issue 13 was filed (the pure-Python
+   (a) ``frequency_sweep`` as it was before the atlas (the pure-Python
    propagator of commit 9191729, exported with ``git archive`` and run in a subprocess), and
    (b) ``frequency_sweep`` of this tree (the compiled propagator). Goal >= 8x.
 2. The 200 x 200 (alpha, r) atlas at (eps 4, xi 0.2), both directions (80,000 steady states). Goal < 10 s.
@@ -40,7 +40,7 @@ import numpy as np
 import qcsep
 
 ROOT = Path(__file__).resolve().parents[1]
-#: main when issue 13 was filed: frequency_sweep on the pure-Python propagator (before numba).
+#: main before the atlas: frequency_sweep on the pure-Python propagator (before numba).
 ISSUE_COMMIT = "9191729"
 
 EPS, XI = 4.0, 0.2
@@ -157,7 +157,7 @@ def throughput(results: dict) -> None:
     results["throughput"] = (old_wall / a, b / a)
     print(
         f"1. throughput, {states} steady states (8 x 200 rows, up and down):\n"
-        f"   (a) frequency_sweep at {ISSUE_COMMIT} (issue 13's baseline, pure Python): {states / old_wall:.0f}/s "
+        f"   (a) frequency_sweep at {ISSUE_COMMIT} (the baseline before the atlas, pure Python): {states / old_wall:.0f}/s "
         f"({old_wall:.2f} s wall, {old_cpu:.2f} s CPU = {old_cpu / states * 1e3:.3f} ms per steady state)\n"
         f"   (b) frequency_sweep of this tree (compiled propagator): {states / b:.0f}/s ({b:.2f} s wall, "
         f"{base_cpu:.2f} s CPU = {base_cpu / states * 1e3:.3f} ms per steady state)\n"

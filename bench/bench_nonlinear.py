@@ -1,4 +1,4 @@
-"""Benchmark of qcsep.nonlinear (issue 3): the true nonlinear frequency response of Fig. 2.
+"""Benchmark of qcsep.nonlinear: the true nonlinear frequency response of Fig. 2.
 
 Measured in one run, on the same machine:
 
@@ -12,20 +12,20 @@ Measured in one run, on the same machine:
 * the same fixed-period measure done with qcsep's exact propagator (no Newton shooting),
   to separate the propagator's speed from the shooting's.
 
-Issue 9, at low damping, in the same run:
+At low damping, in the same run:
 
 * ``frequency_sweep`` of 61 r values in [0.1, 10] for (6, 4, 0.05) (best of 5, wall and CPU time, and the
-  forcing periods integrated per r), against the baseline of the issue: solve_ivp (RK45, rtol 1e-8,
+  forcing periods integrated per r), against the low-damping baseline: solve_ivp (RK45, rtol 1e-8,
   the same events), 200 periods *from rest*, timed on every 6th r;
 * ``qcsep.attractors`` with the default starts at four r of (3, 8, 0.08) (contact and hopping,
   coexisting periods 1-3, the period-7 window, the quasi-periodic band).
 
 Targets (exit status 1 if one is missed): at least 100x faster per frequency than the
 baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak memory under 200 MB
-beyond the numba runtime (issue 3's line, set before numba: importing numba and loading the compiled
+beyond the numba runtime (the line was set before numba: importing numba and loading the compiled
 kernels maps ~107 MB, 85 MB of it read-only pages of libllvmlite.so; that share is measured before
 the sweeps and printed, and the whole-process peak is printed too);
-issue 9: the low-damping sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
+at low damping: the sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
 
 Run: ``make bench`` or ``.venv/bin/python bench/bench_nonlinear.py``.
 """
@@ -205,7 +205,7 @@ def _count_periods(store: list):
 
 
 def low_damping() -> dict[str, bool]:
-    """Issue 9: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08).
+    """At low damping: the 61-point sweep of (6, 4, 0.05) and attractors at (3, 8, 0.08).
 
     The sweep is timed best of LOW_REPEATS (wall and process CPU time, each the minimum: the machine is
     shared, and load only ever adds time); the baseline once per r (each r costs seconds). The propagator
