@@ -16,6 +16,11 @@ Measured, on this machine, in one process (plus the worker processes it starts):
 5. The batched row engine (qcsep._rows) in this process against frequency_sweep in this
    process, CPU per steady state, and the share of cells it hands to the scalar path.
 6. Peak memory (ru_maxrss) of this process and of the largest worker.
+7. ``--issue18 TREE``: issue 18's lines alone. Per steady state, ``qcsep.atlas`` (local execution, a
+   process per core) against ``frequency_sweep`` as it was before issue 18 (the checkout TREE, e.g. a
+   worktree of commit bef25d9 with its kernels compiled, run in a subprocess), at (eps 4, xi 0.2) and
+   (4, 0.05), goal >= 3x on 2 cores; and the 200 x 200 (alpha, r) atlas at (4, 0.2), both
+   directions, goal < 5 s.
 
 Times are wall-clock minima (of 2) unless stated; CPU counts every process. The machine is
 shared, so the load average is printed with each result. Nothing here fails on a missed goal.
@@ -270,13 +275,69 @@ def memory(results: dict) -> None:
     print(f"6. peak memory (VmHWM): this process {own:.0f} MB, largest live worker of the pool {worker:.0f} MB")
 
 
+_ISSUE18_BASELINE = """
+import json, sys, time
+import numpy as np
+import qcsep
+assert qcsep.__file__.startswith(sys.argv[1]), qcsep.__file__
+eps, xi, n_alpha, n_r = float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
+qcsep.frequency_sweep(qcsep.Suspension(3.0, eps, xi), r[:3], progress=False)  # one-off set-up
+wall, cpu = time.perf_counter(), time.process_time()
+for a in alpha:
+    car = qcsep.Suspension(float(a), eps, xi)
+    qcsep.frequency_sweep(car, r, "up", progress=False)
+    qcsep.frequency_sweep(car, r, "down", progress=False)
+print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() - cpu)))
+"""
+
+
+def issue18(tree: str) -> None:
+    """Issue 18's speed lines: the atlas against the pre-issue frequency_sweep of ``tree``; the 200 x 200 atlas."""
+    print(f"7. issue 18: the atlas (local, {os.cpu_count()} processes) vs frequency_sweep before issue 18 ({tree}), per steady state")
+    print("   | (eps, xi) | rows x r | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | [load] |")
+    for eps, xi, n_alpha, n_r in ((4.0, 0.2, 8, 200), (4.0, 0.05, 8, 61)):
+        env = dict(os.environ, PYTHONPATH=str(Path(tree).resolve()))
+        out = subprocess.run(
+            [sys.executable, "-c", _ISSUE18_BASELINE, str(Path(tree).resolve()), str(eps), str(xi), str(n_alpha), str(n_r)],
+            env=env,
+            cwd=tree,
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        base = json.loads(out.stdout.strip().splitlines()[-1])
+        alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
+        states = 2 * n_alpha * n_r
+        qcsep.atlas(alpha[:2], r[:4], eps, xi, chunk=1, progress=False)  # start the pool
+        walls = []
+        for _ in range(2):
+            t = time.perf_counter()
+            qcsep.atlas(alpha, r, eps, xi, progress=False)
+            walls.append(time.perf_counter() - t)
+        now = min(walls)
+        print(
+            f"   | ({eps:g}, {xi:g}) | {n_alpha} x {n_r} | {1e6 * base['wall'] / states:.0f} us ({1e6 * base['cpu'] / states:.0f} us) "
+            f"| {1e6 * now / states:.0f} us | {base['wall'] / now:.1f}x | [{load()}] |"
+        )
+    alpha, r = np.linspace(1.0, 10.0, 200), np.linspace(0.1, 10.0, 200)
+    t = time.perf_counter()
+    qcsep.atlas(alpha, r, EPS, XI, progress=False)
+    print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s  [{load()}]")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip the 200 x 200 atlas")
     parser.add_argument("--alpha-points", type=int, default=200)
     parser.add_argument("--r-points", type=int, default=200)
+    parser.add_argument("--issue18", metavar="TREE", help="only issue 18's lines, against the checkout TREE (before issue 18)")
     args = parser.parse_args()
     print(f"qcsep {qcsep.__version__}, {os.cpu_count()} cores, {load()}")
+    if args.issue18:
+        issue18(args.issue18)
+        shutdown_pool()
+        return
     results: dict = {}
     throughput(results)
     engine(results)

@@ -25,7 +25,7 @@ baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak mem
 beyond the numba runtime (issue 3's line, set before numba: importing numba and loading the compiled
 kernels maps ~107 MB, 85 MB of it read-only pages of libllvmlite.so; that share is measured before
 the sweeps and printed, and the whole-process peak is printed too);
-issue 9: the low-damping sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
+issue 9 and 18: the low-damping sweep at least 900x faster per r than its baseline (issue 9: 500x), ``attractors`` under 10 s.
 
 Run: ``make bench`` or ``.venv/bin/python bench/bench_nonlinear.py``.
 """
@@ -57,7 +57,7 @@ TARGET_MEMORY_MB = 200.0
 LOW_CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.05)
 LOW_R = np.linspace(0.1, 10.0, 61)
 LOW_REPEATS = 5
-TARGET_LOW_RATIO = 500.0
+TARGET_LOW_RATIO = 900.0  # issue 18 (issue 9 asked 500x)
 ATTRACTOR_CAR = qcsep.Suspension(alpha=3, eps=8, xi=0.08)
 ATTRACTOR_R = (0.45, 1.0, 4.3, 4.5)
 TARGET_ATTRACTORS_S = 10.0
