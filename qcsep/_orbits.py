@@ -14,6 +14,8 @@ Private machinery shared by :mod:`qcsep.nonlinear` (``steady_state``, ``frequenc
    arrive: it is integrated until its Poincare sample is within ``REACH_FACTOR tol`` of the orbit
    (or has closed in on it by ``CLOSE_IN`` = 1e-3), following the Floquet (linearised) prediction
    of its deviation all the way (:func:`_follows`, the rule :func:`qcsep._orbit_kernels.reaches`).
+   For an orbit that never leaves the road this ends as soon as the deviation provably keeps the
+   motion in contact, where it is linear and converges (:func:`qcsep._orbit_kernels.contact_gain`).
    A Newton solution near some other orbit is never reported for it.
 
 The rules are compiled once (:mod:`qcsep._orbit_kernels`: ``newton``, ``verify``, ``reaches``) and

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 import qcsep
 from qcsep import Suspension, attractors, frequency_sweep, steady_state
 from qcsep.switching import model
-from switching_reference import poincare
+from switching_reference import poincare, reference
 
 atlas_module = importlib.import_module("qcsep.atlas")
 
@@ -109,6 +109,34 @@ def test_balance_identity_separates_a_steady_window_from_a_drifting_one():
     assert not is_stationary(win)
 
 
+# --------------------------------------------------------------------------- the in-contact certificate
+
+
+def test_a_certified_deviation_stays_in_contact_and_converges_in_the_reference():
+    """contact_gain's radius: every deviation within it keeps the reference's motion on the road, where it converges."""
+    from qcsep import _orbit_kernels
+    from qcsep._orbits import polish
+    from qcsep._propagator import _System
+
+    car, r = Suspension(5, 4, 0.2), 3.0
+    sys = _System(car, r)
+    orbit, _ = polish(sys, sys.to_balanced(steady_state(car, r).state), 1, 1e-10)
+    gain = _orbit_kernels.contact_gain(sys.stacks, orbit.z, orbit.jacobian, 1, sys.scale, sys.v_period_start, sys.n)
+    assert np.isfinite(gain) and gain > 0
+    radius = _orbit_kernels.CONTACT_SHARE / gain  # max |e| in balanced coordinates
+    rng = np.random.default_rng(7)
+    for signs in rng.choice([-1.0, 1.0], size=(4, 4)):
+        e = signs * radius * sys.scale[:4]
+        _, events, last = reference(car, r, orbit.z + e, 40 * 2 * np.pi / r)  # at tau = 40 T
+        assert events == []  # never leaves the road
+        assert float(np.abs(last - orbit.z).max()) <= 1e-4 * float(np.abs(e).max())
+    # A hopping orbit is not certified (its motion is watched until it closes in).
+    sys = _System(car, 7.6)
+    hop, _ = polish(sys, sys.to_balanced(steady_state(car, 7.6).state), 1, 1e-10)
+    assert hop.rec.time[1] > 0
+    assert _orbit_kernels.contact_gain(sys.stacks, hop.z, hop.jacobian, 1, sys.scale, sys.v_period_start, sys.n) == np.inf
+
+
 # --------------------------------------------------------------------------- atlas rows are sweeps
 
 
@@ -157,21 +185,37 @@ def test_random_low_damping_rows_equal_their_sweeps(alpha, eps, xi, seed):
 # --------------------------------------------------------------------------- the property
 
 
-@pytest.mark.slow
-@settings(max_examples=2, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(alpha=st.floats(2.0, 7.0), eps=st.floats(3.0, 10.0), xi=st.floats(0.02, 0.15), r_share=st.floats(0.8, 1.6))
-def test_every_reported_attractor_stays_on_itself_in_the_reference(alpha, eps, xi, r_share):
+def _every_attractor_stays_on_itself(alpha, eps, xi, r_share, starts, max_periods, periods=300):
     car = Suspension(alpha, eps, xi)
     points = qcsep.separation_points(car)
     r = float(r_share * (points[0] if points.size else 3.0))
-    found = attractors(car, r, starts=1, max_periods=600)
+    found = attractors(car, r, starts=starts, max_periods=max_periods)
     assert shares_sum_to_one(found)
     for a in found:
         if a.kind != "periodic":
             continue
-        dist = closes_after(car, r, a.state, a.period, periods=300 // a.period * a.period)
-        # It stays on it: every return within 300 periods is on the orbit.
+        dist = closes_after(car, r, a.state, a.period, periods=max(periods // a.period, 1) * a.period)
+        # It stays on it: every return within the periods followed is on the orbit.
         assert float(dist[a.period - 1 :: a.period].max()) <= 1e-6
+
+
+LOW_DAMPING = dict(alpha=st.floats(2.0, 7.0), eps=st.floats(3.0, 10.0), xi=st.floats(0.02, 0.15), r_share=st.floats(0.8, 1.6))
+
+
+@pytest.mark.slow
+@settings(max_examples=2, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(**LOW_DAMPING)
+def test_every_reported_attractor_stays_on_itself_in_the_reference(alpha, eps, xi, r_share):
+    _every_attractor_stays_on_itself(alpha, eps, xi, r_share, starts=1, max_periods=600)
+
+
+# The same property for the fast loop: one derandomized example (the same car every run, so its cost
+# is known: a few seconds), the two default starts (linear steady state and rest) only, each orbit
+# followed 30 periods in the reference (the reference's 300 periods at r ~ 0.5 alone take ~30 s).
+@settings(max_examples=1, derandomize=True, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(**LOW_DAMPING)
+def test_every_reported_attractor_stays_on_itself_quick(alpha, eps, xi, r_share):
+    _every_attractor_stays_on_itself(alpha, eps, xi, r_share, starts=0, max_periods=300, periods=30)
 
 
 # --------------------------------------------------------------------------- one model
