@@ -234,12 +234,13 @@ def _recurrence(history: list[np.ndarray], max_multiple: int) -> int | None:
     k = len(history) - 1
     if k < 2:
         return None
-    last = history[-1]
-    d = [float(np.abs(last - history[-1 - n]).max()) for n in range(1, min(max_multiple, k) + 1)]
-    best = min(d)
-    if best >= 0.25 * d[0]:
+    lags = min(max_multiple, k)
+    recent = np.array(history[-1 - lags :])  # one array op for all lags (was a Python loop over up to 64)
+    d = np.abs(recent[-1] - recent[-2::-1]).max(axis=1)  # d[n - 1]: distance to the sample n periods back
+    best = float(d.min())
+    if best >= 0.25 * float(d[0]):
         return None  # n = 1 is as good as any: no evidence of a longer period
-    return next(n for n, dn in enumerate(d, start=1) if dn <= 2.0 * best)
+    return int(np.argmax(d <= 2.0 * best)) + 1
 
 
 def reach_known(sys: _System, v: np.ndarray, mode: int, known, tol: float, budget: int):
