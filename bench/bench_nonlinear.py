@@ -190,18 +190,20 @@ def main() -> int:
 
 
 def _count_periods(store: list):
-    """Wrap qcsep.nonlinear._steady so each r's SteadyState.periods_integrated lands in ``store``."""
-    import qcsep.nonlinear as nl
+    """Wrap the sweep's scalar path (qcsep._rows._steady) so each r it computes lands in ``store`` as
+    (kind, periods integrated); the r its compiled lane accepts (period 1 at the first try) are not counted."""
+    import importlib
 
-    original = nl._steady
+    rows = importlib.import_module("qcsep._rows")
+    original = rows._steady
 
     def counted(*args, **kwargs):
         state = original(*args, **kwargs)
-        store.append((state.kind, state.periods_integrated))
+        store.append((state["kind"], state["periods_integrated"]))
         return state
 
-    nl._steady = counted
-    return lambda: setattr(nl, "_steady", original)
+    rows._steady = counted
+    return lambda: setattr(rows, "_steady", original)
 
 
 def low_damping() -> dict[str, bool]:
@@ -243,7 +245,7 @@ def low_damping() -> dict[str, bool]:
         f"kinds {kinds}"
     )
     print(
-        f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
+        f"periods integrated on the scalar path ({len(periods)} of {LOW_R.size} r): {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
         f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}"
     )
     print(
