@@ -282,6 +282,7 @@ def settle(
     known: list | None = None,
     clouds: list | None = None,
     follow_limit: int | None = None,
+    resume: tuple | None = None,
 ):
     """Follow the motion from ``z0`` (phase 0) until it reaches a verified periodic orbit.
 
@@ -293,7 +294,10 @@ def settle(
     before: 16 periods in a row on one of them count as reaching it. ``follow_limit`` (default
     ``max_periods``): the periods a motion may be followed towards an orbit it is seen to approach
     (the follow may run past ``max_periods``: waiting for a transient and watching an approach are
-    different limits).
+    different limits). ``resume``: (v, mode, samples (k, 4), Newton periods) where a first try that
+    followed the motion for k > 0 periods without reaching its orbit left it (the atlas lanes make
+    that try in compiled code with the same seeds, rules and budget); the search goes on from
+    there, as it would after making that try itself.
 
     Returns (orbit, an index from ``known`` / ``clouds``, or None; v, mode, Poincare samples from
     z0 on, periods integrated, periods used in total).
@@ -303,6 +307,12 @@ def settle(
     history = [sys.to_physical(v)]
     used = k = next_try = 0
     hits = [0] * len(clouds or ())
+    if resume is not None:  # the first try was made (and failed after following the motion)
+        v, mode, seen, shots = resume
+        history.extend(seen)
+        k = len(seen)
+        used = shots + k
+        next_try = max(k + 1, 2 * k)
     while True:
         if k >= next_try:
             limit = max_periods if follow_limit is None else follow_limit

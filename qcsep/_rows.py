@@ -40,7 +40,7 @@ ACCEPTED, SCALAR, NEXT = 0, 1, 2
 
 
 @_jit
-def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, seed, tol, budget, rec, plain, seen):
+def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, seed, tol, budget, rec, plain, seen, left):
     """One seed of ``settle`` at n = 1: (ACCEPTED, orbit, max and min of Xt - 1, time in flight), NEXT or SCALAR.
 
     The rules are those of the scalar search, called, not copied: Newton shooting
@@ -48,6 +48,10 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
     "the motion reaches it" (:func:`~qcsep._orbit_kernels.reaches`). NEXT: no verified orbit, or one
     the rule rejects without integrating (unstable, or neutral with the start off it): ``settle``
     goes on to its next seed. SCALAR: the motion was integrated and did not reach the orbit.
+
+    Also returned: (periods Newton used, periods the motion was followed, the mode it was left in);
+    ``left`` (7,) receives the balanced state it was left in and ``seen`` its samples after every
+    period, so that the scalar path can go on from there instead of repeating the same follow.
     """
     z = np.zeros(4)
     v = v_start.copy()
@@ -56,12 +60,12 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
     phi = np.empty((7, 7))
     vs = np.empty((1, 7))
     bound = 1e6 * (1.0 + y0) * max(1.0, r)  # qcsep._orbits._state_bound
-    status, closure, _ = newton(S, v, 1, tol, bound, sc[:4], row, _NEWTON_ITER, period, n, phi, vs, v_start, rec, h, hh, chunk)
+    status, closure, shot = newton(S, v, 1, tol, bound, sc[:4], row, _NEWTON_ITER, period, n, phi, vs, v_start, rec, h, hh, chunk)
     if status != _kernels.OK:
-        return (SCALAR if status == _kernels.TOO_MANY else NEXT), z, 0.0, 0.0, 0.0
+        return (SCALAR if status == _kernels.TOO_MANY else NEXT), z, 0.0, 0.0, 0.0, shot, 0, 0
     ok, jac, _, mmax, stability, _ = verify(phi, sc, rec.contact[0], period, 1, a2, eps, closure)
     if not ok:
-        return NEXT, z, 0.0, 0.0, 0.0
+        return NEXT, z, 0.0, 0.0, 0.0, shot, 0, 0
     for i in range(4):
         z[i] = v[i] * sc[i]
     hi, lo = _kernels.extremes(rec.top_val, rec.top_coef, rec.top_hi, rec.top_u)
@@ -72,25 +76,33 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
         w[i] = z0[i] / sc[i]
         d0 = max(d0, abs(z0[i] - z[i]))
     if stability != ATTRACTING and not (stability == NEUTRAL and d0 <= REACH_FACTOR * tol):
-        return NEXT, z, 0.0, 0.0, 0.0  # the rule's answer without integrating: settle tries its next seed
+        return NEXT, z, 0.0, 0.0, 0.0, shot, 0, 0  # the rule's answer without integrating: settle tries its next seed
     acc = 0.0
     for i in range(7):
         acc += row[i] * w[i]
-    reached, _, _, _ = reaches(S, w, 0 if acc < 0.0 else 1, z, jac, 1, mmax, tol, budget, sc, period, n, v_start, plain, h, hh, chunk, seen)
+    reached, mode, used, status = reaches(
+        S, w, 0 if acc < 0.0 else 1, z, jac, 1, mmax, tol, budget, sc, period, n, v_start, plain, h, hh, chunk, seen
+    )
+    if status != _kernels.OK:
+        return SCALAR, z, 0.0, 0.0, 0.0, shot, 0, 0  # a numerical failure: the scalar path reports it
     if not reached:
-        return SCALAR, z, 0.0, 0.0, 0.0  # followed and not arrived: settle looks again later
-    return ACCEPTED, z, hi, lo, flight
+        left[:] = w
+        return SCALAR, z, 0.0, 0.0, 0.0, shot, used, mode  # followed and not arrived: settle looks again later
+    return ACCEPTED, z, hi, lo, flight, shot, used, mode
 
 
 @_jit
-def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out):
+def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, seen, left):
     """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
     ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4);
     ``budget`` (L,) the periods the motion may be followed towards an orbit. ``out`` (L, 9): status,
     then for an accepted lane the orbit's (Xs, Xu, Xs', Xu') at phase 0, max and min of Xt - 1,
-    the time in flight and the period.
+    the time in flight and the period; for every lane the periods Newton used (9), and for a SCALAR
+    lane whose motion was followed and did not reach the orbit, the periods followed (10, else 0)
+    and the mode it was left in (11), with its balanced state in ``left`` (L, 7) and its samples
+    after every period in ``seen`` (L, >= budget.max() + 1, 7): where ``settle``'s first try left it.
     """
     lanes = mats.shape[0]
     rec_time = np.zeros(2)
@@ -122,9 +134,9 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out)
         np.zeros(1),
         rec_scale,
     )
-    seen = np.empty((budget.max() + 1, 7))
     for lane in range(lanes):
         out[lane, 0] = SCALAR
+        out[lane, 9:12] = 0.0
         sc = scale[lane]
         m = np.empty((2, 7, 7))
         norm = 0.0
@@ -146,11 +158,32 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out)
         v_start = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0]) / sc
         chunk = min(_CHUNK, n)
         S = _kernels.build(m, row, hh, chunk)
-        code, z, hi, lo, flight = _shoot(
-            S, sc, row, v_start, period, n, h, hh, chunk, r[lane], y0, a2[lane], eps[lane], z0[lane], seed[lane], tol, budget[lane], rec, plain, seen
+        code, z, hi, lo, flight, shot, used, mode_left = _shoot(
+            S,
+            sc,
+            row,
+            v_start,
+            period,
+            n,
+            h,
+            hh,
+            chunk,
+            r[lane],
+            y0,
+            a2[lane],
+            eps[lane],
+            z0[lane],
+            seed[lane],
+            tol,
+            budget[lane],
+            rec,
+            plain,
+            seen[lane],
+            left[lane],
         )
+        shots = shot
         if code == NEXT and has_guess[lane]:  # settle's second seed: the start itself
-            code, z, hi, lo, flight = _shoot(
+            code, z, hi, lo, flight, shot, used, mode_left = _shoot(
                 S,
                 sc,
                 row,
@@ -170,9 +203,14 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out)
                 budget[lane],
                 rec,
                 plain,
-                seen,
+                seen[lane],
+                left[lane],
             )
+            shots += shot
+        out[lane, 9] = shots
         if code != ACCEPTED:
+            out[lane, 10] = used
+            out[lane, 11] = mode_left
             continue
         out[lane, 0] = ACCEPTED
         out[lane, 1:5] = z
@@ -238,7 +276,8 @@ def sweep_lanes(
     z = np.empty((lanes, 4))
     hist_r, hist_z, hist_len = np.empty((lanes, 2)), np.empty((lanes, 2, 4)), np.zeros(lanes, dtype=int)
     last_n, last_flight = np.zeros(lanes, dtype=int), np.zeros(lanes)  # last_n 0: no period found
-    res = np.empty((lanes, 9))
+    res = np.empty((lanes, 12))
+    left = np.empty((lanes, 7))
     for k in progress_bar(range(steps), steps, "frequency sweep", progress):
         rk = np.ascontiguousarray(r_paths[:, k], dtype=float)
         linear, exists = _linear_starts(alpha, float(eps), float(xi), float(y0), rk)
@@ -266,7 +305,8 @@ def sweep_lanes(
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res)
+        seen = np.empty((lanes, int(budget.max()) + 1, 7))
+        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, seen, left)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):
@@ -278,9 +318,12 @@ def sweep_lanes(
         out["converged"][fast, k] = True
         out["kind"][fast, k] = "periodic"
         for lane in np.flatnonzero(~fast):
-            ss = _steady(
-                _System(cars[lane], float(rk[lane])), z0[lane], tol, max_periods, max_multiple, guess[lane] if has_guess[lane] else None, window
-            )
+            sys = _System(cars[lane], float(rk[lane]))
+            followed = int(res[lane, 10])
+            # Where the lane's follow left the motion is where settle's first try would leave it (the same
+            # kernels, seeds and budget): the scalar path goes on from there instead of repeating it.
+            resume = None if not followed else (left[lane].copy(), int(res[lane, 11]), sys.to_physical(seen[lane, :followed]), int(res[lane, 9]))
+            ss = _steady(sys, z0[lane], tol, max_periods, max_multiple, guess[lane] if has_guess[lane] else None, window, resume)
             z[lane] = ss["state"]
             n_k[lane] = ss["period_multiple"] or 0
             for name in ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force"):

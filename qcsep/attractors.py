@@ -197,7 +197,7 @@ def first_look(xi: float, r: float, max_periods: int, window: int) -> tuple[int,
     return int(min(max_periods, max(64, math.ceil(8 * r / (2 * math.pi * xi))))), max_periods
 
 
-def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256) -> dict:
+def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256, resume=None) -> dict:
     """The fields of a :class:`qcsep.SteadyState`: the response the motion from z0 reaches.
 
     A verified orbit (:func:`qcsep._orbits.settle`) if the motion reaches one. Otherwise the motion
@@ -206,9 +206,11 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
     windows in a row classify it alike (a transient can look chaotic for a window or so), else at
     ``max_periods``. At xi = 0 after ``window`` periods and one window: undamped motion reaches no
     orbit it did not start on.
+
+    ``resume``: where a first try of :func:`qcsep._orbits.settle` left the motion (its argument).
     """
     first, max_periods = first_look(sys.susp.xi, sys.r, max_periods, window)
-    orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess, follow_limit=max_periods)
+    orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess, follow_limit=max_periods, resume=resume)
     followed, previous = first, None
     while orbit is None:
         win = lyapunov_window(sys, v, mode, window)

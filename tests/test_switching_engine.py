@@ -238,3 +238,27 @@ def test_the_model_is_eqs_1_to_3():
             np.testing.assert_allclose((mats[mode] @ w)[:4], [z[2], z[3], acc_s, acc_u], rtol=1e-13, atol=1e-13)
     lanes = model.mode_matrices(np.array([2.0, 3.0]), eps, xi, y0, np.array([1.0, 2.0]))
     np.testing.assert_array_equal(lanes[1], model.mode_matrices(3.0, eps, xi, y0, 2.0))
+
+
+# --------------------------------------------------------------------------- the lanes' hand-over
+
+
+def test_the_scalar_path_goes_on_where_the_lane_left_the_motion(monkeypatch):
+    """A lane whose motion was followed and did not reach its orbit hands its state over: the sweep is
+    the same, bit for bit, as when the scalar path repeats that follow from the start."""
+    rows = importlib.import_module("qcsep._rows")
+    car, r = Suspension(6, 4, 0.05), np.linspace(0.1, 10.0, 61)
+    resumed = []
+    original = rows._steady
+
+    def counting(*args):
+        resumed.append(args[-1] is not None)
+        return original(*args)
+
+    monkeypatch.setattr(rows, "_steady", counting)
+    handed_over = frequency_sweep(car, r, progress=False)
+    monkeypatch.setattr(rows, "_steady", lambda *args: original(*args[:-1], None))
+    repeated = frequency_sweep(car, r, progress=False)
+    assert sum(resumed) >= 1
+    for name in ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period_multiple", "converged", "state", "kind"):
+        np.testing.assert_array_equal(getattr(handed_over, name), getattr(repeated, name))
