@@ -1,8 +1,8 @@
 """How large a contraction certificate for hopping orbits could be: a sizing estimate, not a proof.
 
-Command: ``PYTHONPATH=. python bench/bench_hopping_certificate.py`` (about a minute). For period-1
-hopping orbits of the (5, 4, 0.2) sweep it prints the radius a second-order remainder bound would
-certify, next to where the reach rule stops today (``CLOSE_IN`` times the start's deviation), and
+Command: ``PYTHONPATH=. python bench/size_hopping_certificate.py`` (about a minute; not one of the
+bench_*.py that ``make bench`` runs: it has no target). For period-1 hopping orbits of the
+(5, 4, 0.2) sweep it prints the radius a second-order remainder bound would certify, next to where the reach rule stops today (``CLOSE_IN`` times the start's deviation), and
 checks in the independent reference (tests/switching_reference.py) that deviations of 1, 100 and
 10^4 times that radius converge. The constants are taken on a dense grid (6000 points a period),
 so the radius is an estimate of what a rigorous, compiled version would certify, not a bound.
