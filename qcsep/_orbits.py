@@ -294,10 +294,12 @@ def settle(
     before: 16 periods in a row on one of them count as reaching it. ``follow_limit`` (default
     ``max_periods``): the periods a motion may be followed towards an orbit it is seen to approach
     (the follow may run past ``max_periods``: waiting for a transient and watching an approach are
-    different limits). ``resume``: (v, mode, samples (k, 4), Newton periods) where a first try that
+    different limits). ``resume``: (v, mode, samples, k, Newton periods) where a first try that
     followed the motion for k > 0 periods without reaching its orbit left it (the atlas lanes make
     that try in compiled code with the same seeds, rules and budget); the search goes on from
-    there, as it would after making that try itself.
+    there, as it would after making that try itself. ``samples`` (m, 4) are the last m of the k
+    samples, m >= min(k, max_multiple + 1): all that the recurrence test looks at (the returned
+    samples then start with z0 and these m).
 
     Returns (orbit, an index from ``known`` / ``clouds``, or None; v, mode, Poincare samples from
     z0 on, periods integrated, periods used in total).
@@ -308,9 +310,8 @@ def settle(
     used = k = next_try = 0
     hits = [0] * len(clouds or ())
     if resume is not None:  # the first try was made (and failed after following the motion)
-        v, mode, seen, shots = resume
+        v, mode, seen, k, shots = resume
         history.extend(seen)
-        k = len(seen)
         used = shots + k
         next_try = max(k + 1, 2 * k)
     while True:

@@ -92,17 +92,18 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
 
 
 @_jit
-def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, seen, left):
+def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
     """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
     ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4);
-    ``budget`` (L,) the periods the motion may be followed towards an orbit. ``out`` (L, 9): status,
+    ``budget`` (L,) the periods the motion may be followed towards an orbit. ``out`` (L, 12): status,
     then for an accepted lane the orbit's (Xs, Xu, Xs', Xu') at phase 0, max and min of Xt - 1,
     the time in flight and the period; for every lane the periods Newton used (9), and for a SCALAR
     lane whose motion was followed and did not reach the orbit, the periods followed (10, else 0)
-    and the mode it was left in (11), with its balanced state in ``left`` (L, 7) and its samples
-    after every period in ``seen`` (L, >= budget.max() + 1, 7): where ``settle``'s first try left it.
+    and the mode it was left in (11), with its balanced state in ``left`` (L, 7) and its last
+    ``kept.shape[1]`` samples (or all, if fewer) in ``kept`` (L, K, 7): where ``settle``'s first try
+    left it (settle's recurrence test looks at the last ``max_multiple + 1`` samples only).
     """
     lanes = mats.shape[0]
     rec_time = np.zeros(2)
@@ -134,6 +135,7 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
         np.zeros(1),
         rec_scale,
     )
+    seen = np.empty((budget.max() + 1, 7))
     for lane in range(lanes):
         out[lane, 0] = SCALAR
         out[lane, 9:12] = 0.0
@@ -178,7 +180,7 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
             budget[lane],
             rec,
             plain,
-            seen[lane],
+            seen,
             left[lane],
         )
         shots = shot
@@ -203,7 +205,7 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
                 budget[lane],
                 rec,
                 plain,
-                seen[lane],
+                seen,
                 left[lane],
             )
             shots += shot
@@ -211,6 +213,8 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
         if code != ACCEPTED:
             out[lane, 10] = used
             out[lane, 11] = mode_left
+            last = min(used, kept.shape[1])
+            kept[lane, :last] = seen[used - last : used]
             continue
         out[lane, 0] = ACCEPTED
         out[lane, 1:5] = z
@@ -278,6 +282,7 @@ def sweep_lanes(
     last_n, last_flight = np.zeros(lanes, dtype=int), np.zeros(lanes)  # last_n 0: no period found
     res = np.empty((lanes, 12))
     left = np.empty((lanes, 7))
+    kept = np.empty((lanes, max_multiple + 1, 7))  # what settle's recurrence test needs of a handed-over follow
     for k in progress_bar(range(steps), steps, "frequency sweep", progress):
         rk = np.ascontiguousarray(r_paths[:, k], dtype=float)
         linear, exists = _linear_starts(alpha, float(eps), float(xi), float(y0), rk)
@@ -305,8 +310,7 @@ def sweep_lanes(
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        seen = np.empty((lanes, int(budget.max()) + 1, 7))
-        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, seen, left)
+        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):
@@ -322,7 +326,10 @@ def sweep_lanes(
             followed = int(res[lane, 10])
             # Where the lane's follow left the motion is where settle's first try would leave it (the same
             # kernels, seeds and budget): the scalar path goes on from there instead of repeating it.
-            resume = None if not followed else (left[lane].copy(), int(res[lane, 11]), sys.to_physical(seen[lane, :followed]), int(res[lane, 9]))
+            last = min(followed, kept.shape[1])
+            resume = (
+                None if not followed else (left[lane].copy(), int(res[lane, 11]), sys.to_physical(kept[lane, :last]), followed, int(res[lane, 9]))
+            )
             ss = _steady(sys, z0[lane], tol, max_periods, max_multiple, guess[lane] if has_guess[lane] else None, window, resume)
             z[lane] = ss["state"]
             n_k[lane] = ss["period_multiple"] or 0
