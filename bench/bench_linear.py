@@ -48,16 +48,16 @@ def main() -> int:
     failures = []
     car = Suspension(6, 4, 0.4)
     # Warm-up: the one-off sympy derivation and lambdify are not part of the hot path.
-    qcsep.relative_amplitude(1.0, car)
+    qcsep.relative_amplitude(car, 1.0)
     qcsep.separation_points_many(6, 4, 0.4)
     qcsep.separation_boundary(1.0, 4, 0.4)
 
     # 1. relative_amplitude vs hand-written eq. (5) ---------------------------------
     r = np.linspace(0.0, 20.0, 1_000_000)
-    ours = best_time(lambda: qcsep.relative_amplitude(r, car), repeat=15)
+    ours = best_time(lambda: qcsep.relative_amplitude(car, r), repeat=15)
     hand = best_time(lambda: eq5_by_hand(r, 6.0, 4.0, 0.4), repeat=15)
     ratio = ours / hand
-    same = np.allclose(qcsep.relative_amplitude(r, car), eq5_by_hand(r, 6.0, 4.0, 0.4), rtol=1e-12)
+    same = np.allclose(qcsep.relative_amplitude(car, r), eq5_by_hand(r, 6.0, 4.0, 0.4), rtol=1e-12)
     print(
         f"relative_amplitude, 1e6 points: {ours * 1e3:.2f} ms; hand-written eq. (5): {hand * 1e3:.2f} ms; "
         f"ratio {ratio:.2f} (target <= 1.3); equal to 1e-12: {same}"

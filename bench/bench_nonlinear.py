@@ -128,8 +128,8 @@ def _rss_mb() -> float:
 def main() -> int:
     # The linear model first (sympy derivation and lambdify caches: part of the pre-numba peak too),
     # then the warm-up sweep loads numba and the compiled kernels: the share measured apart.
-    qcsep.relative_amplitude(R_VALUES, CAR)
-    qcsep.linear.steady_state_amplitudes(3.0, CAR)
+    qcsep.relative_amplitude(CAR, R_VALUES)
+    qcsep.linear.steady_state_amplitudes(CAR, 3.0)
     before_numba = _rss_mb()
     frequency_sweep(CAR, R_VALUES[:3], progress=False)  # warm-up: numba and its compiled kernels
     numba_runtime_mb = _rss_mb() - before_numba

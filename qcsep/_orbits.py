@@ -329,7 +329,7 @@ def linear_steady_start(susp: Suspension, r: float, advice: str = "use initial='
     ``advice`` finishes the message at an undamped resonance: what the *calling* function allows instead.
     """
     try:
-        zs, zu = steady_state_amplitudes(r, susp)
+        zs, zu = steady_state_amplitudes(susp, r)
     except UndampedResonanceError as exc:
         raise UndampedResonanceError(f"{exc}; {advice}") from None
     return np.array([zs.real, zu.real, -r * zs.imag, -r * zu.imag])

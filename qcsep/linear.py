@@ -55,15 +55,15 @@ def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t * t, inv * inv
 
 
-def relative_amplitude(r, car: Suspension) -> np.ndarray:
+def relative_amplitude(car: Suspension, r) -> np.ndarray:
     """Linear relative tire displacement amplitude |Xt/Y0| (paper, eq. 5).
 
     Parameters
     ----------
-    r : float or array_like
-        Frequency ratio omega / omega_s (angular frequencies), >= 0.
     car : Suspension
         The car; ``y0`` does not enter (the ratio is independent of the road amplitude).
+    r : float or array_like
+        Frequency ratio omega / omega_s (angular frequencies), >= 0.
 
     Returns
     -------
@@ -74,9 +74,9 @@ def relative_amplitude(r, car: Suspension) -> np.ndarray:
     Examples
     --------
     >>> car = Suspension(alpha=6, eps=4, xi=0.4)
-    >>> float(relative_amplitude(0.0, car))
+    >>> float(relative_amplitude(car, 0.0))
     0.0
-    >>> round(float(relative_amplitude(4.39574, car)), 5)
+    >>> round(float(relative_amplitude(car, 4.39574)), 5)
     1.0
     """
     r = check_parameter_array("r", r)
@@ -378,7 +378,7 @@ def damping_invariant_points(alpha: float, eps: float) -> np.ndarray:
     return np.sqrt(np.sort(roots.real[keep]))
 
 
-def steady_state_amplitudes(r: float, car: Suspension) -> tuple[complex, complex]:
+def steady_state_amplitudes(car: Suspension, r: float) -> tuple[complex, complex]:
     """Complex amplitudes of the in-contact steady state under the road Y = y0 exp(i r tau).
 
     Solves eqs. (1)-(2) for Xs = Zs exp(i r tau), Xu = Zu exp(i r tau); the real motion under
@@ -386,9 +386,10 @@ def steady_state_amplitudes(r: float, car: Suspension) -> tuple[complex, complex
 
     Parameters
     ----------
+    car : Suspension
+        The car (alpha, eps, xi, y0).
     r : float
         Frequency ratio, >= 0.
-    car : Suspension
 
     Returns
     -------
@@ -403,7 +404,7 @@ def steady_state_amplitudes(r: float, car: Suspension) -> tuple[complex, complex
     Examples
     --------
     >>> car = Suspension(alpha=6, eps=4, xi=0.4)
-    >>> zs, zu = steady_state_amplitudes(4.39574, car)
+    >>> zs, zu = steady_state_amplitudes(car, 4.39574)
     >>> round(abs(zu - car.y0), 5)  # |Xt| reaches 1 at the separation point of Fig. 2
     1.0
     """

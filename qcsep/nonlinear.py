@@ -510,7 +510,7 @@ def frequency_sweep(
         kind[i] = last.kind
         states[i] = last.state
     return Sweep(
-        r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(r, susp), direction=direction, kind=kind, state=states, car=susp, **out
+        r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(susp, r), direction=direction, kind=kind, state=states, car=susp, **out
     )
 
 

@@ -112,7 +112,7 @@ def paper_checks() -> list[PaperCheck]:
     )
 
     p_car = FIGURE_PARAMETERS["Fig. 4"]
-    p_amp = float(linear.relative_amplitude(3.0, p_car))
+    p_amp = float(linear.relative_amplitude(p_car, 3.0))
     xi_all = np.linspace(0.0, 2.0, 2001)
     separated_for_all_xi = bool(np.all(linear.is_separated(3.0, 2.0, 4.0, xi_all)))
     alpha_b = float(linear.separation_boundary(3.0, 4.0, 0.4))

@@ -261,7 +261,7 @@ def _force_moments(car: QuarterCar, road_class: str, speed_kmh, waviness: float)
             a, b = edges[rows, p : p + 1], edges[rows, p + 1 : p + 2]
             r = np.exp(a + (b - a) * u)
             n = r / to_r[rows]
-            g = (b - a) * wu * relative_amplitude(r, susp) ** 2 * gd0 * (n / N0) ** (-w) * n / scales.delta**2
+            g = (b - a) * wu * relative_amplitude(susp, r) ** 2 * gd0 * (n / N0) ** (-w) * n / scales.delta**2
             m0[rows] += g.sum(axis=1)
             m2[rows] += (g * (r * scales.omega_s) ** 2).sum(axis=1)
     return speed, np.sqrt(m0).reshape(speed.shape), np.sqrt(m2).reshape(speed.shape)

@@ -233,7 +233,7 @@ def tyre_force_amplitude(car: Suspension, r, *, tyre_damping: float) -> np.ndarr
     if eta == 0.0:
         from qcsep.linear import relative_amplitude
 
-        return np.asarray(relative_amplitude(r, car), dtype=float)
+        return np.asarray(relative_amplitude(car, r), dtype=float)
     alpha2, eps, xi = car.alpha**2, car.eps, car.xi
     d = 1 + 2j * xi * r
     k = alpha2 * (1 + 1j * eta * r)

@@ -36,7 +36,7 @@ def mpmath_amplitudes(r: float, car: qcsep.Suspension) -> tuple[complex, complex
 
 @pytest.mark.parametrize("r", [0.7, 4.39574, 30.0, 1e3, 1e40, 1e80, 1e154, 1e200, 1e308])
 def test_steady_state_amplitudes_at_any_r_equal_an_extended_precision_solve(r):
-    zs, zu = qcsep.steady_state_amplitudes(r, CAR)
+    zs, zu = qcsep.steady_state_amplitudes(CAR, r)
     ref_zs, ref_zu = mpmath_amplitudes(r, CAR)
     # Near the smallest doubles the reference itself underflows to 0; compare with an absolute floor.
     for got, ref in ((zs, ref_zs), (zu, ref_zu)):
@@ -50,7 +50,7 @@ def test_the_undamped_resonance_is_still_found_after_scaling():
     b = 1 + eps + a2
     for r2 in ((b - np.sqrt(b * b - 4 * a2)) / 2, (b + np.sqrt(b * b - 4 * a2)) / 2):
         with pytest.raises(qcsep.UndampedResonanceError):
-            qcsep.steady_state_amplitudes(float(np.sqrt(r2)), undamped)
+            qcsep.steady_state_amplitudes(undamped, float(np.sqrt(r2)))
 
 
 @pytest.mark.parametrize(

@@ -26,7 +26,7 @@ table1 = dict(alpha=st.floats(1.0, 10.0), eps=st.floats(2.0, 20.0), xi=st.floats
 def test_relative_amplitude_equals_complex_linear_solve(r, alpha, eps, xi):
     expected, condition = amplitude_by_linear_solve(r, alpha, eps, xi, with_condition=True)
     assume(np.isfinite(expected) and np.isfinite(condition))
-    got = float(qcsep.relative_amplitude(r, Suspension(alpha, eps, xi)))
+    got = float(qcsep.relative_amplitude(Suspension(alpha, eps, xi), r))
     # Xt = Xu - 1 from the solve carries an absolute rounding error of about
     # machine epsilon times the condition number of the 2x2 system (large at r = 0
     # for a soft tire); the relative tolerance is the target 1e-10.
@@ -36,18 +36,18 @@ def test_relative_amplitude_equals_complex_linear_solve(r, alpha, eps, xi):
 def test_relative_amplitude_equals_printed_eq5_on_an_array():
     r = np.linspace(0.0, 20.0, 2001)
     car = Suspension(6, 4, 0.4)
-    np.testing.assert_allclose(qcsep.relative_amplitude(r, car) ** 2, eq5_printed(r, 6, 4, 0.4), rtol=1e-12)
+    np.testing.assert_allclose(qcsep.relative_amplitude(car, r) ** 2, eq5_printed(r, 6, 4, 0.4), rtol=1e-12)
 
 
 def test_relative_amplitude_keeps_the_shape_of_r():
     r = np.linspace(0.1, 5, 12).reshape(3, 4)
-    assert qcsep.relative_amplitude(r, Suspension(6, 4, 0.4)).shape == (3, 4)
+    assert qcsep.relative_amplitude(Suspension(6, 4, 0.4), r).shape == (3, 4)
 
 
 def test_limits_zero_at_rest_one_from_above_at_high_frequency():
     car = Suspension(6, 4, 0.4)
-    assert qcsep.relative_amplitude(0.0, car) == 0.0
-    high = qcsep.relative_amplitude(np.array([1e3, 1e4, 1e5]), car)
+    assert qcsep.relative_amplitude(car, 0.0) == 0.0
+    high = qcsep.relative_amplitude(car, np.array([1e3, 1e4, 1e5]))
     assert np.all(high > 1) and np.all(np.diff(high) < 0) and high[-1] - 1 < 1e-6
 
 
@@ -58,7 +58,7 @@ def test_undamped_resonance_is_exactly_inf_without_warning():
     assert (1 - 0.25) * (1 - 0.25) - 2.25 * 0.25 == 0.0  # the printed Z1 at r = 0.5
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        value = qcsep.relative_amplitude(np.array([0.0, 0.5, 0.7]), car)
+        value = qcsep.relative_amplitude(car, np.array([0.0, 0.5, 0.7]))
         assert value[0] == 0.0 and np.isinf(value[1]) and np.isfinite(value[2])
         assert bool(qcsep.is_separated(0.5, 1.0, 2.25, 0.0))
 
@@ -66,7 +66,7 @@ def test_undamped_resonance_is_exactly_inf_without_warning():
 @settings(max_examples=100, deadline=None)
 @given(r=st.floats(0.01, 50.0), **table1, y0=st.floats(0.2, 3.0))
 def test_steady_state_amplitudes_satisfy_eqs_1_2_and_eq5(r, alpha, eps, xi, y0):
-    zs, zu = qcsep.steady_state_amplitudes(r, Suspension(alpha, eps, xi, y0))
+    zs, zu = qcsep.steady_state_amplitudes(Suspension(alpha, eps, xi, y0), r)
     d = 1 + 2j * xi * r
     # eq. (1) and eq. (2) with X = Z exp(i r tau), Y = y0 exp(i r tau), residuals relative to the terms
     res1 = (d - r**2) * zs - d * zu
@@ -79,7 +79,7 @@ def test_steady_state_amplitudes_satisfy_eqs_1_2_and_eq5(r, alpha, eps, xi, y0):
 def test_steady_state_amplitudes_reject_an_undamped_resonance():
     # xi = 0, alpha = 1, eps = 2.25: the in-contact car resonates at r = 0.5 (see above)
     with pytest.raises(ValueError, match="undamped resonance"):
-        qcsep.steady_state_amplitudes(0.5, Suspension(1.0, 2.25, 0.0))
+        qcsep.steady_state_amplitudes(Suspension(1.0, 2.25, 0.0), 0.5)
 
 
 # --- separation points ----------------------------------------------------------------
@@ -324,7 +324,7 @@ def test_zero_damping_is_legal_and_replace_validates():
 @pytest.mark.parametrize("bad_r", [[1.0, -1.0], [1.0, np.nan], [np.inf], [1 + 1j], ["a"]])
 def test_r_arrays_with_bad_entries_are_rejected(bad_r):
     with pytest.raises(ValueError, match="r must be a finite real number >= 0"):
-        qcsep.relative_amplitude(bad_r, Suspension(6, 4, 0.4))
+        qcsep.relative_amplitude(Suspension(6, 4, 0.4), bad_r)
     with pytest.raises(ValueError, match="r must be"):
         qcsep.is_separated(bad_r, 6, 4, 0.4)
     with pytest.raises(ValueError, match="r must be"):

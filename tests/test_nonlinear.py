@@ -125,7 +125,7 @@ def test_below_separation_the_steady_state_is_linear(car):
     first = points[0] if points.size else 10.0
     for r in np.linspace(0.05, 0.98, 5) * first:
         st = steady_state(car, r)
-        linear = car.y0 * float(qcsep.relative_amplitude(r, car))
+        linear = car.y0 * float(qcsep.relative_amplitude(car, r))
         assert abs(st.max_xt - linear) <= 1e-9
         assert abs(st.amplitude - linear) <= 1e-9
         assert st.flight_fraction == 0.0
@@ -147,7 +147,7 @@ def test_grazing_flight_is_not_missed():
     res = simulate(FIG2, r_s * (1 + 1e-10), periods=1)
     assert [e.kind for e in res.events] == ["lift-off", "touch-down"]
     # A graze of height d over a parabola Xt'' lasts 2 sqrt(2 d / |Xt''|); here ~1e-5.
-    overshoot = FIG2.y0 * float(qcsep.relative_amplitude(r_s * (1 + 1e-10), FIG2)) - 1
+    overshoot = FIG2.y0 * float(qcsep.relative_amplitude(FIG2, r_s * (1 + 1e-10))) - 1
     duration = res.events[1].time - res.events[0].time
     curvature = (r_s * (1 + 1e-10)) ** 2  # Xt ~ cos(r t) near its peak: |Xt''| = r^2 |Xt|
     assert duration == pytest.approx(2 * math.sqrt(2 * overshoot / curvature), rel=1e-3)
@@ -205,7 +205,7 @@ def test_undamped_stiff_and_tiny_r_run_without_warnings():
         stiff_sim = simulate(Suspension(10, 20, 0.4), 12.0, periods=5, initial="rest")
         assert stiff_sim.tire_force.min() >= 0
         tiny = steady_state(FIG2, 1e-3)
-        linear = float(qcsep.relative_amplitude(1e-3, FIG2))
+        linear = float(qcsep.relative_amplitude(FIG2, 1e-3))
         assert tiny.flight_fraction == 0.0 and abs(tiny.max_xt - linear) < 1e-12
         tiny_sim = simulate(FIG2, 1e-3, periods=1, samples_per_period=8)
         assert tiny_sim.events == []

@@ -260,7 +260,7 @@ def test_04_exercise_1_p_by_hand():
     assert math.isclose(z1, 4) and math.isclose(z2, -98.4)  # the hand values the solution prints
     xt = math.sqrt(eq5_printed(r, a, e, x))
     assert xt > 1  # separated
-    assert abs(float(qcsep.relative_amplitude(3, qcsep.Suspension(2, 4, 0.4))) - xt) < 1e-12
+    assert abs(float(qcsep.relative_amplitude(qcsep.Suspension(2, 4, 0.4), 3)) - xt) < 1e-12
 
 
 def test_04_exercise_2_alpha_b_at_r_3_grows_with_damping_from_3():

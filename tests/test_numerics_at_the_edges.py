@@ -190,7 +190,7 @@ def assert_close(got, want, kappa, what):
 @given(r=rs, alpha=alphas, eps=epss, xi=xis)
 def test_relative_amplitude_equals_mpmath(r, alpha, eps, xi):
     want = amplitude_mp(r, alpha, eps, xi)
-    got = float(qcsep.relative_amplitude(r, Suspension(alpha, eps, xi)))
+    got = float(qcsep.relative_amplitude(Suspension(alpha, eps, xi), r))
     if not mp.isfinite(want):
         assert got == math.inf
         return
@@ -321,14 +321,14 @@ def test_high_frequency_limit_is_one_exactly_and_without_warning():
     car = Suspension(6, 4, 0.4)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        huge = qcsep.relative_amplitude(np.array([1e100, 1e200, 1e300, 1.7e308]), car)
+        huge = qcsep.relative_amplitude(car, np.array([1e100, 1e200, 1e300, 1.7e308]))
         boundary = qcsep.separation_boundary(np.array([1e100, 1e300]), 4, 0.4)
         band = qcsep.separation_band(1e300, 4, 0.4, 1.5)[1]
     assert huge.tolist() == [1.0, 1.0, 1.0, 1.0]
     np.testing.assert_allclose(boundary, math.sqrt(2) * np.array([1e100, 1e300]), rtol=1e-12)
     # y0 = 1.5: alpha_b / r tends to a constant too (the mpmath quadratic at r = 1e300)
     assert float(band) == pytest.approx(float(boundary_mp(1e300, 4, 0.4, 1.5)), rel=1e-12)
-    assert float(qcsep.relative_amplitude(1e12, car)) == pytest.approx(float(amplitude_mp(1e12, 6, 4, 0.4)), rel=1e-14)
+    assert float(qcsep.relative_amplitude(car, 1e12)) == pytest.approx(float(amplitude_mp(1e12, 6, 4, 0.4)), rel=1e-14)
 
 
 def test_suspension_with_an_integer_beyond_float_range_is_a_value_error():
@@ -349,9 +349,9 @@ def test_separation_speeds_of_a_suspension_says_how_to_build_a_quarter_car():
     "call",
     [
         lambda car: qcsep.separation_points(car),
-        lambda car: qcsep.relative_amplitude(1.0, car),
+        lambda car: qcsep.relative_amplitude(car, 1.0),
         lambda car: qcsep.contact_intervals(car, 4.0),
-        lambda car: qcsep.steady_state_amplitudes(1.0, car),
+        lambda car: qcsep.steady_state_amplitudes(car, 1.0),
     ],
     ids=["separation_points", "relative_amplitude", "contact_intervals", "steady_state_amplitudes"],
 )
@@ -505,7 +505,7 @@ def test_the_linear_api_is_warning_free_up_to_the_largest_allowed_parameter(name
     values = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
     values[name] = _validate.PARAMETER_MAX
     car = Suspension(**values)
-    amplitude = qcsep.relative_amplitude(BIG_R, car)
+    amplitude = qcsep.relative_amplitude(car, BIG_R)
     assert np.all(np.isfinite(amplitude)) and amplitude[0] == 0.0
     assert amplitude[-1] == pytest.approx(1.0, rel=1e-9)  # the r -> infinity limit (eq. 5)
     points = qcsep.separation_points(car)

@@ -135,7 +135,7 @@ def test_without_tyre_damping_every_answer_is_the_paper_cars_bit_for_bit():
     for car in CARS:
         from qcsep import relative_amplitude
 
-        assert np.array_equal(td.tyre_force_amplitude(car, r, tyre_damping=0.0), relative_amplitude(r, car))
+        assert np.array_equal(td.tyre_force_amplitude(car, r, tyre_damping=0.0), relative_amplitude(car, r))
         assert np.array_equal(td.separation_points_with_tyre_damping(car, 0.0), separation_points(car))
         np.testing.assert_array_equal(
             td.separation_boundary_with_tyre_damping(r, eps=car.eps, xi=car.xi, tyre_damping=0.0, y0=car.y0),

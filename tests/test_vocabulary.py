@@ -40,8 +40,6 @@ BANNED = {
 #: the nondimensional parameters (alpha, eps, xi, y0) are passed in the paper's order, until the grids
 #: take a car; the atlas and the road functions follow with the package-by-concept reorganisation.
 PENDING = {
-    "relative_amplitude": {"car-first"},
-    "steady_state_amplitudes": {"car-first"},
     "is_separated": {"keyword-only"},
     "separation_band": {"keyword-only"},
     "separation_boundary": {"keyword-only"},

@@ -130,7 +130,7 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         car = checked_car(params)
         r = params["r"]
         band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
-        xt = float(car.y0 * linear.relative_amplitude(r, car))
+        xt = float(car.y0 * linear.relative_amplitude(car, r))
         return BoundaryData(band, car, r, xt, bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)))
 
     def verdict(self) -> tuple[float, bool]:

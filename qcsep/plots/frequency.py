@@ -76,7 +76,7 @@ class ResponseCurve:
     @classmethod
     def of(cls, car: Suspension, r_grid: np.ndarray) -> ResponseCurve:
         points = linear.separation_points(car)
-        amplitude = np.minimum(car.y0 * linear.relative_amplitude(r_grid, car), _DRAW_CEILING)
+        amplitude = np.minimum(car.y0 * linear.relative_amplitude(car, r_grid), _DRAW_CEILING)
         return cls(car, amplitude, points, points[points <= r_grid[-1]])
 
 
@@ -157,7 +157,7 @@ class FrequencyResponseFigure(LiveFigure):
     def _response_data(self, car: Suspension, r: float | None, **extra) -> FrequencyResponseData:
         xt = separated = None
         if r is not None:
-            xt = float(car.y0 * linear.relative_amplitude(r, car))
+            xt = float(car.y0 * linear.relative_amplitude(car, r))
             separated = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
         return FrequencyResponseData(ResponseCurve.of(car, self.r_grid), linear.contact_intervals(car, self.r_max), r, xt, separated, **extra)
 
@@ -215,7 +215,7 @@ class FrequencyResponseFigure(LiveFigure):
     def _default_y_max(self) -> float:
         # The first top (the paper's figures are drawn with it); later draws follow the data from there.
         car = checked_car(self.params)
-        peak = float(np.nanmax(car.y0 * linear.relative_amplitude(self.r_grid, car)))
+        peak = float(np.nanmax(car.y0 * linear.relative_amplitude(car, self.r_grid)))
         return float(np.clip(1.25 * peak, 1.6, 6.0))
 
     def _curves(self, d: FrequencyResponseData) -> list[ResponseCurve]:
@@ -504,7 +504,7 @@ class StiffnessRatioFigure(FrequencyResponseFigure):
     def _default_y_max(self) -> float:
         car = checked_car(self.params)
         grid = np.linspace(0.0, self.r_max, 801)
-        peak = max(float(np.nanmax(car.y0 * linear.relative_amplitude(grid, c))) for c in (car, car.replace(alpha=self.params["alpha_ref"])))
+        peak = max(float(np.nanmax(car.y0 * linear.relative_amplitude(c, grid))) for c in (car, car.replace(alpha=self.params["alpha_ref"])))
         return float(np.clip(1.2 * peak, 1.6, 6.0))
 
     def _curves(self, d: FrequencyResponseData) -> list[ResponseCurve]:

@@ -73,10 +73,10 @@ class DampingInvariantFigure(LiveFigure):
 
     def _compute(self, params) -> DampingInvariantData:
         alpha, eps = params["alpha"], params["eps"]
-        curves = [np.minimum(linear.relative_amplitude(self.r_grid, Suspension(alpha, eps, xi)), _DRAW_CEILING) for xi in self.xi_values]
+        curves = [np.minimum(linear.relative_amplitude(Suspension(alpha, eps, xi), self.r_grid), _DRAW_CEILING) for xi in self.xi_values]
         r_inv = linear.damping_invariant_points(alpha, eps)
         # The value there is the same for every xi; xi = 1 avoids any undamped resonance.
-        return DampingInvariantData(alpha, eps, curves, r_inv, linear.relative_amplitude(r_inv, Suspension(alpha, eps, 1.0)))
+        return DampingInvariantData(alpha, eps, curves, r_inv, linear.relative_amplitude(Suspension(alpha, eps, 1.0), r_inv))
 
     def invariant_points(self) -> tuple[np.ndarray, np.ndarray]:
         """(r, |Xt/Y0|) of the marked points."""
@@ -183,7 +183,7 @@ class HighFrequencyFigure(LiveFigure):
 
     def _compute(self, params) -> HighFrequencyData:
         car = Suspension(params["alpha"], params["eps"], params["xi"])
-        return HighFrequencyData(car, linear.relative_amplitude(self.r_grid, car) - 1.0, linear.separation_boundary(self.r_grid, car.eps, car.xi))
+        return HighFrequencyData(car, linear.relative_amplitude(car, self.r_grid) - 1.0, linear.separation_boundary(self.r_grid, car.eps, car.xi))
 
     def _build(self) -> None:
         ax1, ax2 = self.figure.subplots(1, 2)

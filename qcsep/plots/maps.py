@@ -76,7 +76,7 @@ class HysteresisFigure(LiveFigure):
         fine = np.linspace(r[0], r[-1], 800)
         pts = linear.separation_points(car)
         return HysteresisData(
-            car, up, down, fine, np.minimum(linear.relative_amplitude(fine, car), _DRAW_CEILING), pts[(pts >= r[0]) & (pts <= r[-1])]
+            car, up, down, fine, np.minimum(linear.relative_amplitude(car, fine), _DRAW_CEILING), pts[(pts >= r[0]) & (pts <= r[-1])]
         )
 
     @property

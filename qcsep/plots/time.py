@@ -340,7 +340,7 @@ class TwoWaySpringFigure(LiveFigure):
         resp = nonlinear.simulate(car, r, periods=self.periods, initial=steady.state, samples_per_period=256)
         period = 2.0 * np.pi / r
         # Xt(t) of the in-contact linear steady state under Y = y0 cos(r t).
-        _, zu = linear.steady_state_amplitudes(r, car)
+        _, zu = linear.steady_state_amplitudes(car, r)
         lin_xt = np.real((zu - car.y0) * np.exp(1j * r * resp.t))
         flights = [(lo / period, hi / period) for lo, hi in resp.flight_intervals]
         return TwoWaySpringData(car, r, resp, resp.t / period, lin_xt, flights)

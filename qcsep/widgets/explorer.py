@@ -201,7 +201,7 @@ class ExplorerPanel(SliderPanel):
 
     def _linear_xt(self) -> float:
         car = self.suspension()
-        return float(car.y0 * linear.relative_amplitude(self.chosen_r(), car))
+        return float(car.y0 * linear.relative_amplitude(car, self.chosen_r()))
 
     def verdict(self) -> str:
         """One line: where the car separates, and whether the wheel flies at the chosen r.

@@ -448,7 +448,7 @@ DEMO_SLIDER_NOTEBOOK = [
     """\
 r = np.linspace(0, 8, 400)
 fig, ax = plt.subplots(figsize=(5, 3))
-line, = ax.plot(r, qcsep.relative_amplitude(r, qcsep.Suspension(alpha=6, eps=4, xi=0.4)))
+line, = ax.plot(r, qcsep.relative_amplitude(qcsep.Suspension(alpha=6, eps=4, xi=0.4), r))
 ax.set_ylim(0, 3)
 alpha = widgets.FloatSlider(value=6, min=2, max=12, step=0.1, description="alpha")
 alpha.add_class("qcsep-slider-alpha")
@@ -457,7 +457,7 @@ readout.add_class("qcsep-readout")
 
 def update(change=None):
     car = qcsep.Suspension(alpha=alpha.value, eps=4, xi=0.4)
-    line.set_ydata(qcsep.relative_amplitude(r, car))
+    line.set_ydata(qcsep.relative_amplitude(car, r))
     fig.canvas.draw_idle()
     readout.value = "separation points S: r = " + ", ".join(f"{x:.3f}" for x in qcsep.separation_points(car))
 
