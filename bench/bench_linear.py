@@ -49,8 +49,8 @@ def main() -> int:
     car = Suspension(6, 4, 0.4)
     # Warm-up: the one-off sympy derivation and lambdify are not part of the hot path.
     qcsep.relative_amplitude(car, 1.0)
-    qcsep.separation_points_many(6, 4, 0.4)
-    qcsep.separation_boundary(1.0, 4, 0.4)
+    qcsep.separation_points_many(6, 4, xi=0.4)
+    qcsep.separation_boundary(1.0, 4, xi=0.4)
 
     # 1. relative_amplitude vs hand-written eq. (5) ---------------------------------
     r = np.linspace(0.0, 20.0, 1_000_000)
@@ -69,8 +69,8 @@ def main() -> int:
     rng = np.random.default_rng(2024)
     n = 10_000
     alpha, eps, xi = rng.uniform(1, 10, n), rng.uniform(2, 20, n), rng.uniform(0, 2, n)
-    many_time = best_time(lambda: qcsep.separation_points_many(alpha, eps, xi), repeat=7)
-    many = qcsep.separation_points_many(alpha, eps, xi)
+    many_time = best_time(lambda: qcsep.separation_points_many(alpha, eps, xi=xi), repeat=7)
+    many = qcsep.separation_points_many(alpha, eps, xi=xi)
     start = time.perf_counter()
     rows = [qcsep.separation_points(Suspension(a, e, x)) for a, e, x in zip(alpha, eps, xi)]
     loop_time = time.perf_counter() - start
@@ -87,7 +87,7 @@ def main() -> int:
     # 3. closed-form boundary vs contour of eq. (5) on a grid -----------------------
     eps0, xi0 = 4.0, 0.2  # Fig. 5: two branches, the hard case for a contour
     r_line = np.linspace(0.0, 10.0, 2000)
-    closed_time = best_time(lambda: qcsep.separation_boundary(r_line, eps0, xi0), repeat=15)
+    closed_time = best_time(lambda: qcsep.separation_boundary(r_line, eps0, xi=xi0), repeat=15)
 
     r_grid = np.linspace(0.01, 10.0, 800)
     a_grid = np.linspace(0.5, 10.0, 800)
@@ -104,7 +104,7 @@ def main() -> int:
     # grid cells (nearest point, so steep parts of the curve are measured fairly).
     dr, da = r_grid[1] - r_grid[0], a_grid[1] - a_grid[0]
     fine_r = np.linspace(0.0, 10.5, 400_001)
-    fine_a = qcsep.separation_boundary(fine_r, eps0, xi0)
+    fine_a = qcsep.separation_boundary(fine_r, eps0, xi=xi0)
     ok = ~np.isnan(fine_a)
     tree = cKDTree(np.column_stack([fine_r[ok] / dr, fine_a[ok] / da]))
     vertices = np.concatenate(lines)

@@ -189,7 +189,7 @@ def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: 
     if attractors:
         out["n_attractors"] = _count_attractors(eps, xi, alpha, r, y0)
     out["linear_max_xt"] = np.stack([y0 * relative_amplitude(Suspension(float(a), eps, xi, y0), r) for a in alpha])
-    out["linear_separated"] = is_separated(r[None, :], alpha[:, None], eps, xi, y0)
+    out["linear_separated"] = is_separated(r[None, :], alpha[:, None], eps=eps, xi=xi, y0=y0)
     up, down = out["up_max_xt"], out["down_max_xt"]
     with np.errstate(invalid="ignore"):  # NaN or inf of an unconverged state: compared as not bistable
         differ = np.abs(up - down) > BISTABLE_RTOL * np.maximum(1.0, np.maximum(np.abs(up), np.abs(down)))

@@ -579,6 +579,6 @@ def cross_check(car: QuarterCar, wavelength_m: float, amplitude_mm: float, relat
         for side, speed in (("below", v - dv), ("above", v + dv)):
             r = float(frequency_ratio(speed, wavelength_m, car.scales))
             st = steady_state(suspension, r)
-            sep = bool(is_separated(r, suspension.alpha, suspension.eps, suspension.xi, suspension.y0))
+            sep = bool(is_separated(r, suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0))
             out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
     return out

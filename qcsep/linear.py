@@ -95,7 +95,7 @@ def relative_amplitude(car: Suspension, r) -> np.ndarray:
         return x * np.sqrt(num / den)
 
 
-def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
+def is_separated(r, alpha, *, eps, xi, y0=1.0) -> np.ndarray:
     """Whether the linear response would make the tire pull: y0 * |Xt/Y0| > 1.
 
     Parameters
@@ -111,9 +111,9 @@ def is_separated(r, alpha, eps, xi, y0=1.0) -> np.ndarray:
 
     Examples
     --------
-    >>> is_separated([4.0, 4.5], 6, 4, 0.4).tolist()
+    >>> is_separated([4.0, 4.5], 6, eps=4, xi=0.4).tolist()
     [False, True]
-    >>> bool(is_separated(3, 2, 4, 0.4))  # the paper's point P of Fig. 4
+    >>> bool(is_separated(3, 2, eps=4, xi=0.4))  # the paper's point P of Fig. 4
     True
     """
     r, alpha, eps, xi, y0 = _broadcast_checked(r=r, alpha=alpha, eps=eps, xi=xi, y0=y0)
@@ -152,7 +152,7 @@ def _broadcast_checked(**arrays) -> tuple[np.ndarray, ...]:
     return np.broadcast_arrays(*(check_parameter_array(name, value) for name, value in arrays.items()))
 
 
-def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
+def separation_points_many(alpha, eps, *, xi, y0=1.0) -> np.ndarray:
     """Separation points of many suspensions at once (batched, no Python loop over cars).
 
     Parameters
@@ -169,7 +169,7 @@ def separation_points_many(alpha, eps, xi, y0=1.0) -> np.ndarray:
 
     Examples
     --------
-    >>> np.round(separation_points_many([6, 2], 4, [0.4, 0.2]), 5)
+    >>> np.round(separation_points_many([6, 2], 4, xi=[0.4, 0.2]), 5)
     array([[4.39574,     nan,     nan,     nan],
            [0.55108, 1.07009, 2.39817,     nan]])
     """
@@ -208,11 +208,11 @@ def separation_points(car: Suspension) -> np.ndarray:
     array([0.55108, 1.07009, 2.39817])
     """
     car = check_suspension(car)
-    row = separation_points_many(car.alpha, car.eps, car.xi, car.y0)[0]
+    row = separation_points_many(car.alpha, car.eps, xi=car.xi, y0=car.y0)[0]
     return row[~np.isnan(row)]
 
 
-def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
+def separation_band(r, eps, *, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     """The range of stiffness ratios alpha for which the wheel separates at r.
 
     The separation condition is a quadratic in alpha^2 (closed form), negative for large
@@ -231,7 +231,7 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
 
     Examples
     --------
-    >>> low, high = separation_band(3.0, 4, 0.4)
+    >>> low, high = separation_band(3.0, 4, xi=0.4)
     >>> float(low), round(float(high), 4)
     (0.0, 3.9608)
     """
@@ -282,7 +282,7 @@ def separation_band(r, eps, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     return r * np.sqrt(b_lo), r * np.sqrt(b_hi)
 
 
-def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
+def separation_boundary(r, eps, *, xi, y0=1.0) -> np.ndarray:
     """Closed-form separation boundary alpha_b(r) in the (r, alpha) plane (Figs. 4-6).
 
     At y0 = 1 (the paper's case)
@@ -306,9 +306,9 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
 
     Examples
     --------
-    >>> round(float(separation_boundary(4.39574, 4, 0.4)), 4)  # Fig. 2's S lies on it
+    >>> round(float(separation_boundary(4.39574, 4, xi=0.4)), 4)  # Fig. 2's S lies on it
     6.0
-    >>> bool(np.isnan(separation_boundary(1.5, 4, 0.2)))  # between Fig. 5's branches
+    >>> bool(np.isnan(separation_boundary(1.5, 4, xi=0.2)))  # between Fig. 5's branches
     True
     """
     if np.all(np.asarray(y0) == 1.0):
@@ -325,7 +325,7 @@ def separation_boundary(r, eps, xi, y0=1.0) -> np.ndarray:
         beta = np.where((x == w) & (xi > 0), 2.0 * (1.0 + eps), beta)
         # At r = 0, |Xt/Y0| = 0: in contact for every alpha.
         return r * np.sqrt(np.where((beta > 0) & (r > 0), beta, np.nan))
-    return separation_band(r, eps, xi, y0)[1]
+    return separation_band(r, eps, xi=xi, y0=y0)[1]
 
 
 def critical_damping(eps) -> np.ndarray:
@@ -478,7 +478,7 @@ def contact_intervals(car: Suspension, r_max: float) -> list[ContactInterval]:
     points = separation_points(car)
     edges = np.concatenate([[0.0], points[points < r_max], [r_max]])
     mids = 0.5 * (edges[:-1] + edges[1:])
-    states = is_separated(mids, car.alpha, car.eps, car.xi, car.y0)
+    states = is_separated(mids, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
     return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges[:-1], edges[1:], states)]
 
 
@@ -537,6 +537,6 @@ def all_contact_intervals(car: Suspension) -> list[ContactInterval]:
     edges = np.concatenate([[0.0], points])
     # Any r beyond the last edge has the final state; 2 r_last + 1 is safely past it.
     probes = np.concatenate([0.5 * (edges[:-1] + edges[1:]), [2.0 * edges[-1] + 1.0]])
-    states = is_separated(probes, car.alpha, car.eps, car.xi, car.y0)
+    states = is_separated(probes, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)
     ends = np.concatenate([points, [np.inf]])
     return [ContactInterval(float(lo), float(hi), bool(sep)) for lo, hi, sep in zip(edges, ends, states)]

@@ -114,8 +114,8 @@ def paper_checks() -> list[PaperCheck]:
     p_car = FIGURE_PARAMETERS["Fig. 4"]
     p_amp = float(linear.relative_amplitude(p_car, 3.0))
     xi_all = np.linspace(0.0, 2.0, 2001)
-    separated_for_all_xi = bool(np.all(linear.is_separated(3.0, 2.0, 4.0, xi_all)))
-    alpha_b = float(linear.separation_boundary(3.0, 4.0, 0.4))
+    separated_for_all_xi = bool(np.all(linear.is_separated(3.0, 2.0, eps=4.0, xi=xi_all)))
+    alpha_b = float(linear.separation_boundary(3.0, 4.0, xi=0.4))
     checks.append(
         PaperCheck(
             "Fig. 4",
@@ -133,7 +133,7 @@ def paper_checks() -> list[PaperCheck]:
         note = ""
         if name == "r3":
             # Which stiffness ratio would put the third separation point at the paper's 2.6?
-            alpha_26 = float(linear.separation_boundary(2.6, fig5.eps, fig5.xi))
+            alpha_26 = float(linear.separation_boundary(2.6, fig5.eps, xi=fig5.xi))
             note = f"r = 2.6 lies on the boundary of alpha = {alpha_26:.4f}, not 2"
         checks.append(PaperCheck("Fig. 5", f"{name} (alpha = 2)", f"r = {paper:.1f}", f"r = {value:.5f}", _close(value, paper), note))
 

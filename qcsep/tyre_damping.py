@@ -330,7 +330,7 @@ def separation_boundary_with_tyre_damping(r, *, eps, xi, tyre_damping: float, y0
     if eta == 0.0:
         from qcsep.linear import separation_boundary
 
-        return separation_boundary(r, eps, xi, y0)
+        return separation_boundary(r, eps, xi=xi, y0=y0)
     r = check_real_array("r", r, lower=0.0, upper=R_MAX)
     eps = check_parameter_array("eps", eps)
     xi = check_parameter_array("xi", xi)

@@ -136,7 +136,7 @@ def test_linear_variables_follow_the_printed_eq5(grid_atlas):
                 cell = ds.sel(eps=eps, xi=xi, alpha=alpha)
                 printed = np.sqrt(eq5_printed(r, alpha, eps, xi))  # eq. 5 prints |Xt/Y0|^2
                 np.testing.assert_allclose(cell.linear_max_xt, printed, rtol=1e-12)
-                np.testing.assert_array_equal(cell.linear_separated, qcsep.is_separated(r, alpha, eps, xi))
+                np.testing.assert_array_equal(cell.linear_separated, qcsep.is_separated(r, alpha, eps=eps, xi=xi))
                 np.testing.assert_array_equal(cell.linear_separated, printed > 1.0)
     assert ds.linear_separated.any() and not ds.linear_separated.all()  # the grid straddles the boundary
 

@@ -60,7 +60,7 @@ def test_undamped_resonance_is_exactly_inf_without_warning():
         warnings.simplefilter("error")
         value = qcsep.relative_amplitude(car, np.array([0.0, 0.5, 0.7]))
         assert value[0] == 0.0 and np.isinf(value[1]) and np.isfinite(value[2])
-        assert bool(qcsep.is_separated(0.5, 1.0, 2.25, 0.0))
+        assert bool(qcsep.is_separated(0.5, 1.0, eps=2.25, xi=0.0))
 
 
 @settings(max_examples=100, deadline=None)
@@ -127,7 +127,7 @@ def test_separation_points_many_equals_row_by_row():
     rng = np.random.default_rng(7)
     alpha, eps, xi = rng.uniform(1, 10, 300), rng.uniform(2, 20, 300), rng.uniform(0, 2, 300)
     y0 = np.where(rng.random(300) < 0.5, 1.0, rng.uniform(0.3, 3, 300))
-    many = qcsep.separation_points_many(alpha, eps, xi, y0)
+    many = qcsep.separation_points_many(alpha, eps, xi=xi, y0=y0)
     assert many.shape == (300, 4)
     for row, a, e, x, y in zip(many, alpha, eps, xi, y0):
         one = qcsep.separation_points(Suspension(a, e, x, y))
@@ -137,7 +137,7 @@ def test_separation_points_many_equals_row_by_row():
 
 def test_separation_points_are_where_the_printed_eq5_equals_one():
     rng = np.random.default_rng(3)
-    rows = qcsep.separation_points_many(rng.uniform(1, 10, 500), rng.uniform(2, 20, 500), rng.uniform(0, 2, 500))
+    rows = qcsep.separation_points_many(rng.uniform(1, 10, 500), rng.uniform(2, 20, 500), xi=rng.uniform(0, 2, 500))
     assert np.all(np.diff(rows, axis=1)[~np.isnan(np.diff(rows, axis=1))] > 0)  # sorted
 
 
@@ -167,11 +167,11 @@ def test_reference_separation_points(alpha, eps, xi, expected, paper):
 def test_point_p_of_fig4_is_separated_contrary_to_the_paper():
     # Fig. 4 (eps = 4, xi = 0.4): the paper says P(r = 3, alpha = 2) is in contact.
     assert np.sqrt(eq5_printed(3.0, 2.0, 4.0, 0.4)) == pytest.approx(1.156, abs=5e-4)
-    assert bool(qcsep.is_separated(3.0, 2.0, 4.0, 0.4))
+    assert bool(qcsep.is_separated(3.0, 2.0, eps=4.0, xi=0.4))
     # ... and for every damping ratio at eps = 4 (design notes section 5)
     xi = np.linspace(0, 2, 401)
     assert np.all(eq5_printed(3.0, 2.0, 4.0, xi) > 1)
-    assert np.all(qcsep.is_separated(3.0, 2.0, 4.0, xi))
+    assert np.all(qcsep.is_separated(3.0, 2.0, eps=4.0, xi=xi))
 
 
 def test_critical_damping_reference_values():
@@ -199,13 +199,13 @@ def test_damping_invariant_points_alpha9_eps8():
 def test_is_separated_agrees_with_printed_eq5(r, alpha, eps, xi, y0):
     margin = y0**2 * eq5_printed(r, alpha, eps, xi) - 1
     assume(np.isfinite(margin) and abs(margin) > 1e-9)
-    assert bool(qcsep.is_separated(r, alpha, eps, xi, y0)) == (margin > 0)
+    assert bool(qcsep.is_separated(r, alpha, eps=eps, xi=xi, y0=y0)) == (margin > 0)
 
 
 @settings(max_examples=300, deadline=None)
 @given(r=st.floats(0.0, 50.0), **table1)
 def test_boundary_iff_separated_unit_amplitude(r, alpha, eps, xi):
-    alpha_b = float(qcsep.separation_boundary(r, eps, xi))
+    alpha_b = float(qcsep.separation_boundary(r, eps, xi=xi))
     margin = eq5_printed(r, alpha, eps, xi) - 1
     assume(np.isfinite(margin) and abs(margin) > 1e-9)
     separated = margin > 0
@@ -219,7 +219,7 @@ def test_boundary_iff_separated_unit_amplitude(r, alpha, eps, xi):
 @settings(max_examples=300, deadline=None)
 @given(r=st.floats(0.0, 50.0), **table1, y0=st.floats(0.2, 3.0))
 def test_band_iff_separated_any_amplitude(r, alpha, eps, xi, y0):
-    low, high = (float(v) for v in qcsep.separation_band(r, eps, xi, y0))
+    low, high = (float(v) for v in qcsep.separation_band(r, eps, xi=xi, y0=y0))
     margin = y0**2 * eq5_printed(r, alpha, eps, xi) - 1
     assume(np.isfinite(margin) and abs(margin) > 1e-8)
     if np.isnan(high):
@@ -231,37 +231,37 @@ def test_band_iff_separated_any_amplitude(r, alpha, eps, xi, y0):
 
 def test_boundary_unit_amplitude_equals_the_general_quadratic():
     r = np.linspace(0, 30, 3001)
-    np.testing.assert_allclose(qcsep.separation_boundary(r, 4.0, 0.2), qcsep.separation_band(r, 4.0, 0.2, 1.0)[1], rtol=1e-9, equal_nan=True)
+    np.testing.assert_allclose(qcsep.separation_boundary(r, 4.0, xi=0.2), qcsep.separation_band(r, 4.0, xi=0.2, y0=1.0)[1], rtol=1e-9, equal_nan=True)
 
 
 def test_boundary_passes_through_the_separation_points():
     for alpha, eps, xi in [(6, 4, 0.4), (2, 4, 0.2), (4, 4, 0.4)]:
         points = qcsep.separation_points(Suspension(alpha, eps, xi))
-        np.testing.assert_allclose(qcsep.separation_boundary(points, eps, xi), alpha, rtol=1e-9)
+        np.testing.assert_allclose(qcsep.separation_boundary(points, eps, xi=xi), alpha, rtol=1e-9)
 
 
 def test_boundary_special_points():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         # r = 0: in contact for every alpha
-        assert np.isnan(qcsep.separation_boundary(0.0, 4, 0.4))
+        assert np.isnan(qcsep.separation_boundary(0.0, 4, xi=0.4))
         # xi = 0, r = 1: y0 |Xt/Y0| = y0 for every alpha; touching (not strictly separated) at y0 = 1
         assert np.sqrt(eq5_printed(1.0, 3.0, 4.0, 0.0)) == pytest.approx(1.0)
-        assert np.isnan(qcsep.separation_boundary(1.0, 4, 0.0))
-        low, high = qcsep.separation_band(1.0, 4, 0.0, 1.5)
+        assert np.isnan(qcsep.separation_boundary(1.0, 4, xi=0.0))
+        low, high = qcsep.separation_band(1.0, 4, xi=0.0, y0=1.5)
         assert low == 0 and np.isinf(high)
         # just below r = 1 undamped, the boundary tends to infinity
-        assert qcsep.separation_boundary(1 - 1e-6, 4, 0.0) > 1e3
+        assert qcsep.separation_boundary(1 - 1e-6, 4, xi=0.0) > 1e3
         # asymptote alpha_b ~ sqrt(2) r
-        assert float(qcsep.separation_boundary(1e4, 4, 0.4)) / 1e4 == pytest.approx(np.sqrt(2), rel=1e-3)
+        assert float(qcsep.separation_boundary(1e4, 4, xi=0.4)) / 1e4 == pytest.approx(np.sqrt(2), rel=1e-3)
 
 
 def test_two_branches_iff_below_critical_damping():
     r = np.geomspace(0.05, 50, 20001)
     for eps in [2.0, 4.0, 8.0, 20.0]:
         xi_c = float(qcsep.critical_damping(eps))
-        below = qcsep.separation_boundary(r, eps, 0.9 * xi_c)
-        above = qcsep.separation_boundary(r, eps, 1.1 * xi_c)
+        below = qcsep.separation_boundary(r, eps, xi=0.9 * xi_c)
+        above = qcsep.separation_boundary(r, eps, xi=1.1 * xi_c)
         # Independent: the printed eq. (5) at a very small alpha is above 1 wherever
         # any alpha separates (separation happens for alpha below the boundary).
         gap_eq5 = ~(eq5_printed(r, 1e-3, eps, 0.9 * xi_c) > 1)
@@ -326,17 +326,17 @@ def test_r_arrays_with_bad_entries_are_rejected(bad_r):
     with pytest.raises(ValueError, match="r must be a finite real number >= 0"):
         qcsep.relative_amplitude(Suspension(6, 4, 0.4), bad_r)
     with pytest.raises(ValueError, match="r must be"):
-        qcsep.is_separated(bad_r, 6, 4, 0.4)
+        qcsep.is_separated(bad_r, 6, eps=4, xi=0.4)
     with pytest.raises(ValueError, match="r must be"):
-        qcsep.separation_boundary(bad_r, 4, 0.4)
+        qcsep.separation_boundary(bad_r, 4, xi=0.4)
 
 
 def test_array_parameters_are_validated():
     with pytest.raises(ValueError, match="alpha must be"):
-        qcsep.separation_points_many([6, -1], 4, 0.4)
+        qcsep.separation_points_many([6, -1], 4, xi=0.4)
     with pytest.raises(ValueError, match="eps must be"):
-        qcsep.separation_boundary(1.0, [4, 0], 0.4)
+        qcsep.separation_boundary(1.0, [4, 0], xi=0.4)
     with pytest.raises(ValueError, match="xi must be"):
-        qcsep.is_separated(1.0, 6, 4, [np.nan])
+        qcsep.is_separated(1.0, 6, eps=4, xi=[np.nan])
     with pytest.raises(ValueError, match="y0 must be"):
-        qcsep.separation_band(1.0, 4, 0.4, -1)
+        qcsep.separation_band(1.0, 4, xi=0.4, y0=-1)

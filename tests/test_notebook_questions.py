@@ -40,7 +40,7 @@ def test_02_q3_y0_0_8_has_a_last_separation_point():
 
 def test_03_q3_and_exercise_alpha_with_s_at_r_5():
     alpha_5 = brentq(lambda a: eq5_printed(5.0, a, 4, 0.4) - 1, 4.0, 10.0, xtol=1e-14)
-    assert math.isclose(float(qcsep.separation_boundary(5.0, 4, 0.4)), alpha_5, rel_tol=1e-10)
+    assert math.isclose(float(qcsep.separation_boundary(5.0, 4, xi=0.4)), alpha_5, rel_tol=1e-10)
 
 
 def test_04_q4_boundary_approaches_sqrt2_r():
@@ -270,7 +270,7 @@ def test_04_exercise_2_alpha_b_at_r_3_grows_with_damping_from_3():
     ref = [roots[0] for roots in ref]
     assert abs(ref[0] - 3) < 1e-9 and abs(ref[2] - 3.96) < 5e-3 and abs(ref[-1] - 8.07) < 5e-3  # the solution's numbers
     assert np.all(np.diff(ref) > 0)
-    np.testing.assert_allclose(qcsep.separation_boundary(3.0, 4, np.array(xis)), ref, rtol=1e-9)
+    np.testing.assert_allclose(qcsep.separation_boundary(3.0, 4, xi=np.array(xis)), ref, rtol=1e-9)
     xi = np.linspace(0, 2, 201)
     assert np.all(eq5_printed(3.0, 0.99 * ref[0], 4, xi) > 1)  # below alpha = 3: separated for every xi
 
@@ -279,7 +279,7 @@ _GAP_GRID = np.linspace(0.2, 3.0, 20001)
 
 
 def _has_gap(eps, xi, r_grid=_GAP_GRID):
-    return bool(np.isnan(qcsep.separation_boundary(r_grid, eps, xi)).any())
+    return bool(np.isnan(qcsep.separation_boundary(r_grid, eps, xi=xi)).any())
 
 
 @pytest.mark.parametrize("eps", [4, 20])

@@ -215,7 +215,7 @@ def test_separation_points_equal_mpmath(alpha, eps, xi, y0):
 @given(r=rs, eps=epss, xi=xis, y0=y0s)
 def test_separation_boundary_equals_mpmath(r, eps, xi, y0):
     want = boundary_mp(r, eps, xi, y0)
-    got = float(qcsep.separation_boundary(r, eps, xi, y0))
+    got = float(qcsep.separation_boundary(r, eps, xi=xi, y0=y0))
     if mp.isnan(want) or mp.isinf(want):
         # NaN/inf decided by a sign that is exact only in exact arithmetic: allow the
         # neighbouring answer where the decision is within rounding (checked at a nudged r).
@@ -290,7 +290,7 @@ def test_boundary_at_r_1_tends_to_sqrt_2_1_plus_eps(xi):
     # At r = 1, alpha_b^2 = 8 (1 + eps) xi^2 / (4 xi^2) = 2 (1 + eps) for every xi > 0 (sqrt(10) at eps = 4).
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        got = float(qcsep.separation_boundary(1.0, 4, xi))
+        got = float(qcsep.separation_boundary(1.0, 4, xi=xi))
     assert got == pytest.approx(math.sqrt(10), rel=1e-12)
     assert got == pytest.approx(float(boundary_mp(1.0, 4, xi, 1.0)), rel=1e-12)
 
@@ -300,9 +300,9 @@ def test_separated_at_every_high_frequency_beyond_the_separation_point():
     r = np.concatenate([np.geomspace(4.4, 1e12, 200), [1e9, 1e100, 1e200, 1e300, 1.7e308]])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert bool(qcsep.is_separated(1e9, 6, 4, 0.4))
-        assert qcsep.is_separated(r, 6, 4, 0.4).all()
-        assert not qcsep.is_separated(np.geomspace(1e-300, 4.39, 200), 6, 4, 0.4).any()
+        assert bool(qcsep.is_separated(1e9, 6, eps=4, xi=0.4))
+        assert qcsep.is_separated(r, 6, eps=4, xi=0.4).all()
+        assert not qcsep.is_separated(np.geomspace(1e-300, 4.39, 200), 6, eps=4, xi=0.4).any()
     margins = [amplitude_mp(v, 6, 4, 0.4) - 1 for v in r[:200]]
     assert all(m > 0 for m in margins)  # the reference agrees
 
@@ -322,8 +322,8 @@ def test_high_frequency_limit_is_one_exactly_and_without_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         huge = qcsep.relative_amplitude(car, np.array([1e100, 1e200, 1e300, 1.7e308]))
-        boundary = qcsep.separation_boundary(np.array([1e100, 1e300]), 4, 0.4)
-        band = qcsep.separation_band(1e300, 4, 0.4, 1.5)[1]
+        boundary = qcsep.separation_boundary(np.array([1e100, 1e300]), 4, xi=0.4)
+        band = qcsep.separation_band(1e300, 4, xi=0.4, y0=1.5)[1]
     assert huge.tolist() == [1.0, 1.0, 1.0, 1.0]
     np.testing.assert_allclose(boundary, math.sqrt(2) * np.array([1e100, 1e300]), rtol=1e-12)
     # y0 = 1.5: alpha_b / r tends to a constant too (the mpmath quadratic at r = 1e300)
@@ -391,7 +391,7 @@ import qcsep
 rng = np.random.default_rng(1)
 n = 1_000_000
 alpha, eps, xi = rng.uniform(1, 10, n), rng.uniform(2, 20, n), rng.uniform(0, 2, n)
-out = qcsep.separation_points_many(alpha, eps, xi)
+out = qcsep.separation_points_many(alpha, eps, xi=xi)
 assert out.shape == (n, 4) and np.isfinite(out[:, 0]).mean() > 0.5
 print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)  # KiB on Linux
 """
@@ -425,7 +425,7 @@ def test_is_separated_equals_mpmath(r, alpha, eps, xi, y0):
     margin = y0 * amplitude - 1 if mp.isfinite(amplitude) else mp.inf
     # Decidable in double precision only where the margin exceeds the rounding the inputs carry.
     assume(abs(margin) > 1e-9 * max(1, kappa_of(amplitude_mp, (r, alpha, eps, xi))))
-    assert bool(qcsep.is_separated(r, alpha, eps, xi, y0)) == (margin > 0)
+    assert bool(qcsep.is_separated(r, alpha, eps=eps, xi=xi, y0=y0)) == (margin > 0)
 
 
 @pytest.mark.parametrize("eps, xi", [(8.0, 0.3), (4.0, 0.2), (20.0, 0.3), (2.0, 0.05)])
@@ -437,7 +437,7 @@ def test_gap_edges_are_sharp(eps, xi):
     b = 1 + c - 4 * x * x * c
     edges = [float(mp.sqrt((b + sign * mp.sqrt(b * b - 4 * c)) / 2)) for sign in (-1, 1)]
     just = np.array([edges[0] * (1 - 1e-9), edges[0] * (1 + 1e-9), edges[1] * (1 - 1e-9), edges[1] * (1 + 1e-9)])
-    for values in (qcsep.separation_boundary(just, eps, xi), qcsep.separation_band(just, eps, xi, 1.0)[1]):
+    for values in (qcsep.separation_boundary(just, eps, xi=xi), qcsep.separation_band(just, eps, xi=xi, y0=1.0)[1]):
         assert np.isnan(values).tolist() == [False, True, True, False], values
 
 
@@ -510,7 +510,7 @@ def test_the_linear_api_is_warning_free_up_to_the_largest_allowed_parameter(name
     assert amplitude[-1] == pytest.approx(1.0, rel=1e-9)  # the r -> infinity limit (eq. 5)
     points = qcsep.separation_points(car)
     assert np.all(np.isfinite(points))
-    qcsep.separation_boundary(BIG_R, values["eps"], values["xi"], values["y0"])
-    qcsep.separation_band(BIG_R, values["eps"], values["xi"], values["y0"])
+    qcsep.separation_boundary(BIG_R, values["eps"], xi=values["xi"], y0=values["y0"])
+    qcsep.separation_band(BIG_R, values["eps"], xi=values["xi"], y0=values["y0"])
     qcsep.contact_intervals(car, 10.0)
     assert np.isfinite(qcsep.critical_damping(values["eps"]))

@@ -139,14 +139,14 @@ def test_without_tyre_damping_every_answer_is_the_paper_cars_bit_for_bit():
         assert np.array_equal(td.separation_points_with_tyre_damping(car, 0.0), separation_points(car))
         np.testing.assert_array_equal(
             td.separation_boundary_with_tyre_damping(r, eps=car.eps, xi=car.xi, tyre_damping=0.0, y0=car.y0),
-            separation_boundary(r, car.eps, car.xi, car.y0),
+            separation_boundary(r, car.eps, xi=car.xi, y0=car.y0),
         )
 
 
 def test_a_little_tyre_damping_moves_the_boundary_a_little():
     """Continuity: eta_t -> 0 approaches the paper's boundary (away from its double roots)."""
     r = np.linspace(0.3, 10, 50)
-    paper = separation_boundary(r, 4, 0.4)
+    paper = separation_boundary(r, 4, xi=0.4)
     near = td.separation_boundary_with_tyre_damping(r, eps=4, xi=0.4, tyre_damping=1e-7)
     ok = np.isfinite(paper)
     np.testing.assert_allclose(near[ok], paper[ok], rtol=1e-5)

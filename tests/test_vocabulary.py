@@ -40,10 +40,6 @@ BANNED = {
 #: the nondimensional parameters (alpha, eps, xi, y0) are passed in the paper's order, until the grids
 #: take a car; the atlas and the road functions follow with the package-by-concept reorganisation.
 PENDING = {
-    "is_separated": {"keyword-only"},
-    "separation_band": {"keyword-only"},
-    "separation_boundary": {"keyword-only"},
-    "separation_points_many": {"keyword-only"},
     "atlas": {"keyword-only"},
     "atlas_to_zarr": {"keyword-only"},
     "dynamic_load_coefficient": {"keyword-only"},

@@ -116,7 +116,7 @@ def _harmonic_separates(car: QuarterCar, ks: np.ndarray, cs: np.ndarray, h: dict
     kk, cc = np.meshgrid(ks, cs, indexing="ij")
     alpha = np.sqrt(eps * car.kt / kk)
     xi = cc / (2.0 * np.sqrt(kk * car.ms))
-    points = separation_points_many(alpha, eps, xi, h["amplitude_mm"] / delta_mm)  # (n, 4), NaN-padded
+    points = separation_points_many(alpha, eps, xi=xi, y0=h["amplitude_mm"] / delta_mm)  # (n, 4), NaN-padded
     omega_s = np.sqrt(kk.ravel() / car.ms)
     to_r = 2.0 * math.pi / (h["wavelength_m"] * omega_s) / KMH_PER_M_PER_S
     r_lo, r_hi = h["speed_kmh"][0] * to_r, h["speed_kmh"][1] * to_r

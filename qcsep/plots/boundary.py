@@ -36,7 +36,7 @@ def _bands_with_edges(r: np.ndarray, eps_values, xi: float, y0: float, iteration
     Returns a list of (r, low, high), one per mass ratio.
     """
     eps_values = np.atleast_1d(np.asarray(eps_values, dtype=float))
-    low, high = linear.separation_band(r[None, :], eps_values[:, None], xi, y0)
+    low, high = linear.separation_band(r[None, :], eps_values[:, None], xi=xi, y0=y0)
     exists = ~np.isnan(high)
     rows, cols = np.nonzero(exists[:, :-1] != exists[:, 1:])
     lo, hi = r[cols].copy(), r[cols + 1].copy()
@@ -45,10 +45,10 @@ def _bands_with_edges(r: np.ndarray, eps_values, xi: float, y0: float, iteration
     if rows.size:
         for _ in range(iterations):
             mid = 0.5 * (lo + hi)
-            same = (~np.isnan(linear.separation_band(mid, eps_edge, xi, y0)[1])) == lo_exists
+            same = (~np.isnan(linear.separation_band(mid, eps_edge, xi=xi, y0=y0)[1])) == lo_exists
             lo, hi = np.where(same, mid, lo), np.where(same, hi, mid)
         r_edge = np.where(lo_exists, lo, hi)  # the point on the existing side of each edge
-        e_low, e_high = linear.separation_band(r_edge, eps_edge, xi, y0)
+        e_low, e_high = linear.separation_band(r_edge, eps_edge, xi=xi, y0=y0)
     out = []
     for k in range(eps_values.size):
         mine = rows == k
@@ -131,7 +131,7 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         r = params["r"]
         band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
         xt = float(car.y0 * linear.relative_amplitude(car, r))
-        return BoundaryData(band, car, r, xt, bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0)))
+        return BoundaryData(band, car, r, xt, bool(linear.is_separated(r, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)))
 
     def verdict(self) -> tuple[float, bool]:
         """(|Xt| at P, whether P is separated), from eq. (5)."""

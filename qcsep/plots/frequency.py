@@ -158,7 +158,7 @@ class FrequencyResponseFigure(LiveFigure):
         xt = separated = None
         if r is not None:
             xt = float(car.y0 * linear.relative_amplitude(car, r))
-            separated = bool(linear.is_separated(r, car.alpha, car.eps, car.xi, car.y0))
+            separated = bool(linear.is_separated(r, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
         return FrequencyResponseData(ResponseCurve.of(car, self.r_grid), linear.contact_intervals(car, self.r_max), r, xt, separated, **extra)
 
     # --- queries

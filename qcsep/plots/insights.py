@@ -183,7 +183,7 @@ class HighFrequencyFigure(LiveFigure):
 
     def _compute(self, params) -> HighFrequencyData:
         car = Suspension(params["alpha"], params["eps"], params["xi"])
-        return HighFrequencyData(car, linear.relative_amplitude(car, self.r_grid) - 1.0, linear.separation_boundary(self.r_grid, car.eps, car.xi))
+        return HighFrequencyData(car, linear.relative_amplitude(car, self.r_grid) - 1.0, linear.separation_boundary(self.r_grid, car.eps, xi=car.xi))
 
     def _build(self) -> None:
         ax1, ax2 = self.figure.subplots(1, 2)

@@ -105,7 +105,7 @@ class RealCarFigure(LiveFigure):
         xt = np.minimum(car.y0 * linear.relative_amplitude(car, v / kmh_per_r), _DRAW_CEILING)
         r_car = float(frequency_ratio(params["speed"], lam, scales))
         xt_car = float(car.y0 * linear.relative_amplitude(car, r_car))
-        separated = bool(linear.is_separated(r_car, car.alpha, car.eps, car.xi, car.y0))
+        separated = bool(linear.is_separated(r_car, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
         points = linear.separation_points(car)
         band = _band_with_edges(np.linspace(0.0, r_max, self.n_points), car.eps, car.xi, car.y0)
         return RealCarData(
