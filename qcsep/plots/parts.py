@@ -24,6 +24,7 @@ class TyreDampingBoundaryData:
     xi: float
     y0: float
     boundaries: list  # alpha_b(r) on the r grid, one per tyre damping (NaN where no alpha separates)
+    paper: np.ndarray  # alpha_b(r) of the paper's car (no tyre damper), the shaded reference
 
 
 class TyreDampingBoundaryFigure(LiveFigure):
@@ -61,15 +62,15 @@ class TyreDampingBoundaryFigure(LiveFigure):
 
     def _compute(self, params) -> TyreDampingBoundaryData:
         eps, xi, y0 = params["eps"], params["xi"], params["y0"]
-        curves = [
-            tyre_damping.separation_boundary_with_tyre_damping(self.r_grid, eps=eps, xi=xi, tyre_damping=eta, y0=y0)
-            for eta in self.tyre_damping_values
-        ]
-        return TyreDampingBoundaryData(eps, xi, y0, curves)
+
+        def boundary(eta: float) -> np.ndarray:
+            return tyre_damping.separation_boundary_with_tyre_damping(self.r_grid, eps=eps, xi=xi, tyre_damping=eta, y0=y0)
+
+        return TyreDampingBoundaryData(eps, xi, y0, [boundary(eta) for eta in self.tyre_damping_values], boundary(0.0))
 
     def shift(self) -> float:
         """The largest |alpha_b(eta_t) - alpha_b(paper)| over the r grid, for the largest tyre damping drawn."""
-        paper = tyre_damping.separation_boundary_with_tyre_damping(self.r_grid, eps=self.data.eps, xi=self.data.xi, tyre_damping=0.0, y0=self.data.y0)
+        paper = self.data.paper
         last = self.data.boundaries[int(np.argmax(self.tyre_damping_values))]
         both = np.isfinite(paper) & np.isfinite(last) & (paper <= self.alpha_max)
         return float(np.max(np.abs(last[both] - paper[both]))) if both.any() else float("nan")
@@ -96,8 +97,7 @@ class TyreDampingBoundaryFigure(LiveFigure):
     def _draw(self, d: TyreDampingBoundaryData) -> None:
         for line, alpha_b in zip(self.artists["curves"], d.boundaries):
             line.set_data(self.r_grid, np.minimum(alpha_b, 10 * self.alpha_max))
-        paper = tyre_damping.separation_boundary_with_tyre_damping(self.r_grid, eps=d.eps, xi=d.xi, tyre_damping=0.0, y0=d.y0)
-        top = np.where(np.isfinite(paper), np.minimum(paper, 10 * self.alpha_max), 0.0)
+        top = np.where(np.isfinite(d.paper), np.minimum(d.paper, 10 * self.alpha_max), 0.0)
         verts = np.concatenate([np.column_stack([self.r_grid, top]), [[self.r_max, 0.0], [0.0, 0.0]]])
         self.artists["zone"].set_verts([verts])
         self.ax.set_title("tyre damping moves the separation boundary: " + _params_text(eps=d.eps, xi=d.xi, y0=d.y0), fontsize=9.5)
