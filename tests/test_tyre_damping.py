@@ -15,7 +15,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from qcsep import Suspension, separation_boundary, separation_points, symbolic
+from qcsep import Suspension, relative_amplitude, separation_boundary, separation_points, symbolic
 from qcsep import tyre_damping as td
 
 
@@ -133,8 +133,6 @@ def test_the_boundary_separates_the_plane_where_the_linear_solve_says(eta):
 def test_without_tyre_damping_every_answer_is_the_paper_cars_bit_for_bit():
     r = np.linspace(0, 20, 401)
     for car in CARS:
-        from qcsep import relative_amplitude
-
         assert np.array_equal(td.tyre_force_amplitude(car, r, tyre_damping=0.0), relative_amplitude(car, r))
         assert np.array_equal(td.separation_points_with_tyre_damping(car, 0.0), separation_points(car))
         np.testing.assert_array_equal(
