@@ -155,10 +155,12 @@ def test_pool_workers_die_with_the_atlas_command_after_sigkill(tmp_path):
             "-m",
             "qcsep",
             "atlas",
+            # Far more work than the test waits for (~400 000 cells, minutes on two cores): the command
+            # must still be computing when it is killed, however fast the machine.
             "--alpha",
-            "2:4:12",
+            "2:4:200",
             "--r",
-            "0.3:3:300",
+            "0.3:3:2000",
             "--eps",
             "8",
             "--xi",
