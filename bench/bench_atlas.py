@@ -13,7 +13,7 @@ Measured, on this machine, in one process (plus the worker processes it starts):
    LocalCluster of 2 worker processes (numbers checked identical to the local run).
 4. The local scheduler: the kept process pool (cold, then warm) against Dask's "processes"
    scheduler (dask.compute over delayed blocks) on the same tasks.
-5. The batched row engine (qcsep._rows) in this process against frequency_sweep in this
+5. The batched row engine (qcsep.switching.lanes) in this process against frequency_sweep in this
    process, CPU per steady state, and the share of cells it hands to the scalar path.
 6. Peak memory (ru_maxrss) of this process and of the largest worker.
 
@@ -96,7 +96,7 @@ def peak_rss_mb() -> tuple[float, float]:
 
 
 def shutdown_pool() -> None:
-    __import__("qcsep._atlas_execution", fromlist=["shutdown_pool"]).shutdown_pool()
+    __import__("qcsep.atlas.execution", fromlist=["shutdown_pool"]).shutdown_pool()
 
 
 def load() -> str:
@@ -211,7 +211,7 @@ def schedulers(results: dict) -> None:
 
     atlas_module = __import__("qcsep.atlas", fromlist=["_grid"])
     alpha = np.linspace(1.0, 10.0, 8)
-    __import__("qcsep._atlas_execution", fromlist=["shutdown_pool"]).shutdown_pool()
+    __import__("qcsep.atlas.execution", fromlist=["shutdown_pool"]).shutdown_pool()
     _, (cold,) = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False))
     _, warm = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False), repeats=2)
     grid = atlas_module._grid(alpha, R_ROW[::4], EPS, XI, 1.0, 1)
@@ -228,7 +228,7 @@ def schedulers(results: dict) -> None:
 
 def engine(results: dict) -> None:
     """The row engine in this process (qcsep.atlas._sweep_rows) against frequency_sweep, on the same rows."""
-    rows_module = __import__("qcsep._rows", fromlist=["_steady"])
+    rows_module = __import__("qcsep.switching.lanes", fromlist=["_steady"])
     sweep_rows_engine = __import__("qcsep.atlas", fromlist=["_sweep_rows"])._sweep_rows
     sweep_rows_engine(EPS, XI, np.array([2.0, 6.0]), R_ROW[:4], 1.0)  # load the compiled kernels (numba cache)
     lines = []

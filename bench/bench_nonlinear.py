@@ -1,4 +1,4 @@
-"""Benchmark of qcsep.nonlinear: the true nonlinear frequency response of Fig. 2.
+"""Benchmark of qcsep.switching.responses: the true nonlinear frequency response of Fig. 2.
 
 Measured in one run, on the same machine:
 
@@ -43,9 +43,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import qcsep
-from qcsep._propagator import _Recorder, _System
-from qcsep._orbits import linear_steady_start as _linear_steady_start
-from qcsep.nonlinear import frequency_sweep
+from qcsep.switching._propagator import _Recorder, _System
+from qcsep.switching._orbit_search import linear_steady_start as _linear_steady_start
+from qcsep.switching.responses import frequency_sweep
 
 CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.4)
 R_VALUES = np.linspace(0.1, 10.0, 200)
@@ -190,8 +190,8 @@ def main() -> int:
 
 
 def _count_periods(store: list):
-    """Wrap qcsep.nonlinear._steady so each r's SteadyState.periods_integrated lands in ``store``."""
-    import qcsep.nonlinear as nl
+    """Wrap qcsep.switching.responses._steady so each r's SteadyState.periods_integrated lands in ``store``."""
+    import qcsep.switching.responses as nl
 
     original = nl._steady
 

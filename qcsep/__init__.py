@@ -32,8 +32,13 @@ _PUBLIC = {
         "separation_points",
         "separation_points_many",
         "steady_state_amplitudes",
+        "separation_boundary_with_tyre_damping",
+        "separation_points_with_tyre_damping",
+        "tyre_force_amplitude",
+        "typical_tyre_damping",
+        "separation_speeds",
     ),
-    "qcsep.nonlinear": (
+    "qcsep.switching": (
         "PoincareSamples",
         "Response",
         "SteadyState",
@@ -44,7 +49,7 @@ _PUBLIC = {
         "simulate",
         "steady_state",
     ),
-    "qcsep.attractors": ("Attractor", "attractors"),
+    "qcsep.switching.attractors": ("Attractor", "attractors"),
     "qcsep.suspension": ("Suspension",),
     "qcsep.atlas": ("atlas", "atlas_to_zarr"),
     "qcsep.road": (
@@ -75,32 +80,11 @@ _PUBLIC = {
         "ride_metrics",
         "verify_by_simulation",
     ),
-    "qcsep.tyre_damping": (
-        "separation_boundary_with_tyre_damping",
-        "separation_points_with_tyre_damping",
-        "tyre_force_amplitude",
-        "typical_tyre_damping",
-    ),
-    "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh", "separation_speeds"),
+    "qcsep.dimensional": ("PRESETS", "QuarterCar", "Scales", "frequency_ratio", "preset", "road_speed_kmh"),
 }
 _MODULE_OF = {name: module for module, names in _PUBLIC.items() for name in names}
 #: Subpackages and modules reachable as attributes (``qcsep.plots``), imported on first use as well.
-_SUBMODULES = (
-    "attractors",
-    "atlas",
-    "design",
-    "dimensional",
-    "linear",
-    "nonlinear",
-    "paper",
-    "plots",
-    "road",
-    "student",
-    "suspension",
-    "symbolic",
-    "tyre_damping",
-    "widgets",
-)
+_SUBMODULES = ("atlas", "cli", "design", "dimensional", "linear", "paper", "plots", "road", "suspension", "switching", "widgets")
 
 #: Every public name once, in the order of the table above (by module).
 __all__ = list(_MODULE_OF)
@@ -134,7 +118,7 @@ def __dir__() -> list[str]:
 
 
 class _Package(types.ModuleType):
-    """The package's module type: importing the module ``qcsep.atlas`` (or ``qcsep.attractors``) binds it on
+    """The package's module type: importing the package ``qcsep.atlas`` binds it on
     the package, which would hide the function of the same name; the function keeps the name."""
 
     def __setattr__(self, name: str, value: Any) -> None:

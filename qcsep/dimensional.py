@@ -29,7 +29,7 @@ leaves the road between about 74 and 119 km/h and is back in contact above that.
 (9.4017, 7.8571, 0.3099, 0.592)
 >>> round(scales.frequency_hz, 3), round(scales.delta_mm, 4)  # Hz and mm
 (1.214, 16.895)
->>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=10.0).round(1)  # km/h
+>>> qcsep.separation_speeds(car, wavelength_m=2.0, amplitude_mm=10.0).round(1)  # km/h
 array([ 74.4, 119.1])
 >>> qcsep.separation_points(suspension).round(3)  # the same points as r = omega / omega_s
 array([ 8.51 , 13.626])
@@ -41,28 +41,13 @@ import math
 import types
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import NamedTuple
 
 import numpy as np
 
 from qcsep._validate import PARAMETER_MAX, check_instance, check_parameter_array, check_real, check_real_array
-from qcsep.linear import all_contact_intervals, is_separated, separation_points
-from qcsep.nonlinear import steady_state
 from qcsep.suspension import Suspension
 
-__all__ = [
-    "QuarterCar",
-    "Scales",
-    "PRESETS",
-    "preset",
-    "frequency_ratio",
-    "road_speed_kmh",
-    "separation_speeds",
-    "SpeedInterval",
-    "speed_intervals",
-    "CrossCheck",
-    "cross_check",
-]
+__all__ = ["QuarterCar", "Scales", "PRESETS", "preset", "frequency_ratio", "road_speed_kmh"]
 
 # Physical plausibility, to catch unit mistakes (N/mm or kN/m for N/m, tonnes or grams for kg)
 # with a message instead of a meaningless answer; the ranges are generous on purpose.
@@ -431,154 +416,6 @@ def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
     return KMH_PER_M_PER_S * r * scales.omega_s * wavelength / (2.0 * np.pi)
 
 
-def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> np.ndarray:
-    """Speeds at which the wheel starts or stops separating on a sinusoidal road.
-
-    The linear model's separation points (:func:`qcsep.separation_points`, where
-    Y0 |Xt/Y0| = 1 with Y0 = amplitude / delta) converted to speeds with
-    v = r omega_s lambda / (2 pi). At 0 km/h the wheel is in contact; at each returned
-    speed it starts separating, then stops, and so on alternately.
-
-    Parameters
-    ----------
-    car : QuarterCar
-        The dimensional car (for a :class:`Suspension` with :class:`Scales`, pass
-        ``QuarterCar.from_nondimensional(suspension, scales)``).
-    wavelength_m : float
-        Road wavelength lambda in m, > 0.
-    amplitude_mm : float
-        Road amplitude y0 in mm (half the peak-to-peak height), > 0.
-
-    Returns
-    -------
-    numpy.ndarray
-        Ascending speeds in km/h (empty if the wheel never separates).
-
-    Examples
-    --------
-    >>> car = preset("sedan")
-    >>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=22.0725).round(2)  # Y0 = 1
-    array([55.29])
-    >>> separation_speeds(car, wavelength_m=2.0, amplitude_mm=5.0)  # never leaves the road
-    array([], dtype=float64)
-    >>> separation_speeds(preset("truck_axle"), wavelength_m=10.0, amplitude_mm=30.0).round(1)
-    array([ 49.2,  55.3, 286.6])
-    """
-    hint = "For a Suspension with Scales, pass QuarterCar.from_nondimensional(suspension, scales)." if isinstance(car, Suspension) else ""
-    car = check_instance("car", car, QuarterCar, hint)
-    r = separation_points(car.nondimensional(amplitude_mm=amplitude_mm))
-    return road_speed_kmh(r, wavelength_m, car.scales)
-
-
 def _check_scales(scales: object) -> Scales:
     hint = "For a QuarterCar, pass car.scales." if isinstance(scales, QuarterCar) else "A QuarterCar has them as car.scales."
     return check_instance("scales", scales, Scales, hint)
-
-
-class SpeedInterval(NamedTuple):
-    """A range of driving speeds with one contact state (``v_end`` may be ``inf``)."""
-
-    v_start: float
-    v_end: float
-    separated: bool
-
-    def __str__(self) -> str:
-        state = "wheel leaves the road" if self.separated else "in contact"
-        if np.isinf(self.v_end):
-            return f"above {self.v_start:7.1f} km/h          : {state}"
-        return f"{self.v_start:7.1f} to {self.v_end:7.1f} km/h: {state}"
-
-
-def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> list[SpeedInterval]:
-    """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5).
-
-    :func:`qcsep.linear.all_contact_intervals` of the car on this road, in km/h.
-
-    Parameters
-    ----------
-    car : QuarterCar
-        The car (SI units).
-    wavelength_m : float
-        Road wavelength, m, > 0.
-    amplitude_mm : float
-        Road amplitude, mm, > 0.
-
-    Returns
-    -------
-    list of SpeedInterval
-        Consecutive intervals from 0 km/h; the last one ends at ``inf``.
-
-    Examples
-    --------
-    >>> for interval in speed_intervals(preset("sedan"), 1.0, 20.0):
-    ...     print(interval)
-        0.0 to    28.8 km/h: in contact
-       28.8 to   116.5 km/h: wheel leaves the road
-    above   116.5 km/h          : in contact
-    """
-    check_instance("car", car, QuarterCar)
-    intervals = all_contact_intervals(car.nondimensional(amplitude_mm=amplitude_mm))
-
-    def kmh(r: float) -> float:
-        return float(road_speed_kmh(r, wavelength_m, car.scales)) if np.isfinite(r) else np.inf
-
-    return [SpeedInterval(kmh(iv.r_start), kmh(iv.r_end), iv.separated) for iv in intervals]
-
-
-class CrossCheck(NamedTuple):
-    """The switching model's steady state just below or just above a separation speed."""
-
-    speed_kmh: float
-    r: float
-    side: str  # "below" or "above" the separation speed
-    linear_separated: bool
-    flight_fraction: float
-    max_xt: float
-
-    def __str__(self) -> str:
-        state = f"in the air {100 * self.flight_fraction:.2f} % of the time" if self.flight_fraction > 0 else "always in contact"
-        return f"{self.speed_kmh:7.2f} km/h (r = {self.r:.4f}), just {self.side:5s}: max Xt = {self.max_xt:.4f}, {state}"
-
-
-def cross_check(car: QuarterCar, wavelength_m: float, amplitude_mm: float, relative_margin: float = 0.01) -> list[CrossCheck]:
-    """The switching model just below and just above every separation speed of ``car`` on this road.
-
-    Each steady state starts from the linear (in-contact) one, so below a speed where the
-    linear wheel starts to separate it stays in contact (flight fraction 0), and just
-    above it the wheel flies (flight fraction > 0); at a speed where separation ends it
-    is the other way round.
-
-    Parameters
-    ----------
-    car : qcsep.QuarterCar
-        The car (SI units).
-    wavelength_m, amplitude_mm : float
-        The road: wavelength in m, amplitude in mm.
-    relative_margin : float, default 0.01
-        "Just below/above" is this fraction of the speed away (capped at a quarter of
-        the distance to the neighbouring separation speed), in (0, 1).
-
-    Returns
-    -------
-    list of CrossCheck
-        Two per separation speed, in speed order.
-
-    Examples
-    --------
-    >>> [c.flight_fraction > 0 for c in cross_check(preset("sedan"), 1.0, 20.0)]
-    [False, True, True, False]
-    """
-    check_instance("car", car, QuarterCar)
-    relative_margin = check_real("relative_margin", relative_margin, lower=0.0, upper=1.0, inclusive=False)
-    suspension = car.nondimensional(amplitude_mm=amplitude_mm)
-    speeds = separation_speeds(car, wavelength_m, amplitude_mm)
-    out = []
-    for i, v in enumerate(speeds):
-        gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
-        dv = min(relative_margin * v, 0.25 * float(gaps.min()))
-        for side, speed in (("below", v - dv), ("above", v + dv)):
-            r = float(frequency_ratio(speed, wavelength_m, car.scales))
-            st = steady_state(suspension, r)
-            sep = bool(is_separated(r, suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0))
-            out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))
-    return out

@@ -1,6 +1,6 @@
 """An independent reference for the switching quarter car: scipy's DOP853 split at every switch.
 
-Written from the paper's eqs. (1)-(3) and sharing no code with qcsep.nonlinear. Contact and
+Written from the paper's eqs. (1)-(3) and sharing no code with qcsep.switching.responses. Contact and
 flight are integrated separately (rtol 1e-11, atol 1e-13, at most T/32 per step), each stopped by
 an event on Xt = 1. Two guards make it trustworthy near grazing:
 

@@ -15,9 +15,9 @@ import qcsep
 from reference import eq5_printed
 
 xr = pytest.importorskip("xarray")
-atlas_module = importlib.import_module("qcsep.atlas")  # qcsep.atlas itself is the function
-atlas_execution = importlib.import_module("qcsep._atlas_execution")
-cli = importlib.import_module("qcsep._atlas_cli")
+atlas_module = importlib.import_module("qcsep.atlas.compute")  # qcsep.atlas itself is the function
+atlas_execution = importlib.import_module("qcsep.atlas.execution")
+cli = importlib.import_module("qcsep.cli.atlas")
 
 ROOT = Path(__file__).resolve().parents[1]
 GRID = dict(alpha=[2.5, 3.5], r=np.linspace(0.3, 3.0, 10), eps=[4.0, 8.0], xi=[0.08, 0.3])
@@ -170,9 +170,9 @@ def test_bistable_band_of_the_hopping_wheel():
 )
 def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, xi, alpha, r):
     # The row engine takes a cell on its compiled path only when settle's first try gives a
-    # period-1 orbit; every other cell goes to the scalar path (qcsep._rows._steady). Both kinds
+    # period-1 orbit; every other cell goes to the scalar path (qcsep.switching.lanes._steady). Both kinds
     # occur on these rows (counted), and every cell equals frequency_sweep.
-    rows = importlib.import_module("qcsep._rows")
+    rows = importlib.import_module("qcsep.switching.lanes")
     calls = []
     steady = rows._steady
     monkeypatch.setattr(rows, "_steady", lambda *a, **k: calls.append(a[0].r) or steady(*a, **k))
@@ -257,7 +257,7 @@ def test_atlas_to_zarr_equals_atlas(tmp_path):
 
 def test_cli_writes_a_store_that_open_zarr_reads(tmp_path, capsys):
     # Through the package's own entry point (python -m qcsep atlas ...), not only the atlas module.
-    from qcsep.__main__ import main as qcsep_main
+    from qcsep.cli.figures import main as qcsep_main
 
     out = tmp_path / "cli.zarr"
     assert (

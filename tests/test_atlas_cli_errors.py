@@ -16,7 +16,7 @@ import pytest
 
 pytest.importorskip("xarray")
 
-from qcsep.__main__ import main
+from qcsep.cli.figures import main
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}

@@ -10,7 +10,7 @@ from label_check import collisions
 
 import qcsep
 from qcsep import plots
-from qcsep.__main__ import main
+from qcsep.cli.figures import main
 from reference import eq5_printed
 
 pytest.importorskip("xarray")
@@ -30,7 +30,7 @@ def fig(ds):
 
 
 def test_a_given_dataset_is_drawn_without_recomputing(fig, ds, monkeypatch):
-    atlas_module = importlib.import_module("qcsep.atlas")  # qcsep.atlas itself is the function
+    atlas_module = importlib.import_module("qcsep.atlas.compute")  # qcsep.atlas itself is the function
 
     assert fig.params == {"eps": 8.0, "xi": 0.08, "y0": 1.0} and not fig.data.computed
     monkeypatch.setattr(atlas_module, "atlas", lambda *a, **k: pytest.fail("recomputed a slice the dataset holds"))

@@ -169,7 +169,7 @@ def test_a_store_resumes_through_a_symlink_to_it(finished_store, tmp_path):
 
 
 def test_the_cli_refuses_an_empty_out_and_the_current_folder(user_folder):
-    from qcsep.__main__ import main
+    from qcsep.cli.figures import main
 
     before = tree(user_folder)
     args = ["atlas", "--alpha", "3", "--r", "0.5", "--eps", "8", "--xi", "0.1", "--workers", "1", "--no-progress"]

@@ -96,7 +96,7 @@ def test_the_student_edition_replaces_a_planted_symlink(tmp_path):
 
 
 def test_write_student_edition_through_the_api_replaces_a_symlink(tmp_path):
-    from qcsep.student import write_student_edition
+    from qcsep.cli.student import write_student_edition
 
     source = tmp_path / "instructor"
     source.mkdir()

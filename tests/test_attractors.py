@@ -18,9 +18,9 @@ from hypothesis import strategies as st
 
 import qcsep
 from qcsep import Suspension, attractors, frequency_sweep, steady_state
-from qcsep import _orbits
-from qcsep._propagator import _System
-from qcsep.attractors import LYAPUNOV_CHAOS
+from qcsep.switching import _orbit_search as _orbits
+from qcsep.switching._propagator import _System
+from qcsep.switching.attractors import LYAPUNOV_CHAOS
 from switching_reference import linear_start, max_xt, poincare, reference
 
 LOW = Suspension(alpha=3, eps=8, xi=0.08)  # the low-damping car of notebook 11

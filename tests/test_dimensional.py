@@ -407,9 +407,11 @@ def test_separation_speeds_of_a_suspension_with_scales_use_the_inverse():
 
 
 def test_public_names_are_exported():
-    for name in ("QuarterCar", "Scales", "PRESETS", "preset", "frequency_ratio", "road_speed_kmh", "separation_speeds"):
+    for name in ("QuarterCar", "Scales", "PRESETS", "preset", "frequency_ratio", "road_speed_kmh"):
         assert name in qcsep.__all__
         assert getattr(qcsep, name) is getattr(qcsep.dimensional, name)
+    # The speeds are the linear model's answers in km/h: they live with it (the units module only converts).
+    assert "separation_speeds" in qcsep.__all__ and qcsep.separation_speeds is qcsep.linear.separation_speeds
 
 
 def test_messages_name_the_parameter_first():

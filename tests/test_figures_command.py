@@ -8,7 +8,7 @@ from pathlib import Path
 import matplotlib.image as mimage
 import pytest
 
-from qcsep.__main__ import main
+from qcsep.cli.figures import main
 
 # Integration checks (the figures command writes every figure in every format): `make test` runs them, the fast inner loop does not.
 pytestmark = pytest.mark.slow
@@ -74,7 +74,7 @@ def test_module_entry_point_and_bad_arguments(tmp_path):
 
 
 def test_list_and_help_name_every_figure(capsys):
-    from qcsep.__main__ import FIGURES
+    from qcsep.cli.figures import FIGURES
 
     assert main(["figures", "--list"]) == 0
     listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]

@@ -196,7 +196,7 @@ def test_simulate_road_outside_the_speed_range_names_speed_kmh(speed):
 
 
 def test_write_figures_style_must_be_a_string(tmp_path):
-    from qcsep.__main__ import write_figures
+    from qcsep.cli.figures import write_figures
 
     with pytest.raises(ValueError, match="^style must be one of"):
         write_figures(tmp_path, ["svg"], names=["fig1_model"], style=np.array(["talk"]))

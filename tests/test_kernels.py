@@ -1,4 +1,4 @@
-"""qcsep._kernels (the compiled propagator): its root isolation and its run measures against independent paths."""
+"""qcsep.switching._propagation_kernels (the compiled propagator): its root isolation and its run measures against independent paths."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import qcsep
-from qcsep import _kernels
-from qcsep._propagator import _Recorder, _System
+from qcsep.switching import _propagation_kernels as _kernels
+from qcsep.switching._propagator import _Recorder, _System
 from switching_reference import reference
 
 

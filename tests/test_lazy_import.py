@@ -29,7 +29,7 @@ def test_import_qcsep_loads_no_heavy_library():
 @pytest.mark.slow
 def test_a_linear_answer_does_not_load_the_switching_model_or_plotting():
     loaded = _loaded_after("import qcsep\nqcsep.separation_points(qcsep.Suspension(alpha=6, eps=4, xi=0.4))")
-    # The closed forms run as committed numpy code (qcsep/_numeric_forms.py); sympy derives them only in the tests.
+    # The closed forms run as committed numpy code (qcsep/linear/_numeric_forms.py); sympy derives them only in the tests.
     assert "sympy" not in loaded
     assert not {"numba", "matplotlib", "xarray", "dask", "zarr", "ipywidgets"} & loaded
 
@@ -56,13 +56,13 @@ def test_unknown_name_is_an_attribute_error():
 
 @pytest.mark.slow
 def test_functions_named_like_their_modules_keep_the_name_after_the_module_is_imported():
-    # qcsep.atlas and qcsep.attractors are functions in modules of the same name; importing those modules
-    # (as qcsep.widgets does) must not replace the functions by the modules.
+    # qcsep.atlas is a function in the package of the same name; importing that package (as qcsep.widgets
+    # does) must not replace the function by the package. qcsep.attractors lives in qcsep.switching.attractors.
     done = subprocess.run(
         [
             sys.executable,
             "-c",
-            "import qcsep, qcsep.atlas, qcsep.attractors, qcsep.widgets\n"
+            "import qcsep, qcsep.atlas, qcsep.switching.attractors, qcsep.widgets\n"
             "print(callable(qcsep.atlas), callable(qcsep.attractors), qcsep.atlas.__module__)",
         ],
         capture_output=True,
@@ -71,4 +71,4 @@ def test_functions_named_like_their_modules_keep_the_name_after_the_module_is_im
         cwd=ROOT,
         env={**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")},
     )
-    assert done.stdout.split() == ["True", "True", "qcsep.atlas"]
+    assert done.stdout.split() == ["True", "True", "qcsep.atlas.compute"]

@@ -1,7 +1,7 @@
-"""Tests of the exact switching simulation (qcsep.nonlinear) against independent references.
+"""Tests of the exact switching simulation (qcsep.switching.responses) against independent references.
 
 The reference is a plain ``scipy.integrate.solve_ivp`` integration of eqs. (1)-(3), written
-here from the paper's equations and sharing no code with qcsep.nonlinear: contact and flight
+here from the paper's equations and sharing no code with qcsep.switching.responses: contact and flight
 are integrated separately, each stopped by an event on Xt = 1 (rtol 1e-11).
 """
 
@@ -18,8 +18,8 @@ from scipy.integrate import solve_ivp
 
 import qcsep
 from qcsep import Suspension
-from qcsep import nonlinear
-from qcsep.nonlinear import MAX_SAMPLES, frequency_sweep, poincare_samples, simulate, steady_state
+from qcsep.switching import responses as nonlinear
+from qcsep.switching.responses import MAX_SAMPLES, frequency_sweep, poincare_samples, simulate, steady_state
 from switching_reference import rhs  # eqs. (1)-(3) written once for the solve_ivp references
 
 FIG2 = Suspension(alpha=6, eps=4, xi=0.4)
@@ -356,7 +356,7 @@ def test_simulate_output_never_exceeds_max_samples(monkeypatch):
 # child starts "at" pytest's size and a 160 MB run does not raise it.)
 MEMORY_SCRIPT = """
 import qcsep
-from qcsep.nonlinear import simulate
+from qcsep.switching.responses import simulate
 
 def peak_mb():
     for line in open("/proc/self/status"):
@@ -383,7 +383,7 @@ def test_simulate_memory_at_the_limit_is_what_the_docs_say():
     out = subprocess.run([_sys.executable, "-c", MEMORY_SCRIPT], capture_output=True, text=True, check=True)
     samples, grown_mb = out.stdout.split()
     assert MAX_SAMPLES >= int(samples) > 0.97 * MAX_SAMPLES
-    # The documented figure (next to MAX_SAMPLES in qcsep/nonlinear.py) is the measured one.
+    # The documented figure (next to MAX_SAMPLES in qcsep/switching/responses.py) is the measured one.
     documented = float(re.search(r"peaks ~(\d+) MB above the imports", pathlib.Path(nonlinear.__file__).read_text()).group(1))
     assert float(grown_mb) <= documented * 1.1
     assert float(grown_mb) >= documented * 0.6  # and not a stale overestimate
@@ -391,4 +391,4 @@ def test_simulate_memory_at_the_limit_is_what_the_docs_say():
 
 def test_public_names_are_reexported():
     for name in ("simulate", "steady_state", "frequency_sweep", "poincare_samples", "Response", "SteadyState", "Sweep"):
-        assert getattr(qcsep, name) is getattr(qcsep.nonlinear, name)
+        assert getattr(qcsep, name) is getattr(qcsep.switching.responses, name)

@@ -295,7 +295,7 @@ def test_05_and_06_exercise_1_the_branches_join_at_the_formula_xi_c(eps):
 def test_06_exercise_1_symbolic_xi_c_20():
     import sympy as sp
 
-    from qcsep import symbolic as S
+    from qcsep.linear import symbolic as S
 
     assert abs(float(sp.N(S.critical_damping_expr().subs(S.eps, 20))) - (1 - 1 / math.sqrt(21)) / 2) < 1e-12
 

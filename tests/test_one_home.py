@@ -16,7 +16,7 @@ import pytest
 
 import qcsep
 from qcsep import plots
-from qcsep.figure_registry import PAPER, REGISTRY, entry
+from qcsep.cli.registry import PAPER, REGISTRY, entry
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "qcsep"

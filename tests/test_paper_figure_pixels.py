@@ -12,7 +12,7 @@ import matplotlib.image as mimage
 import numpy as np
 import pytest
 
-from qcsep.__main__ import write_figures
+from qcsep.cli.figures import write_figures
 
 BASELINE = Path(__file__).parent / "data" / "paper_figures"
 NAMES = sorted(p.stem for p in BASELINE.glob("*.png"))

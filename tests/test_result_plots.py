@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 import qcsep
-from qcsep import nonlinear, plots, road, time_history
+from qcsep import plots, road
+from qcsep.switching import responses as nonlinear
+from qcsep.switching import time_history
 from qcsep.plots import road as road_plots
 
 CAR = qcsep.Suspension(6.0, 4.0, 0.4)  # the paper's Fig. 2 car; S at r = 4.39574

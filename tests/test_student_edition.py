@@ -9,7 +9,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from qcsep import student
+from qcsep.cli import student
 
 ROOT = Path(__file__).resolve().parents[1]
 

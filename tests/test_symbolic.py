@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from qcsep import _numeric_codegen as codegen
-from qcsep import _numeric_forms as numeric_forms
-from qcsep import stable_forms as F
-from qcsep import symbolic as S
+from qcsep.linear import _numeric_codegen as codegen
+from qcsep.linear import _numeric_forms as numeric_forms
+from qcsep.linear import stable_forms as F
+from qcsep.linear import symbolic as S
 
 
 def test_derived_amplitude_equals_printed_eq5():
@@ -118,9 +118,9 @@ def test_stable_critical_damping_equals_the_notes_form():
         assert abs(sp.N(F.critical_damping_stable().subs(S.eps, value) - notes.subs(S.eps, value), 60)) < 1e-55
 
 
-# --- the committed numpy code of the closed forms (qcsep/_numeric_forms.py) ---------------
+# --- the committed numpy code of the closed forms (qcsep/linear/_numeric_forms.py) ---------------
 
-STALE = f"qcsep/_numeric_forms.py is not what the derivation writes: run {codegen.COMMAND}"
+STALE = f"qcsep/linear/_numeric_forms.py is not what the derivation writes: run {codegen.COMMAND}"
 
 
 def _mismatches(module) -> list[str]:

@@ -2,7 +2,7 @@
 
 The reference integrates eqs. (1)-(3) as one law (the unsprung equation carries
 alpha^2 min(Xt, 1), design notes section 1) with scipy's DOP853 at tight tolerances and
-locates the switches as events; it shares nothing with qcsep.nonlinear's matrix
+locates the switches as events; it shares nothing with qcsep.switching.responses's matrix
 exponentials. Separation points come from the printed eq. (5) (tests/test_plots.py).
 """
 

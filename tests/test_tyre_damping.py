@@ -1,6 +1,6 @@
 """Tyre damping in the linear model: the derivation, the numeric forms, separation points and boundary.
 
-References are independent of qcsep.tyre_damping: a complex 2x2 linear solve of eqs. (1)-(2) with the tyre damper
+References are independent of qcsep.linear.tyre_damping: a complex 2x2 linear solve of eqs. (1)-(2) with the tyre damper
 written out here, the paper's printed eq. (5), a brute-force sign-change scan with brentq, and solve_ivp of the
 in-contact equations in the time domain.
 """
@@ -15,8 +15,9 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from qcsep import Suspension, relative_amplitude, separation_boundary, separation_points, symbolic
-from qcsep import tyre_damping as td
+from qcsep import Suspension, relative_amplitude, separation_boundary, separation_points
+from qcsep.linear import symbolic
+from qcsep.linear import tyre_damping as td
 
 
 def force_by_linear_solve(r, alpha, eps, xi, eta):

@@ -1,4 +1,4 @@
-"""Compile qcsep's numba kernels once, into qcsep/__pycache__, so no user waits for it later.
+"""Compile qcsep's numba kernels once, into qcsep/switching/__pycache__, so no user waits for it later.
 
 The switching propagator is compiled by numba with ``cache=True``: the first call in a fresh
 checkout compiles every kernel (110.6 s of CPU measured on a 2-core machine), later processes load the

@@ -1,6 +1,6 @@
-"""Write qcsep/_numeric_forms.py: the numpy code of the closed forms, from the sympy derivation.
+"""Write qcsep/linear/_numeric_forms.py: the numpy code of the closed forms, from the sympy derivation.
 
-Run it after changing a derivation in qcsep/symbolic.py or qcsep/stable_forms.py (tests/test_symbolic.py
+Run it after changing a derivation in qcsep/linear/symbolic.py or qcsep/linear/stable_forms.py (tests/test_symbolic.py
 fails, naming this command, while the committed module and the derivation differ):
 
     python tools/generate_numeric_forms.py          # (re)write the module
@@ -15,7 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from qcsep import _numeric_codegen  # noqa: E402  (the repository's qcsep, not an installed one)
+from qcsep.linear import _numeric_codegen  # noqa: E402  (the repository's qcsep, not an installed one)
 
 
 def main() -> int:

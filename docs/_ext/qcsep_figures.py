@@ -1,4 +1,4 @@
-"""The ``qcsep-figures`` directive: the list of figures the figures command writes, read from :data:`qcsep.figure_registry.REGISTRY`."""
+"""The ``qcsep-figures`` directive: the list of figures the figures command writes, read from :data:`qcsep.cli.registry.REGISTRY`."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ class FigureList(SphinxDirective):
     """One item per registry entry: its name, the notebook that shows it, what it is and its builder."""
 
     def run(self) -> list[nodes.Node]:
-        from qcsep.figure_registry import REGISTRY
+        from qcsep.cli.registry import REGISTRY
 
         items = nodes.bullet_list()
         for entry in REGISTRY:

@@ -68,8 +68,8 @@ from qcsep.plots.real_car import REAL_CAR_UNITS, RealCarFigure, real_car_figure
 from qcsep.plots.time import TimeResponseFigure, TwoWaySpringFigure, time_response_figure, two_way_spring_figure
 
 # Model functions the figures draw, re-exported here where notebooks first met them.
-from qcsep.dimensional import SpeedInterval, speed_intervals
-from qcsep.time_history import TimeHistory, time_history
+from qcsep.linear import SpeedInterval, speed_intervals
+from qcsep.switching.time_history import TimeHistory, time_history
 from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
 from qcsep.plots.design import DesignChartFigure, design_chart_figure
 from qcsep.plots.parts import TyreDampingBoundaryFigure, tyre_damping_boundary_figure

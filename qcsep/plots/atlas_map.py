@@ -100,7 +100,7 @@ class AtlasFigure(LiveFigure):
 
     @staticmethod
     def _checked_dataset(ds):
-        from qcsep.atlas_accessor import as_atlas  # xarray: a dataset was given, so it is loaded already
+        from qcsep.atlas.accessor import as_atlas  # xarray: a dataset was given, so it is loaded already
 
         ds = as_atlas(ds)  # a .sel/.isel slice gets back its length-1 dimensions
         missing = [

@@ -6,9 +6,10 @@ from dataclasses import dataclass
 import numpy as np
 from matplotlib.figure import Figure
 
-from qcsep import linear, nonlinear, paper
+from qcsep import linear, paper
+from qcsep.switching import responses as nonlinear
 from qcsep._validate import check_instance, check_integer, check_parameter, check_real
-from qcsep.nonlinear import Sweep
+from qcsep.switching.responses import Sweep
 from qcsep.plots._artists import _contact_background, _interval_rectangles, _place_labels, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._legends import curve_points, place_corner_text
 from qcsep.plots._base import LiveFigure, checked_car

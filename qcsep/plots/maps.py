@@ -8,10 +8,11 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from qcsep import linear, nonlinear
+from qcsep import linear
+from qcsep.switching import responses as nonlinear
 from qcsep.paper import LOW_DAMPING as LOW
 from qcsep._validate import check_integer, check_parameter, check_real_array
-from qcsep.nonlinear import PoincareSamples, Sweep
+from qcsep.switching.responses import PoincareSamples, Sweep
 from qcsep.plots._artists import _runs, _separation_collection
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import (

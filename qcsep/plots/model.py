@@ -13,7 +13,7 @@ from qcsep import paper
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.plots._artists import _car_parts, _place_car
 from qcsep.plots._base import LiveFigure, checked_car
-from qcsep.time_history import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
+from qcsep.switching.time_history import TimeHistory, check_initial, check_periods, check_r_positive, time_history
 from qcsep.suspension import Suspension
 
 
@@ -167,8 +167,8 @@ class QuarterCarAnimation(LiveFigure):
         figsize=(4.2, 5.6),
     ):
         check_instance("suspension", suspension, Suspension)
-        self.periods = _check_periods(periods)
-        self.initial = _check_initial(initial)
+        self.periods = check_periods(periods)
+        self.initial = check_initial(initial)
         self.frames_per_period = check_integer("frames_per_period", frames_per_period, 2)
         self._fixed_scale = None if scale is None else check_real("scale", scale, lower=0.0, inclusive=False)
         self.n_frames = int(round(self.periods * self.frames_per_period)) + 1
@@ -179,7 +179,7 @@ class QuarterCarAnimation(LiveFigure):
     def _checked(self, params):
         car = checked_car(params)
         frame = check_integer("frame", params["frame"], 0, self.n_frames - 1)
-        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"]), "frame": frame}
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": check_r_positive(params["r"]), "frame": frame}
 
     def _compute(self, params) -> AnimationFrame:
         previous = self.data

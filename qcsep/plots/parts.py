@@ -8,13 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 from matplotlib.figure import Figure
 
-from qcsep import tyre_damping
+from qcsep.linear import tyre_damping
 from qcsep._validate import check_integer, check_parameter, check_real, check_real_array
 from qcsep.plots._base import LiveFigure
 from qcsep.plots._style import ALPHA_LABEL, FIGSIZE, R_LABEL, SEPARATION_FILL, _cividis, _params_text, _XI_LINE_STYLES
 
 #: eta_t = ct omega_s / kt of typical passenger-car tyres (ct 100-500 N s/m, kt about 200 kN/m, body at 1-1.5 Hz),
-#: and a strongly damped one for contrast (see :func:`qcsep.tyre_damping.typical_tyre_damping`).
+#: and a strongly damped one for contrast (see :func:`qcsep.linear.tyre_damping.typical_tyre_damping`).
 TYPICAL_TYRE_DAMPING = (0.0, 0.005, 0.01, 0.02, 0.05)
 
 

@@ -9,15 +9,16 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.figure import Figure
 
-from qcsep import nonlinear, road
+from qcsep import road
+from qcsep.switching import responses as nonlinear
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.dimensional import preset  # noqa: F401  (the examples use it)
-from qcsep.nonlinear import Response, Sweep
+from qcsep.switching.responses import Response, Sweep
 from qcsep.plots.frequency import FrequencyResponseFigure
 from qcsep.plots.road import RoadDriveFigure
 from qcsep.plots.time import TimeResponseFigure
 from qcsep.suspension import Suspension  # noqa: F401  (the examples use it)
-from qcsep.time_history import TimeHistory, _check_periods
+from qcsep.switching.time_history import TimeHistory, check_periods
 
 __all__ = ["figure_of_response", "figure_of_road_response", "figure_of_steady_state", "figure_of_sweep"]
 
@@ -95,7 +96,7 @@ def figure_of_steady_state(
         raise ValueError("steady holds no car (car is None): make it with qcsep.steady_state, or call time_response_figure(car, r=...)")
     if periods is None:
         periods = max(4.0, float(steady.period_multiple or 1))
-    periods = _check_periods(periods)
+    periods = check_periods(periods)
     spp = check_integer("samples_per_period", samples_per_period, 8)
     response = nonlinear.simulate(steady.car, steady.r, periods=periods, initial=steady.state, samples_per_period=spp)
     note = (

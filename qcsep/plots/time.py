@@ -1,4 +1,4 @@
-"""Time responses of the switching model (qcsep.nonlinear): histories, and the two-way-spring misconception."""
+"""Time responses of the switching model (qcsep.switching.responses): histories, and the two-way-spring misconception."""
 
 from __future__ import annotations
 
@@ -9,14 +9,15 @@ from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Patch
 
-from qcsep import linear, nonlinear, paper
+from qcsep import linear, paper
+from qcsep.switching import responses as nonlinear
 from qcsep._validate import check_instance, check_integer, check_parameter
-from qcsep.nonlinear import Response
+from qcsep.switching.responses import Response
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
 from qcsep.plots._base import LiveFigure, checked_car
 from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH, THRESHOLD_LABEL, _params_text, _tint
 from qcsep.suspension import Suspension
-from qcsep.time_history import TimeHistory, _check_initial, _check_periods, _check_r_positive, time_history
+from qcsep.switching.time_history import TimeHistory, check_initial, check_periods, check_r_positive, time_history
 
 TAU_LABEL = r"nondimensional time $\tau = \omega_s t$"
 DISPLACEMENT_LABEL = "displacement\n(static tire deflections δ)"
@@ -78,8 +79,8 @@ class TimeResponseFigure(LiveFigure):
         check_instance("suspension", suspension, Suspension)
         # A history computed already (a result's .plot()) is drawn as long as the car and r are its own.
         self._given = None if history is None else check_instance("history", history, TimeHistory)
-        self.periods = _check_periods(periods)
-        self.initial = _check_initial(initial)
+        self.periods = check_periods(periods)
+        self.initial = check_initial(initial)
         self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
         title = check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
         self._title = "time response of the switching quarter car" if title is True else (title or "")
@@ -88,7 +89,7 @@ class TimeResponseFigure(LiveFigure):
 
     def _checked(self, params):
         car = checked_car(params)
-        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": _check_r_positive(params["r"])}
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": check_r_positive(params["r"])}
 
     def _compute(self, params) -> TimeResponseData:
         car = checked_car(params)
@@ -252,7 +253,7 @@ def time_response_figure(
     figsize=(9.5, 5.6),
     history: TimeHistory | None = None,
 ) -> TimeResponseFigure:
-    """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.nonlinear.simulate`).
+    """Time histories of the switching quarter car over a few forcing periods (:func:`qcsep.switching.responses.simulate`).
 
     Top: body Xs, wheel Xu, road Y and the relative tire displacement Xt = Xu − Y with the
     line Xt = 1; bottom: the tire force α² max(0, 1 − Xt) with 0 and the static load α².
@@ -330,7 +331,7 @@ class TwoWaySpringFigure(LiveFigure):
 
     def _checked(self, params):
         out = {k: check_parameter(k, v) for k, v in params.items() if k != "r"}
-        out["r"] = _check_r_positive(params["r"])
+        out["r"] = check_r_positive(params["r"])
         return out
 
     def _compute(self, params) -> TwoWaySpringData:

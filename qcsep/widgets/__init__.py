@@ -52,7 +52,7 @@ from qcsep.widgets.paper_panels import (
 from qcsep.widgets.real_car import REAL_CAR_SLIDERS, RealCarPanel, preset_slider_values, real_car_panel
 
 # A model function the real-car panel calls, re-exported where notebook 10 first met it.
-from qcsep.dimensional import CrossCheck, cross_check
+from qcsep.switching import CrossCheck, cross_check
 from qcsep.widgets.road import ROAD_SPEED_RANGE, RoadPanel, road_panel
 from qcsep.widgets.design import DESIGN_SPEED_RANGE, DesignPanel, design_panel
 from qcsep.widgets.sliders import SLIDER_SPECS, SliderSpec, css_class_for, make_slider

@@ -15,7 +15,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from qcsep import plots
-from qcsep.plots._style import FIGSIZE
+from qcsep.plots import FIGSIZE
 
 
 def fit_width_css(scope: str) -> str:

@@ -9,7 +9,7 @@ from qcsep._validate import check_instance
 from qcsep.suspension import Suspension
 from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
-from qcsep.plots._style import FIGSIZE
+from qcsep.plots import FIGSIZE
 
 #: Frequency-ratio range of the time-response sliders: a time response needs r > 0.
 TIME_R_RANGE = (0.1, 10.0)

@@ -5,13 +5,13 @@ Every row is a *lane*: a sweep of :func:`qcsep.frequency_sweep` with its own con
 (the state it ended in, its last period-1 orbits for the predictor). At each step of r all lanes
 advance together: one compiled call (:func:`_advance`) loops over the lanes and, for each, builds
 its system, runs Newton shooting on the 1-period map with the exact monodromy from the *first*
-seed that :func:`qcsep._orbits.settle` would try (the predictor if there is one, else the start
-itself), verifies the orbit with the rules of :mod:`qcsep._orbits` (absolute closure <= tol, the
+seed that :func:`qcsep.switching._orbit_search.settle` would try (the predictor if there is one, else the start
+itself), verifies the orbit with the rules of :mod:`qcsep.switching._orbit_search` (absolute closure <= tol, the
 mean tire force identity, the Floquet multipliers) and checks that the motion reaches it (the
-rule of :func:`qcsep._orbits._follows`). That is exactly the case where ``settle`` returns at its
+rule of :func:`qcsep.switching._orbit_search._follows`). That is exactly the case where ``settle`` returns at its
 first try with a period-1 orbit. Every other lane (another seed needed, a longer period, a motion
 that does not follow, chaos, a numerical failure) is computed for that r by the scalar path,
-``qcsep.nonlinear._steady`` with the same start and predictor, so every lane equals its
+``qcsep.switching.responses._steady`` with the same start and predictor, so every lane equals its
 ``frequency_sweep`` to rounding.
 
 What batching removes is the Python work per r: a ``_System``, recorders, the Newton loop and the
@@ -26,10 +26,10 @@ import numba
 import numpy as np
 import scipy.linalg.lapack
 
-from qcsep import _kernels
-from qcsep._orbits import STABILITY_MARGIN, _FOLLOW_MAX_BLOCKS, _NEWTON_ITER, linear_steady_start
-from qcsep._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_PERIOD, _System
-from qcsep.nonlinear import WINDOW, _steady
+from qcsep.switching import _propagation_kernels as _kernels
+from qcsep.switching._orbit_search import STABILITY_MARGIN, _FOLLOW_MAX_BLOCKS, _NEWTON_ITER, linear_steady_start
+from qcsep.switching._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_PERIOD, _System
+from qcsep.switching.responses import WINDOW, _steady
 from qcsep.suspension import Suspension
 
 _jit = numba.njit(cache=True, nogil=True)
@@ -53,7 +53,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
     phi = np.empty((7, 7))
     z = np.zeros(4)
     bound = 1e6 * (1.0 + y0) * max(1.0, r)
-    # -- Newton shooting (qcsep._orbits._newton, n = 1)
+    # -- Newton shooting (qcsep.switching._orbit_search._newton, n = 1)
     v = v_start.copy()
     for i in range(4):
         v[i] = seed[i] / sc[i]
@@ -116,7 +116,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
             v[i] += dv[i]
     if not found:
         return NEXT, z, 0.0, 0.0
-    # -- verification (qcsep._orbits._verified): the mean tire force, the multipliers
+    # -- verification (qcsep.switching._orbit_search._verified): the mean tire force, the multipliers
     mean_force = -a2 * contact[0] / period
     if not abs(mean_force - a2) <= (1.0 + eps) * closure / period + 1e-9 * a2:
         return NEXT, z, 0.0, 0.0
@@ -130,7 +130,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
         z[i] = v[i] * sc[i]
     hi, lo = _kernels.extremes(top_val, top_coef, top_hi, top_u)
     flight = rec_time[1]
-    # -- does the motion from z0 reach it? (qcsep._orbits._follows)
+    # -- does the motion from z0 reach it? (qcsep.switching._orbit_search._follows)
     e0 = z0 - z
     d0 = np.abs(e0).max()
     if mmax > 1.0 + STABILITY_MARGIN:
@@ -328,7 +328,7 @@ def sweep_lanes(eps: float, xi: float, alpha: np.ndarray, r_paths: np.ndarray, y
         guess = np.empty((lanes, 4))
         if k == 0:
             for lane in np.flatnonzero(~exists):  # frequency_sweep's error at an undamped resonance
-                from qcsep.nonlinear import _SWEEP_START_ADVICE
+                from qcsep.switching.responses import _SWEEP_START_ADVICE
 
                 linear_steady_start(cars[lane], float(rk[lane]), _SWEEP_START_ADVICE)
             z[:] = linear

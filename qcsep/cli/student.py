@@ -15,7 +15,7 @@ from pathlib import Path
 from qcsep._files import write_atomically
 
 #: The notebooks of a source checkout (``make student`` and ``python -m qcsep student`` read them).
-NOTEBOOKS = Path(__file__).resolve().parents[1] / "notebooks"
+NOTEBOOKS = Path(__file__).resolve().parents[2] / "notebooks"
 
 SOLUTION_TAG = "solution"
 INSTRUCTOR_TAG = "instructor"
@@ -131,11 +131,11 @@ def write_student_edition(out: str | Path, notebooks: str | Path = NOTEBOOKS) ->
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m qcsep.student --out DIR [--notebooks DIR]`` (``make student``)."""
+    """``python -m qcsep.cli.student --out DIR [--notebooks DIR]`` (``make student``)."""
     import argparse
 
     parser = argparse.ArgumentParser(
-        prog="python -m qcsep.student",
+        prog="python -m qcsep.cli.student",
         description="Write the student edition of the notebooks: solution cells (tag 'solution') removed, every output cleared.",
     )
     parser.add_argument("--out", required=True, help="folder to write (created if needed)")

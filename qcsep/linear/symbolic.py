@@ -1,7 +1,7 @@
 """Symbolic derivation (sympy) of the paper's linear results, and their lambdified numeric forms.
 
 Everything numeric in :mod:`qcsep.linear` is the lambdified code of the expressions derived here and in
-:mod:`qcsep.stable_forms`, written once into :mod:`qcsep._numeric_forms` (``tools/generate_numeric_forms.py``):
+:mod:`qcsep.linear.stable_forms`, written once into :mod:`qcsep.linear._numeric_forms` (``tools/generate_numeric_forms.py``):
 the derivation takes seconds of sympy, which no figure should wait for. ``tests/test_symbolic.py`` re-derives
 and checks the committed code against it. The ``numeric_*`` functions below lambdify in-process (cached).
 
@@ -17,7 +17,7 @@ The derivation follows the paper:
   at Y0 = 1 once the trivial root alpha = 0 is removed, quadratic otherwise);
 * the critical damping xi_c(eps) below which the boundary splits into two branches (Fig. 5);
 * forms of all of these without cancellation or overflow, each proved equal to the derived
-  expression, are in :mod:`qcsep.stable_forms`; those are what :mod:`qcsep.linear` evaluates.
+  expression, are in :mod:`qcsep.linear.stable_forms`; those are what :mod:`qcsep.linear` evaluates.
 """
 
 from __future__ import annotations
@@ -289,7 +289,7 @@ def _lambdify_broadcast(args: tuple, exprs: list[sp.Expr]) -> Fn:
         shape = np.broadcast_shapes(*(np.shape(v) for v in values))
         return [np.broadcast_to(np.asarray(v, dtype=float), shape) for v in fn(*values)]
 
-    evaluate.lambdified = fn  # type: ignore[attr-defined]  # sympy's code, which qcsep._numeric_codegen writes out
+    evaluate.lambdified = fn  # type: ignore[attr-defined]  # sympy's code, which qcsep.linear._numeric_codegen writes out
     return evaluate
 
 

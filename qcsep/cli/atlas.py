@@ -78,11 +78,11 @@ def _grid_axis(name: str):
     """The argparse type of ``--name``: parsed and checked as :func:`qcsep.atlas` checks it, so a bad value is named at once."""
 
     def parse(text: str) -> np.ndarray:
-        from qcsep.atlas import _axis
+        from qcsep.atlas.compute import check_axis
 
         values = parse_values(text)
         try:
-            return _axis(name, values)
+            return check_axis(name, values)
         except ValueError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
 

@@ -5,9 +5,9 @@ The public face of the switching model: :func:`simulate` (a time response), :fun
 continuing one branch) and :func:`poincare_samples` (a bifurcation diagram). Every steady response at
 one r, coexisting ones included, is :func:`qcsep.attractors`.
 
-* The propagator (:mod:`qcsep._propagator`) is exact between switches (matrix exponentials of the
+* The propagator (:mod:`qcsep.switching._propagator`) is exact between switches (matrix exponentials of the
   linear phases) and locates every lift-off and touch-down to ~1e-15 in time, however short the flight.
-* A steady state is a *verified* periodic orbit (:mod:`qcsep._orbits`): it re-closes under the
+* A steady state is a *verified* periodic orbit (:mod:`qcsep.switching._orbit_search`): it re-closes under the
   propagator to an absolute tolerance in static deflections, satisfies the period-average identity
   mean tire force = alpha^2 (the road carries the weight; derived from eqs. 1-3 in
   ``_orbits._mean_tire_force``), has its Floquet multipliers classified, has the minimal period,
@@ -28,12 +28,12 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from qcsep import _orbits
-from qcsep._orbits import check_limits, check_r, check_r_values, initial_state, linear_steady_start, progress_bar
+from qcsep.switching import _orbit_search as _orbits
+from qcsep.switching._orbit_search import check_limits, check_r, check_r_values, initial_state, linear_steady_start, progress_bar
 from qcsep._result_plots import PlotsResponse, PlotsSteadyState, PlotsSweep
-from qcsep._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
+from qcsep.switching._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
-from qcsep.attractors import follow_motion
+from qcsep.switching.attractors import follow_motion
 from qcsep.linear import relative_amplitude
 from qcsep.suspension import Suspension, check_suspension
 
@@ -193,7 +193,7 @@ class SteadyState(PlotsSteadyState):
         Largest Floquet multiplier modulus of the orbit (< 1: attracting); NaN if not converged.
     kind : str
         "periodic" (converged), "quasi-periodic" or "chaotic" (classified by the largest Lyapunov
-        exponent, see :mod:`qcsep.attractors`), or "unconverged" (none of these within the limits).
+        exponent, see :mod:`qcsep.switching.attractors`), or "unconverged" (none of these within the limits).
     stability : str or None
         "attracting" or "neutral" (xi = 0) for a converged orbit, else None.
     lyapunov : float

@@ -1,4 +1,4 @@
-"""The exact switching propagator of the quarter car (eqs. 1-3): private machinery of :mod:`qcsep.nonlinear`.
+"""The exact switching propagator of the quarter car (eqs. 1-3): private machinery of :mod:`qcsep.switching.responses`.
 
 The unsprung equation carries ``alpha^2 * min(Xt, 1)`` with ``Xt = Xu - Y``: in contact
 (``Xt < 1``) the tire pushes with ``alpha^2 (1 - Xt)``; in flight it carries nothing and only
@@ -22,7 +22,7 @@ How it is computed (no step-size controller anywhere):
   as the tire rises above ``Xt = 1`` by more than rounding (~1e-16). Each switch is then
   located by safeguarded Newton on that polynomial to ~1e-15 in time.
 
-The per-step work is compiled (:mod:`qcsep._kernels`, numba); this module holds the set-up,
+The per-step work is compiled (:mod:`qcsep.switching._propagation_kernels`, numba); this module holds the set-up,
 the recorders and the Python interface.
 
 States inside a :class:`_System` are *balanced* (one exact power-of-2 scaling per
@@ -40,11 +40,11 @@ from qcsep.suspension import Suspension
 
 
 class _LazyKernels:
-    """qcsep._kernels, imported on first use: ``import qcsep`` does not load numba (~50 MB, ~0.5 s)
+    """qcsep.switching._propagation_kernels, imported on first use: ``import qcsep`` does not load numba (~50 MB, ~0.5 s)
     for work that never runs the switching propagator (the linear model, separation maps)."""
 
     def __getattr__(self, name):
-        from qcsep import _kernels
+        from qcsep.switching import _propagation_kernels as _kernels
 
         value = getattr(_kernels, name)
         setattr(self, name, value)  # later lookups are plain attribute hits
@@ -65,7 +65,7 @@ _CONTACT, _FLIGHT = 0, 1
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
 _FACTORIALS = np.array([float(math.factorial(k)) for k in range(_DEGREE + 1)])
-_MAX_SWITCHES_PER_STEP = 64  # qcsep._kernels.MAX_SWITCHES_PER_STEP
+_MAX_SWITCHES_PER_STEP = 64  # qcsep.switching._propagation_kernels.MAX_SWITCHES_PER_STEP
 
 
 def _exit_brackets(q: np.ndarray, at_switch: bool):
@@ -73,7 +73,7 @@ def _exit_brackets(q: np.ndarray, at_switch: bool):
 
     ``at_switch``: the segment starts at a switch, where q(-1) = 0 and q must first rise;
     if it does not (the previous excursion was below rounding), return ``_CANCEL``.
-    (The compiled :func:`qcsep._kernels.exit_brackets`, for callers outside the kernels.)
+    (The compiled :func:`qcsep.switching._propagation_kernels.exit_brackets`, for callers outside the kernels.)
     """
     status, brackets, count = _kernels.exit_brackets(np.ascontiguousarray(q, dtype=float), bool(at_switch))
     if status == _kernels.CANCEL:
@@ -130,7 +130,7 @@ class _System:
         self.v_period_start = np.array([0, 0, 0, 0, 1.0, 0.0, 1.0]) / scale
         self.chunk = min(_CHUNK, n)
         # ||M h/2||_1 <= _TAU, so the degree-24 Taylor sums are the exponentials to rounding
-        # (scipy.linalg.expm costs ~8 ms per 7x7 call here); see qcsep._kernels.build.
+        # (scipy.linalg.expm costs ~8 ms per 7x7 call here); see qcsep.switching._propagation_kernels.build.
         self._set_stacks(*_kernels.build(mats, row, hh, self.chunk))
 
     def _set_stacks(self, e_step, powers, taylor, rows, e_half) -> None:
@@ -153,7 +153,7 @@ class _System:
     def mode_of(self, v: np.ndarray) -> int:
         return _CONTACT if float(self.row @ v) < 0.0 else _FLIGHT
 
-    # -- the integrator (the compiled kernels of qcsep._kernels)
+    # -- the integrator (the compiled kernels of qcsep.switching._propagation_kernels)
     def _call(self, rec: _Recorder, v, phi, kernel):
         """Run ``kernel(v, phi, use_phi)`` on copies; grow the recorder's buffers and repeat if they fill up."""
         use_phi = phi is not None

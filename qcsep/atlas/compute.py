@@ -2,7 +2,7 @@
 
 The paper's separation boundary (eq. 5, Figs. 4-6) is the *linear* limit: where the in-contact
 solution first needs the tire to pull. :func:`atlas` maps what the switching car (eqs. 1-3,
-:mod:`qcsep.nonlinear`) really does on a grid of designs and frequency ratios: for every
+:mod:`qcsep.switching.responses`) really does on a grid of designs and frequency ratios: for every
 (eps, xi, alpha) a sweep up and a sweep down in r, each steady state continued from the
 previous r (:func:`qcsep.frequency_sweep`), so coexisting responses show up as a ``bistable``
 band where the two sweeps land on different orbits.
@@ -70,10 +70,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from qcsep import _atlas_store
-from qcsep._atlas_execution import available_memory_bytes, gigabytes, run_blocks
+from qcsep.atlas import store as _atlas_store
+from qcsep.atlas.execution import available_memory_bytes, gigabytes, run_blocks
 from qcsep._validate import NONLINEAR_R_MAX, check_instance, check_integer, check_parameter, check_parameter_array, check_real_array
-from qcsep.attractors import attractors as find_attractors
+from qcsep.switching.attractors import attractors as find_attractors
 from qcsep.dimensional import QuarterCar, frequency_ratio
 from qcsep.linear import is_separated, relative_amplitude
 from qcsep.suspension import Suspension
@@ -140,7 +140,7 @@ def _require():
         import zarr  # noqa: F401
     except ImportError as exc:
         raise ImportError(f"{_EXTRA_HINT} ({exc})") from exc
-    import qcsep.atlas_accessor  # noqa: F401  (registers ds.qcsep on every Dataset)
+    import qcsep.atlas.accessor  # noqa: F401  (registers ds.qcsep on every Dataset)
 
     return xarray
 
@@ -151,11 +151,11 @@ def _require():
 def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
     """Up and down sweeps of every row (one alpha, all r); arrays of shape (alpha.size, r.size), r ascending.
 
-    The one seam of the nonlinear work: the batched row engine (:func:`qcsep._rows.sweep_lanes`)
+    The one seam of the nonlinear work: the batched row engine (:func:`qcsep.switching.lanes.sweep_lanes`)
     advances all 2 alpha.size sweeps (each row up and down) together, one r at a time, with the
     results of ``frequency_sweep(..., "up")`` and ``(..., "down")`` on each row.
     """
-    from qcsep._rows import sweep_lanes
+    from qcsep.switching.lanes import sweep_lanes
 
     r = np.sort(np.asarray(r, dtype=float))
     lanes = np.concatenate([alpha, alpha]).astype(float)
@@ -232,7 +232,8 @@ class _Grid:
         return {**_VARIABLES, **(_ATTRACTOR_VARIABLES if self.attractors else {})}
 
 
-def _axis(name: str, values) -> np.ndarray:
+def check_axis(name: str, values) -> np.ndarray:
+    """One axis of the grid (``alpha``, ``r``, ``eps``, ``xi`` or ``speed_kmh``) as a checked 1-d float array (also the command line's check)."""
     try:
         size = np.size(values)
     except (ValueError, TypeError):  # ragged: check_real_array says what is wrong
@@ -261,14 +262,14 @@ def _axis(name: str, values) -> np.ndarray:
 
 
 def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
-    grid_alpha = _axis("alpha", alpha)
+    grid_alpha = check_axis("alpha", alpha)
     if chunk is None:
         chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 4))
     return _Grid(
         alpha=grid_alpha,
-        r=_axis("r", r),
-        eps=_axis("eps", eps),
-        xi=_axis("xi", xi),
+        r=check_axis("r", r),
+        eps=check_axis("eps", eps),
+        xi=check_axis("xi", xi),
         y0=check_parameter("y0", y0),
         chunk=check_integer("chunk", chunk, 1),
         attractors=check_instance("attractors", attractors, bool),
@@ -367,7 +368,7 @@ def _car_axes(car: QuarterCar, given: dict, speed_kmh, wavelength_m, amplitude_m
         raise TypeError(f"atlas(car, ...) takes the car's own alpha, eps, xi and y0 and the speeds for r; do not pass {extra}")
     if speed_kmh is None or wavelength_m is None:
         raise TypeError("atlas(car, ...) needs speed_kmh= (a strictly increasing array, km/h) and wavelength_m= (the road's wavelength, m)")
-    speeds = _axis("speed_kmh", speed_kmh)
+    speeds = check_axis("speed_kmh", speed_kmh)
     suspension = car.nondimensional(amplitude_mm)
     return suspension, speeds, frequency_ratio(speeds, wavelength_m, car.scales), float(wavelength_m)
 

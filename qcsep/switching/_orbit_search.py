@@ -1,7 +1,7 @@
 """Periodic orbits of the switching quarter car: Newton shooting, verification, and the motion that reaches them.
 
-Private machinery shared by :mod:`qcsep.nonlinear` (``steady_state``, ``frequency_sweep``) and
-:mod:`qcsep.attractors`. Three rules make a reported orbit trustworthy:
+Private machinery shared by :mod:`qcsep.switching.responses` (``steady_state``, ``frequency_sweep``) and
+:mod:`qcsep.switching.attractors`. Three rules make a reported orbit trustworthy:
 
 1. **Verified.** Newton shooting on the n-period Poincare map stops only when the orbit re-closes
    under the exact propagator to an *absolute* tolerance in the model's units (static tire
@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from qcsep._propagator import _FLIGHT, _Recorder, _System
+from qcsep.switching._propagator import _FLIGHT, _Recorder, _System
 from qcsep._validate import NONLINEAR_R_MAX, check_integer, check_real, check_real_array
 from qcsep.linear import UndampedResonanceError, steady_state_amplitudes
 from qcsep.suspension import Suspension
@@ -86,7 +86,7 @@ def _mean_tire_force(sys: _System, rec: _Recorder, n: int) -> float:
 
 
 def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
-    """Newton shooting for a fixed point of the n-period map (compiled: :func:`qcsep._orbit_kernels.newton`).
+    """Newton shooting for a fixed point of the n-period map (compiled: :func:`qcsep.switching._shooting_kernels.newton`).
 
     Up to _NEWTON_ITER iterates, each run n periods with its monodromy; it stops when the closure
     ``max |P^n(z) - z|`` (absolute, physical) is <= tol, or fails: an iterate beyond the physical
@@ -94,7 +94,7 @@ def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
     do not improve the closure (not converging: stop paying for it).
     Returns (v, phi, rec, states, closure, periods used); ``v`` is None when it fails.
     """
-    from qcsep import _orbit_kernels  # (numba: loaded on first use, see qcsep._propagator._LazyKernels)
+    from qcsep.switching import _shooting_kernels as _orbit_kernels  # (numba: loaded on first use, see qcsep.switching._propagator._LazyKernels)
 
     rec = _Recorder(polys=True, events=False)
     v = np.array(v, dtype=float)

@@ -16,7 +16,7 @@ Two answers to "how often does my wheel leave the road?":
   force is Phi(-1 / DLC), and Rice's formula gives the rate of such events,
   (sigma_F' / sigma_F) exp(-1 / (2 DLC^2)) / (2 pi).
 * **exact**: :func:`simulate_road` runs the switching car (eqs. 1-3) over a sampled profile,
-  exactly (see :mod:`qcsep._road_propagator`), and counts what really happens.
+  exactly (see :mod:`qcsep.switching.road_propagator`), and counts what really happens.
 
 The Gaussian answer assumes that a wheel which "would pull" is still attached, and a symmetric
 distribution never puts more than half the time below zero. The real wheel flies instead, on a
@@ -49,16 +49,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.special
 
-from qcsep._road_response import (
-    DX_MIN_M,
-    MIN_SAMPLES_PER_WHEEL_HOP,
-    SPEED_RANGE_KMH,
-    RoadEvent,
-    RoadProfile,
-    RoadResponse,
-    check_speed_kmh,
-    simulate_road,
-)
+from qcsep.road.response import DX_MIN_M, MIN_SAMPLES_PER_WHEEL_HOP, RoadProfile, check_speed_kmh, simulate_road
 from qcsep._progress import progress_bar
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
@@ -68,20 +59,14 @@ __all__ = [
     "ROAD_CLASSES",
     "ISO_BAND",
     "N0",
-    "RoadProfile",
-    "RoadEvent",
-    "RoadResponse",
     "LiftOffRate",
     "iso8608_psd",
     "iso8608_profile",
     "dynamic_load_coefficient",
     "lift_off_probability",
     "lift_off_rate",
-    "simulate_road",
     "LiftOffComparison",
     "lift_off_monte_carlo",
-    "MIN_SAMPLES_PER_WHEEL_HOP",
-    "SPEED_RANGE_KMH",
     "SPATIAL_FREQUENCY_RANGE",
 ]
 

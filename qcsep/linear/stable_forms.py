@@ -1,14 +1,14 @@
-"""Forms of :mod:`qcsep.symbolic`'s expressions without cancellation or overflow, and their numeric versions.
+"""Forms of :mod:`qcsep.linear.symbolic`'s expressions without cancellation or overflow, and their numeric versions.
 
-The expanded polynomials of :mod:`qcsep.symbolic` are right in exact arithmetic but lose digits
+The expanded polynomials of :mod:`qcsep.linear.symbolic` are right in exact arithmetic but lose digits
 in floating point: the s^4 terms of Y0^2 |N|^2 and |D|^2 cancel as r -> oo,
 2 - 2 eps - 4 + 2 + 2 eps cancels in the boundary at r = 1, and s^4 overflows for r >~ 1e77.
 The forms here are built from factors that are each a difference of two numbers only where the
 quantity itself vanishes (a resonance, the boundary's own zero), and each is proved equal to the
-expression derived from eqs. (1)-(2) in :mod:`qcsep.symbolic` when it is first built. They are
+expression derived from eqs. (1)-(2) in :mod:`qcsep.linear.symbolic` when it is first built. They are
 written homogeneously in x = s / m and w = 1 / m with m = max(s, 1), so every factor is O(1) at
 any r: a polynomial p of degree k in s becomes p / m^k. :mod:`qcsep.linear` evaluates these, through their
-lambdified code in :mod:`qcsep._numeric_forms`.
+lambdified code in :mod:`qcsep.linear._numeric_forms`.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import functools
 
 import sympy as sp
 
-from qcsep.symbolic import (
+from qcsep.linear.symbolic import (
     Fn,
     Y0,
     _lambdify,

@@ -1,7 +1,7 @@
 """Linear (in-contact) frequency response, exact separation points and the closed-form boundary.
 
-All formulas are derived with sympy in :mod:`qcsep.symbolic` and :mod:`qcsep.stable_forms`; their lambdified
-numpy code is committed as :mod:`qcsep._numeric_forms` (checked against the derivation by the tests), so no
+All formulas are derived with sympy in :mod:`qcsep.linear.symbolic` and :mod:`qcsep.linear.stable_forms`; their lambdified
+numpy code is committed as :mod:`qcsep.linear._numeric_forms` (checked against the derivation by the tests), so no
 answer here waits for sympy. Nothing here is a grid search.
 The wheel is *separated* at a frequency ratio r when the linear relative tire displacement
 reaches the static tire deflection, y0 * |Xt/Y0| > 1 (paper, section 2.2 and eq. 5):
@@ -14,8 +14,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from qcsep import _numeric_forms as forms
-from qcsep._separation_roots import MAX_SEPARATION_POINTS, squared_separation_points
+from qcsep.linear import _numeric_forms as forms
+from qcsep.linear._batched_roots import MAX_SEPARATION_POINTS, squared_separation_points
 from qcsep._validate import check_parameter, check_parameter_array, check_real
 from qcsep.suspension import Suspension, check_suspension
 
@@ -47,7 +47,7 @@ def _homogeneous_coordinates(r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """x = s / m and w = 1 / m with m = max(s, 1), s = r^2, without forming s (no overflow at any r).
 
     Every polynomial of degree k in s divided by m^k is then a polynomial in x, w with O(1) terms
-    (see :mod:`qcsep.stable_forms`); at r <= 1, x = s and w = 1 exactly.
+    (see :mod:`qcsep.linear.stable_forms`); at r <= 1, x = s and w = 1 exactly.
     """
     m = np.maximum(r, 1.0)
     t = r / m
@@ -123,7 +123,7 @@ def is_separated(r, alpha, *, eps, xi, y0=1.0) -> np.ndarray:
 def _separation_margin(r, alpha, eps, xi, y0) -> np.ndarray:
     """A number with the sign of y0^2 |N|^2 - |D|^2: positive exactly where the wheel separates.
 
-    The bracket -Q beta^2 + 2 R beta + (y0^2 - 1) M of :mod:`qcsep.symbolic`
+    The bracket -Q beta^2 + 2 R beta + (y0^2 - 1) M of :mod:`qcsep.linear.symbolic`
     (beta = (alpha / r)^2, all terms O(1) at any r), so the s^4 terms that cancel in
     y0^2 |N|^2 - |D|^2 at y0 = 1 are never formed; at y0 = 1 its factor beta > 0 is left out,
     so the sign survives even where beta underflows (r > 1e154). Far below y0 = 1 (separation
@@ -237,7 +237,7 @@ def separation_band(r, eps, *, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     """
     r, eps, xi, y0 = _broadcast_checked(r=r, eps=eps, xi=xi, y0=y0)
     # The condition is -Q beta^2 + 2 R beta + (y0^2 - 1) M > 0 in beta = (alpha / r)^2
-    # (qcsep.stable_forms.separation_terms_homogeneous, all terms O(1) at any r): a downward
+    # (qcsep.linear.stable_forms.separation_terms_homogeneous, all terms O(1) at any r): a downward
     # parabola in beta, as Q >= 0.
     x, w = _homogeneous_coordinates(r)
     q, rr, m = forms.separation_terms_homogeneous(x, w, eps, xi)
@@ -245,7 +245,7 @@ def separation_band(r, eps, *, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     # Two forms of the discriminant: R^2 + Q c0 adds positive terms for y0 >= 1 (and is R^2,
     # exactly, at y0 = 1, so the gap's edges where R = 0 stay sharp); for y0 < 1 it cancels
     # where the band closes, and so does the Lagrange form y0^2 Q M - 4 xi^2 eps^2 x^3 w
-    # (qcsep.stable_forms): of the two, the one with the smaller terms is kept.
+    # (qcsep.linear.stable_forms): of the two, the one with the smaller terms is kept.
     disc_direct = rr * rr + q * c0
     disc_lagrange = forms.boundary_discriminant_homogeneous(x, w, eps, xi, y0)
     y2qm = y0 * y0 * q * m
@@ -314,7 +314,7 @@ def separation_boundary(r, eps, *, xi, y0=1.0) -> np.ndarray:
     if np.all(np.asarray(y0) == 1.0):
         r, eps, xi = _broadcast_checked(r=r, eps=eps, xi=xi)
         check_parameter_array("y0", y0)
-        # alpha_b^2 = 2 R s / Q (qcsep.stable_forms.separation_terms_homogeneous): R and Q are
+        # alpha_b^2 = 2 R s / Q (qcsep.linear.stable_forms.separation_terms_homogeneous): R and Q are
         # products of differences, so nothing cancels at r = 1 as xi -> 0 (the limit is
         # 2 (1 + eps)) and nothing overflows as r -> oo (alpha_b -> sqrt(2) r).
         x, w = _homogeneous_coordinates(r)

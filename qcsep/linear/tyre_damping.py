@@ -104,7 +104,7 @@ def force_transfer_function() -> tuple[Any, Any]:
     Examples
     --------
     >>> import sympy as sp
-    >>> from qcsep import symbolic
+    >>> from qcsep.linear import symbolic
     >>> num, den = force_transfer_function()
     >>> paper_num, paper_den = symbolic.transfer_function()
     >>> sp.cancel((num / den).subs(ETA_T(), 0) + paper_num / paper_den)  # no damper: -Xt/Y0 of the paper
@@ -112,7 +112,7 @@ def force_transfer_function() -> tuple[Any, Any]:
     """
     import sympy as sp
 
-    from qcsep import symbolic as sy
+    from qcsep.linear import symbolic as sy
 
     eta = ETA_T()
     d = sp.Derivative
@@ -150,13 +150,13 @@ def separation_polynomial_derived() -> Any:
     Examples
     --------
     >>> import sympy as sp
-    >>> from qcsep import symbolic as sy
+    >>> from qcsep.linear import symbolic as sy
     >>> sp.degree(separation_polynomial_derived(), sy.s)
     5
     """
     import sympy as sp
 
-    from qcsep import symbolic as sy
+    from qcsep.linear import symbolic as sy
 
     num, den = force_transfer_function()
 
@@ -231,7 +231,7 @@ def tyre_force_amplitude(car: Suspension, r, *, tyre_damping: float) -> np.ndarr
     eta = check_tyre_damping(tyre_damping)
     r = check_real_array("r", r, lower=0.0, upper=R_MAX)
     if eta == 0.0:
-        from qcsep.linear import relative_amplitude
+        from qcsep.linear.separation import relative_amplitude
 
         return np.asarray(relative_amplitude(car, r), dtype=float)
     alpha2, eps, xi = car.alpha**2, car.eps, car.xi
@@ -274,7 +274,7 @@ def separation_points_with_tyre_damping(car: Suspension, tyre_damping: float) ->
     car = check_suspension(car, "car")
     eta = check_tyre_damping(tyre_damping)
     if eta == 0.0:
-        from qcsep.linear import separation_points
+        from qcsep.linear.separation import separation_points
 
         return separation_points(car)
     from scipy.optimize import brentq
@@ -328,7 +328,7 @@ def separation_boundary_with_tyre_damping(r, *, eps, xi, tyre_damping: float, y0
     """
     eta = check_tyre_damping(tyre_damping)
     if eta == 0.0:
-        from qcsep.linear import separation_boundary
+        from qcsep.linear.separation import separation_boundary
 
         return separation_boundary(r, eps, xi=xi, y0=y0)
     r = check_real_array("r", r, lower=0.0, upper=R_MAX)

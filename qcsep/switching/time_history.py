@@ -14,7 +14,7 @@ import numpy as np
 
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.linear import UndampedResonanceError
-from qcsep.nonlinear import Response, SteadyState, simulate, steady_state
+from qcsep.switching.responses import Response, SteadyState, simulate, steady_state
 from qcsep.suspension import Suspension
 
 __all__ = ["TIME_INITIAL", "TimeHistory", "time_history"]
@@ -29,13 +29,13 @@ class TimeHistory:
 
     Attributes
     ----------
-    response : qcsep.nonlinear.Response
+    response : qcsep.switching.responses.Response
     initial : str
         What was asked for: ``"steady"``, ``"rest"`` or ``"linear"``.
     start : str
         What was simulated; differs from ``initial`` only at an undamped resonance, where no
         linear steady state exists and the car starts from rest (``note`` says so).
-    steady : qcsep.nonlinear.SteadyState or None
+    steady : qcsep.switching.responses.SteadyState or None
         The steady state of the switching model at this r (from the linear steady state for
         ``"steady"`` and ``"linear"``, from rest for ``"rest"``): period multiple, convergence;
         None for a response drawn as it was simulated (``initial == start == "given"``).
@@ -54,18 +54,18 @@ class TimeHistory:
         return self.response.flight_intervals
 
 
-def _check_initial(initial) -> str:
+def check_initial(initial) -> str:
     if not isinstance(initial, str) or initial not in TIME_INITIAL:
         raise ValueError(f"initial must be one of {TIME_INITIAL}; got {initial!r}")
     return initial
 
 
-def _check_r_positive(r) -> float:
+def check_r_positive(r) -> float:
     # A time response needs a finite forcing period 2 pi / r.
     return check_real("r", r, lower=0.0, inclusive=False)
 
 
-def _check_periods(periods) -> float:
+def check_periods(periods) -> float:
     return check_real("periods", periods, lower=0.0, inclusive=False)
 
 
@@ -82,7 +82,7 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
         Window length in forcing periods T = 2π/r, > 0.
     initial : {"steady", "rest", "linear"}
         ``"steady"``: the steady (periodic, if found) response of the switching model, from
-        :func:`qcsep.nonlinear.steady_state` started on the linear steady state; the window
+        :func:`qcsep.switching.responses.steady_state` started on the linear steady state; the window
         begins at τ = 0 on that orbit. ``"rest"``: from static equilibrium at τ = 0, the
         start-up transient included. ``"linear"``: from the linear (always-in-contact)
         steady state at τ = 0, i.e. ``simulate(initial="steady")``.
@@ -102,9 +102,9 @@ def time_history(suspension: Suspension, r: float, *, periods: float = 4, initia
     True
     """
     check_instance("suspension", suspension, Suspension)
-    r = _check_r_positive(r)
-    periods = _check_periods(periods)
-    initial = _check_initial(initial)
+    r = check_r_positive(r)
+    periods = check_periods(periods)
+    initial = check_initial(initial)
     spp = check_integer("samples_per_period", samples_per_period, 8)
     start, note = initial, ""
     try:

@@ -2,7 +2,7 @@
 
 Importing this module registers the accessor; :func:`qcsep.atlas` and :func:`qcsep.atlas_to_zarr`
 import it, so any Dataset is ``ds.qcsep``-ready once an atlas was computed. A Dataset opened from a
-store (``xarray.open_zarr``) in a fresh session needs ``import qcsep.atlas_accessor`` first.
+store (``xarray.open_zarr``) in a fresh session needs ``import qcsep.atlas.accessor`` first.
 Any ``.sel`` / ``.isel`` slice of an atlas works: a dimension selected away comes back as one of length 1.
 """
 
@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import xarray
 
-from qcsep._atlas_store import DIMS
+from qcsep.atlas.store import DIMS
 
 __all__ = ["AtlasAccessor", "as_atlas", "BOUNDARY_SOURCES"]
 

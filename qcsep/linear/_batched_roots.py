@@ -1,9 +1,9 @@
 """Batched real roots of the separation polynomial (the engine of :func:`qcsep.separation_points_many`).
 
-The separation condition y0^2 |N|^2 = |D|^2 is a polynomial P in s = r^2 (:mod:`qcsep.symbolic`):
+The separation condition y0^2 |N|^2 = |D|^2 is a polynomial P in s = r^2 (:mod:`qcsep.linear.symbolic`):
 a cubic at y0 = 1, a quartic otherwise. Its expanded coefficients cancel badly near tangencies
 (close pairs of roots) and at small y0, so they only give the critical points (roots of dP/ds);
-the roots themselves come from P evaluated in the forms of :mod:`qcsep.stable_forms`, bracketed
+the roots themselves come from P evaluated in the forms of :mod:`qcsep.linear.stable_forms`, bracketed
 between consecutive critical points (where P is monotone) and found by Newton with bisection as
 the fallback.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from qcsep import _numeric_forms as forms
+from qcsep.linear import _numeric_forms as forms
 
 MAX_SEPARATION_POINTS = 4  # the separation polynomial is at most a quartic in s = r^2
 _ULP = np.finfo(float).eps
@@ -39,7 +39,7 @@ def _separation_function(s, alpha, eps, xi, y0, s_1, s_2) -> tuple[np.ndarray, n
     """P(s), dP/ds and the size of P's terms, evaluated unexpanded (accurate where the expanded
     coefficients cancel).
 
-    Of the two forms of :func:`qcsep.stable_forms.separation_function_forms` the one with the
+    Of the two forms of :func:`qcsep.linear.stable_forms.separation_function_forms` the one with the
     smaller terms, so the smaller rounding error, is kept point by point.
     """
     p_a, scale_a, p_b, scale_b, dp = forms.separation_function(s, alpha, eps, xi, y0, s_1, s_2)

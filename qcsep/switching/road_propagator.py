@@ -1,6 +1,6 @@
 """Exact switching response of the quarter car to a sampled road, linear between samples.
 
-The engine behind :func:`qcsep.simulate_road` (:mod:`qcsep._road_response`). It works in the
+The engine behind :func:`qcsep.simulate_road` (:mod:`qcsep.road.response`). It works in the
 paper's nondimensional variables (time tau = omega_s t, displacements in static tire
 deflections delta, see :class:`qcsep.Suspension`): eqs. (1)-(3) with the road Y(tau) piecewise
 linear.
@@ -18,7 +18,7 @@ Why no switch is missed: within a step the gap ``Xt - 1 = Xu - Y - 1`` is a Tayl
 start state; the step is short enough (``||M h / 2||_1 <= 1.5`` after balancing, sub-steps if
 needed) that the truncation is below 1e-20. A step is *proved* switch-free when the constant
 coefficient outweighs the sum of the others' moduli; every other step goes to the switch
-finder of :mod:`qcsep.nonlinear` (critical points from companion-matrix eigenvalues, then
+finder of :mod:`qcsep.switching.responses` (critical points from companion-matrix eigenvalues, then
 safeguarded Newton), so a flight is found however short it is, as long as the tire rises
 above ``Xt = 1`` by more than rounding.
 """
@@ -31,8 +31,8 @@ import numpy as np
 import scipy.linalg
 
 # The switch finder is shared with the sinusoidal propagator. Its home moves to
-# qcsep._propagator when qcsep/nonlinear.py is split; this is the only import to change.
-from qcsep._propagator import _CANCEL, _exit_brackets, _refine
+# qcsep.switching._propagator when qcsep/switching/responses.py is split; this is the only import to change.
+from qcsep.switching._propagator import _CANCEL, _exit_brackets, _refine
 from qcsep.suspension import Suspension
 
 CONTACT, FLIGHT = 0, 1

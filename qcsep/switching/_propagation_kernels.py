@@ -1,15 +1,15 @@
-"""Compiled kernels of the exact switching propagator (private; see :mod:`qcsep._propagator`).
+"""Compiled kernels of the exact switching propagator (private; see :mod:`qcsep.switching._propagator`).
 
 A forcing period is sequential scalar work (screening each step's Taylor polynomial of
 ``Xt - 1``; at a possible switch its critical points, the sign scan, safeguarded Newton, the
 re-expansion after the switch) that numpy cannot vectorise: numba compiles it (``cache=True``:
 once per checkout, then loaded from ``__pycache__``). The algorithm is the one documented in
-:mod:`qcsep._propagator`, step for step.
+:mod:`qcsep.switching._propagator`, step for step.
 
 ``S = (ES, P, T, R, E)``: a system's stacks per mode (full-step exponential (2, 7, 7), its
 powers (2, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (2, 25, 7, 7), Taylor rows of
 ``Xt - 1`` (2, 25, 7), half-step exponential (2, 7, 7)); ``rec``: a recorder's arrays
-(:class:`qcsep._propagator._Recorder`); ``v`` and ``phi`` are updated in place. Status codes:
+(:class:`qcsep.switching._propagator._Recorder`); ``v`` and ``phi`` are updated in place. Status codes:
 0 done, 2 a recorder buffer is full (the caller grows it and repeats the call from its saved
 state), 3 too many switches in one step.
 """

@@ -4,7 +4,7 @@ At low damping the switching quarter car (eqs. 1-3) can settle on different resp
 where it starts: a contact orbit and a hopping orbit, orbits of period 2 and 3, a quasi-periodic
 motion (a closed invariant curve on the Poincare section) or chaos. :func:`attractors` starts the
 motion from many states, follows each one until it reaches a verified periodic orbit (see
-:mod:`qcsep._orbits`) or, failing that, measures its largest Lyapunov exponent from the exact
+:mod:`qcsep.switching._orbit_search`) or, failing that, measures its largest Lyapunov exponent from the exact
 Jacobians of the propagator (the vector field is continuous at ``Xt = 1``, so the saltation matrix
 of a switch is the identity and the Jacobian of a period is a plain product of matrix exponentials).
 
@@ -28,8 +28,8 @@ from typing import Literal
 import numpy as np
 from scipy.spatial import cKDTree
 
-from qcsep._orbits import check_r, check_tol, linear_steady_start, measures, settle
-from qcsep._propagator import _Recorder, _System
+from qcsep.switching._orbit_search import check_r, check_tol, linear_steady_start, measures, settle
+from qcsep.switching._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_real_array
 from qcsep.suspension import check_suspension
 
@@ -90,7 +90,7 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
     (shear), which this estimate reads as at most 2 log(2) / periods ~ 0.005 for 256 periods.
     The balanced coordinates are a fixed diagonal rescaling, which does not change exponents.
     """
-    from qcsep import _orbit_kernels  # (numba: loaded on first use)
+    from qcsep.switching import _shooting_kernels as _orbit_kernels  # (numba: loaded on first use)
 
     rec = _Recorder(polys=True, events=False)
     settle_in = periods // 2
@@ -116,7 +116,7 @@ def _first_look(sys: _System, max_periods: int) -> int:
 def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256) -> dict:
     """The fields of a :class:`qcsep.SteadyState`: the response the motion from z0 reaches.
 
-    A verified orbit (:func:`qcsep._orbits.settle`) if the motion reaches one. Otherwise the motion
+    A verified orbit (:func:`qcsep.switching._orbit_search.settle`) if the motion reaches one. Otherwise the motion
     is looked at (Lyapunov exponent, stationarity) once a damped transient would have decayed
     (:func:`_first_look`), and again after every doubling; the search stops early when two
     windows in a row classify it alike (a transient can look chaotic for a window or so), else at

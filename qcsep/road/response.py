@@ -1,7 +1,7 @@
 """A sampled road profile and the exact switching response of a quarter car driven over it.
 
 :class:`RoadProfile`, :func:`simulate_road` and its :class:`RoadResponse`, all re-exported by
-:mod:`qcsep.road`; the propagation itself is :mod:`qcsep._road_propagator`.
+:mod:`qcsep.road`; the propagation itself is :mod:`qcsep.switching.road_propagator`.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from threadpoolctl import threadpool_limits
 
 from qcsep._progress import progress_bar
 from qcsep._result_plots import PlotsRoadResponse
-from qcsep._road_propagator import CONTACT, RoadSystem, substeps_needed
+from qcsep.switching.road_propagator import CONTACT, RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 
@@ -236,7 +236,7 @@ def simulate_road(
     propagation with ramp forcing (the road height and slope are carried as extra states of a
     matrix exponential), in contact with the tire force kt (y - xu + delta) and in flight
     with none. Every lift-off and touch-down is located as a root of the gap, however short
-    the flight (see :mod:`qcsep._road_propagator`). Long stiff intervals are split into equal
+    the flight (see :mod:`qcsep.switching.road_propagator`). Long stiff intervals are split into equal
     sub-steps (exact too: the road is linear on each), and the output then has their times.
 
     The car starts from rest in static equilibrium on the first sample, Xs = Xu = y(0).

@@ -1,7 +1,7 @@
 """Compiled loops of the steady-state search (private): Newton shooting, the Lyapunov sum.
 
-They drive the propagator's kernels (:mod:`qcsep._kernels`) for :mod:`qcsep._orbits` and
-:mod:`qcsep.attractors`; compiled with numba for the same reason (per-iterate work on 4x4 and
+They drive the propagator's kernels (:mod:`qcsep.switching._propagation_kernels`) for :mod:`qcsep.switching._orbit_search` and
+:mod:`qcsep.switching.attractors`; compiled with numba for the same reason (per-iterate work on 4x4 and
 7x7 matrices, where numpy's call overhead is most of the cost).
 """
 
@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from qcsep._kernels import OK, POLYS, _jit, run_periods
+from qcsep.switching._propagation_kernels import OK, POLYS, _jit, run_periods
 
 
 @_jit
@@ -35,7 +35,7 @@ def lyapunov_sum(phis, settle_in):
 
 @_jit
 def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_start, rec, h, hh, chunk):
-    """Newton shooting for a fixed point of the n-period map (the loop of :func:`qcsep._orbits._newton`).
+    """Newton shooting for a fixed point of the n-period map (the loop of :func:`qcsep.switching._orbit_search._newton`).
 
     Each iterate runs n periods with its monodromy into ``phi``, its states into ``vs`` and its
     measures into ``rec`` (cleared first). Returns (status: 0 converged, 1 failed, 3 too many
