@@ -145,11 +145,11 @@ def throughput(results: dict) -> None:
     cpu0 = time.process_time()
     _, base = timed(lambda: sweep_rows(alpha, R_ROW), repeats=2)
     base_cpu = (time.process_time() - cpu0) / 2
-    qcsep.atlas(alpha[:2], R_ROW[:4], EPS, XI, chunk=1, progress=False)  # start the pool (measured in 4)
+    qcsep.atlas(alpha[:2], R_ROW[:4], eps=EPS, xi=XI, chunk=1, progress=False)  # start the pool (measured in 4)
     fast, cpus = [], []
     for _ in range(2):
         c0 = cpu_seconds()
-        _, (t,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, progress=False))
+        _, (t,) = timed(lambda: qcsep.atlas(alpha, R_ROW, eps=EPS, xi=XI, progress=False))
         fast.append(t)
         cpus.append(cpu_seconds() - c0)
     b, a = min(base), min(fast)
@@ -171,7 +171,7 @@ def throughput(results: dict) -> None:
 def big_atlas(results: dict, n_alpha: int, n_r: int) -> None:
     alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
     cpu0 = cpu_seconds()  # the pool is warm from the measures before
-    ds, (t,) = timed(lambda: qcsep.atlas(alpha, r, EPS, XI, progress=False))
+    ds, (t,) = timed(lambda: qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False))
     cpu = cpu_seconds() - cpu0
     results["big"] = (t, cpu)
     print(
@@ -188,15 +188,15 @@ def scaling(results: dict) -> None:
 
     alpha = np.linspace(1.0, 10.0, 40)
     c0 = cpu_seconds()
-    one, (t1,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, workers=1, progress=False))
+    one, (t1,) = timed(lambda: qcsep.atlas(alpha, R_ROW, eps=EPS, xi=XI, workers=1, progress=False))
     c1 = cpu_seconds()
-    two, (t2,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, workers=2, progress=False))
+    two, (t2,) = timed(lambda: qcsep.atlas(alpha, R_ROW, eps=EPS, xi=XI, workers=2, progress=False))
     c2 = cpu_seconds()
     xr.testing.assert_identical(one, two)
     t_start = time.perf_counter()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
         started = time.perf_counter() - t_start
-        remote, (tc,) = timed(lambda: qcsep.atlas(alpha, R_ROW, EPS, XI, client=client, progress=False))
+        remote, (tc,) = timed(lambda: qcsep.atlas(alpha, R_ROW, eps=EPS, xi=XI, client=client, progress=False))
     xr.testing.assert_identical(one, remote)
     results["scaling"] = (t1, t2, tc)
     print(
@@ -212,12 +212,12 @@ def schedulers(results: dict) -> None:
     atlas_module = __import__("qcsep.atlas", fromlist=["_grid"])
     alpha = np.linspace(1.0, 10.0, 8)
     __import__("qcsep.atlas.execution", fromlist=["shutdown_pool"]).shutdown_pool()
-    _, (cold,) = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False))
-    _, warm = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, progress=False), repeats=2)
+    _, (cold,) = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], eps=EPS, xi=XI, chunk=1, progress=False))
+    _, warm = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], eps=EPS, xi=XI, chunk=1, progress=False), repeats=2)
     grid = atlas_module._grid(alpha, R_ROW[::4], EPS, XI, 1.0, 1)
     blocks = [dask.delayed(atlas_module._compute_block)(*grid.payload(t)) for t in grid.tasks()]
     _, dask_times = timed(lambda: dask.compute(*blocks, scheduler="processes", num_workers=os.cpu_count()), repeats=2)
-    _, serial = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], EPS, XI, chunk=1, workers=1, progress=False))
+    _, serial = timed(lambda: qcsep.atlas(alpha, R_ROW[::4], eps=EPS, xi=XI, chunk=1, workers=1, progress=False))
     results["schedulers"] = (cold, min(warm), min(dask_times), serial[0])
     print(
         f"4. 8 x 50 atlas, 8 tasks: kept process pool {cold:.2f} s cold, {min(warm):.2f} s warm; "

@@ -48,7 +48,7 @@ def best_of(n: int, work) -> float:
 
 def main() -> int:
     print(f"load average {os.getloadavg()[0]:.2f} (1 min), {os.cpu_count()} cores")
-    chart = lambda **kw: qcsep.design_chart(CAR, "C", 100.0, ks_n_per_m=KS, cs_n_s_per_m=CS, travel_limit_m=0.08, **kw)  # noqa: E731
+    chart = lambda **kw: qcsep.design_chart(CAR, "C", speed_kmh=100.0, ks_n_per_m=KS, cs_n_s_per_m=CS, travel_limit_m=0.08, **kw)  # noqa: E731
     chart()  # warm: imports
     chart(harmonic=HARMONIC)
     t_chart = best_of(3, chart)
@@ -58,11 +58,13 @@ def main() -> int:
         for k in range(BASELINE_DESIGNS):
             i, j = divmod(k, CS.size)
             car = qcsep.QuarterCar(ms=CAR.ms, mu=CAR.mu, ks=KS[i], kt=CAR.kt, cs=CS[j], g=CAR.g)
-            qcsep.ride_metrics(car, "C", 100.0, travel_limit_m=0.08)
+            qcsep.ride_metrics(car, "C", speed_kmh=100.0, travel_limit_m=0.08)
 
     t_base = best_of(1, baseline) * KS.size * CS.size / BASELINE_DESIGNS
-    t_opt = best_of(3, lambda: qcsep.optimize_suspension(CAR, "C", [60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08))
-    best = qcsep.optimize_suspension(CAR, "C", [60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
+    t_opt = best_of(
+        3, lambda: qcsep.optimize_suspension(CAR, "C", speeds_kmh=[60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
+    )
+    best = qcsep.optimize_suspension(CAR, "C", speeds_kmh=[60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
     print(f"design_chart 200 x 200:                 {t_chart:.3f} s")
     print(f"design_chart 200 x 200 + harmonic check: {t_harmonic:.3f} s")
     print(f"baseline, ride_metrics per design:      {t_base:.1f} s for 40,000 designs (from {BASELINE_DESIGNS}); ratio {t_base / t_chart:.0f}x")

@@ -255,7 +255,7 @@ def low_damping() -> dict[str, bool]:
         start = time.perf_counter()
         found = qcsep.attractors(ATTRACTOR_CAR, r)
         attractor_s.append(time.perf_counter() - start)
-        summary = ", ".join(f"{a.kind} {a.period or ''} ({a.basin_share:.0%})".replace(" (", "(") for a in found)
+        summary = ", ".join(f"{a.kind} {a.period_multiple or ''} ({a.basin_share:.0%})".replace(" (", "(") for a in found)
         print(f"attractors (3, 8, 0.08), r = {r}: {attractor_s[-1]:.2f} s, {len(found)} found: {summary}")
     return {
         f"low-damping sweep ratio >= {TARGET_LOW_RATIO:g}x (wall and CPU)": min(ratio, ratio_cpu) >= TARGET_LOW_RATIO,

@@ -84,11 +84,11 @@ def main() -> int:
     print("class | lift-offs/km | exact s/10 km | exact ms/km | solve_ivp s/km | ratio | agreement (flight fraction, lift-offs)")
     for road_class in CLASSES:
         road = qcsep.iso8608_profile(road_class, LENGTH_M, dx_m=DX_M, seed=SEED)
-        qcsep.simulate_road(CAR, road, SPEED_KMH, progress=False)  # warm-up
+        qcsep.simulate_road(CAR, road, speed_kmh=SPEED_KMH, progress=False)  # warm-up
         times = []
         for _ in range(3):
             t0 = time.perf_counter()
-            response = qcsep.simulate_road(CAR, road, SPEED_KMH, progress=False)
+            response = qcsep.simulate_road(CAR, road, speed_kmh=SPEED_KMH, progress=False)
             times.append(time.perf_counter() - t0)
         exact_10km = min(times)
         exact_per_km = exact_10km / (LENGTH_M / 1e3)
@@ -100,7 +100,7 @@ def main() -> int:
             ff_ref, lifts_ref = baseline(CAR, stretch, SPEED_KMH)
             base_times.append(time.perf_counter() - t0)
         base_per_km = min(base_times) / (BASELINE_M / 1e3)
-        short = qcsep.simulate_road(CAR, stretch, SPEED_KMH, transient_s=0.0, progress=False)
+        short = qcsep.simulate_road(CAR, stretch, speed_kmh=SPEED_KMH, transient_s=0.0, progress=False)
         d_ff, d_n = abs(short.flight_fraction - ff_ref), abs(short.lift_offs - lifts_ref)
         ratio = base_per_km / exact_per_km
         print(

@@ -118,7 +118,7 @@ class PlotsRoadResponse:
         Examples
         --------
         >>> import qcsep
-        >>> drive = qcsep.simulate_road(qcsep.preset("sedan"), qcsep.iso8608_profile("E", 200.0, seed=1), 80.0)
+        >>> drive = qcsep.simulate_road(qcsep.preset("sedan"), qcsep.iso8608_profile("E", 200.0, seed=1), speed_kmh=80.0)
         >>> fig = drive.plot(window_m=40.0)
         >>> fig.data.response is drive, fig.data.road_class
         (True, None)

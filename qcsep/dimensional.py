@@ -355,7 +355,7 @@ def preset(name: str) -> QuarterCar:
         raise ValueError(f"unknown preset {name!r}; allowed: {', '.join(PRESETS)}") from None
 
 
-def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarray:
+def frequency_ratio(speed_kmh, wavelength_m: float, *, scales: Scales) -> np.ndarray:
     """Frequency ratio r = omega / omega_s of a sinusoidal road driven over at a speed.
 
     The wheel is excited at omega = 2 pi v / lambda (rad/s), v in m/s.
@@ -377,7 +377,7 @@ def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarra
     Examples
     --------
     >>> scales = preset("sedan").scales  # omega_s = 8 rad/s
-    >>> round(float(frequency_ratio(36.0, 2 * np.pi, scales)), 12)  # 10 m/s: omega = 10 rad/s
+    >>> round(float(frequency_ratio(36.0, 2 * np.pi, scales=scales)), 12)  # 10 m/s: omega = 10 rad/s
     1.25
     """
     speed = check_real_array("speed_kmh", speed_kmh, lower=0.0, unit="km/h")
@@ -386,7 +386,7 @@ def frequency_ratio(speed_kmh, wavelength_m: float, scales: Scales) -> np.ndarra
     return 2.0 * np.pi * (speed / KMH_PER_M_PER_S) / (wavelength * scales.omega_s)
 
 
-def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
+def road_speed_kmh(r, wavelength_m: float, *, scales: Scales) -> np.ndarray:
     """Speed in km/h at which a road of a given wavelength excites frequency ratio r.
 
     The inverse of :func:`frequency_ratio`: v = r omega_s lambda / (2 pi).
@@ -407,7 +407,7 @@ def road_speed_kmh(r, wavelength_m: float, scales: Scales) -> np.ndarray:
     Examples
     --------
     >>> scales = preset("sedan").scales
-    >>> road_speed_kmh([0.0, 1.25], 2 * np.pi, scales).round(12)
+    >>> road_speed_kmh([0.0, 1.25], 2 * np.pi, scales=scales).round(12)
     array([ 0., 36.])
     """
     r = check_parameter_array("r", r)

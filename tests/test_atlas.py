@@ -37,13 +37,13 @@ def test_dims_coords_and_attrs(grid_atlas):
         np.testing.assert_array_equal(ds[name].values, values)
     assert ds.attrs["y0"] == 1.0 and ds.attrs["qcsep_version"] == qcsep.__version__
     expected = {"linear_max_xt", "linear_separated", "bistable"} | {
-        f"{d}_{v}" for d in ("up", "down") for v in ("max_xt", "flight_fraction", "period", "converged", "kind")
+        f"{d}_{v}" for d in ("up", "down") for v in ("max_xt", "flight_fraction", "period_multiple", "converged", "kind")
     }
     assert set(ds.data_vars) == expected
 
 
 def test_scalars_become_length_one_dimensions():
-    ds = qcsep.atlas(3.0, [0.5, 1.0], 8.0, 0.2, progress=False)
+    ds = qcsep.atlas(3.0, [0.5, 1.0], eps=8.0, xi=0.2, progress=False)
     assert ds.sizes == {"eps": 1, "xi": 1, "alpha": 1, "r": 2}
 
 
@@ -58,7 +58,7 @@ def test_every_row_equals_its_frequency_sweeps(grid_atlas):
                     sweep = qcsep.frequency_sweep(car, r, direction=direction, progress=False)
                     np.testing.assert_allclose(cell[f"{direction}_max_xt"], sweep.max_xt[order], rtol=1e-9, atol=1e-12)
                     np.testing.assert_allclose(cell[f"{direction}_flight_fraction"], sweep.flight_fraction[order], atol=1e-9)
-                    np.testing.assert_array_equal(cell[f"{direction}_period"], sweep.period_multiple[order])
+                    np.testing.assert_array_equal(cell[f"{direction}_period_multiple"], sweep.period_multiple[order])
                     np.testing.assert_array_equal(cell[f"{direction}_converged"], sweep.converged[order])
                     # The kind is stored as a code; the coding is written out here, not read from the module.
                     names = {0: "periodic", 1: "quasi-periodic", 2: "chaotic", 3: "unconverged"}
@@ -78,7 +78,7 @@ def test_low_damping_kinds_reach_the_atlas():
     # (8, 0.02), alpha = 7: the sweeps meet chaotic motion between r = 0.2 and 8 (frequency_sweep
     # labels it; the atlas must not turn it into "periodic").
     r = np.linspace(0.2, 8, 20)
-    ds = qcsep.atlas(7.0, r, 8.0, 0.02, workers=1, progress=False)
+    ds = qcsep.atlas(7.0, r, eps=8.0, xi=0.02, workers=1, progress=False)
     codes = np.r_[ds.up_kind.values.ravel(), ds.down_kind.values.ravel()]
     assert (codes == 2).any() and (codes == 0).any()
     assert np.array_equal(codes != 0, ~np.r_[ds.up_converged.values.ravel(), ds.down_converged.values.ravel()])
@@ -153,7 +153,7 @@ def test_bistable_band_of_the_hopping_wheel():
     # (alpha, eps, xi) = (3, 8, 0.08): swept down, the wheel keeps hopping to r ~ 0.356, below the
     # linear separation point 0.586, while swept up it stays on the road.
     r = np.round(np.arange(0.30, 0.625, 0.01), 10)
-    ds = qcsep.atlas(3.0, r, 8.0, 0.08, progress=False)
+    ds = qcsep.atlas(3.0, r, eps=8.0, xi=0.08, progress=False)
     band = ds.bistable.values.ravel()
     assert band[(r > 0.40) & (r < 0.57)].all()
     assert not band[r < 0.35].any()
@@ -187,7 +187,7 @@ def test_rows_that_leave_the_fast_path_equal_frequency_sweep(monkeypatch, eps, x
             # equal to 1e-9, and the same periods, kinds and convergence.
             np.testing.assert_allclose(out[f"{direction}_max_xt"][i], sweep.max_xt[order], rtol=0, atol=1e-9)
             np.testing.assert_allclose(out[f"{direction}_flight_fraction"][i], sweep.flight_fraction[order], rtol=0, atol=1e-9)
-            np.testing.assert_array_equal(out[f"{direction}_period"][i], sweep.period_multiple[order])
+            np.testing.assert_array_equal(out[f"{direction}_period_multiple"][i], sweep.period_multiple[order])
             np.testing.assert_array_equal(out[f"{direction}_converged"][i], sweep.converged[order])
             names = ["periodic", "quasi-periodic", "chaotic", "unconverged"]
             assert [names[c] for c in out[f"{direction}_kind"][i]] == sweep.kind[order].tolist()
@@ -327,7 +327,7 @@ def test_resume_refuses_a_store_of_another_grid(tmp_path):
         qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.1], eps=8.0, xi=0.2, progress=False)
     with pytest.raises(ValueError, match="chunk"):
         qcsep.atlas_to_zarr(store, alpha=3.0, r=[0.5, 1.0], eps=8.0, xi=0.2, chunk=2, progress=False)
-    qcsep.atlas(3.0, [0.5], 8.0, 0.2, progress=False).to_zarr(tmp_path / "plain.zarr", zarr_format=2)
+    qcsep.atlas(3.0, [0.5], eps=8.0, xi=0.2, progress=False).to_zarr(tmp_path / "plain.zarr", zarr_format=2)
     with pytest.raises(ValueError, match="other than a partly written"):
         qcsep.atlas_to_zarr(tmp_path / "plain.zarr", alpha=3.0, r=[0.5], eps=8.0, xi=0.2, progress=False)
     # A folder with other files is never overwritten.
@@ -365,13 +365,13 @@ def test_bad_input_names_the_argument(change, name):
 
 def test_a_wrong_client_is_a_type_error():
     with pytest.raises(TypeError, match="client"):
-        qcsep.atlas(3.0, 1.0, 8.0, 0.2, client="tcp://localhost:8786", progress=False)
+        qcsep.atlas(3.0, 1.0, eps=8.0, xi=0.2, client="tcp://localhost:8786", progress=False)
     with pytest.raises(TypeError, match="attractors"):
-        qcsep.atlas(3.0, 1.0, 8.0, 0.2, attractors="yes", progress=False)
+        qcsep.atlas(3.0, 1.0, eps=8.0, xi=0.2, attractors="yes", progress=False)
 
 
 def test_xi_zero_is_accepted():
-    ds = qcsep.atlas(3.0, [0.5, 2.0], 8.0, 0.0, progress=False)
+    ds = qcsep.atlas(3.0, [0.5, 2.0], eps=8.0, xi=0.0, progress=False)
     np.testing.assert_allclose(ds.linear_max_xt.values.ravel(), np.sqrt(eq5_printed(np.array([0.5, 2.0]), 3.0, 8.0, 0.0)), rtol=1e-12)
 
 
@@ -386,7 +386,7 @@ def test_core_imports_without_the_atlas_extra():
         car = qcsep.Suspension(6, 4, 0.4)
         assert qcsep.separation_points(car).size == 1
         try:
-            qcsep.atlas(3.0, [0.5, 1.0], 8.0, 0.2)
+            qcsep.atlas(3.0, [0.5, 1.0], eps=8.0, xi=0.2)
         except ImportError as exc:
             print(exc)
         else:

@@ -44,7 +44,7 @@ def test_the_car_atlas_is_the_atlas_of_the_car_converted_by_hand(car, by_car):
     for name, value in (("alpha", alpha), ("eps", eps), ("xi", xi)):
         np.testing.assert_allclose(by_car[name].values, [value], rtol=1e-14)
     assert by_car.attrs["y0"] == pytest.approx(y0, rel=1e-14)
-    reference = qcsep.atlas(alpha, r, eps, xi, y0, progress=False, workers=1)
+    reference = qcsep.atlas(alpha, r, eps=eps, xi=xi, y0=y0, progress=False, workers=1)
     for name in reference.data_vars:
         np.testing.assert_allclose(by_car[name].values, reference[name].values, rtol=1e-9, atol=1e-12, err_msg=name)
     # Something happens on this road: the wheel leaves it near the wheel-hop resonance.
@@ -71,9 +71,9 @@ def test_the_car_call_refuses_mixed_or_missing_arguments(car):
     with pytest.raises(TypeError, match="speed_kmh"):
         qcsep.atlas(car, wavelength_m=2.0)
     with pytest.raises(TypeError, match=r"\['eps', 'r'\]"):
-        qcsep.atlas(car, 1.0, 2.0, speed_kmh=SPEEDS, wavelength_m=2.0)
+        qcsep.atlas(car, 1.0, eps=2.0, speed_kmh=SPEEDS, wavelength_m=2.0)
     with pytest.raises(TypeError, match="QuarterCar"):
-        qcsep.atlas(3.0, [0.5], 8.0, 0.1, speed_kmh=SPEEDS)
+        qcsep.atlas(3.0, [0.5], eps=8.0, xi=0.1, speed_kmh=SPEEDS)
     with pytest.raises(TypeError, match="needs"):
         qcsep.atlas(3.0, [0.5])
     with pytest.raises(ValueError, match="speed_kmh must be strictly increasing"):

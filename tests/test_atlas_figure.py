@@ -68,7 +68,9 @@ def test_legend_lists_only_what_is_drawn(fig, ds):
         up, down = cut.up_kind.values, cut.down_kind.values
         expected = ["linear separation boundary"]
         expected += ["bistable: up and down sweeps differ"] * bool(cut.bistable.any())
-        expected += ["period n ≥ 2"] * bool(((up == 0) & (cut.up_period.values >= 2)).any() | ((down == 0) & (cut.down_period.values >= 2)).any())
+        expected += ["period n ≥ 2"] * bool(
+            ((up == 0) & (cut.up_period_multiple.values >= 2)).any() | ((down == 0) & (cut.down_period_multiple.values >= 2)).any()
+        )
         expected += [k for c, k in ((1, "quasi-periodic"), (2, "chaotic"), (3, "unconverged")) if ((up == c) | (down == c)).any()]
         assert [s.split(" (eq. 5)")[0] for s in labels] == expected
     # Nothing but the boundary where the wheel stays on the road everywhere.
@@ -104,7 +106,7 @@ def test_use_dataset_switches_to_a_finer_grid(ds):
 
 def test_bad_input_is_named():
     with pytest.raises(ValueError, match="dataset"):
-        plots.atlas_figure(dataset=qcsep.atlas(3.0, 0.5, 8.0, 0.2, progress=False).drop_vars("bistable"))
+        plots.atlas_figure(dataset=qcsep.atlas(3.0, 0.5, eps=8.0, xi=0.2, progress=False).drop_vars("bistable"))
     with pytest.raises(ValueError, match="xi"):
         plots.atlas_figure(8.0, -1.0, alpha_values=[3.0], r_values=[0.5], workers=1)
     with pytest.raises(ValueError, match="r_values"):
@@ -163,7 +165,7 @@ def test_a_slider_move_recomputes_the_coarse_atlas(panel):
     count = panel.updates
     panel.set(eps=4.0, xi=0.3)
     assert panel.updates == count + 1 and panel.last_error is None
-    direct = qcsep.atlas(LIVE["alpha_values"], LIVE["r_values"], 4.0, 0.3, workers=1, progress=False)
+    direct = qcsep.atlas(LIVE["alpha_values"], LIVE["r_values"], eps=4.0, xi=0.3, workers=1, progress=False)
     np.testing.assert_array_equal(panel.figure.artists["down_mesh"].get_array().reshape(2, 3), direct.down_flight_fraction.values[0, 0])
     assert "ε = 4" in panel.readout.value and "bistable" in panel.readout.value
 
@@ -174,7 +176,7 @@ def test_the_button_computes_the_fine_atlas_with_progress(panel):
     assert panel.fine is None and panel.progress.value == 0
     panel.button.click()
     assert panel.progress.value == panel.progress.max == 3 and panel.progress.bar_style == "success"
-    direct = qcsep.atlas(FINE["fine_alpha"], FINE["fine_r"], 8.0, 0.08, chunk=1, workers=1, progress=False)
+    direct = qcsep.atlas(FINE["fine_alpha"], FINE["fine_r"], eps=8.0, xi=0.08, chunk=1, workers=1, progress=False)
     xr.testing.assert_identical(panel.fine, direct)
     assert panel.figure.data.r.size == 5 and not panel.figure.data.computed
     assert not panel.button.disabled and panel.last_error is None

@@ -114,7 +114,7 @@ def test_the_python_api_refuses_an_axis_beyond_max_axis_values():
     from qcsep.atlas import MAX_AXIS_VALUES
 
     with pytest.raises(ValueError, match="^r must have at most MAX_AXIS_VALUES"):
-        qcsep.atlas(3.0, np.linspace(0.1, 10, MAX_AXIS_VALUES + 1), 8.0, 0.1, progress=False)
+        qcsep.atlas(3.0, np.linspace(0.1, 10, MAX_AXIS_VALUES + 1), eps=8.0, xi=0.1, progress=False)
 
 
 def descendants(pid: int) -> set[int]:

@@ -33,7 +33,7 @@ def recloses(car, r, state, n, tol=1e-7) -> bool:
 
 def assert_true_orbit(car, r, found):
     """A reported periodic orbit is one of the reference: it closes after its period, not before, with its max Xt."""
-    n = found.period_multiple if hasattr(found, "period_multiple") else found.period
+    n = found.period_multiple
     points = poincare(car, r, found.state, n)
     assert float(np.abs(points[-1] - found.state).max()) <= 1e-7
     for m in range(1, n):  # minimal: no earlier return
@@ -160,7 +160,7 @@ def test_start_on_period_three_orbit_stays_there():
     """Reproducer: at (3, 8, 0.08), r = 0.95, a start on the period-3 orbit (max Xt 3.880, |mu| 0.713)
     came back as the period-1 orbit (max Xt 1.209)."""
     r = 0.95
-    found = {(a.period, round(a.max_xt, 3)): a for a in attractors(LOW, r)}
+    found = {(a.period_multiple, round(a.max_xt, 3)): a for a in attractors(LOW, r)}
     three = found[(3, 3.88)]
     assert three.max_multiplier == pytest.approx(0.713, abs=1e-3)
     assert_true_orbit(LOW, r, three)
@@ -176,16 +176,16 @@ def test_start_on_period_three_orbit_stays_there():
 def test_coexisting_orbits_at_r_1():
     """The issue: period 2 and 3 coexist at r = 1.0 (with the period-1 orbit); each is a true orbit."""
     found = attractors(LOW, 1.0)
-    periods = sorted(a.period for a in found)
+    periods = sorted(a.period_multiple for a in found)
     assert {1, 2, 3} <= set(periods)
     assert sum(a.basin_share for a in found) == pytest.approx(1.0)
     assert [a.basin_share for a in found] == sorted((a.basin_share for a in found), reverse=True)
     for a in found:
         assert a.kind == "periodic" and a.max_multiplier < 1 and a.lyapunov < 0
-        assert a.lyapunov == pytest.approx(math.log(a.max_multiplier) / a.period)
+        assert a.lyapunov == pytest.approx(math.log(a.max_multiplier) / a.period_multiple)
     for a in found:
-        if a.period <= 3:
-            assert recloses(LOW, 1.0, a.state, a.period)
+        if a.period_multiple <= 3:
+            assert recloses(LOW, 1.0, a.state, a.period_multiple)
 
 
 def test_sweep_follows_its_branch_down():
@@ -206,11 +206,11 @@ def test_sweep_follows_its_branch_down():
 def test_period_seven_window_inside_quasi_periodic_band():
     """(3, 8, 0.08): a quasi-periodic band 4.15-4.85 with a period-7 locking window at r = 4.3."""
     seven = attractors(LOW, 4.3)
-    assert seven[0].kind == "periodic" and seven[0].period == 7
+    assert seven[0].kind == "periodic" and seven[0].period_multiple == 7
     assert_true_orbit(LOW, 4.3, seven[0])
     for r in (4.5, 4.7):
         quasi = attractors(LOW, r, starts=4)
-        assert quasi[0].kind == "quasi-periodic" and quasi[0].period is None
+        assert quasi[0].kind == "quasi-periodic" and quasi[0].period_multiple is None
         assert abs(quasi[0].lyapunov) < LYAPUNOV_CHAOS
         # Independent: the reference from its state does not return within 12 periods ...
         points = poincare(LOW, r, quasi[0].state, 12)
@@ -220,7 +220,7 @@ def test_period_seven_window_inside_quasi_periodic_band():
         b = poincare(LOW, r, quasi[0].state + 1e-7, 60)[-1]
         assert float(np.abs(a - b).max()) < 1e-4
     below = attractors(LOW, 4.0, starts=4)
-    assert [a.kind for a in below] == ["periodic"] and below[0].period == 1
+    assert [a.kind for a in below] == ["periodic"] and below[0].period_multiple == 1
 
 
 def test_chaotic_motion_has_a_positive_exponent_checked_by_separation():
@@ -252,7 +252,7 @@ def test_attractors_rejects_undamped_and_bad_input():
 def test_attractors_are_reproducible_with_a_seed():
     a = attractors(LOW, 0.45, seed=3)
     b = attractors(LOW, 0.45, seed=3)
-    assert [(x.period, x.max_xt, x.basin_share) for x in a] == [(x.period, x.max_xt, x.basin_share) for x in b]
+    assert [(x.period_multiple, x.max_xt, x.basin_share) for x in a] == [(x.period_multiple, x.max_xt, x.basin_share) for x in b]
     assert sorted(x.flight_fraction > 0 for x in a) == [False, True]  # contact and hopping coexist
 
 

@@ -138,7 +138,7 @@ def reference_variances(car, road_class, speed_kmh):
 def test_ride_metrics_agree_with_a_complex_2x2_solve(cs):
     car = qcsep.QuarterCar(ms=SEDAN.ms, mu=SEDAN.mu, ks=SEDAN.ks, kt=SEDAN.kt, cs=cs)
     acc2, wacc2, travel2, force2, force_rate2 = reference_variances(car, "C", 90.0)
-    m = design.ride_metrics(car, "C", 90.0, travel_limit_m=0.05)
+    m = design.ride_metrics(car, "C", speed_kmh=90.0, travel_limit_m=0.05)
     static = (car.ms + car.mu) * car.g
     assert m.acceleration_rms_m_per_s2 == pytest.approx(math.sqrt(acc2), rel=1e-4)
     assert m.a_w_m_per_s2 == pytest.approx(math.sqrt(wacc2), rel=1e-4)
@@ -153,20 +153,20 @@ def test_ride_metrics_agree_with_a_complex_2x2_solve(cs):
 
 def test_chart_points_equal_ride_metrics_and_the_road_modules_dlc():
     ks, cs = np.linspace(15e3, 60e3, 7), np.geomspace(400.0, 6000.0, 6)
-    chart = design.design_chart(SEDAN, "D", 110.0, ks_n_per_m=ks, cs_n_s_per_m=cs)
+    chart = design.design_chart(SEDAN, "D", speed_kmh=110.0, ks_n_per_m=ks, cs_n_s_per_m=cs)
     for i, j in [(0, 0), (3, 2), (6, 5)]:
         car = qcsep.QuarterCar(ms=SEDAN.ms, mu=SEDAN.mu, ks=ks[i], kt=SEDAN.kt, cs=cs[j])
-        m = design.ride_metrics(car, "D", 110.0)
+        m = design.ride_metrics(car, "D", speed_kmh=110.0)
         assert float(chart.a_w_m_per_s2[i, j]) == pytest.approx(float(m.a_w_m_per_s2), rel=2e-4)
-        assert float(chart.dlc[i, j]) == pytest.approx(float(qcsep.dynamic_load_coefficient(car, "D", 110.0)), rel=2e-4)
+        assert float(chart.dlc[i, j]) == pytest.approx(float(qcsep.dynamic_load_coefficient(car, "D", speed_kmh=110.0)), rel=2e-4)
 
 
 def test_ride_metrics_over_speeds_and_undamped_car():
-    m = design.ride_metrics(SEDAN, "B", [[40.0, 80.0], [120.0, 160.0]])
+    m = design.ride_metrics(SEDAN, "B", speed_kmh=[[40.0, 80.0], [120.0, 160.0]])
     assert m.a_w_m_per_s2.shape == (2, 2) and np.all(np.diff(m.a_w_m_per_s2.ravel()) > 0)
     assert np.all(np.isnan(m.travel_exceedance_probability))
     with pytest.raises(qcsep.UndampedResonanceError, match="cs > 0"):
-        design.ride_metrics(qcsep.QuarterCar(ms=400, mu=50, ks=25_600, kt=200_000, cs=0.0), "B", 80.0)
+        design.ride_metrics(qcsep.QuarterCar(ms=400, mu=50, ks=25_600, kt=200_000, cs=0.0), "B", speed_kmh=80.0)
 
 
 # --------------------------------------------------------------------------- a_w in the time domain
@@ -203,7 +203,7 @@ def test_time_domain_a_w_agrees_with_the_spectral_integral():
     mean_squares = np.array([np.mean(s**2) for s in segments])
     a_w_time = math.sqrt(mean_squares.mean())
     se = mean_squares.std(ddof=1) / math.sqrt(len(segments)) / (2 * a_w_time)  # of the RMS, by the delta method
-    a_w = float(design.ride_metrics(car, "C", speed).a_w_m_per_s2)
+    a_w = float(design.ride_metrics(car, "C", speed_kmh=speed).a_w_m_per_s2)
     assert abs(a_w_time - a_w) < 3 * se + 0.01 * a_w, (a_w_time, a_w, se)
     assert se < 0.05 * a_w  # the check has teeth
 
@@ -216,7 +216,7 @@ def test_harmonic_separation_matches_a_dense_speed_scan_of_the_printed_eq5():
     cs = np.geomspace(300.0, 8000.0, 9)
     band = (20.0, 90.0)
     h = dict(amplitude_mm=12.0, wavelength_m=1.5, speed_kmh=band)
-    chart = design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=ks, cs_n_s_per_m=cs, harmonic=h)
+    chart = design.design_chart(SEDAN, "C", speed_kmh=80.0, ks_n_per_m=ks, cs_n_s_per_m=cs, harmonic=h)
     flags = chart.harmonic_separates.values
     eps = SEDAN.ms / SEDAN.mu
     delta_mm = 1e3 * (SEDAN.ms + SEDAN.mu) * SEDAN.g / SEDAN.kt
@@ -239,7 +239,7 @@ def test_harmonic_separation_matches_a_dense_speed_scan_of_the_printed_eq5():
 
 def test_pareto_front_is_the_brute_force_nondominated_set():
     chart = design.design_chart(
-        SEDAN, "C", 100.0, ks_n_per_m=np.linspace(10e3, 60e3, 15), cs_n_s_per_m=np.geomspace(300.0, 8000.0, 17), travel_limit_m=0.05
+        SEDAN, "C", speed_kmh=100.0, ks_n_per_m=np.linspace(10e3, 60e3, 15), cs_n_s_per_m=np.geomspace(300.0, 8000.0, 17), travel_limit_m=0.05
     )
     front = design.pareto_front(chart, "dlc", max_travel_exceedance_probability=0.01)
     a = chart.a_w_m_per_s2.values.ravel()
@@ -255,7 +255,7 @@ def test_pareto_front_is_the_brute_force_nondominated_set():
 def brute_force(car, road_class, speeds, p_max, limit, p_travel, ks_bounds, cs_bounds, n=121):
     ks = np.geomspace(*ks_bounds, n)
     cs = np.geomspace(*cs_bounds, n)
-    charts = [design.design_chart(car, road_class, v, ks_n_per_m=ks, cs_n_s_per_m=cs, travel_limit_m=limit) for v in speeds]
+    charts = [design.design_chart(car, road_class, speed_kmh=v, ks_n_per_m=ks, cs_n_s_per_m=cs, travel_limit_m=limit) for v in speeds]
     worst = np.max([c.a_w_m_per_s2.values for c in charts], axis=0)
     ok = np.all([c.lift_off_probability.values <= p_max for c in charts], axis=0)
     if limit is not None:
@@ -267,7 +267,7 @@ def brute_force(car, road_class, speeds, p_max, limit, p_travel, ks_bounds, cs_b
 @pytest.mark.slow
 @pytest.mark.parametrize("road_class, speeds, p_max, limit", [("C", [60.0, 120.0], 1e-3, 0.05), ("C", [50.0, 90.0, 130.0], 1e-4, None)])
 def test_optimum_beats_every_feasible_grid_point(road_class, speeds, p_max, limit):
-    best = design.optimize_suspension(SEDAN, road_class, speeds, max_lift_off_probability=p_max, travel_limit_m=limit)
+    best = design.optimize_suspension(SEDAN, road_class, speeds_kmh=speeds, max_lift_off_probability=p_max, travel_limit_m=limit)
     assert best.feasible
     worst, ok, step = brute_force(
         SEDAN, road_class, speeds, p_max, limit, design.TRAVEL_EXCEEDANCE_PROBABILITY, best.ks_bounds_n_per_m, best.cs_bounds_n_s_per_m
@@ -283,16 +283,16 @@ def test_optimum_beats_every_feasible_grid_point(road_class, speeds, p_max, limi
 
 
 def test_infeasible_request_names_the_binding_constraint_and_violates_least():
-    best = design.optimize_suspension(SEDAN, "E", [80.0, 120.0], max_lift_off_probability=1e-4, travel_limit_m=0.2)
+    best = design.optimize_suspension(SEDAN, "E", speeds_kmh=[80.0, 120.0], max_lift_off_probability=1e-4, travel_limit_m=0.2)
     assert not best.feasible and best.binding == "lift-off probability at 120 km/h"
     ks = np.geomspace(*best.ks_bounds_n_per_m, 81)
     cs = np.geomspace(*best.cs_bounds_n_s_per_m, 81)
-    dlc_grid = design.design_chart(SEDAN, "E", 120.0, ks_n_per_m=ks, cs_n_s_per_m=cs).dlc.values
+    dlc_grid = design.design_chart(SEDAN, "E", speed_kmh=120.0, ks_n_per_m=ks, cs_n_s_per_m=cs).dlc.values
     assert float(best.metrics.dlc[-1]) <= dlc_grid.min() * (1 + 1e-4)
 
 
 def test_monte_carlo_at_the_optimum_is_consistent_with_the_gaussian_estimate():
-    best = design.optimize_suspension(SEDAN, "D", [50.0], max_lift_off_probability=2e-3)
+    best = design.optimize_suspension(SEDAN, "D", speeds_kmh=[50.0], max_lift_off_probability=2e-3)
     assert best.feasible and best.active == ("lift-off probability at 50 km/h",)
     check = design.verify_by_simulation(best, length_m=5000.0, runs=4, seed=3, progress=False)
     assert check.judged.all() and check.dlc[0] < design.GAUSSIAN_DLC_LIMIT
@@ -323,7 +323,7 @@ def test_monte_carlo_at_the_optimum_is_consistent_with_the_gaussian_estimate():
 def test_design_chart_bad_input(kwargs, match):
     args = dict(road_class="C", speed_kmh=80.0, ks_n_per_m=[20e3, 30e3], cs_n_s_per_m=[1000.0, 2000.0]) | kwargs
     with pytest.raises(ValueError, match=match):
-        design.design_chart(SEDAN, args.pop("road_class"), args.pop("speed_kmh"), **args)
+        design.design_chart(SEDAN, args.pop("road_class"), speed_kmh=args.pop("speed_kmh"), **args)
 
 
 @pytest.mark.parametrize(
@@ -340,7 +340,7 @@ def test_design_chart_bad_input(kwargs, match):
 def test_optimize_bad_input(kwargs, match):
     args = dict(speeds_kmh=[80.0]) | kwargs
     with pytest.raises(ValueError, match=match):
-        design.optimize_suspension(SEDAN, "C", args.pop("speeds_kmh"), **args)
+        design.optimize_suspension(SEDAN, "C", speeds_kmh=args.pop("speeds_kmh"), **args)
 
 
 def test_other_bad_input():
@@ -349,13 +349,13 @@ def test_other_bad_input():
     with pytest.raises(ValueError, match="f_hz must be a finite real number >= 0"):
         design.iso2631_weighting(-1.0)
     with pytest.raises(ValueError, match="holding must be one of"):
-        design.pareto_front(design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), "comfort")
+        design.pareto_front(design.design_chart(SEDAN, "C", speed_kmh=80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), "comfort")
     with pytest.raises(ValueError, match="needs a chart with travel_limit_m"):
         design.pareto_front(
-            design.design_chart(SEDAN, "C", 80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), max_travel_exceedance_probability=0.01
+            design.design_chart(SEDAN, "C", speed_kmh=80.0, ks_n_per_m=[2e4, 3e4], cs_n_s_per_m=[1e3, 2e3]), max_travel_exceedance_probability=0.01
         )
     with pytest.raises(TypeError, match="car must be a qcsep.QuarterCar"):
-        design.ride_metrics(qcsep.Suspension(6, 4, 0.4), "C", 80.0)
+        design.ride_metrics(qcsep.Suspension(6, 4, 0.4), "C", speed_kmh=80.0)
     with pytest.raises(ValueError, match="ms must be a finite real number > 0"):
         qcsep.QuarterCar(ms=0.0, mu=50, ks=25_600, kt=200_000, cs=1920)
 
@@ -398,7 +398,7 @@ def test_14_q3_the_sedan_keeps_contact_on_the_harmonic_road_and_the_soft_optimum
         return bool(amp2.max() > 1)
 
     assert not separates(SEDAN)
-    best = design.optimize_suspension(SEDAN, "C", [60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
+    best = design.optimize_suspension(SEDAN, "C", speeds_kmh=[60.0, 100.0, 130.0], max_lift_off_probability=1e-3, travel_limit_m=0.08)
     # The notebook's numbers: the softest spring allowed (0.3 x the sedan's), cs about 909 N s/m.
     assert best.car.ks == pytest.approx(0.3 * SEDAN.ks) and abs(best.car.cs - 909) < 5
     assert separates(best.car)
@@ -412,7 +412,7 @@ def test_14_panel_redraw_path_marks_the_best_feasible_design_of_the_chart():
     fig = panel.figure
     assert fig.params == dict(road_class="D", speed=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
     # Independently of the figure: the chart's designs meeting both limits, and the least a_w among them.
-    chart = design.design_chart(SEDAN, "D", 80.0, ks_n_per_m=fig.ks, cs_n_s_per_m=fig.cs, travel_limit_m=0.06)
+    chart = design.design_chart(SEDAN, "D", speed_kmh=80.0, ks_n_per_m=fig.ks, cs_n_s_per_m=fig.cs, travel_limit_m=0.06)
     ok = (chart.lift_off_probability.values <= 0.01) & (chart.travel_exceedance_probability.values <= 2 * 0.5 * math.erfc(3 / math.sqrt(2)))
     i, j = np.unravel_index(np.argmin(np.where(ok, chart.a_w_m_per_s2.values, np.inf)), ok.shape)
     assert fig.artists["best"].get_xydata()[0] == pytest.approx([fig.ks[i] / 1e3, fig.cs[j]])

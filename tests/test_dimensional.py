@@ -273,7 +273,7 @@ def test_bad_dimensional_input_is_rejected_with_a_clear_message(changes, message
 def test_zero_damping_is_legal():
     car = QuarterCar(**{**SEDAN, "cs": 0})
     assert car.nondimensional().xi == 0.0
-    speeds = separation_speeds(car, 2.0, 22.0725)
+    speeds = separation_speeds(car, 2.0, amplitude_mm=22.0725)
     s = car.nondimensional()
     r = r_of_speed(speeds, 2.0, car.ms, car.ks)
     np.testing.assert_allclose(eq5_printed(r, s.alpha, s.eps, 0.0), 1.0, rtol=1e-9)
@@ -285,14 +285,17 @@ SEDAN_SCALES = Scales(omega_s=8.0, delta=0.0220725, ms=400.0)
 @pytest.mark.parametrize(
     "call, message",
     [
-        (lambda: frequency_ratio(-1.0, 2.0, SEDAN_SCALES), r"^speed_kmh must be a finite real number >= 0 \(km/h\); got -1\.0 \(1 invalid entry\)$"),
-        (lambda: frequency_ratio([10.0, np.nan], 2.0, SEDAN_SCALES), r"^speed_kmh .*got nan \(1 invalid entry\)$"),
-        (lambda: frequency_ratio("fast", 2.0, SEDAN_SCALES), r"^speed_kmh .*got an array of dtype <U4$"),
-        (lambda: frequency_ratio(50.0, 0.0, SEDAN_SCALES), r"^wavelength_m must be a finite real number > 0 \(m\); got 0\.0$"),
-        (lambda: road_speed_kmh(-0.5, 2.0, SEDAN_SCALES), r"^r must be a finite real number >= 0; got .*-0\.5"),
-        (lambda: road_speed_kmh(1.0, -2.0, SEDAN_SCALES), r"^wavelength_m must be .* > 0 \(m\); got -2\.0$"),
-        (lambda: separation_speeds(preset("sedan"), 2.0, -10.0), r"^amplitude_mm must be a finite real number > 0 \(mm\); got -10\.0$"),
-        (lambda: separation_speeds(preset("sedan"), 2.0, 0.0), r"^amplitude_mm must be .* > 0 \(mm\); got 0\.0$"),
+        (
+            lambda: frequency_ratio(-1.0, 2.0, scales=SEDAN_SCALES),
+            r"^speed_kmh must be a finite real number >= 0 \(km/h\); got -1\.0 \(1 invalid entry\)$",
+        ),
+        (lambda: frequency_ratio([10.0, np.nan], 2.0, scales=SEDAN_SCALES), r"^speed_kmh .*got nan \(1 invalid entry\)$"),
+        (lambda: frequency_ratio("fast", 2.0, scales=SEDAN_SCALES), r"^speed_kmh .*got an array of dtype <U4$"),
+        (lambda: frequency_ratio(50.0, 0.0, scales=SEDAN_SCALES), r"^wavelength_m must be a finite real number > 0 \(m\); got 0\.0$"),
+        (lambda: road_speed_kmh(-0.5, 2.0, scales=SEDAN_SCALES), r"^r must be a finite real number >= 0; got .*-0\.5"),
+        (lambda: road_speed_kmh(1.0, -2.0, scales=SEDAN_SCALES), r"^wavelength_m must be .* > 0 \(m\); got -2\.0$"),
+        (lambda: separation_speeds(preset("sedan"), 2.0, amplitude_mm=-10.0), r"^amplitude_mm must be a finite real number > 0 \(mm\); got -10\.0$"),
+        (lambda: separation_speeds(preset("sedan"), 2.0, amplitude_mm=0.0), r"^amplitude_mm must be .* > 0 \(mm\); got 0\.0$"),
         (lambda: preset("sedan").nondimensional(amplitude_mm=float("nan")), r"^amplitude_mm .*got nan$"),
         (lambda: Scales(omega_s=-8.0, delta=0.02, ms=400.0), r"^omega_s must be a finite real number > 0 \(rad/s\); got -8\.0$"),
         (lambda: Scales(omega_s=8.0, delta=0.0, ms=400.0), r"^delta must be a finite real number > 0 \(m\); got 0\.0$"),
@@ -317,14 +320,14 @@ def test_frequency_ratio_by_hand():
     # 36 km/h = 10 m/s; on a wavelength of 2 pi m that is omega = 2 pi * 10 / (2 pi) = 10 rad/s;
     # the sedan's omega_s = 8 rad/s, so r = 10 / 8 = 1.25. Zero speed is r = 0.
     scales = preset("sedan").scales
-    assert float(frequency_ratio(36.0, 2 * math.pi, scales)) == pytest.approx(1.25, rel=1e-15)
-    assert float(road_speed_kmh(1.25, 2 * math.pi, scales)) == pytest.approx(36.0, rel=1e-15)
-    assert float(frequency_ratio(0, 3.0, scales)) == 0.0
+    assert float(frequency_ratio(36.0, 2 * math.pi, scales=scales)) == pytest.approx(1.25, rel=1e-15)
+    assert float(road_speed_kmh(1.25, 2 * math.pi, scales=scales)) == pytest.approx(36.0, rel=1e-15)
+    assert float(frequency_ratio(0, 3.0, scales=scales)) == 0.0
 
 
 def test_frequency_ratio_keeps_the_shape():
     speeds = np.linspace(0, 200, 12).reshape(3, 4)
-    r = frequency_ratio(speeds, 5.0, preset("suv").scales)
+    r = frequency_ratio(speeds, 5.0, scales=preset("suv").scales)
     assert r.shape == (3, 4)
     np.testing.assert_allclose(r, r_of_speed(speeds, 5.0, 550.0, 38_000.0), rtol=1e-14)
 
@@ -333,8 +336,8 @@ def test_frequency_ratio_keeps_the_shape():
 @given(speed=st.floats(0.0, 400.0), wavelength=st.floats(0.05, 100.0), name=st.sampled_from(list(PRESETS)))
 def test_road_speed_is_the_inverse_of_frequency_ratio(speed, wavelength, name):
     scales = preset(name).scales
-    r = frequency_ratio(speed, wavelength, scales)
-    assert float(road_speed_kmh(r, wavelength, scales)) == pytest.approx(speed, rel=1e-13, abs=1e-300)
+    r = frequency_ratio(speed, wavelength, scales=scales)
+    assert float(road_speed_kmh(r, wavelength, scales=scales)) == pytest.approx(speed, rel=1e-13, abs=1e-300)
 
 
 # --- separation speeds against the printed eq. (5) -----------------------------------------
@@ -400,10 +403,10 @@ def test_separation_speeds_are_where_the_contact_state_changes(name, wavelength,
 def test_separation_speeds_of_a_suspension_with_scales_use_the_inverse():
     suspension, scales = from_si(**SEDAN, amplitude_mm=10.0)
     car = QuarterCar.from_nondimensional(suspension, scales)
-    np.testing.assert_allclose(separation_speeds(car, 5.0, 20.0), separation_speeds(preset("sedan"), 5.0, 20.0), rtol=1e-12)
+    np.testing.assert_allclose(separation_speeds(car, 5.0, amplitude_mm=20.0), separation_speeds(preset("sedan"), 5.0, amplitude_mm=20.0), rtol=1e-12)
     # And the same points in r: qcsep.separation_points of the nondimensional car.
     r = qcsep.separation_points(preset("sedan").nondimensional(amplitude_mm=20.0))
-    np.testing.assert_allclose(frequency_ratio(separation_speeds(car, 5.0, 20.0), 5.0, scales), r, rtol=1e-12)
+    np.testing.assert_allclose(frequency_ratio(separation_speeds(car, 5.0, amplitude_mm=20.0), 5.0, scales=scales), r, rtol=1e-12)
 
 
 def test_public_names_are_exported():

@@ -148,12 +148,12 @@ STATISTICS = [qcsep.dynamic_load_coefficient, qcsep.lift_off_probability, qcsep.
 @pytest.mark.parametrize("speed", [1e-300, 1e300, [50.0, 1e300], 5e-324])
 def test_road_statistics_outside_the_speed_range_name_speed_kmh(statistic, speed):
     with pytest.raises(ValueError, match=r"^speed_kmh must be a finite real number in \[0.001, 10000\] \(km/h\)"):
-        statistic(SEDAN, "C", speed)
+        statistic(SEDAN, "C", speed_kmh=speed)
 
 
 @pytest.mark.parametrize("statistic", STATISTICS)
 def test_road_statistics_at_the_ends_of_the_speed_range_are_finite_without_warnings(statistic):
-    value = statistic(SEDAN, "H", [1e-3, 1e4])
+    value = statistic(SEDAN, "H", speed_kmh=[1e-3, 1e4])
     values = value.per_s if isinstance(value, tuple) else value
     assert np.all(np.isfinite(values)) and np.all(values >= 0)
 
@@ -161,10 +161,10 @@ def test_road_statistics_at_the_ends_of_the_speed_range_are_finite_without_warni
 @pytest.mark.parametrize(
     "call",
     [
-        lambda: qcsep.dynamic_load_coefficient(SEDAN, "C", []),
-        lambda: qcsep.lift_off_probability(SEDAN, "C", np.array([])),
-        lambda: qcsep.lift_off_rate(SEDAN, "C", []),
-        lambda: qcsep.lift_off_monte_carlo(SEDAN, "C", [], length_m=100.0),
+        lambda: qcsep.dynamic_load_coefficient(SEDAN, "C", speed_kmh=[]),
+        lambda: qcsep.lift_off_probability(SEDAN, "C", speed_kmh=np.array([])),
+        lambda: qcsep.lift_off_rate(SEDAN, "C", speed_kmh=[]),
+        lambda: qcsep.lift_off_monte_carlo(SEDAN, "C", speed_kmh=[], length_m=100.0),
     ],
 )
 def test_an_empty_speed_array_says_so(call):
@@ -185,14 +185,14 @@ def test_a_road_profile_with_heights_beyond_10_km_names_height_m():
 def test_simulate_road_on_a_profile_finer_than_a_micrometre_names_the_spacing():
     profile = qcsep.RoadProfile(np.arange(10) * 5e-324, np.zeros(10))
     with pytest.raises(ValueError, match=r"^profile dx = .* m is finer than DX_MIN_M = 1e-06 m"):
-        qcsep.simulate_road(SEDAN, profile, 100.0)
+        qcsep.simulate_road(SEDAN, profile, speed_kmh=100.0)
 
 
 @pytest.mark.parametrize("speed", [1e-300, 1e300, 0.0])
 def test_simulate_road_outside_the_speed_range_names_speed_kmh(speed):
     road = qcsep.iso8608_profile("C", 50.0, seed=1)
     with pytest.raises(ValueError, match="^speed_kmh must be a finite real number in"):
-        qcsep.simulate_road(SEDAN, road, speed)
+        qcsep.simulate_road(SEDAN, road, speed_kmh=speed)
 
 
 def test_write_figures_style_must_be_a_string(tmp_path):

@@ -337,16 +337,16 @@ def test_10_exercise_1_sedan_keeps_contact_up_to_the_critical_amplitude():
     for wavelength in (0.5, 1.0, 5.0):
         assert _preset_speeds("sedan", wavelength, 0.999 * amplitude_max).size == 0
         assert _preset_speeds("sedan", wavelength, 1.001 * amplitude_max).size == 2
-        assert qcsep.separation_speeds(s, wavelength, 0.999 * amplitude_max).size == 0
-        assert qcsep.separation_speeds(s, wavelength, 1.001 * amplitude_max).size == 2
+        assert qcsep.separation_speeds(s, wavelength, amplitude_mm=0.999 * amplitude_max).size == 0
+        assert qcsep.separation_speeds(s, wavelength, amplitude_mm=1.001 * amplitude_max).size == 2
 
 
 def test_10_exercise_2_speeds_scale_with_wavelength():
     v1, v3 = _preset_speeds("compact", 1.0, 10.0), _preset_speeds("compact", 3.0, 10.0)
     assert v1.size > 0
     np.testing.assert_allclose(v3, 3 * v1, rtol=1e-12)
-    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 1.0, 10.0), v1, rtol=1e-7)
-    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 3.0, 10.0), v3, rtol=1e-7)
+    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 1.0, amplitude_mm=10.0), v1, rtol=1e-7)
+    np.testing.assert_allclose(qcsep.separation_speeds(qcsep.preset("compact"), 3.0, amplitude_mm=10.0), v3, rtol=1e-7)
 
 
 @pytest.mark.parametrize("amplitude", [20.0, 5.0])
@@ -356,4 +356,4 @@ def test_10_exercise_3_odd_count_of_speeds_iff_y0_above_1(amplitude):
     ref = _preset_speeds("race_car", 1.0, amplitude)
     assert (ref.size % 2 == 1) == (y0 > 1)
     assert (y0 > 1) == (amplitude == 20.0)  # one case of each
-    np.testing.assert_allclose(qcsep.separation_speeds(p, 1.0, amplitude), ref, rtol=1e-7)
+    np.testing.assert_allclose(qcsep.separation_speeds(p, 1.0, amplitude_mm=amplitude), ref, rtol=1e-7)

@@ -367,7 +367,7 @@ def test_scales_of_the_wrong_type(fn):
     with pytest.raises(TypeError, match=r"scales must be a qcsep\.Scales; got None"):
         fn(50.0, 2.0, scales=None)
     with pytest.raises(TypeError, match=r"scales must be a qcsep\.Scales.*pass car\.scales"):
-        fn(50.0, 2.0, qcsep.preset("sedan"))
+        fn(50.0, 2.0, scales=qcsep.preset("sedan"))
 
 
 def test_from_nondimensional_checks_its_arguments():

@@ -110,7 +110,7 @@ def test_steady_state_plot_checks_periods():
 
 @pytest.fixture(scope="module")
 def drive():
-    return qcsep.simulate_road(qcsep.preset("sedan"), qcsep.iso8608_profile("E", 200.0, seed=1), 80.0)
+    return qcsep.simulate_road(qcsep.preset("sedan"), qcsep.iso8608_profile("E", 200.0, seed=1), speed_kmh=80.0)
 
 
 def test_road_response_plot_draws_the_drive(drive, no_model):

@@ -98,14 +98,14 @@ def test_dlc_and_gaussian_probability_match_an_independent_spectral_integration(
     static = (car.ms + car.mu) * car.g
     sigma_f, sigma_fdot = _reference_moments(car, ISO_TABLE[road_class] * 1e-6, speed)
     dlc_ref = sigma_f / static
-    dlc = float(dynamic_load_coefficient(car, road_class, speed))
+    dlc = float(dynamic_load_coefficient(car, road_class, speed_kmh=speed))
     assert dlc == pytest.approx(dlc_ref, rel=0.01)
     # The Gaussian probability follows: inside what a 1 % DLC error allows.
-    p = float(lift_off_probability(car, road_class, speed))
+    p = float(lift_off_probability(car, road_class, speed_kmh=speed))
     p_lo, p_hi = scipy.stats.norm.cdf(-1.0 / (0.99 * dlc_ref)), scipy.stats.norm.cdf(-1.0 / (1.01 * dlc_ref))
     assert p_lo <= p <= p_hi
     # Rice: (sigma_F' / sigma_F) exp(-1 / (2 DLC^2)) / (2 pi), per s and per km.
-    rate = lift_off_rate(car, road_class, speed)
+    rate = lift_off_rate(car, road_class, speed_kmh=speed)
     rice = sigma_fdot / sigma_f * math.exp(-0.5 / dlc_ref**2) / (2 * math.pi)
     assert float(rate.per_s) == pytest.approx(rice, rel=0.03)
     assert float(rate.per_km) == pytest.approx(rice / (speed / 3.6) * 1000.0, rel=0.03)
@@ -114,11 +114,11 @@ def test_dlc_and_gaussian_probability_match_an_independent_spectral_integration(
 def test_linear_statistics_are_vectorised_over_speeds():
     car = qcsep.preset("suv")
     speeds = np.array([[20.0, 50.0], [90.0, 140.0]])
-    dlc = dynamic_load_coefficient(car, "C", speeds)
+    dlc = dynamic_load_coefficient(car, "C", speed_kmh=speeds)
     assert dlc.shape == (2, 2)
     for i in np.ndindex(speeds.shape):
-        assert dlc[i] == pytest.approx(float(dynamic_load_coefficient(car, "C", float(speeds[i]))), rel=1e-12)
-    assert lift_off_rate(car, "C", speeds).per_km.shape == (2, 2)
+        assert dlc[i] == pytest.approx(float(dynamic_load_coefficient(car, "C", speed_kmh=float(speeds[i]))), rel=1e-12)
+    assert lift_off_rate(car, "C", speed_kmh=speeds).per_km.shape == (2, 2)
 
 
 # --------------------------------------------------------------------------- exact switching response
@@ -185,7 +185,7 @@ HEAVY_DAMPER = qcsep.QuarterCar(ms=400, mu=20, ks=25_600, kt=200_000, cs=12_000)
 )
 def test_simulate_road_matches_solve_ivp_on_a_rough_road(car, road_class, length_m, speed, seed):
     profile = iso8608_profile(road_class, length_m=length_m, seed=seed)
-    response = simulate_road(car, profile, speed, transient_s=0.0)
+    response = simulate_road(car, profile, speed_kmh=speed, transient_s=0.0)
     flight_ref, lift_offs_ref, duration = _solve_ivp_reference(car, profile, speed)
     assert lift_offs_ref >= 20  # a rough test: many flights of every length
     if car is HEAVY_DAMPER:  # the output holds every sub-step
@@ -216,7 +216,7 @@ def test_in_contact_the_exact_response_is_the_linear_filter():
     # with scipy.signal.lsim of the SI state-space model on the same interpolated road.
     car = qcsep.preset("sedan")
     profile = iso8608_profile("B", length_m=100.0, seed=1)
-    response = simulate_road(car, profile, 60.0)
+    response = simulate_road(car, profile, speed_kmh=60.0)
     assert response.events == [] and response.contact.all()
     _, force = _linear_force(car, profile, 60.0)
     static = (car.ms + car.mu) * car.g
@@ -235,8 +235,8 @@ def test_a_flight_far_shorter_than_a_road_interval_is_found():
     scale = -static / force.min()
     t_min = t_fine[np.argmin(force)]
     dt = base.dx_m / (speed / 3.6)
-    below = simulate_road(car, RoadProfile(base.x_m, base.height_m * scale * (1 - 1e-5)), speed, transient_s=0.0)
-    above = simulate_road(car, RoadProfile(base.x_m, base.height_m * scale * (1 + 1e-5)), speed, transient_s=0.0)
+    below = simulate_road(car, RoadProfile(base.x_m, base.height_m * scale * (1 - 1e-5)), speed_kmh=speed, transient_s=0.0)
+    above = simulate_road(car, RoadProfile(base.x_m, base.height_m * scale * (1 + 1e-5)), speed_kmh=speed, transient_s=0.0)
     assert below.lift_offs == 0
     assert above.lift_offs >= 1
     first = above.events[0]
@@ -248,17 +248,17 @@ def test_a_flight_far_shorter_than_a_road_interval_is_found():
 def test_monte_carlo_flight_fraction_is_within_2x_of_the_gaussian_estimate_at_dlc_0_3():
     car = qcsep.preset("sedan")
     speed = 55.0
-    dlc = float(dynamic_load_coefficient(car, "D", speed))
+    dlc = float(dynamic_load_coefficient(car, "D", speed_kmh=speed))
     assert 0.27 <= dlc <= 0.33
-    gaussian = float(lift_off_probability(car, "D", speed))
-    response = simulate_road(car, iso8608_profile("D", length_m=5000.0, seed=314), speed)
+    gaussian = float(lift_off_probability(car, "D", speed_kmh=speed))
+    response = simulate_road(car, iso8608_profile("D", length_m=5000.0, seed=314), speed_kmh=speed)
     assert response.lift_offs >= 5
     assert 0.5 * gaussian <= response.flight_fraction <= 2.0 * gaussian
 
 
 def test_no_lift_off_on_a_class_b_road_at_60_kmh():
     car = qcsep.preset("sedan")
-    response = simulate_road(car, iso8608_profile("B", length_m=5000.0, seed=42), 60.0)
+    response = simulate_road(car, iso8608_profile("B", length_m=5000.0, seed=42), speed_kmh=60.0)
     assert response.lift_offs == 0 and response.flight_fraction == 0.0
     assert response.lift_offs_per_km == 0.0 and response.airtimes_s.size == 0
     assert response.tire_force_n.min() > 0.0
@@ -266,10 +266,10 @@ def test_no_lift_off_on_a_class_b_road_at_60_kmh():
 
 def test_an_undamped_car_simulates_but_has_no_finite_linear_dlc():
     car = qcsep.QuarterCar(ms=400, mu=50, ks=25_600, kt=200_000, cs=0.0)
-    response = simulate_road(car, iso8608_profile("C", length_m=200.0, seed=1), 80.0)
+    response = simulate_road(car, iso8608_profile("C", length_m=200.0, seed=1), speed_kmh=80.0)
     assert response.transient_s == 0.0 and response.tire_force_n.min() >= 0.0
     with pytest.raises(qcsep.UndampedResonanceError, match="cs = 0"):
-        dynamic_load_coefficient(car, "C", 80.0)
+        dynamic_load_coefficient(car, "C", speed_kmh=80.0)
 
 
 # --------------------------------------------------------------------------- bad input
@@ -281,22 +281,22 @@ def test_bad_input_names_the_argument():
     with pytest.raises(ValueError, match=r"road_class .*A-H"):
         iso8608_psd(0.1, "I")
     with pytest.raises(ValueError, match=r"road_class .*A-H"):
-        dynamic_load_coefficient(car, "c", 50.0)
+        dynamic_load_coefficient(car, "c", speed_kmh=50.0)
     with pytest.raises(ValueError, match="speed_kmh"):
-        simulate_road(car, road, 0.0)
+        simulate_road(car, road, speed_kmh=0.0)
     with pytest.raises(ValueError, match="speed_kmh"):
-        lift_off_probability(car, "C", [50.0, -10.0])
+        lift_off_probability(car, "C", speed_kmh=[50.0, -10.0])
     with pytest.raises(ValueError, match="length_m"):
         iso8608_profile("C", length_m=0.0)
     with pytest.raises(ValueError, match="dx_m"):
         iso8608_profile("C", length_m=100.0, dx_m=0.5)
     with pytest.raises(ValueError, match=r"profile dx = 0.05 m is too coarse for speed_kmh = 15.*wheel-hop"):
-        simulate_road(car, road, 15.0)
+        simulate_road(car, road, speed_kmh=15.0)
     with pytest.raises(ValueError, match="x_m must be strictly increasing"):
         RoadProfile([0.0, 0.1, 0.05], [0.0, 0.0, 0.0])
     with pytest.raises(ValueError, match="uniformly spaced"):
-        simulate_road(car, RoadProfile([0.0, 0.01, 0.03], [0.0, 0.0, 0.0]), 50.0)
+        simulate_road(car, RoadProfile([0.0, 0.01, 0.03], [0.0, 0.0, 0.0]), speed_kmh=50.0)
     with pytest.raises(ValueError, match="transient_s"):
-        simulate_road(car, road, 80.0, transient_s=10.0)
+        simulate_road(car, road, speed_kmh=80.0, transient_s=10.0)
     with pytest.raises(TypeError, match="car must be a qcsep.QuarterCar"):
-        simulate_road(qcsep.Suspension(6, 4, 0.4), road, 80.0)
+        simulate_road(qcsep.Suspension(6, 4, 0.4), road, speed_kmh=80.0)

@@ -45,15 +45,15 @@ def test_lift_off_speed_figure_draws_the_model_and_updates():
     car = qcsep.preset("sedan")
     for c in "DE":
         x, y = fig.artists[f"gaussian_{c}"].get_data()
-        np.testing.assert_allclose(y, np.maximum(qcsep.lift_off_probability(car, c, x), 1e-6), rtol=1e-12)
-        mc = qcsep.lift_off_monte_carlo(car, c, speeds, length_m=300.0, seed=3, progress=False)
+        np.testing.assert_allclose(y, np.maximum(qcsep.lift_off_probability(car, c, speed_kmh=x), 1e-6), rtol=1e-12)
+        mc = qcsep.lift_off_monte_carlo(car, c, speed_kmh=speeds, length_m=300.0, seed=3, progress=False)
         _, exact = fig.artists[f"exact_{c}"].get_data()
         np.testing.assert_array_equal(np.nan_to_num(exact), mc.exact_fraction)
     assert fig.ax.get_xlabel() == "driving speed $v$ (km/h)" and "off the road" in fig.ax.get_ylabel()
     truck = qcsep.preset("truck_axle")
     fig.update(car=truck)
     x, y = fig.artists["gaussian_E"].get_data()
-    np.testing.assert_allclose(y, np.maximum(qcsep.lift_off_probability(truck, "E", x), 1e-6), rtol=1e-12)
+    np.testing.assert_allclose(y, np.maximum(qcsep.lift_off_probability(truck, "E", speed_kmh=x), 1e-6), rtol=1e-12)
     assert "class D" in fig.summary()
     with pytest.raises(ValueError, match="road_class"):
         lift_off_speed_figure(classes="DZ", speeds_kmh=speeds, length_m=100.0)
@@ -84,7 +84,7 @@ def test_road_drive_figure_shades_every_flight_of_the_window():
         assert path.vertices[:, 0].min() == pytest.approx(a) and path.vertices[:, 0].max() == pytest.approx(b)
     xs, force = fig.artists["force"].get_data()
     assert xs.min() >= x0 - 1e-9 and xs.max() <= x1 + 1e-9 and force.min() >= 0.0
-    assert data.dlc == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "F", 60.0)), rel=1e-12)
+    assert data.dlc == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "F", speed_kmh=60.0)), rel=1e-12)
     fig.update(road_class="B", speed=60.0)
     assert fig.data.response.lift_offs == 0 and len(fig.artists["flights_force"].get_paths()) == 0
     assert "Gaussian" in fig.summary() and "class B" in fig.summary()
@@ -97,13 +97,13 @@ def test_road_panel_shows_the_three_answers_and_follows_its_controls():
 
     panel = road_panel("sedan", "D", 100.0, length_m=300.0)
     first = panel.answers()
-    assert first["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "D", 100.0)))
+    assert first["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "D", speed_kmh=100.0)))
     assert "DLC =" in panel.readout.value and "Gaussian" in panel.readout.value and "exact" in panel.readout.value
     updates = panel.updates
     panel.choose(preset="truck_axle", road_class="E", speed=70.0)
     assert panel.updates == updates + 1
     assert panel.figure.params["road_class"] == "E" and panel.figure.params["speed"] == 70.0
-    assert panel.answers()["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("truck_axle"), "E", 70.0)))
+    assert panel.answers()["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("truck_axle"), "E", speed_kmh=70.0)))
     panel.road_class.value = "B"  # as a click would
     assert panel.figure.params["road_class"] == "B" and panel.updates == updates + 2
     with pytest.raises(ValueError):

@@ -36,28 +36,8 @@ BANNED = {
     "cs": "cs_n_s_per_m",
 }
 
-#: Violations not fixed yet: name -> rule ids. Positional parameters after the first two are kept where
-#: the nondimensional parameters (alpha, eps, xi, y0) are passed in the paper's order, until the grids
-#: take a car; the atlas and the road functions follow with the package-by-concept reorganisation.
-PENDING = {
-    "atlas": {"keyword-only"},
-    "atlas_to_zarr": {"keyword-only"},
-    "dynamic_load_coefficient": {"keyword-only"},
-    "iso8608_profile": {"keyword-only"},
-    "iso8608_psd": {"keyword-only"},
-    "lift_off_probability": {"keyword-only"},
-    "lift_off_monte_carlo": {"keyword-only"},
-    "lift_off_rate": {"keyword-only"},
-    "simulate_road": {"keyword-only"},
-    "design_chart": {"keyword-only"},
-    "optimize_suspension": {"keyword-only"},
-    "ride_metrics": {"keyword-only"},
-    "frequency_ratio": {"keyword-only"},
-    "road_speed_kmh": {"keyword-only"},
-    "separation_speeds": {"keyword-only"},
-    "Response": {"names"},  # Response.suspension
-    "Attractor": {"names"},  # Attractor.period
-}
+#: Violations not fixed yet: name -> rule ids (none left; a new one fails, and so does a row left here).
+PENDING: dict[str, set[str]] = {}
 
 PUBLIC = [(name, getattr(qcsep, name)) for name in qcsep.__all__]
 FUNCTIONS = [(name, obj) for name, obj in PUBLIC if inspect.isfunction(obj)]

@@ -27,7 +27,7 @@ def main() -> None:
     qcsep.poincare_samples(car, [6.0], transient=2, samples=2, progress=False)
     qcsep.attractors(qcsep.Suspension(3.0, 8.0, 0.08), 1.0)
     try:  # the atlas's row engine; needs the optional atlas extra (xarray, dask, zarr)
-        qcsep.atlas([3.0, 4.0], np.linspace(0.5, 6.0, 4), 4.0, 0.2, workers=1, progress=False)
+        qcsep.atlas([3.0, 4.0], np.linspace(0.5, 6.0, 4), eps=4.0, xi=0.2, workers=1, progress=False)
     except ImportError:
         pass  # without the extra the core kernels are compiled all the same
     print(f"qcsep kernels compiled (or loaded from cache) in {time.process_time() - start:.1f} s CPU")

@@ -117,12 +117,12 @@ _VARIABLES = {
     "linear_separated": ("bool", False, "the linear model needs the tire to pull: y0 |Xt/Y0| > 1 (is_separated)"),
     "up_max_xt": ("f8", math.nan, "max Xt of the steady state, sweep in increasing r"),
     "up_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in increasing r"),
-    "up_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in increasing r"),
+    "up_period_multiple": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in increasing r"),
     "up_converged": ("bool", False, "a periodic attracting orbit was found, sweep in increasing r"),
     "up_kind": ("i1", -1, "kind of the steady state (code into KINDS), sweep in increasing r"),
     "down_max_xt": ("f8", math.nan, "max Xt of the steady state, sweep in decreasing r"),
     "down_flight_fraction": ("f8", math.nan, "share of the period in flight, sweep in decreasing r"),
-    "down_period": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in decreasing r"),
+    "down_period_multiple": ("f8", math.nan, "period in forcing periods (NaN: none found), sweep in decreasing r"),
     "down_converged": ("bool", False, "a periodic attracting orbit was found, sweep in decreasing r"),
     "down_kind": ("i1", -1, "kind of the steady state (code into KINDS), sweep in decreasing r"),
     "bistable": ("bool", False, "both sweeps converged to different orbits (max Xt differ by > BISTABLE_RTOL)"),
@@ -165,7 +165,7 @@ def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: flo
     for direction, rows, order in (("up", slice(0, alpha.size), slice(None)), ("down", slice(alpha.size, None), slice(None, None, -1))):
         out[f"{direction}_max_xt"] = res["max_xt"][rows, order].copy()
         out[f"{direction}_flight_fraction"] = res["flight_fraction"][rows, order].copy()
-        out[f"{direction}_period"] = res["period"][rows, order].copy()
+        out[f"{direction}_period_multiple"] = res["period"][rows, order].copy()
         out[f"{direction}_converged"] = res["converged"][rows, order].copy()
         kinds = res["kind"][rows, order]
         out[f"{direction}_kind"] = np.vectorize(_KIND_CODE.__getitem__, otypes=[np.int8])(kinds).reshape(kinds.shape)
@@ -370,16 +370,16 @@ def _car_axes(car: QuarterCar, given: dict, speed_kmh, wavelength_m, amplitude_m
         raise TypeError("atlas(car, ...) needs speed_kmh= (a strictly increasing array, km/h) and wavelength_m= (the road's wavelength, m)")
     speeds = check_axis("speed_kmh", speed_kmh)
     suspension = car.nondimensional(amplitude_mm)
-    return suspension, speeds, frequency_ratio(speeds, wavelength_m, car.scales), float(wavelength_m)
+    return suspension, speeds, frequency_ratio(speeds, wavelength_m, scales=car.scales), float(wavelength_m)
 
 
 def atlas(
     alpha,
     r=None,
+    *,
     eps=None,
     xi=None,
     y0=None,
-    *,
     speed_kmh=None,
     wavelength_m: float | None = None,
     amplitude_mm: float | None = None,
@@ -439,7 +439,7 @@ def atlas(
         Dimensions ``("eps", "xi", "alpha", "r")`` with the inputs as coordinates; attrs
         ``y0`` and ``qcsep_version``. Variables (all of that shape): ``linear_max_xt`` (y0
         |Xt/Y0|, eq. 5), ``linear_separated`` (:func:`qcsep.is_separated`); ``up_max_xt``,
-        ``up_flight_fraction``, ``up_period`` (forcing periods, NaN where none was found),
+        ``up_flight_fraction``, ``up_period_multiple`` (forcing periods, NaN where none was found),
         ``up_converged``, ``up_kind`` (int8 code of :attr:`qcsep.Sweep.kind`: ``KINDS[code]``,
         0 periodic, 1 quasi-periodic, 2 chaotic, 3 unconverged; also in the attrs
         ``flag_values`` / ``flag_meanings`` of the variable and ``kinds`` of the dataset); the
@@ -513,11 +513,11 @@ def atlas(
 def atlas_to_zarr(
     store,
     alpha,
+    *,
     r,
     eps,
     xi,
     y0=1.0,
-    *,
     client=None,
     chunk: int | None = None,
     workers: int | None = None,

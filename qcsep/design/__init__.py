@@ -9,7 +9,7 @@ constraints, and its check by the exact switching car).
 Examples
 --------
 >>> import qcsep
->>> m = qcsep.ride_metrics(qcsep.preset("sedan"), "B", 60.0)
+>>> m = qcsep.ride_metrics(qcsep.preset("sedan"), "B", speed_kmh=60.0)
 >>> round(float(m.a_w_m_per_s2), 3), str(m.comfort)
 (0.497, 'a little uncomfortable')
 """

@@ -130,8 +130,8 @@ def _harmonic_separates(car: QuarterCar, ks: np.ndarray, cs: np.ndarray, h: dict
 def design_chart(
     car: QuarterCar,
     road_class: str,
-    speed_kmh: float,
     *,
+    speed_kmh: float,
     ks_n_per_m,
     cs_n_s_per_m,
     travel_limit_m: float | None = None,
@@ -172,7 +172,7 @@ def design_chart(
     Examples
     --------
     >>> import numpy as np, qcsep
-    >>> chart = design_chart(qcsep.preset("sedan"), "C", 100.0, ks_n_per_m=np.linspace(15e3, 60e3, 4),
+    >>> chart = design_chart(qcsep.preset("sedan"), "C", speed_kmh=100.0, ks_n_per_m=np.linspace(15e3, 60e3, 4),
     ...                      cs_n_s_per_m=np.linspace(1000.0, 4000.0, 3), travel_limit_m=0.08)
     >>> chart.a_w_m_per_s2.shape
     (4, 3)
@@ -237,7 +237,7 @@ def pareto_front(chart, holding: str = "dlc", *, max_travel_exceedance_probabili
     Examples
     --------
     >>> import numpy as np, qcsep
-    >>> chart = design_chart(qcsep.preset("sedan"), "C", 100.0, ks_n_per_m=np.linspace(15e3, 60e3, 10),
+    >>> chart = design_chart(qcsep.preset("sedan"), "C", speed_kmh=100.0, ks_n_per_m=np.linspace(15e3, 60e3, 10),
     ...                      cs_n_s_per_m=np.linspace(500.0, 6000.0, 12))
     >>> front = pareto_front(chart)
     >>> bool(np.all(np.diff(front.a_w_m_per_s2) > 0) and np.all(np.diff(front.dlc) < 0))

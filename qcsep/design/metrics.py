@@ -145,7 +145,7 @@ def _nodes(car: QuarterCar, speed: float, ks: np.ndarray, cs: np.ndarray, road_c
         weight_parts.append(np.tile(0.5 * h * wq, panels))
     log_n, weight = np.concatenate(log_n_parts), np.concatenate(weight_parts)
     n = np.exp(log_n)
-    weight = weight * n * iso8608_psd(n, road_class, waviness)
+    weight = weight * n * iso8608_psd(n, road_class, waviness=waviness)
     return 2.0 * math.pi * v * n, v * n, weight
 
 
@@ -274,7 +274,7 @@ def _metrics_from_variances(car: QuarterCar, speed_kmh: float, var: dict, travel
     )
 
 
-def ride_metrics(car: QuarterCar, road_class: str, speed_kmh, *, travel_limit_m: float | None = None, waviness: float = 2.0) -> RideMetrics:
+def ride_metrics(car: QuarterCar, road_class: str, *, speed_kmh, travel_limit_m: float | None = None, waviness: float = 2.0) -> RideMetrics:
     """Comfort, rattle space and road holding of a linear car on an ISO 8608 road (spectral integrals).
 
     The in-contact car of eqs. (1)-(2) in SI units, tyre damping neglected, over the ISO band
@@ -306,7 +306,7 @@ def ride_metrics(car: QuarterCar, road_class: str, speed_kmh, *, travel_limit_m:
     Examples
     --------
     >>> import qcsep
-    >>> m = ride_metrics(qcsep.preset("sedan"), "C", [60.0, 120.0], travel_limit_m=0.08)
+    >>> m = ride_metrics(qcsep.preset("sedan"), "C", speed_kmh=[60.0, 120.0], travel_limit_m=0.08)
     >>> m.a_w_m_per_s2.round(3), m.dlc.round(3), (m.travel_rms_m * 1e3).round(1)
     (array([0.994, 1.406]), array([0.17 , 0.244]), array([ 9.9, 14. ]))
     >>> m.comfort.tolist()

@@ -141,8 +141,8 @@ def _check_bounds(name: str, bounds, unit: str, lower: float = 0.0) -> tuple[flo
 def optimize_suspension(
     car: QuarterCar,
     road_class: str,
-    speeds_kmh,
     *,
+    speeds_kmh,
     max_lift_off_probability: float = 1e-3,
     travel_limit_m: float | None = None,
     max_travel_exceedance_probability: float = TRAVEL_EXCEEDANCE_PROBABILITY,
@@ -186,12 +186,12 @@ def optimize_suspension(
     Examples
     --------
     >>> import qcsep
-    >>> best = optimize_suspension(qcsep.preset("sedan"), "C", [60.0, 120.0], travel_limit_m=0.05)
+    >>> best = optimize_suspension(qcsep.preset("sedan"), "C", speeds_kmh=[60.0, 120.0], travel_limit_m=0.05)
     >>> best.feasible, best.active
     (True, ('travel limit at 120 km/h', 'ks lower bound (7.68 N/mm)'))
     >>> round(best.car.ks), round(best.car.cs), round(best.worst_a_w_m_per_s2, 3)
     (7680, 1328, 1.131)
-    >>> tight = optimize_suspension(qcsep.preset("sedan"), "E", [120.0], max_lift_off_probability=1e-6)
+    >>> tight = optimize_suspension(qcsep.preset("sedan"), "E", speeds_kmh=[120.0], max_lift_off_probability=1e-6)
     >>> tight.feasible, tight.binding
     (False, 'lift-off probability at 120 km/h')
     """
@@ -298,7 +298,7 @@ def optimize_suspension(
         car=chosen,
         feasible=bool(feasible),
         worst_a_w_m_per_s2=float(a_x.max()),
-        metrics=ride_metrics(chosen, road_class, speeds, travel_limit_m=limit, waviness=waviness),
+        metrics=ride_metrics(chosen, road_class, speed_kmh=speeds, travel_limit_m=limit, waviness=waviness),
         active=tuple(active),
         binding=binding,
         max_lift_off_probability=p_max,
@@ -385,7 +385,7 @@ def verify_by_simulation(
     Examples
     --------
     >>> import qcsep
-    >>> best = optimize_suspension(qcsep.preset("sedan"), "D", [50.0], max_lift_off_probability=2e-3)
+    >>> best = optimize_suspension(qcsep.preset("sedan"), "D", speeds_kmh=[50.0], max_lift_off_probability=2e-3)
     >>> check = verify_by_simulation(best, length_m=2000.0, runs=2, progress=False)
     >>> print(check.report())
     50 km/h: DLC 0.347, Gaussian 2.00e-03, exact 1.96e-03 +- 2.9e-04: consistent
@@ -399,7 +399,7 @@ def verify_by_simulation(
     speeds = np.atleast_1d(design.metrics.speed_kmh).ravel()
     shares, km = [], 0.0
     for k in range(runs):
-        mc = lift_off_monte_carlo(design.car, design.metrics.road_class, speeds, length_m=length, seed=seed + k, progress=progress)
+        mc = lift_off_monte_carlo(design.car, design.metrics.road_class, speed_kmh=speeds, length_m=length, seed=seed + k, progress=progress)
         shares.append(mc.exact_fraction)
         km += mc.length_m / 1e3
     share_rows = np.array(shares)  # (runs, speeds)

@@ -18,7 +18,7 @@ from qcsep.suspension import Suspension
 __all__ = ["separation_speeds", "SpeedInterval", "speed_intervals"]
 
 
-def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> np.ndarray:
+def separation_speeds(car: QuarterCar, wavelength_m: float, *, amplitude_mm: float) -> np.ndarray:
     """Speeds at which the wheel starts or stops separating on a sinusoidal road.
 
     The linear model's separation points (:func:`qcsep.separation_points`, where
@@ -54,7 +54,7 @@ def separation_speeds(car: QuarterCar, wavelength_m: float, amplitude_mm: float)
     hint = "For a Suspension with Scales, pass QuarterCar.from_nondimensional(suspension, scales)." if isinstance(car, Suspension) else ""
     car = check_instance("car", car, QuarterCar, hint)
     r = separation_points(car.nondimensional(amplitude_mm=amplitude_mm))
-    return road_speed_kmh(r, wavelength_m, car.scales)
+    return road_speed_kmh(r, wavelength_m, scales=car.scales)
 
 
 class SpeedInterval(NamedTuple):
@@ -71,7 +71,7 @@ class SpeedInterval(NamedTuple):
         return f"{self.v_start:7.1f} to {self.v_end:7.1f} km/h: {state}"
 
 
-def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -> list[SpeedInterval]:
+def speed_intervals(car: QuarterCar, wavelength_m: float, *, amplitude_mm: float) -> list[SpeedInterval]:
     """0 km/h to infinity split at the separation speeds, each with its contact state (eq. 5).
 
     :func:`qcsep.linear.all_contact_intervals` of the car on this road, in km/h.
@@ -92,7 +92,7 @@ def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -
 
     Examples
     --------
-    >>> for interval in speed_intervals(preset("sedan"), 1.0, 20.0):
+    >>> for interval in speed_intervals(preset("sedan"), 1.0, amplitude_mm=20.0):
     ...     print(interval)
         0.0 to    28.8 km/h: in contact
        28.8 to   116.5 km/h: wheel leaves the road
@@ -102,6 +102,6 @@ def speed_intervals(car: QuarterCar, wavelength_m: float, amplitude_mm: float) -
     intervals = all_contact_intervals(car.nondimensional(amplitude_mm=amplitude_mm))
 
     def kmh(r: float) -> float:
-        return float(road_speed_kmh(r, wavelength_m, car.scales)) if np.isfinite(r) else np.inf
+        return float(road_speed_kmh(r, wavelength_m, scales=car.scales)) if np.isfinite(r) else np.inf
 
     return [SpeedInterval(kmh(iv.r_start), kmh(iv.r_end), iv.separated) for iv in intervals]

@@ -105,7 +105,7 @@ class AtlasFigure(LiveFigure):
         ds = as_atlas(ds)  # a .sel/.isel slice gets back its length-1 dimensions
         missing = [
             v
-            for v in ("up_flight_fraction", "down_flight_fraction", "bistable", "up_kind", "down_kind", "up_period", "down_period")
+            for v in ("up_flight_fraction", "down_flight_fraction", "bistable", "up_kind", "down_kind", "up_period_multiple", "down_period_multiple")
             if v not in getattr(ds, "data_vars", ())
         ]
         if missing:
@@ -154,7 +154,9 @@ class AtlasFigure(LiveFigure):
         computed = cut is None
         if computed:
             if cache_key not in self._cache:  # the last 8 atlases computed: a slider moved back costs nothing
-                ds = atlas(self.alpha_values, self.r_values, params["eps"], params["xi"], params["y0"], workers=self.workers, progress=False)
+                ds = atlas(
+                    self.alpha_values, self.r_values, eps=params["eps"], xi=params["xi"], y0=params["y0"], workers=self.workers, progress=False
+                )
                 self._cache = {**dict(list(self._cache.items())[-7:]), cache_key: ds.isel(eps=0, xi=0)}
             cut = self._cache[cache_key]
         cells = {
@@ -165,8 +167,8 @@ class AtlasFigure(LiveFigure):
                 "bistable",
                 "up_kind",
                 "down_kind",
-                "up_period",
-                "down_period",
+                "up_period_multiple",
+                "down_period_multiple",
                 "linear_separated",
             )
         }
@@ -187,7 +189,7 @@ class AtlasFigure(LiveFigure):
         """Cells per kind over both sweeps: bistable, period n >= 2, quasi-periodic, chaotic, unconverged."""
         c = self.data.cells
         out = {"cells": int(c["bistable"].size), "bistable": int(np.count_nonzero(c["bistable"]))}
-        out["period n >= 2"] = sum(int(np.count_nonzero((c[f"{d}_kind"] == 0) & (c[f"{d}_period"] >= 2))) for d in ("up", "down"))
+        out["period n >= 2"] = sum(int(np.count_nonzero((c[f"{d}_kind"] == 0) & (c[f"{d}_period_multiple"] >= 2))) for d in ("up", "down"))
         for kind, code, _, _ in _NON_PERIODIC:
             out[kind] = sum(int(np.count_nonzero(c[f"{d}_kind"] == code)) for d in ("up", "down"))
         return out
@@ -265,7 +267,7 @@ class AtlasFigure(LiveFigure):
             mesh.set_array(values)
             a[f"{side}_bistable"].set_verts(_cell_runs(c["bistable"], r_edges, a_edges))
             a[f"{side}_boundary"].set_data(*d.boundary)
-            kind, period = c[f"{side}_kind"], c[f"{side}_period"]
+            kind, period = c[f"{side}_kind"], c[f"{side}_period_multiple"]
             rr, aa = np.meshgrid(d.r, d.alpha)
             with np.errstate(invalid="ignore"):
                 mask = (kind == 0) & (period >= 2)

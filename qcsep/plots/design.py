@@ -120,7 +120,9 @@ class DesignChartFigure(LiveFigure):
 
     def _compute(self, params) -> DesignChartData:
         limit = params["travel_limit_mm"] / 1e3
-        chart = design.design_chart(self.car, params["road_class"], params["speed"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs, travel_limit_m=limit)
+        chart = design.design_chart(
+            self.car, params["road_class"], speed_kmh=params["speed"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs, travel_limit_m=limit
+        )
         p_travel = design.TRAVEL_EXCEEDANCE_PROBABILITY
         p = params["max_lift_off_probability"]
         lift = chart.lift_off_probability.values
@@ -262,7 +264,7 @@ class DesignChartFigure(LiveFigure):
         a["travel"].set_segments(data.travel_lines)
         car = data.car
         a["car"].set_data([car.ks / 1e3], [car.cs])
-        own = design.ride_metrics(car, chart.attrs["road_class"], chart.attrs["speed_kmh"])
+        own = design.ride_metrics(car, chart.attrs["road_class"], speed_kmh=chart.attrs["speed_kmh"])
         a["car2"].set_data([float(own.dlc)], [float(own.a_w_m_per_s2)])
         if data.best is not None:
             a["best"].set_data([data.best[0] / 1e3], [data.best[1]])

@@ -185,7 +185,7 @@ class QuarterCarAnimation(LiveFigure):
         previous = self.data
         car = checked_car(params)
         # Moving only the frame reuses the simulation.
-        if previous is not None and previous.motion.history.response.suspension == car and previous.r == params["r"]:
+        if previous is not None and previous.motion.history.response.car == car and previous.r == params["r"]:
             motion = previous.motion
         else:
             motion = self._motion(time_history(car, params["r"], periods=self.periods, initial=self.initial))
@@ -221,9 +221,9 @@ class QuarterCarAnimation(LiveFigure):
         resp = motion.history.response
         tau = min(self._time(motion, r, frame), float(resp.t[-1]))
         xs, xu = (float(spline(tau)) for spline in motion.splines)
-        y = resp.suspension.y0 * float(np.cos(resp.r * tau))
+        y = resp.car.y0 * float(np.cos(resp.r * tau))
         xt = xu - y
-        return {"tau": tau, "xs": xs, "xu": xu, "y": y, "xt": xt, "tire_force": resp.suspension.alpha**2 * max(0.0, 1.0 - xt)}
+        return {"tau": tau, "xs": xs, "xu": xu, "y": y, "xt": xt, "tire_force": resp.car.alpha**2 * max(0.0, 1.0 - xt)}
 
     # -- queries
     @property

@@ -98,13 +98,13 @@ class RealCarFigure(LiveFigure):
         qc = _quarter_car(params)
         car, scales = qc.nondimensional(amplitude_mm=params["amplitude"]), qc.scales
         lam = params["wavelength"]
-        kmh_per_r = float(road_speed_kmh(1.0, lam, scales))
-        r_max = float(frequency_ratio(self.speed_max, lam, scales))
-        intervals = speed_intervals(qc, lam, params["amplitude"])
+        kmh_per_r = float(road_speed_kmh(1.0, lam, scales=scales))
+        r_max = float(frequency_ratio(self.speed_max, lam, scales=scales))
+        intervals = speed_intervals(qc, lam, amplitude_mm=params["amplitude"])
         speeds = np.array([iv.v_start for iv in intervals[1:]])
         v = np.linspace(0.0, self.speed_max, self.n_points)
         xt = np.minimum(car.y0 * linear.relative_amplitude(car, v / kmh_per_r), _DRAW_CEILING)
-        r_car = float(frequency_ratio(params["speed"], lam, scales))
+        r_car = float(frequency_ratio(params["speed"], lam, scales=scales))
         xt_car = float(car.y0 * linear.relative_amplitude(car, r_car))
         separated = bool(linear.is_separated(r_car, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
         points = linear.separation_points(car)

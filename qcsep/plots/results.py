@@ -69,7 +69,7 @@ def figure_of_response(response: Response, *, title: bool | str = True, figure: 
     check_instance("response", response, Response)
     history = TimeHistory(response, "given", "given", None, "")
     periods = float(response.t[-1] - response.t[0]) * response.r / (2.0 * np.pi)
-    return TimeResponseFigure(response.suspension, response.r, periods=periods, history=history, title=title, figure=figure, figsize=figsize)
+    return TimeResponseFigure(response.car, response.r, periods=periods, history=history, title=title, figure=figure, figsize=figsize)
 
 
 def figure_of_steady_state(
@@ -130,7 +130,7 @@ def figure_of_road_response(response: road.RoadResponse, *, window_m: float = 60
     Examples
     --------
     >>> car = preset("sedan")
-    >>> drive = road.simulate_road(car, road.iso8608_profile("E", 200.0, seed=1), 80.0)
+    >>> drive = road.simulate_road(car, road.iso8608_profile("E", 200.0, seed=1), speed_kmh=80.0)
     >>> fig = figure_of_road_response(drive, window_m=40.0)
     >>> fig.data.response is drive, fig.data.road_class
     (True, None)

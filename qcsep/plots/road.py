@@ -87,8 +87,8 @@ class LiftOffSpeedFigure(LiveFigure):
     def _compute(self, params) -> LiftOffSpeedData:
         car = params["car"]
         fine = np.linspace(self.speeds.min(), self.speeds.max(), 200)
-        gaussian = {c: road.lift_off_probability(car, c, fine) for c in self.classes}
-        exact = {c: road.lift_off_monte_carlo(car, c, self.speeds, length_m=params["length_m"], seed=params["seed"]) for c in self.classes}
+        gaussian = {c: road.lift_off_probability(car, c, speed_kmh=fine) for c in self.classes}
+        exact = {c: road.lift_off_monte_carlo(car, c, speed_kmh=self.speeds, length_m=params["length_m"], seed=params["seed"]) for c in self.classes}
         return LiftOffSpeedData(car, fine, gaussian, exact)
 
     def _build(self) -> None:
@@ -259,10 +259,10 @@ class RoadDriveFigure(LiveFigure):
             dlc = gaussian = rice = None
         else:
             profile = road.iso8608_profile(road_class, self.length_m, seed=params["seed"])
-            response = road.simulate_road(car, profile, speed)
-            rice = float(road.lift_off_rate(car, road_class, speed).per_km)
-            dlc = float(road.dynamic_load_coefficient(car, road_class, speed))
-            gaussian = float(road.lift_off_probability(car, road_class, speed))
+            response = road.simulate_road(car, profile, speed_kmh=speed)
+            rice = float(road.lift_off_rate(car, road_class, speed_kmh=speed).per_km)
+            dlc = float(road.dynamic_load_coefficient(car, road_class, speed_kmh=speed))
+            gaussian = float(road.lift_off_probability(car, road_class, speed_kmh=speed))
         start = float(response.x_m[0])
         x0 = start + min(response.transient_s * speed / KMH_PER_M_PER_S, self.length_m - self.window_m)
         x1 = x0 + self.window_m

@@ -94,7 +94,7 @@ class TimeResponseFigure(LiveFigure):
     def _compute(self, params) -> TimeResponseData:
         car = checked_car(params)
         given = self._given
-        if given is not None and given.response.suspension == car and given.response.r == params["r"]:
+        if given is not None and given.response.car == car and given.response.r == params["r"]:
             hist = given
         else:
             hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)

@@ -30,9 +30,9 @@ Examples
 >>> car = qcsep.preset("sedan")
 >>> float(iso8608_psd(0.1, "C"))  # m^3, at n0
 0.000256
->>> round(float(dynamic_load_coefficient(car, "D", 100.0)), 4)
+>>> round(float(dynamic_load_coefficient(car, "D", speed_kmh=100.0)), 4)
 0.4442
->>> round(float(lift_off_probability(car, "D", 100.0)), 4)  # Phi(-1 / DLC)
+>>> round(float(lift_off_probability(car, "D", speed_kmh=100.0)), 4)  # Phi(-1 / DLC)
 0.0122
 >>> road = iso8608_profile("C", length_m=200.0, seed=1)
 >>> response = simulate_road(car, road, speed_kmh=100.0)
@@ -94,7 +94,7 @@ def _check_waviness(waviness) -> float:
     return check_real("waviness", waviness, lower=0.0, upper=4.0, inclusive=False)
 
 
-def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
+def iso8608_psd(n, road_class: str, *, waviness: float = 2.0) -> np.ndarray:
     """ISO 8608 displacement PSD Gd(n) = Gd(n0) (n / n0)^(-w) of a road class, in m^3.
 
     One-sided: the profile's variance is the integral of Gd over n >= 0.
@@ -128,7 +128,7 @@ def iso8608_psd(n, road_class: str, waviness: float = 2.0) -> np.ndarray:
     return gd0 * (n / N0) ** (-w)
 
 
-def iso8608_profile(road_class: str, length_m: float, dx_m: float = 0.05, seed: int | None = None, waviness: float = 2.0) -> RoadProfile:
+def iso8608_profile(road_class: str, length_m: float, *, dx_m: float = 0.05, seed: int | None = None, waviness: float = 2.0) -> RoadProfile:
     """A random road profile with the ISO 8608 PSD of a class over the band 0.011-2.83 cycles/m.
 
     A sum of harmonics at the spatial frequencies k / L of the band, each with the amplitude
@@ -265,7 +265,7 @@ def _resonances(susp) -> tuple[np.ndarray, np.ndarray]:
     return np.abs(lam)[order], (-lam.real / np.abs(lam))[order]
 
 
-def dynamic_load_coefficient(car: QuarterCar, road_class: str, speed_kmh, waviness: float = 2.0) -> np.ndarray:
+def dynamic_load_coefficient(car: QuarterCar, road_class: str, *, speed_kmh, waviness: float = 2.0) -> np.ndarray:
     """Dynamic load coefficient DLC = sigma(tire force) / static load of the linear car.
 
     The in-contact car of eqs. (1)-(2) (tire damping neglected), driven over an ISO 8608 road
@@ -295,14 +295,14 @@ def dynamic_load_coefficient(car: QuarterCar, road_class: str, speed_kmh, wavine
     Examples
     --------
     >>> import qcsep
-    >>> dynamic_load_coefficient(qcsep.preset("sedan"), "B", [30.0, 60.0, 120.0]).round(4)
+    >>> dynamic_load_coefficient(qcsep.preset("sedan"), "B", speed_kmh=[30.0, 60.0, 120.0]).round(4)
     array([0.0576, 0.0849, 0.122 ])
     """
     _, sigma, _ = _force_moments(car, road_class, speed_kmh, waviness)
     return sigma
 
 
-def lift_off_probability(car: QuarterCar, road_class: str, speed_kmh, waviness: float = 2.0) -> np.ndarray:
+def lift_off_probability(car: QuarterCar, road_class: str, *, speed_kmh, waviness: float = 2.0) -> np.ndarray:
     """Gaussian estimate Phi(-1 / DLC) of the share of time the wheel is off the road.
 
     The linear tire force is Gaussian with mean = static load and standard deviation
@@ -321,10 +321,10 @@ def lift_off_probability(car: QuarterCar, road_class: str, speed_kmh, waviness: 
     Examples
     --------
     >>> import qcsep
-    >>> lift_off_probability(qcsep.preset("sedan"), "D", [50.0, 100.0]).round(4)
+    >>> lift_off_probability(qcsep.preset("sedan"), "D", speed_kmh=[50.0, 100.0]).round(4)
     array([0.0006, 0.0122])
     """
-    dlc = dynamic_load_coefficient(car, road_class, speed_kmh, waviness)
+    dlc = dynamic_load_coefficient(car, road_class, speed_kmh=speed_kmh, waviness=waviness)
     return scipy.special.ndtr(-1.0 / dlc)
 
 
@@ -335,7 +335,7 @@ class LiftOffRate(NamedTuple):
     per_km: np.ndarray
 
 
-def lift_off_rate(car: QuarterCar, road_class: str, speed_kmh, waviness: float = 2.0) -> LiftOffRate:
+def lift_off_rate(car: QuarterCar, road_class: str, *, speed_kmh, waviness: float = 2.0) -> LiftOffRate:
     """Rice's formula for the rate at which the linear tire force crosses zero downwards.
 
     nu = (sigma_F' / sigma_F) exp(-1 / (2 DLC^2)) / (2 pi), with sigma_F' the standard
@@ -356,7 +356,7 @@ def lift_off_rate(car: QuarterCar, road_class: str, speed_kmh, waviness: float =
     Examples
     --------
     >>> import qcsep
-    >>> rate = lift_off_rate(qcsep.preset("sedan"), "D", 100.0)
+    >>> rate = lift_off_rate(qcsep.preset("sedan"), "D", speed_kmh=100.0)
     >>> round(float(rate.per_s), 3), round(float(rate.per_km), 2)
     (1.363, 49.07)
     """
@@ -403,6 +403,7 @@ class LiftOffComparison:
 def lift_off_monte_carlo(
     car: QuarterCar,
     road_class: str,
+    *,
     speed_kmh,
     length_m: float = 2000.0,
     dx_m: float = 0.05,
@@ -439,7 +440,7 @@ def lift_off_monte_carlo(
     Examples
     --------
     >>> import qcsep
-    >>> mc = lift_off_monte_carlo(qcsep.preset("sedan"), "E", [60.0, 120.0], length_m=1000.0)
+    >>> mc = lift_off_monte_carlo(qcsep.preset("sedan"), "E", speed_kmh=[60.0, 120.0], length_m=1000.0)
     >>> mc.dlc.round(3), mc.gaussian_fraction.round(3), mc.exact_fraction.round(3)
     (array([0.679, 0.976]), array([0.07 , 0.153]), array([0.084, 0.197]))
     """
@@ -458,7 +459,7 @@ def lift_off_monte_carlo(
     exact_fraction, exact_per_km = np.empty(speed.size), np.empty(speed.size)
     bar = progress_bar(speed, desc=f"class {road_class}", progress=progress)
     for i, v in enumerate(bar):
-        response = simulate_road(car, road, float(v), progress=False)
+        response = simulate_road(car, road, speed_kmh=float(v), progress=False)
         exact_fraction[i], exact_per_km[i] = response.flight_fraction, response.lift_offs_per_km
     return LiftOffComparison(
         road_class=road_class,

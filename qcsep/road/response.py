@@ -228,7 +228,7 @@ def _default_transient_s(susp, omega_s: float, duration_s: float) -> float:
 
 
 def simulate_road(
-    car: QuarterCar, profile: RoadProfile, speed_kmh: float, transient_s: float | None = None, progress: bool | None = None
+    car: QuarterCar, profile: RoadProfile, *, speed_kmh: float, transient_s: float | None = None, progress: bool | None = None
 ) -> RoadResponse:
     """The exact switching response of a quarter car driven over a road at constant speed.
 

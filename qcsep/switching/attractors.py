@@ -48,7 +48,7 @@ class Attractor:
     Attributes
     ----------
     kind : {"periodic", "quasi-periodic", "chaotic"}
-    period : int or None
+    period_multiple : int or None
         Minimal period in forcing periods T = 2 pi / r (None unless periodic).
     max_xt, min_xt : float
         Largest and smallest relative tire displacement Xt on it (over the orbit, or over the
@@ -69,7 +69,7 @@ class Attractor:
     """
 
     kind: Kind
-    period: int | None
+    period_multiple: int | None
     max_xt: float
     min_xt: float
     flight_fraction: float
@@ -287,7 +287,7 @@ def attractors(
     >>> from qcsep import Suspension
     >>> car = Suspension(alpha=3, eps=8, xi=0.08)
     >>> found = attractors(car, 0.45)  # below r1 = 0.586: contact and hopping coexist
-    >>> sorted((a.kind, a.period, a.flight_fraction > 0) for a in found)
+    >>> sorted((a.kind, a.period_multiple, a.flight_fraction > 0) for a in found)
     [('periodic', 1, False), ('periodic', 1, True)]
     """
     susp = check_suspension(car)
@@ -339,7 +339,7 @@ def _add_orbit(sys: _System, orbit, found: list[dict], orbits: list) -> int:
     found.append(
         dict(
             kind="periodic",
-            period=orbit.n,
+            period_multiple=orbit.n,
             max_xt=m["max_xt"],
             min_xt=m["min_xt"],
             flight_fraction=m["flight_fraction"],
@@ -386,7 +386,7 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
     found.append(
         dict(
             kind=kind,
-            period=None,
+            period_multiple=None,
             max_xt=m["max_xt"],
             min_xt=m["min_xt"],
             flight_fraction=m["flight_fraction"],

@@ -33,7 +33,7 @@ class CrossCheck(NamedTuple):
         return f"{self.speed_kmh:7.2f} km/h (r = {self.r:.4f}), just {self.side:5s}: max Xt = {self.max_xt:.4f}, {state}"
 
 
-def cross_check(car: QuarterCar, wavelength_m: float, amplitude_mm: float, relative_margin: float = 0.01) -> list[CrossCheck]:
+def cross_check(car: QuarterCar, wavelength_m: float, *, amplitude_mm: float, relative_margin: float = 0.01) -> list[CrossCheck]:
     """The switching model just below and just above every separation speed of ``car`` on this road.
 
     Each steady state starts from the linear (in-contact) one, so below a speed where the
@@ -58,19 +58,19 @@ def cross_check(car: QuarterCar, wavelength_m: float, amplitude_mm: float, relat
 
     Examples
     --------
-    >>> [c.flight_fraction > 0 for c in cross_check(preset("sedan"), 1.0, 20.0)]
+    >>> [c.flight_fraction > 0 for c in cross_check(preset("sedan"), 1.0, amplitude_mm=20.0)]
     [False, True, True, False]
     """
     check_instance("car", car, QuarterCar)
     relative_margin = check_real("relative_margin", relative_margin, lower=0.0, upper=1.0, inclusive=False)
     suspension = car.nondimensional(amplitude_mm=amplitude_mm)
-    speeds = separation_speeds(car, wavelength_m, amplitude_mm)
+    speeds = separation_speeds(car, wavelength_m, amplitude_mm=amplitude_mm)
     out = []
     for i, v in enumerate(speeds):
         gaps = np.diff(np.r_[0.0, speeds, np.inf])[i : i + 2]
         dv = min(relative_margin * v, 0.25 * float(gaps.min()))
         for side, speed in (("below", v - dv), ("above", v + dv)):
-            r = float(frequency_ratio(speed, wavelength_m, car.scales))
+            r = float(frequency_ratio(speed, wavelength_m, scales=car.scales))
             st = steady_state(suspension, r)
             sep = bool(is_separated(r, suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0))
             out.append(CrossCheck(float(speed), r, side, sep, float(st.flight_fraction), float(st.max_xt)))

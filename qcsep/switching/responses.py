@@ -111,7 +111,7 @@ class Response(PlotsResponse):
         (Xs, Xu, Xs', Xu') at the last time, to continue a run.
     """
 
-    suspension: Suspension
+    car: Suspension
     r: float
     t: np.ndarray
     xs: np.ndarray
@@ -332,7 +332,7 @@ def simulate(car: Suspension, r: float, *, periods: float = 20, initial: Initial
     xt = zs[1] - y
     force = susp.alpha**2 * np.maximum(0.0, 1.0 - xt)
     return Response(
-        suspension=susp,
+        car=susp,
         r=r,
         t=tt,
         xs=zs[0],

@@ -108,7 +108,7 @@ class AtlasPanel(SliderPanel):
                 self.progress.description = "starting"
                 for step in _pieces(self.fine_alpha.size, workers):
                     rows = self.fine_alpha[start : start + step]
-                    pieces.append(atlas(rows, self.fine_r, values["eps"], values["xi"], chunk=1, workers=self.workers, progress=False))
+                    pieces.append(atlas(rows, self.fine_r, eps=values["eps"], xi=values["xi"], chunk=1, workers=self.workers, progress=False))
                     start += step
                     self.progress.value, self.progress.description = start, "fine atlas"
                 # Rows are independent (continuation runs along r), so the pieces are the one atlas.

@@ -101,7 +101,7 @@ class RealCarPanel(SliderPanel):
     def cross_check(self, relative_margin: float = 0.01) -> list[CrossCheck]:
         """The switching model just below and just above every separation speed (:func:`cross_check`)."""
         p = self.figure.params
-        return cross_check(self.figure.quarter_car(), p["wavelength"], p["amplitude"], relative_margin)
+        return cross_check(self.figure.quarter_car(), p["wavelength"], amplitude_mm=p["amplitude"], relative_margin=relative_margin)
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
