@@ -137,7 +137,7 @@ def test_panel_build_then_set_at_the_paper_parameters(factory, fast):
     if factory is widgets.two_branches_panel:
         values = {k: v for k, v in paper.FIG5.items() if k in panel.sliders}
     if factory is widgets.real_car_panel:
-        values = {"speed": 80.0}
+        values = {"speed_kmh": 80.0}
     count = panel.updates
     panel.set(**values)
     assert panel.updates == count + 1 and panel.last_error is None

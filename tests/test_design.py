@@ -408,9 +408,9 @@ def test_14_panel_redraw_path_marks_the_best_feasible_design_of_the_chart():
     from qcsep import widgets
 
     panel = widgets.design_panel(grid=30)
-    panel.choose(road_class="D", speed=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
+    panel.choose(road_class="D", speed_kmh=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
     fig = panel.figure
-    assert fig.params == dict(road_class="D", speed=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
+    assert fig.params == dict(road_class="D", speed_kmh=80.0, max_lift_off_probability=0.01, travel_limit_mm=60.0)
     # Independently of the figure: the chart's designs meeting both limits, and the least a_w among them.
     chart = design.design_chart(SEDAN, "D", speed_kmh=80.0, ks_n_per_m=fig.ks, cs_n_s_per_m=fig.cs, travel_limit_m=0.06)
     ok = (chart.lift_off_probability.values <= 0.01) & (chart.travel_exceedance_probability.values <= 2 * 0.5 * math.erfc(3 / math.sqrt(2)))

@@ -144,10 +144,10 @@ def test_09_explorer_redraw_path():
 
 
 def test_10_real_car_truck_preset_redraw_path():
-    panel = widgets.real_car_panel("sedan", amplitude=20.0, wavelength=1.0, speed=60.0)
+    panel = widgets.real_car_panel("sedan", amplitude_mm=20.0, wavelength_m=1.0, speed_kmh=60.0)
     fig = panel.figure
     before = fig.artists["car"].get_xdata().copy()
-    panel.choose("truck_axle", amplitude=30.0, wavelength=10.0, speed=52.0)
+    panel.choose("truck_axle", amplitude_mm=30.0, wavelength_m=10.0, speed_kmh=52.0)
     ms, mu, ks, kt, cs = 4500.0, 500.0, 450e3, 1800e3, 13500.0  # the truck axle in SI units, by hand
     eps, omega_s = ms / mu, math.sqrt(ks / ms)
     alpha, xi = math.sqrt(eps * kt / ks), cs / (2 * math.sqrt(ks * ms))
@@ -164,4 +164,10 @@ def test_10_real_car_truck_preset_redraw_path():
     assert all((c.flight_fraction > 0) == c.linear_separated for c in checks)
     # Every slider shows the truck (the browser once ended on a 4,500 kg body on a sedan's tire).
     values = panel.values()
-    assert (values["ms"], values["mu"], values["ks"], values["kt"], values["cs"]) == (4500.0, 500.0, 450.0, 1800.0, 13500.0)
+    assert (values["ms_kg"], values["mu_kg"], values["ks_n_per_mm"], values["kt_n_per_mm"], values["cs_n_s_per_m"]) == (
+        4500.0,
+        500.0,
+        450.0,
+        1800.0,
+        13500.0,
+    )

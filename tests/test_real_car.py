@@ -53,7 +53,7 @@ def panel():
 
 @pytest.mark.parametrize("name, wavelength, amplitude", ROADS)
 def test_speed_answer_is_the_printed_eq5_converted_to_kmh(panel, name, wavelength, amplitude):
-    panel.choose(name, amplitude=amplitude, wavelength=wavelength, speed=50.0)
+    panel.choose(name, amplitude_mm=amplitude, wavelength_m=wavelength, speed_kmh=50.0)
     expected, _ = reference_speeds(name, wavelength, amplitude)
     speeds = panel.separation_speeds()
     assert speeds.shape == expected.shape
@@ -70,7 +70,7 @@ def test_speed_answer_is_the_printed_eq5_converted_to_kmh(panel, name, wavelengt
 
 @pytest.mark.parametrize("name, wavelength, amplitude", [r for r in ROADS if r[0] != "compact" or r[2] != 5.0])
 def test_switching_model_flies_just_above_the_first_speed_only(panel, name, wavelength, amplitude):
-    panel.choose(name, amplitude=amplitude, wavelength=wavelength)
+    panel.choose(name, amplitude_mm=amplitude, wavelength_m=wavelength)
     expected, (alpha, eps, xi, y0, omega_s) = reference_speeds(name, wavelength, amplitude)
     car = qcsep.Suspension(alpha, eps, xi, y0)
     v1 = expected[0]
@@ -90,44 +90,44 @@ def test_switching_model_flies_just_above_the_first_speed_only(panel, name, wave
 
 
 def test_dropdown_sets_the_car_and_follows_the_sliders(panel):
-    panel.choose("sedan", amplitude=20.0, wavelength=1.0, speed=60.0)
+    panel.choose("sedan", amplitude_mm=20.0, wavelength_m=1.0, speed_kmh=60.0)
     panel.preset.value = "suv"  # as a user picks it
-    assert panel.sliders["ms"].value == 550.0 and panel.sliders["kt"].value == 260.0
+    assert panel.sliders["ms_kg"].value == 550.0 and panel.sliders["kt_n_per_mm"].value == 260.0
     assert panel.separation_speeds() == pytest.approx(reference_speeds("suv", 1.0, 20.0)[0], rel=1e-9)
-    panel.sliders["cs"].value = 3000.0
+    panel.sliders["cs_n_s_per_m"].value = 3000.0
     assert panel.preset.value == "custom"
-    panel.sliders["cs"].value = 2800.0
+    panel.sliders["cs_n_s_per_m"].value = 2800.0
     assert panel.preset.value == "suv"
 
 
 def test_sliders_have_physical_units_and_css_classes(panel):
     for name, unit in [
-        ("ms", "kg"),
-        ("mu", "kg"),
-        ("ks", "N/mm"),
-        ("kt", "N/mm"),
-        ("cs", "N s/m"),
-        ("amplitude", "mm"),
-        ("wavelength", "m"),
-        ("speed", "km/h"),
+        ("ms_kg", "kg"),
+        ("mu_kg", "kg"),
+        ("ks_n_per_mm", "N/mm"),
+        ("kt_n_per_mm", "N/mm"),
+        ("cs_n_s_per_m", "N s/m"),
+        ("amplitude_mm", "mm"),
+        ("wavelength_m", "m"),
+        ("speed_kmh", "km/h"),
     ]:
         slider = panel.sliders[name]
         assert unit in slider.description, slider.description
-        assert f"qcsep-slider-{name}" in slider._dom_classes
+        assert f"qcsep-slider-{name.replace('_', '-')}" in slider._dom_classes
     for name, (ms, mu, ks, kt, cs) in CARS.items():  # every preset fits the slider ranges
-        for key, value in zip(("ms", "mu", "ks", "kt", "cs"), (ms, mu, ks / 1e3, kt / 1e3, cs)):
+        for key, value in zip(("ms_kg", "mu_kg", "ks_n_per_mm", "kt_n_per_mm", "cs_n_s_per_m"), (ms, mu, ks / 1e3, kt / 1e3, cs)):
             assert panel.sliders[key].min <= value <= panel.sliders[key].max, (name, key)
     assert "qcsep-preset" in panel.preset._dom_classes
 
 
 def test_an_unphysical_car_is_refused_with_the_unit_in_the_message(panel):
-    panel.choose("sedan", amplitude=20.0, wavelength=1.0, speed=60.0)
+    panel.choose("sedan", amplitude_mm=20.0, wavelength_m=1.0, speed_kmh=60.0)
     before = panel.separation_speeds()
     with pytest.raises(ValueError, match="kt is softer than a tire can be"):
-        panel.set(ms=5000.0, kt=50.0)
+        panel.set(ms_kg=5000.0, kt_n_per_mm=50.0)
     assert panel.last_error is not None
     assert panel.figure.separation_speeds() == pytest.approx(before)  # artists unchanged
-    panel.choose("sedan", amplitude=20.0, wavelength=1.0, speed=60.0)
+    panel.choose("sedan", amplitude_mm=20.0, wavelength_m=1.0, speed_kmh=60.0)
 
 
 # --- the figure itself ------------------------------------------------------------------
@@ -136,7 +136,7 @@ def test_an_unphysical_car_is_refused_with_the_unit_in_the_message(panel):
 def test_real_car_figure_draws_eq5_over_speed_and_the_car_on_the_map():
     fig = plots.real_car_figure()  # sedan, 1 m, 20 mm, 60 km/h
     ids = artist_ids(fig)
-    fig.update(wavelength=2.0, amplitude=25.0, speed=100.0)
+    fig.update(wavelength_m=2.0, amplitude_mm=25.0, speed_kmh=100.0)
     assert artist_ids(fig) == ids  # data changed, no artist added or replaced
     expected, (alpha, eps, xi, y0, omega_s) = reference_speeds("sedan", 2.0, 25.0)
     v, xt = (np.asarray(d, dtype=float) for d in fig.artists["response"].get_data())
@@ -156,7 +156,7 @@ def test_real_car_figure_draws_eq5_over_speed_and_the_car_on_the_map():
 
 def test_real_car_figure_rejects_bad_units():
     fig = plots.real_car_figure()
-    with pytest.raises(ValueError, match=r"wavelength must be a finite real number > 0 \(m\)"):
-        fig.update(wavelength=0.0)
+    with pytest.raises(ValueError, match=r"^wavelength_m must be a finite real number > 0 \(m\)"):
+        fig.update(wavelength_m=0.0)
     with pytest.raises(ValueError, match="unknown parameter"):
         fig.update(alpha=3.0)

@@ -17,7 +17,7 @@ from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed
 
 BUILDERS = [
     (lift_off_speed_figure, dict(classes="DE", speeds_kmh=[40.0, 100.0], length_m=200.0)),
-    (road_drive_figure, dict(road_class="E", speed=80.0, length_m=200.0, window_m=40.0)),
+    (road_drive_figure, dict(road_class="E", speed_kmh=80.0, length_m=200.0, window_m=40.0)),
 ]
 
 
@@ -85,7 +85,7 @@ def test_road_drive_figure_shades_every_flight_of_the_window():
     xs, force = fig.artists["force"].get_data()
     assert xs.min() >= x0 - 1e-9 and xs.max() <= x1 + 1e-9 and force.min() >= 0.0
     assert data.dlc == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "F", speed_kmh=60.0)), rel=1e-12)
-    fig.update(road_class="B", speed=60.0)
+    fig.update(road_class="B", speed_kmh=60.0)
     assert fig.data.response.lift_offs == 0 and len(fig.artists["flights_force"].get_paths()) == 0
     assert "Gaussian" in fig.summary() and "class B" in fig.summary()
     with pytest.raises(ValueError, match="window_m"):
@@ -100,11 +100,11 @@ def test_road_panel_shows_the_three_answers_and_follows_its_controls():
     assert first["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("sedan"), "D", speed_kmh=100.0)))
     assert "DLC =" in panel.readout.value and "Gaussian" in panel.readout.value and "exact" in panel.readout.value
     updates = panel.updates
-    panel.choose(preset="truck_axle", road_class="E", speed=70.0)
+    panel.choose(preset="truck_axle", road_class="E", speed_kmh=70.0)
     assert panel.updates == updates + 1
-    assert panel.figure.params["road_class"] == "E" and panel.figure.params["speed"] == 70.0
+    assert panel.figure.params["road_class"] == "E" and panel.figure.params["speed_kmh"] == 70.0
     assert panel.answers()["dlc"] == pytest.approx(float(qcsep.dynamic_load_coefficient(qcsep.preset("truck_axle"), "E", speed_kmh=70.0)))
     panel.road_class.value = "B"  # as a click would
     assert panel.figure.params["road_class"] == "B" and panel.updates == updates + 2
     with pytest.raises(ValueError):
-        panel.set(speed=10.0)  # below the slider's range
+        panel.set(speed_kmh=10.0)  # below the slider's range

@@ -24,7 +24,16 @@ def _sedan_on_a_washboard() -> dict[str, Any]:
     from qcsep.dimensional import preset
 
     sedan = preset("sedan")
-    return dict(ms=sedan.ms, mu=sedan.mu, ks=sedan.ks / 1e3, kt=sedan.kt / 1e3, cs=sedan.cs, amplitude=20.0, wavelength=1.0, speed=60.0)
+    return dict(
+        ms_kg=sedan.ms,
+        mu_kg=sedan.mu,
+        ks_n_per_mm=sedan.ks / 1e3,
+        kt_n_per_mm=sedan.kt / 1e3,
+        cs_n_s_per_m=sedan.cs,
+        amplitude_mm=20.0,
+        wavelength_m=1.0,
+        speed_kmh=60.0,
+    )
 
 
 def _low_damping(*names: str, **extra: Any) -> Callable[[], dict[str, Any]]:
@@ -154,7 +163,7 @@ REGISTRY: tuple[FigureEntry, ...] = (
     FigureEntry(
         "road_drive",
         "road_drive_figure",
-        {"car": "sedan", "road_class": "D", "speed": 100.0, "length_m": 5000.0, "seed": 1},
+        {"car": "sedan", "road_class": "D", "speed_kmh": 100.0, "length_m": 5000.0, "seed": 1},
         "13",
         "the sedan on a class D road at 100 km/h: heights, tire force, lift-offs",
         6.0 / 7.5,
@@ -163,7 +172,7 @@ REGISTRY: tuple[FigureEntry, ...] = (
     FigureEntry(
         "design_chart",
         "design_chart_figure",
-        {"car": "sedan", "road_class": "C", "speed": 100.0, "harmonic": DESIGN_HARMONIC},
+        {"car": "sedan", "road_class": "C", "speed_kmh": 100.0, "harmonic": DESIGN_HARMONIC},
         "14",
         "the designer's chart: comfort, lift-off and travel over (ks, cs) for the sedan, class C at 100 km/h",
         0.56,

@@ -68,14 +68,14 @@ def _filled_paths(x, y, mask) -> list[Path]:
 
 
 class DesignChartFigure(LiveFigure):
-    """The designer's chart and the conflict diagram; ``update(road_class=, speed=, max_lift_off_probability=, travel_limit_mm=)``.
+    """The designer's chart and the conflict diagram; ``update(road_class=, speed_kmh=, max_lift_off_probability=, travel_limit_mm=)``.
 
     See :func:`design_chart_figure`.
     """
 
     name = "design_chart"
 
-    def __init__(self, car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid, *, figure=None, figsize=(10.0, 5.6)):
+    def __init__(self, car, road_class, speed_kmh, max_lift_off_probability, travel_limit_mm, harmonic, grid, *, figure=None, figsize=(10.0, 5.6)):
         self.car = _checked_car(car)
         self.grid = check_integer("grid", grid, 20, 400)
         critical = 2.0 * math.sqrt(self.car.ks * self.car.ms)
@@ -90,7 +90,7 @@ class DesignChartFigure(LiveFigure):
                 raise ValueError(f"harmonic must be a dict(amplitude_mm=, wavelength_m=, speed_kmh=(low, high)); got {harmonic!r}")
             self._separates = design.harmonic_separates(self.car, self.ks, self.cs, **harmonic)
         super().__init__(
-            dict(road_class=road_class, speed=speed, max_lift_off_probability=max_lift_off_probability, travel_limit_mm=travel_limit_mm),
+            dict(road_class=road_class, speed_kmh=speed_kmh, max_lift_off_probability=max_lift_off_probability, travel_limit_mm=travel_limit_mm),
             figure=figure,
             figsize=figsize,
         )
@@ -113,7 +113,7 @@ class DesignChartFigure(LiveFigure):
             raise ValueError(f"max_lift_off_probability must be a finite real number in (0, 0.5); got {p!r}")
         return dict(
             road_class=road_class,
-            speed=check_real("speed", params["speed"], lower=0.0, inclusive=False, unit="km/h"),
+            speed_kmh=check_real("speed_kmh", params["speed_kmh"], lower=0.0, inclusive=False, unit="km/h"),
             max_lift_off_probability=p,
             travel_limit_mm=check_real("travel_limit_mm", params["travel_limit_mm"], lower=0.0, inclusive=False, upper=2000.0, unit="mm"),
         )
@@ -121,7 +121,7 @@ class DesignChartFigure(LiveFigure):
     def _compute(self, params) -> DesignChartData:
         limit = params["travel_limit_mm"] / 1e3
         chart = design.design_chart(
-            self.car, params["road_class"], speed_kmh=params["speed"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs, travel_limit_m=limit
+            self.car, params["road_class"], speed_kmh=params["speed_kmh"], ks_n_per_m=self.ks, cs_n_s_per_m=self.cs, travel_limit_m=limit
         )
         p_travel = design.TRAVEL_EXCEEDANCE_PROBABILITY
         p = params["max_lift_off_probability"]
@@ -342,7 +342,7 @@ def _plain_log_ticks(ax) -> None:
 def design_chart_figure(
     car="sedan",
     road_class: str = "C",
-    speed: float = 100.0,
+    speed_kmh: float = 100.0,
     max_lift_off_probability: float = 1e-3,
     travel_limit_mm: float = 80.0,
     harmonic: dict | None = None,
@@ -360,7 +360,7 @@ def design_chart_figure(
         own ks and cs are marked.
     road_class : str, default "C"
         ISO 8608 class ``"A"``-``"H"``.
-    speed : float, default 100.0
+    speed_kmh : float, default 100.0
         Driving speed in km/h.
     max_lift_off_probability : float, default 1e-3
         The lift-off limit: largest Gaussian share of time with a pulling tyre, in (0, 0.5).
@@ -387,4 +387,4 @@ def design_chart_figure(
     >>> fig.update(road_class="F").data.best is None  # no design keeps a rough road's lift-off below 1e-3
     True
     """
-    return DesignChartFigure(car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=figure, figsize=figsize)
+    return DesignChartFigure(car, road_class, speed_kmh, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=figure, figsize=figsize)

@@ -29,14 +29,14 @@ from qcsep.suspension import Suspension
 
 #: The real-car figure's parameters, their units and what they are.
 REAL_CAR_UNITS = {
-    "ms": ("kg", "sprung mass (the body's share on this wheel)"),
-    "mu": ("kg", "unsprung mass (wheel, tire, brake, part of the suspension)"),
-    "ks": ("N/mm", "suspension stiffness at the wheel (wheel rate)"),
-    "kt": ("N/mm", "tire vertical stiffness"),
-    "cs": ("N s/m", "suspension damping at the wheel"),
-    "amplitude": ("mm", "road amplitude y0 (half the peak-to-peak height)"),
-    "wavelength": ("m", "road wavelength lambda"),
-    "speed": ("km/h", "driving speed"),
+    "ms_kg": ("kg", "sprung mass (the body's share on this wheel)"),
+    "mu_kg": ("kg", "unsprung mass (wheel, tire, brake, part of the suspension)"),
+    "ks_n_per_mm": ("N/mm", "suspension stiffness at the wheel (wheel rate)"),
+    "kt_n_per_mm": ("N/mm", "tire vertical stiffness"),
+    "cs_n_s_per_m": ("N s/m", "suspension damping at the wheel"),
+    "amplitude_mm": ("mm", "road amplitude y0 (half the peak-to-peak height)"),
+    "wavelength_m": ("m", "road wavelength lambda"),
+    "speed_kmh": ("km/h", "driving speed"),
 }
 SPEED_LABEL = "driving speed $v$ (km/h)"
 
@@ -63,17 +63,41 @@ class RealCarData:
 class RealCarFigure(LiveFigure):
     """A dimensional car on a sinusoidal road: |Xt| against speed, and the car on the (r, alpha) map.
 
-    ``update(ms=, mu=, ks=, kt=, cs=, amplitude=, wavelength=, speed=)``; the parameters are those
+    ``update(ms_kg=, mu_kg=, ks_n_per_mm=, kt_n_per_mm=, cs_n_s_per_m=, amplitude_mm=, wavelength_m=, speed_kmh=)``; the parameters are those
     of :func:`real_car_figure`.
     """
 
     number = 0
     name = "real_car"
 
-    def __init__(self, ms, mu, ks, kt, cs, amplitude, wavelength, speed, *, speed_max=250.0, n_points=801, figure=None, figsize=(7.5, 8.0)):
+    def __init__(
+        self,
+        ms_kg,
+        mu_kg,
+        ks_n_per_mm,
+        kt_n_per_mm,
+        cs_n_s_per_m,
+        amplitude_mm,
+        wavelength_m,
+        speed_kmh,
+        *,
+        speed_max=250.0,
+        n_points=801,
+        figure=None,
+        figsize=(7.5, 8.0),
+    ):
         self.speed_max = check_real("speed_max", speed_max, lower=0.0, inclusive=False, unit="km/h")
         self.n_points = check_integer("n_points", n_points, 2)
-        params = dict(ms=ms, mu=mu, ks=ks, kt=kt, cs=cs, amplitude=amplitude, wavelength=wavelength, speed=speed)
+        params = dict(
+            ms_kg=ms_kg,
+            mu_kg=mu_kg,
+            ks_n_per_mm=ks_n_per_mm,
+            kt_n_per_mm=kt_n_per_mm,
+            cs_n_s_per_m=cs_n_s_per_m,
+            amplitude_mm=amplitude_mm,
+            wavelength_m=wavelength_m,
+            speed_kmh=speed_kmh,
+        )
         super().__init__(params, figure=figure, figsize=figsize)
 
     @property
@@ -89,22 +113,22 @@ class RealCarFigure(LiveFigure):
     def _checked(self, params):
         out = {}
         for key, (unit, _) in REAL_CAR_UNITS.items():
-            out[key] = check_real(key, params[key], lower=0.0, inclusive=key in ("cs", "speed"), unit=unit)
+            out[key] = check_real(key, params[key], lower=0.0, inclusive=key in ("cs_n_s_per_m", "speed_kmh"), unit=unit)
         # Building the car checks that it is physical (a unit slip gives a clear message).
         _quarter_car(out)
         return out
 
     def _compute(self, params) -> RealCarData:
         qc = _quarter_car(params)
-        car, scales = qc.nondimensional(amplitude_mm=params["amplitude"]), qc.scales
-        lam = params["wavelength"]
+        car, scales = qc.nondimensional(amplitude_mm=params["amplitude_mm"]), qc.scales
+        lam = params["wavelength_m"]
         kmh_per_r = float(road_speed_kmh(1.0, lam, scales=scales))
         r_max = float(frequency_ratio(self.speed_max, lam, scales=scales))
-        intervals = speed_intervals(qc, lam, amplitude_mm=params["amplitude"])
+        intervals = speed_intervals(qc, lam, amplitude_mm=params["amplitude_mm"])
         speeds = np.array([iv.v_start for iv in intervals[1:]])
         v = np.linspace(0.0, self.speed_max, self.n_points)
         xt = np.minimum(car.y0 * linear.relative_amplitude(car, v / kmh_per_r), _DRAW_CEILING)
-        r_car = float(frequency_ratio(params["speed"], lam, scales=scales))
+        r_car = float(frequency_ratio(params["speed_kmh"], lam, scales=scales))
         xt_car = float(car.y0 * linear.relative_amplitude(car, r_car))
         separated = bool(linear.is_separated(r_car, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
         points = linear.separation_points(car)
@@ -151,14 +175,14 @@ class RealCarFigure(LiveFigure):
     def summary(self) -> str:
         p = self.data.params
         speeds = self.separation_speeds()
-        head = f"road λ = {p['wavelength']:g} m, amplitude {p['amplitude']:g} mm: "
+        head = f"road λ = {p['wavelength_m']:g} m, amplitude {p['amplitude_mm']:g} mm: "
         if speeds.size == 0:
             head += "the wheel never leaves the road (linear model, eq. 5)"
         else:
             head += "separation speeds " + ", ".join(f"{s:.1f}" for s in speeds) + " km/h"
         lines = [head, *(str(iv) for iv in self.speed_intervals())]
         r, xt, separated = self.verdict()
-        lines.append(f"at {p['speed']:g} km/h: r = {r:.4f}, |Xt| = {xt:.4f} -> " + ("wheel leaves the road" if separated else "in contact"))
+        lines.append(f"at {p['speed_kmh']:g} km/h: r = {r:.4f}, |Xt| = {xt:.4f} -> " + ("wheel leaves the road" if separated else "in contact"))
         return "\n".join(lines)
 
     # --- drawing
@@ -174,7 +198,7 @@ class RealCarFigure(LiveFigure):
         a["speed_separation"] = _separation_collection(ax_v, transform=ax_v.get_xaxis_transform())
         a["threshold"] = ax_v.axhline(1.0, color="k", lw=1.0, ls="--", zorder=2, label=THRESHOLD_LABEL)
         a["response"] = ax_v.plot([], [], color=CONTACT_COLOR, lw=2.0, zorder=3, label=r"linear $|X_t| = Y_0 |X_t/Y_0|$ (eq. 5)")[0]
-        a["speed_marker"] = ax_v.axvline(self.params["speed"], color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
+        a["speed_marker"] = ax_v.axvline(self.params["speed_kmh"], color=OKABE_ITO["bluish_green"], lw=1.6, zorder=4, label="chosen speed")
         a["speed_points"] = ax_v.plot([], [], "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5, label="separation speeds")[0]
         a["speed_labels"] = _text_pool(
             ax_v,
@@ -220,13 +244,13 @@ class RealCarFigure(LiveFigure):
             ]
         )
         shown = d.speeds[d.speeds <= self.speed_max]
-        a["speed_marker"].set_xdata([p["speed"], p["speed"]])
+        a["speed_marker"].set_xdata([p["speed_kmh"], p["speed_kmh"]])
         a["speed_points"].set_data(shown, np.ones_like(shown))
         # Alternately above and below the line, so labels of close speeds do not collide.
         y_top = ax_v.get_ylim()[1]
         _set_texts(a["speed_labels"], [(s, 1.0 + (0.04 if k % 2 == 0 else -0.11) * y_top, f"{s:.1f}") for k, s in enumerate(shown)])
         ax_v.set_title(
-            f"road λ = {p['wavelength']:g} m, amplitude {p['amplitude']:g} mm (Y₀ = {car.y0:.3f}): at {p['speed']:g} km/h "
+            f"road λ = {p['wavelength_m']:g} m, amplitude {p['amplitude_mm']:g} mm (Y₀ = {car.y0:.3f}): at {p['speed_kmh']:g} km/h "
             + ("the wheel LEAVES the road" if d.separated else "the wheel stays on the road"),
             fontsize=9.5,
         )
@@ -249,18 +273,20 @@ class RealCarFigure(LiveFigure):
 
 def _quarter_car(params) -> QuarterCar:
     # The figure takes stiffnesses in N/mm, as on a spec sheet; QuarterCar takes SI units.
-    return QuarterCar(ms=params["ms"], mu=params["mu"], ks=1e3 * params["ks"], kt=1e3 * params["kt"], cs=params["cs"])
+    return QuarterCar(
+        ms=params["ms_kg"], mu=params["mu_kg"], ks=1e3 * params["ks_n_per_mm"], kt=1e3 * params["kt_n_per_mm"], cs=params["cs_n_s_per_m"]
+    )
 
 
 def real_car_figure(
-    ms: float = 400.0,
-    mu: float = 50.0,
-    ks: float = 25.6,
-    kt: float = 200.0,
-    cs: float = 1920.0,
-    amplitude: float = 20.0,
-    wavelength: float = 1.0,
-    speed: float = 60.0,
+    ms_kg: float = 400.0,
+    mu_kg: float = 50.0,
+    ks_n_per_mm: float = 25.6,
+    kt_n_per_mm: float = 200.0,
+    cs_n_s_per_m: float = 1920.0,
+    amplitude_mm: float = 20.0,
+    wavelength_m: float = 1.0,
+    speed_kmh: float = 60.0,
     *,
     speed_max: float = 250.0,
     n_points: int = 801,
@@ -278,17 +304,17 @@ def real_car_figure(
 
     Parameters
     ----------
-    ms, mu : float
+    ms_kg, mu_kg : float
         Sprung and unsprung mass, kg (default: the "sedan" preset).
-    ks, kt : float
+    ks_n_per_mm, kt_n_per_mm : float
         Suspension and tire stiffness, **N/mm** (as on a spec sheet; 25.6 N/mm = 25 600 N/m).
-    cs : float
+    cs_n_s_per_m : float
         Suspension damping, N s/m.
-    amplitude : float
+    amplitude_mm : float
         Road amplitude y0 in mm (half the peak-to-peak height).
-    wavelength : float
+    wavelength_m : float
         Road wavelength lambda in m.
-    speed : float
+    speed_kmh : float
         The chosen driving speed, km/h.
     speed_max : float, default 250
         The plotted range of speeds, km/h, > 0.
@@ -300,7 +326,7 @@ def real_car_figure(
     Returns
     -------
     RealCarFigure
-        ``update(ms=, mu=, ks=, kt=, cs=, amplitude=, wavelength=, speed=)``;
+        ``update(ms_kg=, mu_kg=, ks_n_per_mm=, kt_n_per_mm=, cs_n_s_per_m=, amplitude_mm=, wavelength_m=, speed_kmh=)``;
         ``separation_speeds()``, ``speed_intervals()``, ``verdict()``, ``summary()``.
 
     Examples
@@ -315,4 +341,17 @@ def real_car_figure(
     above   116.5 km/h          : in contact
     at 60 km/h: r = 13.0900, |Xt| = 1.3259 -> wheel leaves the road
     """
-    return RealCarFigure(ms, mu, ks, kt, cs, amplitude, wavelength, speed, speed_max=speed_max, n_points=n_points, figure=figure, figsize=figsize)
+    return RealCarFigure(
+        ms_kg,
+        mu_kg,
+        ks_n_per_mm,
+        kt_n_per_mm,
+        cs_n_s_per_m,
+        amplitude_mm,
+        wavelength_m,
+        speed_kmh,
+        speed_max=speed_max,
+        n_points=n_points,
+        figure=figure,
+        figsize=figsize,
+    )

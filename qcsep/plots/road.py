@@ -195,7 +195,7 @@ def lift_off_speed_figure(
 class RoadDriveData:
     car: QuarterCar
     road_class: str | None  # None: a given profile (RoadResponse.plot()), no ISO class, no linear estimates
-    speed: float
+    speed_kmh: float
     dlc: float | None
     gaussian: float | None
     rice_per_km: float | None
@@ -211,21 +211,21 @@ class RoadDriveData:
 class RoadDriveFigure(LiveFigure):
     """This car on this road: the road and the wheel over a stretch, the tire force, and the answers.
 
-    ``update(car=, road_class=, speed=, seed=)``; see :func:`road_drive_figure`.
+    ``update(car=, road_class=, speed_kmh=, seed=)``; see :func:`road_drive_figure`.
     """
 
     name = "road_drive"
 
-    def __init__(self, car, road_class, speed, length_m, seed, window_m, *, figure=None, figsize=(7.5, 6.0), response=None):
+    def __init__(self, car, road_class, speed_kmh, length_m, seed, window_m, *, figure=None, figsize=(7.5, 6.0), response=None):
         # A response computed already (RoadResponse.plot()) is drawn while the car and speed are its own.
         self._given = None if response is None else check_instance("response", response, road.RoadResponse)
         self.length_m = check_real("length_m", length_m, lower=0.0, inclusive=False, unit="m")
         self.window_m = check_real("window_m", window_m, lower=0.0, inclusive=False, upper=self.length_m, unit="m")
-        super().__init__(dict(car=car, road_class=road_class, speed=speed, seed=seed), figure=figure, figsize=figsize)
+        super().__init__(dict(car=car, road_class=road_class, speed_kmh=speed_kmh, seed=seed), figure=figure, figsize=figsize)
 
     def _is_given(self, params) -> bool:
         given = self._given
-        return given is not None and params["road_class"] is None and params["car"] == given.car and params["speed"] == given.speed_kmh
+        return given is not None and params["road_class"] is None and params["car"] == given.car and params["speed_kmh"] == given.speed_kmh
 
     @property
     def ax_road(self):
@@ -242,7 +242,7 @@ class RoadDriveFigure(LiveFigure):
         params = dict(
             car=_checked_car(params["car"]),
             road_class=road_class,
-            speed=check_real("speed", params["speed"], lower=0.0, inclusive=False, unit="km/h"),
+            speed_kmh=check_real("speed_kmh", params["speed_kmh"], lower=0.0, inclusive=False, unit="km/h"),
             seed=None if params["seed"] is None else check_integer("seed", params["seed"], 0),
         )
         if not self._is_given(params):
@@ -253,30 +253,30 @@ class RoadDriveFigure(LiveFigure):
         return params
 
     def _compute(self, params) -> RoadDriveData:
-        car, road_class, speed = params["car"], params["road_class"], params["speed"]
+        car, road_class, speed_kmh = params["car"], params["road_class"], params["speed_kmh"]
         if self._is_given(params):
             response = self._given
             dlc = gaussian = rice = None
         else:
             profile = road.iso8608_profile(road_class, self.length_m, seed=params["seed"])
-            response = road.simulate_road(car, profile, speed_kmh=speed)
-            rice = float(road.lift_off_rate(car, road_class, speed_kmh=speed).per_km)
-            dlc = float(road.dynamic_load_coefficient(car, road_class, speed_kmh=speed))
-            gaussian = float(road.lift_off_probability(car, road_class, speed_kmh=speed))
+            response = road.simulate_road(car, profile, speed_kmh=speed_kmh)
+            rice = float(road.lift_off_rate(car, road_class, speed_kmh=speed_kmh).per_km)
+            dlc = float(road.dynamic_load_coefficient(car, road_class, speed_kmh=speed_kmh))
+            gaussian = float(road.lift_off_probability(car, road_class, speed_kmh=speed_kmh))
         start = float(response.x_m[0])
-        x0 = start + min(response.transient_s * speed / KMH_PER_M_PER_S, self.length_m - self.window_m)
+        x0 = start + min(response.transient_s * speed_kmh / KMH_PER_M_PER_S, self.length_m - self.window_m)
         x1 = x0 + self.window_m
         inside = (response.x_m >= x0) & (response.x_m <= x1)
         static = (car.ms + car.mu) * car.g
         flights = []
         for a, b in response.flight_intervals_s:
-            xa, xb = start + a * speed / KMH_PER_M_PER_S, start + b * speed / KMH_PER_M_PER_S
+            xa, xb = start + a * speed_kmh / KMH_PER_M_PER_S, start + b * speed_kmh / KMH_PER_M_PER_S
             if xb >= x0 and xa <= x1:
                 flights.append((max(xa, x0), min(xb, x1)))
         return RoadDriveData(
             car,
             road_class,
-            speed,
+            speed_kmh,
             dlc,
             gaussian,
             rice,
@@ -340,27 +340,27 @@ class RoadDriveFigure(LiveFigure):
         r = data.response
         if data.road_class is None:
             return (
-                f"{_car_name(data.car)}, the road given, {data.speed:g} km/h\n"
+                f"{_car_name(data.car)}, the road given, {data.speed_kmh:g} km/h\n"
                 f"off the road (exact) {100 * r.flight_fraction:.2f} %;  lift-offs per km (exact) {r.lift_offs_per_km:.1f}"
             )
         return (
-            f"{_car_name(data.car)}, ISO 8608 class {data.road_class}, {data.speed:g} km/h: DLC = {data.dlc:.3f}\n"
+            f"{_car_name(data.car)}, ISO 8608 class {data.road_class}, {data.speed_kmh:g} km/h: DLC = {data.dlc:.3f}\n"
             f"off the road: Gaussian {100 * data.gaussian:.2f} %, exact {100 * r.flight_fraction:.2f} %;  "
             f"lift-offs per km: Rice {data.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f}"
         )
 
     def summary(self) -> str:
         d, r = self.data, self.data.response
-        km = r.duration_s * d.speed / KMH_PER_M_PER_S / 1e3
+        km = r.duration_s * d.speed_kmh / KMH_PER_M_PER_S / 1e3
         air = f"mean airtime {1e3 * r.airtimes_s.mean():.1f} ms" if r.airtimes_s.size else "no flight"
         if d.road_class is None:
             return (
-                f"{_car_title(d.car)}\nthe road given, at {d.speed:g} km/h over {km:.2f} km\n"
+                f"{_car_title(d.car)}\nthe road given, at {d.speed_kmh:g} km/h over {km:.2f} km\n"
                 f"share of time off the road (exact) {r.flight_fraction:.4f}\n"
                 f"lift-offs per km (exact) {r.lift_offs_per_km:.1f} ({r.lift_offs} lift-offs, {air})"
             )
         return (
-            f"{_car_title(d.car)}\nISO 8608 class {d.road_class} at {d.speed:g} km/h over {km:.2f} km: "
+            f"{_car_title(d.car)}\nISO 8608 class {d.road_class} at {d.speed_kmh:g} km/h over {km:.2f} km: "
             f"DLC = {d.dlc:.3f}\nshare of time off the road: Gaussian {d.gaussian:.4f}, exact {r.flight_fraction:.4f}\n"
             f"lift-offs per km: Rice {d.rice_per_km:.1f}, exact {r.lift_offs_per_km:.1f} ({r.lift_offs} lift-offs, {air})"
         )
@@ -376,7 +376,7 @@ def _bar(x0: float, x1: float, y0: float, y1: float) -> np.ndarray:
 def road_drive_figure(
     car="sedan",
     road_class: str = "D",
-    speed: float = 100.0,
+    speed_kmh: float = 100.0,
     length_m: float = 2000.0,
     seed: int = 0,
     window_m: float = 60.0,
@@ -397,7 +397,7 @@ def road_drive_figure(
         The car, or a preset name of :data:`qcsep.PRESETS`.
     road_class : str, default "D"
         ISO 8608 class ``"A"``-``"H"``.
-    speed : float, default 100.0
+    speed_kmh : float, default 100.0
         Driving speed in km/h, > 0 (at least what 5 cm road samples allow, see
         :func:`qcsep.simulate_road`).
     length_m : float, default 2000.0
@@ -418,10 +418,10 @@ def road_drive_figure(
 
     Examples
     --------
-    >>> fig = road_drive_figure(road_class="E", speed=80.0, length_m=300.0)
+    >>> fig = road_drive_figure(road_class="E", speed_kmh=80.0, length_m=300.0)
     >>> fig.data.response.lift_offs > 0
     True
     >>> fig.update(road_class="B").data.response.lift_offs
     0
     """
-    return RoadDriveFigure(car, road_class, speed, length_m, seed, window_m, figure=figure, figsize=figsize, response=response)
+    return RoadDriveFigure(car, road_class, speed_kmh, length_m, seed, window_m, figure=figure, figsize=figsize, response=response)

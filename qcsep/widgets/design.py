@@ -31,7 +31,7 @@ class DesignPanel(SliderPanel):
             style={"description_width": "8.5em", "button_width": "2.6em"},
         )
         self.road_class.add_class("qcsep-road-class")
-        super().__init__([figure], ["speed", "max_lift_off_probability", "travel_limit_mm"], ranges={"speed": DESIGN_SPEED_RANGE})
+        super().__init__([figure], ["speed_kmh", "max_lift_off_probability", "travel_limit_mm"], ranges={"speed_kmh": DESIGN_SPEED_RANGE})
         self.road_class.observe(self._on_choice, names="value")
         self.widget.children = (self.road_class, *self.widget.children)
 
@@ -64,7 +64,7 @@ class DesignPanel(SliderPanel):
 
     def _readout_html(self, values: dict) -> str:
         title = html.escape(
-            f"ISO 8608 class {values['road_class']} at {values['speed']:g} km/h, lift-off ≤ "
+            f"ISO 8608 class {values['road_class']} at {values['speed_kmh']:g} km/h, lift-off ≤ "
             f"{values['max_lift_off_probability']:g}, travel {values['travel_limit_mm']:g} mm"
         )
         return f"<b>{title}</b><br>{html.escape(self.figure.summary())}"
@@ -73,7 +73,7 @@ class DesignPanel(SliderPanel):
 def design_panel(
     car="sedan",
     road_class: str = "C",
-    speed: float = 100.0,
+    speed_kmh: float = 100.0,
     max_lift_off_probability: float = 1e-3,
     travel_limit_mm: float = 80.0,
     *,
@@ -89,7 +89,7 @@ def design_panel(
         Body, wheel and tyre (a preset name or a QuarterCar).
     road_class : str, default "C"
         ISO 8608 class ``"A"``-``"H"``.
-    speed : float, default 100.0
+    speed_kmh : float, default 100.0
         Driving speed in km/h, in ``DESIGN_SPEED_RANGE`` (20-200).
     max_lift_off_probability : float, default 1e-3
         The lift-off limit, 0.0001-0.05 on the slider.
@@ -104,17 +104,17 @@ def design_panel(
     Returns
     -------
     DesignPanel
-        Sliders ``qcsep-slider-speed``, ``qcsep-slider-max-lift-off-probability``,
+        Sliders ``qcsep-slider-speed-kmh``, ``qcsep-slider-max-lift-off-probability``,
         ``qcsep-slider-travel-limit-mm``, class buttons ``qcsep-road-class``, readout ``qcsep-readout``.
 
     Examples
     --------
     >>> panel = design_panel(grid=30)
-    >>> panel.choose(road_class="B", speed=60.0)
+    >>> panel.choose(road_class="B", speed_kmh=60.0)
     >>> panel.figure.params["road_class"], panel.figure.data.best is not None
     ('B', True)
     """
     fig = plots.design_chart_figure(
-        car, road_class, speed, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=new_figure(figsize), figsize=figsize
+        car, road_class, speed_kmh, max_lift_off_probability, travel_limit_mm, harmonic, grid, figure=new_figure(figsize), figsize=figsize
     )
     return DesignPanel(fig)

@@ -13,7 +13,7 @@ from qcsep.widgets._display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.sliders import SLIDER_SPECS
 
-REAL_CAR_SLIDERS = ("ms", "mu", "ks", "kt", "cs", "amplitude", "wavelength", "speed")
+REAL_CAR_SLIDERS = ("ms_kg", "mu_kg", "ks_n_per_mm", "kt_n_per_mm", "cs_n_s_per_m", "amplitude_mm", "wavelength_m", "speed_kmh")
 CUSTOM = "custom"
 
 
@@ -23,10 +23,10 @@ def preset_slider_values(name: str) -> dict[str, float]:
     Examples
     --------
     >>> preset_slider_values("sedan")
-    {'ms': 400.0, 'mu': 50.0, 'ks': 25.6, 'kt': 200.0, 'cs': 1920.0}
+    {'ms_kg': 400.0, 'mu_kg': 50.0, 'ks_n_per_mm': 25.6, 'kt_n_per_mm': 200.0, 'cs_n_s_per_m': 1920.0}
     """
     car = dimensional.preset(name)
-    return {"ms": car.ms, "mu": car.mu, "ks": car.ks / 1e3, "kt": car.kt / 1e3, "cs": car.cs}
+    return {"ms_kg": car.ms, "mu_kg": car.mu, "ks_n_per_mm": car.ks / 1e3, "kt_n_per_mm": car.kt / 1e3, "cs_n_s_per_m": car.cs}
 
 
 class RealCarPanel(SliderPanel):
@@ -69,8 +69,8 @@ class RealCarPanel(SliderPanel):
             self.set(**preset_slider_values(change["new"]))
 
     def choose(self, name: str, **road_and_speed: float) -> None:
-        """Pick a preset and optionally the road and speed, with one redraw (``amplitude=``, ``wavelength=``, ``speed=``)."""
-        unknown = sorted(set(road_and_speed) - {"amplitude", "wavelength", "speed"})
+        """Pick a preset and optionally the road and speed, with one redraw (``amplitude_mm=``, ``wavelength_m=``, ``speed_kmh=``)."""
+        unknown = sorted(set(road_and_speed) - {"amplitude_mm", "wavelength_m", "speed_kmh"})
         if unknown:
             raise ValueError(f"choose() sets the road and speed only; got {unknown}")
         values = {**preset_slider_values(name), **road_and_speed}
@@ -101,7 +101,7 @@ class RealCarPanel(SliderPanel):
     def cross_check(self, relative_margin: float = 0.01) -> list[CrossCheck]:
         """The switching model just below and just above every separation speed (:func:`cross_check`)."""
         p = self.figure.params
-        return cross_check(self.figure.quarter_car(), p["wavelength"], amplitude_mm=p["amplitude"], relative_margin=relative_margin)
+        return cross_check(self.figure.quarter_car(), p["wavelength_m"], amplitude_mm=p["amplitude_mm"], relative_margin=relative_margin)
 
     def _readout_html(self, values: dict[str, float]) -> str:
         params = " &nbsp;·&nbsp; ".join(f"{SLIDER_SPECS[n].symbol} = {format(v, SLIDER_SPECS[n].fmt)}" for n, v in values.items())
@@ -111,7 +111,7 @@ class RealCarPanel(SliderPanel):
 
 
 def real_car_panel(
-    preset: str | None = "sedan", *, amplitude: float = 20.0, wavelength: float = 1.0, speed: float = 60.0, figsize=(7.5, 8.0), **car
+    preset: str | None = "sedan", *, amplitude_mm: float = 20.0, wavelength_m: float = 1.0, speed_kmh: float = 60.0, figsize=(7.5, 8.0), **car
 ) -> RealCarPanel:
     """Notebook 10: a real car on a washboard road, with sliders in physical units.
 
@@ -119,16 +119,16 @@ def real_car_panel(
     ----------
     preset : str or None, default "sedan"
         A name of :data:`qcsep.PRESETS` for the starting car; None to give the car in ``car``.
-    amplitude, wavelength, speed : float
+    amplitude_mm, wavelength_m, speed_kmh : float
         Road amplitude (mm), wavelength (m) and driving speed (km/h).
     figsize : (float, float)
     **car : float
-        ``ms``, ``mu`` (kg), ``ks``, ``kt`` (N/mm), ``cs`` (N s/m), overriding the preset.
+        ``ms_kg``, ``mu_kg`` (kg), ``ks_n_per_mm``, ``kt_n_per_mm`` (N/mm), ``cs_n_s_per_m`` (N s/m), overriding the preset.
 
     Returns
     -------
     RealCarPanel
-        Sliders ``ms mu ks kt cs amplitude wavelength speed`` (CSS classes
+        Sliders ``ms_kg mu_kg ks_n_per_mm kt_n_per_mm cs_n_s_per_m amplitude_mm wavelength_m speed_kmh`` (CSS classes
         ``qcsep-slider-<name>``), the dropdown ``preset`` (``qcsep-preset``) and the answer in
         the readout (``qcsep-readout``, the speeds in ``qcsep-answer``).
 
@@ -137,21 +137,23 @@ def real_car_panel(
     >>> panel = real_car_panel()
     >>> panel.separation_speeds().round(1)
     array([ 28.8, 116.5])
-    >>> panel.choose("truck_axle", amplitude=30.0, wavelength=10.0, speed=50.0)
+    >>> panel.choose("truck_axle", amplitude_mm=30.0, wavelength_m=10.0, speed_kmh=50.0)
     >>> panel.separation_speeds().round(1), panel.preset.value
     (array([ 49.2,  55.3, 286.6]), 'truck_axle')
-    >>> panel.set(cs=12000.0)  # no longer the preset
+    >>> panel.set(cs_n_s_per_m=12000.0)  # no longer the preset
     >>> panel.preset.value
     'custom'
     """
     values = preset_slider_values(preset) if preset is not None else {}
     unknown = sorted(set(car) - set(REAL_CAR_SLIDERS[:5]))
     if unknown:
-        raise ValueError(f"unknown car parameter(s) {unknown}; allowed: ms, mu, ks, kt, cs")
+        raise ValueError(f"unknown car parameter(s) {unknown}; allowed: ms_kg, mu_kg, ks_n_per_mm, kt_n_per_mm, cs_n_s_per_m")
     values.update(car)
     missing = sorted(set(REAL_CAR_SLIDERS[:5]) - set(values))
     if missing:
         raise ValueError(f"preset=None needs every car parameter; missing {missing}")
-    fig = plots.real_car_figure(**values, amplitude=amplitude, wavelength=wavelength, speed=speed, figure=new_figure(figsize), figsize=figsize)
+    fig = plots.real_car_figure(
+        **values, amplitude_mm=amplitude_mm, wavelength_m=wavelength_m, speed_kmh=speed_kmh, figure=new_figure(figsize), figsize=figsize
+    )
     matching = preset if preset is not None and not car else None
     return RealCarPanel(fig, matching)

@@ -41,7 +41,7 @@ class RoadPanel(SliderPanel):
             style={"description_width": "8.5em", "button_width": "2.6em"},
         )
         self.road_class.add_class("qcsep-road-class")
-        super().__init__([figure], ["speed"], ranges={"speed": ROAD_SPEED_RANGE}, continuous_update=False)
+        super().__init__([figure], ["speed_kmh"], ranges={"speed_kmh": ROAD_SPEED_RANGE}, continuous_update=False)
         self.preset.observe(self._on_choice, names="value")
         self.road_class.observe(self._on_choice, names="value")
         self.widget.children = (W.HBox([self.preset, self.road_class]), *self.widget.children)
@@ -54,7 +54,7 @@ class RoadPanel(SliderPanel):
         """The slider value (``speed``, km/h) and the choices (``car``, ``road_class``)."""
         return {**super().values(), "car": self.preset.value, "road_class": self.road_class.value}
 
-    def choose(self, preset: str | None = None, road_class: str | None = None, speed: float | None = None) -> None:
+    def choose(self, preset: str | None = None, road_class: str | None = None, speed_kmh: float | None = None) -> None:
         """Set the car, the road class and the speed in code, with one redraw."""
         self._holding = True
         try:
@@ -64,8 +64,8 @@ class RoadPanel(SliderPanel):
                 self.road_class.value = road_class
         finally:
             self._holding = False
-        if speed is not None:
-            self.set(speed=speed)
+        if speed_kmh is not None:
+            self.set(speed_kmh=speed_kmh)
         else:
             self.refresh()
 
@@ -93,12 +93,12 @@ class RoadPanel(SliderPanel):
         ]
         head = "".join(f"<th style='padding:0 1.2em 0 0;text-align:left'>{html.escape(h)}</th>" for h, _ in cells)
         body = "".join(f"<td style='padding:0 1.2em 0 0'>{v}</td>" for _, v in cells)
-        title = html.escape(f"{values['car']} on ISO 8608 class {values['road_class']} at {values['speed']:g} km/h")
+        title = html.escape(f"{values['car']} on ISO 8608 class {values['road_class']} at {values['speed_kmh']:g} km/h")
         return f"<b>{title}</b><table class='qcsep-answer'><tr>{head}</tr><tr>{body}</tr></table>"
 
 
 def road_panel(
-    preset: str = "sedan", road_class: str = "D", speed: float = 100.0, *, length_m: float = 2000.0, seed: int = 0, figsize=(7.5, 6.0)
+    preset: str = "sedan", road_class: str = "D", speed_kmh: float = 100.0, *, length_m: float = 2000.0, seed: int = 0, figsize=(7.5, 6.0)
 ) -> RoadPanel:
     """Notebook 13: a preset car on an ISO 8608 road; DLC, the Gaussian estimate and the exact answer side by side.
 
@@ -108,7 +108,7 @@ def road_panel(
         A name of :data:`qcsep.PRESETS`.
     road_class : str, default "D"
         ISO 8608 class ``"A"``-``"H"``.
-    speed : float, default 100.0
+    speed_kmh : float, default 100.0
         Driving speed in km/h, in ``ROAD_SPEED_RANGE`` (30-200).
     length_m : float, default 2000.0
         Road simulated at every change, m (about 0.05-0.5 s per change).
@@ -119,7 +119,7 @@ def road_panel(
     Returns
     -------
     RoadPanel
-        The speed slider (``qcsep-slider-speed``), the preset dropdown (``qcsep-preset``), the class
+        The speed slider (``qcsep-slider-speed-kmh``), the preset dropdown (``qcsep-preset``), the class
         buttons (``qcsep-road-class``) and the answers in the readout (``qcsep-readout``).
 
     Examples
@@ -127,9 +127,9 @@ def road_panel(
     >>> panel = road_panel(length_m=500.0)
     >>> round(panel.answers()["dlc"], 3)
     0.444
-    >>> panel.choose(road_class="B", speed=60.0)
+    >>> panel.choose(road_class="B", speed_kmh=60.0)
     >>> panel.answers()["exact"]
     0.0
     """
-    fig = plots.road_drive_figure(preset, road_class, speed, length_m=length_m, seed=seed, figure=new_figure(figsize), figsize=figsize)
+    fig = plots.road_drive_figure(preset, road_class, speed_kmh, length_m=length_m, seed=seed, figure=new_figure(figsize), figsize=figsize)
     return RoadPanel(fig, preset)

@@ -38,14 +38,14 @@ SLIDER_SPECS: dict[str, SliderSpec] = {
     # The paper's r range is 0-200; the slider covers the plotted range (set per panel).
     "r": SliderSpec("r", "freq. ratio", "frequency ratio ω/ωs (angular)", 0.0, 8.0, 0.01, ".2f"),
     # A real car (notebook 10), in physical units.
-    "ms": SliderSpec("mₛ", "body, kg", "sprung mass on this wheel, kg", 50.0, 5000.0, 5.0, ".0f"),
-    "mu": SliderSpec("mᵤ", "wheel, kg", "unsprung mass (wheel, tire, brake), kg", 10.0, 600.0, 1.0, ".0f"),
-    "ks": SliderSpec("kₛ", "spring, N/mm", "suspension stiffness at the wheel, N/mm", 5.0, 600.0, 0.1, ".1f"),
-    "kt": SliderSpec("kₜ", "tire, N/mm", "tire vertical stiffness, N/mm", 50.0, 2000.0, 1.0, ".0f"),
-    "cs": SliderSpec("cₛ", "damper, N s/m", "suspension damping at the wheel, N s/m", 0.0, 15000.0, 10.0, ".0f"),
-    "amplitude": SliderSpec("y₀", "road ampl., mm", "road amplitude (half peak-to-peak), mm", 0.5, 60.0, 0.5, ".1f"),
-    "wavelength": SliderSpec("λ", "wavelength, m", "road wavelength, m", 0.2, 30.0, 0.05, ".2f"),
-    "speed": SliderSpec("v", "speed, km/h", "driving speed, km/h", 0.0, 250.0, 0.5, ".1f"),
+    "ms_kg": SliderSpec("mₛ", "body, kg", "sprung mass on this wheel, kg", 50.0, 5000.0, 5.0, ".0f"),
+    "mu_kg": SliderSpec("mᵤ", "wheel, kg", "unsprung mass (wheel, tire, brake), kg", 10.0, 600.0, 1.0, ".0f"),
+    "ks_n_per_mm": SliderSpec("kₛ", "spring, N/mm", "suspension stiffness at the wheel, N/mm", 5.0, 600.0, 0.1, ".1f"),
+    "kt_n_per_mm": SliderSpec("kₜ", "tire, N/mm", "tire vertical stiffness, N/mm", 50.0, 2000.0, 1.0, ".0f"),
+    "cs_n_s_per_m": SliderSpec("cₛ", "damper, N s/m", "suspension damping at the wheel, N s/m", 0.0, 15000.0, 10.0, ".0f"),
+    "amplitude_mm": SliderSpec("y₀", "road ampl., mm", "road amplitude (half peak-to-peak), mm", 0.5, 60.0, 0.5, ".1f"),
+    "wavelength_m": SliderSpec("λ", "wavelength, m", "road wavelength, m", 0.2, 30.0, 0.05, ".2f"),
+    "speed_kmh": SliderSpec("v", "speed, km/h", "driving speed, km/h", 0.0, 250.0, 0.5, ".1f"),
     # The designer's chart (notebook 14).
     "max_lift_off_probability": SliderSpec("P", "lift-off ≤", "largest Gaussian share of time with a pulling tyre", 0.0001, 0.05, 0.0001, ".4f"),
     "travel_limit_mm": SliderSpec("s", "travel, mm", "suspension travel to the stops (3 sigma), mm", 20.0, 200.0, 1.0, ".0f"),
