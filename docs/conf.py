@@ -62,7 +62,7 @@ nb_mime_priority_overrides = [("html", "application/vnd.jupyter.widget-view+json
 nb_render_markdown_format = "myst"
 nb_ipywidgets_js: dict = {}  # widget views are not rendered (above), so no widget JavaScript is loaded
 # The kernels inherit this: a slider panel's display then also carries a PNG of its figures in their final state
-# (qcsep.widgets._display.with_static_snapshot), which the static page shows in place of the live widget.
+# (qcsep.widgets.display.with_static_snapshot), which the static page shows in place of the live widget.
 os.environ["QCSEP_STATIC_SNAPSHOTS"] = "1"
 
 # --- HTML ---

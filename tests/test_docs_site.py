@@ -20,7 +20,7 @@ import pytest
 
 import qcsep
 from qcsep import widgets
-from qcsep.widgets import _display
+from qcsep.widgets import display as _display
 
 REPO = Path(__file__).resolve().parents[1]
 DOCS = REPO / "docs"

@@ -74,3 +74,40 @@ def test_clean_tool_check_fails_on_a_lab_saved_notebook_and_fixes_it(tmp_path):
     assert subprocess.run([sys.executable, str(TOOL), "--check", str(dirty)], capture_output=True).returncode == 0
     # Cleaning the clean file changes nothing (same bytes as the stored notebook plus the stripped cell).
     assert dirty.read_text(encoding="utf-8").startswith(source.read_text(encoding="utf-8")[:200])
+
+
+def _private_uses(source: str) -> list[str]:
+    """qcsep names a notebook reaches that are not public: an underscore module or name on the way."""
+    import ast
+
+    tree = ast.parse("\n".join("" if line.lstrip().startswith(("%", "!")) else line for line in source.splitlines()))
+    found = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "qcsep":
+            parts = node.module.split(".") + [alias.name for alias in node.names]
+            found += [node.module] if any(p.startswith("_") and not p.startswith("__") for p in parts) else []
+        elif isinstance(node, ast.Import):
+            found += [a.name for a in node.names if a.name.startswith("qcsep") and any(p.startswith("_") for p in a.name.split("."))]
+        elif isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__"):
+            chain = node
+            while isinstance(chain, ast.Attribute):
+                chain = chain.value
+            if isinstance(chain, ast.Name) and chain.id in ("qcsep", "plots", "widgets", "paper"):
+                found.append(ast.unparse(node))
+    return found
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_notebooks_use_only_the_public_api(path):
+    cells = [c for c in json.loads(path.read_text(encoding="utf-8"))["cells"] if c["cell_type"] == "code"]
+    private = [use for c in cells for use in _private_uses("".join(c["source"]))]
+    assert private == [], f"{path.name} reaches private names: {private}"
+
+
+def test_the_public_api_check_sees_private_uses():
+    assert _private_uses("from qcsep.switching import _propagator\nqcsep.plots._raster.x\nimport qcsep._validate") == [
+        "qcsep.switching",
+        "qcsep._validate",
+        "qcsep.plots._raster",
+    ]
+    assert _private_uses("import qcsep\nqcsep.__version__\nfrom qcsep import plots") == []

@@ -110,3 +110,27 @@ def test_the_checker_sees_each_rule():
         """
 
     assert function_violations(bad) == {"documented", "no-catch-all", "keyword-only", "car-first", "names"}
+
+
+PACKAGES = ("qcsep", "qcsep.linear", "qcsep.switching", "qcsep.road", "qcsep.atlas", "qcsep.design", "qcsep.plots", "qcsep.widgets", "qcsep.cli")
+
+
+def _exported():
+    import importlib
+
+    for package in PACKAGES:
+        module = importlib.import_module(package)
+        for name in module.__all__:
+            yield package, name, getattr(module, name)
+
+
+@pytest.mark.parametrize(
+    "package, name, obj", [e for e in _exported() if inspect.isclass(e[2]) or inspect.isfunction(e[2])], ids=lambda v: v if isinstance(v, str) else ""
+)
+def test_public_names_live_in_public_modules_and_take_no_private_types(package, name, obj):
+    # A user who reads obj.__module__ (tracebacks, help(), the docs) lands in a module they may import,
+    # and no public function asks for an object only qcsep's internals can make.
+    assert not any(part.startswith("_") for part in obj.__module__.split(".")), f"{package}.{name} is defined in {obj.__module__}"
+    if inspect.isfunction(obj):
+        for parameter in inspect.signature(obj).parameters.values():
+            assert not re.search(r"\b_[A-Z]\w*", str(parameter.annotation)), f"{package}.{name}({parameter.name}: {parameter.annotation})"

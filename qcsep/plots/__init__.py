@@ -18,7 +18,7 @@ Conventions on every figure:
 Figures are plain :class:`matplotlib.figure.Figure` objects with an Agg canvas unless a
 figure is passed in (the widgets pass an ipympl one), so nothing here touches pyplot state.
 
-Where things are: ``_base`` (the :class:`LiveFigure` lifecycle every figure follows),
+Where things are: ``live_figure`` (the :class:`LiveFigure` lifecycle every figure follows),
 ``_raster`` (the Agg raster cache of static texts; ``qcsep.plots._raster.ENABLED = False``
 before building a figure switches it off), ``_style`` (palette, labels), ``_artists``
 (drawing helpers), then one module per family: ``model`` (Fig. 1, the animation),
@@ -42,7 +42,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import FIGSIZE, ALPHA_LABEL, CONTACT_COLOR, OKABE_ITO, R_LABEL, SEPARATION_COLOR, SEPARATION_HATCH, XT_LABEL
 from qcsep.plots.boundary import (
     MassRatioSeriesFigure,

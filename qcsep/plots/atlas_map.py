@@ -13,7 +13,7 @@ from matplotlib.patches import Patch
 from qcsep._validate import check_instance, check_integer, check_parameter
 from qcsep.paper import LOW_DAMPING as LOW
 from qcsep.plots._artists import _boundary_line, _runs
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots.boundary import _band_with_edges
 from qcsep.plots._style import ALPHA_LABEL, OKABE_ITO, R_LABEL, _params_text
 

@@ -20,7 +20,7 @@ from qcsep.plots._artists import (
     _set_texts,
     _text_pool,
 )
-from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car
 from qcsep.plots._legends import place_corner_text
 from qcsep.plots._style import FIGSIZE, _MAX_POINTS, _SUBSCRIPTS, ALPHA_LABEL, OKABE_ITO, R_LABEL, _fmt, _params_text, _zone_legend_handles
 from qcsep.suspension import Suspension

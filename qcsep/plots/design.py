@@ -23,7 +23,7 @@ from matplotlib.path import Path
 from qcsep import design, road
 from qcsep._validate import check_integer, check_real
 from qcsep.dimensional import QuarterCar
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots.road import _car_name, _checked_car  # a preset name or a QuarterCar, as notebook 13 takes it
 from qcsep.plots._style import OKABE_ITO, SEPARATION_EDGE, SEPARATION_HATCH
 

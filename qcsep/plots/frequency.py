@@ -12,7 +12,7 @@ from qcsep._validate import check_instance, check_integer, check_parameter, chec
 from qcsep.switching.responses import Sweep
 from qcsep.plots._artists import _contact_background, _interval_rectangles, _place_labels, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._legends import curve_points, place_corner_text
-from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car
 from qcsep.plots._style import (
     FIGSIZE,
     _DRAW_CEILING,

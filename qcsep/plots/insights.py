@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from qcsep import linear, paper
 from qcsep._validate import check_integer, check_parameter, check_real, check_real_array
 from qcsep.plots._artists import _place_labels, _runs, _set_texts, _text_pool
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import (
     FIGSIZE,
     _DRAW_CEILING,

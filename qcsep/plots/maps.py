@@ -14,7 +14,7 @@ from qcsep.paper import LOW_DAMPING as LOW
 from qcsep._validate import check_integer, check_parameter, check_real_array
 from qcsep.switching.responses import PoincareSamples, Sweep
 from qcsep.plots._artists import _runs, _separation_collection
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import (
     FIGSIZE,
     _DRAW_CEILING,

@@ -12,7 +12,7 @@ from matplotlib.patches import Polygon
 from qcsep import paper
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.plots._artists import _car_parts, _place_car
-from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car
 from qcsep.switching.time_history import TimeHistory, check_initial, check_periods, check_r_positive, time_history
 from qcsep.suspension import Suspension
 

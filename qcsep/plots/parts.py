@@ -10,7 +10,7 @@ from matplotlib.figure import Figure
 
 from qcsep.linear import tyre_damping
 from qcsep._validate import check_integer, check_parameter, check_real, check_real_array
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import ALPHA_LABEL, FIGSIZE, R_LABEL, SEPARATION_FILL, _cividis, _params_text, _XI_LINE_STYLES
 
 #: eta_t = ct omega_s / kt of typical passenger-car tyres (ct 100-500 N s/m, kt about 200 kN/m, body at 1-1.5 Hz),

@@ -12,7 +12,7 @@ from qcsep._validate import check_integer, check_real
 from qcsep.dimensional import QuarterCar, Scales, frequency_ratio, road_speed_kmh
 from qcsep.linear import SpeedInterval, speed_intervals
 from qcsep.plots._artists import _band_polygons, _boundary_line, _contact_background, _separation_collection, _set_texts, _text_pool
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import (
     _DRAW_CEILING,
     _MAX_POINTS,

@@ -17,7 +17,7 @@ from matplotlib.ticker import FuncFormatter
 from qcsep import road
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, PRESETS, QuarterCar, preset
-from qcsep.plots._base import LiveFigure
+from qcsep.plots.live_figure import LiveFigure
 from qcsep.plots._style import FIGSIZE, CONTACT_COLOR, OKABE_ITO, SEPARATION_COLOR, SEPARATION_FILL
 
 SPEED_LABEL = "driving speed $v$ (km/h)"

@@ -14,7 +14,7 @@ from qcsep.switching import responses as nonlinear
 from qcsep._validate import check_instance, check_integer, check_parameter
 from qcsep.switching.responses import Response
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
-from qcsep.plots._base import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car
 from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH, THRESHOLD_LABEL, _params_text, _tint
 from qcsep.suspension import Suspension
 from qcsep.switching.time_history import TimeHistory, check_initial, check_periods, check_r_positive, time_history

@@ -5,7 +5,7 @@ modules :mod:`qcsep.switching.attractors` and :mod:`qcsep.switching.time_history
 modules under those names and the functions are reached from ``qcsep``.
 """
 
-from qcsep.switching.attractors import LYAPUNOV_CHAOS, Attractor, classify_motion, follow_motion, lyapunov_window
+from qcsep.switching.attractors import LYAPUNOV_CHAOS, Attractor, classify_motion
 from qcsep.switching.cross_check import CrossCheck, cross_check
 from qcsep.switching.responses import (
     MAX_PERIODS,
@@ -38,8 +38,6 @@ __all__ = [
     "Attractor",
     "LYAPUNOV_CHAOS",
     "classify_motion",
-    "follow_motion",
-    "lyapunov_window",
     "CrossCheck",
     "cross_check",
     "TimeHistory",

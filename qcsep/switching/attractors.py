@@ -33,7 +33,8 @@ from qcsep.switching._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_real_array
 from qcsep.suspension import check_suspension
 
-__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "lyapunov_window", "follow_motion"]
+# follow_motion and lyapunov_window take the propagator's private _System: internal to qcsep.switching, not exported.
+__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion"]
 
 #: Largest Lyapunov exponent per forcing period above which a motion counts as chaotic.
 LYAPUNOV_CHAOS = 0.02

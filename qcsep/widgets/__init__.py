@@ -16,7 +16,7 @@ the error area ``qcsep-errors``, each figure's container ``qcsep-figure`` and th
 panel ``qcsep-panel`` (also ``qcsep-map-panel`` for the atlas panel of notebook 12, whose
 fine-atlas button is ``qcsep-fine-atlas`` and progress bar ``qcsep-atlas-progress``).
 
-Where things are: ``_display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
+Where things are: ``display`` (backend choice, ``redraw``, ``report_errors``), ``sliders``
 (:data:`SLIDER_SPECS`, one table of every slider), ``panel`` (:class:`SliderPanel` with its
 ``hold()``, :class:`AnimationPlayer`), ``paper_panels`` (one panel per paper notebook, from
 :data:`PAPER_PANELS`), ``real_car`` (notebook 10), ``explorer`` (notebook 09, ``make app``), ``atlas`` (notebook 12), ``road`` (13), ``design`` (14).
@@ -35,7 +35,7 @@ True
 
 from __future__ import annotations
 
-from qcsep.widgets._display import new_figure, use_widget_backend, widget_backend_active
+from qcsep.widgets.display import new_figure, use_widget_backend, widget_backend_active
 from qcsep.widgets.atlas import ATLAS_XI_RANGE, AtlasPanel, atlas_panel
 from qcsep.widgets.explorer import EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
 from qcsep.widgets.panel import AnimationPlayer, SliderPanel, quarter_car_player

@@ -16,7 +16,7 @@ import numpy as np
 from qcsep import plots
 from qcsep._validate import check_integer, check_real_array
 from qcsep.atlas import atlas
-from qcsep.widgets._display import fit_width_css, new_figure, redraw, report_errors
+from qcsep.widgets.display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 
 #: The live (coarse) grid: 5 stiffness ratios x 11 frequency ratios, r in steps of 0.08 where the

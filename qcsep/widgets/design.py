@@ -7,7 +7,7 @@ import html
 import ipywidgets as W
 
 from qcsep import plots, road
-from qcsep.widgets._display import new_figure
+from qcsep.widgets.display import new_figure
 from qcsep.widgets.panel import SliderPanel
 
 #: The speed slider's range on the designer's chart, km/h.

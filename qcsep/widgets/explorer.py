@@ -10,7 +10,7 @@ import numpy as np
 
 from qcsep import linear, paper, plots
 from qcsep.suspension import Suspension
-from qcsep.widgets._display import fit_width_css, new_figure, redraw, report_errors
+from qcsep.widgets.display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.paper_panels import TIME_R_RANGE
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value

@@ -2,8 +2,8 @@
 
 The wiring is written once here: a slider change calls :meth:`SliderPanel.refresh` unless the
 panel is held (:meth:`SliderPanel.hold`, the one guard against re-entrant updates), which pushes
-the values into each figure's ``update`` and redraws it (:func:`qcsep.widgets._display.redraw`);
-any error is shown by :func:`qcsep.widgets._display.report_errors` and re-raised.
+the values into each figure's ``update`` and redraws it (:func:`qcsep.widgets.display.redraw`);
+any error is shown by :func:`qcsep.widgets.display.report_errors` and re-raised.
 
 Bursts coalesce. In a kernel, a slider change from the browser does not redraw at once: the
 panel notes it and schedules one redraw on the kernel's event loop :data:`COALESCE_SECONDS`
@@ -43,7 +43,7 @@ import ipywidgets as W
 import numpy as np
 
 from qcsep import plots
-from qcsep.widgets._display import redraw, report_errors, view_for, with_static_snapshot
+from qcsep.widgets.display import redraw, report_errors, view_for, with_static_snapshot
 from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value, css_class_for, make_slider
 
 

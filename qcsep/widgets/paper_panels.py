@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from qcsep import paper, plots
 from qcsep._validate import check_instance
 from qcsep.suspension import Suspension
-from qcsep.widgets._display import new_figure
+from qcsep.widgets.display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.plots import FIGSIZE
 

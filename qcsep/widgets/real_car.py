@@ -9,7 +9,7 @@ import numpy as np
 
 from qcsep import dimensional, plots
 from qcsep.switching import CrossCheck, cross_check
-from qcsep.widgets._display import new_figure
+from qcsep.widgets.display import new_figure
 from qcsep.widgets.panel import SliderPanel
 from qcsep.widgets.sliders import SLIDER_SPECS
 

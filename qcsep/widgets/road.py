@@ -7,7 +7,7 @@ import html
 import ipywidgets as W
 
 from qcsep import dimensional, plots, road
-from qcsep.widgets._display import new_figure
+from qcsep.widgets.display import new_figure
 from qcsep.widgets.panel import SliderPanel
 
 #: The speed slider's range, km/h: 5 cm road samples resolve every preset's wheel hop above 27 km/h.

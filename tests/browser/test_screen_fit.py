@@ -1,7 +1,7 @@
 """Notebook 12's figures fit their output areas in JupyterLab at 1280 x 720 and 1920 x 1080, text >= 9 px.
 
 The atlas figure is 1000 px wide; Lab's output area at 1280 x 720 is narrower and does not scroll, so it
-scales to the area (qcsep.widgets._display.fit_width_css). Read from the rendered page: every figure's
+scales to the area (qcsep.widgets.display.fit_width_css). Read from the rendered page: every figure's
 box inside its output area, and the atlas's smallest text (its size in points, from the figure the
 notebook's code builds, times the on-screen scale of the canvas) at least 9 CSS px. Screenshots go to
 test-artifacts/.
