@@ -100,8 +100,10 @@ def test_ctrl_c_is_one_line_saying_what_is_complete_and_exit_130(tmp_path):
             "-m",
             "qcsep",
             "atlas",
+            # 60 rows: far more than the first complete one the test waits for, so the command is still
+            # running when Ctrl-C comes, however fast the machine.
             "--alpha",
-            "2:4:12",
+            "2:4:60",
             "--r",
             "0.3:3:200",
             "--eps",
@@ -140,4 +142,4 @@ def test_ctrl_c_is_one_line_saying_what_is_complete_and_exit_130(tmp_path):
     assert proc.returncode == 130, (proc.returncode, stderr)
     assert "Traceback" not in stderr, stderr
     lines = [line for line in stderr.splitlines() if "interrupted" in line]
-    assert len(lines) == 1 and "of 12 rows complete" in lines[0] and "resume" in lines[0], stderr
+    assert len(lines) == 1 and "of 60 rows complete" in lines[0] and "resume" in lines[0], stderr
