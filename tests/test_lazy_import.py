@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-HEAVY = ("numba", "scipy", "sympy", "matplotlib", "ipywidgets", "xarray", "dask", "zarr")
+HEAVY = ("numba", "scipy", "scipy.linalg", "scipy.optimize", "scipy.spatial", "sympy", "matplotlib", "ipywidgets", "xarray", "dask", "zarr")
 
 
 def _loaded_after(code: str) -> set[str]:
@@ -24,6 +24,16 @@ def _loaded_after(code: str) -> set[str]:
 
 def test_import_qcsep_loads_no_heavy_library():
     assert _loaded_after("import qcsep") == set()
+
+
+@pytest.mark.slow
+def test_every_notebooks_first_cell_loads_only_what_a_figure_needs():
+    # `from qcsep import widgets` opens every notebook. The switching kernels (numba), the matrix balancing
+    # (scipy.linalg), the attractor classifier (scipy.spatial), the optimiser (scipy.optimize) and the sympy
+    # derivation load when first used, not here: together they were about a second of every first cell.
+    loaded = _loaded_after("from qcsep import widgets")
+    assert {"matplotlib", "ipywidgets"} <= loaded
+    assert not {"numba", "scipy.linalg", "scipy.optimize", "scipy.spatial", "sympy", "xarray", "dask", "zarr"} & loaded
 
 
 @pytest.mark.slow

@@ -17,7 +17,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.optimize
 import scipy.special
 
 from qcsep._validate import check_instance, check_integer, check_real, check_real_array
@@ -238,6 +237,8 @@ def optimize_suspension(
         if constraint_values is not None:
             cons.append({"type": "ineq", "fun": lambda z: -constraint_values(z[:2]).ravel()})
         z0 = np.append(x0, objective_values(x0).max())
+        import scipy.optimize  # ~0.2 s to import: loaded when a design is optimised, not with the panels
+
         res = scipy.optimize.minimize(
             lambda z: z[2],
             z0,

@@ -34,7 +34,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg.lapack
 
 from qcsep.suspension import Suspension
 
@@ -108,6 +107,8 @@ class _System:
         # spectral radius, so the step can be as long as accuracy allows. LAPACK's gebal, scaling
         # only: what scipy.linalg.matrix_balance(permute=False, separate=True) returns, without
         # its checks (15 us of a 7x7 call).
+        import scipy.linalg.lapack  # ~0.2 s on first import: loaded by the first steady state, not by the figures' modules
+
         scale = scipy.linalg.lapack.dgebal(np.abs(mats[0]) + np.abs(mats[1]), scale=1, permute=0)[3]
         self.scale = scale
         mats = mats * scale[None, None, :] / scale[None, :, None]

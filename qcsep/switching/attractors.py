@@ -26,7 +26,6 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from qcsep.switching._orbit_search import check_r, check_tol, linear_steady_start, measures, settle
 from qcsep.switching._propagator import _Recorder, _System
@@ -177,6 +176,8 @@ def _is_curve(samples: np.ndarray) -> bool:
     if n < 32 or spread.max() <= 1e-9:
         return False
     x = samples / np.maximum(spread, 1e-12 * spread.max())
+    from scipy.spatial import cKDTree  # scipy.spatial costs ~0.35 s to import: loaded when a motion is classified
+
     tree = cKDTree(x)
     picks = np.linspace(0, n - 1, 24).astype(int)
     _, idx = tree.query(x[picks], k=min(10, n))
@@ -380,6 +381,8 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
         d, _ = tree.query(samples / cloud_scale)
         if np.mean(d <= delta) >= 0.9:
             return j
+    from scipy.spatial import cKDTree
+
     tree = cKDTree(samples / scale)
     d, _ = tree.query(samples / scale, k=2)
     delta = 3.0 * float(np.quantile(d[:, 1], 0.9))  # a few point spacings: "on the cloud"

@@ -28,7 +28,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.linalg
 
 # The switch finder is shared with the sinusoidal propagator. Its home moves to
 # qcsep.switching._propagator when qcsep/switching/responses.py is split; this is the only import to change.
@@ -76,6 +75,8 @@ def _balanced_matrices(susp: Suspension):
     mats = _matrices(susp)
     # One diagonal scaling (powers of 2, exact) for both modes keeps the norms near the
     # spectral radius, so the Taylor bound allows steps as long as accuracy does.
+    import scipy.linalg  # loaded by the first road drive, not by the figures' modules
+
     _, (scale, _) = scipy.linalg.matrix_balance(np.abs(mats[0]) + np.abs(mats[1]), permute=False, separate=True)
     return [m * scale[None, :] / scale[:, None] for m in mats], scale
 
