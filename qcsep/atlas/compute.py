@@ -133,11 +133,16 @@ _UNITS = {"linear_max_xt": "static tire deflections", "up_max_xt": "static tire 
 
 
 def _require():
-    """Import the optional dependencies, or say which extra provides them."""
+    """Import xarray and check that the rest of the extra is installed, or say which extra provides them."""
+    import importlib.util
+
+    # dask and zarr are only looked for here (~0.7 s to import both): the paths that use them (a Dask
+    # client, a zarr store) import them, and an in-memory atlas on the local pool needs neither.
+    missing = [name for name in ("dask", "zarr") if importlib.util.find_spec(name) is None]
     try:
-        import dask  # noqa: F401
+        if missing:
+            raise ImportError(f"No module named {missing[0]!r}")
         import xarray
-        import zarr  # noqa: F401
     except ImportError as exc:
         raise ImportError(f"{_EXTRA_HINT} ({exc})") from exc
     import qcsep.atlas.accessor  # noqa: F401  (registers ds.qcsep on every Dataset)
