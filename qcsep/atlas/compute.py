@@ -85,14 +85,12 @@ __all__ = ["atlas", "atlas_to_zarr", "BISTABLE_RTOL", "DIMS", "KINDS"]
 
 #: Dimensions of every atlas, in this order (scalar inputs become length-1 dimensions).
 DIMS = _atlas_store.DIMS
-#: Up and down steady states count as different orbits (``bistable``) when their max Xt differ
-#: by more than this, relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
+#: Up and down steady states are different orbits (``bistable``) when their max Xt differ by more than this,
+#: relative to max(1, |max Xt|): far above the sweeps' tolerance (1e-10).
 BISTABLE_RTOL = 1e-6
-#: Largest default number of alpha values (r-rows) per task; smaller alpha axes are cut into
-#: about 4 tasks per (eps, xi), so small atlases use every core while each task still batches a
-#: few rows (the row engine advances all rows of a task together, so more rows per task cost
-#: less per steady state). It depends on the grid only,
-#: never on the machine, so a cluster and a laptop compute the same blocks.
+#: Largest default number of alpha values (r-rows) per task; smaller alpha axes make about 4 tasks per (eps, xi),
+#: so small atlases use every core while a task still batches rows (advanced together: cheaper per steady state).
+#: It depends on the grid only, never on the machine, so a cluster and a laptop compute the same blocks.
 DEFAULT_CHUNK = 16
 #: The ``up_kind`` / ``down_kind`` codes: ``KINDS[code]`` is the :attr:`qcsep.Sweep.kind` of the
 #: cell (int8; -1 only in a store's blocks not yet written).
@@ -133,14 +131,11 @@ _UNITS = {"linear_max_xt": "static tire deflections", "up_max_xt": "static tire 
 
 
 def _require():
-    """Import xarray and check that the rest of the extra is installed, or say which extra provides them."""
+    """Import xarray, check that dask and zarr are installed (their users import them: ~0.7 s), or name the extra."""
     import importlib.util
 
-    # dask and zarr are only looked for here (~0.7 s to import both): the paths that use them (a Dask
-    # client, a zarr store) import them, and an in-memory atlas on the local pool needs neither.
-    missing = [name for name in ("dask", "zarr") if importlib.util.find_spec(name) is None]
     try:
-        if missing:
+        if missing := [name for name in ("dask", "zarr") if importlib.util.find_spec(name) is None]:
             raise ImportError(f"No module named {missing[0]!r}")
         import xarray
     except ImportError as exc:
