@@ -59,12 +59,7 @@ def measure(page, slider: str, moves: int) -> tuple[list[float], list[float]]:
 
 
 def open_page(page, server, name: str) -> None:
-    if server.kind == "lab":
-        lab.open_notebook(page, server, name)
-        lab.run_all_and_wait(page, name)
-        lab.assert_no_errors(page, name)
-    else:
-        lab.open_in_voila(page, server, name)
+    lab.open_as_served(page, server, name)
     interact.assert_figures_rendered(page)
 
 

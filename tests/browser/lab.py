@@ -483,6 +483,16 @@ def open_in_voila(page, server: Server, name: str, timeout: float = RUN_TIMEOUT_
     )
 
 
+def open_as_served(page, server: Server, name: str) -> None:
+    """Open ``name`` as its server shows it: in Lab, Run All and check that no cell failed; in Voila, render it."""
+    if server.kind == "lab":
+        open_notebook(page, server, name)
+        run_all_and_wait(page, name)
+        assert_no_errors(page, name)
+    else:
+        open_in_voila(page, server, name)
+
+
 class NoChromium(RuntimeError):
     """No Chromium to drive (a benchmark reports it and exits 1)."""
 

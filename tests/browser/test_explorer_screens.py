@@ -80,12 +80,7 @@ def test_explorer_text_is_readable_and_inside_at_both_screen_sizes(kind, smalles
     context.set_default_timeout(60_000)
     try:
         page = context.new_page()
-        if kind == "lab":
-            lab.open_notebook(page, server, NAME)
-            lab.run_all_and_wait(page, NAME)
-            lab.assert_no_errors(page, NAME)
-        else:
-            lab.open_in_voila(page, server, NAME)
+        lab.open_as_served(page, server, NAME)
         interact.assert_figures_rendered(page)
         layouts = {}
         for width, height in SIZES:
