@@ -189,6 +189,22 @@ def test_fig4_boundary_lies_where_printed_eq5_equals_one(eps, xi, y0):
     assert np.allclose(printed_xt(r[inside], a[inside], eps, xi, y0), 1.0, atol=1e-6)
 
 
+def test_fig4_boundary_follows_every_update_of_eps_xi_y0_and_stays_when_only_p_moves():
+    # The figure keeps the band between updates that move only P (alpha, r); each state must still
+    # show the boundary of its own (eps, xi, Y0), checked against the printed eq. (5).
+    fig = plots.separation_boundary_figure(4, 0.4, 1)
+    steps = [dict(alpha=5.0), dict(r=2.0), dict(eps=12.0), dict(alpha=3.0), dict(xi=0.1), dict(y0=1.5), dict(eps=4.0, xi=0.4, y0=1.0)]
+    for step in steps:
+        fig.update(**step)
+        eps, xi, y0 = (fig.params[k] for k in ("eps", "xi", "y0"))
+        r, a = boundary_points(fig.artists["boundary"])
+        inside = a < fig.alpha_max
+        assert inside.sum() > 100, step
+        assert np.allclose(printed_xt(r[inside], a[inside], eps, xi, y0), 1.0, atol=1e-6), step
+        (pr,), (pa,) = fig.artists["design_point"].get_data()
+        assert (pr, pa) == (fig.params["r"], fig.params["alpha"])
+
+
 def test_fig4_point_P_is_separated_contrary_to_the_paper():
     fig = plots.separation_boundary_figure()
     xt, separated = fig.verdict()

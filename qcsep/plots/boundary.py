@@ -72,6 +72,7 @@ class _BoundaryPlane(LiveFigure):
         self.r_max = check_real("r_max", r_max, lower=0.0, inclusive=False)
         self.alpha_max = check_real("alpha_max", alpha_max, lower=0.0, inclusive=False)
         self.r_grid = np.linspace(0.0, self.r_max, check_integer("n_points", n_points, 2))
+        self._band = self._band_key = self._band_drawn = None  # see _band_of
         super().__init__(params, figure=figure, figsize=figsize)
 
     def _checked(self, params):
@@ -92,6 +93,17 @@ class _BoundaryPlane(LiveFigure):
     def _draw_zones(self, band) -> None:
         r, low, high = band
         self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
+
+    def _band_of(self, car: Suspension):
+        """The separation band of ``car``'s (eps, xi, Y0), computed again only when those changed.
+
+        A move of alpha or r only moves the design point, and the explorer's first frame of a key press
+        is this figure: recomputing the same band (about 15 ms) was a third of that frame's work.
+        """
+        key = (car.eps, car.xi, car.y0)
+        if self._band_key != key:
+            self._band, self._band_key = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0), key
+        return self._band
 
     def _points_on_axis(self, car: Suspension) -> np.ndarray:
         points = linear.separation_points(car)
@@ -129,7 +141,7 @@ class SeparationBoundaryFigure(_BoundaryPlane):
     def _compute(self, params) -> BoundaryData:
         car = checked_car(params)
         r = params["r"]
-        band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
+        band = self._band_of(car)
         xt = float(car.y0 * linear.relative_amplitude(car, r))
         return BoundaryData(band, car, r, xt, bool(linear.is_separated(r, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0)))
 
@@ -151,8 +163,10 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
 
     def _draw(self, d: BoundaryData) -> None:
-        self._draw_zones(d.band)
-        self.artists["boundary"].set_data(*_boundary_line(*d.band, self.alpha_max))
+        if d.band is not self._band_drawn:
+            self._draw_zones(d.band)
+            self.artists["boundary"].set_data(*_boundary_line(*d.band, self.alpha_max))
+            self._band_drawn = d.band
         pr, pa, car = d.r, d.car.alpha, d.car
         self.artists["design_point"].set_data([pr], [pa])
         text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {d.xt:.3f}\n→ {'SEPARATED' if d.separated else 'in contact'} (eq. 5)"
