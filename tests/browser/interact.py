@@ -166,27 +166,62 @@ def wait_for_change(probe: Callable[[], object], before, timeout: float = 20.0, 
     return result["value"]
 
 
-_LATENCY_ARM_JS = """
-(args) => {
-  // Arm a measurement: t0 = the next keydown, t1 = the first animation frame in which a figure differs,
-  // tLast = the last frame in which one changed, once none changed for args.quiet ms (every figure drawn).
-  const canvases = [...document.querySelectorAll(args.selector)];
-  const signature = () => canvases.map(c => {
+# A page-side detector of changed figures, shared by the two measurements below. A canvas's pixels are read
+# only in a frame after something painted on it (drawImage, putImageData, fillRect, clearRect, hooked once per
+# page): reading and hashing every pixel of every canvas on every frame cost 11.6 ms a frame for the explorer's
+# three 130-dpi canvases against 1.1 ms for the baseline's one small canvas (headless Chromium, this machine),
+# so the instrument itself slowed the page it measured, and the bigger page more.
+_CHANGED_FIGURES_JS = """
+const qcsepChangedFigures = (selector, stride) => {
+  if (!window.__qcsepPainted) {
+    window.__qcsepPainted = new Set();
+    const proto = CanvasRenderingContext2D.prototype;
+    for (const name of ['drawImage', 'putImageData', 'fillRect', 'clearRect']) {
+      const original = proto[name];
+      proto[name] = function (...args) { window.__qcsepPainted.add(this.canvas); return original.apply(this, args); };
+    }
+  }
+  const canvases = [...document.querySelectorAll(selector)];
+  const signature = c => {
     if (!c.width || !c.height) return 0;
     const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
     let h = 0;
-    for (let i = 0; i < d.length; i += 4) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
+    for (let i = 0; i < d.length; i += stride) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
     return h;
-  }).join(',');
-  let last = signature();
+  };
+  const last = new Map(canvases.map(c => [c, signature(c)]));
+  window.__qcsepPainted.clear();
+  // Called once per animation frame: whether a figure's pixels differ from the last frame's.
+  return () => {
+    let changed = false;
+    for (const c of canvases) {
+      if (!window.__qcsepPainted.has(c)) continue;
+      const s = signature(c);
+      if (s !== last.get(c)) { last.set(c, s); changed = true; }
+    }
+    window.__qcsepPainted.clear();
+    return changed;
+  };
+};
+"""
+
+_LATENCY_ARM_JS = (
+    """
+(args) => {
+"""
+    + _CHANGED_FIGURES_JS
+    + """
+  // Arm a measurement: t0 = the next keydown, t1 = the first animation frame in which a figure differs,
+  // tLast = the last frame in which one changed, once none changed for args.quiet ms (every figure drawn).
+  const changed = qcsepChangedFigures(args.selector, 4);
   const armed = performance.now();
   const state = window.__qcsepLatency = {t0: null, t1: null, tLast: null, done: false, timedOut: false};
   document.addEventListener('keydown', () => { state.t0 = performance.now(); }, {capture: true, once: true});
   const tick = () => {
     const now = performance.now();
+    const differs = changed();  // every frame, so a paint before the keydown is not counted after it
     if (state.t0 !== null) {
-      const s = signature();
-      if (s !== last) { last = s; state.tLast = now; if (state.t1 === null) state.t1 = now; }
+      if (differs) { state.tLast = now; if (state.t1 === null) state.t1 = now; }
       if (state.tLast !== null && now - state.tLast > args.quiet) { state.done = true; return; }
     }
     if (now - armed > 15000 + args.quiet) { state.timedOut = state.t1 === null; state.done = true; return; }
@@ -195,6 +230,7 @@ _LATENCY_ARM_JS = """
   requestAnimationFrame(tick);
 }
 """
+)
 
 
 def key_to_figure_latencies(scope, name: str, key: str = "ArrowRight", quiet: float = 0.7) -> tuple[float, float]:
@@ -223,27 +259,24 @@ def key_to_figure_latency(scope, name: str, key: str = "ArrowRight") -> float:
     return key_to_figure_latencies(scope, name, key)[0]
 
 
-_BURST_ARM_JS = """
+_BURST_ARM_JS = (
+    """
 (selector) => {
+"""
+    + _CHANGED_FIGURES_JS
+    + """
   // Arm a burst measurement: every keydown's time, and the time of the last animation frame whose figures changed.
-  const canvases = [...document.querySelectorAll(selector)];
-  const signature = () => canvases.map(c => {
-    if (!c.width || !c.height) return 0;
-    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
-    let h = 0;
-    for (let i = 0; i < d.length; i += 16) h = (Math.imul(h, 31) + d[i] + 3 * d[i + 1] + 7 * d[i + 2]) | 0;
-    return h;
-  }).join(',');
-  const state = window.__qcsepBurst = {keys: [], lastChange: null, sig: signature(), stop: false};
+  const changed = qcsepChangedFigures(selector, 16);
+  const state = window.__qcsepBurst = {keys: [], lastChange: null, stop: false};
   document.addEventListener('keydown', () => state.keys.push(performance.now()), {capture: true});
   const tick = () => {
-    const s = signature();
-    if (s !== state.sig) { state.sig = s; state.lastChange = performance.now(); }
+    if (changed()) state.lastChange = performance.now();
     if (!state.stop) requestAnimationFrame(tick);
   };
   requestAnimationFrame(tick);
 }
 """
+)
 
 
 def burst_settle(scope, slider: str, key: str, presses: int = 30, expected_text: str | None = None, timeout: float = 30.0) -> float:
