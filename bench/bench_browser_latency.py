@@ -10,8 +10,8 @@ Baseline, measured in the same run and server: a slider whose callback only swap
 (``set_ydata`` + ``draw_idle``), i.e. what the browser, the widget protocol and ipympl cost with no qcsep
 computation. The ratio notebook / baseline says how much qcsep adds.
 
-Goals: median under 150 ms for linear figures, under 400 ms with the nonlinear curve; the explorer (09) within 1.3x
-the baseline; a move of notebook 12's atlas under 2 s.
+Goals (the verdict of each line, and ``--check``): median under 150 ms for linear figures, under 400 ms with the
+nonlinear curve; the explorer (09) also within 1.3x the baseline; a move of notebook 12's atlas under 2 s.
 
     .venv/bin/python bench/bench_browser_latency.py [--notebook NAME ...] [--moves 20] [--servers lab,voila] [--check]
 """
@@ -48,6 +48,10 @@ display(shift)""",
 LINEAR_GOAL_MS, NONLINEAR_GOAL_MS = 150.0, 400.0
 # Notebooks whose figures include the switching model's (nonlinear) curve: judged against 400 ms.
 NONLINEAR_NOTEBOOKS = ["02_frequency_response.ipynb", "07_time_response.ipynb", "09_explorer.ipynb"]
+#: Goals of their own: the explorer's first frame within this many times the baseline's (besides the 400 ms);
+#: notebook 12 recomputes an atlas per move, so its goal is a move under 2 s.
+RATIO_GOALS = {"09_explorer.ipynb": 1.3}
+MS_GOALS = {"12_true_separation_map.ipynb": 2000.0}
 
 
 def measure(page, slider: str, moves: int) -> tuple[list[float], list[float]]:
@@ -132,13 +136,16 @@ def run(args, browser, root: Path, tmp: Path) -> list:
                 first, last = measure(page, slider, args.moves)
                 median, p90 = summary(first)
                 last_median, last_p90 = summary(last)
-                goal = NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS
-                verdict = "ok" if median < goal else f"MISSES the {goal:.0f} ms goal"
-                if median >= goal:
+                goal = MS_GOALS.get(name, NONLINEAR_GOAL_MS if name in args.nonlinear else LINEAR_GOAL_MS)
+                ratio, ratio_goal = median / base_median, RATIO_GOALS.get(name, float("inf"))
+                misses = [f"the {goal:.0f} ms goal"] * (median >= goal) + [f"the {ratio_goal:g}x goal"] * (ratio > ratio_goal)
+                verdict = "MISSES " + " and ".join(misses) if misses else "ok"
+                if misses:
                     missed.append((kind, name))
                 label = f"{name} [{slider}]"
+                goals = f"goal {goal:.0f} ms" + (f" and {ratio_goal:g}x" if name in RATIO_GOALS else "")
                 print(
-                    f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   x{median / base_median:.2f} baseline, goal {goal:.0f}: {verdict}; "
+                    f"  {kind:5s} {label:40s} {median:6.0f} / {p90:4.0f}   x{ratio:.2f} baseline, {goals}: {verdict}; "
                     f"every figure drawn {last_median:.0f} / {last_p90:.0f}"
                 )
                 context.close()
