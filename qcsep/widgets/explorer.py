@@ -80,8 +80,9 @@ class ExplorerPanel(SliderPanel):
     #: (about 1 s of rendering here, during which the last value waits), so the explorer waits 0.25 s.
     coalesce_seconds = 0.25
     #: The order the figures are drawn in, each sent to the browser as soon as it is drawn: the map first (about
-    #: 50 ms; it is also what the first change of a burst draws at once), then Fig. 2 (the switching model's
-    #: sweep) and the time response (the longest to render). A figure whose inputs did not change is not redrawn.
+    #: 20 ms when alpha or r moves, which only moves P; it is also what the first change of a burst draws at
+    #: once), then Fig. 2 (the switching model's sweep) and the time response (the longest to render). A figure
+    #: whose inputs did not change is not redrawn.
     draw_order = (1, 0, 2)
 
     def __init__(self, figures: Sequence[plots.LiveFigure], *, continuous_update: bool = False):
