@@ -205,6 +205,30 @@ def test_fig4_boundary_follows_every_update_of_eps_xi_y0_and_stays_when_only_p_m
         assert (pr, pa) == (fig.params["r"], fig.params["alpha"])
 
 
+@pytest.mark.parametrize(
+    "build, steps",
+    [
+        (plots.separation_boundary_figure, [dict(alpha=5.0), dict(r=2.0), dict(eps=12.0), dict(alpha=3.0), dict(xi=0.1), dict(y0=1.5)]),
+        (plots.two_branches_figure, [dict(alpha=3.0), dict(eps=8.0), dict(alpha=1.0), dict(xi=0.4), dict(alpha=2.5), dict(y0=1.5)]),
+    ],
+    ids=["fig4", "fig5"],
+)
+def test_shaded_zone_follows_every_update_of_eps_xi_y0(build, steps):
+    # Both figures keep their band while only alpha (or r) moves; the shading must still be eq. (5)'s.
+    fig = build()
+    for step in steps:
+        fig.update(**step)
+        eps, xi, y0 = (fig.params[k] for k in ("eps", "xi", "y0"))
+        rr, aa = np.meshgrid(np.linspace(0.02, fig.r_max - 0.02, 41), np.linspace(0.02, fig.alpha_max - 0.02, 37))
+        points = np.column_stack([rr.ravel(), aa.ravel()])
+        shaded = np.zeros(len(points), bool)
+        for path in fig.artists["separation_zone"].get_paths():
+            shaded |= path.contains_points(points)
+        xt = printed_xt(points[:, 0], points[:, 1], eps, xi, y0)
+        margin = np.abs(xt - 1) > 0.01  # a hair from the boundary, a polygon of chords may fall either way
+        assert np.array_equal(shaded[margin], (xt > 1)[margin]), step
+
+
 def test_fig4_point_P_is_separated_contrary_to_the_paper():
     fig = plots.separation_boundary_figure()
     xt, separated = fig.verdict()

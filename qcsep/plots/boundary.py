@@ -90,15 +90,21 @@ class _BoundaryPlane(LiveFigure):
         self.artists["separation_zone"] = _separation_collection(ax)
         return ax, self.artists
 
-    def _draw_zones(self, band) -> None:
+    def _draw_zones(self, band) -> bool:
+        """Shade ``band``'s separation zone; False (nothing redrawn) when it is the band drawn last."""
+        if band is self._band_drawn:
+            return False
         r, low, high = band
         self.artists["separation_zone"].set_verts(_band_polygons(r, low, high, self.alpha_max * 1.05))
+        self._band_drawn = band
+        return True
 
     def _band_of(self, car: Suspension):
         """The separation band of ``car``'s (eps, xi, Y0), computed again only when those changed.
 
-        A move of alpha or r only moves the design point, and the explorer's first frame of a key press
-        is this figure: recomputing the same band (about 15 ms) was a third of that frame's work.
+        A move of alpha or r only moves the design point (Fig. 4) or the car's line (Fig. 5), and the
+        explorer's first frame of a key press is Fig. 4: recomputing the same band (about 15 ms) was a
+        third of that frame's work.
         """
         key = (car.eps, car.xi, car.y0)
         if self._band_key != key:
@@ -163,10 +169,8 @@ class SeparationBoundaryFigure(_BoundaryPlane):
         self._legend([a["boundary"], a["design_point"], *_zone_legend_handles()])
 
     def _draw(self, d: BoundaryData) -> None:
-        if d.band is not self._band_drawn:
-            self._draw_zones(d.band)
+        if self._draw_zones(d.band):
             self.artists["boundary"].set_data(*_boundary_line(*d.band, self.alpha_max))
-            self._band_drawn = d.band
         pr, pa, car = d.r, d.car.alpha, d.car
         self.artists["design_point"].set_data([pr], [pa])
         text = f"P(r = {pr:g}, α = {pa:g}): |Xt| = {d.xt:.3f}\n→ {'SEPARATED' if d.separated else 'in contact'} (eq. 5)"
@@ -276,7 +280,7 @@ class TwoBranchesFigure(_BoundaryPlane):
 
     def _compute(self, params) -> TwoBranchesData:
         car = checked_car(params)
-        band = _band_with_edges(self.r_grid, car.eps, car.xi, car.y0)
+        band = self._band_of(car)
         is_paper = (car.alpha, car.eps, car.xi, car.y0) == tuple(paper.FIG5[k] for k in ("alpha", "eps", "xi", "y0"))
         points = linear.separation_points(car)
         return TwoBranchesData(
