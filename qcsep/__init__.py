@@ -49,7 +49,7 @@ _PUBLIC = {
         "simulate",
         "steady_state",
     ),
-    "qcsep.switching.attractors": ("Attractor", "attractors"),
+    "qcsep.switching.attractors": ("Attractor", "Attractors", "attractors"),
     "qcsep.suspension": ("Suspension",),
     "qcsep.atlas": ("atlas", "atlas_to_zarr"),
     "qcsep.road": (

@@ -189,14 +189,21 @@ def test_coexisting_orbits_at_r_1():
 
 
 def test_sweep_follows_its_branch_down():
-    """A down sweep stays on the hopping branch below r1 = 0.586 (the up sweep is in contact there)."""
+    """A down sweep stays on the hopping branch below r1 = 0.586 (the up sweep is in contact there),
+    until the hopping orbit stops attracting the motion that arrives from the r before."""
     r = np.linspace(0.36, 0.6, 9)
     down = frequency_sweep(LOW, r, direction="down")
     up = frequency_sweep(LOW, r, direction="up")
-    assert np.all(down.flight_fraction > 0.3)  # hopping all the way down to 0.36
+    assert np.all(down.flight_fraction[:-1] > 0.3)  # hopping all the way down to 0.39
     assert np.all(up.flight_fraction[up.r < 0.58] == 0.0)
-    # The hopping orbit at the lowest r is a true orbit of the reference.
-    assert down.converged[-1] and recloses(LOW, 0.36, down.state[-1], 1)
+    # The hopping orbit at 0.39 is a true orbit of the reference.
+    assert down.converged[-2] and recloses(LOW, 0.39, down.state[-2], 1)
+    # At 0.36 the motion from the 0.39 orbit falls into contact (a hopping orbit exists there, but the
+    # motion does not reach it): the reference from the same state, 60 periods on, is on the contact orbit.
+    assert down.converged[-1] and down.flight_fraction[-1] == 0.0
+    assert recloses(LOW, 0.36, down.state[-1], 1)
+    late = poincare(LOW, 0.36, down.state[-2], 60)[-1]
+    assert float(np.abs(late - down.state[-1]).max()) < 1e-5
 
 
 # --------------------------------------------------------------------------- quasi-periodic and chaotic

@@ -3,9 +3,15 @@
 The functions :func:`qcsep.attractors` and :func:`qcsep.plots.time_history` share their names with the
 modules :mod:`qcsep.switching.attractors` and :mod:`qcsep.switching.time_history`; this package keeps the
 modules under those names and the functions are reached from ``qcsep``.
+
+One model and one rule set: :mod:`qcsep.switching.model` is the state-space form every engine propagates
+(the periodic propagator, the atlas lanes of :mod:`qcsep.switching.lanes`, the road propagator), and the
+orbit rules (Newton shooting, verification, "the motion reaches this orbit") are compiled once in
+:mod:`qcsep.switching._shooting_kernels` and called by every path; :mod:`qcsep.switching.contracts` holds
+the status table and recorder buffers of the compiled boundary.
 """
 
-from qcsep.switching.attractors import LYAPUNOV_CHAOS, Attractor, classify_motion
+from qcsep.switching.attractors import LYAPUNOV_CHAOS, Attractor, Attractors, MotionWindow, classify_motion, is_stationary
 from qcsep.switching.cross_check import CrossCheck, cross_check
 from qcsep.switching.responses import (
     MAX_PERIODS,
@@ -36,8 +42,11 @@ __all__ = [
     "PoincareSamples",
     "SwitchEvent",
     "Attractor",
+    "Attractors",
+    "MotionWindow",
     "LYAPUNOV_CHAOS",
     "classify_motion",
+    "is_stationary",
     "CrossCheck",
     "cross_check",
     "TimeHistory",

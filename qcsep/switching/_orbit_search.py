@@ -11,9 +11,15 @@ Private machinery shared by :mod:`qcsep.switching.responses` (``steady_state``, 
    neutral or unstable. Iterates beyond :func:`_state_bound` are rejected as diverging.
 2. **Minimal.** An orbit found for n periods is reduced to the smallest divisor of n that closes.
 3. **Reached.** An orbit is reported for a start only when the motion from that start is seen to
-   arrive: it is integrated, and accepted once it lies in the orbit's linear neighbourhood, i.e.
-   over the next m n periods it follows the Floquet (linearised) prediction and contracts
-   (:func:`_follows`). A Newton solution near some other orbit is never reported for it.
+   arrive: it is integrated until its Poincare sample is within ``REACH_FACTOR tol`` of the orbit
+   (or has closed in on it by ``CLOSE_IN`` = 1e-3), following the Floquet (linearised) prediction
+   of its deviation all the way (:func:`_follows`, the rule :func:`qcsep.switching._shooting_kernels.reaches`).
+   For an orbit that never leaves the road this ends as soon as the deviation provably keeps the
+   motion in contact, where it is linear and converges (:func:`qcsep.switching._shooting_kernels.contact_gain`).
+   A Newton solution near some other orbit is never reported for it.
+
+The rules are compiled once (:mod:`qcsep.switching._shooting_kernels`: ``newton``, ``verify``, ``reaches``) and
+called by this module and by the atlas lanes (:mod:`qcsep.switching.lanes`) alike.
 """
 
 from __future__ import annotations
@@ -29,9 +35,22 @@ from qcsep.linear import UndampedResonanceError, steady_state_amplitudes
 from qcsep.suspension import Suspension
 
 TOL_MAX = 1e-6  # a looser shooting tolerance would let visibly wrong orbits pass
-STABILITY_MARGIN = 1e-7  # |multiplier| within 1 +- this is "neutral" (undamped orbits: exactly 1)
-_FOLLOW_MAX_BLOCKS = 8  # at most this many orbit periods to watch the motion settle in
+STABILITY_MARGIN = 1e-7  # |multiplier| within 1 +- this is "neutral" (qcsep.switching._shooting_kernels.STABILITY_MARGIN)
 _NEWTON_ITER = 8
+#: Periods over which a response that is not periodic is measured and classified (qcsep.WINDOW).
+WINDOW = 256
+#: Periods over which an undamped sweep point that did not start on an orbit is measured (it never
+#: settles; classifying its chattering flight would cost a WINDOW of periods, seconds, per r).
+UNDAMPED_SWEEP_WINDOW = 8
+_SWEEP_START_ADVICE = (
+    "frequency_sweep starts from the linear steady state at its first r: begin the sweep at an r off "
+    "the undamped in-contact resonances, or use xi > 0"
+)
+
+
+def sweep_window(xi: float, max_multiple: int) -> int:
+    """The window a sweep measures a non-periodic point over: WINDOW, or UNDAMPED_SWEEP_WINDOW at xi = 0."""
+    return WINDOW if xi > 0 else UNDAMPED_SWEEP_WINDOW
 
 
 def check_tol(tol) -> float:
@@ -118,32 +137,29 @@ def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
         sys.hh,
         sys.chunk,
     )
-    if status == 3:
-        raise RuntimeError(f"more than 64 switches in one step at r = {sys.r:g}")
+    if status == _orbit_kernels.TOO_MANY:
+        raise RuntimeError(f"{_orbit_kernels.status_message(status)} at r = {sys.r:g}")
     if status:
         return None, None, None, None, math.inf, used
     return v, phi, rec, sys.to_physical(vs), closure, used
 
 
 def _verified(sys: _System, v, phi, rec, states, closure: float, n: int) -> _Orbit | None:
-    """The orbit if it passes the period-average identity; its multipliers classified."""
+    """The orbit if it passes the period-average identity; its multipliers classified.
+
+    The rule is :func:`qcsep.switching._shooting_kernels.verify`, the one the atlas lanes apply too.
+    """
+    from qcsep.switching import _shooting_kernels as _orbit_kernels
+
     scale = sys.scale[:4]
-    mean_force = _mean_tire_force(sys, rec, n)
-    a2, eps = sys.susp.alpha**2, sys.susp.eps
-    if not abs(mean_force - a2) <= (1.0 + eps) * closure / (n * sys.period) + 1e-9 * a2:
+    ok, jac, mult, mmax, stability, mean_force = _orbit_kernels.verify(
+        phi, sys.scale, rec.contact_integral(sys.hh), sys.period, n, sys.susp.alpha**2, sys.susp.eps, closure
+    )
+    if not ok:
         return None  # not an orbit of eqs. (1)-(3): a rounding-dominated or non-physical iterate
-    jac = phi[:4, :4] * scale[:, None] / scale[None, :]
-    mult = np.linalg.eigvals(jac)
-    mmax = float(np.abs(mult).max())
-    if mmax < 1.0 - STABILITY_MARGIN:
-        stability = "attracting"
-    elif mmax <= 1.0 + STABILITY_MARGIN:
-        stability = "neutral"
-    else:
-        stability = "unstable"
     z = v[:4] * scale
     points = np.vstack([z[None, :], states[:-1]])
-    return _Orbit(n, v, z, jac, mult, mmax, stability, closure, mean_force, points, rec)
+    return _Orbit(n, v, z, jac, mult, float(mmax), _orbit_kernels.STABILITY_NAMES[stability], closure, float(mean_force), points, rec)
 
 
 def polish(sys: _System, v: np.ndarray, n: int, tol: float) -> tuple[_Orbit | None, int]:
@@ -168,43 +184,49 @@ def polish(sys: _System, v: np.ndarray, n: int, tol: float) -> tuple[_Orbit | No
     return orbit, used
 
 
-def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float):
-    """Does the motion from ``v`` (phase 0) reach ``orbit``? It is integrated to find out.
+def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float, budget: int):
+    """Does the motion from ``v`` (at the phase of ``orbit.z``) reach ``orbit``? It is integrated to find out.
 
-    Never for an unstable orbit. Accepted at once when the start is on the orbit (within 100 tol:
-    the only way to reach a neutral orbit of an undamped car). Otherwise, for an attracting
-    orbit, the motion is watched for m orbit periods, with m the smallest count (<= 8) after which
-    the linear (Floquet) prediction ``J^m e0`` of the deviation has halved (or 8): it must follow
-    that prediction to within ``theta |e0|`` at every step and end contracted, where
-    ``theta = (1 - |J^m e0| / |e0|) / 2``. Then the motion is inside the orbit's linear neighbourhood
-    and is attracted. Returns (ok, v, mode, states seen, periods used).
+    The rule is :func:`qcsep.switching._shooting_kernels.reaches` (the atlas lanes apply the same): the motion is
+    followed until its Poincare sample is within ``REACH_FACTOR tol`` of the orbit (or 1e-3 of its
+    first deviation), following the orbit's linear (Floquet) prediction all the way; never an unstable orbit, and a neutral one only
+    when the start lies on it. At most ``budget`` periods. Returns (ok, v, mode, states seen, periods used).
     """
-    e0 = sys.to_physical(v) - orbit.z
-    d0 = float(np.abs(e0).max())
-    if orbit.stability == "unstable":
-        return False, v, mode, np.empty((0, 4)), 0  # rounding alone carries any motion off it
-    if d0 <= 100 * tol:
-        return True, v, mode, np.empty((0, 4)), 0
-    if orbit.stability != "attracting":
-        return False, v, mode, np.empty((0, 4)), 0
-    predicted = [e0]
-    for _ in range(_FOLLOW_MAX_BLOCKS):
-        predicted.append(orbit.jacobian @ predicted[-1])
-        if float(np.abs(predicted[-1]).max()) <= 0.5 * d0:
-            break
-    m = len(predicted) - 1
-    theta = 0.5 * (1.0 - float(np.abs(predicted[-1]).max()) / d0)
-    seen = np.empty((m * orbit.n, 4))
-    ok = theta > 0.0
-    for j in range(1, m + 1):
-        v, mode, _, vs, _ = sys.periods(v, mode, orbit.n, _Recorder())
-        seen[(j - 1) * orbit.n : j * orbit.n] = sys.to_physical(vs)
-        dev = float(np.abs(seen[j * orbit.n - 1] - orbit.z - predicted[j]).max())
-        if not dev <= theta * d0 + 10 * tol:
-            ok = False
-            seen = seen[: j * orbit.n]
-            break
-    return ok, v, mode, seen, seen.shape[0]
+    from qcsep.switching import _shooting_kernels as _orbit_kernels
+
+    w = np.array(v, dtype=float)
+    seen = np.empty((max(budget, 0) + orbit.n, 7))
+    ok, mode, used, status = _orbit_kernels.reaches(
+        sys.stacks,
+        w,
+        mode,
+        orbit.z,
+        orbit.jacobian,
+        orbit.n,
+        orbit.max_multiplier,
+        tol,
+        budget,
+        sys.scale,
+        sys.period,
+        sys.n,
+        sys.v_period_start,
+        _Recorder().arrays,
+        sys.h,
+        sys.hh,
+        sys.chunk,
+        seen,
+    )
+    if status != _orbit_kernels.OK:
+        raise RuntimeError(f"{_orbit_kernels.status_message(status)} at r = {sys.r:g}")
+    return bool(ok), w, mode, sys.to_physical(seen[:used]), int(used)
+
+
+def _follow_budget(max_periods: int, k: int, n: int) -> int:
+    """Periods a motion may be followed towards an orbit of n periods: what is left of ``max_periods``,
+    but at least FOLLOW_MAX_BLOCKS orbit periods (the Floquet check needs them)."""
+    from qcsep.switching._shooting_kernels import FOLLOW_MAX_BLOCKS
+
+    return max(max_periods - k, FOLLOW_MAX_BLOCKS * n)
 
 
 def _recurrence(history: list[np.ndarray], max_multiple: int) -> int | None:
@@ -212,12 +234,42 @@ def _recurrence(history: list[np.ndarray], max_multiple: int) -> int | None:
     k = len(history) - 1
     if k < 2:
         return None
-    last = history[-1]
-    d = [float(np.abs(last - history[-1 - n]).max()) for n in range(1, min(max_multiple, k) + 1)]
-    best = min(d)
-    if best >= 0.25 * d[0]:
+    lags = min(max_multiple, k)
+    recent = np.array(history[-1 - lags :])  # one array op for all lags (was a Python loop over up to 64)
+    d = np.abs(recent[-1] - recent[-2::-1]).max(axis=1)  # d[n - 1]: distance to the sample n periods back
+    best = float(d.min())
+    if best >= 0.25 * float(d[0]):
         return None  # n = 1 is as good as any: no evidence of a longer period
-    return next(n for n, dn in enumerate(d, start=1) if dn <= 2.0 * best)
+    return int(np.argmax(d <= 2.0 * best)) + 1
+
+
+def reach_known(sys: _System, v: np.ndarray, mode: int, known, tol: float, budget: int):
+    """The first of ``known`` ((index, orbit) pairs) that the motion from ``v`` (phase 0) reaches.
+
+    An orbit is tried when the motion's sample is near one of its points (within 0.1 (1 + |z|)): the
+    motion is taken to the phase of the orbit's first point and followed (:func:`_follows`, at most
+    ``budget`` periods, at least the Floquet check's). Returns (index or None, v, mode, samples seen
+    (k, 4), periods integrated).
+    """
+    seen_all = [np.empty((0, 4))]
+    k = 0
+    for j, orbit in known:
+        w = sys.to_physical(v)
+        dist = np.abs(orbit.points - w).max(axis=1)
+        i = int(np.argmin(dist))
+        if dist[i] > 0.1 * (1.0 + float(np.abs(orbit.z).max())):
+            continue
+        skip = (orbit.n - i) % orbit.n  # to the phase of the orbit's first point
+        if skip:
+            v, mode, _, vs, _ = sys.periods(v, mode, skip, _Recorder())
+            seen_all.append(sys.to_physical(vs))
+            k += skip
+        ok, v, mode, seen, cost = _follows(sys, v, mode, orbit, tol, _follow_budget(budget, k, orbit.n))
+        seen_all.append(seen)
+        k += cost
+        if ok:
+            return j, v, mode, np.concatenate(seen_all), k
+    return None, v, mode, np.concatenate(seen_all), k
 
 
 def settle(
@@ -229,6 +281,8 @@ def settle(
     guess: np.ndarray | None = None,
     known: list | None = None,
     clouds: list | None = None,
+    follow_limit: int | None = None,
+    resume: tuple | None = None,
 ):
     """Follow the motion from ``z0`` (phase 0) until it reaches a verified periodic orbit.
 
@@ -237,7 +291,15 @@ def settle(
     predictor, e.g. from a sweep) at the start; a solution is accepted only if the motion is seen
     to reach it (:func:`_follows`). ``known``: (index, orbit) pairs of attracting orbits found
     before, tried first; ``clouds``: (index, KD-tree, radius, scale) of non-periodic attractors found
-    before: 16 periods in a row on one of them count as reaching it.
+    before: 16 periods in a row on one of them count as reaching it. ``follow_limit`` (default
+    ``max_periods``): the periods a motion may be followed towards an orbit it is seen to approach
+    (the follow may run past ``max_periods``: waiting for a transient and watching an approach are
+    different limits). ``resume``: (v, mode, samples, k, Newton periods) where a first try that
+    followed the motion for k > 0 periods without reaching its orbit left it (the atlas lanes make
+    that try in compiled code with the same seeds, rules and budget); the search goes on from
+    there, as it would after making that try itself. ``samples`` (m, 4) are the last m of the k
+    samples, m >= min(k, max_multiple + 1): all that the recurrence test looks at (the returned
+    samples then start with z0 and these m).
 
     Returns (orbit, an index from ``known`` / ``clouds``, or None; v, mode, Poincare samples from
     z0 on, periods integrated, periods used in total).
@@ -247,26 +309,20 @@ def settle(
     history = [sys.to_physical(v)]
     used = k = next_try = 0
     hits = [0] * len(clouds or ())
+    if resume is not None:  # the first try was made (and failed after following the motion)
+        v, mode, seen, k, shots = resume
+        history.extend(seen)
+        used = shots + k
+        next_try = max(k + 1, 2 * k)
     while True:
         if k >= next_try:
-            for j, orbit in known or ():
-                w = history[-1]
-                dist = np.abs(orbit.points - w).max(axis=1)
-                i = int(np.argmin(dist))
-                if dist[i] > 0.1 * (1.0 + float(np.abs(orbit.z).max())):
-                    continue
-                skip = (orbit.n - i) % orbit.n  # to the phase of the orbit's first point
-                if skip:
-                    v, mode, _, vs, _ = sys.periods(v, mode, skip, _Recorder())
-                    history.extend(sys.to_physical(vs))
-                    k += skip
-                    used += skip
-                ok, v, mode, seen, cost = _follows(sys, v, mode, orbit, tol)
-                used += cost
-                k += cost
-                history.extend(seen)
-                if ok:
-                    return j, v, mode, np.array(history), k, used
+            limit = max_periods if follow_limit is None else follow_limit
+            j, v, mode, seen, cost = reach_known(sys, v, mode, known or (), tol, limit - k)
+            history.extend(seen)
+            k += cost
+            used += cost
+            if j is not None:
+                return j, v, mode, np.array(history), k, used
             # Evidence first: a repeat the samples show, then a predictor, then the plain n = 1.
             seeds = []
             n_rep = _recurrence(history, max_multiple)
@@ -280,7 +336,7 @@ def settle(
                 used += cost
                 if orbit is None or orbit.n > max_multiple:
                     continue
-                ok, v, mode, seen, cost = _follows(sys, v, mode, orbit, tol)
+                ok, v, mode, seen, cost = _follows(sys, v, mode, orbit, tol, _follow_budget(limit, k, orbit.n))
                 used += cost
                 k += cost
                 history.extend(seen)
@@ -312,13 +368,17 @@ def settle(
 def measures(sys: _System, rec: _Recorder, n_periods: int) -> dict:
     """max Xt, min Xt, half peak-to-peak, flight fraction and smallest tire force over a recorded run."""
     hi, lo = rec.extremes()
+    return sweep_measures(hi, lo, float(rec.time[_FLIGHT]), n_periods * sys.period, sys.susp.alpha**2)
+
+
+def sweep_measures(hi: float, lo: float, flight_time: float, duration: float, a2: float) -> dict:
+    """The measures of :func:`measures` from the max and min of Xt - 1 and the time in flight (one formula for all callers)."""
     max_xt, min_xt = hi + 1.0, lo + 1.0
-    a2 = sys.susp.alpha**2
     return dict(
         max_xt=max_xt,
         min_xt=min_xt,
         amplitude=0.5 * (max_xt - min_xt),
-        flight_fraction=min(1.0, max(0.0, float(rec.time[_FLIGHT]) / (n_periods * sys.period))),
+        flight_fraction=min(1.0, max(0.0, flight_time / duration)),
         min_tire_force=a2 * max(0.0, -hi),
     )
 

@@ -9,9 +9,9 @@ once per checkout, then loaded from ``__pycache__``). The algorithm is the one d
 ``S = (ES, P, T, R, E)``: a system's stacks per mode (full-step exponential (2, 7, 7), its
 powers (2, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (2, 25, 7, 7), Taylor rows of
 ``Xt - 1`` (2, 25, 7), half-step exponential (2, 7, 7)); ``rec``: a recorder's arrays
-(:class:`qcsep.switching._propagator._Recorder`); ``v`` and ``phi`` are updated in place. Status codes:
-0 done, 2 a recorder buffer is full (the caller grows it and repeats the call from its saved
-state), 3 too many switches in one step.
+(:class:`RecorderArrays`); ``v`` and ``phi`` are updated in place. Status codes: the one table
+:data:`STATUS_MESSAGES`. Every kernel of the engine is compiled with :data:`_jit`, the one jit
+configuration.
 """
 
 from __future__ import annotations
@@ -21,15 +21,30 @@ import math
 import numba
 import numpy as np
 
+# The named contracts at the compiled boundary (status table, recorder buffers), in one place; the
+# kernels' callers read them from here too.
+from qcsep.switching.contracts import (  # noqa: F401
+    CANCEL,
+    MAX_SWITCHES_PER_STEP,
+    NOT_CONVERGED,
+    OK,
+    OVERFLOW,
+    STATUS_MESSAGES,
+    TOO_MANY,
+    RecorderArrays,
+    status_message,
+)
+
 _D1 = 25  # Taylor coefficients per polynomial (degree 24)
-OK, CANCEL, OVERFLOW, TOO_MANY = 0, 1, 2, 3
 POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
-MAX_SWITCHES_PER_STEP = 64
+
+
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))  # Chebyshev points of a segment, for the extremes
 _SAMPLE_POWERS = _SAMPLES[:, None] ** np.arange(_D1)
 _FULL_WEIGHTS = np.array([(1.0 - (-1.0) ** (k + 1)) / (k + 1) for k in range(_D1)])  # contact integral, full step
 _FACTORIALS = np.array([float(math.factorial(k)) for k in range(_D1)])
 
+#: The one jit configuration of the engine (cache: compiled once per checkout, then loaded from __pycache__).
 _jit = numba.njit(cache=True, nogil=True)
 
 
@@ -263,7 +278,7 @@ def scaled_coefficients(rows, v_mid, s):
 @_jit
 def _insert(rec, base, value, a, hi, u):
     """Keep the three best samples (largest ``value``) in slots base..base+2 of the recorder."""
-    top_val, top_coef, top_hi, top_u = rec[7], rec[8], rec[9], rec[10]
+    top_val, top_coef, top_hi, top_u = rec.top_val, rec.top_coef, rec.top_hi, rec.top_u
     worst = base
     for i in range(base + 1, base + 3):
         if top_val[i] < top_val[worst]:
@@ -303,8 +318,8 @@ def add_segment(rec, a, spread, hi, w, mode):
                 total += a[k] * ((hp - mp) / (k + 1))
                 hp *= hi
                 mp = -mp
-        rec[11][0] += w * total
-    top_val = rec[7]
+        rec.contact[0] += w * total
+    top_val = rec.top_val
     slack = spread + 1e-12 * (abs(a[0]) + spread)
     need_max = a[0] + slack > min(top_val[0], top_val[1], top_val[2])
     need_min = -a[0] + slack > min(top_val[3], top_val[4], top_val[5])
@@ -349,7 +364,7 @@ def extremes(top_val, top_coef, top_hi, top_u):
 @_jit
 def _add_state(rec, t, v, mode):
     """Store the physical (Xs, Xu, Xs', Xu') of the balanced ``v`` at time ``t``; False if the buffer is full."""
-    st_t, st_z, st_m, counts, scale = rec[3], rec[4], rec[5], rec[6], rec[12]
+    st_t, st_z, st_m, counts, scale = rec.st_t, rec.st_z, rec.st_m, rec.counts, rec.scale
     i = counts[1]
     if i >= st_t.size:
         return False
@@ -365,7 +380,7 @@ def _add_state(rec, t, v, mode):
 def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh):
     """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status)."""
     T, R = S[2], S[3]
-    time, ev_t, ev_m, counts = rec[0], rec[1], rec[2], rec[6]
+    time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
@@ -436,7 +451,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     :func:`step`.
     """
     ES, P, R, E = S[0], S[1], S[3], S[4]
-    time = rec[0]
+    time = rec.time
     c = np.empty(_D1)
     w = np.empty(7)
     w_next = np.empty(7)

@@ -36,6 +36,7 @@ import math
 import numpy as np
 
 from qcsep.suspension import Suspension
+from qcsep.switching import model
 
 
 class _LazyKernels:
@@ -56,14 +57,14 @@ _kernels = _LazyKernels()
 #: where one forcing period spans millions of wheel-hop oscillations).
 MAX_STEPS_PER_PERIOD = 1_000_000
 
-_DEGREE = 24  # Taylor degree of Xt within a step
-_TAU = 1.5  # ||M_balanced||_1 * h / 2 <= _TAU: truncation <= 1.5^25 / 25! ~ 1e-21
+_DEGREE = model.DEGREE  # Taylor degree of Xt within a step
+_TAU = model.TAU  # ||M_balanced||_1 * h / 2 <= _TAU: truncation <= 1.5^25 / 25! ~ 1e-21
 _MIN_STEPS = 16  # steps per forcing period, at least
 _CHUNK = 64  # steps screened by one vectorised product
-_CONTACT, _FLIGHT = 0, 1
+_CONTACT, _FLIGHT = model.CONTACT, model.FLIGHT
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
-_FACTORIALS = np.array([float(math.factorial(k)) for k in range(_DEGREE + 1)])
+_FACTORIALS = model.FACTORIALS
 _MAX_SWITCHES_PER_STEP = 64  # qcsep.switching._propagation_kernels.MAX_SWITCHES_PER_STEP
 
 
@@ -89,29 +90,13 @@ class _System:
     """Everything precomputed for one (suspension, r): matrices, Taylor maps, step stacks."""
 
     def __init__(self, susp: Suspension, r: float, min_steps: int = _MIN_STEPS):
-        a2, eps, xi, y0 = susp.alpha**2, susp.eps, susp.xi, susp.y0
         self.susp, self.r = susp, r
-        mats = np.zeros((2, 7, 7))
-        for mode in (_CONTACT, _FLIGHT):
-            m = mats[mode]
-            m[0, 2] = m[1, 3] = 1.0
-            m[2, :4] = [-1.0, 1.0, -2 * xi, 2 * xi]  # eq. (1)
-            m[3, :4] = [eps, -eps, 2 * eps * xi, -2 * eps * xi]
-            if mode == _CONTACT:  # eq. (2): + alpha^2 (Xu - Y)
-                m[3, 1] -= a2
-                m[3, 4] = a2 * y0
-            else:  # eq. (3): + alpha^2
-                m[3, 6] = -a2
-            m[4, 5], m[5, 4] = -r, r  # (cos, sin)' = r (-sin, cos)
-        # One diagonal scaling (powers of 2, exact) for both modes keeps the norms near the
-        # spectral radius, so the step can be as long as accuracy allows. LAPACK's gebal, scaling
-        # only: what scipy.linalg.matrix_balance(permute=False, separate=True) returns, without
-        # its checks (15 us of a 7x7 call).
-        import scipy.linalg.lapack  # ~0.2 s on first import: loaded by the first steady state, not by the figures' modules
-
-        scale = scipy.linalg.lapack.dgebal(np.abs(mats[0]) + np.abs(mats[1]), scale=1, permute=0)[3]
+        y0 = susp.y0
+        # THE model (qcsep.switching.model), balanced once for both modes (powers of 2, exact).
+        mats = model.mode_matrices(susp.alpha, susp.eps, susp.xi, y0, r)
+        scale = model.balancing(mats)
         self.scale = scale
-        mats = mats * scale[None, None, :] / scale[None, :, None]
+        mats = model.balanced(mats, scale)
         norm = float(np.abs(mats).sum(axis=1).max())
         period = 2 * math.pi / r
         steps = period * norm / (2 * _TAU)  # a float first: for r ~ 5e-324 it is inf, and ceil(inf) overflows
@@ -126,7 +111,7 @@ class _System:
         self.period, self.n, self.h = period, n, period / n
         hh = 0.5 * self.h
         self.hh = hh
-        row = np.array([0.0, 1.0, 0.0, 0.0, -y0, 0.0, -1.0]) * scale  # Xt - 1
+        row = model.gap_row(y0) * scale  # Xt - 1
         self.row = row
         self.v_period_start = np.array([0, 0, 0, 0, 1.0, 0.0, 1.0]) / scale
         self.chunk = min(_CHUNK, n)
@@ -167,7 +152,7 @@ class _System:
             if status == _kernels.OK:
                 return v1, out, p1 if use_phi else None
             if status == _kernels.TOO_MANY:
-                raise RuntimeError(f"more than {_MAX_SWITCHES_PER_STEP} switches in one step at r = {self.r:g}")
+                raise RuntimeError(f"{_kernels.status_message(status)} at r = {self.r:g}")
             rec.grow()  # (before the restore: the counts say which buffer is full)
             rec.restore(saved)
 
@@ -309,12 +294,12 @@ class _Recorder:
         self.states, self.polys = states, polys
         if events is None:
             events = states or polys
-        self.flags = (1 if polys else 0) | (2 if events else 0) | (4 if states else 0)  # _kernels.POLYS, EVENTS, STATES
+        self.flags = (_kernels.POLYS if polys else 0) | (_kernels.EVENTS if events else 0) | (_kernels.STATES if states else 0)
         self.time = np.zeros(2)
         self.counts = np.zeros(2, dtype=np.int64)  # events, states
         self.limit = limit
         if not self.flags:  # a plain run (time per mode only): the kernels write no other buffer
-            self.arrays = (self.time, *_NO_BUFFERS[:5], self.counts, *_NO_BUFFERS[5:])
+            self.arrays = _kernels.RecorderArrays(self.time, *_NO_BUFFERS[:5], self.counts, *_NO_BUFFERS[5:])
             return
         self.ev_t = np.empty(64 if events else 0)
         self.ev_m = np.empty(self.ev_t.size, dtype=np.int64)
@@ -329,7 +314,7 @@ class _Recorder:
         self._pack()
 
     def _pack(self) -> None:
-        self.arrays = (
+        self.arrays = _kernels.RecorderArrays(
             self.time,
             self.ev_t,
             self.ev_m,
@@ -375,7 +360,7 @@ class _Recorder:
     @property
     def events(self) -> list[tuple[float, int]]:
         """Every switch (time, old mode), in order (none kept by a recorder without ``events``)."""
-        if not self.flags & 2:
+        if not self.flags & _kernels.EVENTS:
             return []
         n = int(self.counts[0])
         return list(zip(self.ev_t[:n].tolist(), self.ev_m[:n].tolist()))

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from qcsep.switching._propagation_kernels import OK, POLYS, _jit, run_periods
+from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, run_periods, status_message  # noqa: F401 (re-exported)
 
 
 @_jit
@@ -38,8 +38,8 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
     """Newton shooting for a fixed point of the n-period map (the loop of :func:`qcsep.switching._orbit_search._newton`).
 
     Each iterate runs n periods with its monodromy into ``phi``, its states into ``vs`` and its
-    measures into ``rec`` (cleared first). Returns (status: 0 converged, 1 failed, 3 too many
-    switches; closure; periods used); ``v`` holds the converged iterate.
+    measures into ``rec`` (cleared first). Returns (status: OK, NOT_CONVERGED or TOO_MANY of the
+    status table; closure; periods used); ``v`` holds the converged iterate.
     """
     used, best, worse = 0, math.inf, 0
     for _ in range(max_iter):
@@ -47,11 +47,11 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
         for i in range(4):
             size = max(size, abs(v[i] * scale[i])) if math.isfinite(v[i]) else math.inf
         if not size <= bound:
-            return 1, math.inf, used
-        rec[0][:] = 0.0
-        rec[6][:] = 0
-        rec[7][:] = -math.inf
-        rec[11][0] = 0.0
+            return NOT_CONVERGED, math.inf, used
+        rec.time[:] = 0.0
+        rec.counts[:] = 0
+        rec.top_val[:] = -math.inf
+        rec.contact[0] = 0.0
         phi[:, :] = 0.0
         for i in range(7):
             phi[i, i] = 1.0
@@ -71,7 +71,7 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
             res[i] = w[i] - v[i]
             closure = max(closure, abs(res[i] * scale[i])) if math.isfinite(res[i]) else math.inf
         if not math.isfinite(closure):
-            return 1, math.inf, used
+            return NOT_CONVERGED, math.inf, used
         if closure <= tol:
             return 0, closure, used
         worse = worse + 1 if closure >= best else 0
@@ -88,7 +88,7 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
                 if abs(a[i, col]) > abs(a[p, col]):
                     p = i
             if a[p, col] == 0.0:
-                return 1, math.inf, used  # singular
+                return NOT_CONVERGED, math.inf, used  # singular
             if p != col:
                 for j in range(4):
                     a[col, j], a[p, j] = a[p, j], a[col, j]
@@ -105,7 +105,274 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
             b[i] = acc / a[i, i]
         for i in range(4):
             if not math.isfinite(b[i]):
-                return 1, math.inf, used
+                return NOT_CONVERGED, math.inf, used
         for i in range(4):
             v[i] += b[i]
-    return 1, math.inf, used
+    return NOT_CONVERGED, math.inf, used
+
+
+# -- the orbit rules, once: verification and "the motion reaches this orbit" (used by the scalar
+#    search in qcsep.switching._orbit_search and by the atlas lanes in qcsep.switching.lanes alike)
+
+#: |multiplier| within 1 +- this is "neutral" (undamped orbits: exactly 1).
+STABILITY_MARGIN = 1e-7
+#: Orbit stabilities, as the kernels return them (the names: :data:`STABILITY_NAMES`).
+ATTRACTING, NEUTRAL, UNSTABLE = 0, 1, 2
+STABILITY_NAMES = ("attracting", "neutral", "unstable")
+#: A motion has reached an orbit when its Poincare sample is within this many ``tol`` of the orbit's
+#: point (the closure Newton stops at is ``tol``; 100 tol leaves room for the orbit's own rounding).
+REACH_FACTOR = 100.0
+#: ... or when it has closed in on the orbit by this factor, following the orbit's linear prediction all
+#: the way (then it is deep in the orbit's linear neighbourhood, where the prediction's remainder only
+#: shrinks relative to the deviation: it is attracted). At low damping this saves most of the approach.
+CLOSE_IN = 1e-3
+#: Orbit periods per group of the Floquet check, at most.
+FOLLOW_MAX_BLOCKS = 8
+
+
+@_jit
+def verify(phi, scale, contact_integral, period, n, a2, eps, closure):
+    """(ok, physical 4x4 monodromy, multipliers, largest modulus, stability) of a converged Newton iterate.
+
+    ``ok``: the period-average identity holds (mean tire force = alpha^2, to the bound the closure
+    allows; see :func:`qcsep.switching._orbit_search._mean_tire_force`). The multipliers are the eigenvalues of the
+    n-period monodromy in physical coordinates.
+    """
+    jac = np.empty((4, 4))
+    for i in range(4):
+        for j in range(4):
+            jac[i, j] = phi[i, j] * scale[i] / scale[j]
+    mean_force = -a2 * contact_integral / (n * period)
+    ok = abs(mean_force - a2) <= (1.0 + eps) * closure / (n * period) + 1e-9 * a2
+    mult = np.linalg.eigvals(jac.astype(np.complex128))
+    mmax = 0.0
+    for k in range(4):
+        mmax = max(mmax, abs(mult[k]))
+    if mmax < 1.0 - STABILITY_MARGIN:
+        stability = ATTRACTING
+    elif mmax <= 1.0 + STABILITY_MARGIN:
+        stability = NEUTRAL
+    else:
+        stability = UNSTABLE
+    return ok, jac, mult, mmax, stability, mean_force
+
+
+@_jit
+def _deviation(w, scale, z):
+    d = 0.0
+    for i in range(4):
+        d = max(d, abs(w[i] * scale[i] - z[i]))
+    return d
+
+
+#: A deviation is certified to stay in contact when its bound on the change of Xt is at most this share
+#: of the orbit's own distance from Xt = 1 (the other half is slack for rounding).
+CONTACT_SHARE = 0.5
+#: Periods of the orbit over which the powers of its monodromy are looked at for a bound (see
+#: :func:`contact_gain`); an orbit that needs more is not certified (the motion is followed instead).
+GAIN_POWERS = 512
+
+
+@_jit
+def _norm_inf(a, rows):
+    """The max-row-sum norm of the leading ``rows`` x ``rows`` block of ``a``."""
+    big = 0.0
+    for i in range(rows):
+        acc = 0.0
+        for j in range(rows):
+            acc += abs(a[i, j])
+        big = max(big, acc)
+    return big
+
+
+@_jit
+def contact_gain(S, z, jac, n, scale, v_start, steps):
+    """Q: a deviation ``e`` of the motion from an in-contact orbit with ``Q max|e| <= CONTACT_SHARE`` stays in contact.
+
+    In contact the motion is linear (eq. 2), so a deviation ``e`` (balanced coordinates, at phase 0) of
+    the motion from an orbit that never leaves the road evolves exactly as ``J^p e`` after p orbit periods
+    (``J``: the orbit's monodromy), and between the samples as the contact flow of the mechanical block
+    ``A``; it changes Xt - 1 on step j by at most ``rs ||expm(A t_j) e||`` (``rs``: the sum of the 1-norms
+    of the Taylor rows of Xt - 1 on the mechanical coordinates, t_j the step's midpoint). The orbit's own
+    Xt - 1 on the step is at most ``c0 + sum |c_k|`` of its Taylor coefficients, i.e. at least
+    ``margin_j`` below 0. With ``K = sup_p ||J^p||`` (finite: the powers are followed until one has norm
+    <= 1), the motion stays in contact for ever, hence converges to the orbit at the rate of ``J``, if
+    ``K max_j (rs ||expm(A t_j)|| / margin_j) max|e| < 1``. Returns that constant (max norms, balanced),
+    or inf: the orbit leaves the road or comes too close to Xt = 1 on some step (no step proves
+    ``margin_j > 0``), or no power of J up to GAIN_POWERS has norm <= 1.
+    """
+    ES, R, E = S[0], S[3], S[4]
+    rows = R[0]  # the contact mode's Taylor rows of Xt - 1 (25, 7)
+    rs = 0.0
+    for k in range(rows.shape[0]):
+        for i in range(4):
+            rs += abs(rows[k, i])
+    jb = np.empty((4, 4))  # the monodromy in balanced coordinates
+    for i in range(4):
+        for j in range(4):
+            jb[i, j] = jac[i, j] * scale[j] / scale[i]
+    power = np.eye(4)
+    bound = 1.0  # sup over the powers seen (J^0 = I)
+    for _ in range(GAIN_POWERS):
+        power = jb @ power
+        size = _norm_inf(power, 4)
+        if size <= 1.0:
+            break
+        bound = max(bound, size)
+    else:
+        return math.inf
+    w = v_start.copy()
+    for i in range(4):
+        w[i] = z[i] / scale[i]
+    mid = np.empty(7)
+    c = np.empty(rows.shape[0])
+    flow = E[0].copy()  # expm(M h/2): to the first step's midpoint (the forcing block never mixes in)
+    nxt = np.empty((7, 7))
+    worst = 0.0
+    for p in range(n):
+        for j in range(steps):
+            if j == 0:
+                for i in range(7):
+                    acc = 0.0
+                    for k in range(7):
+                        acc += E[0, i, k] * w[k]
+                    mid[i] = acc
+            else:
+                _step_mid(ES[0], mid)
+                for i in range(4):
+                    for k in range(4):
+                        acc = 0.0
+                        for q in range(4):
+                            acc += ES[0, i, q] * flow[q, k]
+                        nxt[i, k] = acc
+                for i in range(4):
+                    for k in range(4):
+                        flow[i, k] = nxt[i, k]
+            spread = 0.0
+            for k in range(c.size):
+                acc = 0.0
+                for i in range(7):
+                    acc += rows[k, i] * mid[i]
+                c[k] = acc
+                if k:
+                    spread += abs(acc)
+            margin = -(c[0] + spread)
+            if not margin > 0.0:
+                return math.inf
+            worst = max(worst, rs * _norm_inf(flow, 4) / margin)
+        # the next period starts from the end of this one's last step, the forcing states reset
+        _step_mid(E[0], mid)
+        for i in range(4):
+            w[i] = mid[i]
+        for i in range(4, 7):
+            w[i] = v_start[i]
+        if p + 1 < n:
+            for i in range(4):
+                for k in range(4):
+                    acc = 0.0
+                    for q in range(4):
+                        acc += ES[0, i, q] * flow[q, k]
+                    nxt[i, k] = acc
+            for i in range(4):
+                for k in range(4):
+                    flow[i, k] = nxt[i, k]
+    return bound * worst
+
+
+@_jit
+def _step_mid(a, x):
+    """x = a @ x for a 7-vector (in place)."""
+    y = np.empty(7)
+    for i in range(7):
+        acc = 0.0
+        for k in range(7):
+            acc += a[i, k] * x[k]
+        y[i] = acc
+    x[:] = y
+
+
+@_jit
+def _balanced_deviation(w, scale, z):
+    d = 0.0
+    for i in range(4):
+        d = max(d, abs(w[i] - z[i] / scale[i]))
+    return d
+
+
+@_jit
+def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_start, plain, h, hh, chunk, seen):
+    """Does the motion from ``w`` (balanced, at the phase of the orbit's point ``z``) reach the orbit?
+
+    The rule, the same for every caller: never an unstable orbit (rounding alone carries any motion
+    off it); a start within ``REACH_FACTOR tol`` of ``z`` is on it (the only way to reach a neutral
+    orbit of an undamped car). Otherwise, for an attracting orbit of ``n`` periods, the motion is
+    integrated orbit period by orbit period until its sample is within ``REACH_FACTOR tol`` of ``z``
+    or ``CLOSE_IN`` times its first deviation, and all the way it must follow the linear (Floquet)
+    prediction of its deviation: in groups of m orbit periods (m: the smallest count <=
+    FOLLOW_MAX_BLOCKS after which the prediction ``J^m e0`` of the start's deviation has halved), the deviation after k <= m blocks is within
+    ``theta |e_g| + 10 tol`` of ``J^k e_g``, e_g the deviation at the group's start and
+    ``theta = (1 - rho^m) / 2`` (rho: the largest multiplier modulus). A motion that breaks this, or
+    has not arrived within ``budget`` periods, has not reached the orbit (it may reach it later:
+    callers look again). An orbit that never leaves the road is reached as soon as the deviation is
+    small enough to provably keep the motion in contact (:func:`contact_gain`): there the motion is
+    linear and its deviation is exactly ``J^p e``, so it converges; this certificate replaces the
+    watching of the last ~``log(CLOSE_IN) / log(rho)`` periods, most of the cost at low damping.
+
+    ``w`` and ``mode`` advance in place (w is the state where the motion was left); ``seen`` (>= budget,
+    7) receives the samples after every period. Returns (reached, mode, periods integrated, status).
+    """
+    reach = REACH_FACTOR * tol
+    d0 = _deviation(w, scale, z)
+    if mmax > 1.0 + STABILITY_MARGIN:
+        return False, mode, 0, OK
+    if d0 <= reach:
+        return True, mode, 0, OK
+    if not mmax < 1.0 - STABILITY_MARGIN:
+        return False, mode, 0, OK
+    # An orbit that never leaves the road: a small enough deviation provably stays in contact, where the
+    # motion is linear and converges at the orbit's own rate (contact_gain); no need to watch it close in.
+    gain = contact_gain(S, z, jac, n, scale, v_start, steps)
+    if gain * _balanced_deviation(w, scale, z) <= CONTACT_SHARE:
+        return True, mode, 0, OK
+    e = np.empty(4)
+    for i in range(4):
+        e[i] = w[i] * scale[i] - z[i]
+    m = FOLLOW_MAX_BLOCKS
+    for k in range(1, FOLLOW_MAX_BLOCKS + 1):
+        e = jac @ e
+        if np.abs(e).max() <= 0.5 * d0:
+            m = k
+            break
+    theta = 0.5 * (1.0 - mmax**m)
+    phi = np.empty((7, 7))
+    phis = np.empty((0, 7, 7))
+    group = np.empty(4)  # the deviation at the group's start
+    predicted = np.empty(4)
+    for i in range(4):
+        group[i] = w[i] * scale[i] - z[i]
+        predicted[i] = group[i]
+    size = d0
+    used, blocks = 0, 0
+    while used + n <= budget:
+        mode, status, _ = run_periods(
+            S, w, mode, n, 0.0, period, steps, phi, False, False, phis, seen[used : used + n], v_start, plain, 0, h, hh, chunk
+        )
+        if status != OK:
+            return False, mode, used, status
+        used += n
+        blocks += 1
+        predicted = jac @ predicted
+        dev = 0.0
+        for i in range(4):
+            dev = max(dev, abs(w[i] * scale[i] - z[i] - predicted[i]))
+        if not dev <= theta * size + 10.0 * tol:
+            return False, mode, used, OK  # not (or no longer) in the orbit's linear neighbourhood
+        d = _deviation(w, scale, z)
+        if d <= reach or d <= CLOSE_IN * d0 or gain * _balanced_deviation(w, scale, z) <= CONTACT_SHARE:
+            return True, mode, used, OK
+        if blocks % m == 0:  # a new group: predict from where the motion is
+            for i in range(4):
+                group[i] = w[i] * scale[i] - z[i]
+                predicted[i] = group[i]
+            size = d
+    return False, mode, used, OK

@@ -8,32 +8,39 @@ motion from many states, follows each one until it reaches a verified periodic o
 Jacobians of the propagator (the vector field is continuous at ``Xt = 1``, so the saltation matrix
 of a switch is the identity and the Jacobian of a period is a plain product of matrix exponentials).
 
-Classification of a motion that does not become periodic, from ``lyapunov`` (largest exponent per
-forcing period, over ``window`` periods after the transient):
+Periods are found by recurrence of the Poincare samples (up to ``max_multiple`` = 64 by default), then
+Newton shooting at that period; a start is counted for the attractor its own motion is seen to reach
+(:func:`qcsep.switching._shooting_kernels.reaches`). A motion that does not become periodic is looked at over a
+window (:class:`MotionWindow`) and classified only if the window is *stationary*
+(:func:`is_stationary`): the balance mean(min(Xt, 1)) is 0 to its sampling error (every steady motion
+has exactly 0 on average: eqs. 1-2 averaged) and the Xt envelope does not drift between the window's
+halves; a high bounce still decaying is neither. Then, from the largest Lyapunov exponent per forcing
+period and its uncertainty (the two quarters of the estimate, plus the shear floor):
 
-* ``lyapunov > LYAPUNOV_CHAOS`` (0.02): **chaotic**;
-* ``|lyapunov| <= LYAPUNOV_CHAOS`` and the Poincare samples lie on a curve (locally one-dimensional:
-  the median ratio of the second to the first singular value of sampled neighbourhoods is
-  under 0.2): **quasi-periodic**;
-* anything else, and any window whose two halves cover visibly different regions (a transient still
-  under way, such as a high bounce decaying), is a motion that has not settled within the limits.
+* positive beyond twice its uncertainty: **chaotic**;
+* zero to twice its uncertainty (and at most ``LYAPUNOV_CHAOS`` = 0.02 in size), with Poincare samples
+  spread alike in both halves of the window (a slow spiral onto a weakly attracting orbit shrinks) and
+  on a curve (locally one-dimensional: the median ratio of the second to the first singular value of
+  sampled neighbourhoods is under 0.2): **quasi-periodic**;
+* anything else is a motion that has not settled within the limits: it is followed longer, or
+  counted in :attr:`Attractors.unsettled_share`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import numpy as np
 
-from qcsep.switching._orbit_search import check_r, check_tol, linear_steady_start, measures, settle
+from qcsep.switching._orbit_search import check_r, check_tol, linear_steady_start, measures, reach_known, settle
 from qcsep.switching._propagator import _Recorder, _System
 from qcsep._validate import check_integer, check_real_array
 from qcsep.suspension import check_suspension
 
 # follow_motion and lyapunov_window take the propagator's private _System: internal to qcsep.switching, not exported.
-__all__ = ["Attractor", "attractors", "LYAPUNOV_CHAOS", "classify_motion"]
+__all__ = ["Attractor", "Attractors", "MotionWindow", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "is_stationary"]
 
 #: Largest Lyapunov exponent per forcing period above which a motion counts as chaotic.
 LYAPUNOV_CHAOS = 0.02
@@ -63,7 +70,8 @@ class Attractor:
     state : numpy.ndarray
         (Xs, Xu, Xs', Xu') at tau = 0 (mod T) on the attractor.
     basin_share : float
-        Share of the starts whose motion reached it (the shares of the result sum to 1).
+        Share of all the starts whose motion reached it (with the result's ``unsettled_share``, the
+        shares sum to 1).
     samples : numpy.ndarray
         (k, 4) states at tau = 0 (mod T) on it: the orbit's k = period points, or the sampled window.
     """
@@ -80,40 +88,116 @@ class Attractor:
     samples: np.ndarray | None = field(repr=False, default=None)  # Poincare samples (k, 4): its points
 
 
-def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int):
-    """Integrate ``periods`` forcing periods with the exact Jacobian of each.
+class Attractors(tuple):
+    """The attractors found at one r (a tuple of :class:`Attractor`, largest basin share first).
 
-    Returns (largest Lyapunov exponent per period, recorder with the Xt polynomials, Poincare samples
-    (periods, 4), v, mode). The tangent vector is renormalised every period; its log growth over
-    the second half of the window (the first half aligns it with the most unstable direction),
-    averaged, is the largest exponent. On an invariant curve a tangent vector grows only linearly
-    (shear), which this estimate reads as at most 2 log(2) / periods ~ 0.005 for 256 periods.
-    The balanced coordinates are a fixed diagonal rescaling, which does not change exponents.
+    ``unsettled_share``: the share of the starts whose motion settled on none of them within the
+    limits; with the attractors' ``basin_share`` it sums to 1.
+
+    Examples
+    --------
+    >>> from qcsep import Suspension
+    >>> found = attractors(Suspension(alpha=3, eps=8, xi=0.08), 0.45, starts=2)
+    >>> round(sum(a.basin_share for a in found) + found.unsettled_share, 12)
+    1.0
+    """
+
+    unsettled_share: float
+
+    def __new__(cls, items=(), unsettled_share: float = 0.0):
+        obj = super().__new__(cls, items)
+        obj.unsettled_share = float(unsettled_share)
+        return obj
+
+    def __repr__(self) -> str:
+        return f"Attractors({tuple.__repr__(self)}, unsettled_share={self.unsettled_share!r})"
+
+
+class MotionWindow(NamedTuple):
+    """What a window of ``periods`` forcing periods, integrated with the exact Jacobians, says about a motion.
+
+    ``lyapunov``: the largest exponent per period over the window's second half; ``uncertainty``: half the
+    difference of its two quarters' estimates plus the shear floor ``2 log 2 / (second half)`` (on an
+    invariant curve a tangent vector grows only linearly, which the estimate reads as up to that).
+    ``balance``: the window's mean of min(Xt, 1), exactly 0 on average for a steady motion (eqs. 1-2
+    averaged), with ``balance_error`` its sampling error; ``drift``: the change of the Xt envelope
+    (max and min) between the window's halves, relative to its span. ``measures``: the fields of
+    :func:`qcsep.switching._orbit_search.measures` over the window; ``samples`` (periods, 4): the Poincare samples.
+    """
+
+    lyapunov: float
+    uncertainty: float
+    balance: float
+    balance_error: float
+    drift: float
+    measures: dict
+    samples: np.ndarray
+    v: np.ndarray
+    mode: int
+
+
+def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int) -> MotionWindow:
+    """Integrate ``periods`` forcing periods with the exact Jacobian of each; the :class:`MotionWindow`.
+
+    The tangent vector is renormalised every period; its log growth over the second half of the window
+    (the first half aligns it with the most unstable direction), averaged, is the largest exponent,
+    and the two quarters of that half give its uncertainty. The balanced coordinates are a fixed
+    diagonal rescaling, which does not change exponents.
+
+    The balance: adding eq. (1) to eq. (2)/eps gives ``Xs'' + Xu''/eps = -(alpha^2/eps) min(Xt, 1)``,
+    so over the window ``mean min(Xt, 1) = -(eps/alpha^2) (p_end - p_start) / (periods T)`` with
+    ``p = Xs' + Xu'/eps``. On a stationary motion p_end - p_start is the difference of two samples of a
+    bounded stationary sequence: its sampling error is ``sqrt(2) std(p)`` over the window's samples.
+    A decaying transient (a high bounce losing height) drifts instead.
     """
     from qcsep.switching import _shooting_kernels as _orbit_kernels  # (numba: loaded on first use)
 
-    rec = _Recorder(polys=True, events=False)
-    settle_in = periods // 2
-    v, mode, _, vs, phis = sys.periods(v, mode, periods, rec, each_phi=True)
-    total = _orbit_kernels.lyapunov_sum(phis, settle_in)
-    samples = sys.to_physical(vs)
-    return total / (periods - settle_in), rec, samples, v, mode
+    half = periods // 2
+    recs = (_Recorder(polys=True, events=False), _Recorder(polys=True, events=False))
+    parts = []
+    for rec, count in zip(recs, (half, periods - half)):
+        v, mode, _, vs, phis = sys.periods(v, mode, count, rec, each_phi=True)
+        parts.append((vs, phis))
+    phis = np.concatenate([parts[0][1], parts[1][1]])
+    samples = sys.to_physical(np.concatenate([parts[0][0], parts[1][0]]))
+    tail = periods - half
+    quarter = tail // 2
+    total = _orbit_kernels.lyapunov_sum(phis, half)
+    late = _orbit_kernels.lyapunov_sum(phis, half + quarter)
+    lyap = total / tail
+    lyap_a, lyap_b = (total - late) / quarter, late / (tail - quarter)
+    uncertainty = 0.5 * abs(lyap_a - lyap_b) + 2.0 * math.log(2.0) / tail
+    a2, eps = sys.susp.alpha**2, sys.susp.eps
+    duration = periods * sys.period
+    balance = 1.0 + (recs[0].contact_integral() + recs[1].contact_integral()) / duration
+    momentum = samples[:, 2] + samples[:, 3] / eps
+    balance_error = (eps / a2) * math.sqrt(2.0) * float(np.std(momentum)) / duration + 1e-12
+    (hi_a, lo_a), (hi_b, lo_b) = recs[0].extremes(), recs[1].extremes()
+    span = max(hi_a, hi_b) - min(lo_a, lo_b)
+    drift = max(abs(hi_a - hi_b), abs(lo_a - lo_b)) / span if span > 0 else 0.0
+    from qcsep.switching._orbit_search import sweep_measures
+
+    flight = float(recs[0].time[1] + recs[1].time[1])
+    m = sweep_measures(max(hi_a, hi_b), min(lo_a, lo_b), flight, duration, a2)
+    return MotionWindow(float(lyap), float(uncertainty), float(balance), float(balance_error), float(drift), m, samples, v, mode)
 
 
-def _first_look(sys: _System, max_periods: int) -> int:
-    """Periods followed before a motion is first checked for being non-periodic.
+def first_look(xi: float, r: float, max_periods: int, window: int) -> tuple[int, int]:
+    """(periods followed before a motion is first checked for being non-periodic, the periods limit).
 
     The time a damped transient needs to decay by e^8: 8 / xi in tau (the modes' decay rates are
     of order xi), i.e. 8 r / (2 pi xi) forcing periods; at least 64. Looking earlier would call
-    a long transient chaotic.
+    a long transient chaotic. At xi = 0 nothing attracts: a start on a (neutral) orbit is recognised
+    at once and any other motion never settles, so one window classifies it and the search ends
+    (no wait either without a window to classify in).
     """
-    xi = sys.susp.xi
     if xi == 0:
-        return max_periods  # (follow_motion does not wait for an undamped transient)
-    return int(min(max_periods, max(64, math.ceil(8 * sys.r / (2 * math.pi * xi)))))
+        first = 0 if window < 32 else min(max_periods, window)
+        return first, first + window
+    return int(min(max_periods, max(64, math.ceil(8 * r / (2 * math.pi * xi))))), max_periods
 
 
-def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256) -> dict:
+def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: int, guess=None, window: int = 256, resume=None) -> dict:
     """The fields of a :class:`qcsep.SteadyState`: the response the motion from z0 reaches.
 
     A verified orbit (:func:`qcsep.switching._orbit_search.settle`) if the motion reaches one. Otherwise the motion
@@ -122,20 +206,18 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
     windows in a row classify it alike (a transient can look chaotic for a window or so), else at
     ``max_periods``. At xi = 0 after ``window`` periods and one window: undamped motion reaches no
     orbit it did not start on.
+
+    ``resume``: where a first try of :func:`qcsep.switching._orbit_search.settle` left the motion (its argument).
     """
-    first = _first_look(sys, max_periods)
-    if sys.susp.xi == 0:
-        # Nothing attracts: a start on a (neutral) orbit is recognised at once, any other motion
-        # never settles, so one window classifies it and the search ends.
-        first = 0 if window < 32 else min(max_periods, window)  # (no window to classify in: no wait either)
-        max_periods = first + window
-    orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess)
+    first, max_periods = first_look(sys.susp.xi, sys.r, max_periods, window)
+    orbit, v, mode, _, _, used = settle(sys, z0, tol, first, max_multiple, guess, follow_limit=max_periods, resume=resume)
     followed, previous = first, None
     while orbit is None:
-        lyap, rec, samples, v, mode = lyapunov_window(sys, v, mode, window)
+        win = lyapunov_window(sys, v, mode, window)
+        v, mode = win.v, win.mode
         used += window
         followed += window
-        kind = classify_motion(lyap, samples)
+        kind = classify_motion(win)
         if (kind is not None and kind == previous) or followed >= max_periods:
             return dict(
                 r=sys.r,
@@ -146,13 +228,15 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
                 max_multiplier=math.nan,
                 kind=kind or "unconverged",
                 stability=None,
-                lyapunov=lyap,
-                **measures(sys, rec, window),
+                lyapunov=win.lyapunov,
+                **win.measures,
             )
         previous = kind
         if kind is not None:
             continue  # look again at once
-        orbit, v, mode, _, k, cost = settle(sys, sys.to_physical(v), tol, min(max_periods - followed, followed), max_multiple)
+        orbit, v, mode, _, k, cost = settle(
+            sys, sys.to_physical(v), tol, min(max_periods - followed, followed), max_multiple, follow_limit=max_periods - followed
+        )
         used += cost
         followed += k
     return dict(
@@ -189,6 +273,13 @@ def _is_curve(samples: np.ndarray) -> bool:
     return float(np.median(ratios)) < 0.2
 
 
+#: Largest change of the Xt envelope (max and min) between a window's halves, relative to its span,
+#: for the window to count as stationary.
+ENVELOPE_DRIFT = 0.1
+#: Sampling errors the window's balance may be off by (mean min(Xt, 1) = 0 on a steady motion).
+BALANCE_SIGMAS = 4.0
+
+
 def _stationary(samples: np.ndarray) -> bool:
     """Both halves of the window cover the same region: the motion is on its attractor, not in a transient."""
     half = samples.shape[0] // 2
@@ -200,19 +291,49 @@ def _stationary(samples: np.ndarray) -> bool:
     return rb >= 0.7 * ra and ra >= 0.7 * rb and shift <= 0.25 * max(ra, rb)
 
 
-def classify_motion(lyapunov: float, samples: np.ndarray) -> str | None:
+def is_stationary(window: MotionWindow) -> bool:
+    """A motion is on an attractor only if its window is stationary.
+
+    Three conditions: the balance mean(min(Xt, 1)) is 0 to ``BALANCE_SIGMAS`` sampling errors (every
+    steady motion has exactly 0 on average), the Xt envelope does not drift between the window's halves
+    by more than ``ENVELOPE_DRIFT`` of its span, and the halves' Poincare samples cover the same region.
+    """
+    return abs(window.balance) <= BALANCE_SIGMAS * window.balance_error and window.drift <= ENVELOPE_DRIFT and _stationary(window.samples)
+
+
+def classify_motion(window: MotionWindow) -> str | None:
     """ "chaotic", "quasi-periodic" or None (not settled) for a motion that did not become periodic.
 
-    A window shorter than 32 periods, or whose two halves cover visibly different regions (a long
-    transient, e.g. a high bounce still decaying), is not classified.
+    A window shorter than 32 periods, or one that is not stationary (:func:`is_stationary`: e.g. a high
+    bounce still decaying), is not classified. Chaotic: the exponent is positive beyond twice its
+    uncertainty, in both quarters of the estimate. Quasi-periodic: the exponent is 0 to twice its
+    uncertainty and at most ``LYAPUNOV_CHAOS`` in size, and the samples fill a closed curve (spread alike
+    in both halves of the window: :data:`CURVE_SPREAD_RATIO`). Anything
+    else (a motion still converging, an uncertain exponent) is not settled.
     """
-    if samples.shape[0] < 32 or not _stationary(samples):
+    samples = window.samples
+    if samples.shape[0] < 32 or not is_stationary(window):
         return None
-    if lyapunov > LYAPUNOV_CHAOS:
+    lyap, unc = window.lyapunov, window.uncertainty
+    if lyap > 2.0 * unc:
         return "chaotic"
-    if lyapunov >= -LYAPUNOV_CHAOS and _is_curve(samples):
+    if abs(lyap) <= min(2.0 * unc, LYAPUNOV_CHAOS) and _same_spread(samples) and _is_curve(samples):
         return "quasi-periodic"
     return None
+
+
+#: An invariant curve is sampled evenly by the motion on it: the halves of a window spread the same
+#: to this ratio (a slow spiral onto a weakly attracting orbit shrinks by more, and is not settled).
+CURVE_SPREAD_RATIO = 0.95
+
+
+def _same_spread(samples: np.ndarray) -> bool:
+    """The two halves' RMS distance from the window's centroid agree to CURVE_SPREAD_RATIO."""
+    half = samples.shape[0] // 2
+    scale = np.maximum(np.ptp(samples, axis=0), 1e-300)
+    x = (samples - samples.mean(axis=0)) / scale
+    ra, rb = (float(np.sqrt(np.mean(np.sum(part**2, axis=1)))) for part in (x[:half], x[half:]))
+    return min(ra, rb) >= CURVE_SPREAD_RATIO * max(ra, rb)
 
 
 START_BOX_SPAN = 10.0  # the largest box is this many times the smallest
@@ -238,9 +359,9 @@ def attractors(
     seed: int = 0,
     tol: float = 1e-10,
     max_periods: int = 1000,
-    max_multiple: int = 12,
+    max_multiple: int = 64,
     window: int = 400,
-) -> tuple[Attractor, ...]:
+) -> Attractors:
     """Every attractor the motion from a spread of starts settles on, sorted by basin share.
 
     Each start is followed (integrated, then Newton-polished, see :func:`qcsep.steady_state`) until
@@ -269,15 +390,18 @@ def attractors(
         Absolute shooting tolerance, in (0, 1e-6] (see :func:`qcsep.steady_state`).
     max_periods : int, default 1000
         Periods a start is followed before it is classified as non-periodic.
-    max_multiple : int, default 12
-        Longest period searched for.
+    max_multiple : int, default 64
+        Longest period searched for (by recurrence of the Poincare samples, then Newton shooting at it).
     window : int, default 400
         Periods over which a non-periodic motion's Lyapunov exponent and measures are taken.
 
     Returns
     -------
-    tuple of Attractor
-        Largest basin share first; empty only if no start settled within the limits.
+    Attractors
+        A tuple of :class:`Attractor`, largest basin share first (empty only if no start settled within
+        the limits), with ``unsettled_share``: the share of the starts whose motion settled on none of
+        them within the limits. The shares are of the whole start set: they and ``unsettled_share``
+        sum to 1.
 
     Raises
     ------
@@ -322,12 +446,14 @@ def attractors(
         j = _follow_start(sys, z0, found, tol, max_periods, max_multiple, window)
         if j is not None:
             found[j]["count"] += 1
-    total = sum(a["count"] for a in found)
+    total = z_starts.shape[0]
     result = [
         Attractor(**{k: v for k, v in a.items() if k not in ("count", "orbit", "tree", "delta", "scale")}, basin_share=a["count"] / total)
         for a in found
+        if a["count"]
     ]
-    return tuple(sorted(result, key=lambda a: -a.basin_share))
+    settled = sum(a["count"] for a in found)
+    return Attractors(sorted(result, key=lambda a: -a.basin_share), unsettled_share=(total - settled) / total)
 
 
 def _add_orbit(sys: _System, orbit, found: list[dict], orbits: list) -> int:
@@ -367,15 +493,24 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
     if orbit is not None:
         return _add_orbit(sys, orbit, found, orbits)
     for attempt in range(3):  # a transient still under way gets two more chances to settle
-        lyap, rec, samples, v, mode = lyapunov_window(sys, v, mode, window)
-        kind = classify_motion(lyap, samples)
-        if kind is not None or attempt == 2:
+        win = lyapunov_window(sys, v, mode, window)
+        v, mode = win.v, win.mode
+        kind = classify_motion(win)
+        if kind is not None:
+            # Not periodic by its window, unless the motion, followed on, reaches a known orbit (a
+            # slow approach along an invariant curve to a locked orbit looks quasi-periodic).
+            j, v, mode, _, _ = reach_known(sys, v, mode, orbits, tol, max_periods)
+            if j is not None:
+                return j
+            break
+        if attempt == 2:
             break
         orbit, v, mode, _, _, _ = settle(sys, sys.to_physical(v), tol, max_periods, max_multiple, known=orbits, clouds=clouds)
         if orbit is not None:
             return _add_orbit(sys, orbit, found, orbits)
     if kind is None:
         return None
+    samples = win.samples
     scale = np.maximum(np.ptp(samples, axis=0), 1e-12)
     for j, tree, delta, cloud_scale in clouds:
         d, _ = tree.query(samples / cloud_scale)
@@ -386,7 +521,7 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
     tree = cKDTree(samples / scale)
     d, _ = tree.query(samples / scale, k=2)
     delta = 3.0 * float(np.quantile(d[:, 1], 0.9))  # a few point spacings: "on the cloud"
-    m = measures(sys, rec, window)
+    m = win.measures
     found.append(
         dict(
             kind=kind,
@@ -395,7 +530,7 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
             min_xt=m["min_xt"],
             flight_fraction=m["flight_fraction"],
             max_multiplier=math.nan,
-            lyapunov=lyap,
+            lyapunov=win.lyapunov,
             state=samples[-1],
             samples=samples,
             count=0,

@@ -29,7 +29,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from qcsep.switching import _orbit_search as _orbits
-from qcsep.switching._orbit_search import check_limits, check_r, check_r_values, initial_state, linear_steady_start, progress_bar
+from qcsep.switching._orbit_search import check_limits, check_r, check_r_values, initial_state, progress_bar
 from qcsep._result_plots import PlotsResponse, PlotsSteadyState, PlotsSweep
 from qcsep.switching._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
@@ -64,7 +64,7 @@ MAX_PERIODS = 1_000_000
 #: Largest shooting tolerance ``tol`` (absolute, in static deflections).
 TOL_MAX = _orbits.TOL_MAX
 #: Periods over which a response that is not periodic is measured and classified.
-WINDOW = 256
+WINDOW = _orbits.WINDOW
 
 
 InitialState = Literal["steady", "rest"] | Sequence[float] | np.ndarray
@@ -354,7 +354,7 @@ def _steady(sys: _System, z0: np.ndarray, tol: float, max_periods: int, max_mult
 
 
 def steady_state(
-    car: Suspension, r: float, *, initial: InitialState = "steady", tol: float = 1e-10, max_periods: int = 2000, max_multiple: int = 8
+    car: Suspension, r: float, *, initial: InitialState = "steady", tol: float = 1e-10, max_periods: int = 2000, max_multiple: int = 64
 ) -> SteadyState:
     """The steady response that the motion from ``initial`` settles on, at one frequency ratio.
 
@@ -362,8 +362,10 @@ def steady_state(
     monodromy matrix is tried from it at periods 0, 1, 2, 4, 8, ... for n = 1 and for the n <=
     ``max_multiple`` at which the samples nearly repeat. A solution is accepted only if it is
     verified (re-closes to ``tol`` in absolute terms, mean tire force = alpha^2, minimal period)
-    *and* the motion is seen to reach it (it follows the orbit's Floquet prediction and
-    contracts), so a start on one of several coexisting orbits stays on its own.
+    *and* the motion is seen to reach it: it is followed, keeping to the orbit's Floquet
+    prediction all the way, until its Poincare sample is within 100 tol of the orbit (or has closed
+    in on it by 1e-3), so a start is assigned to the orbit its own motion reaches and a start on
+    one of several coexisting orbits stays on its own.
 
     At xi = 0 nothing is damped: an orbit whose multipliers lie on the unit circle (neutral) is
     reported when the start lies on it; any other start never settles (``converged`` False,
@@ -385,8 +387,9 @@ def steady_state(
         have decayed by e^8, i.e. after ``8 r / (2 pi xi)`` periods, then after every doubling) classifies the motion as quasi-periodic or chaotic: a sweep need not pay
         2000 periods for every chaotic r. (A periodic orbit reached only after a chaotic
         transient longer than that is then reported as chaotic.)
-    max_multiple : int, default 8
-        Longest period searched for.
+    max_multiple : int, default 64
+        Longest period searched for: the motion's Poincare samples are checked for a recurrence after
+        up to this many periods, and Newton shooting is run at the period they repeat after.
 
     Returns
     -------
@@ -409,12 +412,6 @@ def steady_state(
     return _steady(_System(susp, r), z0, tol, max_periods, max_multiple)
 
 
-_SWEEP_START_ADVICE = (
-    "frequency_sweep starts from the linear steady state at its first r: begin the sweep at an r off "
-    "the undamped in-contact resonances, or use xi > 0"
-)
-
-
 def frequency_sweep(
     car: Suspension,
     r,
@@ -422,7 +419,7 @@ def frequency_sweep(
     direction: Literal["up", "down"] = "up",
     tol: float = 1e-10,
     max_periods: int = 2000,
-    max_multiple: int = 8,
+    max_multiple: int = 64,
     progress: bool | None = None,
 ) -> Sweep:
     """Nonlinear steady states over frequency ratios, each continuing the branch of the previous one.
@@ -435,7 +432,7 @@ def frequency_sweep(
     ``"up"`` and a ``"down"`` sweep (hysteresis); :func:`qcsep.attractors` lists them all at one r.
 
     At xi = 0 a point whose start is not on an (undamped, neutral) orbit is ``"unconverged"``,
-    measured over ``max_multiple`` periods without classification (that costs seconds per r for
+    measured over ``UNDAMPED_SWEEP_WINDOW`` (8) periods without classification (that costs seconds per r for
     undamped chattering flight; :func:`steady_state` classifies one r).
 
     Parameters
@@ -471,46 +468,21 @@ def frequency_sweep(
         raise ValueError(f"direction must be 'up' or 'down'; got {direction!r}")
     r = np.sort(r) if direction == "up" else np.sort(r)[::-1]
     tol, max_periods, max_multiple = check_limits(tol, max_periods, max_multiple, MAX_PERIODS)
-    names = ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period_multiple")
-    out = {name: np.empty(r.size) for name in names}
-    converged = np.empty(r.size, dtype=bool)
-    kind = np.empty(r.size, dtype="<U14")
-    states = np.empty((r.size, 4))
-    # Undamped motion that did not start on an orbit never settles; classifying it costs a
-    # 256-period window of chattering flights per r (seconds): a sweep only measures it.
-    window = WINDOW if susp.xi > 0 else max_multiple
-    z = None
-    history: list[tuple[float, np.ndarray]] = []  # recent period-1 orbits, for a predictor
-    last = None
-    for i, ri in enumerate(progress_bar(r, r.size, "frequency sweep", progress)):
-        ri = float(ri)
-        sys = _System(susp, ri)
-        guess = None
-        if z is None:
-            z = linear_steady_start(susp, ri, _SWEEP_START_ADVICE)
-        elif history and history[-1][1] is z:
-            # Shooting starts from a prediction along the branch followed so far: the linear
-            # orbit while that branch is in contact, else a secant through the last two orbits.
-            assert last is not None  # history holds an orbit only once one was found
-            if last.flight_fraction == 0.0:
-                try:
-                    guess = linear_steady_start(susp, ri)
-                except ValueError:
-                    guess = None
-            elif len(history) >= 2:
-                (r1, z1), (r2, z2) = history[-2:]
-                guess = z2 + (z2 - z1) * (ri - r2) / (r2 - r1)
-        last = _steady(sys, z, tol, max_periods, max_multiple, guess, window)
-        z = last.state
-        history = [*history[-1:], (ri, z)] if last.period_multiple == 1 else []
-        for name in names[:-1]:
-            out[name][i] = getattr(last, name)
-        out["period_multiple"][i] = np.nan if last.period_multiple is None else last.period_multiple
-        converged[i] = last.converged
-        kind[i] = last.kind
-        states[i] = last.state
+    from qcsep.switching.lanes import sweep_lanes  # (numba: loaded on first use)
+
+    # The sweep is one lane of the batched row engine: the atlas's rows are the same computation.
+    res = sweep_lanes(susp.eps, susp.xi, np.array([susp.alpha]), r[None, :], susp.y0, tol, max_periods, max_multiple, progress)
+    names = ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force")
     return Sweep(
-        r=r, converged=converged, linear_max_xt=susp.y0 * relative_amplitude(susp, r), direction=direction, kind=kind, state=states, car=susp, **out
+        r=r,
+        period_multiple=res["period"][0],
+        converged=res["converged"][0],
+        linear_max_xt=susp.y0 * relative_amplitude(susp, r),
+        direction=direction,
+        kind=res["kind"][0],
+        state=res["state"][0],
+        car=susp,
+        **{name: res[name][0] for name in names},
     )
 
 

@@ -33,12 +33,13 @@ import numpy as np
 # qcsep.switching._propagator when qcsep/switching/responses.py is split; this is the only import to change.
 from qcsep.switching._propagator import _CANCEL, _exit_brackets, _refine
 from qcsep.suspension import Suspension
+from qcsep.switching import model
 
-CONTACT, FLIGHT = 0, 1
+CONTACT, FLIGHT = model.CONTACT, model.FLIGHT
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
-_DEGREE = 24
-_TAU = 1.5  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! ~ 1e-21
-_FACTORIALS = np.array([math.factorial(k) for k in range(_DEGREE + 1)], dtype=float)
+_DEGREE = model.DEGREE
+_TAU = model.TAU  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! ~ 1e-21
+_FACTORIALS = model.FACTORIALS
 _KPOW = np.arange(_DEGREE + 1, dtype=float)
 _BLOCK = 32  # steps per block of the exact free run
 _TOEPLITZ_BLOCKS = 32  # windows of up to this many blocks take one Toeplitz product
@@ -54,30 +55,13 @@ def substeps_needed(susp: Suspension, h: float) -> int:
 
 
 def _matrices(susp: Suspension) -> list[np.ndarray]:
-    a2, eps, xi = susp.alpha**2, susp.eps, susp.xi
-    mats = []
-    for mode in (CONTACT, FLIGHT):
-        m = np.zeros((7, 7))
-        m[0, 2] = m[1, 3] = 1.0
-        m[2, :4] = [-1.0, 1.0, -2 * xi, 2 * xi]  # eq. (1)
-        m[3, :4] = [eps, -eps, 2 * eps * xi, -2 * eps * xi]
-        if mode == CONTACT:  # eq. (2): the tire pushes with alpha^2 (Y - Xu)
-            m[3, 1] -= a2
-            m[3, 4] = a2
-        else:  # eq. (3): no tire force, the static preload (gravity) remains
-            m[3, 6] = -a2
-        m[4, 5] = 1.0  # Y' = S; S' = 0 within an interval
-        mats.append(m)
-    return mats
+    """THE model's mode matrices (qcsep.switching.model) for the ramp forcing: state (Xs, Xu, Xs', Xu', Y, S, 1)."""
+    return list(model.mode_matrices(susp.alpha, susp.eps, susp.xi, susp.y0, forcing="ramp"))
 
 
 def _balanced_matrices(susp: Suspension):
     mats = _matrices(susp)
-    # One diagonal scaling (powers of 2, exact) for both modes keeps the norms near the
-    # spectral radius, so the Taylor bound allows steps as long as accuracy does.
-    import scipy.linalg  # loaded by the first road drive, not by the figures' modules
-
-    _, (scale, _) = scipy.linalg.matrix_balance(np.abs(mats[0]) + np.abs(mats[1]), permute=False, separate=True)
+    scale = model.balancing(np.array(mats))
     return [m * scale[None, :] / scale[:, None] for m in mats], scale
 
 
@@ -87,7 +71,7 @@ class RoadSystem:
     def __init__(self, susp: Suspension, h: float):
         mats, scale = _balanced_matrices(susp)
         self.h, self.hh = h, 0.5 * h
-        row = np.array([0.0, 1.0, 0.0, 0.0, -1.0, 0.0, -1.0])  # Xt - 1 = Xu - Y - 1
+        row = model.gap_row(susp.y0, forcing="ramp")  # Xt - 1 = Xu - Y - 1
         d, d_inv = scale, 1.0 / scale
         self.taylor, self.rows, self.e_half, self.gap_map, self.powers, self.inner, self.across = [], [], [], [], [], [], []
         self.a_t, self.b_t = [], []  # A^T, B^T of one step: z -> A z + B (Y, S, 1)
