@@ -16,6 +16,11 @@ Measured, on this machine, in one process (plus the worker processes it starts):
 5. The batched row engine (qcsep.switching.lanes) in this process against frequency_sweep in this
    process, CPU per steady state, and the share of cells it hands to the scalar path.
 6. Peak memory (ru_maxrss) of this process and of the largest worker.
+7. ``--engine-before TREE``: the one switching engine's lines alone. Per steady state, ``qcsep.atlas``
+   (local execution, a process per core) against ``frequency_sweep`` of the engine before it (the
+   checkout TREE, e.g. a worktree of main before the engine with its kernels compiled, run in a
+   subprocess), at (eps 4, xi 0.2) and (4, 0.05), goal >= 3x on 2 cores; and the 200 x 200 (alpha, r)
+   atlas at (4, 0.2), both directions, goal < 5 s.
 
 Times are wall-clock minima (of 2) unless stated; CPU counts every process. The machine is
 shared, so the load average is printed with each result. Nothing here fails on a missed goal.
@@ -26,6 +31,7 @@ Run: ``.venv/bin/python bench/bench_atlas.py`` (``--quick`` skips the 200 x 200 
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import resource
@@ -229,7 +235,7 @@ def schedulers(results: dict) -> None:
 def engine(results: dict) -> None:
     """The row engine in this process (qcsep.atlas._sweep_rows) against frequency_sweep, on the same rows."""
     rows_module = __import__("qcsep.switching.lanes", fromlist=["_steady"])
-    sweep_rows_engine = __import__("qcsep.atlas", fromlist=["_sweep_rows"])._sweep_rows
+    sweep_rows_engine = importlib.import_module("qcsep.atlas.compute")._sweep_rows
     sweep_rows_engine(EPS, XI, np.array([2.0, 6.0]), R_ROW[:4], 1.0)  # load the compiled kernels (numba cache)
     lines = []
     for eps, xi, n_alpha in ((EPS, XI, 16), (8.0, 0.08, 8), (8.0, 0.02, 4)):
@@ -270,13 +276,71 @@ def memory(results: dict) -> None:
     print(f"6. peak memory (VmHWM): this process {own:.0f} MB, largest live worker of the pool {worker:.0f} MB")
 
 
+_ENGINE_BEFORE = """
+import json, sys, time
+import numpy as np
+import qcsep
+assert qcsep.__file__.startswith(sys.argv[1]), qcsep.__file__
+eps, xi, n_alpha, n_r = float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
+alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
+qcsep.frequency_sweep(qcsep.Suspension(3.0, eps, xi), r[:3], progress=False)  # one-off set-up
+wall, cpu = time.perf_counter(), time.process_time()
+for a in alpha:
+    car = qcsep.Suspension(float(a), eps, xi)
+    qcsep.frequency_sweep(car, r, direction="up", progress=False)
+    qcsep.frequency_sweep(car, r, direction="down", progress=False)
+print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() - cpu)))
+"""
+
+
+def engine_before(tree: str) -> None:
+    """The one switching engine's lines: the atlas against the frequency_sweep of ``tree`` (before it); the 200 x 200 atlas."""
+    print(f"7. the atlas (local, {os.cpu_count()} processes) vs frequency_sweep of the engine before ({tree}), per steady state")
+    print("   | (eps, xi) | rows x r | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | [load] |")
+    for eps, xi, n_alpha, n_r in ((4.0, 0.2, 8, 200), (4.0, 0.05, 8, 61)):
+        env = dict(os.environ, PYTHONPATH=str(Path(tree).resolve()))
+        out = subprocess.run(
+            [sys.executable, "-c", _ENGINE_BEFORE, str(Path(tree).resolve()), str(eps), str(xi), str(n_alpha), str(n_r)],
+            env=env,
+            cwd=tree,
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        base = json.loads(out.stdout.strip().splitlines()[-1])
+        alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
+        states = 2 * n_alpha * n_r
+        qcsep.atlas(alpha[:2], r[:4], eps=eps, xi=xi, chunk=1, progress=False)  # start the pool
+        walls = []
+        for _ in range(2):
+            t = time.perf_counter()
+            qcsep.atlas(alpha, r, eps=eps, xi=xi, progress=False)
+            walls.append(time.perf_counter() - t)
+        now = min(walls)
+        print(
+            f"   | ({eps:g}, {xi:g}) | {n_alpha} x {n_r} | {1e6 * base['wall'] / states:.0f} us ({1e6 * base['cpu'] / states:.0f} us) "
+            f"| {1e6 * now / states:.0f} us | {base['wall'] / now:.1f}x | [{load()}] |"
+        )
+    alpha, r = np.linspace(1.0, 10.0, 200), np.linspace(0.1, 10.0, 200)
+    t = time.perf_counter()
+    qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False)
+    print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s  [{load()}]")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip the 200 x 200 atlas")
     parser.add_argument("--alpha-points", type=int, default=200)
     parser.add_argument("--r-points", type=int, default=200)
+    parser.add_argument(
+        "--engine-before", metavar="TREE", help="only the one switching engine's lines, against the checkout TREE (the engine before it)"
+    )
     args = parser.parse_args()
     print(f"qcsep {qcsep.__version__}, {os.cpu_count()} cores, {load()}")
+    if args.engine_before:
+        engine_before(args.engine_before)
+        shutdown_pool()
+        return
     results: dict = {}
     throughput(results)
     engine(results)

@@ -25,7 +25,8 @@ baseline, max Xt agreeing with it to 1e-6, the whole sweep under 0.5 s, peak mem
 beyond the numba runtime (the line was set before numba: importing numba and loading the compiled
 kernels maps ~107 MB, 85 MB of it read-only pages of libllvmlite.so; that share is measured before
 the sweeps and printed, and the whole-process peak is printed too);
-at low damping: the sweep at least 500x faster per r than its baseline, ``attractors`` under 10 s.
+at low damping: the sweep at least 900x faster per r than its baseline (the one switching engine's goal; the
+sweep before it was asked 500x), ``attractors`` under 10 s.
 
 Run: ``make bench`` or ``.venv/bin/python bench/bench_nonlinear.py``.
 """
@@ -57,7 +58,7 @@ TARGET_MEMORY_MB = 200.0
 LOW_CAR = qcsep.Suspension(alpha=6, eps=4, xi=0.05)
 LOW_R = np.linspace(0.1, 10.0, 61)
 LOW_REPEATS = 5
-TARGET_LOW_RATIO = 500.0
+TARGET_LOW_RATIO = 900.0  # the one switching engine's goal (500x before it)
 ATTRACTOR_CAR = qcsep.Suspension(alpha=3, eps=8, xi=0.08)
 ATTRACTOR_R = (0.45, 1.0, 4.3, 4.5)
 TARGET_ATTRACTORS_S = 10.0
@@ -190,18 +191,20 @@ def main() -> int:
 
 
 def _count_periods(store: list):
-    """Wrap qcsep.switching.responses._steady so each r's SteadyState.periods_integrated lands in ``store``."""
-    import qcsep.switching.responses as nl
+    """Wrap the sweep's scalar path (qcsep.switching.lanes._steady) so each r it computes lands in ``store`` as
+    (kind, periods integrated); the r its compiled lane accepts (period 1 at the first try) are not counted."""
+    import importlib
 
-    original = nl._steady
+    lanes = importlib.import_module("qcsep.switching.lanes")
+    original = lanes._steady
 
     def counted(*args, **kwargs):
         state = original(*args, **kwargs)
-        store.append((state.kind, state.periods_integrated))
+        store.append((state["kind"], state["periods_integrated"]))
         return state
 
-    nl._steady = counted
-    return lambda: setattr(nl, "_steady", original)
+    lanes._steady = counted
+    return lambda: setattr(lanes, "_steady", original)
 
 
 def low_damping() -> dict[str, bool]:
@@ -243,7 +246,8 @@ def low_damping() -> dict[str, bool]:
         f"kinds {kinds}"
     )
     print(
-        f"periods integrated: {total} in all, {total / LOW_R.size:.0f} per r; the {len(other)} non-periodic r "
+        f"periods integrated on the scalar path ({len(periods)} of {LOW_R.size} r): {total} in all, {total / LOW_R.size:.0f} per r; "
+        f"the {len(other)} non-periodic r "
         f"{sum(other)} ({min(other, default=0)}-{max(other, default=0)} each), the periodic r {total - sum(other)}"
     )
     print(
