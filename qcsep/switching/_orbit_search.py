@@ -15,8 +15,9 @@ Private machinery shared by :mod:`qcsep.switching.responses` (``steady_state``, 
    (or has closed in on it by ``CLOSE_IN`` = 1e-3), following the Floquet (linearised) prediction
    of its deviation all the way (:func:`_follows`, the rule :func:`qcsep.switching._shooting_kernels.reaches`).
    For an orbit that never leaves the road this ends as soon as the deviation provably keeps the
-   motion in contact, where it is linear and converges (:func:`qcsep.switching._shooting_kernels.contact_gain`).
-   A Newton solution near some other orbit is never reported for it.
+   motion in contact, where it is linear and converges (:func:`qcsep.switching._certificates.contact_gain`);
+   for one that leaves it, as soon as the deviation is inside a ball where the period map provably
+   contracts (:func:`qcsep.switching._certificates.hopping_radius`). A Newton solution near some other orbit is never reported for it.
 
 The rules are compiled once (:mod:`qcsep.switching._shooting_kernels`: ``newton``, ``verify``, ``reaches``) and
 called by this module and by the atlas lanes (:mod:`qcsep.switching.lanes`) alike.
@@ -189,7 +190,8 @@ def _follows(sys: _System, v: np.ndarray, mode: int, orbit: _Orbit, tol: float, 
 
     The rule is :func:`qcsep.switching._shooting_kernels.reaches` (the atlas lanes apply the same): the motion is
     followed until its Poincare sample is within ``REACH_FACTOR tol`` of the orbit (or 1e-3 of its
-    first deviation), following the orbit's linear (Floquet) prediction all the way; never an unstable orbit, and a neutral one only
+    first deviation, or is provably in the orbit's basin: the certificates of
+    :mod:`qcsep.switching._certificates`), following the orbit's linear (Floquet) prediction all the way; never an unstable orbit, and a neutral one only
     when the start lies on it. At most ``budget`` periods. Returns (ok, v, mode, states seen, periods used).
     """
     from qcsep.switching import _shooting_kernels as _orbit_kernels

@@ -11,6 +11,15 @@ import math
 
 import numpy as np
 
+from qcsep.switching._certificates import (  # noqa: F401 (re-exported: the certificates the rule uses)
+    CERT_SHARE,
+    CONTACT_SHARE,
+    GAIN_POWERS,
+    _balanced_deviation,
+    _certified,
+    contact_gain,
+    hopping_radius,
+)
 from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, run_periods, status_message  # noqa: F401 (re-exported)
 
 
@@ -165,140 +174,6 @@ def _deviation(w, scale, z):
     return d
 
 
-#: A deviation is certified to stay in contact when its bound on the change of Xt is at most this share
-#: of the orbit's own distance from Xt = 1 (the other half is slack for rounding).
-CONTACT_SHARE = 0.5
-#: Periods of the orbit over which the powers of its monodromy are looked at for a bound (see
-#: :func:`contact_gain`); an orbit that needs more is not certified (the motion is followed instead).
-GAIN_POWERS = 512
-
-
-@_jit
-def _norm_inf(a, rows):
-    """The max-row-sum norm of the leading ``rows`` x ``rows`` block of ``a``."""
-    big = 0.0
-    for i in range(rows):
-        acc = 0.0
-        for j in range(rows):
-            acc += abs(a[i, j])
-        big = max(big, acc)
-    return big
-
-
-@_jit
-def contact_gain(S, z, jac, n, scale, v_start, steps):
-    """Q: a deviation ``e`` of the motion from an in-contact orbit with ``Q max|e| <= CONTACT_SHARE`` stays in contact.
-
-    In contact the motion is linear (eq. 2), so a deviation ``e`` (balanced coordinates, at phase 0) of
-    the motion from an orbit that never leaves the road evolves exactly as ``J^p e`` after p orbit periods
-    (``J``: the orbit's monodromy), and between the samples as the contact flow of the mechanical block
-    ``A``; it changes Xt - 1 on step j by at most ``rs ||expm(A t_j) e||`` (``rs``: the sum of the 1-norms
-    of the Taylor rows of Xt - 1 on the mechanical coordinates, t_j the step's midpoint). The orbit's own
-    Xt - 1 on the step is at most ``c0 + sum |c_k|`` of its Taylor coefficients, i.e. at least
-    ``margin_j`` below 0. With ``K = sup_p ||J^p||`` (finite: the powers are followed until one has norm
-    <= 1), the motion stays in contact for ever, hence converges to the orbit at the rate of ``J``, if
-    ``K max_j (rs ||expm(A t_j)|| / margin_j) max|e| < 1``. Returns that constant (max norms, balanced),
-    or inf: the orbit leaves the road or comes too close to Xt = 1 on some step (no step proves
-    ``margin_j > 0``), or no power of J up to GAIN_POWERS has norm <= 1.
-    """
-    ES, R, E = S[0], S[3], S[4]
-    rows = R[0]  # the contact mode's Taylor rows of Xt - 1 (25, 7)
-    rs = 0.0
-    for k in range(rows.shape[0]):
-        for i in range(4):
-            rs += abs(rows[k, i])
-    jb = np.empty((4, 4))  # the monodromy in balanced coordinates
-    for i in range(4):
-        for j in range(4):
-            jb[i, j] = jac[i, j] * scale[j] / scale[i]
-    power = np.eye(4)
-    bound = 1.0  # sup over the powers seen (J^0 = I)
-    for _ in range(GAIN_POWERS):
-        power = jb @ power
-        size = _norm_inf(power, 4)
-        if size <= 1.0:
-            break
-        bound = max(bound, size)
-    else:
-        return math.inf
-    w = v_start.copy()
-    for i in range(4):
-        w[i] = z[i] / scale[i]
-    mid = np.empty(7)
-    c = np.empty(rows.shape[0])
-    flow = E[0].copy()  # expm(M h/2): to the first step's midpoint (the forcing block never mixes in)
-    nxt = np.empty((7, 7))
-    worst = 0.0
-    for p in range(n):
-        for j in range(steps):
-            if j == 0:
-                for i in range(7):
-                    acc = 0.0
-                    for k in range(7):
-                        acc += E[0, i, k] * w[k]
-                    mid[i] = acc
-            else:
-                _step_mid(ES[0], mid)
-                for i in range(4):
-                    for k in range(4):
-                        acc = 0.0
-                        for q in range(4):
-                            acc += ES[0, i, q] * flow[q, k]
-                        nxt[i, k] = acc
-                for i in range(4):
-                    for k in range(4):
-                        flow[i, k] = nxt[i, k]
-            spread = 0.0
-            for k in range(c.size):
-                acc = 0.0
-                for i in range(7):
-                    acc += rows[k, i] * mid[i]
-                c[k] = acc
-                if k:
-                    spread += abs(acc)
-            margin = -(c[0] + spread)
-            if not margin > 0.0:
-                return math.inf
-            worst = max(worst, rs * _norm_inf(flow, 4) / margin)
-        # the next period starts from the end of this one's last step, the forcing states reset
-        _step_mid(E[0], mid)
-        for i in range(4):
-            w[i] = mid[i]
-        for i in range(4, 7):
-            w[i] = v_start[i]
-        if p + 1 < n:
-            for i in range(4):
-                for k in range(4):
-                    acc = 0.0
-                    for q in range(4):
-                        acc += ES[0, i, q] * flow[q, k]
-                    nxt[i, k] = acc
-            for i in range(4):
-                for k in range(4):
-                    flow[i, k] = nxt[i, k]
-    return bound * worst
-
-
-@_jit
-def _step_mid(a, x):
-    """x = a @ x for a 7-vector (in place)."""
-    y = np.empty(7)
-    for i in range(7):
-        acc = 0.0
-        for k in range(7):
-            acc += a[i, k] * x[k]
-        y[i] = acc
-    x[:] = y
-
-
-@_jit
-def _balanced_deviation(w, scale, z):
-    d = 0.0
-    for i in range(4):
-        d = max(d, abs(w[i] - z[i] / scale[i]))
-    return d
-
-
 @_jit
 def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_start, plain, h, hh, chunk, seen):
     """Does the motion from ``w`` (balanced, at the phase of the orbit's point ``z``) reach the orbit?
@@ -316,7 +191,12 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
     callers look again). An orbit that never leaves the road is reached as soon as the deviation is
     small enough to provably keep the motion in contact (:func:`contact_gain`): there the motion is
     linear and its deviation is exactly ``J^p e``, so it converges; this certificate replaces the
-    watching of the last ~``log(CLOSE_IN) / log(rho)`` periods, most of the cost at low damping.
+    watching of the last ~``log(CLOSE_IN) / log(rho)`` periods, most of the cost at low damping. An
+    orbit that leaves the road is reached as soon as the deviation is inside the ball where its period
+    map provably contracts (:func:`qcsep.switching._certificates.hopping_radius`: the map's remainder
+    bounded from the orbit's distance to Xt = 1 and its slope there, in a norm adapted to the monodromy;
+    accepted at :data:`CERT_SHARE` of the radius, the slack also covering the orbit point's own error
+    of up to ``REACH_FACTOR tol``).
 
     ``w`` and ``mode`` advance in place (w is the state where the motion was left); ``seen`` (>= budget,
     7) receives the samples after every period. Returns (reached, mode, periods integrated, status).
@@ -334,6 +214,18 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
     gain = contact_gain(S, z, jac, n, scale, v_start, steps)
     if gain * _balanced_deviation(w, scale, z) <= CONTACT_SHARE:
         return True, mode, 0, OK
+    # An orbit that leaves the road: a deviation inside the ball where its period map provably contracts
+    # (hopping_radius) converges to it; no need to watch it close in either.
+    radius, p0, lam, slack = 0.0, 0, 1.0, 0.0
+    powers = np.empty((GAIN_POWERS + 1, 4, 4))
+    if not gain < math.inf:
+        spent0, spent1 = plain.time[0], plain.time[1]
+        radius, p0, lam, big_k = hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, plain, powers)
+        plain.time[0], plain.time[1] = spent0, spent1
+        low = min(min(scale[0], scale[1]), min(scale[2], scale[3]))
+        slack = big_k * reach / low  # the orbit point's own error (within reach of the orbit), in the adapted norm
+        if _certified(radius, powers, p0, lam, slack, w, scale, z):
+            return True, mode, 0, OK
     e = np.empty(4)
     for i in range(4):
         e[i] = w[i] * scale[i] - z[i]
@@ -369,6 +261,8 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
             return False, mode, used, OK  # not (or no longer) in the orbit's linear neighbourhood
         d = _deviation(w, scale, z)
         if d <= reach or d <= CLOSE_IN * d0 or gain * _balanced_deviation(w, scale, z) <= CONTACT_SHARE:
+            return True, mode, used, OK
+        if _certified(radius, powers, p0, lam, slack, w, scale, z):
             return True, mode, used, OK
         if blocks % m == 0:  # a new group: predict from where the motion is
             for i in range(4):

@@ -364,7 +364,7 @@ def steady_state(
     verified (re-closes to ``tol`` in absolute terms, mean tire force = alpha^2, minimal period)
     *and* the motion is seen to reach it: it is followed, keeping to the orbit's Floquet
     prediction all the way, until its Poincare sample is within 100 tol of the orbit (or has closed
-    in on it by 1e-3), so a start is assigned to the orbit its own motion reaches and a start on
+    in on it by 1e-3, or is inside a neighbourhood where it provably converges to it), so a start is assigned to the orbit its own motion reaches and a start on
     one of several coexisting orbits stays on its own.
 
     At xi = 0 nothing is damped: an orbit whose multipliers lie on the unit circle (neutral) is
