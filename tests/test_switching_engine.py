@@ -137,6 +137,38 @@ def test_a_certified_deviation_stays_in_contact_and_converges_in_the_reference()
     assert _shooting_kernels.contact_gain(sys.stacks, hop.z, hop.jacobian, 1, sys.scale, sys.v_period_start, sys.n) == np.inf
 
 
+@pytest.mark.parametrize("r", [5.0, 7.6])
+def test_a_certified_hopping_deviation_contracts_in_the_reference(r):
+    """hopping_radius's ball: from deviations on its edge the reference's motion contracts as certified.
+
+    Each period the deviation's adapted norm shrinks at least by (1 + lam) / 2 (the certificate's
+    claim, in the independent solve_ivp reference), and the motion converges to the orbit.
+    """
+    from qcsep.switching import _certificates
+    from qcsep.switching._orbit_search import polish
+    from qcsep.switching._propagator import _Recorder, _System
+
+    car = Suspension(5, 4, 0.2)
+    sys = _System(car, r)
+    orbit, _ = polish(sys, sys.to_balanced(steady_state(car, r).state), 1, 1e-10)
+    assert orbit.rec.time[1] > 0  # it leaves the road
+    powers = np.empty((_certificates.GAIN_POWERS + 1, 4, 4))
+    radius, p0, lam, gain = _certificates.hopping_radius(
+        sys.stacks, orbit.z, 1, orbit.max_multiplier, sys.scale, sys.v_period_start, sys.n, sys.period, sys.h, sys.hh, _Recorder().arrays, powers
+    )
+    assert radius > 1e-4 and p0 > 0 and orbit.max_multiplier < lam < 1
+    rate = 0.5 * (1 + lam)
+    rng = np.random.default_rng(11)
+    for signs in rng.choice([-1.0, 1.0], size=(3, 4)):
+        e_bal = signs * radius / gain  # |e|_* <= gain |e| = radius
+        start = _certificates._adapted(powers, p0, lam, e_bal)
+        assert start <= radius * (1 + 1e-12)
+        samples = poincare(car, r, orbit.z + e_bal * sys.scale[:4], 30)
+        norms = [_certificates._adapted(powers, p0, lam, (x - orbit.z) / sys.scale[:4]) for x in samples]
+        bound = start * rate ** np.arange(1, 31)
+        assert np.all(np.array(norms) <= bound * (1 + 1e-6) + 1e-8)  # + the reference's own error
+
+
 # --------------------------------------------------------------------------- atlas rows are sweeps
 
 
