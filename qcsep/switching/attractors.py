@@ -24,6 +24,15 @@ period and its uncertainty (the two quarters of the estimate, plus the shear flo
   sampled neighbourhoods is under 0.2): **quasi-periodic**;
 * anything else is a motion that has not settled within the limits: it is followed longer, or
   counted in :attr:`Attractors.unsettled_share`.
+
+A window that looks quasi-periodic or chaotic is then checked for a slow spiral onto an attracting
+orbit (:func:`classify`, :func:`qcsep.switching._spiral.spiral_target`): a stationarity test over a
+window cannot tell a spiral that contracts by under 1 % per window from a closed invariant curve, but the orbit's Floquet
+coordinate can. If Newton shooting at a small period from the window's samples finds an attracting
+orbit, and the window's coordinate along its least contracting Floquet mode shrinks steadily (a
+clear fall beyond its scatter, at least half as fast as the orbit's largest multiplier predicts),
+the motion is approaching that orbit: not settled (it is followed on, and reported periodic only if
+the reach rule then accepts it).
 """
 
 from __future__ import annotations
@@ -36,11 +45,13 @@ import numpy as np
 
 from qcsep.switching._orbit_search import check_r, check_tol, linear_steady_start, measures, reach_known, settle
 from qcsep.switching._propagator import _Recorder, _System
+from qcsep.switching._spiral import spiral_target
 from qcsep._validate import check_integer, check_real_array
 from qcsep.suspension import check_suspension
 
 # follow_motion and lyapunov_window take the propagator's private _System: internal to qcsep.switching, not exported.
 __all__ = ["Attractor", "Attractors", "MotionWindow", "attractors", "LYAPUNOV_CHAOS", "classify_motion", "is_stationary"]
+# classify takes the private _System too.
 
 #: Largest Lyapunov exponent per forcing period above which a motion counts as chaotic.
 LYAPUNOV_CHAOS = 0.02
@@ -217,7 +228,7 @@ def follow_motion(sys: _System, z0, tol: float, max_periods: int, max_multiple: 
         v, mode = win.v, win.mode
         used += window
         followed += window
-        kind = classify_motion(win)
+        kind = classify(sys, win, tol)
         if (kind is not None and kind == previous) or followed >= max_periods:
             return dict(
                 r=sys.r,
@@ -320,6 +331,19 @@ def classify_motion(window: MotionWindow) -> str | None:
     if abs(lyap) <= min(2.0 * unc, LYAPUNOV_CHAOS) and _same_spread(samples) and _is_curve(samples):
         return "quasi-periodic"
     return None
+
+
+def classify(sys: _System, window: MotionWindow, tol: float) -> str | None:
+    """:func:`classify_motion`, except that a motion seen to spiral onto an attracting orbit is not settled.
+
+    A window that looks quasi-periodic or chaotic but whose motion approaches an attracting periodic
+    orbit (:func:`qcsep.switching._spiral.spiral_target`) is a transient, however slow: None (followed
+    on; periodic only if the reach rule accepts it).
+    """
+    kind = classify_motion(window)
+    if kind is not None and spiral_target(sys, window.samples, tol) is not None:
+        return None
+    return kind
 
 
 #: An invariant curve is sampled evenly by the motion on it: the halves of a window spread the same
@@ -495,7 +519,7 @@ def _follow_start(sys: _System, z0, found: list[dict], tol, max_periods, max_mul
     for attempt in range(3):  # a transient still under way gets two more chances to settle
         win = lyapunov_window(sys, v, mode, window)
         v, mode = win.v, win.mode
-        kind = classify_motion(win)
+        kind = classify(sys, win, tol)
         if kind is not None:
             # Not periodic by its window, unless the motion, followed on, reaches a known orbit (a
             # slow approach along an invariant curve to a locked orbit looks quasi-periodic).
