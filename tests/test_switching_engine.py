@@ -109,6 +109,53 @@ def test_balance_identity_separates_a_steady_window_from_a_drifting_one():
     assert not is_stationary(win)
 
 
+# --------------------------------------------------------------------------- a slow spiral is not a curve
+
+CAR_SPIRAL, GRID_SPIRAL = Suspension(3.0, 8.0, 0.08), np.round(np.arange(3.6, 5.01, 0.1), 1)
+
+
+@pytest.fixture(scope="module")
+def spiral_row():
+    """The up sweep of (alpha 3, eps 8, xi 0.08) on notebook 12's grid, as the atlas and frequency_sweep give it."""
+    sweep = frequency_sweep(CAR_SPIRAL, GRID_SPIRAL, direction="up", progress=False)
+    row = atlas_compute._sweep_rows(8.0, 0.08, np.array([3.0]), GRID_SPIRAL, 1.0)
+    return sweep, row
+
+
+@pytest.mark.parametrize("r", [4.1, 4.9])
+def test_a_slow_spiral_onto_an_attracting_orbit_is_not_quasi_periodic(spiral_row, r):
+    """Was: "quasi-periodic" at r = 4.1 and 4.9 of that row: a window cannot tell a spiral that contracts
+    by under 1 % per 256 periods from a closed invariant curve.
+
+    A period-1 orbit there attracts (largest multiplier 0.99996 and 0.99989; it closes in the
+    reference), and the reference's motion from where the sweep left it approaches the orbit: the
+    deviation's envelope over the last 100 of 400 periods is below that over the first 100, by at
+    least half what the multiplier predicts for the 300 periods between.
+    """
+    from qcsep.switching._orbit_search import polish
+    from qcsep.switching._propagator import _System
+
+    sweep, row = spiral_row
+    i = int(np.flatnonzero(GRID_SPIRAL == r)[0])
+    kind = str(sweep.kind[i])
+    assert kind != "quasi-periodic"
+    assert atlas_compute.KINDS[int(row["up_kind"][0, i])] == kind
+    sys = _System(CAR_SPIRAL, r)
+    orbit, _ = polish(sys, sys.to_balanced(sweep.state[i]), 1, 1e-10)
+    assert orbit is not None and orbit.n == 1 and orbit.stability == "attracting"
+    assert 0.9998 < orbit.max_multiplier < 1
+    closes_after(CAR_SPIRAL, r, orbit.z, 1)
+    if kind == "periodic":  # only where the reach rule accepted it: then it is that orbit
+        assert sweep.period_multiple[i] == 1
+        assert float(np.abs(sweep.state[i] - orbit.z).max()) <= 1e-6
+        return
+    assert kind == "unconverged"
+    points = poincare(CAR_SPIRAL, r, sweep.state[i], 400)
+    dist = np.abs(points - orbit.z).max(axis=1)
+    early, late = float(dist[:100].max()), float(dist[-100:].max())
+    assert late < early * orbit.max_multiplier ** (0.5 * 300)
+
+
 # --------------------------------------------------------------------------- the in-contact certificate
 
 
