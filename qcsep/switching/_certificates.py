@@ -62,20 +62,6 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
     for k in range(rows.shape[0]):
         for i in range(4):
             rs += abs(rows[k, i])
-    jb = np.empty((4, 4))  # the monodromy in balanced coordinates
-    for i in range(4):
-        for j in range(4):
-            jb[i, j] = jac[i, j] * scale[j] / scale[i]
-    power = np.eye(4)
-    bound = 1.0  # sup over the powers seen (J^0 = I)
-    for _ in range(GAIN_POWERS):
-        power = jb @ power
-        size = _norm_inf(power, 4)
-        if size <= 1.0:
-            break
-        bound = max(bound, size)
-    else:
-        return math.inf
     w = v_start.copy()
     for i in range(4):
         w[i] = z[i] / scale[i]
@@ -131,6 +117,23 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
             for i in range(4):
                 for k in range(4):
                     flow[i, k] = nxt[i, k]
+    # The powers last: a hopping orbit has already failed the walk (its first step in flight has no margin).
+    jb = np.empty((4, 4))  # the monodromy in balanced coordinates
+    for i in range(4):
+        for j in range(4):
+            jb[i, j] = jac[i, j] * scale[j] / scale[i]
+    power = np.eye(4)
+    nxt4 = np.empty((4, 4))
+    bound = 1.0  # sup over the powers seen (J^0 = I)
+    for _ in range(GAIN_POWERS):
+        _mul4(jb, power, nxt4)
+        power[:, :] = nxt4
+        size = _norm_inf(power, 4)
+        if size <= 1.0:
+            break
+        bound = max(bound, size)
+    else:
+        return math.inf
     return bound * worst
 
 
