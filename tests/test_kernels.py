@@ -102,3 +102,26 @@ def test_recorder_buffers_grow_and_the_run_is_repeated_exactly():
         t += sys.period
     assert len(whole.events) > 200 and whole.events == single.events
     assert np.array_equal(v1, v) and m1 == mode and whole.extremes() == single.extremes()
+
+
+@pytest.mark.parametrize("forcing", ["harmonic", "ramp"])
+@pytest.mark.parametrize("car, r", [((5.0, 4.0, 0.2, 1.0), 6.0), ((1.0, 4.0, 0.05, 1.0), 7.6), ((10.0, 20.0, 0.0, 3.0), 0.3)])
+def test_the_taylor_exponential_is_scipys_expm_in_every_entry(car, r, forcing):
+    """expm_taylor sums only the entries the model's block structure lets be nonzero; every entry,
+    those it leaves at 0 and 1 included, must still be the exponential (scipy's Pade, an independent path)."""
+    from scipy.linalg import expm
+
+    from qcsep.switching import model
+
+    mats = model.mode_matrices(*car, r, forcing=forcing)
+    scale = model.balancing(mats)
+    balanced = model.balanced(mats, scale)
+    hh = 0.5 * 1.4 / float(np.abs(balanced).sum(axis=1).max())  # ||M h/2||_1 = 0.7 <= the step rule's 1.5
+    row = model.gap_row(car[3], forcing) * scale
+    taylor = _kernels.build(balanced, row, hh, 4)[2]
+    for mode in (0, 1):
+        for s in (-1.0, -0.37, 0.0, 0.61, 1.0):
+            exact = expm(balanced[mode] * s * hh)
+            got = _kernels.expm_taylor(taylor[mode], s)
+            assert np.allclose(got, exact, rtol=1e-12, atol=1e-13 * np.abs(exact).max()), (mode, s)
+            assert got[6, 6] == 1.0 and not got[4:, :4].any()
