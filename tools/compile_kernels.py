@@ -1,7 +1,7 @@
 """Compile qcsep's numba kernels once, into qcsep/switching/__pycache__, so no user waits for it later.
 
 The switching propagator is compiled by numba with ``cache=True``: the first call in a fresh
-checkout compiles every kernel (110.6 s of CPU measured on a 2-core machine), later processes load the
+checkout compiles every kernel (170 s of CPU measured on a 2-core machine with the one switching engine and its certificates; 110.6 s before them), later processes load the
 compiled code in a fraction of a second. ``make lab``, ``make test`` and Binder's ``postBuild``
 run this script right after installing, so that wait happens at install time, not in the first
 notebook cell a student runs (or inside a timed test).
