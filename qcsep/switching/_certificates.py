@@ -80,15 +80,7 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
                     mid[i] = acc
             else:
                 _step_mid(ES[0], mid)
-                for i in range(4):
-                    for k in range(4):
-                        acc = 0.0
-                        for q in range(4):
-                            acc += ES[0, i, q] * flow[q, k]
-                        nxt[i, k] = acc
-                for i in range(4):
-                    for k in range(4):
-                        flow[i, k] = nxt[i, k]
+                _flow_step(ES[0], flow, nxt)
             spread = 0.0
             for k in range(c.size):
                 acc = 0.0
@@ -108,15 +100,7 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
         for i in range(4, 7):
             w[i] = v_start[i]
         if p + 1 < n:
-            for i in range(4):
-                for k in range(4):
-                    acc = 0.0
-                    for q in range(4):
-                        acc += ES[0, i, q] * flow[q, k]
-                    nxt[i, k] = acc
-            for i in range(4):
-                for k in range(4):
-                    flow[i, k] = nxt[i, k]
+            _flow_step(ES[0], flow, nxt)
     # The powers last: a hopping orbit has already failed the walk (its first step in flight has no margin).
     jb = np.empty((4, 4))  # the monodromy in balanced coordinates
     for i in range(4):
@@ -135,6 +119,15 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
     else:
         return math.inf
     return bound * worst
+
+
+@_jit
+def _flow_step(step, flow, scratch):
+    """flow = step @ flow on the mechanical 4 x 4 blocks (in place; ``scratch`` at least 4 x 4)."""
+    _mul4(step, flow, scratch)
+    for i in range(4):
+        for k in range(4):
+            flow[i, k] = scratch[i, k]
 
 
 @_jit

@@ -232,11 +232,9 @@ def _newton_root(q, n, a, b):
 def expm_taylor(tm, s):
     """expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7).
 
-    Only the entries that can be nonzero are summed (the same sums, so the same numbers): the
-    forcing coordinates (4, 5) and the constant (6) never depend on the mechanical ones, so every
-    power of M is zero in rows 4-6, columns 0-3; rows 4-5 reach only columns 4-5, and row 6 of the
-    exponential is (0, ..., 0, 1) (see :mod:`qcsep.switching.model`). A third of the work of the
-    full 7 x 7 sum, and this runs four times per switch.
+    Only entries that can be nonzero are summed (the same sums, the same numbers): the forcing (4, 5)
+    and constant (6) coordinates never depend on the mechanical ones (:mod:`qcsep.switching.model`),
+    so rows 4-5 reach only columns 4-5 and row 6 is (0, ..., 0, 1). Four calls per switch.
     """
     out = np.zeros((7, 7))
     p = 1.0

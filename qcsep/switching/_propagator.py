@@ -113,7 +113,7 @@ class _System:
         self.hh = hh
         row = model.gap_row(y0) * scale  # Xt - 1
         self.row = row
-        self.v_period_start = np.array([0, 0, 0, 0, 1.0, 0.0, 1.0]) / scale
+        self.v_period_start = model.PHASE_ZERO / scale
         self.chunk = min(_CHUNK, n)
         # ||M h/2||_1 <= _TAU, so the degree-24 Taylor sums are the exponentials to rounding
         # (scipy.linalg.expm costs ~8 ms per 7x7 call here); see qcsep.switching._propagation_kernels.build.

@@ -31,7 +31,7 @@ from qcsep.switching._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_
 from qcsep.switching.attractors import first_look
 from qcsep.switching.attractors import follow_motion as _steady  # the scalar path: the fields of a SteadyState
 from qcsep.suspension import Suspension
-from qcsep.switching.model import balancing, mode_matrices
+from qcsep.switching.model import PHASE_ZERO, balancing, gap_row, mode_matrices
 
 _jit = _kernels._jit  # the one jit configuration
 
@@ -92,10 +92,11 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
 
 
 @_jit
-def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
+def _advance(mats, scale, gap, phase_zero, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
     """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
-    ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``scale`` (L, 7) their balancing (LAPACK
+    ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``gap`` (7,) the model's switching row and
+    ``phase_zero`` (7,) its period start (unbalanced, :mod:`qcsep.switching.model`), ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4);
     ``budget`` (L,) the periods the motion may be followed towards an orbit. ``out`` (L, 12): status,
     then for an accepted lane the orbit's (Xs, Xu, Xs', Xu') at phase 0, max and min of Xt - 1,
@@ -156,35 +157,14 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
         n = max(_MIN_STEPS, math.ceil(steps))
         h = period / n
         hh = 0.5 * h
-        row = np.array([0.0, 1.0, 0.0, 0.0, -y0, 0.0, -1.0]) * sc
-        v_start = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0]) / sc
+        row = gap * sc  # the model's switching row and period start (qcsep.switching.model), balanced
+        v_start = phase_zero / sc
         chunk = min(_CHUNK, n)
         S = _kernels.build(m, row, hh, chunk)
-        code, z, hi, lo, flight, shot, used, mode_left = _shoot(
-            S,
-            sc,
-            row,
-            v_start,
-            period,
-            n,
-            h,
-            hh,
-            chunk,
-            r[lane],
-            y0,
-            a2[lane],
-            eps[lane],
-            z0[lane],
-            seed[lane],
-            tol,
-            budget[lane],
-            rec,
-            plain,
-            seen,
-            left[lane],
-        )
-        shots = shot
-        if code == NEXT and has_guess[lane]:  # settle's second seed: the start itself
+        # settle's seeds at its first try: the predictor (if there is one), then the start itself
+        shots = 0
+        for attempt in range(2 if has_guess[lane] else 1):
+            start = seed[lane] if attempt == 0 else z0[lane]
             code, z, hi, lo, flight, shot, used, mode_left = _shoot(
                 S,
                 sc,
@@ -200,7 +180,7 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
                 a2[lane],
                 eps[lane],
                 z0[lane],
-                z0[lane],
+                start,
                 tol,
                 budget[lane],
                 rec,
@@ -209,6 +189,8 @@ def _advance(mats, scale, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out,
                 left[lane],
             )
             shots += shot
+            if code != NEXT:
+                break
         out[lane, 9] = shots
         if code != ACCEPTED:
             out[lane, 10] = used
@@ -276,6 +258,7 @@ def sweep_lanes(
     out.update(converged=np.empty(shape, dtype=bool), kind=np.empty(shape, dtype="<U14"), state=np.empty((lanes, steps, 4)))
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
+    gap = gap_row(float(y0))
     window = sweep_window(xi, max_multiple)
     z = np.empty((lanes, 4))
     hist_r, hist_z, hist_len = np.empty((lanes, 2)), np.empty((lanes, 2, 4)), np.zeros(lanes, dtype=int)
@@ -310,7 +293,7 @@ def sweep_lanes(
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        _advance(mats, scale, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
+        _advance(mats, scale, gap, PHASE_ZERO, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):

@@ -40,6 +40,10 @@ FORCINGS = ("harmonic", "ramp")
 DEGREE = 24
 TAU = 1.5
 FACTORIALS = np.array([float(math.factorial(k)) for k in range(DEGREE + 1)])
+#: The state at phase 0 of the harmonic road with the mechanical coordinates zero: the forcing
+#: coordinates (cos 0, sin 0) and the constant. Every forcing period starts from it (the forcing
+#: coordinates are reset to it after each period, which keeps them exact over long runs).
+PHASE_ZERO = np.array([0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0])
 
 
 def gap_row(y0, forcing: str = "harmonic") -> np.ndarray:
