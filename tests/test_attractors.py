@@ -188,6 +188,7 @@ def test_coexisting_orbits_at_r_1():
             assert recloses(LOW, 1.0, a.state, a.period_multiple)
 
 
+@pytest.mark.slow  # two sweeps at low damping with the solve_ivp reference: make test runs it
 def test_sweep_follows_its_branch_down():
     """A down sweep stays on the hopping branch below r1 = 0.586 (the up sweep is in contact there),
     until the hopping orbit stops attracting the motion that arrives from the r before."""

@@ -122,6 +122,7 @@ def spiral_row():
     return sweep, row
 
 
+@pytest.mark.slow  # a solve_ivp reference over many periods: make test runs it, make test-fast does not
 @pytest.mark.parametrize("r", [4.1, 4.9])
 def test_a_slow_spiral_onto_an_attracting_orbit_is_not_quasi_periodic(spiral_row, r):
     """Was: "quasi-periodic" at r = 4.1 and 4.9 of that row: a window cannot tell a spiral that contracts
@@ -159,6 +160,7 @@ def test_a_slow_spiral_onto_an_attracting_orbit_is_not_quasi_periodic(spiral_row
 # --------------------------------------------------------------------------- the in-contact certificate
 
 
+@pytest.mark.slow  # a solve_ivp reference over many periods: make test runs it, make test-fast does not
 def test_a_certified_deviation_stays_in_contact_and_converges_in_the_reference():
     """contact_gain's radius: every deviation within it keeps the reference's motion on the road, where it converges."""
     from qcsep.switching import _shooting_kernels
@@ -184,6 +186,7 @@ def test_a_certified_deviation_stays_in_contact_and_converges_in_the_reference()
     assert _shooting_kernels.contact_gain(sys.stacks, hop.z, hop.jacobian, 1, sys.scale, sys.v_period_start, sys.n) == np.inf
 
 
+@pytest.mark.slow  # a solve_ivp reference over many periods: make test runs it, make test-fast does not
 @pytest.mark.parametrize("r", [5.0, 7.6])
 def test_a_certified_hopping_deviation_contracts_in_the_reference(r):
     """hopping_radius's ball: from deviations on its edge the reference's motion contracts as certified.
