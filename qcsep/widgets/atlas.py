@@ -1,10 +1,10 @@
 """The true separation map (notebook 12): sliders eps and xi on a coarse atlas, a button for a fine one.
 
 Every slider move recomputes a coarse atlas (:data:`LIVE_ALPHA` x :data:`LIVE_R`, 55 cells, two
-steady states each) in this process: 0.4-1.6 s of CPU at 8 of the benchmark's 10 positions on this 2-core
-machine, 2.4-3.7 s at eps 20, where the soft-tyre row (alpha 1) has hopping orbits with multipliers near 1
-that the sweeps follow for up to 2000 periods (bench/bench_atlas_panel.py, docs/benchmarks.md); so the
-sliders send a value on release only. The button computes
+steady states each) in this process: 0.25-1.9 s of CPU at 9 of the benchmark's 10 positions on this 2-core
+machine, 2.4 s at (eps, xi) = (20, 1), where the soft-tyre row (alpha 1) has hopping orbits with multipliers
+near 1 that the sweeps follow for up to 2000 periods (bench/bench_atlas_panel.py, docs/benchmarks.md); so
+the sliders send a value on release only. The button computes
 :data:`FINE_ALPHA` x :data:`FINE_R` (760 cells, tens of seconds) block by block on local
 processes, with a progress bar, and draws it when done; the next slider move goes back to the
 coarse grid.
