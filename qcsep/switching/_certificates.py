@@ -79,7 +79,7 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
                         acc += E[0, i, k] * w[k]
                     mid[i] = acc
             else:
-                _step_mid(ES[0], mid)
+                mid[:] = matvec(ES[0], mid)
                 _flow_step(ES[0], flow, nxt)
             spread = 0.0
             for k in range(c.size):
@@ -94,7 +94,7 @@ def contact_gain(S, z, jac, n, scale, v_start, steps):
                 return math.inf
             worst = max(worst, rs * _norm_inf(flow, 4) / margin)
         # the next period starts from the end of this one's last step, the forcing states reset
-        _step_mid(E[0], mid)
+        mid[:] = matvec(E[0], mid)
         for i in range(4):
             w[i] = mid[i]
         for i in range(4, 7):
@@ -128,18 +128,6 @@ def _flow_step(step, flow, scratch):
     for i in range(4):
         for k in range(4):
             flow[i, k] = scratch[i, k]
-
-
-@_jit
-def _step_mid(a, x):
-    """x = a @ x for a 7-vector (in place)."""
-    y = np.empty(7)
-    for i in range(7):
-        acc = 0.0
-        for k in range(7):
-            acc += a[i, k] * x[k]
-        y[i] = acc
-    x[:] = y
 
 
 @_jit

@@ -20,7 +20,7 @@ from qcsep.switching._certificates import (  # noqa: F401 (re-exported: the cert
     contact_gain,
     hopping_radius,
 )
-from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, run_periods, status_message  # noqa: F401 (re-exported)
+from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, matvec, run_periods, status_message  # noqa: F401 (re-exported)
 
 
 @_jit
@@ -167,18 +167,6 @@ def verify(phi, scale, contact_integral, period, n, a2, eps, closure):
 
 
 @_jit
-def _matvec4(a, x):
-    """a @ x for a 4x4 matrix and a 4-vector (numba's @ calls BLAS, slow at this size)."""
-    y = np.empty(4)
-    for i in range(4):
-        acc = 0.0
-        for j in range(4):
-            acc += a[i, j] * x[j]
-        y[i] = acc
-    return y
-
-
-@_jit
 def _deviation(w, scale, z):
     d = 0.0
     for i in range(4):
@@ -243,7 +231,7 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
         e[i] = w[i] * scale[i] - z[i]
     m = FOLLOW_MAX_BLOCKS
     for k in range(1, FOLLOW_MAX_BLOCKS + 1):
-        e = _matvec4(jac, e)
+        e = matvec(jac, e)
         if np.abs(e).max() <= 0.5 * d0:
             m = k
             break
@@ -265,7 +253,7 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
             return False, mode, used, status
         used += n
         blocks += 1
-        predicted = _matvec4(jac, predicted)
+        predicted = matvec(jac, predicted)
         dev = 0.0
         for i in range(4):
             dev = max(dev, abs(w[i] * scale[i] - z[i] - predicted[i]))
