@@ -21,7 +21,7 @@ import warnings
 import mpmath as mp
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 import qcsep
@@ -213,6 +213,7 @@ def test_separation_points_equal_mpmath(alpha, eps, xi, y0):
 
 @settings(max_examples=400, deadline=None)
 @given(r=rs, eps=epss, xi=xis, y0=y0s)
+@example(r=1.0, eps=1.0, xi=5e-324, y0=10.0)  # alpha_b ~ 1e162 although alpha_b^2 overflows
 def test_separation_boundary_equals_mpmath(r, eps, xi, y0):
     want = boundary_mp(r, eps, xi, y0)
     got = float(qcsep.separation_boundary(r, eps, xi=xi, y0=y0))

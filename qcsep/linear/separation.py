@@ -279,7 +279,16 @@ def separation_band(r, eps, *, xi, y0=1.0) -> tuple[np.ndarray, np.ndarray]:
     b_hi = np.where(degenerate, np.where(c0 > 0, np.inf, np.nan), np.where(exists, b_hi, np.nan))
     b_lo = np.where(degenerate, np.where(c0 > 0, 0.0, np.nan), np.where(exists, b_lo, np.nan))
     # alpha = r sqrt(beta): no overflow however large r is, no underflow however small.
-    return r * np.sqrt(b_lo), r * np.sqrt(b_hi)
+    alpha_hi = r * np.sqrt(b_hi)
+    if np.any(at_one):
+        # For xi below ~1e-300 even t = sqrt(C) / (2 xi) overflows although alpha_b ~ r sqrt(t) is a
+        # float: there sqrt(beta) = sqrt(t) sqrt(u + hypot(u, 1)), u = c / t, from sqrt(t) = C^(1/4) / sqrt(2 xi).
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            root_t = np.sqrt(np.sqrt(np.abs(c0))) / np.sqrt(2.0 * xi)
+            u = (1.0 + eps) / root_t / root_t
+            huge = at_one & (c0 > 0) & ~np.isfinite(t) & np.isfinite(root_t)
+            alpha_hi = np.where(huge, r * root_t * np.sqrt(u + np.hypot(u, 1.0)), alpha_hi)
+    return r * np.sqrt(b_lo), alpha_hi
 
 
 def separation_boundary(r, eps, *, xi, y0=1.0) -> np.ndarray:
