@@ -118,7 +118,7 @@ def test_the_taylor_exponential_is_scipys_expm_in_every_entry(car, r, forcing):
     balanced = model.balanced(mats, scale)
     hh = 0.5 * 1.4 / float(np.abs(balanced).sum(axis=1).max())  # ||M h/2||_1 = 0.7 <= the step rule's 1.5
     row = model.gap_row(car[3], forcing) * scale
-    taylor = _kernels.build(balanced, row, hh, 4)[2]
+    taylor = _kernels.build(balanced, row[None, :], hh, 4)[2]
     for mode in (0, 1):
         for s in (-1.0, -0.37, 0.0, 0.61, 1.0):
             exact = expm(balanced[mode] * s * hh)

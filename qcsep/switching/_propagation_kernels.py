@@ -6,9 +6,12 @@ re-expansion after the switch) that numpy cannot vectorise: numba compiles it (`
 once per checkout, then loaded from ``__pycache__``). The algorithm is the one documented in
 :mod:`qcsep.switching._propagator`, step for step.
 
-``S = (ES, P, T, R, E)``: a system's stacks per mode (full-step exponential (2, 7, 7), its
-powers (2, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (2, 25, 7, 7), Taylor rows of
-``Xt - 1`` (2, 25, 7), half-step exponential (2, 7, 7)); ``rec``: a recorder's arrays
+``S``: a system (:func:`system`): its stacks per mode (full-step exponential (K, 7, 7), its
+powers (K, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (K, 25, 7, 7), Taylor rows of
+``Xt - 1`` (K, 25, 7), half-step exponential (K, 7, 7), Taylor rows of every switching function
+(K, F, 25, 7)) and the mode table of :class:`qcsep.switching.model.Table` (each mode's ways out:
+function, sign, target, whether the field jumps); the paper's car has K = 2 modes and F = 1
+function. ``rec``: a recorder's arrays
 (:class:`RecorderArrays`); ``v`` and ``phi`` are updated in place. Status codes: the one table
 :data:`STATUS_MESSAGES`. Every kernel of the engine is compiled with :data:`_jit`, the one jit
 configuration.
@@ -120,10 +123,13 @@ def _insert(rec, base, value, a, hi, u):
 
 
 @_jit
-def add_segment(rec, a, spread, hi, w, mode):
+def add_segment(rec, a, spread, hi, w, mode, load, load_sign):
     """Fold a recorded polynomial of Xt - 1 (on s in [-1, hi], half width w) into the run's measures.
 
-    The contact integral of (Xt - 1) (exact from the coefficients) and the three best of nine
+    In contact (``mode`` 0) the integral of the tyre load's polynomial ``load_sign * load`` (exact from
+    the coefficients): the paper's car integrates Xt - 1 itself (``load`` is ``a``), a damped tyre minus
+    its force function, (Xt - 1) + eta_t Xt', so that minus alpha^2 times the integral is the impulse
+    of the tyre force either way. And the three best of nine
     Chebyshev samples for the max and for the min (refined at the end, :func:`extremes`). A segment
     whose bound ``|q - q0| <= spread = sum |q_k|, k >= 1`` cannot beat the samples kept is skipped.
     """
@@ -131,14 +137,14 @@ def add_segment(rec, a, spread, hi, w, mode):
         total = 0.0
         if hi == 1.0:  # a full step: the weights (1 - (-1)^(k+1)) / (k+1)
             for k in range(_D1):
-                total += a[k] * _FULL_WEIGHTS[k]
+                total += load[k] * _FULL_WEIGHTS[k]
         else:
             hp, mp = hi, -1.0
             for k in range(_D1):
-                total += a[k] * ((hp - mp) / (k + 1))
+                total += load[k] * ((hp - mp) / (k + 1))
                 hp *= hi
                 mp = -mp
-        rec.contact[0] += w * total
+        rec.contact[0] += w * (load_sign * total)
     top_val = rec.top_val
     slack = spread + 1e-12 * (abs(a[0]) + spread)
     need_max = a[0] + slack > min(top_val[0], top_val[1], top_val[2])
@@ -197,34 +203,97 @@ def _add_state(rec, t, v, mode):
 
 
 @_jit
+def _all_coefficients(XR, mode, v_mid, s, out):
+    """``out[f]``: the Taylor coefficients of every switching function f on a segment (half width s h/2)."""
+    for f in range(XR.shape[1]):
+        out[f, :] = scaled_coefficients(XR[mode, f], v_mid, s)
+
+
+@_jit
+def _exits_of(S, A, mode, crossed, brs, nbs, ptr, roots):
+    """The exit brackets of every way out of ``mode`` on a segment (coefficients ``A``); CANCEL or OK.
+
+    ``crossed``: the function the segment starts on (just crossed; -1 for none). Its exit is looked
+    for with ``at_switch``: an excursion below rounding cancels the switch that led here.
+    """
+    ex_fn, ex_sign, n_ex = S[6], S[7], S[9]
+    for e in range(n_ex[mode]):
+        f = ex_fn[mode, e]
+        status, br, nb = exit_brackets(ex_sign[mode, e] * A[f], f == crossed)
+        if status == CANCEL:
+            return CANCEL
+        brs[e, :nb, :] = br[:nb]
+        nbs[e], ptr[e], roots[e] = nb, 0, math.nan
+    return OK
+
+
+@_jit
+def _saltation(MB, XN, old, new, f, v_sw, phi):
+    """phi <- (I + (F_new - F_old) n^T / (n^T F_old)) phi: the monodromy across a switch where the field jumps."""
+    fo = matvec(MB[old], v_sw)
+    fn = matvec(MB[new], v_sw)
+    rate = 0.0
+    for i in range(7):
+        rate += XN[f, i] * fo[i]
+    for j in range(7):
+        proj = 0.0
+        for i in range(7):
+            proj += XN[f, i] * phi[i, j]
+        proj /= rate
+        for i in range(7):
+            phi[i, j] += (fn[i] - fo[i]) * proj
+
+
+@_jit
 def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh):
-    """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status)."""
-    T, R = S[2], S[3]
+    """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status).
+
+    ``coeffs`` (F, 25): every switching function's Taylor coefficients on the step. The earliest exit
+    of any function wins; a switch whose new mode would leave at once by rounding is cancelled and
+    the next candidate tried; more than MAX_SWITCHES_PER_STEP in one step (chattering on a switching
+    surface) is reported as TOO_MANY, not looped on.
+    """
+    T, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, MB, XN, TF = S[2], S[5], S[6], S[7], S[8], S[9], S[10], S[11], S[12], S[13]
+    LF, LS = S[14], S[15]
     time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
+    n_fn, width = XR.shape[1], ex_fn.shape[1]
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
-    a = coeffs.copy()
-    sign = -1.0 if mode == 0 else 1.0
-    status, brackets, nb = exit_brackets(sign * a, False)
-    e_hw2, v_mid2, a2, br2, nb2 = e_hw, v_mid, a, brackets, nb  # (typed before the loop)
+    A = coeffs.copy()
+    A2 = np.empty_like(A)
+    brs, brs2 = np.empty((width, _D1 + 1, 2)), np.empty((width, _D1 + 1, 2))
+    nbs, nbs2 = np.zeros(width, dtype=np.int64), np.zeros(width, dtype=np.int64)
+    ptr, ptr2 = np.zeros(width, dtype=np.int64), np.zeros(width, dtype=np.int64)
+    roots, roots2 = np.empty(width), np.empty(width)
+    _exits_of(S, A, mode, -1, brs, nbs, ptr, roots)
+    e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
     for _ in range(MAX_SWITCHES_PER_STEP):
         accepted = False
-        for ib in range(nb):
-            u = refine(sign * a, brackets[ib, 0], brackets[ib, 1])
+        while True:
+            best, u = -1, math.inf  # the earliest candidate exit not yet rejected
+            for e in range(n_ex[mode]):
+                if ptr[e] < nbs[e]:
+                    if math.isnan(roots[e]):
+                        roots[e] = refine(ex_sign[mode, e] * A[ex_fn[mode, e]], brs[e, ptr[e], 0], brs[e, ptr[e], 1])
+                    if roots[e] < u:
+                        best, u = e, roots[e]
+            if best < 0:
+                break
+            f, new = ex_fn[mode, best], ex_to[mode, best]
             t_sw = center + u * hw
             e_u = expm_taylor(T[mode], (u * hw) / hh)
             v_sw = matvec(e_u, v_mid)
-            new = 1 - mode
             hw2 = 0.5 * (t_end - t_sw)
             at_end = not hw2 > 1e-15 * h
             if not at_end:
                 e_hw2 = expm_taylor(T[new], hw2 / hh)
                 v_mid2 = matvec(e_hw2, v_sw)
-                a2 = scaled_coefficients(R[new], v_mid2, hw2 / hh)
-                status2, br2, nb2 = exit_brackets(-sign * a2, True)
-                if status2 == CANCEL:
-                    continue  # excursion below rounding: stay in this mode
+                _all_coefficients(XR, new, v_mid2, hw2 / hh, A2)
+                if _exits_of(S, A2, new, f, brs2, nbs2, ptr2, roots2) == CANCEL:
+                    ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
+                    roots[best] = math.nan
+                    continue
             # accept the switch
             if flags & EVENTS:
                 i = counts[0]
@@ -233,26 +302,28 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
                 ev_t[i], ev_m[i] = t_sw, mode
                 counts[0] = i + 1
             if flags & POLYS:
-                add_segment(rec, a, _spread(a), u, hw, mode)
+                add_segment(rec, A[0], _spread(A[0]), u, hw, TF[mode], A[LF], LS)
             if flags & STATES:
                 if not _add_state(rec, t_sw, v_sw, new):
                     return mode, OVERFLOW
-            time[mode] += t_sw - (center - hw)
+            time[TF[mode]] += t_sw - (center - hw)
             if use_phi:
                 phi[:, :] = matmul(e_u, matmul(e_hw, phi))
+                if ex_jump[mode, best]:
+                    _saltation(MB, XN, mode, new, f, v_sw, phi)
             mode = new
-            sign = -sign
             if at_end:  # the switch is at the end of the step
                 v[:] = v_sw
                 return mode, OK
-            hw, e_hw, v_mid, center, a = hw2, e_hw2, v_mid2, t_sw + hw2, a2
-            brackets, nb = br2, nb2
+            hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
+            A, A2 = A2, A
+            brs, brs2, nbs, nbs2, ptr, ptr2, roots, roots2 = brs2, brs, nbs2, nbs, ptr2, ptr, roots2, roots
             accepted = True
             break
         if not accepted:
             if flags & POLYS:
-                add_segment(rec, a, _spread(a), 1.0, hw, mode)
-            time[mode] += 2 * hw
+                add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
+            time[TF[mode]] += 2 * hw
             v[:] = matvec(e_hw, v_mid)
             if use_phi:
                 phi[:, :] = matmul(e_hw, matmul(e_hw, phi))
@@ -265,14 +336,15 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status).
 
     Steps are screened in windows of ``chunk``: the state is carried from one step's midpoint to
-    the next (``ES``) and a step is proved switch-free when its polynomial's constant term
-    outweighs the sum of the others' moduli; the proved steps are
-    jumped over with one power of the step's exponential, the first unproved one goes to
-    :func:`step`.
+    the next (``ES``) and a step is proved switch-free when, for every way out of the mode, its
+    function's polynomial has a constant term that outweighs the sum of the others' moduli; the
+    proved steps are jumped over with one power of the step's exponential, the first unproved one
+    goes to :func:`step`.
     """
-    ES, P, R, E = S[0], S[1], S[3], S[4]
+    ES, P, R, E, XR, ex_fn, ex_sign, n_ex, TF, LF, LS = S[0], S[1], S[3], S[4], S[5], S[6], S[7], S[9], S[13], S[14], S[15]
     time = rec.time
-    c = np.empty(_D1)
+    n_fn, n_modes, width = XR.shape[1], XR.shape[0], ex_fn.shape[1]
+    C = np.empty((n_fn, _D1))
     w = np.empty(7)
     w_next = np.empty(7)
     # A run that records no polynomials first tries a cheaper proof: the first _SCREEN coefficients
@@ -280,50 +352,66 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     # full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14); elsewhere the full
     # coefficients decide, as before. Far from Xt = 1 that is a quarter of the screening's work.
     cheap = not flags & POLYS
-    tails = np.zeros(2)
+    tails = np.zeros((n_modes, width))
     if cheap:
-        for m in range(2):
-            for k in range(_SCREEN, _D1):
-                for i in range(7):
-                    tails[m] += abs(R[m, k, i])
+        for m in range(n_modes):
+            for e in range(n_ex[m]):
+                f = ex_fn[m, e]
+                for k in range(_SCREEN, _D1):
+                    for i in range(7):
+                        tails[m, e] += abs(XR[m, f, k, i])
+    gap_is_exit, load_is_exit = False, False
     j = 0
     while j < n_steps:
         length = min(chunk, n_steps - j)
-        sign = -1.0 if mode == 0 else 1.0
-        em, es, rm = E[mode], ES[mode], R[mode]
+        em, es = E[mode], ES[mode]
+        gap_is_exit, load_is_exit = False, False
+        for e in range(n_ex[mode]):
+            gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
+            load_is_exit = load_is_exit or ex_fn[mode, e] == LF
         _matvec_into(em, v, w)  # the state at the first step's midpoint
         k = length
         for i in range(length):
             if i:  # on to the next step's midpoint
                 _matvec_into(es, w, w_next)
                 w[:] = w_next
-            if cheap:
-                big, head, c0 = 0.0, 0.0, 0.0
-                for q in range(7):
-                    big = max(big, abs(w[q]))
-                for kk in range(_SCREEN):
-                    acc = 0.0
+            free = True
+            for e in range(n_ex[mode]):
+                f, sign = ex_fn[mode, e], ex_sign[mode, e]
+                rm = XR[mode, f]
+                if cheap:
+                    big, head, c0 = 0.0, 0.0, 0.0
                     for q in range(7):
-                        acc += rm[kk, q] * w[q]
-                    if kk:
-                        head += abs(acc)
-                    else:
-                        c0 = acc
-                if sign * c0 - (head + tails[mode] * big) * (1.0 + 1e-12) > 0.0:
-                    continue
-            _matvec_into(rm, w, c)
-            spread = _spread(c)
-            if sign * c[0] - spread <= 0.0:
+                        big = max(big, abs(w[q]))
+                    for kk in range(_SCREEN):
+                        acc = 0.0
+                        for q in range(7):
+                            acc += rm[kk, q] * w[q]
+                        if kk:
+                            head += abs(acc)
+                        else:
+                            c0 = acc
+                    if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
+                        continue
+                _matvec_into(rm, w, C[f])
+                if sign * C[f, 0] - _spread(C[f]) <= 0.0:
+                    free = False
+                    break
+            if not free:
                 k = i
                 break
             if flags & POLYS:
-                add_segment(rec, c, spread, 1.0, hh, mode)
+                if not gap_is_exit:
+                    _matvec_into(R[mode], w, C[0])
+                if LF and TF[mode] == 0 and not load_is_exit:
+                    _matvec_into(XR[mode, LF], w, C[LF])
+                add_segment(rec, C[0], _spread(C[0]), 1.0, hh, TF[mode], C[LF], LS)
         if k:
             if flags & STATES:
                 for i in range(k):
                     if not _add_state(rec, t0 + (j + i) * h, matvec(P[mode, i], v), mode):
                         return mode, OVERFLOW
-            time[mode] += k * h
+            time[TF[mode]] += k * h
             pk = P[mode, k]
             v[:] = matvec(pk, v)
             if use_phi:
@@ -333,7 +421,9 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
             if flags & STATES:
                 if not _add_state(rec, t0 + j * h, v, mode):
                     return mode, OVERFLOW
-            mode, status = step(S, v, mode, t0 + j * h, c, phi, use_phi, hh, E[mode], rec, flags, h, hh)
+            for f in range(n_fn):  # every function on the unproved step, from the same midpoint state
+                _matvec_into(XR[mode, f], w, C[f])
+            mode, status = step(S, v, mode, t0 + j * h, C, phi, use_phi, hh, E[mode], rec, flags, h, hh)
             if status != OK:
                 return mode, status
             j += 1
@@ -370,7 +460,8 @@ def partial_step(S, v, mode, t_start, length, phi, use_phi, rec, flags, h, hh):
     """Propagate ``0 < length <= h`` from ``t_start`` (not a grid time), switches included."""
     hw = 0.5 * length
     e_hw = expm_taylor(S[2][mode], hw / hh)
-    coeffs = scaled_coefficients(S[3][mode], matvec(e_hw, v), hw / hh)
+    coeffs = np.empty((S[5].shape[1], _D1))
+    _all_coefficients(S[5], mode, matvec(e_hw, v), hw / hh, coeffs)
     return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
 
 
@@ -388,20 +479,22 @@ def _matmul_into(a, b, out):
 
 
 @_jit
-def build(mats, row, hh, chunk):
-    """The stacks ``(ES, P, T, R, E)`` of a system from its balanced mode matrices (2, 7, 7).
+def build(mats, rows, hh, chunk):
+    """The stacks ``(ES, P, T, R, E, XR)`` of a system from its balanced mode matrices (K, 7, 7).
 
-    ``T[m, k] = (M h/2)^k / k!``: with ``||M h/2||_1 <= 1.5`` the degree-24 Taylor sum is
-    ``expm(M h/2)`` to rounding (remainder < 2e-21). ``ES = expm(M h)`` (a full step) and
-    ``P[m, j] = ES^j``.
+    ``rows`` (F, 7): the balanced switching functions (row 0 the gap Xt - 1). ``T[m, k] = (M h/2)^k / k!``:
+    with ``||M h/2||_1 <= 1.5`` the degree-24 Taylor sum is ``expm(M h/2)`` to rounding (remainder
+    < 2e-21). ``ES = expm(M h)`` (a full step) and ``P[m, j] = ES^j``; ``XR[m, f, k] = rows[f] T[m, k]``,
+    ``R = XR[:, 0]`` (the gap's). :func:`system` adds the mode table.
     """
-    T = np.empty((2, _D1, 7, 7))
-    R = np.empty((2, _D1, 7))
-    E = np.zeros((2, 7, 7))
-    P = np.empty((2, chunk + 1, 7, 7))
-    ES = np.empty((2, 7, 7))
+    n_modes, n_fn = mats.shape[0], rows.shape[0]
+    T = np.empty((n_modes, _D1, 7, 7))
+    XR = np.empty((n_modes, n_fn, _D1, 7))
+    E = np.zeros((n_modes, 7, 7))
+    P = np.empty((n_modes, chunk + 1, 7, 7))
+    ES = np.empty((n_modes, 7, 7))
     power = np.empty((7, 7))
-    for m in range(2):
+    for m in range(n_modes):
         mh = mats[m] * hh
         power[:, :] = 0.0
         for i in range(7):
@@ -415,22 +508,76 @@ def build(mats, row, hh, chunk):
                 for j in range(7):
                     T[m, k, i, j] /= _FACTORIALS[k]
                     E[m, i, j] += T[m, k, i, j]
-            for col in range(7):
-                acc = 0.0
-                for i in range(7):
-                    acc += row[i] * T[m, k, i, col]
-                R[m, k, col] = acc
+            for f in range(n_fn):
+                for col in range(7):
+                    acc = 0.0
+                    for i in range(7):
+                        acc += rows[f, i] * T[m, k, i, col]
+                    XR[m, f, k, col] = acc
         _matmul_into(E[m], E[m], ES[m])
         P[m, 0] = 0.0
         for i in range(7):
             P[m, 0, i, i] = 1.0
         for j in range(1, chunk + 1):
             _matmul_into(P[m, j - 1], ES[m], P[m, j])
-    return ES, P, T, R, E
+    R = XR[:, 0].copy()
+    return ES, P, T, R, E, XR
+
+
+@_jit
+def system(mats, rows, exits, hh, chunk):
+    """The kernels' system tuple ``S``: :func:`build`'s stacks and the mode table.
+
+    ``S = (ES, P, T, R, E, XR, exit function, exit sign, exit target, exit count, exit jump, balanced
+    mode matrices, balanced rows, time slot, load function, load sign)``; ``mats`` (K, 7, 7) and ``rows`` (F, 7) balanced,
+    ``exits`` the table's arrays (:func:`table_arrays`). The time slot of a mode is 0 while the tyre
+    carries load and 1 otherwise (``rec.time``: time in contact, time without tyre force).
+    """
+    ex_fn, ex_sign, ex_to, n_ex, ex_jump, slots, load, load_sign = exits
+    ES, P, T, R, E, XR = build(mats, rows, hh, chunk)
+    return ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, mats, rows, slots, load, load_sign
+
+
+def table_arrays(table):
+    """The arrays of a :class:`qcsep.switching.model.Table` that :func:`system` takes (its exits, time slots)."""
+    slots = np.where(table.in_contact, 0, 1).astype(np.int64)
+    # The tyre load the contact integral follows: Xt - 1 itself, or minus a damped tyre's force function.
+    load = table.functions.index("tyre force") if "tyre force" in table.functions else 0
+    return (table.exit_function, table.exit_sign, table.exit_target, table.exit_count, table.exit_jump, slots, load, -1.0 if load else 1.0)
+
+
+@_jit
+def mode_of(S, v):
+    """The mode of the balanced state ``v``: the one whose every way out has its function on the inside.
+
+    Each factor of a mode (tyre, bump stop, damper) is decided by the signs of its functions; a function
+    exactly at 0 leaves the choice to the first mode it allows, from which the motion switches at once
+    if it moves to the other side (an exit at the segment's start). The paper's car keeps its rule:
+    contact while Xt - 1 < 0.
+    """
+    XN, ex_fn, ex_sign, n_ex = S[12], S[6], S[7], S[9]
+    n_modes = n_ex.size
+    values = np.empty(XN.shape[0])
+    _matvec_into(XN, v, values)
+    if n_modes == 2 and XN.shape[0] == 1:
+        return 0 if values[0] < 0.0 else 1
+    for strict in range(2):
+        for m in range(n_modes):
+            inside = True
+            for e in range(n_ex[m]):
+                q = ex_sign[m, e] * values[ex_fn[m, e]]
+                if q < 0.0 or (strict == 0 and q == 0.0):
+                    inside = False
+                    break
+            if inside:
+                return m
+    return 0  # (not reached: every state is inside some mode, at worst on its boundary)
 
 
 @_jit
 def add_segments(rec, coeffs, hh, mode):
-    """:func:`add_segment` for each row of ``coeffs`` (k, 25): switch-free full steps of half width ``hh``."""
+    """:func:`add_segment` for each row of ``coeffs`` (k, 25): switch-free full steps of half width ``hh``.
+
+    ``mode``: 0 in contact (the contact integral counts them), 1 without tyre force."""
     for i in range(coeffs.shape[0]):
-        add_segment(rec, coeffs[i], _spread(coeffs[i]), 1.0, hh, mode)
+        add_segment(rec, coeffs[i], _spread(coeffs[i]), 1.0, hh, mode, coeffs[i], 1.0)

@@ -92,8 +92,10 @@ class _System:
     def __init__(self, susp: Suspension, r: float, min_steps: int = _MIN_STEPS):
         self.susp, self.r = susp, r
         y0 = susp.y0
-        # THE model (qcsep.switching.model), balanced once for both modes (powers of 2, exact).
-        mats = model.mode_matrices(susp.alpha, susp.eps, susp.xi, y0, r)
+        # THE model (qcsep.switching.model): its table of modes and switching functions, balanced
+        # once for all modes (powers of 2, exact).
+        self.table = model.car_table(susp, r)
+        mats = self.table.mats
         scale = model.balancing(mats)
         self.scale = scale
         mats = model.balanced(mats, scale)
@@ -111,17 +113,15 @@ class _System:
         self.period, self.n, self.h = period, n, period / n
         hh = 0.5 * self.h
         self.hh = hh
-        row = model.gap_row(y0) * scale  # Xt - 1
-        self.row = row
+        self.rows = self.table.rows * scale  # the switching functions, balanced; row 0 is Xt - 1
+        self.row = self.rows[0]
         self.v_period_start = model.PHASE_ZERO / scale
         self.chunk = min(_CHUNK, n)
+        self.has_parts = len(self.table.modes) > 2
         # ||M h/2||_1 <= _TAU, so the degree-24 Taylor sums are the exponentials to rounding
         # (scipy.linalg.expm costs ~8 ms per 7x7 call here); see qcsep.switching._propagation_kernels.build.
-        self._set_stacks(*_kernels.build(mats, row, hh, self.chunk))
-
-    def _set_stacks(self, e_step, powers, taylor, rows, e_half) -> None:
-        self.stacks = (e_step, powers, taylor, rows, e_half)
-        self.rows, self.e_half, self.powers = rows, e_half, powers  # per mode: rows[mode], ...
+        self.stacks = _kernels.system(mats, self.rows, _kernels.table_arrays(self.table), hh, self.chunk)
+        self.e_half, self.powers = self.stacks[4], self.stacks[1]  # per mode: e_half[mode], ...
 
     # -- helpers in balanced coordinates
     def expm_taylor(self, mode: int, x: float) -> np.ndarray:
@@ -137,7 +137,10 @@ class _System:
         return v[..., :4] * self.scale[:4]
 
     def mode_of(self, v: np.ndarray) -> int:
-        return _CONTACT if float(self.row @ v) < 0.0 else _FLIGHT
+        """The mode of the balanced state ``v``: the kernels' rule (the paper's car: contact while Xt < 1)."""
+        if not self.has_parts:
+            return _CONTACT if float(self.row @ v) < 0.0 else _FLIGHT
+        return int(_kernels.mode_of(self.stacks, np.ascontiguousarray(v, dtype=float)))
 
     # -- the integrator (the compiled kernels of qcsep.switching._propagation_kernels)
     def _call(self, rec: _Recorder, v, phi, kernel):
@@ -221,7 +224,7 @@ class _System:
     def record(self, z0: np.ndarray, periods: float, limit: int):
         """Every grid point and switch instant over exactly ``periods`` forcing periods from z0.
 
-        Returns (t, states (4, k), contact (k,) bool, events [(time, old mode)], v at the end);
+        Returns (t, states (4, k), modes (k,), events [(time, old mode)], v at the end);
         at most ``limit`` samples, or ``ValueError``.
         """
         span = periods * self.period
@@ -253,8 +256,8 @@ class _System:
         count = int(rec.counts[1])
         tt = rec.st_t[:count].copy() if count < rec.st_t.size else rec.st_t
         zs = rec.st_z[:, :count].copy() if count < rec.st_z.shape[1] else rec.st_z
-        contact = rec.st_m[:count] == _CONTACT
-        return tt, zs, contact, rec.events, v
+        modes = rec.st_m[:count].astype(np.int64)
+        return tt, zs, modes, rec.events, v
 
 
 class _Recorder:
@@ -413,11 +416,15 @@ _NO_BUFFERS = (
 
 
 def flight_time(events, t_start: float, t_end: float, start_in_flight: bool) -> float:
+    """Time without tyre load between ``t_start`` and ``t_end``, from the lift-off and touch-down events
+    (the switches of other parts, a bump stop or the damper, do not change it)."""
     total, since, flying = 0.0, t_start, start_in_flight
     for ev in events:
+        if ev.kind not in ("lift-off", "touch-down"):
+            continue
         if flying:
             total += ev.time - since
-        since, flying = ev.time, not flying
+        since, flying = ev.time, ev.kind == "lift-off"
     if flying:
         total += t_end - since
     return total

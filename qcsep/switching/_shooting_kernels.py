@@ -20,7 +20,7 @@ from qcsep.switching._certificates import (  # noqa: F401 (re-exported: the cert
     contact_gain,
     hopping_radius,
 )
-from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, matvec, run_periods, status_message  # noqa: F401 (re-exported)
+from qcsep.switching._propagation_kernels import NOT_CONVERGED, OK, POLYS, TOO_MANY, _jit, matvec, mode_of, run_periods, status_message  # noqa: F401 (re-exported)
 
 
 @_jit
@@ -64,12 +64,9 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
         phi[:, :] = 0.0
         for i in range(7):
             phi[i, i] = 1.0
-        gap = 0.0
-        for i in range(7):
-            gap += row[i] * v[i]
         w = v.copy()
         mode, status, _ = run_periods(
-            S, w, 0 if gap < 0.0 else 1, n, 0.0, period, steps, phi, True, False, np.empty((0, 7, 7)), vs, v_start, rec, POLYS, h, hh, chunk
+            S, w, mode_of(S, v), n, 0.0, period, steps, phi, True, False, np.empty((0, 7, 7)), vs, v_start, rec, POLYS, h, hh, chunk
         )
         if status != OK:
             return status, math.inf, used
@@ -211,14 +208,17 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
         return False, mode, 0, OK
     # An orbit that never leaves the road: a small enough deviation provably stays in contact, where the
     # motion is linear and converges at the orbit's own rate (contact_gain); no need to watch it close in.
-    gain = contact_gain(S, z, jac, n, scale, v_start, steps)
+    # Both certificates are written for the paper's car (one switching function, two modes): with a
+    # suspension part they stand down and the motion is followed.
+    paper = S[0].shape[0] == 2 and S[5].shape[1] == 1
+    gain = contact_gain(S, z, jac, n, scale, v_start, steps) if paper else math.inf
     if gain * _balanced_deviation(w, scale, z) <= CONTACT_SHARE:
         return True, mode, 0, OK
     # An orbit that leaves the road: a deviation inside the ball where its period map provably contracts
     # (hopping_radius) converges to it; no need to watch it close in either.
     radius, p0, lam, slack = 0.0, 0, 1.0, 0.0
     powers = np.empty((GAIN_POWERS + 1, 4, 4))
-    if not gain < math.inf:
+    if paper and not gain < math.inf:
         spent0, spent1 = plain.time[0], plain.time[1]
         radius, p0, lam, big_k = hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, plain, powers)
         plain.time[0], plain.time[1] = spent0, spent1

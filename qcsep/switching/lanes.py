@@ -31,7 +31,7 @@ from qcsep.switching._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_
 from qcsep.switching.attractors import first_look
 from qcsep.switching.attractors import follow_motion as _steady  # the scalar path: the fields of a SteadyState
 from qcsep.suspension import Suspension
-from qcsep.switching.model import PHASE_ZERO, balancing, gap_row, mode_matrices
+from qcsep.switching.model import PHASE_ZERO, balancing, gap_row, mode_matrices, table
 
 _jit = _kernels._jit  # the one jit configuration
 
@@ -77,11 +77,8 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
         d0 = max(d0, abs(z0[i] - z[i]))
     if stability != ATTRACTING and not (stability == NEUTRAL and d0 <= REACH_FACTOR * tol):
         return NEXT, z, 0.0, 0.0, 0.0, shot, 0, 0  # the rule's answer without integrating: settle tries its next seed
-    acc = 0.0
-    for i in range(7):
-        acc += row[i] * w[i]
     reached, mode, used, status = reaches(
-        S, w, 0 if acc < 0.0 else 1, z, jac, 1, mmax, tol, budget, sc, period, n, v_start, plain, h, hh, chunk, seen
+        S, w, _kernels.mode_of(S, w), z, jac, 1, mmax, tol, budget, sc, period, n, v_start, plain, h, hh, chunk, seen
     )
     if status != _kernels.OK:
         return SCALAR, z, 0.0, 0.0, 0.0, shot, 0, 0  # a numerical failure: the scalar path reports it
@@ -92,11 +89,12 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
 
 
 @_jit
-def _advance(mats, scale, gap, phase_zero, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
+def _advance(mats, scale, gap, phase_zero, exits, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
     """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
     ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``gap`` (7,) the model's switching row and
-    ``phase_zero`` (7,) its period start (unbalanced, :mod:`qcsep.switching.model`), ``scale`` (L, 7) their balancing (LAPACK
+    ``phase_zero`` (7,) its period start (unbalanced, :mod:`qcsep.switching.model`), ``exits`` the mode table's
+    arrays (:func:`qcsep.switching._propagation_kernels.table_arrays`), ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4);
     ``budget`` (L,) the periods the motion may be followed towards an orbit. ``out`` (L, 12): status,
     then for an accepted lane the orbit's (Xs, Xu, Xs', Xu') at phase 0, max and min of Xt - 1,
@@ -160,7 +158,7 @@ def _advance(mats, scale, gap, phase_zero, r, y0, a2, eps, z0, seed, has_guess, 
         row = gap * sc  # the model's switching row and period start (qcsep.switching.model), balanced
         v_start = phase_zero / sc
         chunk = min(_CHUNK, n)
-        S = _kernels.build(m, row, hh, chunk)
+        S = _kernels.system(m, row.reshape((1, 7)), exits, hh, chunk)
         # settle's seeds at its first try: the predictor (if there is one), then the start itself
         shots = 0
         for attempt in range(2 if has_guess[lane] else 1):
@@ -259,6 +257,7 @@ def sweep_lanes(
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
     gap = gap_row(float(y0))
+    exits = _kernels.table_arrays(table(1.0, 1.0, 0.0, 1.0, 1.0))  # the paper car's two modes
     window = sweep_window(xi, max_multiple)
     z = np.empty((lanes, 4))
     hist_r, hist_z, hist_len = np.empty((lanes, 2)), np.empty((lanes, 2, 4)), np.zeros(lanes, dtype=int)
@@ -293,7 +292,7 @@ def sweep_lanes(
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        _advance(mats, scale, gap, PHASE_ZERO, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
+        _advance(mats, scale, gap, PHASE_ZERO, exits, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):

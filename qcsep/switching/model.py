@@ -119,9 +119,9 @@ def mode_matrices(alpha, eps, xi, y0, r=None, forcing: str = "harmonic") -> np.n
 
 
 def balancing(mats: np.ndarray) -> np.ndarray:
-    """The balancing scale (7,) of one car's mode matrices (2, 7, 7), or (L, 7) of many lanes (L, 2, 7, 7).
+    """The balancing scale (7,) of one car's mode matrices (K, 7, 7), or (L, 7) of many lanes (L, 2, 7, 7).
 
-    One diagonal scaling by powers of 2 (exact) for both modes: LAPACK's gebal on ``|M_0| + |M_1|``,
+    One diagonal scaling by powers of 2 (exact) for all modes: LAPACK's gebal on ``sum_m |M_m|``,
     scaling only (what ``scipy.linalg.matrix_balance(permute=False, separate=True)`` returns,
     without its checks). Balanced matrices are ``M * scale[None, :] / scale[:, None]``.
 
@@ -134,12 +134,207 @@ def balancing(mats: np.ndarray) -> np.ndarray:
     import scipy.linalg.lapack  # ~0.2 s on first import: loaded by the first propagation, not by the figures' modules
 
     mats = np.asarray(mats, dtype=float)
-    if mats.ndim == 3:
-        return scipy.linalg.lapack.dgebal(np.abs(mats[0]) + np.abs(mats[1]), scale=1, permute=0)[3]
+    if mats.ndim == 3:  # one car's modes (K, 7, 7): the paper's two, or more with suspension parts
+        return scipy.linalg.lapack.dgebal(np.abs(mats).sum(axis=0), scale=1, permute=0)[3]
     absm = np.abs(mats[:, 0]) + np.abs(mats[:, 1])
     return np.stack([scipy.linalg.lapack.dgebal(m, scale=1, permute=0)[3] for m in absm])
 
 
 def balanced(mats: np.ndarray, scale: np.ndarray) -> np.ndarray:
-    """The mode matrices (2, 7, 7) of one car in the balanced coordinates ``w_b = w / scale``."""
+    """The mode matrices (K, 7, 7) of one car in the balanced coordinates ``w_b = w / scale``."""
     return mats * scale[None, None, :] / scale[None, :, None]
+
+
+# ---------------------------------------------------------------------------------------------------
+# The model with suspension parts: a table of modes and linear switching functions.
+#
+# A part is one more factor of the mode and one more switching function; the product of the factors'
+# states is the mode. The paper's car is the table with one factor (the tyre: contact, flight) and one
+# function (the gap), and its two modes keep the indices CONTACT = 0, FLIGHT = 1, so the kernels do
+# exactly the same arithmetic for it as before the parts existed.
+#
+# * Tyre damping eta_t (the no-pull rule): in contact the tyre force is alpha^2 ((1 - Xt) - eta_t Xt'),
+#   never negative. The tyre has three states: contact (force > 0), compressed but unloaded (the
+#   tyre springs back slower than the wheel rises: compression > 0, force 0) and airborne
+#   (compression < 0). Lift-off is the force reaching 0; touch-down is the compression returning
+#   through 0 from the air, where the force jumps to alpha^2 eta_t Xt' > 0 (the state is continuous,
+#   the vector field is not: the monodromy needs that switch's saltation matrix).
+# * A bump stop: kappa (Xu - Xs - gap) pushes body and wheel apart while the suspension is
+#   compressed beyond the gap (Xu - Xs > gap); continuous at engagement.
+# * Bump/rebound damping: the damper's ratio is xi in compression (Xu' - Xs' > 0) and
+#   xi * rebound_ratio in rebound; its force is 0 where it switches, so the field is continuous.
+
+#: Tyre states (the first factor of a mode); with tyre damping there is a third.
+TYRE_CONTACT, TYRE_AIRBORNE, TYRE_UNLOADED = 0, 1, 2
+#: The switching functions a table can have, in the order of their rows (the gap is always row 0).
+FUNCTION_NAMES = ("tyre deflection", "tyre force", "bump stop", "damper")
+
+
+class Table:
+    """The modes, mode matrices and switching functions of one car at one road (see the comment above).
+
+    Attributes
+    ----------
+    mats : numpy.ndarray
+        (K, 7, 7) unbalanced mode matrices.
+    rows : numpy.ndarray
+        (F, 7) the switching functions over the state; row 0 is the gap ``Xt - 1``.
+    functions : tuple of str
+        The name of each row (from :data:`FUNCTION_NAMES`).
+    exit_function, exit_target : numpy.ndarray
+        (K, E) int64: the row and the mode of each way out of a mode (E: the most any mode has).
+    exit_sign : numpy.ndarray
+        (K, E): the sign that makes the row's function positive inside the mode.
+    exit_count : numpy.ndarray
+        (K,) int64: how many exits each mode has.
+    exit_jump : numpy.ndarray
+        (K, E) bool: whether the vector field jumps at that switch (the saltation matrix is not I).
+    tyre_state : numpy.ndarray
+        (K,) int64: the tyre factor of each mode (TYRE_CONTACT, TYRE_AIRBORNE, TYRE_UNLOADED).
+    factors : numpy.ndarray
+        (K, 3) int64: (tyre, bump stop engaged, damper in rebound) of each mode.
+
+    Examples
+    --------
+    >>> paper = table(6.0, 4.0, 0.4, 1.0, 3.0)
+    >>> paper.modes, paper.functions, paper.exit_target.tolist()
+    (('contact', 'flight'), ('tyre deflection',), [[1], [0]])
+    >>> bool(np.array_equal(paper.mats, mode_matrices(6.0, 4.0, 0.4, 1.0, 3.0)))
+    True
+    >>> parts = table(6.0, 4.0, 0.4, 1.0, 3.0, tyre_damping=0.02, bump_stop_gap=2.0, bump_stop_stiffness=5.0, rebound_ratio=2.5)
+    >>> len(parts.modes), parts.functions
+    (12, ('tyre deflection', 'tyre force', 'bump stop', 'damper'))
+    """
+
+    def __init__(self, modes, mats, rows, functions, exits, factors):
+        self.modes = tuple(modes)
+        self.mats = mats
+        self.rows = rows
+        self.functions = tuple(functions)
+        k = len(modes)
+        width = max(len(e) for e in exits)
+        self.exit_function = np.zeros((k, width), dtype=np.int64)
+        self.exit_target = np.zeros((k, width), dtype=np.int64)
+        self.exit_sign = np.zeros((k, width))
+        self.exit_jump = np.zeros((k, width), dtype=np.bool_)
+        self.exit_count = np.array([len(e) for e in exits], dtype=np.int64)
+        for m, mode_exits in enumerate(exits):
+            for e, (function, sign, target, jump) in enumerate(mode_exits):
+                self.exit_function[m, e], self.exit_sign[m, e] = function, sign
+                self.exit_target[m, e], self.exit_jump[m, e] = target, jump
+        self.factors = np.array(factors, dtype=np.int64)
+        self.tyre_state = self.factors[:, 0].copy()
+
+    @property
+    def in_contact(self) -> np.ndarray:
+        """(K,) bool: the tyre carries load in this mode."""
+        return self.tyre_state == TYRE_CONTACT
+
+    def describe(self, old: int, new: int) -> str:
+        """What a switch from mode ``old`` to ``new`` is, in a word or two ("lift-off", "bump stop on", ...)."""
+        a, b = self.factors[old], self.factors[new]
+        if a[0] != b[0]:
+            if b[0] == TYRE_CONTACT:
+                return "touch-down"
+            if a[0] == TYRE_CONTACT:
+                return "lift-off"
+            return "tyre clears the road" if b[0] == TYRE_AIRBORNE else "tyre meets the road unloaded"
+        if a[1] != b[1]:
+            return "bump stop on" if b[1] else "bump stop off"
+        return "damper to rebound" if b[2] else "damper to bump"
+
+
+def table(
+    alpha: float,
+    eps: float,
+    xi: float,
+    y0: float,
+    r: float | None = None,
+    forcing: str = "harmonic",
+    *,
+    tyre_damping: float = 0.0,
+    bump_stop_gap: float = math.inf,
+    bump_stop_stiffness: float = 0.0,
+    rebound_ratio: float = 1.0,
+) -> Table:
+    """The :class:`Table` of one car with its parts (the defaults: the paper's car, eqs. 1-3).
+
+    Parameters
+    ----------
+    alpha, eps, xi, y0 : float
+        As in :class:`qcsep.Suspension`; ``xi`` is the damping in compression.
+    r : float, optional
+        Frequency ratio of the harmonic road (not used for "ramp").
+    forcing : {"harmonic", "ramp"}
+    tyre_damping : float, default 0
+        eta_t = ct omega_s / kt (the tyre force is alpha^2 max(0, (1 - Xt) - eta_t Xt')).
+    bump_stop_gap, bump_stop_stiffness : float, default inf, 0
+        The suspension compression Xu - Xs at which the stop engages, and its stiffness over ks.
+    rebound_ratio : float, default 1
+        Damping in rebound over damping in compression.
+
+    Returns
+    -------
+    Table
+    """
+    base = mode_matrices(alpha, eps, xi, y0, r, forcing)
+    road = y0 if forcing == "harmonic" else 1.0
+    # Xt' over the state: Xu' - Y' with Y' = -y0 r sin (harmonic) or the ramp's slope.
+    rate = np.array([0.0, 0.0, 0.0, 1.0, 0.0, (y0 * r if forcing == "harmonic" else -1.0), 0.0])
+    rows, functions = [gap_row(y0, forcing)], ["tyre deflection"]
+    damped_tyre = tyre_damping > 0.0
+    stop = bump_stop_stiffness > 0.0 and math.isfinite(bump_stop_gap)
+    asymmetric = rebound_ratio != 1.0
+    if damped_tyre:
+        rows.append(-rows[0] - tyre_damping * rate)  # the tyre force over alpha^2: (1 - Xt) - eta_t Xt'
+        functions.append("tyre force")
+    if stop:
+        rows.append(np.array([-1.0, 1.0, 0.0, 0.0, 0.0, 0.0, -bump_stop_gap]))  # Xu - Xs - gap
+        functions.append("bump stop")
+    if asymmetric:
+        rows.append(np.array([0.0, 0.0, -1.0, 1.0, 0.0, 0.0, 0.0]))  # Xu' - Xs': > 0 in compression
+        functions.append("damper")
+    index = {name: i for i, name in enumerate(functions)}
+    tyres = (TYRE_CONTACT, TYRE_AIRBORNE, TYRE_UNLOADED) if damped_tyre else (TYRE_CONTACT, TYRE_AIRBORNE)
+    bumps, dampers = ((0, 1) if stop else (0,)), ((0, 1) if asymmetric else (0,))
+    factors = [(t, b, d) for d in dampers for b in bumps for t in tyres]  # the tyre varies fastest
+    number = {f: m for m, f in enumerate(factors)}
+    a2 = float(alpha) ** 2
+    mats, names, exits = [], [], []
+    for t, b, d in factors:
+        m = base[TYRE_CONTACT if t == TYRE_CONTACT else 1].copy()
+        if d:  # rebound: the damper's terms of eq. (1) scaled by the rebound ratio
+            m[2, 2:4] = [-2 * xi * rebound_ratio, 2 * xi * rebound_ratio]
+            m[3, 2:4] = [2 * eps * xi * rebound_ratio, -2 * eps * xi * rebound_ratio]
+        if t == TYRE_CONTACT and damped_tyre:
+            m[3] -= a2 * tyre_damping * rate
+        if b:
+            m[2] += bump_stop_stiffness * rows[index["bump stop"]]
+            m[3] -= eps * bump_stop_stiffness * rows[index["bump stop"]]
+        mats.append(m)
+        names.append(
+            ("contact", "flight", "unloaded")[t] + (" bump stop" if b else "") + (" rebound" if d else "")
+        )
+        out = []  # (function, sign that is positive inside, target, the field jumps)
+        if t == TYRE_CONTACT:
+            if damped_tyre:
+                out.append((index["tyre force"], 1.0, number[(TYRE_UNLOADED, b, d)], False))
+            else:
+                out.append((0, -1.0, number[(TYRE_AIRBORNE, b, d)], False))
+        elif t == TYRE_AIRBORNE:
+            out.append((0, 1.0, number[(TYRE_CONTACT, b, d)], damped_tyre))
+        else:
+            out.append((index["tyre force"], -1.0, number[(TYRE_CONTACT, b, d)], False))
+            out.append((0, -1.0, number[(TYRE_AIRBORNE, b, d)], False))
+        if stop:
+            out.append((index["bump stop"], 1.0 if b else -1.0, number[(t, 1 - b, d)], False))
+        if asymmetric:
+            out.append((index["damper"], -1.0 if d else 1.0, number[(t, b, 1 - d)], False))
+        exits.append(out)
+    return Table(names, np.array(mats), np.array(rows), functions, exits, factors)
+
+
+def car_table(susp, r: float | None = None, forcing: str = "harmonic") -> Table:
+    """The :class:`Table` of a :class:`qcsep.Suspension` (its parts included) at frequency ratio ``r``."""
+    parts = {name: getattr(susp, name) for name in ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness", "rebound_ratio") if hasattr(susp, name)}
+    return table(susp.alpha, susp.eps, susp.xi, susp.y0, r, forcing, **parts)

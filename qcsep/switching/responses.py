@@ -31,7 +31,7 @@ import numpy as np
 from qcsep.switching import _orbit_search as _orbits
 from qcsep.switching._orbit_search import check_limits, check_r, check_r_values, initial_state, progress_bar
 from qcsep._result_plots import PlotsResponse, PlotsSteadyState, PlotsSweep
-from qcsep.switching._propagator import _CONTACT, _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
+from qcsep.switching._propagator import _MIN_STEPS, MAX_STEPS_PER_PERIOD, _Recorder, _System, flight_time
 from qcsep._validate import check_integer, check_real
 from qcsep.switching.attractors import follow_motion
 from qcsep.linear import relative_amplitude
@@ -71,7 +71,8 @@ InitialState = Literal["steady", "rest"] | Sequence[float] | np.ndarray
 
 
 class SwitchEvent(NamedTuple):
-    """A change of contact state: ``kind`` is ``"lift-off"`` or ``"touch-down"`` at ``time``."""
+    """A switch at ``time``: ``kind`` is ``"lift-off"`` or ``"touch-down"`` (the tyre's load), or with
+    suspension parts one of :meth:`qcsep.switching.model.Table.describe`'s words ("bump stop on", ...)."""
 
     time: float
     kind: str
@@ -147,7 +148,7 @@ class Response(PlotsResponse):
         for ev in self.events:
             if ev.kind == "lift-off":
                 since = ev.time
-            elif since is not None:
+            elif ev.kind == "touch-down" and since is not None:
                 intervals.append((since, ev.time))
                 since = None
         if since is not None:
@@ -326,11 +327,21 @@ def simulate(car: Suspension, r: float, *, periods: float = 20, initial: Initial
             f"periods * steps per period = {periods:g} * {sys.n} = {n_steps:.3g} samples exceeds "
             f"MAX_SAMPLES = {MAX_SAMPLES}; use fewer periods or samples_per_period"
         )
-    tt, zs, contact, raw_events, v = sys.record(z0, periods, MAX_SAMPLES)
-    events = [SwitchEvent(ts, "lift-off" if old == _CONTACT else "touch-down") for ts, old in raw_events]
+    tt, zs, modes, raw_events, v = sys.record(z0, periods, MAX_SAMPLES)
+    table = sys.table
+    contact = table.in_contact[modes]
+    # Each switch's new mode is the next one's old mode, the last one's the mode the run ends in.
+    after = [old for _, old in raw_events[1:]] + [int(modes[-1])]
+    events = [SwitchEvent(ts, table.describe(old, new)) for (ts, old), new in zip(raw_events, after)]
     y = susp.y0 * np.cos(r * tt)  # exact road, not the propagated cos state
     xt = zs[1] - y
-    force = susp.alpha**2 * np.maximum(0.0, 1.0 - xt)
+    if sys.has_parts:
+        # The tyre pushes with alpha^2 ((1 - Xt) - eta_t Xt') in contact and not at all otherwise (no-pull).
+        eta = getattr(susp, "tyre_damping", 0.0)
+        rate = zs[3] + susp.y0 * r * np.sin(r * tt)  # Xt' = Xu' - Y'
+        force = np.where(contact, susp.alpha**2 * np.maximum(0.0, (1.0 - xt) - eta * rate), 0.0)
+    else:
+        force = susp.alpha**2 * np.maximum(0.0, 1.0 - xt)
     return Response(
         car=susp,
         r=r,
