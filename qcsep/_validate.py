@@ -6,7 +6,8 @@ range, instead of surfacing later as a numpy warning, an OverflowError or a NaN:
 * :func:`check_real` / :func:`check_real_array` for real numbers with bounds and an optional unit,
 * :func:`check_integer` for counts,
 * :func:`check_parameter` / :func:`check_parameter_array` for the model's own symbols
-  (alpha, eps, xi, y0, r), whose rules live in :data:`PARAMETERS`,
+  (alpha, eps, xi, y0, r and the suspension parts' tyre_damping, bump_stop_gap,
+  bump_stop_stiffness, rebound_ratio), whose rules live in :data:`PARAMETERS`,
 * :func:`check_instance` for objects of the wrong type (a ``TypeError`` saying what was expected).
 
 >>> check_real("gap", 0.5, lower=0.0)
@@ -32,6 +33,9 @@ __all__ = [
     "PARAMETERS",
     "PARAMETER_MAX",
     "NONLINEAR_R_MAX",
+    "TYRE_DAMPING_MAX",
+    "BUMP_STOP_STIFFNESS_MAX",
+    "REBOUND_RATIO_MAX",
     "check_real",
     "check_real_array",
     "check_integer",
@@ -53,6 +57,17 @@ PARAMETER_MAX = 1e6
 #: the propagator's matrices overflow. The linear model has no bound (its r -> infinity limit is exact).
 NONLINEAR_R_MAX = 1e6
 
+#: The largest tyre damping eta_t = ct omega_s / kt accepted: ct = kt / omega_s, far beyond any tyre
+#: (typical 0.002-0.03, see :func:`qcsep.linear.tyre_damping.typical_tyre_damping`).
+TYRE_DAMPING_MAX = 1.0
+#: The largest bump-stop stiffness k_bump / ks accepted. Rubber and polyurethane stops end about 3-10 times
+#: stiffer than the spring; 1000 is a rigid stop, and far beyond it the stop's frequency would need time steps
+#: a thousand times shorter than the body's period for no new physics.
+BUMP_STOP_STIFFNESS_MAX = 1000.0
+#: The largest rebound-to-bump damping ratio cs_rebound / cs accepted; dampers are 1-4 times stiffer in
+#: rebound, and 100 already acts as a one-way damper.
+REBOUND_RATIO_MAX = 100.0
+
 #: The rule of each model symbol: keyword arguments of :func:`check_real`.
 PARAMETERS: dict[str, dict] = {
     "alpha": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=False),
@@ -61,10 +76,20 @@ PARAMETERS: dict[str, dict] = {
     "y0": dict(lower=0.0, upper=PARAMETER_MAX, inclusive=False),
     # r has no upper bound: r -> infinity has the analytic limit |Xt/Y0| -> 1 (qcsep.linear).
     "r": dict(lower=0.0, inclusive=True),
+    # The suspension parts (qcsep.Suspension); each default is "no part".
+    "tyre_damping": dict(lower=0.0, upper=TYRE_DAMPING_MAX, inclusive=True),
+    # inf is the default and means "no bump stop", so it must pass the check.
+    "bump_stop_gap": dict(lower=0.0, upper=math.inf, inclusive=True, allow_inf=True),
+    "bump_stop_stiffness": dict(lower=0.0, upper=BUMP_STOP_STIFFNESS_MAX, inclusive=True),
+    # 0 would be a damper that does not damp in rebound at all: a different model, not a ratio.
+    "rebound_ratio": dict(lower=0.0, upper=REBOUND_RATIO_MAX, inclusive=False),
 }
 
 
-def _rule(name: str, lower: float, upper: float, inclusive: bool, unit: str | None) -> str:
+def _rule(name: str, lower: float, upper: float, inclusive: bool, unit: str | None, allow_inf: bool = False) -> str:
+    if allow_inf:
+        # "finite" would contradict the accepted inf; the bracket says inf is allowed.
+        return f"{name} must be a real number in {'[' if inclusive else '('}{lower:g}, inf]" + (f" ({unit})" if unit else "")
     if upper == math.inf:
         bound = "" if lower == -math.inf else f" {'>=' if inclusive else '>'} {lower:g}"
     elif lower == -math.inf:
@@ -75,7 +100,14 @@ def _rule(name: str, lower: float, upper: float, inclusive: bool, unit: str | No
 
 
 def check_real(
-    name: str, value: object, *, lower: float = -math.inf, upper: float = math.inf, inclusive: bool = True, unit: str | None = None
+    name: str,
+    value: object,
+    *,
+    lower: float = -math.inf,
+    upper: float = math.inf,
+    inclusive: bool = True,
+    unit: str | None = None,
+    allow_inf: bool = False,
 ) -> float:
     """Return ``value`` as a float, or raise ``ValueError`` naming ``name``, its range and unit.
 
@@ -91,6 +123,9 @@ def check_real(
         Whether ``value == lower`` is allowed.
     unit : str, optional
         Shown in the message, e.g. ``"km/h"``.
+    allow_inf : bool, default False
+        Accept ``+inf`` as well (for a parameter whose infinity means "absent", such as a bump-stop
+        gap); needs ``upper=inf``. NaN and ``-inf`` are still rejected.
 
     Returns
     -------
@@ -104,21 +139,37 @@ def check_real(
     Traceback (most recent call last):
     ...
     ValueError: ms must be a finite real number > 0 (kg); got -3.0
+    >>> check_real("gap", float("inf"), lower=0, allow_inf=True)
+    inf
+    >>> check_real("gap", -1, lower=0, allow_inf=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: gap must be a real number in [0, inf]; got -1.0
     """
-    rule = _rule(name, lower, upper, inclusive, unit)
+    if allow_inf and upper != math.inf:
+        raise ValueError(f"allow_inf needs upper=inf; got upper={upper!r}")
+    rule = _rule(name, lower, upper, inclusive, unit, allow_inf)
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ValueError(f"{rule}; got {value!r} of type {type(value).__name__}")
     try:
         x = float(value)
     except OverflowError:  # an int beyond the float range, e.g. 10**400
         raise ValueError(f"{rule}; got an integer too large for a float ({len(str(abs(math.trunc(value))))} digits)") from None
-    if not math.isfinite(x) or x < lower or (x == lower and not inclusive) or x > upper:
+    finite = math.isfinite(x) or (allow_inf and x == math.inf)
+    if not finite or x < lower or (x == lower and not inclusive) or x > upper:
         raise ValueError(f"{rule}; got {x!r}")
     return x
 
 
 def check_real_array(
-    name: str, value: object, *, lower: float = -math.inf, upper: float = math.inf, inclusive: bool = True, unit: str | None = None
+    name: str,
+    value: object,
+    *,
+    lower: float = -math.inf,
+    upper: float = math.inf,
+    inclusive: bool = True,
+    unit: str | None = None,
+    allow_inf: bool = False,
 ) -> np.ndarray:
     """Array form of :func:`check_real`: a float array (scalars become 0-d arrays).
 
@@ -133,7 +184,9 @@ def check_real_array(
     ...
     ValueError: r must be a finite real number >= 0; got -2.0 (2 invalid entries)
     """
-    rule = _rule(name, lower, upper, inclusive, unit)
+    if allow_inf and upper != math.inf:
+        raise ValueError(f"allow_inf needs upper=inf; got upper={upper!r}")
+    rule = _rule(name, lower, upper, inclusive, unit, allow_inf)
     try:
         arr = np.asarray(value)
     except (OverflowError, ValueError) as exc:  # ragged lists, huge Python ints
@@ -143,7 +196,8 @@ def check_real_array(
     arr = arr.astype(float, copy=False)
     # One pass for the common, valid case; the details only when it fails.
     with np.errstate(invalid="ignore"):
-        ok = np.isfinite(arr) & ((arr >= lower) if inclusive else (arr > lower)) & (arr <= upper)
+        finite = np.isfinite(arr) | (arr == np.inf) if allow_inf else np.isfinite(arr)
+        ok = finite & ((arr >= lower) if inclusive else (arr > lower)) & (arr <= upper)
     if not ok.all():
         bad = ~ok
         first = float(arr[bad].flat[0])  # a plain float in the message, not np.float64(...)
@@ -175,12 +229,16 @@ def check_integer(name: str, value: object, lower: int, upper: int | None = None
 
 
 def check_parameter(name: str, value: object) -> float:
-    """A model symbol (alpha, eps, xi, y0, r) checked against its rule in :data:`PARAMETERS`.
+    """A model symbol (alpha, eps, xi, y0, r or a suspension part) checked against its rule in :data:`PARAMETERS`.
 
     Examples
     --------
     >>> check_parameter("xi", 0)
     0.0
+    >>> check_parameter("rebound_ratio", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: rebound_ratio must be a finite real number in (0, 100]; got 0.0
     >>> check_parameter("alpha", 0)
     Traceback (most recent call last):
     ...

@@ -30,12 +30,13 @@ from typing import Any
 
 import numpy as np
 
+from qcsep._validate import TYRE_DAMPING_MAX as TYRE_DAMPING_MAX  # re-exported: the figures read it here
 from qcsep._validate import check_parameter, check_parameter_array, check_real, check_real_array
 from qcsep.suspension import Suspension, check_suspension
 
-#: The largest tyre damping accepted: ct = kt / omega_s, far beyond any tyre (typical 0.002-0.03, see
-#: :func:`typical_tyre_damping`).
-TYRE_DAMPING_MAX = 1.0
+# TYRE_DAMPING_MAX (ct = kt / omega_s, far beyond any tyre) lives in qcsep._validate beside the rule of
+# Suspension.tyre_damping, so the linear model and the car accept one range.
+
 #: Above this r the quintic's coefficients (powers up to r^10) would overflow a float.
 R_MAX = 1e6
 
@@ -52,7 +53,7 @@ def check_tyre_damping(value: object) -> float:
     ...
     ValueError: tyre_damping must be a finite real number in [0, 1]; got -0.1
     """
-    return check_real("tyre_damping", value, lower=0.0, upper=TYRE_DAMPING_MAX)
+    return check_parameter("tyre_damping", value)
 
 
 def typical_tyre_damping(ct_n_s_per_m: float, kt_n_per_m: float, *, body_frequency_hz: float) -> float:
