@@ -37,14 +37,24 @@ array([ 8.51 , 13.626])
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import types
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 
 import numpy as np
 
-from qcsep._validate import PARAMETER_MAX, check_instance, check_parameter_array, check_real, check_real_array
+from qcsep._validate import (
+    BUMP_STOP_STIFFNESS_MAX,
+    PARAMETER_MAX,
+    REBOUND_RATIO_MAX,
+    TYRE_DAMPING_MAX,
+    check_instance,
+    check_parameter_array,
+    check_real,
+    check_real_array,
+)
 from qcsep.suspension import Suspension
 
 __all__ = ["QuarterCar", "Scales", "PRESETS", "preset", "frequency_ratio", "road_speed_kmh"]
@@ -120,9 +130,23 @@ class QuarterCar:
     kt : float
         Tire vertical stiffness, N/m, > 0.
     cs : float
-        Suspension damping at the wheel, N s/m, >= 0 (0 is an undamped car).
+        Suspension damping at the wheel, N s/m, >= 0 (0 is an undamped car); the damping in bump
+        (compression) when ``cs_rebound_n_s_per_m`` is given.
     g : float, default 9.81
         Gravitational acceleration, m/s^2, in (0, 100].
+    ct_n_s_per_m : float, default 0.0
+        Tyre damping coefficient, N s/m, >= 0 (passenger tyres: about 100-500). 0: no tyre damper.
+    bump_stop_gap_m : float, default inf
+        Suspension compression from static equilibrium at which the bump stop engages, m, in [0, inf].
+        inf: no bump stop.
+    k_bump_n_per_m : float, default 0.0
+        Bump-stop stiffness at the wheel, N/m, >= 0 (added to ks beyond the gap). 0: no bump stop.
+    cs_rebound_n_s_per_m : float, optional
+        Damping in rebound (extension), N s/m, > 0; needs ``cs > 0``. By default the damper is
+        symmetric (the same as ``cs``).
+
+    The part parameters are keyword-only and map to the fields of the same idea of
+    :class:`~qcsep.Suspension` (see :meth:`nondimensional`).
 
     Raises
     ------
@@ -131,7 +155,9 @@ class QuarterCar:
         physical, which usually means a unit mistake: the static tire deflection
         (ms + mu) g / kt must lie in ``STATIC_TIRE_DEFLECTION_RANGE_MM`` (0.1-300 mm) and
         the body natural frequency sqrt(ks / ms) / (2 pi) in ``BODY_FREQUENCY_RANGE_HZ``
-        (0.3-20 Hz). The message names the parameter, the range and the value.
+        (0.3-20 Hz). The message names the parameter, the range and the value. Also if a part
+        is out of the range of its nondimensional parameter (e.g. ``ct_n_s_per_m`` above
+        kt / omega_s), or ``cs_rebound_n_s_per_m`` is given with ``cs = 0``.
 
     Examples
     --------
@@ -149,6 +175,10 @@ class QuarterCar:
     Traceback (most recent call last):
     ...
     ValueError: kt is softer than a tire can be: ... got 22072.5 mm (kt = 200 N/m, ...
+    >>> QuarterCar(ms=400, mu=50, ks=25_600, kt=200_000, cs=1920, k_bump_n_per_m=-5)
+    Traceback (most recent call last):
+    ...
+    ValueError: k_bump_n_per_m must be a finite real number >= 0 (N/m); got -5.0
     """
 
     ms: float
@@ -157,13 +187,32 @@ class QuarterCar:
     kt: float
     cs: float
     g: float = 9.81
+    _: KW_ONLY
+    ct_n_s_per_m: float = 0.0
+    bump_stop_gap_m: float = math.inf
+    k_bump_n_per_m: float = 0.0
+    cs_rebound_n_s_per_m: float | None = None
 
     def __post_init__(self) -> None:
         for name, unit in (("ms", "kg"), ("mu", "kg"), ("ks", "N/m"), ("kt", "N/m")):
             object.__setattr__(self, name, check_real(name, getattr(self, name), lower=0.0, inclusive=False, unit=unit))
         object.__setattr__(self, "cs", check_real("cs", self.cs, lower=0.0, unit="N s/m"))
         object.__setattr__(self, "g", check_real("g", self.g, lower=0.0, inclusive=False, upper=GRAVITY_MAX, unit="m/s^2"))
+        # The parts: inf is "no bump stop", None "the same damping in rebound as in bump".
+        parts = [("ct_n_s_per_m", "N s/m", {}), ("bump_stop_gap_m", "m", dict(allow_inf=True)), ("k_bump_n_per_m", "N/m", {})]
+        if self.cs_rebound_n_s_per_m is not None:
+            parts.append(("cs_rebound_n_s_per_m", "N s/m", dict(inclusive=False)))
+        for name, unit, rule in parts:
+            object.__setattr__(self, name, check_real(name, getattr(self, name), lower=0.0, unit=unit, **rule))
         self._check_physical()
+        self._check_parts()
+
+    def __repr__(self) -> str:
+        # A car without parts prints as it always has (doctests and notebooks show it); parts only when set.
+        shown = [f"{name}={getattr(self, name)!r}" for name in ("ms", "mu", "ks", "kt", "cs", "g")]
+        defaults = {"ct_n_s_per_m": 0.0, "bump_stop_gap_m": math.inf, "k_bump_n_per_m": 0.0, "cs_rebound_n_s_per_m": None}
+        shown += [f"{name}={getattr(self, name)!r}" for name, default in defaults.items() if getattr(self, name) != default]
+        return f"QuarterCar({', '.join(shown)})"
 
     def _check_physical(self) -> None:
         # The nondimensional car must exist (qcsep._validate.PARAMETER_MAX); the message names the
@@ -199,6 +248,46 @@ class QuarterCar:
                 "Stiffnesses are in N/m (25 kN/m = 25000), masses in kg."
             )
 
+    def _check_parts(self) -> None:
+        # Each part must exist as a nondimensional one (qcsep._validate.PARAMETERS); the message names the
+        # SI parameter that was given. A rebound damping on a car without a damper has no ratio to bump.
+        if self.cs_rebound_n_s_per_m is not None and self.cs == 0.0:
+            raise ValueError(
+                f"cs_rebound_n_s_per_m = {self.cs_rebound_n_s_per_m:g} N s/m needs cs > 0: the model scales the "
+                "damper's bump damping cs by cs_rebound / cs in rebound, and with cs = 0 there is nothing to scale. "
+                "Give the bump damping as cs, or leave cs_rebound_n_s_per_m out."
+            )
+        omega_s = math.sqrt(self.ks / self.ms)
+        limits = [
+            (
+                "ct_n_s_per_m",
+                "the tyre damping eta_t = ct omega_s / kt",
+                self.ct_n_s_per_m * omega_s / self.kt,
+                TYRE_DAMPING_MAX,
+                f"ct = {self.ct_n_s_per_m:g} N s/m, kt = {self.kt:g} N/m, omega_s = {omega_s:.6g} rad/s. Damping is in N s/m",
+            ),
+            (
+                "k_bump_n_per_m",
+                "the bump-stop stiffness k_bump / ks",
+                self.k_bump_n_per_m / self.ks,
+                BUMP_STOP_STIFFNESS_MAX,
+                f"k_bump = {self.k_bump_n_per_m:g} N/m, ks = {self.ks:g} N/m",
+            ),
+        ]
+        if self.cs_rebound_n_s_per_m is not None:
+            limits.append(
+                (
+                    "cs_rebound_n_s_per_m",
+                    "the rebound ratio cs_rebound / cs",
+                    self.cs_rebound_n_s_per_m / self.cs,
+                    REBOUND_RATIO_MAX,
+                    f"cs_rebound = {self.cs_rebound_n_s_per_m:g} N s/m, cs = {self.cs:g} N s/m",
+                )
+            )
+        for name, what, value, most, given in limits:
+            if value > most:
+                raise ValueError(f"{name} is out of range: {what} must be at most {most:g}; got {value:.6g} ({given})")
+
     @property
     def scales(self) -> Scales:
         """The :class:`Scales` (omega_s, delta, ms) of this car."""
@@ -231,16 +320,32 @@ class QuarterCar:
         -------
         Suspension
             alpha = sqrt(eps kt / ks), eps = ms / mu, xi = cs / (2 sqrt(ks ms)),
-            y0 = amplitude / delta.
+            y0 = amplitude / delta, and the parts: tyre_damping = ct omega_s / kt,
+            bump_stop_gap = gap / delta, bump_stop_stiffness = k_bump / ks,
+            rebound_ratio = cs_rebound / cs (1 without a rebound damping).
 
         Examples
         --------
         >>> preset("sedan").nondimensional(amplitude_mm=22.0725).y0
         1.0
+        >>> preset("sedan", parts=True).nondimensional()  # doctest: +NORMALIZE_WHITESPACE
+        Suspension(alpha=7.905694150420948, eps=8.0, xi=0.3, y0=1.0, tyre_damping=0.008,
+                   bump_stop_gap=2.718314644920149, bump_stop_stiffness=5.0, rebound_ratio=2.5)
         """
         eps = self.ms / self.mu
-        y0 = 1.0 if amplitude_mm is None else _amplitude_ratio(amplitude_mm, self.scales)
-        return Suspension(alpha=math.sqrt(eps * self.kt / self.ks), eps=eps, xi=self.cs / (2.0 * math.sqrt(self.ks * self.ms)), y0=y0)
+        scales = self.scales
+        y0 = 1.0 if amplitude_mm is None else _amplitude_ratio(amplitude_mm, scales)
+        rebound = 1.0 if self.cs_rebound_n_s_per_m is None else self.cs_rebound_n_s_per_m / self.cs
+        return Suspension(
+            alpha=math.sqrt(eps * self.kt / self.ks),
+            eps=eps,
+            xi=self.cs / (2.0 * math.sqrt(self.ks * self.ms)),
+            y0=y0,
+            tyre_damping=self.ct_n_s_per_m * scales.omega_s / self.kt,
+            bump_stop_gap=self.bump_stop_gap_m / scales.delta,
+            bump_stop_stiffness=self.k_bump_n_per_m / self.ks,
+            rebound_ratio=rebound,
+        )
 
     @classmethod
     def from_nondimensional(cls, suspension: Suspension, scales: Scales) -> QuarterCar:
@@ -258,26 +363,50 @@ class QuarterCar:
         -------
         QuarterCar
             ms = scales.ms, mu = ms / eps, ks = ms omega_s^2, kt = alpha^2 ks / eps,
-            cs = 2 xi ms omega_s and g = alpha^2 omega_s^2 delta / (1 + eps).
+            cs = 2 xi ms omega_s and g = alpha^2 omega_s^2 delta / (1 + eps); the parts
+            ct = tyre_damping kt / omega_s, gap = bump_stop_gap delta,
+            k_bump = bump_stop_stiffness ks and cs_rebound = rebound_ratio cs (None when
+            rebound_ratio = 1: a symmetric damper).
 
         Raises
         ------
         ValueError
             If the result is not a physical car (see :class:`QuarterCar`), e.g. when
-            ``scales`` were made up and imply a strange g.
+            ``scales`` were made up and imply a strange g, or if ``rebound_ratio != 1`` with
+            ``xi = 0`` (a damper that does not damp in bump has no rebound ratio in SI units).
 
         Examples
         --------
         >>> car = QuarterCar.from_nondimensional(Suspension(6, 9, 0.15), Scales(10.0, 0.025, 4500))
         >>> car.mu, car.ks, car.kt, car.cs, car.g
         (500.0, 450000.0, 1800000.0, 13500.0, 9.0)
+        >>> car = QuarterCar.from_nondimensional(Suspension(6, 9, 0.15, bump_stop_gap=2.0, rebound_ratio=2.0), Scales(10.0, 0.025, 4500))
+        >>> car.bump_stop_gap_m, car.cs_rebound_n_s_per_m
+        (0.05, 27000.0)
         """
         check_instance("suspension", suspension, Suspension)
         _check_scales(scales)
         a2, eps, xi = suspension.alpha**2, suspension.eps, suspension.xi
         ws, ms = scales.omega_s, scales.ms
         ks = ms * ws * ws
-        return cls(ms=ms, mu=ms / eps, ks=ks, kt=a2 * ks / eps, cs=2.0 * xi * ms * ws, g=a2 * ws * ws * scales.delta / (1.0 + eps))
+        kt, cs = a2 * ks / eps, 2.0 * xi * ms * ws
+        if suspension.rebound_ratio != 1.0 and xi == 0.0:
+            raise ValueError(
+                f"rebound_ratio = {suspension.rebound_ratio:g} needs xi > 0: the rebound damping is xi * rebound_ratio, "
+                "and with xi = 0 the SI car has no bump damping cs to scale (cs_rebound_n_s_per_m needs cs > 0)"
+            )
+        return cls(
+            ms=ms,
+            mu=ms / eps,
+            ks=ks,
+            kt=kt,
+            cs=cs,
+            g=a2 * ws * ws * scales.delta / (1.0 + eps),
+            ct_n_s_per_m=suspension.tyre_damping * kt / ws,
+            bump_stop_gap_m=suspension.bump_stop_gap * scales.delta,
+            k_bump_n_per_m=suspension.bump_stop_stiffness * ks,
+            cs_rebound_n_s_per_m=None if suspension.rebound_ratio == 1.0 else suspension.rebound_ratio * cs,
+        )
 
 
 def _amplitude_ratio(amplitude_mm: float, scales: Scales) -> float:
@@ -296,8 +425,28 @@ _PRESET_VALUES = {
 #: Read-only mapping of preset name to :class:`QuarterCar`; see :func:`preset` for the values.
 PRESETS: Mapping[str, QuarterCar] = types.MappingProxyType({name: QuarterCar(*values) for name, values in _PRESET_VALUES.items()})
 
+# The suspension parts of each preset, for preset(name, parts=True); kept apart so that PRESETS stay the
+# paper's kind of car. Typical ranges as quoted in vehicle-dynamics and damper textbooks (e.g. Gillespie,
+# "Fundamentals of Vehicle Dynamics"; Dixon, "The Shock Absorber Handbook"; Milliken, "Race Car Vehicle
+# Dynamics"), not measurements of any car:
+# * tyre damping ct: about 100-500 N s/m for a passenger tyre; the truck's two tyres are given about the
+#   passenger value scaled with their stiffness (an estimate).
+# * bump stop: engages after about 40-80 mm of compression from static, a progressive rubber or polyurethane
+#   stop whose stiffness is here one linear value of about 3-10 ks. The race car's 25 mm is an estimate for a
+#   car with little wheel travel that reaches its stops often.
+# * rebound damping: about 2-3 times the bump damping for road cars (cs is then the bump damping); race dampers
+#   are closer to symmetric, here 1.5 (an estimate).
+# name: (ct N s/m, bump-stop gap m, k_bump N/m, cs_rebound N s/m)
+_PRESET_PARTS = {
+    "compact": (150.0, 0.050, 80_000.0, 3_250.0),  # k_bump = 5 ks, rebound 2.5 cs
+    "sedan": (200.0, 0.060, 128_000.0, 4_800.0),  # k_bump = 5 ks, rebound 2.5 cs
+    "suv": (300.0, 0.070, 190_000.0, 7_000.0),  # k_bump = 5 ks, rebound 2.5 cs
+    "truck_axle": (1_500.0, 0.080, 1_350_000.0, 27_000.0),  # k_bump = 3 ks, rebound 2 cs
+    "race_car": (200.0, 0.025, 159_000.0, 4_200.0),  # k_bump = 3 ks, rebound 1.5 cs
+}
 
-def preset(name: str) -> QuarterCar:
+
+def preset(name: str, *, parts: bool = False) -> QuarterCar:
     """A representative quarter car of a vehicle class (g = 9.81 m/s^2).
 
     These are representative textbook values, not measurements of any specific model.
@@ -330,11 +479,30 @@ def preset(name: str) -> QuarterCar:
       stiff springs (3 Hz), light wheels and a stiff slick give a wheel hop above the
       passenger-car range, and race dampers run near xi = 0.5.
 
+    With ``parts=True`` the car also has typical parts, inside the textbook ranges (Gillespie;
+    Dixon, *The Shock Absorber Handbook*) of tyre damping 100-500 N s/m, a bump stop after
+    40-80 mm of compression at 3-10 ks, rebound damping 2-3 times the bump damping ``cs``;
+    the truck's ct and the race car's gap and rebound ratio are estimates outside them:
+
+    ==========  =====  ===  ======  ==========  ======  =====  ==========  ==========
+    name        ct     gap  k_bump  cs_rebound  eta_t   gap    k_bump/ks   cs_reb/cs
+    unit        N s/m  mm   kN/m    N s/m               delta
+    ==========  =====  ===  ======  ==========  ======  =====  ==========  ==========
+    compact       150   50      80        3250  0.0064   2.96           5        2.5
+    sedan         200   60     128        4800  0.0080   2.72           5        2.5
+    suv           300   70     190        7000  0.0096   3.02           5        2.5
+    truck_axle   1500   80    1350       27000  0.0083   2.94           3        2.0
+    race_car      200   25     159        4200  0.0134   4.08           3        1.5
+    ==========  =====  ===  ======  ==========  ======  =====  ==========  ==========
+
     Parameters
     ----------
     name : str
         One of ``"compact"``, ``"sedan"``, ``"suv"``, ``"truck_axle"``, ``"race_car"``
         (the keys of ``PRESETS``).
+    parts : bool, default False
+        Add the typical tyre damper, bump stop and rebound damping of the table above. By
+        default the car has none (the paper's model), exactly as in ``PRESETS``.
 
     Returns
     -------
@@ -344,15 +512,24 @@ def preset(name: str) -> QuarterCar:
     --------
     >>> preset("truck_axle")
     QuarterCar(ms=4500.0, mu=500.0, ks=450000.0, kt=1800000.0, cs=13500.0, g=9.81)
+    >>> preset("sedan", parts=True)  # doctest: +NORMALIZE_WHITESPACE
+    QuarterCar(ms=400.0, mu=50.0, ks=25600.0, kt=200000.0, cs=1920.0, g=9.81, ct_n_s_per_m=200.0,
+               bump_stop_gap_m=0.06, k_bump_n_per_m=128000.0, cs_rebound_n_s_per_m=4800.0)
     >>> preset("bus")
     Traceback (most recent call last):
     ...
     ValueError: unknown preset 'bus'; allowed: compact, sedan, suv, truck_axle, race_car
     """
     try:
-        return PRESETS[name]
+        car = PRESETS[name]
     except (KeyError, TypeError):
         raise ValueError(f"unknown preset {name!r}; allowed: {', '.join(PRESETS)}") from None
+    if not isinstance(parts, bool):
+        raise ValueError(f"parts must be True or False; got {parts!r}")
+    if not parts:
+        return car
+    ct, gap, k_bump, cs_rebound = _PRESET_PARTS[name]
+    return dataclasses.replace(car, ct_n_s_per_m=ct, bump_stop_gap_m=gap, k_bump_n_per_m=k_bump, cs_rebound_n_s_per_m=cs_rebound)
 
 
 def frequency_ratio(speed_kmh, wavelength_m: float, *, scales: Scales) -> np.ndarray:

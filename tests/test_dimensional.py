@@ -74,7 +74,8 @@ def test_preset_round_trip_dimensional_nondimensional_dimensional(name):
     suspension, scales = car.nondimensional(), car.scales
     back = QuarterCar.from_nondimensional(suspension, scales)
     for field in dataclasses.fields(QuarterCar):
-        assert getattr(back, field.name) == pytest.approx(getattr(car, field.name), rel=1e-12, abs=0)
+        expected = getattr(car, field.name)  # None: a symmetric damper (cs_rebound_n_s_per_m not given)
+        assert getattr(back, field.name) == (None if expected is None else pytest.approx(expected, rel=1e-12, abs=0))
 
 
 @settings(max_examples=300, deadline=None)
@@ -205,7 +206,8 @@ def test_preset_table_in_the_docstring_matches_the_presets():
     for line in qcsep.dimensional.preset.__doc__.splitlines():
         parts = line.split()
         if parts and parts[0] in PRESETS:
-            rows[parts[0]] = [float(p) for p in parts[1:]]
+            # The first table is the cars; the second, their suspension parts (tests/test_suspension_parts.py).
+            rows.setdefault(parts[0], [float(p) for p in parts[1:]])
     assert set(rows) == set(PRESETS)
     for name, (ms, mu, ks_kn, kt_kn, cs, f_s, f_hop, eps, alpha, xi, delta_mm) in rows.items():
         car = preset(name)
