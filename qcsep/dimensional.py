@@ -41,7 +41,7 @@ import dataclasses
 import math
 import types
 from collections.abc import Mapping
-from dataclasses import KW_ONLY, dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -187,11 +187,11 @@ class QuarterCar:
     kt: float
     cs: float
     g: float = 9.81
-    _: KW_ONLY
-    ct_n_s_per_m: float = 0.0
-    bump_stop_gap_m: float = math.inf
-    k_bump_n_per_m: float = 0.0
-    cs_rebound_n_s_per_m: float | None = None
+    # Keyword-only: PRESETS and older code build a QuarterCar from six positional numbers.
+    ct_n_s_per_m: float = field(default=0.0, kw_only=True)
+    bump_stop_gap_m: float = field(default=math.inf, kw_only=True)
+    k_bump_n_per_m: float = field(default=0.0, kw_only=True)
+    cs_rebound_n_s_per_m: float | None = field(default=None, kw_only=True)
 
     def __post_init__(self) -> None:
         for name, unit in (("ms", "kg"), ("mu", "kg"), ("ks", "N/m"), ("kt", "N/m")):

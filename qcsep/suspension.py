@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import KW_ONLY, dataclass
+from dataclasses import dataclass, field
 
 from qcsep._validate import check_instance, check_parameter
 
@@ -100,16 +100,16 @@ class Suspension:
     eps: float
     xi: float
     y0: float = 1.0
-    _: KW_ONLY
-    tyre_damping: float = 0.0
-    bump_stop_gap: float = math.inf
-    bump_stop_stiffness: float = 0.0
-    rebound_ratio: float = 1.0
+    # The parts are keyword-only, so that a positional tuple of the paper's four numbers keeps its meaning.
+    tyre_damping: float = field(default=0.0, kw_only=True)
+    bump_stop_gap: float = field(default=math.inf, kw_only=True)
+    bump_stop_stiffness: float = field(default=0.0, kw_only=True)
+    rebound_ratio: float = field(default=1.0, kw_only=True)
 
     def __post_init__(self) -> None:
         # Frozen dataclass: normalise through object.__setattr__ so fields are plain floats.
-        for field in dataclasses.fields(self):
-            object.__setattr__(self, field.name, check_parameter(field.name, getattr(self, field.name)))
+        for f in dataclasses.fields(self):
+            object.__setattr__(self, f.name, check_parameter(f.name, getattr(self, f.name)))
 
     def __repr__(self) -> str:
         # The paper's car prints as it always has (doctests, notebooks and test ids show it); parts only when set.
