@@ -31,7 +31,7 @@ from qcsep.switching._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_
 from qcsep.switching.attractors import first_look
 from qcsep.switching.attractors import follow_motion as _steady  # the scalar path: the fields of a SteadyState
 from qcsep.suspension import Suspension
-from qcsep.switching.model import PHASE_ZERO, balancing, gap_row, mode_matrices, table
+from qcsep.switching.model import PHASE_ZERO, balancing, car_table, gap_row, mode_matrices, table
 
 _jit = _kernels._jit  # the one jit configuration
 
@@ -89,10 +89,11 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
 
 
 @_jit
-def _advance(mats, scale, gap, phase_zero, exits, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
+def _advance(mats, scale, rows, phase_zero, exits, r, y0, a2, eps, z0, seed, has_guess, tol, budget, out, kept, left):
     """One r-step of every lane: the fast path of ``settle`` (its first try, period 1) or SCALAR.
 
-    ``mats`` (L, 2, 7, 7) unbalanced mode matrices, ``gap`` (7,) the model's switching row and
+    ``mats`` (L, K, 7, 7) unbalanced mode matrices, ``rows`` (L, F, 7) the model's switching functions (row 0
+    the gap Xt - 1) and
     ``phase_zero`` (7,) its period start (unbalanced, :mod:`qcsep.switching.model`), ``exits`` the mode table's
     arrays (:func:`qcsep.switching._propagation_kernels.table_arrays`), ``scale`` (L, 7) their balancing (LAPACK
     gebal, as in ``_System``); ``z0`` the physical starts, ``seed`` the first Newton seed (L, 4);
@@ -139,9 +140,9 @@ def _advance(mats, scale, gap, phase_zero, exits, r, y0, a2, eps, z0, seed, has_
         out[lane, 0] = SCALAR
         out[lane, 9:12] = 0.0
         sc = scale[lane]
-        m = np.empty((2, 7, 7))
+        m = np.empty((mats.shape[1], 7, 7))
         norm = 0.0
-        for mode in range(2):
+        for mode in range(mats.shape[1]):
             for j in range(7):
                 col = 0.0
                 for i in range(7):
@@ -155,10 +156,11 @@ def _advance(mats, scale, gap, phase_zero, exits, r, y0, a2, eps, z0, seed, has_
         n = max(_MIN_STEPS, math.ceil(steps))
         h = period / n
         hh = 0.5 * h
-        row = gap * sc  # the model's switching row and period start (qcsep.switching.model), balanced
+        balanced_rows = rows[lane] * sc  # the model's switching functions and period start (qcsep.switching.model), balanced
+        row = balanced_rows[0]
         v_start = phase_zero / sc
         chunk = min(_CHUNK, n)
-        S = _kernels.system(m, row.reshape((1, 7)), exits, hh, chunk)
+        S = _kernels.system(m, balanced_rows, exits, hh, chunk)
         # settle's seeds at its first try: the predictor (if there is one), then the start itself
         shots = 0
         for attempt in range(2 if has_guess[lane] else 1):
@@ -206,8 +208,12 @@ def _advance(mats, scale, gap, phase_zero, exits, r, y0, a2, eps, z0, seed, has_
 
 
 @_jit
-def _linear_starts(alpha, eps, xi, y0, r):
-    """``linear_steady_start`` of every lane (L, 4), and where it exists (False at an undamped resonance)."""
+def _linear_starts(alpha, eps, xi, y0, r, eta):
+    """``linear_steady_start`` of every lane (L, 4), and where it exists (False at an undamped resonance).
+
+    ``eta``: the tyre damping (its force is linear in contact, alpha^2 (1 + i eta r) per unit Xt); the
+    other parts only seed the shooting here (bump damping, no stop).
+    """
     lanes = r.size
     out = np.zeros((lanes, 4))
     ok = np.zeros(lanes, dtype=np.bool_)
@@ -217,12 +223,13 @@ def _linear_starts(alpha, eps, xi, y0, r):
         a2, rl = alpha[lane] ** 2, r[lane]
         d = 1.0 + 2j * xi * rl
         mat[0, 0], mat[0, 1] = d - rl * rl, -d
-        mat[1, 0], mat[1, 1] = -eps * d, eps * d + a2 - rl * rl
+        tyre = a2 if eta == 0.0 else a2 * (1.0 + 1j * eta * rl)
+        mat[1, 0], mat[1, 1] = -eps * d, eps * d + tyre - rl * rl
         big = max(max(abs(mat[0, 0]), abs(mat[0, 1])), max(abs(mat[1, 0]), abs(mat[1, 1])))
         if not abs(mat[0, 0] * mat[1, 1] - mat[0, 1] * mat[1, 0]) > 1e-14 * big**2:
             continue
         ok[lane] = True
-        rhs[1] = a2 * y0
+        rhs[1] = tyre * y0
         amp = np.linalg.solve(mat, rhs)  # LAPACK gesv, as linear.steady_state_amplitudes
         zs, zu = amp[0], amp[1]
         out[lane, 0], out[lane, 1], out[lane, 2], out[lane, 3] = zs.real, zu.real, -rl * zs.imag, -rl * zu.imag
@@ -239,8 +246,11 @@ def sweep_lanes(
     max_periods: int = 2000,
     max_multiple: int = 64,
     progress: bool | None = False,
+    parts: dict | None = None,
 ) -> dict[str, np.ndarray]:
     """Sweeps of lanes ``alpha[l]`` along ``r_paths[l]`` (L, K), all advanced one r at a time.
+
+    ``parts``: the suspension parts of every lane (keywords of :class:`qcsep.Suspension`; none: the paper's car).
 
     Returns arrays (L, K) in path order: max_xt, min_xt, amplitude, flight_fraction, min_tire_force,
     period (NaN: none), converged, kind (strings of :attr:`qcsep.Sweep.kind`) and state (L, K, 4).
@@ -250,14 +260,18 @@ def sweep_lanes(
     """
     alpha = np.asarray(alpha, dtype=float)
     lanes, steps = r_paths.shape
-    cars = [Suspension(float(a), eps, xi, y0) for a in alpha]
+    parts = dict(parts or {})
+    cars = [Suspension(float(a), eps, xi, y0, **parts) for a in alpha]
+    with_parts = len(table(1.0, 1.0, 0.0, 1.0, 1.0, **parts).modes) > 2
     shape = (lanes, steps)
     out = {name: np.empty(shape) for name in ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period")}
     out.update(converged=np.empty(shape, dtype=bool), kind=np.empty(shape, dtype="<U14"), state=np.empty((lanes, steps, 4)))
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
-    gap = gap_row(float(y0))
-    exits = _kernels.table_arrays(table(1.0, 1.0, 0.0, 1.0, 1.0))  # the paper car's two modes
+    gap = gap_row(float(y0))[None, None, :]
+    # The mode table's structure depends only on which parts there are: one for every lane.
+    exits = _kernels.table_arrays(table(1.0, 1.0, 0.0, 1.0, 1.0, **parts))
+    eta = float(parts.get("tyre_damping", 0.0))
     window = sweep_window(xi, max_multiple)
     z = np.empty((lanes, 4))
     hist_r, hist_z, hist_len = np.empty((lanes, 2)), np.empty((lanes, 2, 4)), np.zeros(lanes, dtype=int)
@@ -267,7 +281,7 @@ def sweep_lanes(
     kept = np.empty((lanes, max_multiple + 1, 7))  # what settle's recurrence test needs of a handed-over follow
     for k in progress_bar(range(steps), steps, "frequency sweep", progress):
         rk = np.ascontiguousarray(r_paths[:, k], dtype=float)
-        linear, exists = _linear_starts(alpha, float(eps), float(xi), float(y0), rk)
+        linear, exists = _linear_starts(alpha, float(eps), float(xi), float(y0), rk, eta)
         has_guess = np.zeros(lanes, dtype=bool)
         guess = np.empty((lanes, 4))
         if k == 0:
@@ -288,11 +302,15 @@ def sweep_lanes(
                 guess[secant] = z2 + (z2 - z1) * (rk[secant][:, None] - r2) / (r2 - r1)
         z0 = z.copy()
         seed = np.where(has_guess[:, None], guess, z0)
-        mats = mode_matrices(alpha, eps, xi, y0, rk)
+        if with_parts:
+            tables = [car_table(car, float(rl)) for car, rl in zip(cars, rk)]
+            mats, rows = np.stack([t.mats for t in tables]), np.stack([t.rows for t in tables])
+        else:
+            mats, rows = mode_matrices(alpha, eps, xi, y0, rk), np.broadcast_to(gap, (lanes, 1, 7))
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        _advance(mats, scale, gap, PHASE_ZERO, exits, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
+        _advance(mats, scale, np.ascontiguousarray(rows), PHASE_ZERO, exits, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):

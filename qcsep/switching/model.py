@@ -119,7 +119,7 @@ def mode_matrices(alpha, eps, xi, y0, r=None, forcing: str = "harmonic") -> np.n
 
 
 def balancing(mats: np.ndarray) -> np.ndarray:
-    """The balancing scale (7,) of one car's mode matrices (K, 7, 7), or (L, 7) of many lanes (L, 2, 7, 7).
+    """The balancing scale (7,) of one car's mode matrices (K, 7, 7), or (L, 7) of many lanes (L, K, 7, 7).
 
     One diagonal scaling by powers of 2 (exact) for all modes: LAPACK's gebal on ``sum_m |M_m|``,
     scaling only (what ``scipy.linalg.matrix_balance(permute=False, separate=True)`` returns,
@@ -136,7 +136,7 @@ def balancing(mats: np.ndarray) -> np.ndarray:
     mats = np.asarray(mats, dtype=float)
     if mats.ndim == 3:  # one car's modes (K, 7, 7): the paper's two, or more with suspension parts
         return scipy.linalg.lapack.dgebal(np.abs(mats).sum(axis=0), scale=1, permute=0)[3]
-    absm = np.abs(mats[:, 0]) + np.abs(mats[:, 1])
+    absm = np.abs(mats).sum(axis=1)
     return np.stack([scipy.linalg.lapack.dgebal(m, scale=1, permute=0)[3] for m in absm])
 
 
@@ -336,5 +336,15 @@ def table(
 
 def car_table(susp, r: float | None = None, forcing: str = "harmonic") -> Table:
     """The :class:`Table` of a :class:`qcsep.Suspension` (its parts included) at frequency ratio ``r``."""
-    parts = {name: getattr(susp, name) for name in ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness", "rebound_ratio") if hasattr(susp, name)}
-    return table(susp.alpha, susp.eps, susp.xi, susp.y0, r, forcing, **parts)
+    return table(
+        susp.alpha,
+        susp.eps,
+        susp.xi,
+        susp.y0,
+        r,
+        forcing,
+        tyre_damping=susp.tyre_damping,
+        bump_stop_gap=susp.bump_stop_gap,
+        bump_stop_stiffness=susp.bump_stop_stiffness,
+        rebound_ratio=susp.rebound_ratio,
+    )

@@ -482,7 +482,7 @@ def frequency_sweep(
     from qcsep.switching.lanes import sweep_lanes  # (numba: loaded on first use)
 
     # The sweep is one lane of the batched row engine: the atlas's rows are the same computation.
-    res = sweep_lanes(susp.eps, susp.xi, np.array([susp.alpha]), r[None, :], susp.y0, tol, max_periods, max_multiple, progress)
+    res = sweep_lanes(susp.eps, susp.xi, np.array([susp.alpha]), r[None, :], susp.y0, tol, max_periods, max_multiple, progress, susp.parts)
     names = ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force")
     return Sweep(
         r=r,
