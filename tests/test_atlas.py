@@ -450,3 +450,26 @@ def test_a_killed_local_worker_leaves_only_finished_blocks_marked(tmp_path):
         xr.testing.assert_identical(partial.drop_vars("row_complete").isel(alpha=[i]), reference.isel(alpha=[i]))
     finished = qcsep.atlas_to_zarr(store, **grid, chunk=1, workers=2, progress=False)
     xr.testing.assert_identical(finished.drop_vars("row_complete").load(), reference)
+
+
+def test_an_atlas_of_cars_with_parts_is_their_frequency_sweeps_and_keeps_them_in_its_attrs(tmp_path):
+    parts = dict(tyre_damping=0.05, rebound_ratio=2.5)
+    r = np.linspace(3.0, 7.0, 5)
+    ds = qcsep.atlas([4.0, 6.0], r, eps=4.0, xi=0.4, parts=parts, workers=1, progress=False)
+    assert ds.attrs["parts"] == "rebound_ratio=2.5, tyre_damping=0.05"
+    for i, alpha in enumerate((4.0, 6.0)):
+        car = qcsep.Suspension(alpha, 4.0, 0.4, **parts)
+        for direction in ("up", "down"):
+            sweep = qcsep.frequency_sweep(car, r, direction=direction, progress=False)
+            order = slice(None) if direction == "up" else slice(None, None, -1)
+            assert np.array_equal(ds[f"{direction}_max_xt"].values[0, 0, i], sweep.max_xt[order])
+    paper = qcsep.atlas([6.0], r, eps=4.0, xi=0.4, workers=1, progress=False)
+    assert paper.attrs["parts"] == "" and not np.array_equal(paper.up_flight_fraction.values, ds.up_flight_fraction.values[:, :, 1:])
+    with pytest.raises(ValueError, match="parts has unknown name"):
+        qcsep.atlas([4.0], [3.0], eps=4.0, xi=0.4, parts=dict(damping=1.0), progress=False)
+    with pytest.raises(ValueError, match=r"rebound_ratio must be a finite real number in \(0, 100\]"):
+        qcsep.atlas([4.0], [3.0], eps=4.0, xi=0.4, parts=dict(rebound_ratio=-1.0), progress=False)
+    store = tmp_path / "a.zarr"
+    qcsep.atlas_to_zarr(store, [4.0], r=[3.0, 4.0], eps=4.0, xi=0.4, parts=parts, progress=False)
+    with pytest.raises(ValueError, match="parts"):  # resuming with other parts would mix two cars in one store
+        qcsep.atlas_to_zarr(store, [4.0], r=[3.0, 4.0], eps=4.0, xi=0.4, progress=False)

@@ -169,3 +169,37 @@ def test_every_reported_periodic_orbit_closes_under_the_reference(eta, gap, kapp
         return
     sample = pr.poincare(car, r, np.asarray(ss.state), ss.period_multiple)[-1]
     assert np.abs(sample - ss.state).max() <= 1e-8
+
+
+@pytest.mark.parametrize("name", ["tyre damping", "bump stop", "rebound", "all three"])
+def test_a_car_with_parts_on_a_sampled_road_switches_where_the_reference_does(name, monkeypatch):
+    """simulate_road with parts against the reference driven over the same piecewise-linear road."""
+    part_si = {
+        "tyre damping": dict(ct_n_s_per_m=600.0),
+        "bump stop": dict(bump_stop_gap_m=0.012, k_bump_n_per_m=80_000.0),
+        "rebound": dict(cs_rebound_n_s_per_m=3000.0),
+        "all three": dict(ct_n_s_per_m=600.0, bump_stop_gap_m=0.012, k_bump_n_per_m=80_000.0, cs_rebound_n_s_per_m=3000.0),
+    }[name]
+    car = qcsep.QuarterCar(ms=275.0, mu=35.0, ks=16_000.0, kt=180_000.0, cs=1_000.0, **part_si)
+    susp, scales = car.nondimensional(), car.scales
+    rng = np.random.default_rng(7)
+    x = np.arange(0.0, 12.0, 0.1)
+    height = np.cumsum(rng.normal(0.0, 0.006, x.size))  # a rough road: the wheel hops
+    speed_kmh = 60.0
+    resp = qcsep.simulate_road(car, qcsep.RoadProfile(x, height), speed_kmh=speed_kmh, progress=False)
+    v = speed_kmh / 3.6
+    tau = scales.omega_s * x / v
+    road = height / scales.delta
+
+    def piecewise_linear_road(_car, _r, t):
+        i = np.clip(np.searchsorted(tau, t, side="right") - 1, 0, tau.size - 2)
+        slope = (road[i + 1] - road[i]) / (tau[i + 1] - tau[i])
+        return road[i] + slope * (t - tau[i]), slope, 0.0 * t
+
+    monkeypatch.setattr(pr, "_road", piecewise_linear_road)
+    run = pr.simulate(susp, 1.0, np.array([road[0], road[0], 0.0, 0.0]), float(tau[-1]), max_step=float(np.diff(tau).min()) / 8)
+    want = [(t / scales.omega_s, KINDS[(n, old, new)]) for t, n, old, new in run.events]
+    got = [(e.time_s, e.kind) for e in resp.events]
+    assert len(want) > 4 and [k for _, k in got] == [k for _, k in want]
+    assert np.abs(np.array([t for t, _ in got]) - np.array([t for t, _ in want])).max() * scales.omega_s <= 1e-8
+    assert resp.tire_force_n.min() >= 0.0

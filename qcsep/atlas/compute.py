@@ -148,7 +148,7 @@ def _require():
 # --------------------------------------------------------------------------- the row engine
 
 
-def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> dict[str, np.ndarray]:
+def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float, parts: dict | None = None) -> dict[str, np.ndarray]:
     """Up and down sweeps of every row (one alpha, all r); arrays of shape (alpha.size, r.size), r ascending.
 
     The one seam of the nonlinear work: the batched row engine (:func:`qcsep.switching.lanes.sweep_lanes`)
@@ -160,7 +160,7 @@ def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: flo
     r = np.sort(np.asarray(r, dtype=float))
     lanes = np.concatenate([alpha, alpha]).astype(float)
     paths = np.concatenate([np.broadcast_to(r, (alpha.size, r.size)), np.broadcast_to(r[::-1], (alpha.size, r.size))])
-    res = sweep_lanes(eps, xi, lanes, paths, y0)
+    res = sweep_lanes(eps, xi, lanes, paths, y0, parts=parts)
     out = {}
     for direction, rows, order in (("up", slice(0, alpha.size), slice(None)), ("down", slice(alpha.size, None), slice(None, None, -1))):
         out[f"{direction}_max_xt"] = res["max_xt"][rows, order].copy()
@@ -172,22 +172,28 @@ def _sweep_rows(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: flo
     return out
 
 
-def _count_attractors(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float) -> np.ndarray:
+def _count_attractors(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float, parts: dict | None = None) -> np.ndarray:
     """len(qcsep.attractors(car, r)) of every cell (default starts and seed); 0 at xi = 0, where nothing attracts."""
     counts = np.zeros((alpha.size, r.size), dtype=np.int16)
     if xi == 0:
         return counts
     for i, a in enumerate(alpha):
-        car = Suspension(float(a), eps, xi, y0)
+        car = Suspension(float(a), eps, xi, y0, **(parts or {}))
         counts[i] = [len(find_attractors(car, float(ri))) for ri in r]
     return counts
 
 
-def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float, attractors: bool = False) -> dict[str, np.ndarray]:
-    """Every atlas variable on one block of rows, shape (alpha.size, r.size). Runs on a worker."""
-    out = _sweep_rows(eps, xi, alpha, r, y0)
+def _compute_block(
+    eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: float, attractors: bool = False, parts: tuple = ()
+) -> dict[str, np.ndarray]:
+    """Every atlas variable on one block of rows, shape (alpha.size, r.size). Runs on a worker.
+
+    ``parts``: the suspension parts of every car, as (name, value) pairs; the linear variables stay the
+    paper's in-contact model (eq. 5), which the parts do not change below separation except for tyre damping.
+    """
+    out = _sweep_rows(eps, xi, alpha, r, y0, dict(parts))
     if attractors:
-        out["n_attractors"] = _count_attractors(eps, xi, alpha, r, y0)
+        out["n_attractors"] = _count_attractors(eps, xi, alpha, r, y0, dict(parts))
     out["linear_max_xt"] = np.stack([y0 * relative_amplitude(Suspension(float(a), eps, xi, y0), r) for a in alpha])
     out["linear_separated"] = is_separated(r[None, :], alpha[:, None], eps=eps, xi=xi, y0=y0)
     up, down = out["up_max_xt"], out["down_max_xt"]
@@ -199,6 +205,9 @@ def _compute_block(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray, y0: 
 
 # --------------------------------------------------------------------------- the grid and its tasks
 
+#: The suspension parts an atlas's cars can have (keywords of :class:`qcsep.Suspension`).
+PART_NAMES = ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness", "rebound_ratio")
+
 
 @dataclass(frozen=True)
 class _Grid:
@@ -209,6 +218,7 @@ class _Grid:
     y0: float
     chunk: int
     attractors: bool = False
+    parts: tuple = ()  # (name, value) pairs of the cars' suspension parts (none: the paper's car)
 
     @property
     def shape(self) -> tuple[int, int, int, int]:
@@ -225,7 +235,7 @@ class _Grid:
 
     def payload(self, task) -> tuple:
         ie, ix, a0, a1 = task
-        return (float(self.eps[ie]), float(self.xi[ix]), self.alpha[a0:a1], self.r, self.y0, self.attractors)
+        return (float(self.eps[ie]), float(self.xi[ix]), self.alpha[a0:a1], self.r, self.y0, self.attractors, self.parts)
 
     @property
     def variables(self) -> dict[str, tuple]:
@@ -261,8 +271,16 @@ def check_axis(name: str, values) -> np.ndarray:
     return arr
 
 
-def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
+def _grid(alpha, r, eps, xi, y0, chunk, attractors=False, parts=None) -> _Grid:
     grid_alpha = check_axis("alpha", alpha)
+    if parts is None:
+        parts = {}
+    if not isinstance(parts, dict):
+        raise TypeError(f"parts must be a dict of Suspension part parameters (e.g. dict(tyre_damping=0.02)); got {type(parts).__name__}")
+    unknown = sorted(set(parts) - set(PART_NAMES))
+    if unknown:
+        raise ValueError(f"parts has unknown name(s) {unknown}; allowed: {', '.join(PART_NAMES)}")
+    checked = Suspension(1.0, 1.0, 0.0, **parts).parts  # the Suspension's range checks, its messages
     if chunk is None:
         chunk = min(DEFAULT_CHUNK, math.ceil(grid_alpha.size / 4))
     return _Grid(
@@ -273,6 +291,7 @@ def _grid(alpha, r, eps, xi, y0, chunk, attractors=False) -> _Grid:
         y0=check_parameter("y0", y0),
         chunk=check_integer("chunk", chunk, 1),
         attractors=check_instance("attractors", attractors, bool),
+        parts=tuple(sorted(checked.items())),
     )
 
 
@@ -354,6 +373,7 @@ def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
             "bistable_rtol": BISTABLE_RTOL,
             "kinds": ", ".join(f"{code} = {kind}" for code, kind in enumerate(KINDS)),
             "attractors": int(grid.attractors),
+            "parts": ", ".join(f"{name}={value!r}" for name, value in grid.parts),
         },
     )
     for name, text in (("eps", "mass ratio"), ("xi", "damping ratio"), ("alpha", "stiffness ratio"), ("r", "frequency ratio")):
@@ -388,6 +408,7 @@ def atlas(
     workers: int | None = None,
     progress: bool = True,
     attractors: bool = False,
+    parts: dict | None = None,
 ) -> xarray.Dataset:
     """Nonlinear and linear steady states on the grid eps x xi x alpha x r, or of one real car over road speeds.
 
@@ -432,6 +453,11 @@ def atlas(
         the wheel stays on the road or hops on one orbit, about 1.5 s where it hops at
         higher r (measured at (3, 8, 0.08) on this 2-core machine), against 1-30 ms per
         steady state of the sweeps; that is 100-1000x the rest of the atlas.
+    parts : dict, optional
+        Suspension parts of every car of the grid, keywords of :class:`qcsep.Suspension`
+        (``tyre_damping``, ``bump_stop_gap``, ``bump_stop_stiffness``, ``rebound_ratio``); the sweeps
+        take them exactly, the linear variables stay the paper's eq. (5). A :class:`qcsep.QuarterCar`
+        brings its own. Stored in the ``parts`` attribute ("" for the paper's car).
 
     Returns
     -------
@@ -484,6 +510,9 @@ def atlas(
         car, given = alpha, dict(r=r, eps=eps, xi=xi, y0=y0)
         susp, speeds, r, wavelength = _car_axes(car, given, speed_kmh, wavelength_m, amplitude_mm)
         alpha, eps, xi, y0 = susp.alpha, susp.eps, susp.xi, susp.y0
+        if parts is not None:
+            raise TypeError("atlas(car, ...) takes the car's own parts (QuarterCar(..., ct_n_s_per_m=...)); do not pass parts")
+        parts = susp.parts
     else:
         road = dict(speed_kmh=speed_kmh, wavelength_m=wavelength_m, amplitude_mm=amplitude_mm)
         extra = sorted(name for name, value in road.items() if value is not None)
@@ -493,7 +522,7 @@ def atlas(
         if missing:
             raise TypeError(f"atlas() needs {missing} (or a QuarterCar as the first argument and speed_kmh=, wavelength_m=)")
         y0 = 1.0 if y0 is None else y0
-    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
+    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors, parts)
     workers = _check_execution(client, workers, progress)
     _check_memory(grid, workers, client, whole=True)
     data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in grid.variables.items()}
@@ -523,6 +552,7 @@ def atlas_to_zarr(
     workers: int | None = None,
     progress: bool = True,
     attractors: bool = False,
+    parts: dict | None = None,
 ) -> xarray.Dataset:
     """Compute :func:`atlas` block by block into a zarr store; resume a partly written one.
 
@@ -536,7 +566,7 @@ def atlas_to_zarr(
     store : str or os.PathLike or zarr store
         Where to write (a directory ``*.zarr`` for a path), in zarr format 2 with consolidated
         metadata.
-    alpha, r, eps, xi, y0, client, chunk, workers, progress, attractors
+    alpha, r, eps, xi, y0, client, chunk, workers, progress, attractors, parts
         As in :func:`atlas`; ``chunk`` is also the zarr chunk along alpha. On resume it
         defaults to the store's; ``attractors`` must be the store's.
 
@@ -569,7 +599,7 @@ def atlas_to_zarr(
     existing = _atlas_store.open_existing(xarray, store, _VARIABLES)
     if chunk is None and existing is not None:
         chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
-    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors)
+    grid = _grid(alpha, r, eps, xi, y0, chunk, attractors, parts)
     workers = _check_execution(client, workers, progress)
     _check_memory(grid, workers, client, whole=False)
     if existing is None:

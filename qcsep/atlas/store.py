@@ -138,5 +138,8 @@ def check_same_grid(existing, grid, store) -> None:
     if bool(existing.attrs.get("attractors", 0)) != grid.attractors:
         have = "with" if existing.attrs.get("attractors", 0) else "without"
         raise ValueError(f"store holds an atlas {have} n_attractors; resume with attractors={not grid.attractors}, or use a new path")
+    parts = ", ".join(f"{name}={value!r}" for name, value in grid.parts)
+    if existing.attrs.get("parts", "") != parts:
+        raise ValueError(f"store holds an atlas of cars with parts {existing.attrs.get('parts', '')!r}, not {parts!r}; use a new path")
     if int(existing.attrs.get("alpha_chunk", -1)) != grid.chunk:
         raise ValueError(f"store is chunked with chunk = {existing.attrs.get('alpha_chunk')!r}; resume with that chunk")

@@ -14,7 +14,7 @@ from threadpoolctl import threadpool_limits
 
 from qcsep._progress import progress_bar
 from qcsep._result_plots import PlotsRoadResponse
-from qcsep.switching.road_propagator import CONTACT, RoadSystem, substeps_needed
+from qcsep.switching.road_propagator import RoadSystem, substeps_needed
 from qcsep._validate import check_instance, check_real, check_real_array
 from qcsep.dimensional import KMH_PER_M_PER_S, QuarterCar
 
@@ -162,7 +162,7 @@ class RoadResponse(PlotsRoadResponse):
         for ev in self.events:
             if ev.kind == "lift-off":
                 since = ev.time_s
-            elif since is not None:
+            elif ev.kind == "touch-down" and since is not None:
                 intervals.append((since, ev.time_s))
                 since = None
         if since is not None:
@@ -316,18 +316,30 @@ def simulate_road(
         if bar is not None:
             bar.close()
     tau = np.arange(road.size) * system.h
-    t_sw = np.array([ts for ts, _ in switches])
-    after = np.array([1 - old for _, old in switches], dtype=np.int8)
+    table = system.table
+    t_sw = np.array([ts for ts, _, _ in switches])
+    z_sw = np.array([z for _, _, z in switches]).reshape(-1, 4)
+    # Each switch's new mode is the next one's old mode, the last one's the mode the run ends in.
+    olds = [old for _, old, _ in switches]
+    after = np.array(olds[1:] + [int(modes[-1])], dtype=np.int64)[: len(olds)]
     order = np.argsort(np.concatenate([tau, t_sw]), kind="stable")
     t_all = np.concatenate([tau, t_sw])[order] / scales.omega_s
     road_all = np.concatenate([road, np.interp(t_sw, tau, road)])[order]
-    wheel_all = np.concatenate([states[:, 1], np.interp(t_sw, tau, road) + 1.0])[order]
-    contact = np.concatenate([modes, after])[order] == CONTACT
+    wheel_all = np.concatenate([states[:, 1], z_sw[:, 1]])[order]
+    contact = table.in_contact[np.concatenate([modes.astype(np.int64), after])][order]
     static_load = (car.ms + car.mu) * car.g
-    force = static_load * np.maximum(0.0, 1.0 - (wheel_all - road_all))
+    compression = 1.0 - (wheel_all - road_all)
+    if susp.tyre_damping > 0.0:  # the no-pull rule on kt delta + ct delta': Xt' = Xu' - Y', Y' the interval's slope
+        interval = np.minimum(np.searchsorted(tau, t_sw, side="right") - 1, slope.size - 1)
+        rate = np.concatenate([states[:, 3] - np.append(slope, slope[-1]), z_sw[:, 3] - slope[interval]])[order]
+        compression = compression - susp.tyre_damping * rate
+    force = static_load * np.maximum(0.0, compression)
     force[~contact] = 0.0
     x0 = float(profile.x_m[0])
-    events = [RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, "lift-off" if old == CONTACT else "touch-down") for ts, old in switches]
+    events = [
+        RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, table.describe(old, int(new)))
+        for (ts, old, _), new in zip(switches, after)
+    ]
     return RoadResponse(
         car=car,
         speed_kmh=speed,

@@ -13,14 +13,16 @@ of the start state and of the road samples: block starts follow one 4x4 recursio
 states inside all blocks of a window come from one matrix product (a block lower-triangular
 Toeplitz matrix of the impulse responses).
 
-Why no switch is missed: within a step the gap ``Xt - 1 = Xu - Y - 1`` is a Taylor polynomial
-(degree 24, about the step's midpoint) whose coefficients are a fixed linear map of the step's
-start state; the step is short enough (``||M h / 2||_1 <= 1.5`` after balancing, sub-steps if
-needed) that the truncation is below 1e-20. A step is *proved* switch-free when the constant
-coefficient outweighs the sum of the others' moduli; every other step goes to the switch
-finder of :mod:`qcsep.switching.responses` (critical points from companion-matrix eigenvalues, then
-safeguarded Newton), so a flight is found however short it is, as long as the tire rises
-above ``Xt = 1`` by more than rounding.
+Why no switch is missed: within a step every switching function of the model's table (the gap
+``Xt - 1 = Xu - Y - 1``, and with suspension parts the tyre force, the bump stop, the damper's
+relative velocity) is a Taylor polynomial (degree 24, about the step's midpoint) whose coefficients
+are a fixed linear map of the step's start state; the step is short enough (``||M h / 2||_1 <= 1.5``
+after balancing, sub-steps if needed) that the truncation is below 1e-20. A step is *proved*
+switch-free when, for every way out of the mode, the constant coefficient outweighs the sum of the
+others' moduli; every other step goes to the compiled engine's step
+(:func:`qcsep.switching._propagation_kernels.step`: critical points, sign scan, safeguarded Newton,
+the earliest exit of any function), so a flight is found however short it is, as long as the tire
+rises above ``Xt = 1`` by more than rounding.
 """
 
 from __future__ import annotations
@@ -29,54 +31,49 @@ import math
 
 import numpy as np
 
-# The switch finder is shared with the sinusoidal propagator. Its home moves to
-# qcsep.switching._propagator when qcsep/switching/responses.py is split; this is the only import to change.
-from qcsep.switching._propagator import _CANCEL, _exit_brackets, _refine
 from qcsep.suspension import Suspension
 from qcsep.switching import model
+from qcsep.switching._propagator import _kernels, _Recorder
 
 CONTACT, FLIGHT = model.CONTACT, model.FLIGHT
-_SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _DEGREE = model.DEGREE
 _TAU = model.TAU  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! ~ 1e-21
 _FACTORIALS = model.FACTORIALS
-_KPOW = np.arange(_DEGREE + 1, dtype=float)
 _BLOCK = 32  # steps per block of the exact free run
 _TOEPLITZ_BLOCKS = 32  # windows of up to this many blocks take one Toeplitz product
 _WINDOWS = (32, 64, 128, 256, 512, 1024, 2048, 4096)  # steps screened at once: doubles while switch-free
-_MAX_SWITCHES_PER_STEP = 64
 
 
 def substeps_needed(susp: Suspension, h: float) -> int:
     """Sub-steps per road interval of length ``h`` (tau) that keep ``||M h_sub / 2||_1 <= 1.5``."""
-    mats, _ = _balanced_matrices(susp)
+    mats, _, _ = _balanced_matrices(susp)
     norm = max(np.abs(m).sum(axis=0).max() for m in mats)
     return max(1, math.ceil(norm * h / (2.0 * _TAU)))
 
 
-def _matrices(susp: Suspension) -> list[np.ndarray]:
-    """THE model's mode matrices (qcsep.switching.model) for the ramp forcing: state (Xs, Xu, Xs', Xu', Y, S, 1)."""
-    return list(model.mode_matrices(susp.alpha, susp.eps, susp.xi, susp.y0, forcing="ramp"))
-
-
 def _balanced_matrices(susp: Suspension):
-    mats = _matrices(susp)
-    scale = model.balancing(np.array(mats))
-    return [m * scale[None, :] / scale[:, None] for m in mats], scale
+    """THE model's table (qcsep.switching.model) for the ramp forcing, state (Xs, Xu, Xs', Xu', Y, S, 1): its
+    balanced mode matrices, the balancing, and the table."""
+    table = model.car_table(susp, forcing="ramp")
+    scale = model.balancing(table.mats)
+    return [m * scale[None, :] / scale[:, None] for m in table.mats], scale, table
 
 
 class RoadSystem:
     """Everything precomputed for one car and one step length ``h`` (tau)."""
 
     def __init__(self, susp: Suspension, h: float):
-        mats, scale = _balanced_matrices(susp)
+        mats, scale, table = _balanced_matrices(susp)
         self.h, self.hh = h, 0.5 * h
-        row = model.gap_row(susp.y0, forcing="ramp")  # Xt - 1 = Xu - Y - 1
+        self.table, self.scale = table, scale
+        # The switches themselves are the compiled engine's (qcsep.switching._propagation_kernels.step), on the
+        # same balanced table: every way out of every mode, the saltation rules and the cancelled switches.
+        self.stacks = _kernels.system(np.ascontiguousarray(mats), table.rows * scale, _kernels.table_arrays(table), self.hh, 1)
         d, d_inv = scale, 1.0 / scale
-        self.taylor, self.rows, self.e_half, self.gap_map, self.powers, self.inner, self.across = [], [], [], [], [], [], []
+        self.e_half, self.exit_maps, self.powers, self.inner, self.across = [], [], [], [], []
         self.a_t, self.b_t = [], []  # A^T, B^T of one step: z -> A z + B (Y, S, 1)
         c = _BLOCK
-        for m in mats:
+        for mode, m in enumerate(mats):
             mh = m * self.hh
             s = np.empty((_DEGREE + 1, 7, 7))
             s[0] = np.eye(7)
@@ -85,7 +82,6 @@ class RoadSystem:
             s /= _FACTORIALS[:, None, None]
             s = s * d[None, :, None] * d_inv[None, None, :]  # back to physical coordinates
             e_half = s.sum(axis=0)  # the Taylor sum is expm(M h / 2) to rounding (||M h/2|| <= 1.5)
-            rows = row @ s  # (degree + 1, 7): Taylor coefficients of Xt - 1 about a midpoint
             e_step = e_half @ e_half
             a, b = e_step[:4, :4], e_step[:4, 4:]  # z -> A z + B (Y, S, 1)
             p = np.empty((c + 1, 4, 4))
@@ -99,46 +95,51 @@ class RoadSystem:
             for j in range(1, c + 1):
                 toeplitz[j, :, :j, :] = kernel[j - 1 :: -1].transpose(1, 0, 2)
             toeplitz = toeplitz.reshape(c + 1, 4, 3 * c)
-            self.taylor.append(s.reshape(_DEGREE + 1, 49))
-            self.rows.append(rows)
             self.e_half.append(e_half)
-            self.gap_map.append(rows @ e_half)  # (degree + 1, 7): coefficients from a step's start
+            # Per way out of the mode: the Taylor coefficients of its function (signed: > 0 inside the
+            # mode) about a step's midpoint, as a map of the step's start state, (degree + 1, 7).
+            self.exit_maps.append(
+                [
+                    table.exit_sign[mode, e] * ((table.rows[table.exit_function[mode, e]] @ s) @ e_half)
+                    for e in range(table.exit_count[mode])
+                ]
+            )
             self.powers.append(p)
             self.inner.append(toeplitz[:c].reshape(4 * c, 3 * c).T.copy())  # (3c, 4c): u_block @ inner
             self.across.append(toeplitz[c].T.copy())  # (3c, 4): the block's end
             self.a_t.append(a.T.copy())
             self.b_t.append(b.T.copy())
 
-    def expm_taylor(self, mode: int, x: float) -> np.ndarray:
-        """expm(M x) for |x| <= h / 2, from the Taylor stack."""
-        return ((x / self.hh) ** _KPOW @ self.taylor[mode]).reshape(7, 7)
-
     def run(self, z0: np.ndarray, road: np.ndarray, slope: np.ndarray, progress=None):
         """Propagate from ``z0`` over ``slope.size`` steps; ``road`` holds Y at the step starts
         and the end (``slope.size + 1`` values).
 
-        Returns (Z, modes, events): the state (Xs, Xu, Xs', Xu') and the contact state at
-        every step start and at the end, and a list of (tau, old_mode) switches, tau measured
+        Returns (Z, modes, events): the state (Xs, Xu, Xs', Xu') and the mode at every step start
+        and at the end, and a list of (tau, old mode, state (4,) at the switch) switches, tau measured
         from the first sample.
         """
         n = slope.size
         out = np.empty((n + 1, 4))
         modes = np.empty(n + 1, dtype=np.int8)
-        events: list[tuple[float, int]] = []
+        events: list[tuple[float, int, np.ndarray]] = []
         # Inputs per step (Y, S, 1), padded by zeros to whole blocks past the end (states
         # there are never used: a state depends only on the inputs before it).
         inputs = np.zeros((n + _WINDOWS[-1] + _BLOCK, 3))
         inputs[:n] = np.column_stack([road[:n], slope, np.ones(n)])
         z = np.asarray(z0, dtype=float)
-        mode = CONTACT if z[1] - road[0] - 1.0 < 0.0 else FLIGHT
+        if len(self.table.modes) == 2:  # the paper's car: contact while Xt < 1
+            mode = CONTACT if z[1] - road[0] - 1.0 < 0.0 else FLIGHT
+        else:
+            mode = int(_kernels.mode_of(self.stacks, np.concatenate([z, inputs[0]]) / self.scale))
         rung = 0
         k = 0
         while k < n:
             w = min(_WINDOWS[rung], n - k)
             zs = self._free_run(mode, z, inputs[k : k + w + _BLOCK], w)  # states at steps k .. k + w
-            g = self.gap_map[mode]
-            coef = zs[:w] @ g[:, :4].T + inputs[k : k + w] @ g[:, 4:].T  # (w, degree + 1)
-            margin = _SIGN[mode] * coef[:, 0] - np.abs(coef[:, 1:]).sum(axis=1)
+            margin = np.full(w, np.inf)
+            for g in self.exit_maps[mode]:  # a step is switch-free when no function can reach 0 in it
+                coef = zs[:w] @ g[:, :4].T + inputs[k : k + w] @ g[:, 4:].T  # (w, degree + 1)
+                margin = np.minimum(margin, coef[:, 0] - np.abs(coef[:, 1:]).sum(axis=1))
             bad = np.flatnonzero(margin <= 0.0)
             done = int(bad[0]) if bad.size else w
             out[k : k + done] = zs[:done]
@@ -195,35 +196,12 @@ class RoadSystem:
         return zs.reshape(nb * c, 4)[: w + 1]
 
     def _step(self, v: np.ndarray, mode: int, t_start: float, events: list):
-        """One step that may hold switches, each located as a root of the gap polynomial."""
-        t_end = t_start + self.h
-        hw = self.hh
-        e_hw = self.e_half[mode]
-        v_mid = e_hw @ v
-        center = t_start + hw
-        a = self.rows[mode] @ v_mid
-        brackets = _exit_brackets(_SIGN[mode] * a, False)
-        if brackets == _CANCEL:  # only a segment that starts at a switch can be cancelled
-            brackets = []
-        for _ in range(_MAX_SWITCHES_PER_STEP):
-            for lo, hi in brackets:
-                u = _refine(_SIGN[mode] * a, lo, hi)
-                t_sw = center + u * hw
-                v_sw = self.expm_taylor(mode, u * hw) @ v_mid
-                new = 1 - mode
-                hw2 = 0.5 * (t_end - t_sw)
-                if hw2 <= 1e-15 * self.h:  # the switch is at the end of the step
-                    events.append((t_sw, mode))
-                    return v_sw, new
-                e_hw2 = self.expm_taylor(new, hw2)
-                v_mid2 = e_hw2 @ v_sw
-                a2 = (self.rows[new] @ v_mid2) * (hw2 / self.hh) ** _KPOW
-                br2 = _exit_brackets(_SIGN[new] * a2, True)
-                if br2 == _CANCEL:
-                    continue  # the new mode would end at once: an excursion below rounding
-                events.append((t_sw, mode))
-                mode, hw, e_hw, v_mid, center, a, brackets = new, hw2, e_hw2, v_mid2, t_sw + hw2, a2, br2
-                break
-            else:
-                return e_hw @ v_mid, mode
-        raise RuntimeError(f"more than {_MAX_SWITCHES_PER_STEP} switches in one road interval")
+        """One step that may hold switches: the compiled engine's step (every exit located exactly)."""
+        rec = _Recorder(states=True, capacity=2 * _kernels.MAX_SWITCHES_PER_STEP, limit=2 * _kernels.MAX_SWITCHES_PER_STEP, scale=self.scale[:4])
+        w = v / self.scale
+        new, status = _kernels.partial_step(self.stacks, w, mode, t_start, self.h, np.empty((7, 7)), False, rec.arrays, rec.flags, self.h, self.hh)
+        if status != _kernels.OK:
+            raise RuntimeError(f"{_kernels.status_message(status)} (chattering on a switching surface?) at tau = {t_start:g}")
+        for i, (t_sw, old) in enumerate(rec.events):
+            events.append((t_sw, old, rec.st_z[:, i].copy()))
+        return w * self.scale, int(new)
