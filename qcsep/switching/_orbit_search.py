@@ -370,18 +370,27 @@ def settle(
 def measures(sys: _System, rec: _Recorder, n_periods: int) -> dict:
     """max Xt, min Xt, half peak-to-peak, flight fraction and smallest tire force over a recorded run."""
     hi, lo = rec.extremes()
-    return sweep_measures(hi, lo, float(rec.time[_FLIGHT]), n_periods * sys.period, sys.susp.alpha**2)
+    return sweep_measures(hi, lo, float(rec.time[_FLIGHT]), n_periods * sys.period, sys.susp.alpha**2, sys.susp.tyre_damping)
 
 
-def sweep_measures(hi: float, lo: float, flight_time: float, duration: float, a2: float) -> dict:
-    """The measures of :func:`measures` from the max and min of Xt - 1 and the time in flight (one formula for all callers)."""
+def sweep_measures(hi: float, lo: float, flight_time: float, duration: float, a2: float, tyre_damping: float = 0.0) -> dict:
+    """The measures of :func:`measures` from the max and min of Xt - 1 and the time in flight (one formula for all callers).
+
+    The least tyre force is alpha^2 (1 - max Xt) for the paper's tyre. A damped tyre's force also has
+    its damper's share, -alpha^2 eta_t Xt', which the extremes of Xt do not give: it is 0 where the
+    wheel leaves the road and NaN (not measured) where it stays on it.
+    """
     max_xt, min_xt = hi + 1.0, lo + 1.0
+    if tyre_damping > 0.0:
+        least = 0.0 if flight_time > 0.0 else math.nan
+    else:
+        least = a2 * max(0.0, -hi)
     return dict(
         max_xt=max_xt,
         min_xt=min_xt,
         amplitude=0.5 * (max_xt - min_xt),
         flight_fraction=min(1.0, max(0.0, flight_time / duration)),
-        min_tire_force=a2 * max(0.0, -hi),
+        min_tire_force=least,
     )
 
 

@@ -189,7 +189,7 @@ def lyapunov_window(sys: _System, v: np.ndarray, mode: int, periods: int) -> Mot
     from qcsep.switching._orbit_search import sweep_measures
 
     flight = float(recs[0].time[1] + recs[1].time[1])
-    m = sweep_measures(max(hi_a, hi_b), min(lo_a, lo_b), flight, duration, a2)
+    m = sweep_measures(max(hi_a, hi_b), min(lo_a, lo_b), flight, duration, a2, sys.susp.tyre_damping)
     return MotionWindow(float(lyap), float(uncertainty), float(balance), float(balance_error), float(drift), m, samples, v, mode)
 
 

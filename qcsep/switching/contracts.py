@@ -19,7 +19,7 @@ STATUS_MESSAGES = (
     "done",
     "the excursion across the switching surface is below rounding: no switch",
     "a recorder buffer is full (the caller grows it and repeats the call from its saved state)",
-    f"more than {MAX_SWITCHES_PER_STEP} switches in one step",
+    f"more than {MAX_SWITCHES_PER_STEP} switches in one step (chattering: the motion slides along a switching surface, which the model cannot follow)",
     "Newton shooting did not converge (an iterate diverged or was not finite, the Jacobian was singular, or the closure stopped improving)",
 )
 

@@ -315,7 +315,7 @@ def sweep_lanes(
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):
             z[lane] = res[lane, 1:5]
-            m = sweep_measures(res[lane, 5], res[lane, 6], res[lane, 7], res[lane, 8], a2[lane])
+            m = sweep_measures(res[lane, 5], res[lane, 6], res[lane, 7], res[lane, 8], a2[lane], eta)
             for name, value in m.items():
                 out[name][lane, k] = value
         out["period"][fast, k] = 1.0

@@ -176,7 +176,8 @@ class SteadyState(PlotsSteadyState):
         Share of the orbit's duration with the tire off the road (0 = always in contact).
     min_tire_force : float
         Smallest road-on-tire force alpha^2 max(0, 1 - max_xt) over the orbit, in the same
-        units as the static load alpha^2; 0 whenever the wheel lifts off.
+        units as the static load alpha^2; 0 whenever the wheel lifts off. With tyre damping
+        NaN where the wheel stays on the road (the damper's share of the force is not measured).
     period_multiple : int or None
         The orbit's *minimal* period in forcing periods (1 = the road's period); None when the
         motion reached no periodic orbit of period <= ``max_multiple`` within ``max_periods``.

@@ -201,7 +201,7 @@ class RoadSystem:
         w = v / self.scale
         new, status = _kernels.partial_step(self.stacks, w, mode, t_start, self.h, np.empty((7, 7)), False, rec.arrays, rec.flags, self.h, self.hh)
         if status != _kernels.OK:
-            raise RuntimeError(f"{_kernels.status_message(status)} (chattering on a switching surface?) at tau = {t_start:g}")
+            raise RuntimeError(f"{_kernels.status_message(status)} at tau = {t_start:g}")
         for i, (t_sw, old) in enumerate(rec.events):
             events.append((t_sw, old, rec.st_z[:, i].copy()))
         return w * self.scale, int(new)
