@@ -78,7 +78,7 @@ def test_list_and_help_name_every_figure(capsys):
 
     assert main(["figures", "--list"]) == 0
     listed = [line.split()[0] for line in capsys.readouterr().out.splitlines()]
-    assert listed == list(FIGURES) and len(listed) == 21
+    assert listed == list(FIGURES) and len(listed) == 23
     helped = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--help"], capture_output=True, text=True, timeout=120).stdout
     assert all(name in helped for name in FIGURES)
     version = subprocess.run([sys.executable, "-m", "qcsep", "figures", "--version"], capture_output=True, text=True, timeout=120)

@@ -185,6 +185,23 @@ REGISTRY: tuple[FigureEntry, ...] = (
         "11",
         "tyre damping moves the separation boundary (eps = 4, xi = 0.4; tyre dampings of typical size, closed form)",
     ),
+    # As notebook 15 draws them: the Fig. 2 car with each part of typical size alone (each under 2 s).
+    FigureEntry(
+        "parts_response",
+        "parts_response_figure",
+        {"r": 5.0},
+        "15",
+        "time response of the Fig. 2 car at r = 5 with a tyre damper, a bump stop, a rebound damper, each alone; every switch marked",
+        0.7,
+    ),
+    FigureEntry(
+        "parts_sweep",
+        "parts_sweep_figure",
+        {},
+        "15",
+        "flight fraction and least tyre force against r for the Fig. 2 car and each suspension part alone (switching model)",
+        6.0 / 9.0,
+    ),
 )
 
 #: The paper's Figs. 1-6 (``--only paper``), in order.

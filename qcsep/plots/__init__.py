@@ -25,7 +25,8 @@ before building a figure switches it off), ``_style`` (palette, labels), ``_arti
 ``frequency`` (Figs. 2-3), ``insights`` (damping-invariant points, high-frequency limit, xi_c),
 ``boundary`` (Figs. 4-6), ``time`` (time responses),
 ``maps`` (hysteresis, bifurcation, the nonlinear atlas), ``real_car``, ``road`` (notebook 13),
-``design`` (the designer's chart of notebook 14), ``results`` (the figures of computed results:
+``design`` (the designer's chart of notebook 14), ``parts`` and ``parts_response`` (the suspension parts of
+notebook 15), ``results`` (the figures of computed results:
 ``Sweep.plot()`` and the like). The paper's parameters come from
 :mod:`qcsep.paper`.
 
@@ -73,6 +74,7 @@ from qcsep.switching.time_history import TimeHistory, time_history
 from qcsep.plots.road import LiftOffSpeedFigure, RoadDriveFigure, lift_off_speed_figure, road_drive_figure
 from qcsep.plots.design import DesignChartFigure, design_chart_figure
 from qcsep.plots.parts import TyreDampingBoundaryFigure, tyre_damping_boundary_figure
+from qcsep.plots.parts_response import PartsResponseFigure, PartsSweepFigure, parts_response_figure, parts_sweep_figure
 from qcsep.suspension import Suspension  # noqa: F401  (the module docstring's example uses it)
 
 #: Every public figure: its class and the function that builds it (tests loop over this).
@@ -97,6 +99,8 @@ FIGURES: dict[type, Callable[..., LiveFigure]] = {
     RoadDriveFigure: road_drive_figure,
     DesignChartFigure: design_chart_figure,
     TyreDampingBoundaryFigure: tyre_damping_boundary_figure,
+    PartsResponseFigure: parts_response_figure,
+    PartsSweepFigure: parts_sweep_figure,
 }
 
 __all__ = [  # noqa: PLE0604  (built from FIGURES: a figure added there is public at once)

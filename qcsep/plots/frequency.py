@@ -12,7 +12,7 @@ from qcsep._validate import check_instance, check_integer, check_parameter, chec
 from qcsep.switching.responses import Sweep
 from qcsep.plots._artists import _contact_background, _interval_rectangles, _place_labels, _separation_collection, _set_texts, _text_pool
 from qcsep.plots._legends import curve_points, place_corner_text
-from qcsep.plots.live_figure import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car, paper_car, part_params
 from qcsep.plots._style import (
     FIGSIZE,
     _DRAW_CEILING,
@@ -57,6 +57,9 @@ def _following_top(current: float, peak: float, cap: float) -> float:
     return min(current, cap)
 
 
+_NONLINEAR_LABEL = r"nonlinear (switching): $\max X_t$ in steady state"
+
+
 def _check_title(title) -> bool | str:
     return check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
 
@@ -92,13 +95,14 @@ class FrequencyResponseData:
     design_separated: bool | None
     sweep: Sweep | None = None  # the switching model's max Xt (Fig. 2 with nonlinear=True)
     reference: ResponseCurve | None = None  # Fig. 3's reference car
+    car: Suspension | None = None  # the switching model's car, with its parts (curve.car is the paper's car of eq. 5)
 
 
 class FrequencyResponseFigure(LiveFigure):
     """Fig. 2: linear |Xt| (eq. 5, dotted), nonlinear max Xt (solid), the line y = 1, S and SZ.
 
-    ``update(alpha=, eps=, xi=, y0=, r=)``; the parameters are those of
-    :func:`frequency_response_figure`.
+    ``update(alpha=, eps=, xi=, y0=, r=)`` (with ``nonlinear`` also the part fields of :class:`Suspension`, which
+    only the switching curve takes); the parameters are those of :func:`frequency_response_figure`.
     """
 
     number = 2
@@ -133,6 +137,8 @@ class FrequencyResponseFigure(LiveFigure):
         self._y_max = _y_max(y_max)
         self._title = "Fig. 2  relative frequency response" if title is True else (_check_title(title) or "")
         params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        # The switching curve takes the suspension parts; the linear curve (eq. 5) is the paper's car whatever they are.
+        params.update(part_params(suspension) if self.nonlinear else {})
         super().__init__(params, figure=figure, figsize=figsize)
 
     # --- parameters and data
@@ -149,23 +155,24 @@ class FrequencyResponseFigure(LiveFigure):
             previous = self.data
             if self._given is not None and self._given.car == car:
                 sweep = self._given
-            elif previous is not None and previous.curve.car == car:
+            elif previous is not None and previous.car == car:
                 sweep = previous.sweep
             else:
                 sweep = nonlinear.frequency_sweep(car, self.r_nonlinear, direction="up", max_periods=self.nonlinear_max_periods, progress=False)
         return self._response_data(car, params["r"], sweep=sweep)
 
-    def _response_data(self, car: Suspension, r: float | None, **extra) -> FrequencyResponseData:
-        xt = separated = None
+    def _response_data(self, with_parts: Suspension, r: float | None, **extra) -> FrequencyResponseData:
+        car, xt, separated = paper_car(with_parts), None, None
         if r is not None:
             xt = float(car.y0 * linear.relative_amplitude(car, r))
             separated = bool(linear.is_separated(r, car.alpha, eps=car.eps, xi=car.xi, y0=car.y0))
-        return FrequencyResponseData(ResponseCurve.of(car, self.r_grid), linear.contact_intervals(car, self.r_max), r, xt, separated, **extra)
+        curve = ResponseCurve.of(car, self.r_grid)
+        return FrequencyResponseData(curve, linear.contact_intervals(car, self.r_max), r, xt, separated, car=with_parts, **extra)
 
     # --- queries
     def suspension(self) -> Suspension:
-        """The car currently drawn."""
-        return self.data.curve.car
+        """The car currently drawn, with the parts the switching curve takes."""
+        return self.data.car
 
     def separation_points(self) -> np.ndarray:
         """The separation points marked on the axis (from :func:`qcsep.linear.separation_points`)."""
@@ -243,7 +250,7 @@ class FrequencyResponseFigure(LiveFigure):
         a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
         if self.nonlinear:
             a["nonlinear"] = ax.plot(
-                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2, label=r"nonlinear (switching): $\max X_t$ in steady state"
+                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2, label=_NONLINEAR_LABEL
             )[0]
             # r values with no steady orbit have no steady max Xt to draw: they are marked by kind
             # along the foot of the axes (x in data, y in axes units) instead.
@@ -318,6 +325,10 @@ class FrequencyResponseFigure(LiveFigure):
             kind = np.asarray(d.sweep.kind)
             # The curve only through verified steady orbits; a gap where there is none.
             a["nonlinear"].set_data(r, np.where(kind == "periodic", max_xt, np.nan))
+            # With suspension parts only the switching curve takes them: the legend says which car each curve is.
+            parts = d.car is not None and d.car.has_parts
+            a["nonlinear"].set_label(_NONLINEAR_LABEL.replace(":", ", with the parts:") if parts else _NONLINEAR_LABEL)
+            a["linear"].set_label("linear, eq. (5): the paper's car, no parts" if parts else "linear, in contact: eq. (5)")
             for name, motion in _MOTION_KINDS.items():
                 at = r[kind == motion]
                 a[name].set_data(at, np.full(at.size, _FOOT))

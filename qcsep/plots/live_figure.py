@@ -29,7 +29,7 @@ from qcsep._validate import check_instance, check_real
 from qcsep.plots import _raster
 from qcsep.plots._legends import arrange_legend, make_legend, reset_legend
 from qcsep.plots._style import FIGSIZE, CONTACT_LABEL, SEPARATION_LABEL
-from qcsep.suspension import Suspension
+from qcsep.suspension import PART_DEFAULTS, Suspension
 
 
 def check_figsize(figsize) -> tuple[float, float]:
@@ -212,5 +212,42 @@ class LiveFigure:
 
 
 def checked_car(params: dict[str, Any], alpha_key: str = "alpha") -> Suspension:
-    """The :class:`Suspension` of ``params`` (its constructor checks alpha, eps, xi, y0)."""
-    return Suspension(params[alpha_key], params["eps"], params["xi"], params.get("y0", 1.0))
+    """The :class:`Suspension` of ``params`` (its constructor checks alpha, eps, xi, y0 and any part fields present).
+
+    A bump stop that cannot act (no stiffness, or no gap) is left out, so that the car compares equal to the
+    paper's car when no part acts: a slider panel keeps the gap slider's value while the stiffness is 0.
+
+    Examples
+    --------
+    >>> checked_car(dict(alpha=6, eps=4, xi=0.4, bump_stop_gap=1.0, bump_stop_stiffness=0.0))
+    Suspension(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+    >>> checked_car(dict(alpha=6, eps=4, xi=0.4, tyre_damping=0.02)).parts
+    {'tyre_damping': 0.02}
+    """
+    parts = {name: params[name] for name in PART_DEFAULTS if name in params}
+    car = Suspension(params[alpha_key], params["eps"], params["xi"], params.get("y0", 1.0), **parts)
+    if not car.has_bump_stop:
+        car = car.replace(bump_stop_gap=PART_DEFAULTS["bump_stop_gap"], bump_stop_stiffness=PART_DEFAULTS["bump_stop_stiffness"])
+    return car
+
+
+def part_params(car: Suspension) -> dict[str, float]:
+    """Every part field of ``car`` (defaults included): the parameters of a figure that draws the switching model with parts.
+
+    Examples
+    --------
+    >>> part_params(Suspension(6, 4, 0.4, rebound_ratio=2))
+    {'tyre_damping': 0.0, 'bump_stop_gap': inf, 'bump_stop_stiffness': 0.0, 'rebound_ratio': 2.0}
+    """
+    return {name: getattr(car, name) for name in PART_DEFAULTS}
+
+
+def paper_car(car: Suspension) -> Suspension:
+    """``car`` without its parts: the car of the paper's linear model (eq. 5), which the linear figures draw.
+
+    Examples
+    --------
+    >>> paper_car(Suspension(6, 4, 0.4, tyre_damping=0.02))
+    Suspension(alpha=6.0, eps=4.0, xi=0.4, y0=1.0)
+    """
+    return Suspension(car.alpha, car.eps, car.xi, car.y0)

@@ -14,9 +14,9 @@ from qcsep.switching import responses as nonlinear
 from qcsep._validate import check_instance, check_integer, check_parameter
 from qcsep.switching.responses import Response
 from qcsep.plots._artists import _flight_rects, _runs, _separation_collection
-from qcsep.plots.live_figure import LiveFigure, checked_car
+from qcsep.plots.live_figure import LiveFigure, checked_car, paper_car, part_params
 from qcsep.plots._style import CONTACT_COLOR, OKABE_ITO, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH, THRESHOLD_LABEL, _params_text, _tint
-from qcsep.suspension import Suspension
+from qcsep.suspension import PART_DEFAULTS, Suspension
 from qcsep.switching.time_history import TimeHistory, check_initial, check_periods, check_r_positive, time_history
 
 TAU_LABEL = r"nondimensional time $\tau = \omega_s t$"
@@ -44,12 +44,14 @@ class TimeResponseData:
     min_tire_force: float
     lift_offs: np.ndarray
     touch_downs: np.ndarray
+    bump_stop_hits: np.ndarray
 
 
 class TimeResponseFigure(LiveFigure):
     """Time histories of the switching model: Xs, Xu, Y, Xt (top), tire force (bottom), flights shaded.
 
-    ``update(alpha=, eps=, xi=, y0=, r=)`` re-simulates; :attr:`history` holds the result. The
+    ``update(alpha=, eps=, xi=, y0=, r=)`` and the part fields (``tyre_damping=``, ``bump_stop_gap=``,
+    ``bump_stop_stiffness=``, ``rebound_ratio=``, see :class:`Suspension`) re-simulate; :attr:`history` holds the result. The
     parameters are those of :func:`time_response_figure`.
     """
 
@@ -84,12 +86,13 @@ class TimeResponseFigure(LiveFigure):
         self.samples_per_period = check_integer("samples_per_period", samples_per_period, 8)
         title = check_instance("title", title, (bool, str), "True for the default title, False for none, or a text")
         self._title = "time response of the switching quarter car" if title is True else (title or "")
-        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r)
+        params = dict(alpha=suspension.alpha, eps=suspension.eps, xi=suspension.xi, y0=suspension.y0, r=r, **part_params(suspension))
         super().__init__(params, figure=figure, figsize=figsize)
 
     def _checked(self, params):
-        car = checked_car(params)
-        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": check_r_positive(params["r"])}
+        car = checked_car(params)  # checks the part fields too; their values are kept as given (a slider's gap)
+        parts = {name: float(params[name]) for name in PART_DEFAULTS}
+        return {"alpha": car.alpha, "eps": car.eps, "xi": car.xi, "y0": car.y0, "r": check_r_positive(params["r"]), **parts}
 
     def _compute(self, params) -> TimeResponseData:
         car = checked_car(params)
@@ -99,13 +102,14 @@ class TimeResponseFigure(LiveFigure):
         else:
             hist = time_history(car, params["r"], periods=self.periods, initial=self.initial, samples_per_period=self.samples_per_period)
         resp = hist.response
-        points = linear.separation_points(car)
+        points = linear.separation_points(paper_car(car))  # eq. (5): the paper's car, whatever its parts
         # Exact on a steady orbit (its extremes are solved for), else the sampled minimum.
         exact = hist.start == "steady" and hist.steady is not None and hist.steady.converged
         fmin = float(hist.steady.min_tire_force) if exact else float(resp.tire_force.min())
         ups = np.array([ev.time for ev in resp.events if ev.kind == "lift-off"])
         downs = np.array([ev.time for ev in resp.events if ev.kind == "touch-down"])
-        return TimeResponseData(car, params["r"], hist, float(points[0]) if points.size else None, fmin, ups, downs)
+        hits = np.array([ev.time for ev in resp.events if ev.kind == "bump stop on"])
+        return TimeResponseData(car, params["r"], hist, float(points[0]) if points.size else None, fmin, ups, downs, hits)
 
     # --- queries
     @property
@@ -181,6 +185,9 @@ class TimeResponseFigure(LiveFigure):
         a["touch_down"] = top.plot(
             [], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)"
         )[0]
+        a["bump_stop"] = top.plot(
+            [], [], ls="none", marker="s", ms=7, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="bump stop hit (engages)"
+        )[0]
         a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
         a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
         a["static_load"] = bottom.axhline(
@@ -204,7 +211,7 @@ class TimeResponseFigure(LiveFigure):
         bottom.set_xlabel(TAU_LABEL)
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
         self._legend(
-            [a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch, a["lift_off"], a["touch_down"]],
+            [a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch, a["lift_off"], a["touch_down"], a["bump_stop"]],
             loc="upper left",
             bbox_to_anchor=(1.01, 1.0),
             fontsize=8,
@@ -221,9 +228,12 @@ class TimeResponseFigure(LiveFigure):
         rects = _flight_rects(d.history.flight_intervals())
         a["flight_zone"].set_verts(rects)
         a["flight_zone_force"].set_verts(rects)
-        # At a switch Xt = 1 and the force is 0, by definition of the events.
-        a["lift_off"].set_data(d.lift_offs, np.ones_like(d.lift_offs))
-        a["touch_down"].set_data(d.touch_downs, np.ones_like(d.touch_downs))
+        # The force is 0 at a lift-off or touch-down; Xt is 1 there for an undamped tyre, and is read at the switch
+        # instants (which the time grid contains) for a damped one, whose force reaches 0 before Xt reaches 1.
+        tyre_switch_xt = (lambda times: np.interp(times, t, resp.xt)) if d.car.tyre_damping > 0 else np.ones_like
+        a["lift_off"].set_data(d.lift_offs, tyre_switch_xt(d.lift_offs))
+        a["touch_down"].set_data(d.touch_downs, tyre_switch_xt(d.touch_downs))
+        a["bump_stop"].set_data(d.bump_stop_hits, np.interp(d.bump_stop_hits, t, resp.xt))
         a["lift_off_force"].set_data(d.lift_offs, np.zeros_like(d.lift_offs))
         a["touch_down_force"].set_data(d.touch_downs, np.zeros_like(d.touch_downs))
         a2 = d.car.alpha**2
@@ -287,7 +297,8 @@ def time_response_figure(
     Returns
     -------
     TimeResponseFigure
-        ``update(alpha=, eps=, xi=, y0=, r=)``.
+        ``update(alpha=, eps=, xi=, y0=, r=)`` and the suspension's part fields (the switching model takes
+        them; the first separation point in the box is eq. (5)'s, the paper's car).
 
     Examples
     --------
