@@ -14,6 +14,8 @@ from qcsep import widgets
 pytestmark = pytest.mark.slow
 
 DEFAULT = dict(alpha=6.0, eps=4.0, xi=0.4, y0=1.0, r=6.0)
+PARTS = ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness", "rebound_ratio")
+PARTS_OFF = dict(tyre_damping=0.0, bump_stop_gap=1.0, bump_stop_stiffness=0.0, rebound_ratio=1.0)
 
 
 @pytest.fixture(scope="module")
@@ -23,9 +25,10 @@ def panel():
 
 @pytest.fixture
 def default_panel(panel):
-    panel.set(**DEFAULT)
+    panel.set(**DEFAULT, **PARTS_OFF)
     yield panel
-    panel.set(**DEFAULT)
+    panel.set(**DEFAULT, **PARTS_OFF)
+    panel.parts_toggle.value = False
 
 
 def expected_verdict_head(alpha, eps, xi, y0):
@@ -61,7 +64,7 @@ def changed(before, after):
 
 
 def test_sliders_classes_and_layout(panel):
-    assert list(panel.sliders) == ["alpha", "eps", "xi", "y0", "r"]
+    assert list(panel.sliders) == ["alpha", "eps", "xi", "y0", "r", *PARTS]
     for name, css in [("alpha", "alpha"), ("eps", "eps"), ("xi", "xi"), ("y0", "y0"), ("r", "r")]:
         assert f"qcsep-slider-{css}" in panel.sliders[name]._dom_classes
     assert (panel.sliders["r"].min, panel.sliders["r"].max) == widgets.EXPLORER_R_RANGE
@@ -71,7 +74,11 @@ def test_sliders_classes_and_layout(panel):
     controls, figures_box = body.children
     # The car and the answer in the left column, the three figure views to the right: Fig. 2 and the map
     # over the time response, scaled to the window by the panel's CSS.
-    assert set(panel.sliders.values()) < set(controls.children) and panel.readout in controls.children
+    car_sliders = {panel.sliders[name] for name in ("alpha", "eps", "xi", "y0", "r")}
+    assert car_sliders < set(controls.children) and panel.readout in controls.children
+    # The parts' sliders are behind the toggle, off the page until it is on.
+    assert panel.parts_toggle in controls.children and panel.parts_box in controls.children
+    assert not panel.parts_toggle.value and panel.parts_box.children == ()
     assert list(figures_box.children) == panel.views and len(panel.views) == 3
     assert [v.layout.grid_area for v in panel.views] == ["response", "map", "time"]
     assert "qcsep-explorer-figures" in figures_box._dom_classes and "max-height" in style.value
@@ -152,7 +159,7 @@ def test_bad_values_raise_and_are_shown(default_panel):
         shown = "".join(o.get("text", "") for o in panel.errors.outputs)
         assert match.split(" is ")[0] in shown and "rejected" in shown
         assert isinstance(panel.last_error, ValueError)
-    assert panel.values() == DEFAULT  # nothing was clamped or half-applied
+    assert panel.values() == {**DEFAULT, **PARTS_OFF}  # nothing was clamped or half-applied
     panel.set(r=6.5)
     assert panel.last_error is None and panel.errors.outputs == ()
 
@@ -235,3 +242,54 @@ def test_undamped_car_on_a_separation_point_is_reported_as_grazing(default_panel
     assert np.sqrt(eq5_printed(1.0, 6, 4, 0.0)) == pytest.approx(1.0, abs=1e-12)
     head, _ = expected_verdict_head(6, 4, 0.0, 1.0)
     assert panel.verdict() == head + "; at r = 1.00 the linear wheel just grazes the road (|Xt| = 1.0000); no attracting steady state at ξ = 0"
+
+
+def test_the_parts_toggle_shows_their_sliders_and_hides_them_again(default_panel):
+    panel = default_panel
+    panel.parts_toggle.value = True
+    shown = [c for c in panel.parts_box.children if isinstance(c, W.FloatSlider)]
+    assert shown == [panel.sliders[name] for name in PARTS] and list(panel.part_sliders) == list(PARTS)
+    assert [(s.min, s.max) for s in shown] == [(0.0, 0.1), (0.2, 5.0), (0.0, 20.0), (0.5, 4.0)]
+    assert "paper's linear car" in panel.parts_box.children[0].value
+    panel.parts_toggle.value = False
+    assert panel.parts_box.children == ()
+
+
+@pytest.mark.parametrize(
+    "move, part",
+    [
+        (dict(tyre_damping=0.05), dict(tyre_damping=0.05)),
+        (dict(bump_stop_stiffness=5.0), dict(bump_stop_gap=1.0, bump_stop_stiffness=5.0)),
+        (dict(rebound_ratio=2.5), dict(rebound_ratio=2.5)),
+    ],
+)
+def test_a_part_slider_changes_the_car_and_the_switching_figures_only(default_panel, move, part):
+    from qcsep import Suspension, steady_state
+
+    panel = default_panel
+    panel.parts_toggle.value = True
+    before = artist_data(panel)
+    flight_before = panel.time_response.history.response.flight_fraction
+    panel.sliders[next(iter(move))].value = next(iter(move.values()))  # as the browser does: one trait change
+    car = Suspension(6, 4, 0.4, **part)
+    assert panel.suspension() == car and panel.paper_car() == Suspension(6, 4, 0.4)
+    # Fig. 2's switching curve and the time response are redrawn with the part; eq. (5) and the map are not.
+    assert panel.frequency_response.sweep.car == car and panel.time_response.history.response.car == car
+    assert changed(before, artist_data(panel)) == [False, False, True]
+    assert not np.array_equal(panel.frequency_response.artists["nonlinear"].get_ydata(), before[0][0])
+    # The flight share the verdict prints is the part's steady state (an independent steady-state call).
+    flight = panel.time_response.history.response.flight_fraction
+    assert flight == pytest.approx(steady_state(car, 6.0).flight_fraction, abs=1e-9) and flight != pytest.approx(flight_before, abs=1e-4)
+    verdict = panel.verdict()
+    assert verdict.startswith(expected_verdict_head(6.0, 4.0, 0.4, 1.0)[0] + " (eq. 5, without the parts)")
+    assert verdict.endswith(f"{100 * flight:.2f} % of the time with the parts")
+    labels = [t.get_text() for t in panel.frequency_response.ax.get_legend().get_texts()]
+    assert "linear, eq. (5): the paper's car, no parts" in labels
+
+
+def test_a_bump_stop_without_stiffness_is_no_part(default_panel):
+    panel = default_panel
+    panel.set(bump_stop_gap=0.5)
+    from qcsep import Suspension
+
+    assert panel.suspension() == Suspension(6, 4, 0.4) and "parts" not in panel.verdict()

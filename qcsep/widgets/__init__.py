@@ -37,7 +37,7 @@ from __future__ import annotations
 
 from qcsep.widgets.display import new_figure, use_widget_backend, widget_backend_active
 from qcsep.widgets.atlas import ATLAS_XI_RANGE, AtlasPanel, atlas_panel
-from qcsep.widgets.explorer import EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
+from qcsep.widgets.explorer import EXPLORER_PART_SLIDERS, EXPLORER_R_RANGE, EXPLORER_SLIDERS, ExplorerPanel, explorer_panel
 from qcsep.widgets.panel import AnimationPlayer, SliderPanel, quarter_car_player
 from qcsep.widgets.paper_panels import (
     PAPER_PANELS,
@@ -86,6 +86,7 @@ __all__ = [
     "ExplorerPanel",
     "EXPLORER_R_RANGE",
     "EXPLORER_SLIDERS",
+    "EXPLORER_PART_SLIDERS",
     "road_panel",
     "RoadPanel",
     "ROAD_SPEED_RANGE",

@@ -9,6 +9,7 @@ import ipywidgets as W
 import numpy as np
 
 from qcsep import linear, paper, plots
+from qcsep.plots.live_figure import paper_car
 from qcsep.suspension import Suspension
 from qcsep.widgets.display import fit_width_css, new_figure, redraw, report_errors
 from qcsep.widgets.panel import SliderPanel
@@ -18,6 +19,14 @@ from qcsep.widgets.sliders import SLIDER_SPECS, check_slider_value
 #: Frequency-ratio range of the explorer's r slider: the time response needs r > 0.
 EXPLORER_R_RANGE = TIME_R_RANGE
 EXPLORER_SLIDERS = ("alpha", "eps", "xi", "y0", "r")
+#: The suspension parts' sliders, behind the "more" toggle (hidden at first: the class screen is the paper's car).
+EXPLORER_PART_SLIDERS = ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness", "rebound_ratio")
+#: The gap the bump-stop slider shows while the stop is off (stiffness 0): one static tyre deflection.
+EXPLORER_GAP_OFF = 1.0
+PARTS_NOTE = (
+    "<span style='font-size:0.85em'>The parts act on the switching model: the solid curve of Fig. 2 and the time "
+    "response. Eq. (5), S and the map stay the paper's linear car. κ = 0: no bump stop.</span>"
+)
 
 
 def _fmt_r(x: float) -> str:
@@ -91,7 +100,7 @@ class ExplorerPanel(SliderPanel):
         self.status.add_class("qcsep-status")
         if len(figures) != 3:
             raise ValueError(f"an explorer has three figures (response, map, time response); got {len(figures)}")
-        super().__init__(figures, EXPLORER_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
+        super().__init__(figures, EXPLORER_SLIDERS + EXPLORER_PART_SLIDERS, ranges={"r": EXPLORER_R_RANGE}, continuous_update=continuous_update)
         # Projector layout: the car (sliders) and the answer (verdict) in a left column; to its right Fig. 2 and
         # the map side by side over the time response. The figures scale down with the window (CSS below: their
         # canvases keep their aspect ratio inside the grid cells and half the window height), so at 1280 x 720
@@ -105,7 +114,22 @@ class ExplorerPanel(SliderPanel):
             "<b style='font-size:1.1em'>The car and the road</b><br><span style='font-size:0.85em'>"
             "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>"
         )
-        controls = W.VBox([title, *self.sliders.values(), self.status, self.readout], layout=W.Layout(margin="0 0.8em 0 0"))
+        # The parts' sliders exist from the start (their values reach the figures) but are put on the page only
+        # while the toggle is on, so the class screen (and a browser looking for sliders) sees the paper's five.
+        self.parts_toggle = W.ToggleButton(
+            value=False,
+            description="more: suspension parts",
+            tooltip="show sliders for a tyre damper, a bump stop and a damper stiffer in rebound",
+            layout=W.Layout(width="100%", margin="0.4em 0 0.2em 0"),
+        )
+        self.parts_toggle.add_class("qcsep-parts-toggle")
+        self.parts_box = W.VBox([], layout=W.Layout(width="100%"))
+        self.parts_box.add_class("qcsep-parts")
+        self.parts_toggle.observe(lambda change: self._show_parts(bool(change["new"])), names="value")
+        car_sliders = [self.sliders[name] for name in EXPLORER_SLIDERS]
+        controls = W.VBox(
+            [title, *car_sliders, self.parts_toggle, self.parts_box, self.status, self.readout], layout=W.Layout(margin="0 0.8em 0 0")
+        )
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):
             view.layout.grid_area = area
@@ -126,6 +150,14 @@ class ExplorerPanel(SliderPanel):
         self.widget.children = (W.HTML(EXPLORER_CSS), self.errors, body)
         self.widget.layout = W.Layout(width="100%")
         self.widget.add_class("qcsep-explorer")
+
+    def _show_parts(self, shown: bool) -> None:
+        self.parts_box.children = (W.HTML(PARTS_NOTE), *(self.sliders[name] for name in EXPLORER_PART_SLIDERS)) if shown else ()
+
+    @property
+    def part_sliders(self) -> dict[str, W.FloatSlider]:
+        """The sliders of the suspension parts (shown while :attr:`parts_toggle` is on)."""
+        return {name: self.sliders[name] for name in EXPLORER_PART_SLIDERS}
 
     def _draw_figures(self, values: dict[str, float]) -> None:
         for index in self.draw_order:
@@ -173,19 +205,23 @@ class ExplorerPanel(SliderPanel):
     # --- the answer
 
     def suspension(self) -> Suspension:
-        """The car of the sliders."""
+        """The car of the sliders, with the parts the switching model takes (none while they are off)."""
         return self.frequency_response.suspension()
+
+    def paper_car(self) -> Suspension:
+        """The car of the sliders without its parts: the car of eq. (5), the separation points and the map."""
+        return paper_car(self.suspension())
 
     def separation_points(self) -> np.ndarray:
         """Every r > 0 where y0 |Xt/Y0| = 1 (eq. 5), not only those on the plotted axis."""
-        return linear.separation_points(self.suspension())
+        return linear.separation_points(self.paper_car())
 
     def separation_intervals(self) -> list[tuple[float, float]]:
         """The r-intervals where the linear wheel would pull on the road (eq. 5); ``inf`` for an open end.
 
         From :func:`qcsep.linear.all_contact_intervals`.
         """
-        return [(iv.r_start, iv.r_end) for iv in linear.all_contact_intervals(self.suspension()) if iv.separated]
+        return [(iv.r_start, iv.r_end) for iv in linear.all_contact_intervals(self.paper_car()) if iv.separated]
 
     def in_flight(self) -> bool:
         """Whether the wheel leaves the road in the time response the figure shows (its shaded flights)."""
@@ -201,7 +237,7 @@ class ExplorerPanel(SliderPanel):
         return self.suspension().xi == 0
 
     def _linear_xt(self) -> float:
-        car = self.suspension()
+        car = self.paper_car()
         return float(car.y0 * linear.relative_amplitude(car, self.chosen_r()))
 
     def verdict(self) -> str:
@@ -217,6 +253,9 @@ class ExplorerPanel(SliderPanel):
             text = "separates for r in " + " and ".join(f"[{_fmt_r(a)}, {_fmt_r(b)}{')' if np.isinf(b) else ']'}" for a, b in intervals)
         else:
             text = "in contact for every r"
+        parts = self.suspension().has_parts
+        if parts:  # eq. (5) knows no parts: the intervals are the paper's car's, the flight share the car's with its parts
+            text += " (eq. 5, without the parts)"
         r = self.chosen_r()
         if self.undamped():
             xt = self._linear_xt()
@@ -239,6 +278,8 @@ class ExplorerPanel(SliderPanel):
             text += f"; at r = {r:.2f} the wheel is in flight {100 * fraction:.2f} % of the time{shown}"
         else:
             text += f"; at r = {r:.2f} the wheel stays on the road"
+        if parts:
+            text += " with the parts"
         if not steady.converged:
             text += " (no periodic steady state found)"
         return text
@@ -304,6 +345,12 @@ def explorer_panel(
         at r = 6.00: |Xt| = 1.9990 (linear, eq. 5) > 1: the linear wheel would pull on the road
         switching model, r = 6.000: flight fraction 0.3845, lift-off at τ = 0.208, ...; steady orbit of period 1 T
 
+    Under the five sliders a toggle ``more: suspension parts`` (CSS class ``qcsep-parts-toggle``) shows four
+    more (``qcsep-slider-tyre-damping``, ``-bump-stop-gap``, ``-bump-stop-stiffness``, ``-rebound-ratio``): a
+    tyre damper, a bump stop (stiffness 0: none) and a damper stiffer in rebound. They act on the switching
+    model (Fig. 2's solid curve, the time response, the flight share of the verdict); eq. (5), S and the map
+    stay the paper's linear car, and the panel says so while a part is on.
+
     Parameters
     ----------
     suspension : Suspension, optional
@@ -329,7 +376,9 @@ def explorer_panel(
     --------
     >>> panel = explorer_panel()
     >>> list(panel.sliders)
-    ['alpha', 'eps', 'xi', 'y0', 'r']
+    ['alpha', 'eps', 'xi', 'y0', 'r', 'tyre_damping', 'bump_stop_gap', 'bump_stop_stiffness', 'rebound_ratio']
+    >>> panel.parts_box.children  # the parts' sliders show once panel.parts_toggle is on
+    ()
     >>> panel.verdict()
     'separates for r in [4.39574, ∞); at r = 6.00 the wheel is in flight 38.45 % of the time'
     >>> panel.set(r=3.0)
@@ -337,6 +386,8 @@ def explorer_panel(
     'separates for r in [4.39574, ∞); at r = 3.00 the wheel stays on the road'
     """
     car = Suspension(**paper.FIG2) if suspension is None else suspension
+    if not car.has_bump_stop:  # an absent stop is shown as stiffness 0 at a gap its slider can show
+        car = car.replace(bump_stop_gap=EXPLORER_GAP_OFF, bump_stop_stiffness=0.0)
     check_slider_value("r", r, *EXPLORER_R_RANGE)
     figures = [
         plots.frequency_response_figure(car, r_max=r_max, r=r, figure=new_figure(response_figsize, dpi=EXPLORER_DPI[0]), figsize=response_figsize),
