@@ -185,9 +185,8 @@ class TimeResponseFigure(LiveFigure):
         a["touch_down"] = top.plot(
             [], [], ls="none", marker="v", ms=8, mfc="white", mec="k", mew=1.4, zorder=6, label="touch-down (Xt falls through 1)"
         )[0]
-        a["bump_stop"] = top.plot(
-            [], [], ls="none", marker="s", ms=7, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="bump stop hit (engages)"
-        )[0]
+        # Explained in the title, not the legend: one more entry would push the legend beside the axes into the box.
+        a["bump_stop"] = top.plot([], [], ls="none", marker="s", ms=7, mfc=OKABE_ITO["bluish_green"], mec="k", zorder=6, label="_bump stop hit")[0]
         a["tire_force"] = bottom.plot([], [], color="k", lw=1.6, zorder=3, label="tire force α² max(0, 1 − Xt)")[0]
         a["zero_force"] = bottom.axhline(0.0, color="0.2", lw=1.0, zorder=2)
         a["static_load"] = bottom.axhline(
@@ -211,7 +210,7 @@ class TimeResponseFigure(LiveFigure):
         bottom.set_xlabel(TAU_LABEL)
         flight_patch = Patch(facecolor=SEPARATION_FILL, edgecolor=SEPARATION_EDGE, hatch=SEPARATION_HATCH, label=FLIGHT_LABEL)
         self._legend(
-            [a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch, a["lift_off"], a["touch_down"], a["bump_stop"]],
+            [a["road"], a["xu"], a["xs"], a["xt"], a["threshold"], a["tire_force"], a["static_load"], flight_patch, a["lift_off"], a["touch_down"]],
             loc="upper left",
             bbox_to_anchor=(1.01, 1.0),
             fontsize=8,
@@ -248,7 +247,8 @@ class TimeResponseFigure(LiveFigure):
         bottom.set_ylim(-0.06 * fmax, 1.12 * fmax)
         a["summary"].set_text(self._summary_box(d))
         if self._title:
-            top.set_title(f"{self._title}, {_INITIAL_TEXT[d.history.start]}\n{_time_params_text(d.car, d.r)}", fontsize=10)
+            hits = f";  ■ bump stop hits: {d.bump_stop_hits.size / self.periods:g} per period" if d.bump_stop_hits.size else ""
+            top.set_title(f"{self._title}, {_INITIAL_TEXT[d.history.start]}\n{_time_params_text(d.car, d.r)}{hits}", fontsize=10)
 
 
 def time_response_figure(

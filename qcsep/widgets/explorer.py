@@ -24,8 +24,8 @@ EXPLORER_PART_SLIDERS = ("tyre_damping", "bump_stop_gap", "bump_stop_stiffness",
 #: The gap the bump-stop slider shows while the stop is off (stiffness 0): one static tyre deflection.
 EXPLORER_GAP_OFF = 1.0
 PARTS_NOTE = (
-    "<span style='font-size:0.85em'>The parts act on the switching model: the solid curve of Fig. 2 and the time "
-    "response. Eq. (5), S and the map stay the paper's linear car. κ = 0: no bump stop.</span>"
+    "<div style='font-size:0.85em;line-height:1.3;margin:0.2em 0'>The parts act on the switching model: the solid curve "
+    "of Fig. 2 and the time response. Eq. (5), S and the map stay the paper's linear car. κ = 0: no bump stop.</div>"
 )
 
 
@@ -115,7 +115,8 @@ class ExplorerPanel(SliderPanel):
             "r = ω/ω<sub>s</sub> (angular frequencies); displacements in static tire deflections δ</span>"
         )
         # The parts' sliders exist from the start (their values reach the figures) but are put on the page only
-        # while the toggle is on, so the class screen (and a browser looking for sliders) sees the paper's five.
+        # while the toggle is on, so the class screen (and a browser looking for sliders) sees the paper's five;
+        # the toggle goes under the verdict, which therefore stays where it was.
         self.parts_toggle = W.ToggleButton(
             value=False,
             description="more: suspension parts",
@@ -128,7 +129,7 @@ class ExplorerPanel(SliderPanel):
         self.parts_toggle.observe(lambda change: self._show_parts(bool(change["new"])), names="value")
         car_sliders = [self.sliders[name] for name in EXPLORER_SLIDERS]
         controls = W.VBox(
-            [title, *car_sliders, self.parts_toggle, self.parts_box, self.status, self.readout], layout=W.Layout(margin="0 0.8em 0 0")
+            [title, *car_sliders, self.status, self.readout, self.parts_toggle, self.parts_box], layout=W.Layout(margin="0 0.8em 0 0")
         )
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):

@@ -94,3 +94,63 @@ def test_explorer_text_is_readable_and_inside_at_both_screen_sizes(kind, smalles
             assert big["sliderFontPx"] >= 1.3 * small["sliderFontPx"], (big["sliderFontPx"], small["sliderFontPx"])
     finally:
         context.close()
+
+
+_PARTS_JS = """() => {
+  const box = e => { const r = e.getBoundingClientRect(); return {left: r.left, right: r.right, top: r.top, bottom: r.bottom, width: r.width, height: r.height}; };
+  const inside = (e, sel) => [...e.querySelectorAll(sel)].map(box);
+  const parts = document.querySelector('.qcsep-explorer .qcsep-parts');
+  return {
+    controls: box(document.querySelector('.qcsep-explorer .qcsep-controls')),
+    figures: box(document.querySelector('.qcsep-explorer-figures')),
+    toggle: box(document.querySelector('.qcsep-explorer .qcsep-parts-toggle')),
+    sliders: [...parts.querySelectorAll('.qcsep-slider')].map(s => ({box: box(s), label: box(s.querySelector('.widget-label')),
+      readout: box(s.querySelector('.widget-readout')), text: s.querySelector('.widget-label').innerText})),
+    note: inside(parts, '.widget-html'),
+    width: window.innerWidth,
+  };
+}"""
+
+
+def _overlap(a: dict, b: dict) -> bool:
+    return a["left"] < b["right"] - 0.5 and b["left"] < a["right"] - 0.5 and a["top"] < b["bottom"] - 0.5 and b["top"] < a["bottom"] - 0.5
+
+
+def test_explorer_parts_toggle_shows_four_sliders_that_fit_and_redraw(voila_server, browser):
+    """The "more: suspension parts" toggle in Voila: four sliders appear in the slider column, clear of each other,
+    of the figures and of the window's edge, at 1280 x 720 and 1920 x 1080; moving one redraws the time response."""
+    context = browser.new_context(viewport={"width": SIZES[0][0], "height": SIZES[0][1]})
+    context.set_default_timeout(60_000)
+    try:
+        page = context.new_page()
+        lab.open_as_served(page, voila_server, NAME)
+        interact.assert_figures_rendered(page)
+        assert sorted(interact.slider_names(page)) == ["alpha", "eps", "r", "xi", "y0"]  # hidden: the class screen as before
+        page.locator(".qcsep-parts-toggle").first.click()
+        parts = ["tyre-damping", "bump-stop-gap", "bump-stop-stiffness", "rebound-ratio"]
+        lab.poll(lambda: interact.slider_names(page)[5:] == parts, 30, "the four part sliders after the toggle")
+        ARTIFACTS.mkdir(exist_ok=True)
+        for width, height in SIZES:
+            page.set_viewport_size({"width": width, "height": height})
+            page.wait_for_timeout(1500)
+            layout = page.evaluate(_PARTS_JS)
+            page.screenshot(path=str(ARTIFACTS / f"explorer_parts_voila_{width}x{height}.png"), full_page=True)
+            controls, figures = layout["controls"], layout["figures"]
+            assert len(layout["sliders"]) == 4 and layout["note"], layout
+            assert not _overlap(controls, figures), f"the slider column runs into the figures at {width} x {height}"
+            boxes = [s["box"] for s in layout["sliders"]] + layout["note"] + [layout["toggle"]]
+            for i, a in enumerate(boxes):
+                # In the slider column (its sliders reach 2 px into its right margin, as the car's five do), left of the figures.
+                assert controls["left"] - 0.5 <= a["left"] and a["right"] <= min(figures["left"], layout["width"]) + 0.5, (width, a, figures)
+                assert not any(_overlap(a, b) for b in boxes[i + 1 :]), f"part controls overlap at {width} x {height}"
+            for s in layout["sliders"]:
+                assert s["readout"]["right"] <= s["box"]["right"] + 0.5 and s["label"]["width"] > 0, s
+        page.set_viewport_size({"width": SIZES[0][0], "height": SIZES[0][1]})
+        pictures = interact.figure_snapshots(page)
+        interact.move_slider(page, "bump-stop-stiffness", 4, "ArrowRight")
+        interact.wait_for_change(lambda: interact.figure_snapshots(page), pictures, 60, "a figure to change after the bump stop slider moved")
+        lab.poll(lambda: "with the parts" in interact.readout_text(page), 60, "the verdict to say the parts are on")
+        page.screenshot(path=str(ARTIFACTS / "explorer_parts_voila_1280x720_bump_stop.png"), full_page=True)
+        lab.assert_no_errors(page)
+    finally:
+        context.close()
