@@ -357,3 +357,75 @@ def test_10_exercise_3_odd_count_of_speeds_iff_y0_above_1(amplitude):
     assert (ref.size % 2 == 1) == (y0 > 1)
     assert (y0 > 1) == (amplitude == 20.0)  # one case of each
     np.testing.assert_allclose(qcsep.separation_speeds(p, 1.0, amplitude_mm=amplitude), ref, rtol=1e-7)
+
+
+# --------------------------------------------------------------------------------------------- notebook 15
+# The parts' answers from tests/parts_reference.py (solve_ivp, one event per switching function, its own Newton
+# for the periodic orbits) and, for the tyre-damped separation point, a complex linear solve of the in-contact car.
+# qcsep only supplies a starting guess for the reference's Newton iteration.
+FIG2 = qcsep.Suspension(6, 4, 0.4)
+
+
+def _reference_orbit(car, r):
+    import parts_reference as pr
+
+    guess = qcsep.steady_state(car, r).state
+    orbit = pr.newton_periodic(car, r, guess)
+    assert orbit.residual < 1e-9 and np.all(np.abs(orbit.multipliers) < 1)  # a stable orbit of the reference itself
+    return pr.simulate(car, r, orbit.z, 2 * math.pi / r)
+
+
+def _off_road(run):
+    return (run.time_in["compressed_free"] + run.time_in["airborne"]) / run.t_end
+
+
+def _tyre_damped_force_ratio(r, alpha, eps, xi, eta):
+    # Harmonic Y = exp(i r t): body A, wheel B; the tyre is the complex stiffness alpha^2 (1 + i eta r).
+    c, kt = 1 + 2j * xi * r, alpha**2 * (1 + 1j * eta * r)
+    m = np.array([[-(r**2) + c, -c], [-eps * c, -(r**2) + eps * c + kt]])
+    a, b = np.linalg.solve(m, [0.0, kt])
+    return abs((1 + 1j * eta * r) * (b - 1))  # dynamic tyre force over the static load
+
+
+def test_15_q1_the_damped_tyre_lifts_off_at_xt_0_870_with_rate_2_61():
+    car = FIG2.replace(tyre_damping=0.05)
+    run = _reference_orbit(car, 5.0)
+    (t_off,) = [t for t, name, old, new in run.events if name == "tyre force" and old == "contact"]
+    piece = next(p for p in run.pieces if p.t0 <= t_off <= p.t1)
+    xs, xu, vs, vu = piece.sol(t_off)
+    xt, rate = xu - math.cos(5.0 * t_off), vu + 5.0 * math.sin(5.0 * t_off)
+    assert abs(xt - 0.870) < 5e-4 and abs(rate - 2.61) < 5e-3
+    assert abs(xt - (1 - 0.05 * rate)) < 1e-9  # the force is zero there, while the tyre is still compressed
+
+
+def test_15_q2_the_bump_stop_is_hit_once_a_period_and_delays_the_first_flight():
+    stop = dict(bump_stop_gap=1.0, bump_stop_stiffness=5.0)
+    run = _reference_orbit(FIG2.replace(**stop), 5.0)
+    assert sum(1 for _, name, _, new in run.events if name == "bump stop" and new == "engaged") == 1
+    assert abs(_off_road(run) - 0.279) < 5e-4 and abs(_off_road(_reference_orbit(FIG2, 5.0)) - 0.329) < 5e-4
+    # The sweep's grid (40 points on [0.5, 10]): 4.40 flies without the stop, not with it; 4.64 flies with it.
+    grid = np.linspace(0.5, 10.0, 40)
+    r_paper, r_stop = grid[np.argmin(abs(grid - 4.40))], grid[np.argmin(abs(grid - 4.64))]
+    assert _off_road(_reference_orbit(FIG2, r_paper)) > 0 and _off_road(_reference_orbit(FIG2.replace(**stop), r_paper)) == 0
+    assert _off_road(_reference_orbit(FIG2.replace(**stop), r_stop)) > 0
+    assert eq5_printed(grid[grid < r_paper][-1], 6, 4, 0.4) < 1  # the point before is in contact by eq. (5)
+
+
+def test_15_q3_rebound_damping_flies_at_r_4_and_packs_the_suspension_down():
+    assert eq5_printed(4.0, 6, 4, 0.4) < 1  # the paper's car stays on the road
+    run = _reference_orbit(FIG2.replace(rebound_ratio=2.5), 4.0)
+    assert abs(_off_road(run) - 0.0801) < 5e-5
+    t = np.linspace(0.0, run.t_end, 8193)
+    z = np.column_stack([next(p for p in run.pieces if p.t0 <= ti <= p.t1).sol(ti) for ti in t])
+    mean_compression = np.trapezoid(z[1] - z[0], t) / run.t_end
+    assert abs(mean_compression - 2.06) < 5e-3
+
+
+def test_15_q4_the_tyre_damped_s_is_where_the_switching_car_starts_to_fly():
+    s0 = brentq(lambda r: _tyre_damped_force_ratio(r, 6, 4, 0.4, 0.0) - 1, 4.0, 5.0, xtol=1e-12)
+    s = brentq(lambda r: _tyre_damped_force_ratio(r, 6, 4, 0.4, 0.05) - 1, 4.0, 5.5, xtol=1e-12)
+    assert abs(s0 - 4.3957) < 5e-5 and abs(s - 4.8793) < 5e-5
+    car = FIG2.replace(tyre_damping=0.05)
+    assert _off_road(_reference_orbit(car, s - 0.02)) == 0 and _off_road(_reference_orbit(car, s + 0.02)) > 0.01
+    grid = np.linspace(0.5, 10.0, 40)
+    assert round(float(grid[grid > s][0]), 2) == 4.88 and round(float(grid[grid > s0][0]), 2) == 4.40

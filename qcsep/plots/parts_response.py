@@ -149,7 +149,7 @@ class PartsResponseFigure(LiveFigure):
             rows.append(
                 f"{label}: flight fraction {self.flight_fraction(label):.4f}, first lift-off "
                 + (f"τ = {first[0]:.4f}" if first.size else "none")
-                + (f", {hits:g} bump-stop hits per period" if hits else "")
+                + (f", bump-stop hits per period: {hits:g}" if hits else "")
             )
         return "\n".join(rows)
 
@@ -201,7 +201,7 @@ class PartsResponseFigure(LiveFigure):
             lo, hi = min(lo, float(resp.xt.min())), max(hi, float(resp.xt.max()))
             hits = len(d.events[label]["bump stop on"]) / self.periods
             text = _part_text(label, self.parts.get(label, {}))
-            text += f": flight fraction {resp.flight_fraction:.3f}" + (f", {hits:g} bump-stop hits per period" if hits else "")
+            text += f": flight fraction {resp.flight_fraction:.3f}" + (f", bump-stop hits per period: {hits:g}" if hits else "")
             ax.set_title(text, loc="left", fontsize=9, pad=3)
         for kind, key in self.artists["event_keys"].items():
             drawn = any(d.events[label][kind].size for label in d.events)
