@@ -249,9 +249,7 @@ class FrequencyResponseFigure(LiveFigure):
         a = self.artists
         a["linear"] = ax.plot([], [], ls=":", lw=2.0, color="k", zorder=3, label="linear, in contact: eq. (5)")[0]
         if self.nonlinear:
-            a["nonlinear"] = ax.plot(
-                [], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2, label=_NONLINEAR_LABEL
-            )[0]
+            a["nonlinear"] = ax.plot([], [], ls="-", lw=1.6, color="k", marker=".", ms=3, zorder=3.2, label=_NONLINEAR_LABEL)[0]
             # r values with no steady orbit have no steady max Xt to draw: they are marked by kind
             # along the foot of the axes (x in data, y in axes units) instead.
             foot = dict(ls="none", ms=7, mew=1.5, zorder=3.3, transform=ax.get_xaxis_transform())

@@ -124,7 +124,8 @@ class PartsResponseFigure(LiveFigure):
     def _compute(self, params) -> PartsResponseData:
         car, r = checked_car(params), params["r"]
         histories = {
-            label: time_history(c, r, periods=self.periods, samples_per_period=self.samples_per_period) for label, c in _cases(car, self.parts).items()
+            label: time_history(c, r, periods=self.periods, samples_per_period=self.samples_per_period)
+            for label, c in _cases(car, self.parts).items()
         }
         return PartsResponseData(car, r, histories, {label: _events(h) for label, h in histories.items()})
 
@@ -262,7 +263,13 @@ def parts_response_figure(
     (0.3292, 1.0)
     """
     return PartsResponseFigure(
-        Suspension(6.0, 4.0, 0.4) if car is None else car, r, parts, periods=periods, samples_per_period=samples_per_period, figure=figure, figsize=figsize
+        Suspension(6.0, 4.0, 0.4) if car is None else car,
+        r,
+        parts,
+        periods=periods,
+        samples_per_period=samples_per_period,
+        figure=figure,
+        figsize=figsize,
     )
 
 

@@ -128,9 +128,7 @@ class ExplorerPanel(SliderPanel):
         self.parts_box.add_class("qcsep-parts")
         self.parts_toggle.observe(lambda change: self._show_parts(bool(change["new"])), names="value")
         car_sliders = [self.sliders[name] for name in EXPLORER_SLIDERS]
-        controls = W.VBox(
-            [title, *car_sliders, self.status, self.readout, self.parts_toggle, self.parts_box], layout=W.Layout(margin="0 0.8em 0 0")
-        )
+        controls = W.VBox([title, *car_sliders, self.status, self.readout, self.parts_toggle, self.parts_box], layout=W.Layout(margin="0 0.8em 0 0"))
         controls.add_class("qcsep-controls")
         for view, area in zip(self.views, ("response", "map", "time")):
             view.layout.grid_area = area

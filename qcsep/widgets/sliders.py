@@ -48,7 +48,7 @@ SLIDER_SPECS: dict[str, SliderSpec] = {
     "speed_kmh": SliderSpec("v", "speed, km/h", "driving speed, km/h", 0.0, 250.0, 0.5, ".1f"),
     # The suspension parts (the explorer's "more" controls, notebook 15), in the paper's units.
     "tyre_damping": SliderSpec("ηₜ", "tyre damp.", "tyre damping ct ωs / kt (passenger tyres: 0.004-0.02)", 0.0, 0.1, 0.001, ".3f"),
-    "bump_stop_gap": SliderSpec("g", "stop gap", "compression Xu − Xs where the bump stop engages (static tire deflections δ)", 0.2, 5.0, 0.05, ".2f"),
+    "bump_stop_gap": SliderSpec("g", "stop gap", "compression Xu − Xs where the stop engages (in δ)", 0.2, 5.0, 0.05, ".2f"),
     "bump_stop_stiffness": SliderSpec("κ", "bump stop", "bump stop stiffness k_bump / ks (0: no bump stop)", 0.0, 20.0, 0.5, ".1f"),
     "rebound_ratio": SliderSpec("ρ", "rebound", "damping in rebound over damping in bump, cs_rebound / cs (1: symmetric)", 0.5, 4.0, 0.05, ".2f"),
     # The designer's chart (notebook 14).
