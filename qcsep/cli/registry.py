@@ -192,7 +192,7 @@ REGISTRY: tuple[FigureEntry, ...] = (
         {"r": 5.0},
         "15",
         "time response of the Fig. 2 car at r = 5 with a tyre damper, a bump stop, a rebound damper, each alone; every switch marked",
-        0.7,
+        0.8,
     ),
     FigureEntry(
         "parts_sweep",

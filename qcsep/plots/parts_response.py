@@ -185,9 +185,12 @@ class PartsResponseFigure(LiveFigure):
         self._legend(
             [first["threshold"], flight_patch, *a["event_keys"].values()], ax=axes[0], loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8
         )
-        # Taller than the top row: kept out of the layout (which would open a gap under that row) in a right margin of its own.
-        axes[0].get_legend().set_in_layout(False)
-        self.figure.get_layout_engine().set(rect=(0.0, 0.0, 0.75, 1.0))
+        # Taller than the top row: kept out of the layout (which would open a gap under that row) in a right margin
+        # of its own, as wide as the legend with every entry listed (its widest) at this figure's size.
+        legend = axes[0].get_legend()
+        legend.set_in_layout(False)
+        width = legend.get_window_extent(self.figure.canvas.get_renderer()).width / self.figure.bbox.width
+        self.figure.get_layout_engine().set(rect=(0.0, 0.0, 0.98 - width, 1.0))
 
     def _draw(self, d: PartsResponseData) -> None:
         lo, hi = 0.0, 1.0
@@ -213,8 +216,8 @@ class PartsResponseFigure(LiveFigure):
         t = next(iter(d.histories.values())).response.t
         self.ax.set_xlim(float(t[0]), float(t[-1]))
         self.figure.suptitle(
-            f"each suspension part alone, steady state of the switching model: {_params_text(alpha=d.car.alpha, eps=d.car.eps, xi=d.car.xi, y0=d.car.y0)},  r = {d.r:g}",
-            fontsize=10,
+            f"each suspension part alone, steady state of the switching model\n{_params_text(alpha=d.car.alpha, eps=d.car.eps, xi=d.car.xi, y0=d.car.y0)},  r = {d.r:g}",
+            fontsize=9.5,
         )
 
 
@@ -350,7 +353,9 @@ class PartsSweepFigure(LiveFigure):
         # Where the linear in-contact model says the tyre force first reaches 0 (eq. 5; with a tyre damper, its closed form).
         a["s_paper"] = top.axvline(np.nan, color="k", ls=":", lw=1.2, label="S of eq. (5), paper's car (linear)")
         a["s_tyre"] = top.axvline(np.nan, color=OKABE_ITO["blue"], ls=":", lw=1.2, label="S with the tyre damper (linear, closed form)")
-        self._legend([*a["flight"], a["s_paper"], a["s_tyre"]], ax=top, loc="upper left", fontsize=8.5)
+        # In the lower axes, whose upper right stays empty (the tyre force is 0 where the wheels fly): the curves of
+        # the flight fractions rise steeply next to one another and leave the upper axes no free corner.
+        self._legend([*a["flight"], a["s_paper"], a["s_tyre"]], ax=bottom, loc="upper right", fontsize=8.5)
 
     def _draw(self, d: PartsSweepData) -> None:
         a2 = d.car.alpha**2
