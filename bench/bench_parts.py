@@ -67,8 +67,9 @@ def baseline(car: qcsep.Suspension, r: float, periods: int) -> tuple[float, int]
         g.terminal, g.direction = True, direction
         return g
 
-    stop = event(lambda t, z: z[1] - z[0] - gap, 0.0)
-    damper = event(lambda t, z: z[3] - z[2], 0.0)
+    # Direction-restricted: a function just crossed must not be found again at the restart.
+    stops = {False: event(lambda t, z: z[1] - z[0] - gap, 1.0), True: event(lambda t, z: z[1] - z[0] - gap, -1.0)}
+    dampers = {False: event(lambda t, z: z[3] - z[2], -1.0), True: event(lambda t, z: z[3] - z[2], 1.0)}
     t, z = 0.0, np.zeros(4)
     tyre = "contact" if force(0.0, z) > 0 else ("unloaded" if xt(0.0, z) < 1 else "airborne")
     engaged, rebound = False, False
@@ -80,8 +81,10 @@ def baseline(car: qcsep.Suspension, r: float, periods: int) -> tuple[float, int]
             tyre_events = [event(force, 1.0), event(lambda t, z: 1.0 - xt(t, z), -1.0)]
         else:
             tyre_events = [event(lambda t, z: 1.0 - xt(t, z), 1.0)]
-        events = tyre_events + [stop, damper]
-        sol = solve_ivp(rhs(tyre, engaged, rebound), (t, t_end), z, method="RK45", rtol=1e-8, atol=1e-10, max_step=period / 20, events=events, dense_output=True)
+        events = tyre_events + [stops[engaged], dampers[rebound]]
+        sol = solve_ivp(
+            rhs(tyre, engaged, rebound), (t, t_end), z, method="RK45", rtol=1e-8, atol=1e-10, max_step=period / 20, events=events, dense_output=True
+        )
         if sol.t[-1] >= t_last:
             ts = np.linspace(max(t, t_last), sol.t[-1], 200)
             best = max(best, float(np.max(sol.sol(ts)[1] - y0 * np.cos(r * ts))))
@@ -90,7 +93,6 @@ def baseline(car: qcsep.Suspension, r: float, periods: int) -> tuple[float, int]
         fired = [i for i, te in enumerate(sol.t_events) if te.size]
         i = fired[0]
         t, z = float(sol.t_events[i][0]), sol.y_events[i][0]
-        t += 1e-12 * period  # step off the surface: the event just taken is not found again at once
         switches += 1
         if i < len(tyre_events):
             if tyre == "contact":

@@ -295,11 +295,11 @@ def test_resume_computes_only_the_missing_blocks(tmp_path, monkeypatch):
     real = atlas_module._sweep_rows
     calls = []
 
-    def interrupted(eps, xi, alpha, r, y0):
+    def interrupted(eps, xi, alpha, r, y0, parts=None):
         if len(calls) == 3:
             raise KeyboardInterrupt("killed after 3 blocks")
         calls.append((xi, tuple(alpha)))
-        return real(eps, xi, alpha, r, y0)
+        return real(eps, xi, alpha, r, y0, parts)
 
     store = tmp_path / "resume.zarr"
     monkeypatch.setattr(atlas_module, "_sweep_rows", interrupted)

@@ -316,6 +316,7 @@ def test_energy_identity_on_a_transient(part):
     assert abs(eb.residual) < 1e-9 * eb.road_work
 
 
+@pytest.mark.slow  # 2-4 s each: a Newton orbit of the reference, then its energy integrals
 @pytest.mark.parametrize("part", [*PARTS, "none"])
 def test_energy_balance_on_a_periodic_orbit(part):
     p = car(**HOPPING, **PARTS.get(part, {}))
@@ -331,6 +332,7 @@ def test_energy_balance_on_a_periodic_orbit(part):
     assert abs(eb.road_work - eb.damper_dissipation - eb.tyre_dissipation) < 1e-8
 
 
+@pytest.mark.slow
 def test_energy_balance_of_the_paper_car_by_hand():
     """eta = 0, no parts: over the periodic orbit the road's work through alpha^2 (1 - Xt) Y'/eps equals the
     damper's 2 xi int (Xu' - Xs')^2, both computed here from a fine sampling of the reference's orbit."""

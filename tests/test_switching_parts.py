@@ -171,6 +171,7 @@ def test_every_reported_periodic_orbit_closes_under_the_reference(eta, gap, kapp
     assert np.abs(sample - ss.state).max() <= 1e-8
 
 
+@pytest.mark.slow  # 2-6 s each: the reference restarts at every road sample's kink
 @pytest.mark.parametrize("name", ["tyre damping", "bump stop", "rebound", "all three"])
 def test_a_car_with_parts_on_a_sampled_road_switches_where_the_reference_does(name, monkeypatch):
     """simulate_road with parts against the reference driven over the same piecewise-linear road."""

@@ -63,7 +63,6 @@ zarr); ``import qcsep`` works without them.
 from __future__ import annotations
 
 import math
-import os
 import sys
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -71,7 +70,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from qcsep.atlas import store as _atlas_store
-from qcsep.atlas.execution import available_memory_bytes, gigabytes, run_blocks
+from qcsep.atlas.execution import check_execution, check_memory, run_blocks
 from qcsep._validate import NONLINEAR_R_MAX, check_instance, check_integer, check_parameter, check_parameter_array, check_real_array
 from qcsep.switching.attractors import attractors as find_attractors
 from qcsep.dimensional import QuarterCar, frequency_ratio
@@ -295,60 +294,6 @@ def _grid(alpha, r, eps, xi, y0, chunk, attractors=False, parts=None) -> _Grid:
     )
 
 
-# --------------------------------------------------------------------------- execution
-def _check_execution(client, workers, progress):
-    if client is not None:
-        from distributed import Client
-
-        check_instance("client", client, Client, "a dask.distributed.Client, or None for local processes")
-    if workers is not None:
-        workers = check_integer("workers", workers, 1)
-    check_instance("progress", progress, bool)
-    return workers
-
-
-def _bytes_per_cell(grid: _Grid) -> int:
-    return sum(np.dtype(dtype).itemsize for dtype, _, _ in grid.variables.values())
-
-
-def _check_memory(grid: _Grid, workers: int | None, client, whole: bool) -> None:
-    """Refuse, before anything is allocated, an atlas whose memory would not fit (say how much, and what to do).
-
-    ``whole``: :func:`atlas` keeps every variable of the grid in memory; :func:`atlas_to_zarr`
-    only the blocks being computed (one per local worker) and the ``row_complete`` flags.
-    """
-    available = available_memory_bytes()
-    if available is None:
-        return
-    per_cell = _bytes_per_cell(grid)
-    block_cells = min(grid.chunk, grid.alpha.size) * grid.r.size
-    n_tasks = grid.shape[0] * grid.shape[1] * math.ceil(grid.alpha.size / grid.chunk)
-    # Each local worker computes one block (its memory counts against the same machine; a
-    # cluster's workers have their own), and the caller receives each one and writes or copies it.
-    local = 0 if client is not None else min(n_tasks, (os.cpu_count() or 1) if workers is None else workers)
-    in_flight = max(1, local)
-    blocks = (local + 1) * block_cells * WORK_BYTES_PER_CELL
-    flags = math.prod(grid.shape[:3]) + 200 * n_tasks  # row_complete and the list of tasks
-    cells = math.prod(grid.shape)
-    need = blocks + flags + (cells * per_cell if whole else 0)
-    if need <= available:
-        return
-    size = " x ".join(f"{n} {d}" for d, n in zip(DIMS, grid.shape))
-    if whole and blocks + flags <= available:
-        raise ValueError(
-            f"an atlas of {size} = {cells} cells needs about {gigabytes(need)} of memory and {gigabytes(available)} "
-            "are available; compute it into a store block by block with qcsep.atlas_to_zarr(store, ...) (or "
-            "python -m qcsep atlas ... --out store.zarr), which keeps only the blocks being computed in memory, "
-            "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines"
-        )
-    raise ValueError(
-        f"a block of {min(grid.chunk, grid.alpha.size)} alpha x {grid.r.size} r values needs about "
-        f"{gigabytes(block_cells * WORK_BYTES_PER_CELL)} while it is computed ({in_flight} at once, "
-        f"about {gigabytes(need)} in all) and {gigabytes(available)} are available; every block holds whole r-rows, "
-        "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)"
-    )
-
-
 def _empty_dataset(grid: _Grid, xarray, data: dict) -> xarray.Dataset:
     # The package is imported before any of its modules; reading it here keeps qcsep -> atlas one way.
     version = sys.modules["qcsep"].__version__
@@ -523,8 +468,8 @@ def atlas(
             raise TypeError(f"atlas() needs {missing} (or a QuarterCar as the first argument and speed_kmh=, wavelength_m=)")
         y0 = 1.0 if y0 is None else y0
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors, parts)
-    workers = _check_execution(client, workers, progress)
-    _check_memory(grid, workers, client, whole=True)
+    workers = check_execution(client, workers, progress)
+    check_memory(grid, workers, client, True, WORK_BYTES_PER_CELL)
     data = {name: np.full(grid.shape, fill, dtype=dtype) for name, (dtype, fill, _) in grid.variables.items()}
     for (ie, ix, a0, a1), block in run_blocks(_compute_block, grid, grid.tasks(), client, workers, progress):
         for name, values in block.items():
@@ -600,8 +545,8 @@ def atlas_to_zarr(
     if chunk is None and existing is not None:
         chunk = int(existing.attrs.get("alpha_chunk", DEFAULT_CHUNK))
     grid = _grid(alpha, r, eps, xi, y0, chunk, attractors, parts)
-    workers = _check_execution(client, workers, progress)
-    _check_memory(grid, workers, client, whole=False)
+    workers = check_execution(client, workers, progress)
+    check_memory(grid, workers, client, False, WORK_BYTES_PER_CELL)
     if existing is None:
         chunks = (1, 1, grid.chunk, grid.r.size)
         template = _empty_dataset(

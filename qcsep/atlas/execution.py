@@ -9,11 +9,16 @@ from __future__ import annotations
 import atexit
 import concurrent.futures
 import concurrent.futures.process
+import math
 import multiprocessing
 import os
 from collections.abc import Iterator
 
+import numpy as np
+
 from qcsep._progress import progress_bar
+from qcsep._validate import check_instance, check_integer
+from qcsep.atlas.store import DIMS
 
 _POOL: concurrent.futures.ProcessPoolExecutor | None = None
 _POOL_WORKERS = 0
@@ -197,3 +202,58 @@ def available_memory_bytes() -> float | None:
     except (ImportError, OSError, ValueError):
         pass
     return float(max(0, min(limits))) if limits else None
+
+
+def check_execution(client, workers, progress):
+    """``workers`` checked (or None); ``client`` a dask.distributed.Client or None; ``progress`` a bool."""
+    if client is not None:
+        from distributed import Client
+
+        check_instance("client", client, Client, "a dask.distributed.Client, or None for local processes")
+    if workers is not None:
+        workers = check_integer("workers", workers, 1)
+    check_instance("progress", progress, bool)
+    return workers
+
+
+def _bytes_per_cell(grid) -> int:
+    return sum(np.dtype(dtype).itemsize for dtype, _, _ in grid.variables.values())
+
+
+def check_memory(grid, workers: int | None, client, whole: bool, work_bytes_per_cell: int) -> None:
+    """Refuse, before anything is allocated, an atlas whose memory would not fit (say how much, and what to do).
+
+    ``whole``: :func:`qcsep.atlas` keeps every variable of the grid in memory; :func:`qcsep.atlas_to_zarr`
+    only the blocks being computed (one per local worker, ``work_bytes_per_cell`` per cell of a block)
+    and the ``row_complete`` flags.
+    """
+    available = available_memory_bytes()
+    if available is None:
+        return
+    per_cell = _bytes_per_cell(grid)
+    block_cells = min(grid.chunk, grid.alpha.size) * grid.r.size
+    n_tasks = grid.shape[0] * grid.shape[1] * math.ceil(grid.alpha.size / grid.chunk)
+    # Each local worker computes one block (its memory counts against the same machine; a
+    # cluster's workers have their own), and the caller receives each one and writes or copies it.
+    local = 0 if client is not None else min(n_tasks, (os.cpu_count() or 1) if workers is None else workers)
+    in_flight = max(1, local)
+    blocks = (local + 1) * block_cells * work_bytes_per_cell
+    flags = math.prod(grid.shape[:3]) + 200 * n_tasks  # row_complete and the list of tasks
+    cells = math.prod(grid.shape)
+    need = blocks + flags + (cells * per_cell if whole else 0)
+    if need <= available:
+        return
+    size = " x ".join(f"{n} {d}" for d, n in zip(DIMS, grid.shape))
+    if whole and blocks + flags <= available:
+        raise ValueError(
+            f"an atlas of {size} = {cells} cells needs about {gigabytes(need)} of memory and {gigabytes(available)} "
+            "are available; compute it into a store block by block with qcsep.atlas_to_zarr(store, ...) (or "
+            "python -m qcsep atlas ... --out store.zarr), which keeps only the blocks being computed in memory, "
+            "and open it with xarray.open_zarr; a Dask cluster (client=) spreads the blocks over more machines"
+        )
+    raise ValueError(
+        f"a block of {min(grid.chunk, grid.alpha.size)} alpha x {grid.r.size} r values needs about "
+        f"{gigabytes(block_cells * work_bytes_per_cell)} while it is computed ({in_flight} at once, "
+        f"about {gigabytes(need)} in all) and {gigabytes(available)} are available; every block holds whole r-rows, "
+        "so use fewer r values, a smaller chunk or fewer workers (or a Dask cluster, client=, whose workers have the memory)"
+    )

@@ -337,8 +337,7 @@ def simulate_road(
     force[~contact] = 0.0
     x0 = float(profile.x_m[0])
     events = [
-        RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, table.describe(old, int(new)))
-        for (ts, old, _), new in zip(switches, after)
+        RoadEvent(ts / scales.omega_s, x0 + v * ts / scales.omega_s, table.describe(old, int(new))) for (ts, old, _), new in zip(switches, after)
     ]
     return RoadResponse(
         car=car,

@@ -256,7 +256,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
     T, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, MB, XN, TF = S[2], S[5], S[6], S[7], S[8], S[9], S[10], S[11], S[12], S[13]
     LF, LS = S[14], S[15]
     time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
-    n_fn, width = XR.shape[1], ex_fn.shape[1]
+    width = ex_fn.shape[1]
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw

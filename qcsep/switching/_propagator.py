@@ -91,7 +91,6 @@ class _System:
 
     def __init__(self, susp: Suspension, r: float, min_steps: int = _MIN_STEPS):
         self.susp, self.r = susp, r
-        y0 = susp.y0
         # THE model (qcsep.switching.model): its table of modes and switching functions, balanced
         # once for all modes (powers of 2, exact).
         self.table = model.car_table(susp, r)

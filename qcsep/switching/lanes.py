@@ -310,7 +310,9 @@ def sweep_lanes(
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
-        _advance(mats, scale, np.ascontiguousarray(rows), PHASE_ZERO, exits, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left)
+        _advance(
+            mats, scale, np.ascontiguousarray(rows), PHASE_ZERO, exits, rk, float(y0), a2, eps_l, z0, seed, has_guess, tol, budget, res, kept, left
+        )
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
         for lane in np.flatnonzero(fast):

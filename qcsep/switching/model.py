@@ -278,9 +278,9 @@ def table(
     Table
     """
     base = mode_matrices(alpha, eps, xi, y0, r, forcing)
-    road = y0 if forcing == "harmonic" else 1.0
     # Xt' over the state: Xu' - Y' with Y' = -y0 r sin (harmonic) or the ramp's slope.
-    rate = np.array([0.0, 0.0, 0.0, 1.0, 0.0, (y0 * r if forcing == "harmonic" else -1.0), 0.0])
+    road_rate = -1.0 if forcing == "ramp" or r is None else y0 * float(r)  # (mode_matrices needs r for the harmonic road)
+    rate = np.array([0.0, 0.0, 0.0, 1.0, 0.0, road_rate, 0.0])
     rows, functions = [gap_row(y0, forcing)], ["tyre deflection"]
     damped_tyre = tyre_damping > 0.0
     stop = bump_stop_stiffness > 0.0 and math.isfinite(bump_stop_gap)
@@ -312,9 +312,7 @@ def table(
             m[2] += bump_stop_stiffness * rows[index["bump stop"]]
             m[3] -= eps * bump_stop_stiffness * rows[index["bump stop"]]
         mats.append(m)
-        names.append(
-            ("contact", "flight", "unloaded")[t] + (" bump stop" if b else "") + (" rebound" if d else "")
-        )
+        names.append(("contact", "flight", "unloaded")[t] + (" bump stop" if b else "") + (" rebound" if d else ""))
         out = []  # (function, sign that is positive inside, target, the field jumps)
         if t == TYRE_CONTACT:
             if damped_tyre:

@@ -99,10 +99,7 @@ class RoadSystem:
             # Per way out of the mode: the Taylor coefficients of its function (signed: > 0 inside the
             # mode) about a step's midpoint, as a map of the step's start state, (degree + 1, 7).
             self.exit_maps.append(
-                [
-                    table.exit_sign[mode, e] * ((table.rows[table.exit_function[mode, e]] @ s) @ e_half)
-                    for e in range(table.exit_count[mode])
-                ]
+                [table.exit_sign[mode, e] * ((table.rows[table.exit_function[mode, e]] @ s) @ e_half) for e in range(table.exit_count[mode])]
             )
             self.powers.append(p)
             self.inner.append(toeplitz[:c].reshape(4 * c, 3 * c).T.copy())  # (3c, 4c): u_block @ inner
