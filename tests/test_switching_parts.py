@@ -204,3 +204,13 @@ def test_a_car_with_parts_on_a_sampled_road_switches_where_the_reference_does(na
     assert len(want) > 4 and [k for _, k in got] == [k for _, k in want]
     assert np.abs(np.array([t for t, _ in got]) - np.array([t for t, _ in want])).max() * scales.omega_s <= 1e-8
     assert resp.tire_force_n.min() >= 0.0
+
+
+def test_attractors_of_a_car_with_parts_are_orbits_of_the_reference():
+    car = Suspension(**HOPPING, tyre_damping=0.05, rebound_ratio=2.0)
+    found = qcsep.attractors(car, 5.0, starts=6)
+    assert len(found) >= 1 and abs(sum(a.basin_share for a in found) + found.unsettled_share - 1.0) <= 1e-12
+    for attractor in found:
+        assert attractor.kind == "periodic"
+        sample = pr.poincare(car, 5.0, np.asarray(attractor.state), attractor.period_multiple)[-1]
+        assert np.abs(sample - attractor.state).max() <= 1e-8

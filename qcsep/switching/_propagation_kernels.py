@@ -260,16 +260,20 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
-    A = coeffs.copy()
-    A2 = np.empty_like(A)
-    brs, brs2 = np.empty((width, _D1 + 1, 2)), np.empty((width, _D1 + 1, 2))
-    nbs, nbs2 = np.zeros(width, dtype=np.int64), np.zeros(width, dtype=np.int64)
-    ptr, ptr2 = np.zeros(width, dtype=np.int64), np.zeros(width, dtype=np.int64)
-    roots, roots2 = np.empty(width), np.empty(width)
-    _exits_of(S, A, mode, -1, brs, nbs, ptr, roots)
+    # Two slots of every per-segment buffer (the segment's and the next one's after a switch), in four
+    # allocations: a step may switch several times, and most calls are on the paper's car's hot path.
+    AA = np.empty((2, coeffs.shape[0], _D1))
+    AA[0] = coeffs
+    BR = np.empty((2, width, _D1 + 1, 2))
+    NB = np.zeros((2, 2, width), dtype=np.int64)  # per slot: bracket counts, the next bracket to try
+    RT = np.empty((2, width))  # per slot: the refined root of each exit's current bracket (NaN: not yet)
+    cur = 0
+    _exits_of(S, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0])
     e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
     for _ in range(MAX_SWITCHES_PER_STEP):
         accepted = False
+        A, nbs, ptr, roots, brs = AA[cur], NB[cur, 0], NB[cur, 1], RT[cur], BR[cur]
+        nxt = 1 - cur
         while True:
             best, u = -1, math.inf  # the earliest candidate exit not yet rejected
             for e in range(n_ex[mode]):
@@ -289,8 +293,8 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
             if not at_end:
                 e_hw2 = expm_taylor(T[new], hw2 / hh)
                 v_mid2 = matvec(e_hw2, v_sw)
-                _all_coefficients(XR, new, v_mid2, hw2 / hh, A2)
-                if _exits_of(S, A2, new, f, brs2, nbs2, ptr2, roots2) == CANCEL:
+                _all_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt])
+                if _exits_of(S, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt]) == CANCEL:
                     ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
                     roots[best] = math.nan
                     continue
@@ -316,8 +320,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
                 v[:] = v_sw
                 return mode, OK
             hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
-            A, A2 = A2, A
-            brs, brs2, nbs, nbs2, ptr, ptr2, roots, roots2 = brs2, brs, nbs2, nbs, ptr2, ptr, roots2, roots
+            cur = nxt
             accepted = True
             break
         if not accepted:
@@ -369,34 +372,63 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
         for e in range(n_ex[mode]):
             gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
             load_is_exit = load_is_exit or ex_fn[mode, e] == LF
+        n_exits = n_ex[mode]
+        f0 = ex_fn[mode, 0]
+        rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
         _matvec_into(em, v, w)  # the state at the first step's midpoint
         k = length
         for i in range(length):
             if i:  # on to the next step's midpoint
                 _matvec_into(es, w, w_next)
                 w[:] = w_next
+            big = 0.0
+            if cheap:
+                for q in range(7):
+                    big = max(big, abs(w[q]))
+            # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
+            # array is rebound inside the loop (each rebinding costs numba's reference counting).
             free = True
-            for e in range(n_ex[mode]):
-                f, sign = ex_fn[mode, e], ex_sign[mode, e]
-                rm = XR[mode, f]
-                if cheap:
-                    big, head, c0 = 0.0, 0.0, 0.0
+            proved = False
+            if cheap:
+                head, c0 = 0.0, 0.0
+                for kk in range(_SCREEN):
+                    acc = 0.0
                     for q in range(7):
-                        big = max(big, abs(w[q]))
+                        acc += rm0[kk, q] * w[q]
+                    if kk:
+                        head += abs(acc)
+                    else:
+                        c0 = acc
+                proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
+            if not proved:
+                _matvec_into(rm0, w, c_first)
+                free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
+            # The other ways out (suspension parts), indexed in place for the same reason.
+            for e in range(1, n_exits):
+                if not free:
+                    break
+                f, sign = ex_fn[mode, e], ex_sign[mode, e]
+                if cheap:
+                    head, c0 = 0.0, 0.0
                     for kk in range(_SCREEN):
                         acc = 0.0
                         for q in range(7):
-                            acc += rm[kk, q] * w[q]
+                            acc += XR[mode, f, kk, q] * w[q]
                         if kk:
                             head += abs(acc)
                         else:
                             c0 = acc
                     if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
                         continue
-                _matvec_into(rm, w, C[f])
-                if sign * C[f, 0] - _spread(C[f]) <= 0.0:
-                    free = False
-                    break
+                for kk in range(_D1):
+                    acc = 0.0
+                    for q in range(7):
+                        acc += XR[mode, f, kk, q] * w[q]
+                    C[f, kk] = acc
+                spread = 0.0
+                for kk in range(1, _D1):
+                    spread += abs(C[f, kk])
+                free = not sign * C[f, 0] - spread <= 0.0
             if not free:
                 k = i
                 break
