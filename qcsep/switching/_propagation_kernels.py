@@ -37,18 +37,31 @@ from qcsep.switching.contracts import (  # noqa: F401
     status_message,
 )
 
-_D1 = 25  # Taylor coefficients per polynomial (degree 24)
-_SCREEN = 6  # coefficients computed exactly by the cheap switch-free proof of run_steps
 POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
 
+
+# The one jit configuration, and the root isolation of a step's polynomial (re-exported: callers read them here).
+from qcsep.switching._root_kernels import _jit, _newton_root, _spread, critical_points, exit_brackets, horner, refine, trim  # noqa: E402, F401
+
+# The set-up of a system (its stacks and mode table), the mode of a state, the small matrix products and the
+# Taylor constants: their own module, re-exported here where every caller reads the kernels.
+from qcsep.switching._system_kernels import (  # noqa: E402, F401
+    _D1,
+    _FACTORIALS,
+    _SCREEN,
+    _matmul_into,
+    _matvec_into,
+    build,
+    matmul,
+    matvec,
+    mode_of,
+    system,
+    table_arrays,
+)
 
 _SAMPLES = -np.cos(np.linspace(0.0, math.pi, 9))  # Chebyshev points of a segment, for the extremes
 _SAMPLE_POWERS = _SAMPLES[:, None] ** np.arange(_D1)
 _FULL_WEIGHTS = np.array([(1.0 - (-1.0) ** (k + 1)) / (k + 1) for k in range(_D1)])  # contact integral, full step
-_FACTORIALS = np.array([float(math.factorial(k)) for k in range(_D1)])
-
-# The one jit configuration, and the root isolation of a step's polynomial (re-exported: callers read them here).
-from qcsep.switching._root_kernels import _jit, _newton_root, _spread, critical_points, exit_brackets, horner, refine, trim  # noqa: E402, F401
 
 
 @_jit
@@ -70,29 +83,6 @@ def expm_taylor(tm, s):
                 out[i, j] += p * tm[k, i, j]
         p *= s
     out[6, 6] = 1.0
-    return out
-
-
-@_jit
-def _matvec_into(a, x, out):
-    for i in range(a.shape[0]):
-        acc = 0.0
-        for j in range(x.size):
-            acc += a[i, j] * x[j]
-        out[i] = acc
-
-
-@_jit
-def matvec(a, x):
-    out = np.empty(a.shape[0])
-    _matvec_into(a, x, out)
-    return out
-
-
-@_jit
-def matmul(a, b):
-    out = np.empty((a.shape[0], b.shape[1]))
-    _matmul_into(a, b, out)
     return out
 
 
@@ -210,13 +200,12 @@ def _all_coefficients(XR, mode, v_mid, s, out):
 
 
 @_jit
-def _exits_of(S, A, mode, crossed, brs, nbs, ptr, roots):
+def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots):
     """The exit brackets of every way out of ``mode`` on a segment (coefficients ``A``); CANCEL or OK.
 
     ``crossed``: the function the segment starts on (just crossed; -1 for none). Its exit is looked
     for with ``at_switch``: an excursion below rounding cancels the switch that led here.
     """
-    ex_fn, ex_sign, n_ex = S[6], S[7], S[9]
     for e in range(n_ex[mode]):
         f = ex_fn[mode, e]
         status, br, nb = exit_brackets(ex_sign[mode, e] * A[f], f == crossed)
@@ -245,30 +234,34 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 
 
 @_jit
-def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh):
+def step_work(S):
+    """The buffers :func:`step` works in: two slots (the segment's and the next one's after a switch) of the
+    switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots."""
+    n_fn, width = S[5].shape[1], S[6].shape[1]
+    return (np.empty((2, n_fn, _D1)), np.empty((2, width, _D1 + 1, 2)), np.zeros((2, 2, width), dtype=np.int64), np.empty((2, width)))
+
+
+@_jit
+def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, work):
     """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status).
 
     ``coeffs`` (F, 25): every switching function's Taylor coefficients on the step. The earliest exit
     of any function wins; a switch whose new mode would leave at once by rounding is cancelled and
     the next candidate tried; more than MAX_SWITCHES_PER_STEP in one step (chattering on a switching
-    surface) is reported as TOO_MANY, not looped on.
+    surface) is reported as TOO_MANY, not looped on. ``work``: the buffers of :func:`step_work` (a
+    caller that steps often allocates them once).
     """
     T, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, MB, XN, TF = S[2], S[5], S[6], S[7], S[8], S[9], S[10], S[11], S[12], S[13]
     LF, LS = S[14], S[15]
     time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
-    width = ex_fn.shape[1]
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
-    # Two slots of every per-segment buffer (the segment's and the next one's after a switch), in four
-    # allocations: a step may switch several times, and most calls are on the paper's car's hot path.
-    AA = np.empty((2, coeffs.shape[0], _D1))
+    AA, BR, NB, RT = work
     AA[0] = coeffs
-    BR = np.empty((2, width, _D1 + 1, 2))
-    NB = np.zeros((2, 2, width), dtype=np.int64)  # per slot: bracket counts, the next bracket to try
-    RT = np.empty((2, width))  # per slot: the refined root of each exit's current bracket (NaN: not yet)
     cur = 0
-    _exits_of(S, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0])
+    # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
+    _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0])
     e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
     for _ in range(MAX_SWITCHES_PER_STEP):
         accepted = False
@@ -294,7 +287,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
                 e_hw2 = expm_taylor(T[new], hw2 / hh)
                 v_mid2 = matvec(e_hw2, v_sw)
                 _all_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt])
-                if _exits_of(S, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt]) == CANCEL:
+                if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt]) == CANCEL:
                     ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
                     roots[best] = math.nan
                     continue
@@ -346,7 +339,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     """
     ES, P, R, E, XR, ex_fn, ex_sign, n_ex, TF, LF, LS = S[0], S[1], S[3], S[4], S[5], S[6], S[7], S[9], S[13], S[14], S[15]
     time = rec.time
-    n_fn, n_modes, width = XR.shape[1], XR.shape[0], ex_fn.shape[1]
+    n_fn = XR.shape[1]
     C = np.empty((n_fn, _D1))
     w = np.empty(7)
     w_next = np.empty(7)
@@ -354,15 +347,10 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     # exactly, the rest bounded by their rows' 1-norms times max |w|. It proves a step only where the
     # full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14); elsewhere the full
     # coefficients decide, as before. Far from Xt = 1 that is a quarter of the screening's work.
+    work = step_work(S)
+    failed = 0
     cheap = not flags & POLYS
-    tails = np.zeros((n_modes, width))
-    if cheap:
-        for m in range(n_modes):
-            for e in range(n_ex[m]):
-                f = ex_fn[m, e]
-                for k in range(_SCREEN, _D1):
-                    for i in range(7):
-                        tails[m, e] += abs(XR[m, f, k, i])
+    tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
     j = 0
     while j < n_steps:
@@ -400,6 +388,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
                     else:
                         c0 = acc
                 proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
+            failed = f0
             if not proved:
                 _matvec_into(rm0, w, c_first)
                 free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
@@ -429,6 +418,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
                 for kk in range(1, _D1):
                     spread += abs(C[f, kk])
                 free = not sign * C[f, 0] - spread <= 0.0
+                failed = f
             if not free:
                 k = i
                 break
@@ -453,9 +443,10 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
             if flags & STATES:
                 if not _add_state(rec, t0 + j * h, v, mode):
                     return mode, OVERFLOW
-            for f in range(n_fn):  # every function on the unproved step, from the same midpoint state
-                _matvec_into(XR[mode, f], w, C[f])
-            mode, status = step(S, v, mode, t0 + j * h, C, phi, use_phi, hh, E[mode], rec, flags, h, hh)
+            for f in range(n_fn):  # the other functions on the unproved step, from the same midpoint state
+                if f != failed:
+                    _matvec_into(XR[mode, f], w, C[f])
+            mode, status = step(S, v, mode, t0 + j * h, C, phi, use_phi, hh, E[mode], rec, flags, h, hh, work)
             if status != OK:
                 return mode, status
             j += 1
@@ -494,116 +485,7 @@ def partial_step(S, v, mode, t_start, length, phi, use_phi, rec, flags, h, hh):
     e_hw = expm_taylor(S[2][mode], hw / hh)
     coeffs = np.empty((S[5].shape[1], _D1))
     _all_coefficients(S[5], mode, matvec(e_hw, v), hw / hh, coeffs)
-    return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh)
-
-
-@_jit
-def _matmul_into(a, b, out):
-    """out = a @ b for C-contiguous 2-d arrays (out not aliasing a or b)."""
-    n, m, p = a.shape[0], a.shape[1], b.shape[1]
-    for i in range(n):
-        for j in range(p):
-            out[i, j] = 0.0
-        for k in range(m):
-            aik = a[i, k]
-            for j in range(p):
-                out[i, j] += aik * b[k, j]
-
-
-@_jit
-def build(mats, rows, hh, chunk):
-    """The stacks ``(ES, P, T, R, E, XR)`` of a system from its balanced mode matrices (K, 7, 7).
-
-    ``rows`` (F, 7): the balanced switching functions (row 0 the gap Xt - 1). ``T[m, k] = (M h/2)^k / k!``:
-    with ``||M h/2||_1 <= 1.5`` the degree-24 Taylor sum is ``expm(M h/2)`` to rounding (remainder
-    < 2e-21). ``ES = expm(M h)`` (a full step) and ``P[m, j] = ES^j``; ``XR[m, f, k] = rows[f] T[m, k]``,
-    ``R = XR[:, 0]`` (the gap's). :func:`system` adds the mode table.
-    """
-    n_modes, n_fn = mats.shape[0], rows.shape[0]
-    T = np.empty((n_modes, _D1, 7, 7))
-    XR = np.empty((n_modes, n_fn, _D1, 7))
-    E = np.zeros((n_modes, 7, 7))
-    P = np.empty((n_modes, chunk + 1, 7, 7))
-    ES = np.empty((n_modes, 7, 7))
-    power = np.empty((7, 7))
-    for m in range(n_modes):
-        mh = mats[m] * hh
-        power[:, :] = 0.0
-        for i in range(7):
-            power[i, i] = 1.0
-        T[m, 0] = power
-        for k in range(1, _D1):
-            _matmul_into(power, mh, T[m, k])
-            power[:, :] = T[m, k]
-        for k in range(_D1):
-            for i in range(7):
-                for j in range(7):
-                    T[m, k, i, j] /= _FACTORIALS[k]
-                    E[m, i, j] += T[m, k, i, j]
-            for f in range(n_fn):
-                for col in range(7):
-                    acc = 0.0
-                    for i in range(7):
-                        acc += rows[f, i] * T[m, k, i, col]
-                    XR[m, f, k, col] = acc
-        _matmul_into(E[m], E[m], ES[m])
-        P[m, 0] = 0.0
-        for i in range(7):
-            P[m, 0, i, i] = 1.0
-        for j in range(1, chunk + 1):
-            _matmul_into(P[m, j - 1], ES[m], P[m, j])
-    R = XR[:, 0].copy()
-    return ES, P, T, R, E, XR
-
-
-@_jit
-def system(mats, rows, exits, hh, chunk):
-    """The kernels' system tuple ``S``: :func:`build`'s stacks and the mode table.
-
-    ``S = (ES, P, T, R, E, XR, exit function, exit sign, exit target, exit count, exit jump, balanced
-    mode matrices, balanced rows, time slot, load function, load sign)``; ``mats`` (K, 7, 7) and ``rows`` (F, 7) balanced,
-    ``exits`` the table's arrays (:func:`table_arrays`). The time slot of a mode is 0 while the tyre
-    carries load and 1 otherwise (``rec.time``: time in contact, time without tyre force).
-    """
-    ex_fn, ex_sign, ex_to, n_ex, ex_jump, slots, load, load_sign = exits
-    ES, P, T, R, E, XR = build(mats, rows, hh, chunk)
-    return ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, mats, rows, slots, load, load_sign
-
-
-def table_arrays(table):
-    """The arrays of a :class:`qcsep.switching.model.Table` that :func:`system` takes (its exits, time slots)."""
-    slots = np.where(table.in_contact, 0, 1).astype(np.int64)
-    # The tyre load the contact integral follows: Xt - 1 itself, or minus a damped tyre's force function.
-    load = table.functions.index("tyre force") if "tyre force" in table.functions else 0
-    return (table.exit_function, table.exit_sign, table.exit_target, table.exit_count, table.exit_jump, slots, load, -1.0 if load else 1.0)
-
-
-@_jit
-def mode_of(S, v):
-    """The mode of the balanced state ``v``: the one whose every way out has its function on the inside.
-
-    Each factor of a mode (tyre, bump stop, damper) is decided by the signs of its functions; a function
-    exactly at 0 leaves the choice to the first mode it allows, from which the motion switches at once
-    if it moves to the other side (an exit at the segment's start). The paper's car keeps its rule:
-    contact while Xt - 1 < 0.
-    """
-    XN, ex_fn, ex_sign, n_ex = S[12], S[6], S[7], S[9]
-    n_modes = n_ex.size
-    values = np.empty(XN.shape[0])
-    _matvec_into(XN, v, values)
-    if n_modes == 2 and XN.shape[0] == 1:
-        return 0 if values[0] < 0.0 else 1
-    for strict in range(2):
-        for m in range(n_modes):
-            inside = True
-            for e in range(n_ex[m]):
-                q = ex_sign[m, e] * values[ex_fn[m, e]]
-                if q < 0.0 or (strict == 0 and q == 0.0):
-                    inside = False
-                    break
-            if inside:
-                return m
-    return 0  # (not reached: every state is inside some mode, at worst on its boundary)
+    return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, step_work(S))
 
 
 @_jit
