@@ -214,3 +214,15 @@ def test_attractors_of_a_car_with_parts_are_orbits_of_the_reference():
         assert attractor.kind == "periodic"
         sample = pr.poincare(car, 5.0, np.asarray(attractor.state), attractor.period_multiple)[-1]
         assert np.abs(sample - attractor.state).max() <= 1e-8
+
+
+def test_the_steady_start_of_a_damped_tyre_below_separation_is_its_periodic_orbit():
+    """initial="steady" with a tyre damper: the linear in-contact orbit of the damped tyre (the reference closes it)."""
+    car = Suspension(6.0, 4.0, 0.4, tyre_damping=0.05)
+    resp = qcsep.simulate(car, 3.0, periods=3)
+    start = np.array([resp.xs[0], resp.xu[0], resp.vs[0], resp.vu[0]])
+    assert resp.events == [] and np.abs(resp.final_state - start).max() <= 1e-10
+    assert np.abs(pr.poincare(car, 3.0, start, 1)[-1] - start).max() <= 1e-9
+    # The paper car's linear start is not that orbit (the damper changes it): the test can fail.
+    paper = qcsep.simulate(Suspension(6.0, 4.0, 0.4), 3.0, periods=1)
+    assert np.abs(np.array([paper.xs[0], paper.xu[0], paper.vs[0], paper.vu[0]]) - start).max() > 1e-3

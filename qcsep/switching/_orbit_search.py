@@ -398,9 +398,19 @@ def linear_steady_start(susp: Suspension, r: float, advice: str = "use initial='
     """(Xs, Xu, Xs', Xu') of the in-contact linear steady state at tau = 0 (complex amplitudes).
 
     ``advice`` finishes the message at an undamped resonance: what the *calling* function allows instead.
+    A tyre damper keeps the in-contact car linear: its tyre is the complex stiffness alpha^2 (1 + i eta_t r)
+    (as in the sweep's seed, :func:`qcsep.switching.lanes._linear_starts`). A bump stop and a rebound damper
+    do not: for them this is the car's linear start without them, a start, not its steady state.
     """
+    eta = susp.tyre_damping
+    if eta > 0.0:
+        d = 1.0 + 2j * susp.xi * r
+        tyre = susp.alpha**2 * (1.0 + 1j * eta * r)
+        mat = np.array([[d - r * r, -d], [-susp.eps * d, susp.eps * d + tyre - r * r]])
+        zs, zu = np.linalg.solve(mat, np.array([0.0, tyre * susp.y0]))  # never singular: the tyre damps
+        return np.array([zs.real, zu.real, -r * zs.imag, -r * zu.imag])
     try:
-        zs, zu = steady_state_amplitudes(susp, r)
+        zs, zu = steady_state_amplitudes(susp.replace(bump_stop_stiffness=0.0, rebound_ratio=1.0) if susp.has_parts else susp, r)
     except UndampedResonanceError as exc:
         raise UndampedResonanceError(f"{exc}; {advice}") from None
     return np.array([zs.real, zu.real, -r * zs.imag, -r * zu.imag])

@@ -285,7 +285,9 @@ def simulate(car: Suspension, r: float, *, periods: float = 20, initial: Initial
         (the last, partial step is propagated exactly too).
     initial : {"steady", "rest"} or array_like of 4 floats, default "steady"
         State at tau = 0: ``"steady"`` is the linear (in-contact) steady state, so below the
-        separation point the response is exactly the linear one from the start;
+        separation point the response is exactly the linear one from the start (a tyre damper
+        keeps it linear and is included; a bump stop or a rebound damper is not, for them it is
+        the start of the car without them);
         ``"rest"`` is static equilibrium (the start-up transient may lift the wheel even
         below the separation point); or (Xs, Xu, Xs', Xu').
     samples_per_period : int, default 128
