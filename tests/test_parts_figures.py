@@ -106,3 +106,26 @@ def test_bad_parts_are_refused():
         check_parts({"stop": {"bump_stop_gap": -1.0}})
     with pytest.raises(ValueError, match="paper's car"):
         plots.parts_response_figure(CAR.replace(tyre_damping=0.01))
+
+
+def test_the_tyre_dampers_least_force_is_measured_on_its_orbit_and_vanishes_at_its_separation_point(sweep):
+    """The sweep leaves a damped tyre's least force in contact unmeasured (NaN); the figure reads it off the orbit."""
+    label = "tyre damper"
+    least = sweep.data.least_force[label]
+    s = sweep.data.sweeps[label]
+    assert np.isfinite(least).all() and np.isnan(s.min_tire_force[s.flight_fraction == 0]).all()
+    # Against the reference: the force alpha^2 ((1 - Xt) - eta Xt') sampled densely along the reference's own orbit.
+    car = Suspension(6.0, 4.0, 0.4, **TYPICAL_PARTS[label])
+    i = int(np.argmin(np.abs(s.r - 3.0)))
+    r = float(s.r[i])
+    t = np.linspace(0.0, 2 * math.pi / r, 4001)
+    run = pr.simulate(car, r, np.asarray(s.state[i]), float(t[-1]), t_eval=t)
+    xt = run.z[1] - np.cos(r * t)
+    rate = run.z[3] + r * np.sin(r * t)
+    want = car.alpha**2 * np.min((1.0 - xt) - car.tyre_damping * rate)
+    assert abs(least[i] - want) <= 1e-4 * car.alpha**2
+    # It reaches 0 where the steady wheel first flies, past the closed-form S of the damped tyre.
+    flying = s.flight_fraction > 0
+    first = int(np.flatnonzero(flying)[0])
+    assert least[first] == 0.0 and least[first - 1] > 0.0
+    assert s.r[first - 1] < sweep.data.s_tyre[0] <= s.r[first]

@@ -286,6 +286,7 @@ class PartsSweepData:
     sweeps: dict  # case label -> Sweep
     s_paper: np.ndarray  # the separation points of eq. (5) of the paper's car
     s_tyre: np.ndarray  # those of the first case with a tyre damper (closed form), empty if none
+    least_force: dict  # case label -> least tyre force of each steady state (in alpha^2 units of the sweep)
 
 
 class PartsSweepFigure(LiveFigure):
@@ -312,10 +313,21 @@ class PartsSweepFigure(LiveFigure):
 
     def _compute(self, params) -> PartsSweepData:
         car = checked_car(params)
-        sweeps = {label: responses.frequency_sweep(c, self.r_grid, direction="up", progress=False) for label, c in _cases(car, self.parts).items()}
+        cases = _cases(car, self.parts)
+        sweeps = {label: responses.frequency_sweep(c, self.r_grid, direction="up", progress=False) for label, c in cases.items()}
+        least = {}
+        for label, c in cases.items():
+            s = sweeps[label]
+            values = np.array(s.min_tire_force, dtype=float)
+            # A damped tyre's least force in contact is NaN in the sweep (its measures, the extremes of Xt, do
+            # not give the damper's share): it is read off the steady orbit itself, 512 points per period.
+            for i in np.flatnonzero(np.isnan(values) & (s.period_multiple == 1)):
+                orbit = responses.simulate(c, float(s.r[i]), periods=1, initial=s.state[i], samples_per_period=512)
+                values[i] = float(orbit.tire_force.min())
+            least[label] = values
         eta = next((fields["tyre_damping"] for fields in self.parts.values() if fields.get("tyre_damping", 0.0) > 0), None)
         s_tyre = np.array([]) if eta is None else tyre_damping.separation_points_with_tyre_damping(car, eta)
-        return PartsSweepData(car, sweeps, linear.separation_points(car), s_tyre)
+        return PartsSweepData(car, sweeps, linear.separation_points(car), s_tyre, least)
 
     # --- queries
     def first_flight_r(self, case: str = PAPER_CASE) -> float:
@@ -363,7 +375,7 @@ class PartsSweepFigure(LiveFigure):
         for label, flight, force in zip(d.sweeps, self.artists["flight"], self.artists["force"]):
             s = d.sweeps[label]
             flight.set_data(s.r, s.flight_fraction)
-            force.set_data(s.r, s.min_tire_force / a2)
+            force.set_data(s.r, d.least_force[label] / a2)
             top_flight = max(top_flight, float(np.nanmax(s.flight_fraction)))
         self.ax.set_ylim(-0.03, max(0.1, 1.25 * top_flight))
         for key, s_points in (("s_paper", d.s_paper), ("s_tyre", d.s_tyre)):
