@@ -18,6 +18,7 @@ from matplotlib.patches import Patch
 
 from qcsep import linear
 from qcsep.linear import tyre_damping
+from qcsep.paper import FIGURE_PARAMETERS
 from qcsep._validate import check_instance, check_integer, check_real
 from qcsep.plots._artists import _flight_rects, _separation_collection
 from qcsep.plots._style import OKABE_ITO, R_LABEL, SEPARATION_EDGE, SEPARATION_FILL, SEPARATION_HATCH, _params_text
@@ -266,7 +267,7 @@ def parts_response_figure(
     (0.3292, 1.0)
     """
     return PartsResponseFigure(
-        Suspension(6.0, 4.0, 0.4) if car is None else car,
+        FIGURE_PARAMETERS["Fig. 2"] if car is None else car,
         r,
         parts,
         periods=periods,
@@ -431,5 +432,5 @@ def parts_sweep_figure(
     4.5
     """
     return PartsSweepFigure(
-        Suspension(6.0, 4.0, 0.4) if car is None else car, parts, r_min=r_min, r_max=r_max, n_points=n_points, figure=figure, figsize=figsize
+        FIGURE_PARAMETERS["Fig. 2"] if car is None else car, parts, r_min=r_min, r_max=r_max, n_points=n_points, figure=figure, figsize=figsize
     )

@@ -61,7 +61,7 @@ _DEGREE = model.DEGREE  # Taylor degree of Xt within a step
 _TAU = model.TAU  # ||M_balanced||_1 * h / 2 <= _TAU: truncation <= 1.5^25 / 25! ~ 1e-21
 _MIN_STEPS = 16  # steps per forcing period, at least
 _CHUNK = 64  # steps screened by one vectorised product
-_CONTACT, _FLIGHT = model.CONTACT, model.FLIGHT
+_FLIGHT = model.FLIGHT  # the mode without tyre force of the paper's car (its time slot in a recorder)
 _SIGN = (-1.0, 1.0)  # q = sign * (Xt - 1) is > 0 inside the current mode
 _CANCEL = "cancel"
 _FACTORIALS = model.FACTORIALS
@@ -137,8 +137,6 @@ class _System:
 
     def mode_of(self, v: np.ndarray) -> int:
         """The mode of the balanced state ``v``: the kernels' rule (the paper's car: contact while Xt < 1)."""
-        if not self.has_parts:
-            return _CONTACT if float(self.row @ v) < 0.0 else _FLIGHT
         return int(_kernels.mode_of(self.stacks, np.ascontiguousarray(v, dtype=float)))
 
     # -- the integrator (the compiled kernels of qcsep.switching._propagation_kernels)

@@ -262,15 +262,16 @@ def sweep_lanes(
     lanes, steps = r_paths.shape
     parts = dict(parts or {})
     cars = [Suspension(float(a), eps, xi, y0, **parts) for a in alpha]
-    with_parts = len(table(1.0, 1.0, 0.0, 1.0, 1.0, **parts).modes) > 2
+    # The mode table's structure depends only on which parts there are: one for every lane.
+    structure = table(1.0, 1.0, 0.0, 1.0, 1.0, **parts)
+    with_parts = len(structure.modes) > 2
     shape = (lanes, steps)
     out = {name: np.empty(shape) for name in ("max_xt", "min_xt", "amplitude", "flight_fraction", "min_tire_force", "period")}
     out.update(converged=np.empty(shape, dtype=bool), kind=np.empty(shape, dtype="<U14"), state=np.empty((lanes, steps, 4)))
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
     gap = gap_row(float(y0))[None, None, :]
-    # The mode table's structure depends only on which parts there are: one for every lane.
-    exits = _kernels.table_arrays(table(1.0, 1.0, 0.0, 1.0, 1.0, **parts))
+    exits = _kernels.table_arrays(structure)
     eta = float(parts.get("tyre_damping", 0.0))
     window = sweep_window(xi, max_multiple)
     z = np.empty((lanes, 4))

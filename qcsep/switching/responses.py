@@ -340,7 +340,7 @@ def simulate(car: Suspension, r: float, *, periods: float = 20, initial: Initial
     xt = zs[1] - y
     if sys.has_parts:
         # The tyre pushes with alpha^2 ((1 - Xt) - eta_t Xt') in contact and not at all otherwise (no-pull).
-        eta = getattr(susp, "tyre_damping", 0.0)
+        eta = susp.tyre_damping
         rate = zs[3] + susp.y0 * r * np.sin(r * tt)  # Xt' = Xu' - Y'
         force = np.where(contact, susp.alpha**2 * np.maximum(0.0, (1.0 - xt) - eta * rate), 0.0)
     else:

@@ -35,7 +35,7 @@ from qcsep.suspension import Suspension
 from qcsep.switching import model
 from qcsep.switching._propagator import _kernels, _Recorder
 
-CONTACT, FLIGHT = model.CONTACT, model.FLIGHT
+
 _DEGREE = model.DEGREE
 _TAU = model.TAU  # ||M_balanced h / 2||_1 <= _TAU: Taylor truncation <= 1.5^25 / 25! ~ 1e-21
 _FACTORIALS = model.FACTORIALS
@@ -124,10 +124,7 @@ class RoadSystem:
         inputs = np.zeros((n + _WINDOWS[-1] + _BLOCK, 3))
         inputs[:n] = np.column_stack([road[:n], slope, np.ones(n)])
         z = np.asarray(z0, dtype=float)
-        if len(self.table.modes) == 2:  # the paper's car: contact while Xt < 1
-            mode = CONTACT if z[1] - road[0] - 1.0 < 0.0 else FLIGHT
-        else:
-            mode = int(_kernels.mode_of(self.stacks, np.concatenate([z, inputs[0]]) / self.scale))
+        mode = int(_kernels.mode_of(self.stacks, np.concatenate([z, inputs[0]]) / self.scale))
         rung = 0
         k = 0
         while k < n:
