@@ -313,7 +313,7 @@ def hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, rec, pow
     for i in range(7):
         acc += row[i] * v[i]
     mode = 0 if acc < 0.0 else 1
-    phi7 = np.empty((7, 7))
+    phi4 = np.empty((4, 4))  # a sub-step's monodromy (mechanical block)
     count = 0
     for p in range(n):
         for j in range(steps):
@@ -350,13 +350,13 @@ def hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, rec, pow
                     A[count] = sub[mode][:4, :4]
                     v[:] = matvec(sub[mode], v)
                 else:
-                    phi7[:, :] = 0.0
-                    for k in range(7):
-                        phi7[k, k] = 1.0
-                    mode, status = partial_step(S, v, mode, p * period + (j * q + i) * length, length, phi7, True, rec, 0, h, hh)
+                    phi4[:, :] = 0.0
+                    for k in range(4):
+                        phi4[k, k] = 1.0
+                    mode, status = partial_step(S, v, mode, p * period + (j * q + i) * length, length, phi4, True, rec, 0, h, hh)
                     if status != OK:
                         return 0.0, 0, 1.0, 1.0
-                    A[count] = phi7[:4, :4]
+                    A[count] = phi4
                     sign = -1.0 if mode == 0 else 1.0
                 count += 1
         for i in range(4, 7):

@@ -118,7 +118,7 @@ def _newton(sys: _System, v: np.ndarray, n: int, tol: float):
 
     rec = _Recorder(polys=True, events=False)
     v = np.array(v, dtype=float)
-    phi, vs = np.empty((7, 7)), np.empty((n, 7))
+    phi, vs = np.empty((4, 4)), np.empty((n, 7))
     status, closure, used = _orbit_kernels.newton(
         sys.stacks,
         v,

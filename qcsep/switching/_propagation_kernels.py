@@ -12,7 +12,9 @@ powers (K, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (K, 25, 7, 7), Tayl
 (K, F, 25, 7)) and the mode table of :class:`qcsep.switching.model.Table` (each mode's ways out:
 function, sign, target, whether the field jumps); the paper's car has K = 2 modes and F = 1
 function. ``rec``: a recorder's arrays
-(:class:`RecorderArrays`); ``v`` and ``phi`` are updated in place. Status codes: the one table
+(:class:`RecorderArrays`); ``v`` and ``phi`` are updated in place. ``phi`` (4, 4) is the monodromy of the
+mechanical coordinates (Xs, Xu, Xs', Xu'; balanced): the forcing and constant coordinates never depend
+on them, so that block evolves alone (:func:`_mechanical_matmul_into`). Status codes: the one table
 :data:`STATUS_MESSAGES`. Every kernel of the engine is compiled with :data:`_jit`, the one jit
 configuration.
 """
@@ -51,6 +53,7 @@ from qcsep.switching._system_kernels import (  # noqa: E402, F401
     _SCREEN,
     _matmul_into,
     _matvec_into,
+    _mechanical_matmul_into,
     build,
     matmul,
     matvec,
@@ -218,27 +221,32 @@ def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots):
 
 @_jit
 def _saltation(MB, XN, old, new, f, v_sw, phi):
-    """phi <- (I + (F_new - F_old) n^T / (n^T F_old)) phi: the monodromy across a switch where the field jumps."""
+    """phi <- (I + (F_new - F_old) n^T / (n^T F_old)) phi: the monodromy across a switch where the field jumps.
+
+    On the mechanical block ``phi`` (4, 4): the fields differ only in mechanical rows, and the
+    forcing rows of the full monodromy are zero in its mechanical columns.
+    """
     fo = matvec(MB[old], v_sw)
     fn = matvec(MB[new], v_sw)
     rate = 0.0
     for i in range(7):
         rate += XN[f, i] * fo[i]
-    for j in range(7):
+    for j in range(4):
         proj = 0.0
-        for i in range(7):
+        for i in range(4):
             proj += XN[f, i] * phi[i, j]
         proj /= rate
-        for i in range(7):
+        for i in range(4):
             phi[i, j] += (fn[i] - fo[i]) * proj
 
 
 @_jit
 def step_work(S):
     """The buffers :func:`step` works in: two slots (the segment's and the next one's after a switch) of the
-    switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots."""
+    switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots;
+    and a (4, 4) product of the monodromy."""
     n_fn, width = S[5].shape[1], S[6].shape[1]
-    return (np.empty((2, n_fn, _D1)), np.empty((2, width, _D1 + 1, 2)), np.zeros((2, 2, width), dtype=np.int64), np.empty((2, width)))
+    return (np.empty((2, n_fn, _D1)), np.empty((2, width, _D1 + 1, 2)), np.zeros((2, 2, width), dtype=np.int64), np.empty((2, width)), np.empty((4, 4)))
 
 
 @_jit
@@ -257,7 +265,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
-    AA, BR, NB, RT = work
+    AA, BR, NB, RT, PH = work
     AA[0] = coeffs
     cur = 0
     # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
@@ -305,7 +313,8 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
                     return mode, OVERFLOW
             time[TF[mode]] += t_sw - (center - hw)
             if use_phi:
-                phi[:, :] = matmul(e_u, matmul(e_hw, phi))
+                _mechanical_matmul_into(e_hw, phi, PH)
+                _mechanical_matmul_into(e_u, PH, phi)
                 if ex_jump[mode, best]:
                     _saltation(MB, XN, mode, new, f, v_sw, phi)
             mode = new
@@ -322,7 +331,8 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
             time[TF[mode]] += 2 * hw
             v[:] = matvec(e_hw, v_mid)
             if use_phi:
-                phi[:, :] = matmul(e_hw, matmul(e_hw, phi))
+                _mechanical_matmul_into(e_hw, phi, PH)
+                _mechanical_matmul_into(e_hw, PH, phi)
             return mode, OK
     return mode, TOO_MANY
 
@@ -437,7 +447,9 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
             pk = P[mode, k]
             v[:] = matvec(pk, v)
             if use_phi:
-                phi[:, :] = matmul(pk, phi)
+                PH = work[4]
+                _mechanical_matmul_into(pk, phi, PH)
+                phi[:, :] = PH
             j += k
         if k < length:
             if flags & STATES:
@@ -465,7 +477,7 @@ def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, 
     for p in range(count):
         if each_phi:
             phi[:, :] = 0.0
-            for i in range(7):
+            for i in range(4):
                 phi[i, i] = 1.0
         mode, status = run_steps(S, v, mode, n, t, phi, use_phi, rec, flags, h, hh, chunk)
         if status != OK:

@@ -4,7 +4,9 @@ The unsprung equation carries ``alpha^2 * min(Xt, 1)`` with ``Xt = Xu - Y``: in 
 (``Xt < 1``) the tire pushes with ``alpha^2 (1 - Xt)``; in flight it carries nothing and only
 gravity (the constant ``alpha^2``) acts. The vector field is continuous at ``Xt = 1``: there is
 no impact, and the saltation matrix of a switch is the identity, so the Jacobian of a run
-(``phi``) is the plain product of the matrix exponentials of its pieces.
+(``phi``) is the plain product of the matrix exponentials of its pieces (with the suspension parts,
+times a saltation matrix where the field jumps). ``phi`` is the (4, 4) block of the mechanical
+coordinates: the forcing coordinates never depend on them, so that block evolves alone.
 
 How it is computed (no step-size controller anywhere):
 
@@ -146,7 +148,7 @@ class _System:
         saved = rec.save() if rec.flags & (_kernels.EVENTS | _kernels.STATES) else None
         while True:
             v1 = np.array(v, dtype=float)
-            p1 = np.array(phi, dtype=float) if use_phi else np.empty((7, 7))
+            p1 = np.array(phi, dtype=float) if use_phi else np.empty((4, 4))
             out = kernel(v1, p1, use_phi)
             status = out[1]
             if status == _kernels.OK:
@@ -171,13 +173,13 @@ class _System:
         """``count`` forcing periods from phase 0 (forcing states reset exactly after each).
 
         Returns (v, mode, phi, states after each period (count, 7) balanced, per-period monodromy
-        (count, 7, 7) or None). ``phi`` accumulates over the run, or with ``each_phi`` restarts
+        (count, 4, 4) or None). ``phi`` accumulates over the run, or with ``each_phi`` restarts
         from the identity every period (then each period's matrix is returned).
         """
         vs = np.empty((count, 7))
-        phis = np.empty((count if each_phi else 0, 7, 7))
+        phis = np.empty((count if each_phi else 0, 4, 4))
         if each_phi and phi is None:
-            phi = np.eye(7)
+            phi = np.eye(4)
 
         def kernel(v1, p1, use_phi):
             return _kernels.run_periods(

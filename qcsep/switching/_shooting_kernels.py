@@ -42,31 +42,48 @@ def lyapunov_sum(phis, settle_in):
     return total
 
 
+#: Newton records an iterate's measures when the closure before it is below this (see :func:`newton`).
+RECORD_BELOW = 1e-4
+
+
+@_jit
+def _clear(rec):
+    """Empty a recorder's measures (times, counts, kept extremes, contact integral)."""
+    rec.time[:] = 0.0
+    rec.counts[:] = 0
+    rec.top_val[:] = -math.inf
+    rec.contact[0] = 0.0
+
+
 @_jit
 def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_start, rec, h, hh, chunk):
     """Newton shooting for a fixed point of the n-period map (the loop of :func:`qcsep.switching._orbit_search._newton`).
 
-    Each iterate runs n periods with its monodromy into ``phi``, its states into ``vs`` and its
-    measures into ``rec`` (cleared first). Returns (status: OK, NOT_CONVERGED or TOO_MANY of the
-    status table; closure; periods used); ``v`` holds the converged iterate.
+    Each iterate runs n periods with its monodromy into ``phi`` and its states into ``vs``; the run that
+    converges leaves its measures in ``rec`` (cleared first). Returns (status: OK, NOT_CONVERGED or
+    TOO_MANY of the status table; closure; periods used); ``v`` holds the converged iterate.
+
+    The measures (the recorded polynomials of the contact integral and the extremes) are recorded on an
+    iterate only when the closure before it was below ``RECORD_BELOW``, where it may be the last; one
+    that converges without them is run once more to record them. What a run records never changes the
+    motion it computes (the cheaper switch-free proof of :func:`run_steps` proves only what the full
+    test would), so the numbers are the same; the iterates that miss save the recording's cost.
     """
     used, best, worse = 0, math.inf, 0
+    record = False
     for _ in range(max_iter):
         size = 0.0
         for i in range(4):
             size = max(size, abs(v[i] * scale[i])) if math.isfinite(v[i]) else math.inf
         if not size <= bound:
             return NOT_CONVERGED, math.inf, used
-        rec.time[:] = 0.0
-        rec.counts[:] = 0
-        rec.top_val[:] = -math.inf
-        rec.contact[0] = 0.0
+        _clear(rec)
         phi[:, :] = 0.0
-        for i in range(7):
+        for i in range(4):
             phi[i, i] = 1.0
         w = v.copy()
         mode, status, _ = run_periods(
-            S, w, mode_of(S, v), n, 0.0, period, steps, phi, True, False, np.empty((0, 7, 7)), vs, v_start, rec, POLYS, h, hh, chunk
+            S, w, mode_of(S, v), n, 0.0, period, steps, phi, True, False, np.empty((0, 4, 4)), vs, v_start, rec, POLYS if record else 0, h, hh, chunk
         )
         if status != OK:
             return status, math.inf, used
@@ -79,12 +96,21 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
         if not math.isfinite(closure):
             return NOT_CONVERGED, math.inf, used
         if closure <= tol:
+            if not record:  # converged on an iterate run without its measures: the same run again, recording them
+                _clear(rec)
+                w = v.copy()
+                mode, status, _ = run_periods(
+                    S, w, mode_of(S, v), n, 0.0, period, steps, np.empty((4, 4)), False, False, np.empty((0, 4, 4)), vs, v_start, rec, POLYS, h, hh, chunk
+                )
+                if status != OK:
+                    return status, math.inf, used
             return 0, closure, used
+        record = closure <= RECORD_BELOW
         worse = worse + 1 if closure >= best else 0
         best = min(best, closure)
         if worse >= 2:  # not converging: stop paying for it
             break
-        a = phi[:4, :4].copy()  # solve (phi - I) dv = -res, partial pivoting as LAPACK's gesv
+        a = phi.copy()  # solve (phi - I) dv = -res, partial pivoting as LAPACK's gesv
         for i in range(4):
             a[i, i] -= 1.0
         b = -res
@@ -236,8 +262,8 @@ def reaches(S, w, mode, z, jac, n, mmax, tol, budget, scale, period, steps, v_st
             m = k
             break
     theta = 0.5 * (1.0 - mmax**m)
-    phi = np.empty((7, 7))
-    phis = np.empty((0, 7, 7))
+    phi = np.empty((4, 4))
+    phis = np.empty((0, 4, 4))
     group = np.empty(4)  # the deviation at the group's start
     predicted = np.empty(4)
     for i in range(4):

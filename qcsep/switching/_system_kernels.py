@@ -56,6 +56,24 @@ def _matmul_into(a, b, out):
 
 
 @_jit
+def _mechanical_matmul_into(a, b, out):
+    """out = a[:4, :4] @ b for the (4, 4) monodromy ``b`` of the mechanical coordinates (out not aliasing b).
+
+    The forcing and constant coordinates of a mode matrix never depend on the mechanical ones
+    (:mod:`qcsep.switching.model`), so every exponential is block upper triangular and the mechanical
+    block of a product is the product of the blocks: the terms left out are exact zeros, and the
+    sums are the same numbers as the full 7x7 product's.
+    """
+    for i in range(4):
+        for j in range(4):
+            out[i, j] = 0.0
+        for k in range(4):
+            aik = a[i, k]
+            for j in range(4):
+                out[i, j] += aik * b[k, j]
+
+
+@_jit
 def build(mats, rows, hh, chunk):
     """The stacks ``(ES, P, T, R, E, XR)`` of a system from its balanced mode matrices (K, 7, 7).
 

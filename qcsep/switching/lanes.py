@@ -57,7 +57,7 @@ def _shoot(S, sc, row, v_start, period, n, h, hh, chunk, r, y0, a2, eps, z0, see
     v = v_start.copy()
     for i in range(4):
         v[i] = seed[i] / sc[i]
-    phi = np.empty((7, 7))
+    phi = np.empty((4, 4))
     vs = np.empty((1, 7))
     bound = 1e6 * (1.0 + y0) * max(1.0, r)  # qcsep.switching._orbit_search._state_bound
     status, closure, shot = newton(S, v, 1, tol, bound, sc[:4], row, _NEWTON_ITER, period, n, phi, vs, v_start, rec, h, hh, chunk)

@@ -193,7 +193,7 @@ class RoadSystem:
         """One step that may hold switches: the compiled engine's step (every exit located exactly)."""
         rec = _Recorder(states=True, capacity=2 * _kernels.MAX_SWITCHES_PER_STEP, limit=2 * _kernels.MAX_SWITCHES_PER_STEP, scale=self.scale[:4])
         w = v / self.scale
-        new, status = _kernels.partial_step(self.stacks, w, mode, t_start, self.h, np.empty((7, 7)), False, rec.arrays, rec.flags, self.h, self.hh)
+        new, status = _kernels.partial_step(self.stacks, w, mode, t_start, self.h, np.empty((4, 4)), False, rec.arrays, rec.flags, self.h, self.hh)
         if status != _kernels.OK:
             raise RuntimeError(f"{_kernels.status_message(status)} at tau = {t_start:g}")
         for i, (t_sw, old) in enumerate(rec.events):
