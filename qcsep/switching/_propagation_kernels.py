@@ -43,7 +43,18 @@ POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
 
 
 # The one jit configuration, and the root isolation of a step's polynomial (re-exported: callers read them here).
-from qcsep.switching._root_kernels import _jit, _newton_root, _spread, critical_points, exit_brackets, horner, refine, trim  # noqa: E402, F401
+from qcsep.switching._root_kernels import (  # noqa: E402, F401
+    _jit,
+    _newton_root,
+    _spread,
+    critical_points,
+    exit_brackets,
+    exit_brackets_into,
+    horner,
+    refine,
+    root_scratch,
+    trim,
+)
 
 # The set-up of a system (its stacks and mode table), the mode of a state, the small matrix products and the
 # Taylor constants: their own module, re-exported here where every caller reads the kernels.
@@ -203,18 +214,50 @@ def _all_coefficients(XR, mode, v_mid, s, out):
 
 
 @_jit
-def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots):
+def _needed(f, mode, ex_fn, n_ex, flags, load):
+    """Does a step in ``mode`` read function f's coefficients? Its ways out do; a run that records
+    polynomials also reads the gap's (f = 0) and the tyre load's."""
+    if flags & POLYS and (f == 0 or f == load):
+        return True
+    for e in range(n_ex[mode]):
+        if ex_fn[mode, e] == f:
+            return True
+    return False
+
+
+@_jit
+def _needed_coefficients(XR, mode, v_mid, s, out, ex_fn, n_ex, flags, load):
+    """:func:`_all_coefficients` for the functions a step in ``mode`` reads (:func:`_needed`); the other rows are left as they are."""
+    for f in range(XR.shape[1]):
+        if _needed(f, mode, ex_fn, n_ex, flags, load):
+            _matvec_into(XR[mode, f], v_mid, out[f])
+            p = 1.0
+            for k in range(_D1):
+                out[f, k] *= p
+                p *= s
+
+
+@_jit
+def _signed(sign, a, out):
+    """out = sign * a (sign +-1: exact), in a buffer instead of a new array."""
+    for k in range(a.size):
+        out[k] = sign * a[k]
+    return out
+
+
+@_jit
+def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots, scratch):
     """The exit brackets of every way out of ``mode`` on a segment (coefficients ``A``); CANCEL or OK.
 
     ``crossed``: the function the segment starts on (just crossed; -1 for none). Its exit is looked
     for with ``at_switch``: an excursion below rounding cancels the switch that led here.
+    ``scratch``: the buffers of root isolation (:func:`root_scratch`).
     """
     for e in range(n_ex[mode]):
         f = ex_fn[mode, e]
-        status, br, nb = exit_brackets(ex_sign[mode, e] * A[f], f == crossed)
+        status, nb = exit_brackets_into(_signed(ex_sign[mode, e], A[f], scratch[0]), f == crossed, brs[e], scratch)
         if status == CANCEL:
             return CANCEL
-        brs[e, :nb, :] = br[:nb]
         nbs[e], ptr[e], roots[e] = nb, 0, math.nan
     return OK
 
@@ -244,9 +287,16 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 def step_work(S):
     """The buffers :func:`step` works in: two slots (the segment's and the next one's after a switch) of the
     switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots;
-    and a (4, 4) product of the monodromy."""
+    a (4, 4) product of the monodromy; the buffers of root isolation."""
     n_fn, width = S[5].shape[1], S[6].shape[1]
-    return (np.empty((2, n_fn, _D1)), np.empty((2, width, _D1 + 1, 2)), np.zeros((2, 2, width), dtype=np.int64), np.empty((2, width)), np.empty((4, 4)))
+    return (
+        np.empty((2, n_fn, _D1)),
+        np.empty((2, width, _D1 + 1, 2)),
+        np.zeros((2, 2, width), dtype=np.int64),
+        np.empty((2, width)),
+        np.empty((4, 4)),
+        root_scratch(_D1),
+    )
 
 
 @_jit
@@ -265,11 +315,11 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
     t_end = t_start + 2 * hw
     v_mid = matvec(e_hw, v)
     center = t_start + hw
-    AA, BR, NB, RT, PH = work
+    AA, BR, NB, RT, PH, RS = work
     AA[0] = coeffs
     cur = 0
     # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
-    _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0])
+    _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
     e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
     for _ in range(MAX_SWITCHES_PER_STEP):
         accepted = False
@@ -280,7 +330,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
             for e in range(n_ex[mode]):
                 if ptr[e] < nbs[e]:
                     if math.isnan(roots[e]):
-                        roots[e] = refine(ex_sign[mode, e] * A[ex_fn[mode, e]], brs[e, ptr[e], 0], brs[e, ptr[e], 1])
+                        roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[0]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
                     if roots[e] < u:
                         best, u = e, roots[e]
             if best < 0:
@@ -294,8 +344,8 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
             if not at_end:
                 e_hw2 = expm_taylor(T[new], hw2 / hh)
                 v_mid2 = matvec(e_hw2, v_sw)
-                _all_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt])
-                if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt]) == CANCEL:
+                _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
+                if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
                     ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
                     roots[best] = math.nan
                     continue
@@ -455,8 +505,8 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
             if flags & STATES:
                 if not _add_state(rec, t0 + j * h, v, mode):
                     return mode, OVERFLOW
-            for f in range(n_fn):  # the other functions on the unproved step, from the same midpoint state
-                if f != failed:
+            for f in range(n_fn):  # the other functions the unproved step reads, from the same midpoint state
+                if f != failed and _needed(f, mode, ex_fn, n_ex, flags, LF):
                     _matvec_into(XR[mode, f], w, C[f])
             mode, status = step(S, v, mode, t0 + j * h, C, phi, use_phi, hh, E[mode], rec, flags, h, hh, work)
             if status != OK:

@@ -57,6 +57,34 @@ def _taylor_shift(p, n, c, r, out):
         scale *= r
 
 
+#: Critical points one subdivision keeps, at most; its stack of pieces.
+_MAX_POINTS, _STACK = 256, 64
+
+
+@_jit
+def root_scratch(n):
+    """The buffers root isolation works in, for polynomials of up to ``n`` coefficients.
+
+    A caller that isolates roots often (every step with a possible switch) allocates them once
+    (:func:`qcsep.switching._propagation_kernels.step_work`) and passes them to
+    :func:`critical_points_into` and :func:`exit_brackets_into`: a signed copy of the polynomial,
+    its derivative, a re-expanded piece and its negation, the points, the subdivision's stack, the
+    sign scan's points and values.
+    """
+    return (
+        np.empty(n),
+        np.empty(max(n - 1, 1)),
+        np.empty(max(n - 1, 1)),
+        np.empty(max(n - 1, 1)),
+        np.empty(_MAX_POINTS),
+        np.empty(_STACK),
+        np.empty(_STACK),
+        np.empty(_STACK, dtype=np.int64),
+        np.empty(_MAX_POINTS + 2),
+        np.empty(_MAX_POINTS + 2),
+    )
+
+
 @_jit
 def critical_points(q, n):
     """(points, count): sorted points in (-1, 1) including every real critical point of q[:n].
@@ -66,27 +94,35 @@ def critical_points(q, n):
     piece where q' (re-expanded about the piece's centre) has a dominant constant term it has
     no root; where q'' does, q' is monotone and its one root (if the ends differ in sign) is
     found by safeguarded Newton; other pieces are halved, down to 2^-30, where the centre is
-    taken (an extra point only refines the sign scan).
+    taken (an extra point only refines the sign scan). (:func:`critical_points_into` in fresh buffers.)
     """
-    dq = np.empty(max(n - 1, 1))
+    scratch = root_scratch(n)
+    count = critical_points_into(q, n, scratch)
+    return scratch[4], count
+
+
+@_jit
+def critical_points_into(q, n, scratch):
+    """:func:`critical_points` into ``scratch[4]`` (the buffers of :func:`root_scratch`); returns the count."""
+    dq_buf, e_buf, neg_buf, pts, stack_c, stack_r, stack_d = scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6], scratch[7]
     for i in range(1, n):
-        dq[i - 1] = q[i] * i
+        dq_buf[i - 1] = q[i] * i
+    dq = dq_buf[: max(n - 1, 1)]
     m = trim(dq, n - 1) if n > 1 else 1
-    pts = np.empty(256)
     count = 0
     if m < 2:
-        return pts, 0
-    e = np.empty(m)
-    neg = np.empty(m)
-    stack_c = np.empty(64)
-    stack_r = np.empty(64)
-    stack_d = np.empty(64, dtype=np.int64)
+        return 0
+    e = e_buf[:m]
+    neg = neg_buf[:m]
     stack_c[0], stack_r[0], stack_d[0] = 0.0, 1.0, 0
     top = 1
     while top > 0 and count < pts.size:
         top -= 1
         c, r, depth = stack_c[top], stack_r[top], stack_d[top]
-        _taylor_shift(dq, m, c, r, e)
+        if depth:
+            _taylor_shift(dq, m, c, r, e)
+        else:  # the whole step: shifting by 0 and scaling by 1 change no coefficient
+            e[:] = dq[:m]
         if abs(e[0]) > _spread(e):
             continue  # q' keeps its sign on this piece
         slope = 0.0
@@ -115,8 +151,14 @@ def critical_points(q, n):
         if -1.0 < x < 1.0:
             pts[count] = x
             count += 1
-    pts[:count] = np.sort(pts[:count])
-    return pts, count
+    for i in range(1, count):  # sorted in place (insertion: a handful of points)
+        x = pts[i]
+        j = i - 1
+        while j >= 0 and pts[j] > x:
+            pts[j + 1] = pts[j]
+            j -= 1
+        pts[j + 1] = x
+    return count
 
 
 @_jit
@@ -125,42 +167,55 @@ def exit_brackets(q, at_switch):
 
     ``at_switch``: the segment starts at a switch, where q(-1) = 0 and q must first rise; if it
     does not (the previous excursion was below rounding), the status is CANCEL.
+    (:func:`exit_brackets_into` in fresh buffers.)
     """
+    out = np.empty((_MAX_POINTS + 1, 2))
+    status, nb = exit_brackets_into(q, at_switch, out, root_scratch(q.size))
+    return status, out[:nb].copy(), nb
+
+
+@_jit
+def exit_brackets_into(q, at_switch, out, scratch):
+    """:func:`exit_brackets` into ``out`` (rows of (a, b)) with the buffers of :func:`root_scratch`; (status, count)."""
     n = q.size
     if q[0] - _spread(q) > 0.0:
-        return OK, np.empty((0, 2)), 0
+        return OK, 0
     weighted = 0.0
     for i in range(2, n):
         weighted += abs(q[i]) * i
+    xs_buf = scratch[8]
     if abs(q[1]) > weighted:  # q' keeps its sign: q is monotone
-        xs = np.array([-1.0, 1.0])
+        m = 2
+        xs_buf[0], xs_buf[1] = -1.0, 1.0
     else:
-        pts, count = critical_points(q, n)
-        xs = np.empty(count + 2)
-        xs[0], xs[count + 1] = -1.0, 1.0
-        xs[1 : count + 1] = pts[:count]
-    m = xs.size
-    vals = np.empty(m)
+        count = critical_points_into(q, n, scratch)
+        pts = scratch[4]
+        xs_buf[0], xs_buf[count + 1] = -1.0, 1.0
+        for i in range(count):
+            xs_buf[i + 1] = pts[i]
+        m = count + 2
+    xs = xs_buf[:m]
+    vals = scratch[9][:m]
     if at_switch:  # q(-1) = 0 there: not evaluated
         vals[0] = math.inf
         for i in range(1, m):
             vals[i] = horner(q, n, xs[i])[0]
         if vals[1] <= 0.0:
-            return CANCEL, np.empty((0, 2)), 0
+            return CANCEL, 0
     else:
         for i in range(m):
             vals[i] = horner(q, n, xs[i])[0]
         if vals[0] <= 0.0:
-            out = np.empty((1, 2))
             out[0, 0] = out[0, 1] = -1.0
-            return OK, out, 1
-    out = np.empty((m, 2))
+            return OK, 1
     nb = 0
     for i in range(1, m):
         if vals[i] <= 0.0 < vals[i - 1]:
+            if nb >= out.shape[0]:
+                raise ValueError("more exits in one step than the bracket buffer holds")
             out[nb, 0], out[nb, 1] = xs[i - 1], xs[i]
             nb += 1
-    return OK, out, nb
+    return OK, nb
 
 
 @_jit
