@@ -3,7 +3,8 @@
 Measured in one run, on the same machine:
 
 * ``frequency_sweep`` of the 61 r values in [0.1, 10] of ``bench_nonlinear``'s low-damping line, for
-  (alpha, eps, xi) = (6, 4, 0.05) with ``PARTS`` (best of ``REPEATS``, wall and CPU time);
+  (alpha, eps, xi) = (6, 4, 0.05) with ``PARTS`` (wall and CPU time, the mean of one sweep before each
+  baseline r: both sides timed in the same spells of a shared machine);
 * the baseline a user would write: ``scipy.integrate.solve_ivp`` (RK45, rtol 1e-8, atol 1e-10, max_step
   T/20) with one terminal event per switching function (the tyre force in contact, the tyre force and
   deflection while unloaded, the deflection in the air, the bump stop, the damper's relative velocity),
@@ -28,7 +29,6 @@ import qcsep
 PARTS = dict(tyre_damping=0.02, bump_stop_gap=1.0, bump_stop_stiffness=5.0, rebound_ratio=2.5)
 CAR = qcsep.Suspension(6.0, 4.0, 0.05, **PARTS)
 R = np.linspace(0.1, 10.0, 61)
-REPEATS = 3
 BASELINE_PERIODS = 200
 TARGET_RATIO = 300.0
 
@@ -110,30 +110,30 @@ def baseline(car: qcsep.Suspension, r: float, periods: int) -> tuple[float, int]
 
 def main() -> int:
     qcsep.frequency_sweep(CAR, R[:2], progress=False)  # compile / load the kernels
-    walls, cpus = [], []
-    for _ in range(REPEATS):
+    # Interleaved: one sweep before each baseline r, so that both are timed in the same spell of the
+    # machine (shared machines drift by tens of percent within a minute); the ratio is of the means.
+    walls, cpus, base, base_cpu, switches = [], [], [], [], []
+    for r in R[::6]:
         start, cpu = time.perf_counter(), time.process_time()
         sweep = qcsep.frequency_sweep(CAR, R, progress=False)
         walls.append(time.perf_counter() - start)
         cpus.append(time.process_time() - cpu)
-    sweep_s, sweep_cpu = min(walls), min(cpus)
-    kinds = {k: int((sweep.kind == k).sum()) for k in ("periodic", "quasi-periodic", "chaotic", "unconverged")}
-    base, base_cpu, switches = [], [], []
-    for r in R[::6]:
         start, cpu = time.perf_counter(), time.process_time()
         switches.append(baseline(CAR, float(r), BASELINE_PERIODS)[1])
         base.append(time.perf_counter() - start)
         base_cpu.append(time.process_time() - cpu)
+    sweep_s, sweep_cpu = float(np.mean(walls)), float(np.mean(cpus))
+    kinds = {k: int((sweep.kind == k).sum()) for k in ("periodic", "quasi-periodic", "chaotic", "unconverged")}
     per_r, per_r_cpu = float(np.mean(base)), float(np.mean(base_cpu))
     ratio, ratio_cpu = per_r / (sweep_s / R.size), per_r_cpu / (sweep_cpu / R.size)
     print(f"car (6, 4, 0.05) with {PARTS}")
     print(
-        f"frequency_sweep, 61 r in [0.1, 10], best of {REPEATS}: {sweep_s:.3f} s wall, {sweep_cpu:.3f} s CPU, "
-        f"{1e3 * sweep_s / R.size:.1f} ms per r; kinds {kinds}; flight at {int((sweep.flight_fraction > 0).sum())} r"
+        f"frequency_sweep, 61 r in [0.1, 10], mean of {len(walls)} (fastest {min(walls):.3f} s): {sweep_s:.3f} s wall, "
+        f"{sweep_cpu:.3f} s CPU, {1e3 * sweep_s / R.size:.1f} ms per r; kinds {kinds}; flight at {int((sweep.flight_fraction > 0).sum())} r"
     )
     print(
-        f"baseline solve_ivp RK45 with events, {BASELINE_PERIODS} periods from rest, {len(base)} r: {per_r:.3f} s wall, "
-        f"{per_r_cpu:.3f} s CPU per r ({int(np.mean(switches))} switches per r on average); "
+        f"baseline solve_ivp RK45 with events, {BASELINE_PERIODS} periods from rest, {len(base)} r, each after a sweep: "
+        f"{per_r:.3f} s wall, {per_r_cpu:.3f} s CPU per r ({int(np.mean(switches))} switches per r on average); "
         f"ratio per r {ratio:.0f}x (wall), {ratio_cpu:.0f}x (CPU)"
     )
     ok = min(ratio, ratio_cpu) >= TARGET_RATIO

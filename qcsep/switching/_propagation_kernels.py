@@ -82,20 +82,38 @@ _FULL_WEIGHTS = np.array([(1.0 - (-1.0) ** (k + 1)) / (k + 1) for k in range(_D1
 def expm_taylor(tm, s):
     """expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7).
 
-    Only entries that can be nonzero are summed (the same sums, the same numbers): the forcing (4, 5)
-    and constant (6) coordinates never depend on the mechanical ones (:mod:`qcsep.switching.model`),
-    so rows 4-5 reach only columns 4-5 and row 6 is (0, ..., 0, 1). Four calls per switch.
+    Only entries that can be nonzero are summed: the forcing (4, 5) and constant (6) coordinates
+    never depend on the mechanical ones (:mod:`qcsep.switching.model`), so rows 4-5 reach only
+    columns 4-5 and row 6 is (0, ..., 0, 1). Each entry is the sum over k of s^k tm[k] in order of
+    k, kept in a local variable (a row at a time) rather than in the output array: the same sums,
+    about twice as fast (the compiler cannot keep array entries in registers). Four calls per switch.
     """
     out = np.zeros((7, 7))
+    powers = np.empty(_D1)
     p = 1.0
     for k in range(_D1):
-        for i in range(4):
-            for j in range(7):
-                out[i, j] += p * tm[k, i, j]
-        for i in range(4, 6):
-            for j in range(4, 6):
-                out[i, j] += p * tm[k, i, j]
+        powers[k] = p
         p *= s
+    for i in range(4):
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = 0.0
+        for k in range(_D1):
+            pk = powers[k]
+            a0 += pk * tm[k, i, 0]
+            a1 += pk * tm[k, i, 1]
+            a2 += pk * tm[k, i, 2]
+            a3 += pk * tm[k, i, 3]
+            a4 += pk * tm[k, i, 4]
+            a5 += pk * tm[k, i, 5]
+            a6 += pk * tm[k, i, 6]
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5], out[i, 6] = a0, a1, a2, a3, a4, a5, a6
+    b0 = b1 = b2 = b3 = 0.0
+    for k in range(_D1):
+        pk = powers[k]
+        b0 += pk * tm[k, 4, 4]
+        b1 += pk * tm[k, 4, 5]
+        b2 += pk * tm[k, 5, 4]
+        b3 += pk * tm[k, 5, 5]
+    out[4, 4], out[4, 5], out[5, 4], out[5, 5] = b0, b1, b2, b3
     out[6, 6] = 1.0
     return out
 

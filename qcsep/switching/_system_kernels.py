@@ -65,12 +65,14 @@ def _mechanical_matmul_into(a, b, out):
     sums are the same numbers as the full 7x7 product's.
     """
     for i in range(4):
-        for j in range(4):
-            out[i, j] = 0.0
+        c0 = c1 = c2 = c3 = 0.0  # (local sums: the compiler keeps them in registers, not array entries)
         for k in range(4):
             aik = a[i, k]
-            for j in range(4):
-                out[i, j] += aik * b[k, j]
+            c0 += aik * b[k, 0]
+            c1 += aik * b[k, 1]
+            c2 += aik * b[k, 2]
+            c3 += aik * b[k, 3]
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3] = c0, c1, c2, c3
 
 
 @_jit
