@@ -421,13 +421,14 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     C = np.empty((n_fn, _D1))
     w = np.empty(7)
     w_next = np.empty(7)
-    # A run that records no polynomials first tries a cheaper proof: the first _SCREEN coefficients
-    # exactly, the rest bounded by their rows' 1-norms times max |w|. It proves a step only where the
-    # full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14); elsewhere the full
-    # coefficients decide, as before. Far from Xt = 1 that is a quarter of the screening's work.
+    # A way out whose full coefficients the run does not record first tries a cheaper proof: the first
+    # _SCREEN coefficients exactly, the rest bounded by their rows' 1-norms times max |w|. It proves a
+    # step only where the full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14);
+    # elsewhere the full coefficients decide, as before. Far from a switch that is a quarter of the
+    # screening's work. A run that records polynomials needs the gap's and the tyre load's in full.
     work = step_work(S)
     failed = 0
-    cheap = not flags & POLYS
+    polys = flags & POLYS
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
     j = 0
@@ -441,6 +442,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
         n_exits = n_ex[mode]
         f0 = ex_fn[mode, 0]
         rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
+        cheap0 = not polys or (f0 != 0 and f0 != LF)
         _matvec_into(em, v, w)  # the state at the first step's midpoint
         k = length
         for i in range(length):
@@ -448,14 +450,13 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
                 _matvec_into(es, w, w_next)
                 w[:] = w_next
             big = 0.0
-            if cheap:
-                for q in range(7):
-                    big = max(big, abs(w[q]))
+            for q in range(7):
+                big = max(big, abs(w[q]))
             # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
             # array is rebound inside the loop (each rebinding costs numba's reference counting).
             free = True
             proved = False
-            if cheap:
+            if cheap0:
                 head, c0 = 0.0, 0.0
                 for kk in range(_SCREEN):
                     acc = 0.0
@@ -475,7 +476,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
                 if not free:
                     break
                 f, sign = ex_fn[mode, e], ex_sign[mode, e]
-                if cheap:
+                if not polys or (f != 0 and f != LF):
                     head, c0 = 0.0, 0.0
                     for kk in range(_SCREEN):
                         acc = 0.0
