@@ -100,7 +100,24 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
                 _clear(rec)
                 w = v.copy()
                 mode, status, _ = run_periods(
-                    S, w, mode_of(S, v), n, 0.0, period, steps, np.empty((4, 4)), False, False, np.empty((0, 4, 4)), vs, v_start, rec, POLYS, h, hh, chunk
+                    S,
+                    w,
+                    mode_of(S, v),
+                    n,
+                    0.0,
+                    period,
+                    steps,
+                    np.empty((4, 4)),
+                    False,
+                    False,
+                    np.empty((0, 4, 4)),
+                    vs,
+                    v_start,
+                    rec,
+                    POLYS,
+                    h,
+                    hh,
+                    chunk,
                 )
                 if status != OK:
                     return status, math.inf, used
