@@ -37,6 +37,33 @@ def test_critical_points_include_every_real_root_of_the_derivative(seed):
             assert np.abs(pts - x).min() < 1e-8, (x, pts)
 
 
+@pytest.mark.parametrize("n", [1, 2, 3, 8, 24, 25])
+def test_the_taylor_shift_is_the_exact_recentred_polynomial(n):
+    # Independent: p(c + r t) in exact rational arithmetic, rounded once at the end.
+    from fractions import Fraction
+    from qcsep.switching._root_kernels import _taylor_shift
+
+    rng = np.random.default_rng(n)
+    for c, r in [(0.5, 0.5), (-0.5, 0.5), (0.25, 0.125), (-0.75, 0.25), (0.0, 1.0)]:
+        p = rng.normal(size=n) * 0.5 ** np.arange(n)
+        out = np.empty(n)
+        _taylor_shift(p, n, c, r, out)
+        exact = [Fraction(0)] * n
+        for k, pk in enumerate(p):  # sum_k p_k (c + r t)^k, binomially
+            for j in range(k + 1):
+                exact[j] += Fraction(pk) * math.comb(k, j) * Fraction(c) ** (k - j) * Fraction(r) ** j
+        expected = np.array([float(x) for x in exact])
+        scale = np.abs(p).sum() * (1.0 + abs(c)) ** n
+        assert np.allclose(out, expected, rtol=0, atol=1e-14 * scale), (c, r)
+
+
+def test_a_monodromy_of_the_wrong_shape_is_refused():
+    sys = _System(qcsep.Suspension(6, 4, 0.4), 3.0)
+    v = sys.to_balanced(np.zeros(4))
+    with pytest.raises(ValueError, match=r"\(4, 4\) monodromy"):
+        sys.period_map(v, sys.mode_of(v), _Recorder(), np.eye(7))
+
+
 def test_a_graze_above_rounding_gives_its_exit_and_a_double_root_is_not_lost():
     # q > 0 (contact side) dips to -1e-13 at s = 0.3 and comes back: one exit bracket around the dip.
     dip = np.polynomial.polynomial.Polynomial.fromroots([0.3, 0.3]) * 0.5 - 1e-13

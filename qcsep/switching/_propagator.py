@@ -149,6 +149,8 @@ class _System:
         while True:
             v1 = np.array(v, dtype=float)
             p1 = np.array(phi, dtype=float) if use_phi else np.empty((4, 4))
+            if p1.shape != (4, 4):
+                raise ValueError(f"phi must be the (4, 4) monodromy of the mechanical coordinates, got shape {p1.shape}")
             out = kernel(v1, p1, use_phi)
             status = out[1]
             if status == _kernels.OK:
