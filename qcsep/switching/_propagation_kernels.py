@@ -66,7 +66,6 @@ from qcsep.switching._system_kernels import (  # noqa: E402, F401
     _matvec_into,
     _mechanical_matmul_into,
     build,
-    matmul,
     matvec,
     mode_of,
     system,
@@ -116,17 +115,6 @@ def expm_taylor(tm, s):
     out[4, 4], out[4, 5], out[5, 4], out[5, 5] = b0, b1, b2, b3
     out[6, 6] = 1.0
     return out
-
-
-@_jit
-def scaled_coefficients(rows, v_mid, s):
-    """Taylor coefficients of Xt - 1 in the variable of a segment of half width s h/2 about its midpoint."""
-    a = matvec(rows, v_mid)
-    p = 1.0
-    for k in range(_D1):
-        a[k] *= p
-        p *= s
-    return a
 
 
 @_jit
@@ -225,17 +213,16 @@ def _add_state(rec, t, v, mode):
 
 
 @_jit
-def _all_coefficients(XR, mode, v_mid, s, out):
-    """``out[f]``: the Taylor coefficients of every switching function f on a segment (half width s h/2)."""
-    for f in range(XR.shape[1]):
-        out[f, :] = scaled_coefficients(XR[mode, f], v_mid, s)
+def _recorded(f, flags, load):
+    """Does a run with these ``flags`` record function f's coefficients in full? A run that records
+    polynomials records the gap's (f = 0) and the tyre load's."""
+    return (flags & POLYS) != 0 and (f == 0 or f == load)
 
 
 @_jit
 def _needed(f, mode, ex_fn, n_ex, flags, load):
-    """Does a step in ``mode`` read function f's coefficients? Its ways out do; a run that records
-    polynomials also reads the gap's (f = 0) and the tyre load's."""
-    if flags & POLYS and (f == 0 or f == load):
+    """Does a step in ``mode`` read function f's coefficients? Its ways out do, and the recorded ones (:func:`_recorded`)."""
+    if _recorded(f, flags, load):
         return True
     for e in range(n_ex[mode]):
         if ex_fn[mode, e] == f:
@@ -245,7 +232,8 @@ def _needed(f, mode, ex_fn, n_ex, flags, load):
 
 @_jit
 def _needed_coefficients(XR, mode, v_mid, s, out, ex_fn, n_ex, flags, load):
-    """:func:`_all_coefficients` for the functions a step in ``mode`` reads (:func:`_needed`); the other rows are left as they are."""
+    """``out[f]``: the Taylor coefficients, on a segment of half width s h/2 about its midpoint, of the
+    switching functions f a step in ``mode`` reads (:func:`_needed`); the other rows are left as they are."""
     for f in range(XR.shape[1]):
         if _needed(f, mode, ex_fn, n_ex, flags, load):
             _matvec_into(XR[mode, f], v_mid, out[f])
@@ -428,7 +416,6 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     # screening's work. A run that records polynomials needs the gap's and the tyre load's in full.
     work = step_work(S)
     failed = 0
-    polys = flags & POLYS
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
     j = 0
@@ -442,7 +429,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
         n_exits = n_ex[mode]
         f0 = ex_fn[mode, 0]
         rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
-        cheap0 = not polys or (f0 != 0 and f0 != LF)
+        cheap0 = not _recorded(f0, flags, LF)
         _matvec_into(em, v, w)  # the state at the first step's midpoint
         k = length
         for i in range(length):
@@ -476,7 +463,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
                 if not free:
                     break
                 f, sign = ex_fn[mode, e], ex_sign[mode, e]
-                if not polys or (f != 0 and f != LF):
+                if not _recorded(f, flags, LF):
                     head, c0 = 0.0, 0.0
                     for kk in range(_SCREEN):
                         acc = 0.0
@@ -565,7 +552,7 @@ def partial_step(S, v, mode, t_start, length, phi, use_phi, rec, flags, h, hh):
     hw = 0.5 * length
     e_hw = expm_taylor(S[2][mode], hw / hh)
     coeffs = np.empty((S[5].shape[1], _D1))
-    _all_coefficients(S[5], mode, matvec(e_hw, v), hw / hh, coeffs)
+    _needed_coefficients(S[5], mode, matvec(e_hw, v), hw / hh, coeffs, S[6], S[9], flags, S[14])
     return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, step_work(S))
 
 

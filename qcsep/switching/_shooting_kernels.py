@@ -56,6 +56,17 @@ def _clear(rec):
 
 
 @_jit
+def _iterate(S, v, n, period, steps, phi, use_phi, vs, v_start, rec, flags, h, hh, chunk):
+    """One Newton iterate's run: n periods from ``v`` (a copy; returned with the status), the recorder cleared first."""
+    _clear(rec)
+    w = v.copy()
+    _, status, _ = run_periods(
+        S, w, mode_of(S, v), n, 0.0, period, steps, phi, use_phi, False, np.empty((0, 4, 4)), vs, v_start, rec, flags, h, hh, chunk
+    )
+    return w, status
+
+
+@_jit
 def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_start, rec, h, hh, chunk):
     """Newton shooting for a fixed point of the n-period map (the loop of :func:`qcsep.switching._orbit_search._newton`).
 
@@ -77,14 +88,10 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
             size = max(size, abs(v[i] * scale[i])) if math.isfinite(v[i]) else math.inf
         if not size <= bound:
             return NOT_CONVERGED, math.inf, used
-        _clear(rec)
         phi[:, :] = 0.0
         for i in range(4):
             phi[i, i] = 1.0
-        w = v.copy()
-        mode, status, _ = run_periods(
-            S, w, mode_of(S, v), n, 0.0, period, steps, phi, True, False, np.empty((0, 4, 4)), vs, v_start, rec, POLYS if record else 0, h, hh, chunk
-        )
+        w, status = _iterate(S, v, n, period, steps, phi, True, vs, v_start, rec, POLYS if record else 0, h, hh, chunk)
         if status != OK:
             return status, math.inf, used
         used += n
@@ -97,28 +104,7 @@ def newton(S, v, n, tol, bound, scale, row, max_iter, period, steps, phi, vs, v_
             return NOT_CONVERGED, math.inf, used
         if closure <= tol:
             if not record:  # converged on an iterate run without its measures: the same run again, recording them
-                _clear(rec)
-                w = v.copy()
-                mode, status, _ = run_periods(
-                    S,
-                    w,
-                    mode_of(S, v),
-                    n,
-                    0.0,
-                    period,
-                    steps,
-                    np.empty((4, 4)),
-                    False,
-                    False,
-                    np.empty((0, 4, 4)),
-                    vs,
-                    v_start,
-                    rec,
-                    POLYS,
-                    h,
-                    hh,
-                    chunk,
-                )
+                w, status = _iterate(S, v, n, period, steps, np.empty((4, 4)), False, vs, v_start, rec, POLYS, h, hh, chunk)
                 if status != OK:
                     return status, math.inf, used
             return 0, closure, used

@@ -36,13 +36,6 @@ def matvec(a, x):
 
 
 @_jit
-def matmul(a, b):
-    out = np.empty((a.shape[0], b.shape[1]))
-    _matmul_into(a, b, out)
-    return out
-
-
-@_jit
 def _matmul_into(a, b, out):
     """out = a @ b for C-contiguous 2-d arrays (out not aliasing a or b)."""
     n, m, p = a.shape[0], a.shape[1], b.shape[1]
