@@ -44,7 +44,9 @@ POLYS, EVENTS, STATES = 1, 2, 4  # what a recorder keeps (bit flags)
 
 # The one jit configuration, and the root isolation of a step's polynomial (re-exported: callers read them here).
 from qcsep.switching._root_kernels import (  # noqa: E402, F401
+    _Q,
     _jit,
+    _jit_inline,
     _newton_root,
     _spread,
     critical_points,
@@ -251,7 +253,7 @@ def _signed(sign, a, out):
     return out
 
 
-@_jit
+@_jit_inline
 def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots, scratch):
     """The exit brackets of every way out of ``mode`` on a segment (coefficients ``A``); CANCEL or OK.
 
@@ -261,7 +263,7 @@ def _exits_of(ex_fn, ex_sign, n_ex, A, mode, crossed, brs, nbs, ptr, roots, scra
     """
     for e in range(n_ex[mode]):
         f = ex_fn[mode, e]
-        status, nb = exit_brackets_into(_signed(ex_sign[mode, e], A[f], scratch[0]), f == crossed, brs[e], scratch)
+        status, nb = exit_brackets_into(_signed(ex_sign[mode, e], A[f], scratch[_Q, : A.shape[1]]), f == crossed, brs[e], scratch)
         if status == CANCEL:
             return CANCEL
         nbs[e], ptr[e], roots[e] = nb, 0, math.nan
@@ -305,7 +307,7 @@ def step_work(S):
     )
 
 
-@_jit
+@_jit_inline
 def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, work):
     """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status).
 
@@ -336,7 +338,7 @@ def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh,
             for e in range(n_ex[mode]):
                 if ptr[e] < nbs[e]:
                     if math.isnan(roots[e]):
-                        roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[0]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
+                        roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
                     if roots[e] < u:
                         best, u = e, roots[e]
             if best < 0:

@@ -17,6 +17,7 @@ from qcsep.switching.contracts import CANCEL, OK
 
 #: The one jit configuration of the engine (cache: compiled once per checkout, then loaded from __pycache__).
 _jit = numba.njit(cache=True, nogil=True)
+_jit_inline = numba.njit(cache=True, nogil=True, inline="always")
 
 
 @_jit
@@ -81,28 +82,24 @@ def _taylor_shift(p, n, c, r, out):
 _MAX_POINTS, _STACK = 256, 64
 
 
+#: The rows of :func:`root_scratch`: a signed copy of the polynomial, its derivative, a re-expanded
+#: piece and its negation, the points, the subdivision's stack (centres, half widths, depths), the
+#: sign scan's points and values.
+_Q, _DQ, _PIECE, _NEG, _POINTS, _STACK_C, _STACK_R, _STACK_D, _XS, _VALS = range(10)
+
+
 @_jit
 def root_scratch(n):
-    """The buffers root isolation works in, for polynomials of up to ``n`` coefficients.
+    """The buffers root isolation works in, for polynomials of up to ``n`` coefficients: one (10, width)
+    array, its rows named by ``_Q`` ... ``_VALS``.
 
-    A caller that isolates roots often (every step with a possible switch) allocates them once
-    (:func:`qcsep.switching._propagation_kernels.step_work`) and passes them to
-    :func:`critical_points_into` and :func:`exit_brackets_into`: a signed copy of the polynomial,
-    its derivative, a re-expanded piece and its negation, the points, the subdivision's stack, the
-    sign scan's points and values.
+    A caller that isolates roots often (every step with a possible switch) allocates it once
+    (:func:`qcsep.switching._propagation_kernels.step_work`) and passes it to
+    :func:`critical_points_into` and :func:`exit_brackets_into`. One array, not a tuple of ten: numba
+    counts a reference to every array a call is given (an atomic operation each), and these are
+    called at every possible switch.
     """
-    return (
-        np.empty(n),
-        np.empty(max(n - 1, 1)),
-        np.empty(max(n - 1, 1)),
-        np.empty(max(n - 1, 1)),
-        np.empty(_MAX_POINTS),
-        np.empty(_STACK),
-        np.empty(_STACK),
-        np.empty(_STACK, dtype=np.int64),
-        np.empty(_MAX_POINTS + 2),
-        np.empty(_MAX_POINTS + 2),
-    )
+    return np.empty((10, max(n, _MAX_POINTS + 2)))
 
 
 @_jit
@@ -118,32 +115,30 @@ def critical_points(q, n):
     """
     scratch = root_scratch(n)
     count = critical_points_into(q, n, scratch)
-    return scratch[4], count
+    return scratch[_POINTS, :_MAX_POINTS].copy(), count
 
 
 @_jit
 def critical_points_into(q, n, scratch):
-    """:func:`critical_points` into ``scratch[4]`` (the buffers of :func:`root_scratch`); returns the count."""
-    dq_buf, e_buf, neg_buf, pts, stack_c, stack_r, stack_d = scratch[1], scratch[2], scratch[3], scratch[4], scratch[5], scratch[6], scratch[7]
+    """:func:`critical_points` into the row ``_POINTS`` of ``scratch`` (:func:`root_scratch`); returns the count."""
+    dq, e, neg = scratch[_DQ], scratch[_PIECE], scratch[_NEG]  # rows passed on to the polynomial helpers
     for i in range(1, n):
-        dq_buf[i - 1] = q[i] * i
-    dq = dq_buf[: max(n - 1, 1)]
+        dq[i - 1] = q[i] * i
     m = trim(dq, n - 1) if n > 1 else 1
     count = 0
     if m < 2:
         return 0
-    e = e_buf[:m]
-    neg = neg_buf[:m]
-    stack_c[0], stack_r[0], stack_d[0] = 0.0, 1.0, 0
+    scratch[_STACK_C, 0], scratch[_STACK_R, 0], scratch[_STACK_D, 0] = 0.0, 1.0, 0.0
     top = 1
-    while top > 0 and count < pts.size:
+    while top > 0 and count < _MAX_POINTS:
         top -= 1
-        c, r, depth = stack_c[top], stack_r[top], stack_d[top]
+        c, r, depth = scratch[_STACK_C, top], scratch[_STACK_R, top], scratch[_STACK_D, top]
         if depth:
             _taylor_shift(dq, m, c, r, e)
         else:  # the whole step: shifting by 0 and scaling by 1 change no coefficient
-            e[:] = dq[:m]
-        if abs(e[0]) > _spread(e):
+            for j in range(m):
+                e[j] = dq[j]
+        if abs(e[0]) > _spread_to(e, m):
             continue  # q' keeps its sign on this piece
         slope = 0.0
         for j in range(2, m):
@@ -160,24 +155,25 @@ def critical_points_into(q, n, scratch):
             else:
                 continue
             x = c + r * t
-        elif depth >= 30 or top + 2 > stack_c.size:
+        elif depth >= 30 or top + 2 > _STACK:
             x = c
         else:
             half = 0.5 * r
-            stack_c[top], stack_r[top], stack_d[top] = c + half, half, depth + 1  # right piece, popped second
-            stack_c[top + 1], stack_r[top + 1], stack_d[top + 1] = c - half, half, depth + 1
+            # right piece, popped second (depths are small integers, exact as floats)
+            scratch[_STACK_C, top], scratch[_STACK_R, top], scratch[_STACK_D, top] = c + half, half, depth + 1.0
+            scratch[_STACK_C, top + 1], scratch[_STACK_R, top + 1], scratch[_STACK_D, top + 1] = c - half, half, depth + 1.0
             top += 2
             continue
         if -1.0 < x < 1.0:
-            pts[count] = x
+            scratch[_POINTS, count] = x
             count += 1
     for i in range(1, count):  # sorted in place (insertion: a handful of points)
-        x = pts[i]
+        x = scratch[_POINTS, i]
         j = i - 1
-        while j >= 0 and pts[j] > x:
-            pts[j + 1] = pts[j]
+        while j >= 0 and scratch[_POINTS, j] > x:
+            scratch[_POINTS, j + 1] = scratch[_POINTS, j]
             j -= 1
-        pts[j + 1] = x
+        scratch[_POINTS, j + 1] = x
     return count
 
 
@@ -194,7 +190,7 @@ def exit_brackets(q, at_switch):
     return status, out[:nb].copy(), nb
 
 
-@_jit
+@_jit_inline
 def exit_brackets_into(q, at_switch, out, scratch):
     """:func:`exit_brackets` into ``out`` (rows of (a, b)) with the buffers of :func:`root_scratch`; (status, count)."""
     n = q.size
@@ -203,37 +199,33 @@ def exit_brackets_into(q, at_switch, out, scratch):
     weighted = 0.0
     for i in range(2, n):
         weighted += abs(q[i]) * i
-    xs_buf = scratch[8]
     if abs(q[1]) > weighted:  # q' keeps its sign: q is monotone
         m = 2
-        xs_buf[0], xs_buf[1] = -1.0, 1.0
+        scratch[_XS, 0], scratch[_XS, 1] = -1.0, 1.0
     else:
         count = critical_points_into(q, n, scratch)
-        pts = scratch[4]
-        xs_buf[0], xs_buf[count + 1] = -1.0, 1.0
+        scratch[_XS, 0], scratch[_XS, count + 1] = -1.0, 1.0
         for i in range(count):
-            xs_buf[i + 1] = pts[i]
+            scratch[_XS, i + 1] = scratch[_POINTS, i]
         m = count + 2
-    xs = xs_buf[:m]
-    vals = scratch[9][:m]
     if at_switch:  # q(-1) = 0 there: not evaluated
-        vals[0] = math.inf
+        scratch[_VALS, 0] = math.inf
         for i in range(1, m):
-            vals[i] = horner(q, n, xs[i])[0]
-        if vals[1] <= 0.0:
+            scratch[_VALS, i] = horner(q, n, scratch[_XS, i])[0]
+        if scratch[_VALS, 1] <= 0.0:
             return CANCEL, 0
     else:
         for i in range(m):
-            vals[i] = horner(q, n, xs[i])[0]
-        if vals[0] <= 0.0:
+            scratch[_VALS, i] = horner(q, n, scratch[_XS, i])[0]
+        if scratch[_VALS, 0] <= 0.0:
             out[0, 0] = out[0, 1] = -1.0
             return OK, 1
     nb = 0
     for i in range(1, m):
-        if vals[i] <= 0.0 < vals[i - 1]:
+        if scratch[_VALS, i] <= 0.0 < scratch[_VALS, i - 1]:
             if nb >= out.shape[0]:
                 raise ValueError("more exits in one step than the bracket buffer holds")
-            out[nb, 0], out[nb, 1] = xs[i - 1], xs[i]
+            out[nb, 0], out[nb, 1] = scratch[_XS, i - 1], scratch[_XS, i]
             nb += 1
     return OK, nb
 
@@ -277,7 +269,13 @@ def _newton_root(q, n, a, b):
 @_jit
 def _spread(a):
     """sum |a_k| for k >= 1: the bound of |q(s) - q(0)| on [-1, 1]."""
+    return _spread_to(a, a.size)
+
+
+@_jit
+def _spread_to(a, n):
+    """:func:`_spread` of a[:n]."""
     total = 0.0
-    for k in range(1, a.size):
+    for k in range(1, n):
         total += abs(a[k])
     return total
