@@ -293,7 +293,7 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 
 @_jit
 def step_work(S):
-    """The buffers :func:`step` works in: two slots (the segment's and the next one's after a switch) of the
+    """The buffers the step of :func:`run_steps` works in: two slots (the segment's and the next one's after a switch) of the
     switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots;
     a (4, 4) product of the monodromy; the buffers of root isolation."""
     n_fn, width = S[5].shape[1], S[6].shape[1]
@@ -307,106 +307,26 @@ def step_work(S):
     )
 
 
-@_jit_inline
-def step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, work):
-    """One step (half width ``hw``, half-step exponential ``e_hw``) with its switches; returns (mode, status).
-
-    ``coeffs`` (F, 25): every switching function's Taylor coefficients on the step. The earliest exit
-    of any function wins; a switch whose new mode would leave at once by rounding is cancelled and
-    the next candidate tried; more than MAX_SWITCHES_PER_STEP in one step (chattering on a switching
-    surface) is reported as TOO_MANY, not looped on. ``work``: the buffers of :func:`step_work` (a
-    caller that steps often allocates them once).
-    """
-    T, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, MB, XN, TF = S[2], S[5], S[6], S[7], S[8], S[9], S[10], S[11], S[12], S[13]
-    LF, LS = S[14], S[15]
-    time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
-    t_end = t_start + 2 * hw
-    v_mid = matvec(e_hw, v)
-    center = t_start + hw
-    AA, BR, NB, RT, PH, RS = work
-    AA[0] = coeffs
-    cur = 0
-    # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
-    _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
-    e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
-    for _ in range(MAX_SWITCHES_PER_STEP):
-        accepted = False
-        A, nbs, ptr, roots, brs = AA[cur], NB[cur, 0], NB[cur, 1], RT[cur], BR[cur]
-        nxt = 1 - cur
-        while True:
-            best, u = -1, math.inf  # the earliest candidate exit not yet rejected
-            for e in range(n_ex[mode]):
-                if ptr[e] < nbs[e]:
-                    if math.isnan(roots[e]):
-                        roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
-                    if roots[e] < u:
-                        best, u = e, roots[e]
-            if best < 0:
-                break
-            f, new = ex_fn[mode, best], ex_to[mode, best]
-            t_sw = center + u * hw
-            e_u = expm_taylor(T[mode], (u * hw) / hh)
-            v_sw = matvec(e_u, v_mid)
-            hw2 = 0.5 * (t_end - t_sw)
-            at_end = not hw2 > 1e-15 * h
-            if not at_end:
-                e_hw2 = expm_taylor(T[new], hw2 / hh)
-                v_mid2 = matvec(e_hw2, v_sw)
-                _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
-                if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
-                    ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
-                    roots[best] = math.nan
-                    continue
-            # accept the switch
-            if flags & EVENTS:
-                i = counts[0]
-                if i >= ev_t.size:
-                    return mode, OVERFLOW
-                ev_t[i], ev_m[i] = t_sw, mode
-                counts[0] = i + 1
-            if flags & POLYS:
-                add_segment(rec, A[0], _spread(A[0]), u, hw, TF[mode], A[LF], LS)
-            if flags & STATES:
-                if not _add_state(rec, t_sw, v_sw, new):
-                    return mode, OVERFLOW
-            time[TF[mode]] += t_sw - (center - hw)
-            if use_phi:
-                _mechanical_matmul_into(e_hw, phi, PH)
-                _mechanical_matmul_into(e_u, PH, phi)
-                if ex_jump[mode, best]:
-                    _saltation(MB, XN, mode, new, f, v_sw, phi)
-            mode = new
-            if at_end:  # the switch is at the end of the step
-                v[:] = v_sw
-                return mode, OK
-            hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
-            cur = nxt
-            accepted = True
-            break
-        if not accepted:
-            if flags & POLYS:
-                add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
-            time[TF[mode]] += 2 * hw
-            v[:] = matvec(e_hw, v_mid)
-            if use_phi:
-                _mechanical_matmul_into(e_hw, phi, PH)
-                _mechanical_matmul_into(e_hw, PH, phi)
-            return mode, OK
-    return mode, TOO_MANY
-
-
 @_jit
-def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
-    """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status).
+def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial):
+    """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status). ``partial`` > 0:
+    instead one step of that length (<= h) from ``t0`` (any time), switches included.
 
     Steps are screened in windows of ``chunk``: the state is carried from one step's midpoint to
     the next (``ES``) and a step is proved switch-free when, for every way out of the mode, its
     function's polynomial has a constant term that outweighs the sum of the others' moduli; the
-    proved steps are jumped over with one power of the step's exponential, the first unproved one
-    goes to :func:`step`.
+    proved steps are jumped over with one power of the step's exponential.
+
+    The first unproved step (and a partial one) is taken with its switches: the earliest exit of any
+    function wins; a switch whose new mode would leave at once by rounding is cancelled and the next
+    candidate tried; more than MAX_SWITCHES_PER_STEP in one step (chattering on a switching surface)
+    is reported as TOO_MANY, not looped on. That step is written here, not in a function of its own:
+    numba counts a reference (an atomic operation) for every array a call is given, the system's and
+    the recorder's included, and a step with a possible switch comes several times a period.
     """
-    ES, P, R, E, XR, ex_fn, ex_sign, n_ex, TF, LF, LS = S[0], S[1], S[3], S[4], S[5], S[6], S[7], S[9], S[13], S[14], S[15]
-    time = rec.time
+    ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex = S[0], S[1], S[2], S[3], S[4], S[5], S[6], S[7], S[8], S[9]
+    ex_jump, MB, XN, TF, LF, LS = S[10], S[11], S[12], S[13], S[14], S[15]
+    time, ev_t, ev_m, counts = rec.time, rec.ev_t, rec.ev_m, rec.counts
     n_fn = XR.shape[1]
     C = np.empty((n_fn, _D1))
     w = np.empty(7)
@@ -416,110 +336,195 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk):
     # step only where the full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14);
     # elsewhere the full coefficients decide, as before. Far from a switch that is a quarter of the
     # screening's work. A run that records polynomials needs the gap's and the tyre load's in full.
-    work = step_work(S)
+    AA, BR, NB, RT, PH, RS = step_work(S)
     failed = 0
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
     j = 0
     while j < n_steps:
-        length = min(chunk, n_steps - j)
-        em, es = E[mode], ES[mode]
-        gap_is_exit, load_is_exit = False, False
-        for e in range(n_ex[mode]):
-            gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
-            load_is_exit = load_is_exit or ex_fn[mode, e] == LF
-        n_exits = n_ex[mode]
-        f0 = ex_fn[mode, 0]
-        rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
-        cheap0 = not _recorded(f0, flags, LF)
-        _matvec_into(em, v, w)  # the state at the first step's midpoint
-        k = length
-        for i in range(length):
-            if i:  # on to the next step's midpoint
-                _matvec_into(es, w, w_next)
-                w[:] = w_next
-            big = 0.0
-            for q in range(7):
-                big = max(big, abs(w[q]))
-            # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
-            # array is rebound inside the loop (each rebinding costs numba's reference counting).
-            free = True
-            proved = False
-            if cheap0:
-                head, c0 = 0.0, 0.0
-                for kk in range(_SCREEN):
-                    acc = 0.0
-                    for q in range(7):
-                        acc += rm0[kk, q] * w[q]
-                    if kk:
-                        head += abs(acc)
-                    else:
-                        c0 = acc
-                proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
-            failed = f0
-            if not proved:
-                _matvec_into(rm0, w, c_first)
-                free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
-            # The other ways out (suspension parts), indexed in place for the same reason.
-            for e in range(1, n_exits):
-                if not free:
-                    break
-                f, sign = ex_fn[mode, e], ex_sign[mode, e]
-                if not _recorded(f, flags, LF):
+        if partial > 0.0:  # one step of its own length: no screening
+            length, k = 1, 0
+            hw = 0.5 * partial
+            e_hw = expm_taylor(T[mode], hw / hh)
+            _needed_coefficients(XR, mode, matvec(e_hw, v), hw / hh, C, ex_fn, n_ex, flags, LF)
+        else:
+            length = min(chunk, n_steps - j)
+            em, es = E[mode], ES[mode]
+            gap_is_exit, load_is_exit = False, False
+            for e in range(n_ex[mode]):
+                gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
+                load_is_exit = load_is_exit or ex_fn[mode, e] == LF
+            n_exits = n_ex[mode]
+            f0 = ex_fn[mode, 0]
+            rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
+            cheap0 = not _recorded(f0, flags, LF)
+            _matvec_into(em, v, w)  # the state at the first step's midpoint
+            k = length
+            for i in range(length):
+                if i:  # on to the next step's midpoint
+                    _matvec_into(es, w, w_next)
+                    w[:] = w_next
+                big = 0.0
+                for q in range(7):
+                    big = max(big, abs(w[q]))
+                # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
+                # array is rebound inside the loop (each rebinding costs numba's reference counting).
+                free = True
+                proved = False
+                if cheap0:
                     head, c0 = 0.0, 0.0
                     for kk in range(_SCREEN):
                         acc = 0.0
                         for q in range(7):
-                            acc += XR[mode, f, kk, q] * w[q]
+                            acc += rm0[kk, q] * w[q]
                         if kk:
                             head += abs(acc)
                         else:
                             c0 = acc
-                    if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
-                        continue
-                for kk in range(_D1):
-                    acc = 0.0
-                    for q in range(7):
-                        acc += XR[mode, f, kk, q] * w[q]
-                    C[f, kk] = acc
-                spread = 0.0
-                for kk in range(1, _D1):
-                    spread += abs(C[f, kk])
-                free = not sign * C[f, 0] - spread <= 0.0
-                failed = f
-            if not free:
-                k = i
-                break
-            if flags & POLYS:
-                if not gap_is_exit:
-                    _matvec_into(R[mode], w, C[0])
-                if LF and TF[mode] == 0 and not load_is_exit:
-                    _matvec_into(XR[mode, LF], w, C[LF])
-                add_segment(rec, C[0], _spread(C[0]), 1.0, hh, TF[mode], C[LF], LS)
-        if k:
-            if flags & STATES:
-                for i in range(k):
-                    if not _add_state(rec, t0 + (j + i) * h, matvec(P[mode, i], v), mode):
-                        return mode, OVERFLOW
-            time[TF[mode]] += k * h
-            pk = P[mode, k]
-            v[:] = matvec(pk, v)
-            if use_phi:
-                PH = work[4]
-                _mechanical_matmul_into(pk, phi, PH)
-                phi[:, :] = PH
-            j += k
-        if k < length:
+                    proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
+                failed = f0
+                if not proved:
+                    _matvec_into(rm0, w, c_first)
+                    free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
+                # The other ways out (suspension parts), indexed in place for the same reason.
+                for e in range(1, n_exits):
+                    if not free:
+                        break
+                    f, sign = ex_fn[mode, e], ex_sign[mode, e]
+                    if not _recorded(f, flags, LF):
+                        head, c0 = 0.0, 0.0
+                        for kk in range(_SCREEN):
+                            acc = 0.0
+                            for q in range(7):
+                                acc += XR[mode, f, kk, q] * w[q]
+                            if kk:
+                                head += abs(acc)
+                            else:
+                                c0 = acc
+                        if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
+                            continue
+                    for kk in range(_D1):
+                        acc = 0.0
+                        for q in range(7):
+                            acc += XR[mode, f, kk, q] * w[q]
+                        C[f, kk] = acc
+                    spread = 0.0
+                    for kk in range(1, _D1):
+                        spread += abs(C[f, kk])
+                    free = not sign * C[f, 0] - spread <= 0.0
+                    failed = f
+                if not free:
+                    k = i
+                    break
+                if flags & POLYS:
+                    if not gap_is_exit:
+                        _matvec_into(R[mode], w, C[0])
+                    if LF and TF[mode] == 0 and not load_is_exit:
+                        _matvec_into(XR[mode, LF], w, C[LF])
+                    add_segment(rec, C[0], _spread(C[0]), 1.0, hh, TF[mode], C[LF], LS)
+            if k:
+                if flags & STATES:
+                    for i in range(k):
+                        if not _add_state(rec, t0 + (j + i) * h, matvec(P[mode, i], v), mode):
+                            return mode, OVERFLOW
+                time[TF[mode]] += k * h
+                pk = P[mode, k]
+                v[:] = matvec(pk, v)
+                if use_phi:
+                    _mechanical_matmul_into(pk, phi, PH)
+                    phi[:, :] = PH
+                j += k
+            if k == length:
+                continue
             if flags & STATES:
                 if not _add_state(rec, t0 + j * h, v, mode):
                     return mode, OVERFLOW
             for f in range(n_fn):  # the other functions the unproved step reads, from the same midpoint state
                 if f != failed and _needed(f, mode, ex_fn, n_ex, flags, LF):
                     _matvec_into(XR[mode, f], w, C[f])
-            mode, status = step(S, v, mode, t0 + j * h, C, phi, use_phi, hh, E[mode], rec, flags, h, hh, work)
-            if status != OK:
-                return mode, status
-            j += 1
+            hw = hh
+            e_hw = E[mode]
+        # The step of half width hw (its half-step exponential e_hw, its functions' coefficients C), from t_start.
+        t_start = t0 + j * h
+        t_end = t_start + 2 * hw
+        v_mid = matvec(e_hw, v)
+        center = t_start + hw
+        AA[0] = C
+        cur = 0
+        # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
+        _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
+        e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
+        done = False
+        for _ in range(MAX_SWITCHES_PER_STEP):
+            accepted = False
+            A, nbs, ptr, roots, brs = AA[cur], NB[cur, 0], NB[cur, 1], RT[cur], BR[cur]
+            nxt = 1 - cur
+            while True:
+                best, u = -1, math.inf  # the earliest candidate exit not yet rejected
+                for e in range(n_ex[mode]):
+                    if ptr[e] < nbs[e]:
+                        if math.isnan(roots[e]):
+                            roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
+                        if roots[e] < u:
+                            best, u = e, roots[e]
+                if best < 0:
+                    break
+                f, new = ex_fn[mode, best], ex_to[mode, best]
+                t_sw = center + u * hw
+                e_u = expm_taylor(T[mode], (u * hw) / hh)
+                v_sw = matvec(e_u, v_mid)
+                hw2 = 0.5 * (t_end - t_sw)
+                at_end = not hw2 > 1e-15 * h
+                if not at_end:
+                    e_hw2 = expm_taylor(T[new], hw2 / hh)
+                    v_mid2 = matvec(e_hw2, v_sw)
+                    _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
+                    if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
+                        ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
+                        roots[best] = math.nan
+                        continue
+                # accept the switch
+                if flags & EVENTS:
+                    i = counts[0]
+                    if i >= ev_t.size:
+                        return mode, OVERFLOW
+                    ev_t[i], ev_m[i] = t_sw, mode
+                    counts[0] = i + 1
+                if flags & POLYS:
+                    add_segment(rec, A[0], _spread(A[0]), u, hw, TF[mode], A[LF], LS)
+                if flags & STATES:
+                    if not _add_state(rec, t_sw, v_sw, new):
+                        return mode, OVERFLOW
+                time[TF[mode]] += t_sw - (center - hw)
+                if use_phi:
+                    _mechanical_matmul_into(e_hw, phi, PH)
+                    _mechanical_matmul_into(e_u, PH, phi)
+                    if ex_jump[mode, best]:
+                        _saltation(MB, XN, mode, new, f, v_sw, phi)
+                mode = new
+                if at_end:  # the switch is at the end of the step
+                    v[:] = v_sw
+                    done = True
+                    break
+                hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
+                cur = nxt
+                accepted = True
+                break
+            if done:
+                break
+            if not accepted:
+                if flags & POLYS:
+                    add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
+                time[TF[mode]] += 2 * hw
+                v[:] = matvec(e_hw, v_mid)
+                if use_phi:
+                    _mechanical_matmul_into(e_hw, phi, PH)
+                    _mechanical_matmul_into(e_hw, PH, phi)
+                done = True
+                break
+        if not done:
+            return mode, TOO_MANY
+        j += 1
     return mode, OK
 
 
@@ -537,7 +542,7 @@ def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, 
             phi[:, :] = 0.0
             for i in range(4):
                 phi[i, i] = 1.0
-        mode, status = run_steps(S, v, mode, n, t, phi, use_phi, rec, flags, h, hh, chunk)
+        mode, status = run_steps(S, v, mode, n, t, phi, use_phi, rec, flags, h, hh, chunk, 0.0)
         if status != OK:
             return mode, status, p
         v[4:] = v_start[4:]
@@ -551,11 +556,7 @@ def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, 
 @_jit
 def partial_step(S, v, mode, t_start, length, phi, use_phi, rec, flags, h, hh):
     """Propagate ``0 < length <= h`` from ``t_start`` (not a grid time), switches included."""
-    hw = 0.5 * length
-    e_hw = expm_taylor(S[2][mode], hw / hh)
-    coeffs = np.empty((S[5].shape[1], _D1))
-    _needed_coefficients(S[5], mode, matvec(e_hw, v), hw / hh, coeffs, S[6], S[9], flags, S[14])
-    return step(S, v, mode, t_start, coeffs, phi, use_phi, hw, e_hw, rec, flags, h, hh, step_work(S))
+    return run_steps(S, v, mode, 1, t_start, phi, use_phi, rec, flags, h, hh, 1, length)
 
 
 @_jit

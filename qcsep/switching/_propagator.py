@@ -164,7 +164,7 @@ class _System:
         """Propagate ``n_steps`` full steps from grid time ``t0``; returns (v, mode, phi)."""
 
         def kernel(v1, p1, use_phi):
-            return _kernels.run_steps(self.stacks, v1, mode, n_steps, t0, p1, use_phi, rec.arrays, rec.flags, self.h, self.hh, self.chunk)
+            return _kernels.run_steps(self.stacks, v1, mode, n_steps, t0, p1, use_phi, rec.arrays, rec.flags, self.h, self.hh, self.chunk, 0.0)
 
         v, out, phi = self._call(rec, v, phi, kernel)
         return v, out[0], phi

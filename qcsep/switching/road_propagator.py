@@ -20,7 +20,7 @@ are a fixed linear map of the step's start state; the step is short enough (``||
 after balancing, sub-steps if needed) that the truncation is below 1e-20. A step is *proved*
 switch-free when, for every way out of the mode, the constant coefficient outweighs the sum of the
 others' moduli; every other step goes to the compiled engine's step
-(:func:`qcsep.switching._propagation_kernels.step`: critical points, sign scan, safeguarded Newton,
+(the step of :func:`qcsep.switching._propagation_kernels.run_steps`: critical points, sign scan, safeguarded Newton,
 the earliest exit of any function), so a flight is found however short it is, as long as the tire
 rises above ``Xt = 1`` by more than rounding.
 """
