@@ -464,7 +464,9 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                 for e in range(n_ex[mode]):
                     if ptr[e] < nbs[e]:
                         if math.isnan(roots[e]):
-                            roots[e] = refine(_signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1])
+                            roots[e] = refine(
+                                _signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1]
+                            )
                         if roots[e] < u:
                             best, u = e, roots[e]
                 if best < 0:
