@@ -466,6 +466,13 @@ def _certified(radius, powers, p0, lam, slack, w, scale, z):
     if not radius > 0.0:
         return False
     e = np.empty(4)
+    size = 0.0
     for i in range(4):
         e[i] = w[i] - z[i] / scale[i]
+        size = max(size, abs(e[i]))
+    # The adapted norm is at least max |e| (its p = 0 term, powers[0] = I exactly), so a deviation
+    # that fails already there fails: the same answer without the p0 products (most periods of a
+    # follow, far outside the ball).
+    if not size + slack <= CERT_SHARE * radius:
+        return False
     return _adapted(powers, p0, lam, e) + slack <= CERT_SHARE * radius

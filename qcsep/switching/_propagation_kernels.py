@@ -530,7 +530,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
     return mode, OK
 
 
-@_jit
+@_jit_inline
 def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, vs, v_start, rec, flags, h, hh, chunk):
     """``count`` forcing periods of ``n`` steps from phase 0; the forcing states are reset after each.
 
