@@ -57,6 +57,39 @@ def test_the_taylor_shift_is_the_exact_recentred_polynomial(n):
         assert np.allclose(out, expected, rtol=0, atol=1e-14 * scale), (c, r)
 
 
+def test_the_ball_test_answers_as_the_adapted_norm_does():
+    # Independent: the adapted norm max_p |J^p e| / lam^p in numpy, against _certified, whose
+    # shortcut (stop when max |e| alone already fails) must not change an answer. The deviations
+    # sit on both sides of the ball's edge, with J growing before it decays (so that max |e| can
+    # pass where the adapted norm fails), none within 1e-9 of a tie.
+    from qcsep.switching._certificates import CERT_SHARE, _certified
+
+    rng = np.random.default_rng(7)
+    scale = np.array([0.5, 2.0, 1.0, 4.0])
+    z = rng.normal(size=4)
+    answers = set()
+    for trial in range(400):
+        jac = rng.normal(size=(4, 4))
+        jac *= rng.uniform(0.6, 1.4) / np.abs(np.linalg.eigvals(jac)).max()
+        p0, lam = int(rng.integers(1, 30)), float(rng.uniform(0.5, 0.99))
+        powers = np.empty((p0, 4, 4))
+        powers[0] = np.eye(4)
+        for p in range(1, p0):
+            powers[p] = jac @ powers[p - 1]
+        radius, slack = float(rng.uniform(0.1, 1.0)), float(rng.uniform(0.0, 0.05))
+        e = rng.normal(size=4) * rng.uniform(0.01, 1.5) * radius
+        w = np.zeros(7)
+        w[:4] = e + z / scale
+        adapted = max(np.abs(powers[p] @ e).max() / lam**p for p in range(p0))
+        threshold = CERT_SHARE * radius
+        if abs(adapted + slack - threshold) < 1e-9 * threshold:
+            continue
+        expected = adapted + slack <= threshold
+        assert _certified(radius, powers, p0, lam, slack, w, scale, z) == expected, trial
+        answers.add((expected, np.abs(e).max() + slack <= threshold))
+    assert answers == {(True, True), (False, True), (False, False)}  # every case met
+
+
 def test_a_monodromy_of_the_wrong_shape_is_refused():
     sys = _System(qcsep.Suspension(6, 4, 0.4), 3.0)
     v = sys.to_balanced(np.zeros(4))

@@ -66,7 +66,7 @@ class RoadSystem:
         mats, scale, table = _balanced_matrices(susp)
         self.h, self.hh = h, 0.5 * h
         self.table, self.scale = table, scale
-        # The switches themselves are the compiled engine's (qcsep.switching._propagation_kernels.step), on the
+        # The switches themselves are the compiled engine's (the step of qcsep.switching._propagation_kernels.run_steps), on the
         # same balanced table: every way out of every mode, the saltation rules and the cancelled switches.
         self.stacks = _kernels.system(np.ascontiguousarray(mats), table.rows * scale, _kernels.table_arrays(table), self.hh, 1)
         d, d_inv = scale, 1.0 / scale
