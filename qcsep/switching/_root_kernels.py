@@ -3,7 +3,7 @@
 At a possible switch the propagator needs every exit of ``q(s) = sign (Xt - 1)`` from ``{q > 0}`` on the
 step ``s in [-1, 1]``: the real critical points of q bound its monotone pieces, the sign scan at them
 brackets each exit, and safeguarded Newton refines it to rounding. Also the one jit configuration of
-the engine, :data:`_jit`, which every compiled module imports from here.
+the engine, :data:`_jit` (and :data:`_jit_inline`, the same inlined), which every compiled module imports from here.
 """
 
 from __future__ import annotations
@@ -17,6 +17,9 @@ from qcsep.switching.contracts import CANCEL, OK
 
 #: The one jit configuration of the engine (cache: compiled once per checkout, then loaded from __pycache__).
 _jit = numba.njit(cache=True, nogil=True)
+#: The same configuration (the same two options), for helpers called at every possible switch: inlined into
+#: their callers at numba's IR level, because a call of its own counts a reference (atomically) to every
+#: array it is given.
 _jit_inline = numba.njit(cache=True, nogil=True, inline="always")
 
 
