@@ -346,7 +346,8 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
             length, k = 1, 0
             hw = 0.5 * partial
             e_hw = expm_taylor(T[mode], hw / hh)
-            _needed_coefficients(XR, mode, matvec(e_hw, v), hw / hh, C, ex_fn, n_ex, flags, LF)
+            v_mid = matvec(e_hw, v)  # the step's midpoint state: its coefficients and the step below
+            _needed_coefficients(XR, mode, v_mid, hw / hh, C, ex_fn, n_ex, flags, LF)
         else:
             length = min(chunk, n_steps - j)
             em, es = E[mode], ES[mode]
@@ -444,10 +445,11 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                     _matvec_into(XR[mode, f], w, C[f])
             hw = hh
             e_hw = E[mode]
-        # The step of half width hw (its half-step exponential e_hw, its functions' coefficients C), from t_start.
+            v_mid = matvec(e_hw, v)
+        # The step of half width hw (its half-step exponential e_hw, its midpoint state v_mid, its functions'
+        # coefficients C), from t_start.
         t_start = t0 + j * h
         t_end = t_start + 2 * hw
-        v_mid = matvec(e_hw, v)
         center = t_start + hw
         AA[0] = C
         cur = 0
