@@ -119,7 +119,7 @@ def expm_taylor(tm, s):
     return out
 
 
-@_jit
+@_jit_inline
 def _insert(rec, base, value, a, hi, u):
     """Keep the three best samples (largest ``value``) in slots base..base+2 of the recorder."""
     top_val, top_coef, top_hi, top_u = rec.top_val, rec.top_coef, rec.top_hi, rec.top_u
@@ -134,7 +134,7 @@ def _insert(rec, base, value, a, hi, u):
         top_u[worst] = u
 
 
-@_jit
+@_jit_inline
 def add_segment(rec, a, spread, hi, w, mode, load, load_sign):
     """Fold a recorded polynomial of Xt - 1 (on s in [-1, hi], half width w) into the run's measures.
 
