@@ -81,15 +81,24 @@ _FULL_WEIGHTS = np.array([(1.0 - (-1.0) ** (k + 1)) / (k + 1) for k in range(_D1
 
 @_jit
 def expm_taylor(tm, s):
-    """expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7).
+    """expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7): :func:`expm_taylor_into` a new array."""
+    out = np.zeros((7, 7))
+    expm_taylor_into(tm, s, out)
+    return out
+
+
+@_jit_inline
+def expm_taylor_into(tm, s, out):
+    """``out`` = expm(M s h/2) for |s| <= 1 from the mode's Taylor stack ``tm`` (25, 7, 7).
 
     Only entries that can be nonzero are summed: the forcing (4, 5) and constant (6) coordinates
     never depend on the mechanical ones (:mod:`qcsep.switching.model`), so rows 4-5 reach only
     columns 4-5 and row 6 is (0, ..., 0, 1). Each entry is the sum over k of s^k tm[k] in order of
     k, kept in a local variable (a row at a time) rather than in the output array: the same sums,
     about twice as fast (the compiler cannot keep array entries in registers). Four calls per switch.
+    The entries that are always zero are not written: ``out`` starts as zeros and is only ever written
+    by this function (the step's buffers are reused from step to step without an allocation).
     """
-    out = np.zeros((7, 7))
     powers = np.empty(_D1)
     p = 1.0
     for k in range(_D1):
@@ -295,7 +304,9 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 def step_work(S):
     """The buffers the step of :func:`run_steps` works in: two slots (the segment's and the next one's after a switch) of the
     switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots;
-    a (4, 4) product of the monodromy; the buffers of root isolation."""
+    a (4, 4) product of the monodromy; the buffers of root isolation; two slots of a segment's midpoint state
+    and one of the state at a switch (3, 7); two slots of a segment's half-step exponential and one of the
+    exponential to a switch (3, 7, 7: zeros, written by :func:`expm_taylor_into` only)."""
     n_fn, width = S[5].shape[1], S[6].shape[1]
     return (
         np.empty((2, n_fn, _D1)),
@@ -304,6 +315,8 @@ def step_work(S):
         np.empty((2, width)),
         np.empty((4, 4)),
         root_scratch(_D1),
+        np.empty((3, 7)),
+        np.zeros((3, 7, 7)),
     )
 
 
@@ -336,7 +349,8 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
     # step only where the full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14);
     # elsewhere the full coefficients decide, as before. Far from a switch that is a quarter of the
     # screening's work. A run that records polynomials needs the gap's and the tyre load's in full.
-    AA, BR, NB, RT, PH, RS = step_work(S)
+    # (numba allocates every array a helper returns, and counts references to it: a step reuses these)
+    AA, BR, NB, RT, PH, RS, VB, EB = step_work(S)
     failed = 0
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
@@ -345,8 +359,9 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
         if partial > 0.0:  # one step of its own length: no screening
             length, k = 1, 0
             hw = 0.5 * partial
-            e_hw = expm_taylor(T[mode], hw / hh)
-            v_mid = matvec(e_hw, v)  # the step's midpoint state: its coefficients and the step below
+            e_hw, v_mid = EB[0], VB[0]
+            expm_taylor_into(T[mode], hw / hh, e_hw)
+            _matvec_into(e_hw, v, v_mid)  # the step's midpoint state: its coefficients and the step below
             _needed_coefficients(XR, mode, v_mid, hw / hh, C, ex_fn, n_ex, flags, LF)
         else:
             length = min(chunk, n_steps - j)
@@ -426,11 +441,13 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
             if k:
                 if flags & STATES:
                     for i in range(k):
-                        if not _add_state(rec, t0 + (j + i) * h, matvec(P[mode, i], v), mode):
+                        _matvec_into(P[mode, i], v, w_next)
+                        if not _add_state(rec, t0 + (j + i) * h, w_next, mode):
                             return mode, OVERFLOW
                 time[TF[mode]] += k * h
                 pk = P[mode, k]
-                v[:] = matvec(pk, v)
+                _matvec_into(pk, v, w_next)
+                v[:] = w_next
                 if use_phi:
                     _mechanical_matmul_into(pk, phi, PH)
                     phi[:, :] = PH
@@ -444,8 +461,8 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                 if f != failed and _needed(f, mode, ex_fn, n_ex, flags, LF):
                     _matvec_into(XR[mode, f], w, C[f])
             hw = hh
-            e_hw = E[mode]
-            v_mid = matvec(e_hw, v)
+            e_hw, v_mid = E[mode], VB[0]
+            _matvec_into(e_hw, v, v_mid)
         # The step of half width hw (its half-step exponential e_hw, its midpoint state v_mid, its functions'
         # coefficients C), from t_start.
         t_start = t0 + j * h
@@ -456,6 +473,10 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
         # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
         _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
         e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
+        # The next segment's midpoint state and exponential go to the slot the current segment does not use.
+        # (the segment starts in slot 0: VB[0], and EB[0] or the system's own E[mode])
+        slot, e_slot = 1, 1
+        v_sw, e_u = VB[2], EB[2]
         done = False
         for _ in range(MAX_SWITCHES_PER_STEP):
             accepted = False
@@ -475,13 +496,14 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                     break
                 f, new = ex_fn[mode, best], ex_to[mode, best]
                 t_sw = center + u * hw
-                e_u = expm_taylor(T[mode], (u * hw) / hh)
-                v_sw = matvec(e_u, v_mid)
+                expm_taylor_into(T[mode], (u * hw) / hh, e_u)
+                _matvec_into(e_u, v_mid, v_sw)
                 hw2 = 0.5 * (t_end - t_sw)
                 at_end = not hw2 > 1e-15 * h
                 if not at_end:
-                    e_hw2 = expm_taylor(T[new], hw2 / hh)
-                    v_mid2 = matvec(e_hw2, v_sw)
+                    e_hw2, v_mid2 = EB[e_slot], VB[slot]
+                    expm_taylor_into(T[new], hw2 / hh, e_hw2)
+                    _matvec_into(e_hw2, v_sw, v_mid2)
                     _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
                     if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
                         ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
@@ -511,6 +533,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                     done = True
                     break
                 hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
+                slot, e_slot = 1 - slot, 1 - e_slot
                 cur = nxt
                 accepted = True
                 break
@@ -520,7 +543,8 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
                 if flags & POLYS:
                     add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
                 time[TF[mode]] += 2 * hw
-                v[:] = matvec(e_hw, v_mid)
+                _matvec_into(e_hw, v_mid, w_next)
+                v[:] = w_next
                 if use_phi:
                     _mechanical_matmul_into(e_hw, phi, PH)
                     _mechanical_matmul_into(e_hw, PH, phi)
