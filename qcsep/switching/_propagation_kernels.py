@@ -10,8 +10,8 @@ once per checkout, then loaded from ``__pycache__``). The algorithm is the one d
 powers (K, chunk+1, 7, 7), Taylor stack of ``expm(M s h/2)`` (K, 25, 7, 7), Taylor rows of
 ``Xt - 1`` (K, 25, 7), half-step exponential (K, 7, 7), Taylor rows of every switching function
 (K, F, 25, 7)) and the mode table of :class:`qcsep.switching.model.Table` (each mode's ways out:
-function, sign, target, whether the field jumps); the paper's car has K = 2 modes and F = 1
-function. ``rec``: a recorder's arrays
+function, sign, target, whether the field jumps), and the buffers a run works in; the paper's car has
+K = 2 modes and F = 1 function. ``rec``: a recorder's arrays
 (:class:`RecorderArrays`); ``v`` and ``phi`` are updated in place. ``phi`` (4, 4) is the monodromy of the
 mechanical coordinates (Xs, Xu, Xs', Xu'; balanced): the forcing and constant coordinates never depend
 on them, so that block evolves alone (:func:`_mechanical_matmul_into`). Status codes: the one table
@@ -71,6 +71,7 @@ from qcsep.switching._system_kernels import (  # noqa: E402, F401
     matvec,
     mode_of,
     system,
+    step_work,
     table_arrays,
 )
 
@@ -301,26 +302,6 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 
 
 @_jit
-def step_work(S):
-    """The buffers the step of :func:`run_steps` works in: two slots (the segment's and the next one's after a switch) of the
-    switching functions' coefficients, the exits' brackets, their counts and next candidates, their roots;
-    a (4, 4) product of the monodromy; the buffers of root isolation; two slots of a segment's midpoint state
-    and one of the state at a switch (3, 7); two slots of a segment's half-step exponential and one of the
-    exponential to a switch (3, 7, 7: zeros, written by :func:`expm_taylor_into` only)."""
-    n_fn, width = S[5].shape[1], S[6].shape[1]
-    return (
-        np.empty((2, n_fn, _D1)),
-        np.empty((2, width, _D1 + 1, 2)),
-        np.zeros((2, 2, width), dtype=np.int64),
-        np.empty((2, width)),
-        np.empty((4, 4)),
-        root_scratch(_D1),
-        np.empty((3, 7)),
-        np.zeros((3, 7, 7)),
-    )
-
-
-@_jit
 def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial):
     """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status). ``partial`` > 0:
     instead one step of that length (<= h) from ``t0`` (any time), switches included.
@@ -349,8 +330,7 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
     # step only where the full test would (the factor 1 + 1e-12 covers that test's rounding, ~1e-14);
     # elsewhere the full coefficients decide, as before. Far from a switch that is a quarter of the
     # screening's work. A run that records polynomials needs the gap's and the tyre load's in full.
-    # (numba allocates every array a helper returns, and counts references to it: a step reuses these)
-    AA, BR, NB, RT, PH, RS, VB, EB = step_work(S)
+    AA, BR, NB, RT, PH, RS, VB, EB = S[17]  # the system's work buffers (system, step_work): a run allocates none
     failed = 0
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False

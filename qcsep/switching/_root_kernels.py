@@ -97,7 +97,7 @@ def root_scratch(n):
     array, its rows named by ``_Q`` ... ``_VALS``.
 
     A caller that isolates roots often (every step with a possible switch) allocates it once
-    (:func:`qcsep.switching._propagation_kernels.step_work`) and passes it to
+    (:func:`qcsep.switching._system_kernels.step_work`) and passes it to
     :func:`critical_points_into` and :func:`exit_brackets_into`. One array, not a tuple of ten: numba
     counts a reference to every array a call is given (an atomic operation each), and these are
     called at every possible switch.

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from qcsep.switching._root_kernels import _jit
+from qcsep.switching._root_kernels import _jit, root_scratch
 
 _D1 = 25  # Taylor coefficients per polynomial (degree 24)
 _SCREEN = 6  # coefficients computed exactly by the cheap switch-free proof of run_steps
@@ -115,13 +115,39 @@ def build(mats, rows, hh, chunk):
 
 
 @_jit
+def step_work(n_fn, width):
+    """The buffers the step of :func:`qcsep.switching._propagation_kernels.run_steps` works in, for ``n_fn``
+    switching functions and up to ``width`` ways out of a mode: two slots (the segment's and the next one's
+    after a switch) of the functions' coefficients, the exits' brackets, their counts and next candidates,
+    their roots; a (4, 4) product of the monodromy; the buffers of root isolation; two slots of a segment's
+    midpoint state and one of the state at a switch (3, 7); two slots of a segment's half-step exponential
+    and one of the exponential to a switch (3, 7, 7: zeros, written by ``expm_taylor_into`` only).
+    """
+    return (
+        np.empty((2, n_fn, _D1)),
+        np.empty((2, width, _D1 + 1, 2)),
+        np.zeros((2, 2, width), dtype=np.int64),
+        np.empty((2, width)),
+        np.empty((4, 4)),
+        root_scratch(_D1),
+        np.empty((3, 7)),
+        np.zeros((3, 7, 7)),
+    )
+
+
+@_jit
 def system(mats, rows, exits, hh, chunk):
     """The kernels' system tuple ``S``: :func:`build`'s stacks and the mode table.
 
     ``S = (ES, P, T, R, E, XR, exit function, exit sign, exit target, exit count, exit jump, balanced
-    mode matrices, balanced rows, time slot, load function, load sign, screening tails)``; ``mats`` (K, 7, 7) and ``rows`` (F, 7) balanced,
+    mode matrices, balanced rows, time slot, load function, load sign, screening tails, work buffers)``; ``mats``
+    (K, 7, 7) and ``rows`` (F, 7) balanced,
     ``exits`` the table's arrays (:func:`table_arrays`). The time slot of a mode is 0 while the tyre
     carries load and 1 otherwise (``rec.time``: time in contact, time without tyre force).
+
+    The work buffers (:func:`step_work`) are the system's own, so that a run of the propagator allocates
+    none (every array numba allocates is also reference-counted, atomically, and a run is one period):
+    one run at a time may use a system, as every caller does (each builds its own).
     """
     ex_fn, ex_sign, ex_to, n_ex, ex_jump, slots, load, load_sign = exits
     ES, P, T, R, E, XR = build(mats, rows, hh, chunk)
@@ -132,7 +158,8 @@ def system(mats, rows, exits, hh, chunk):
             for k in range(_SCREEN, _D1):
                 for i in range(7):
                     tails[m, e] += abs(XR[m, f, k, i])
-    return ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, mats, rows, slots, load, load_sign, tails
+    work = step_work(rows.shape[0], ex_fn.shape[1])
+    return ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex, ex_jump, mats, rows, slots, load, load_sign, tails, work
 
 
 def table_arrays(table):
