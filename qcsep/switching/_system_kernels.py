@@ -37,15 +37,27 @@ def matvec(a, x):
 
 @_jit
 def _matmul_into(a, b, out):
-    """out = a @ b for C-contiguous 2-d arrays (out not aliasing a or b)."""
-    n, m, p = a.shape[0], a.shape[1], b.shape[1]
-    for i in range(n):
-        for j in range(p):
-            out[i, j] = 0.0
-        for k in range(m):
+    """out = a @ b for C-contiguous (7, 7) arrays (out not aliasing a or b): the products of :func:`build`.
+
+    A row at a time in local sums (the compiler keeps them in registers, not array entries), each entry
+    summed over k in order, and a zero ``a[i, k]`` skipped: its products are zeros, and adding a zero
+    leaves a sum that starts at +0.0 unchanged (it is never -0.0), so the numbers are those of the plain
+    triple loop. The mode matrices and their powers are zero outside the mechanical rows and the
+    forcing block (:mod:`qcsep.switching.model`): about half the terms.
+    """
+    for i in range(7):
+        c0 = c1 = c2 = c3 = c4 = c5 = c6 = 0.0
+        for k in range(7):
             aik = a[i, k]
-            for j in range(p):
-                out[i, j] += aik * b[k, j]
+            if aik != 0.0:
+                c0 += aik * b[k, 0]
+                c1 += aik * b[k, 1]
+                c2 += aik * b[k, 2]
+                c3 += aik * b[k, 3]
+                c4 += aik * b[k, 4]
+                c5 += aik * b[k, 5]
+                c6 += aik * b[k, 6]
+        out[i, 0], out[i, 1], out[i, 2], out[i, 3], out[i, 4], out[i, 5], out[i, 6] = c0, c1, c2, c3, c4, c5, c6
 
 
 @_jit
