@@ -21,6 +21,24 @@ _FACTORIALS = np.array([float(math.factorial(k)) for k in range(_D1)])
 
 @_jit
 def _matvec_into(a, x, out):
+    """out = a @ x, each entry summed over j in order from +0.0.
+
+    A state of the system (7 entries) is read once into local variables, which the compiler keeps in
+    registers for every row (the same sums, written out); other sizes (the 4x4 monodromy) loop.
+    """
+    if x.size == 7:
+        x0, x1, x2, x3, x4, x5, x6 = x[0], x[1], x[2], x[3], x[4], x[5], x[6]
+        for i in range(a.shape[0]):
+            acc = 0.0
+            acc += a[i, 0] * x0
+            acc += a[i, 1] * x1
+            acc += a[i, 2] * x2
+            acc += a[i, 3] * x3
+            acc += a[i, 4] * x4
+            acc += a[i, 5] * x5
+            acc += a[i, 6] * x6
+            out[i] = acc
+        return
     for i in range(a.shape[0]):
         acc = 0.0
         for j in range(x.size):
