@@ -185,3 +185,46 @@ def test_the_taylor_exponential_is_scipys_expm_in_every_entry(car, r, forcing):
             got = _kernels.expm_taylor(taylor[mode], s)
             assert np.allclose(got, exact, rtol=1e-12, atol=1e-13 * np.abs(exact).max()), (mode, s)
             assert got[6, 6] == 1.0 and not got[4:, :4].any()
+
+
+@pytest.mark.parametrize("forcing", ["harmonic", "ramp"])
+@pytest.mark.parametrize("car, r", [((5.0, 4.0, 0.2, 1.0), 6.0), ((1.0, 4.0, 0.05, 1.0), 7.6), ((10.0, 20.0, 0.0, 3.0), 0.3)])
+def test_the_small_products_are_the_plain_loops_bit_for_bit(car, r, forcing):
+    """The system's matrix products skip zero terms and keep their sums in locals, the state's product reads
+    the state once: each must give the very numbers of the plain loops (sums over k in order from +0.0),
+    on the model's own matrices, their powers and states, so that nothing the engine computes moves."""
+    from qcsep.switching import model
+
+    def plain_matmul(a, b):
+        out = np.empty((a.shape[0], b.shape[1]))
+        for i in range(a.shape[0]):
+            for j in range(b.shape[1]):
+                acc = 0.0
+                for k in range(a.shape[1]):
+                    acc += float(a[i, k]) * float(b[k, j])
+                out[i, j] = acc
+        return out
+
+    mats = model.mode_matrices(*car, r, forcing=forcing)
+    balanced = model.balanced(mats, model.balancing(mats))
+    rng = np.random.default_rng(7)
+    for mode in (0, 1):
+        power = np.eye(7)
+        mh = balanced[mode] * 0.3
+        for _ in range(6):  # the Taylor stack's products: a power times the mode matrix
+            got = np.empty((7, 7))
+            _kernels._matmul_into(power, mh, got)
+            want = plain_matmul(power, mh)
+            assert np.array_equal(got, want) and not np.signbit(got[want == 0.0]).any()
+            power = got
+        for _ in range(5):
+            v = np.concatenate([rng.normal(size=6), [1.0]])
+            for a in (power, mh, rng.normal(size=(25, 7))):
+                got = np.empty(a.shape[0])
+                _kernels._matvec_into(a, v, got)
+                assert np.array_equal(got, plain_matmul(a, v[:, None])[:, 0])
+    e = rng.normal(size=4)  # the 4x4 monodromy's product takes the general loop
+    jac = rng.normal(size=(4, 4))
+    got = np.empty(4)
+    _kernels._matvec_into(jac, e, got)
+    assert np.array_equal(got, plain_matmul(jac, e[:, None])[:, 0])
