@@ -302,9 +302,10 @@ def _saltation(MB, XN, old, new, f, v_sw, phi):
 
 
 @_jit
-def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial):
-    """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status). ``partial`` > 0:
-    instead one step of that length (<= h) from ``t0`` (any time), switches included.
+def _propagate(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial, as_periods, count, period, each_phi, phis, vs, v_start):
+    """Propagate ``n_steps`` full steps from grid time ``t0``, or with ``as_periods`` ``count`` forcing
+    periods of ``n_steps`` steps each (:func:`run_periods`); returns (mode, status, periods done).
+    ``partial`` > 0: instead one step of that length (<= h) from ``t0`` (any time), switches included.
 
     Steps are screened in windows of ``chunk``: the state is carried from one step's midpoint to
     the next (``ES``) and a step is proved switch-free when, for every way out of the mode, its
@@ -316,7 +317,9 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
     candidate tried; more than MAX_SWITCHES_PER_STEP in one step (chattering on a switching surface)
     is reported as TOO_MANY, not looped on. That step is written here, not in a function of its own:
     numba counts a reference (an atomic operation) for every array a call is given, the system's and
-    the recorder's included, and a step with a possible switch comes several times a period.
+    the recorder's included, and a step with a possible switch comes several times a period. For the
+    same reason the periods of a run are looped over here: the system's and the recorder's arrays are
+    taken once per run, not once per period.
     """
     ES, P, T, R, E, XR, ex_fn, ex_sign, ex_to, n_ex = S[0], S[1], S[2], S[3], S[4], S[5], S[6], S[7], S[8], S[9]
     ex_jump, MB, XN, TF, LF, LS = S[10], S[11], S[12], S[13], S[14], S[15]
@@ -334,206 +337,228 @@ def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, p
     failed = 0
     tails = S[16]  # per mode and way out: the 1-norm of the Taylor rows past _SCREEN (set up once, in system)
     gap_is_exit, load_is_exit = False, False
-    j = 0
-    while j < n_steps:
-        if partial > 0.0:  # one step of its own length: no screening
-            length, k = 1, 0
-            hw = 0.5 * partial
-            e_hw, v_mid = EB[0], VB[0]
-            expm_taylor_into(T[mode], hw / hh, e_hw)
-            _matvec_into(e_hw, v, v_mid)  # the step's midpoint state: its coefficients and the step below
-            _needed_coefficients(XR, mode, v_mid, hw / hh, C, ex_fn, n_ex, flags, LF)
-        else:
-            length = min(chunk, n_steps - j)
-            em, es = E[mode], ES[mode]
-            gap_is_exit, load_is_exit = False, False
-            for e in range(n_ex[mode]):
-                gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
-                load_is_exit = load_is_exit or ex_fn[mode, e] == LF
-            n_exits = n_ex[mode]
-            f0 = ex_fn[mode, 0]
-            rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
-            cheap0 = not _recorded(f0, flags, LF)
-            _matvec_into(em, v, w)  # the state at the first step's midpoint
-            k = length
-            for i in range(length):
-                if i:  # on to the next step's midpoint
-                    _matvec_into(es, w, w_next)
-                    w[:] = w_next
-                big = 0.0
-                for q in range(7):
-                    big = max(big, abs(w[q]))
-                # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
-                # array is rebound inside the loop (each rebinding costs numba's reference counting).
-                free = True
-                proved = False
-                if cheap0:
-                    head, c0 = 0.0, 0.0
-                    for kk in range(_SCREEN):
-                        acc = 0.0
-                        for q in range(7):
-                            acc += rm0[kk, q] * w[q]
-                        if kk:
-                            head += abs(acc)
-                        else:
-                            c0 = acc
-                    proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
-                failed = f0
-                if not proved:
-                    _matvec_into(rm0, w, c_first)
-                    free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
-                # The other ways out (suspension parts), indexed in place for the same reason.
-                for e in range(1, n_exits):
-                    if not free:
-                        break
-                    f, sign = ex_fn[mode, e], ex_sign[mode, e]
-                    if not _recorded(f, flags, LF):
+    t = t0
+    for p in range(count if as_periods else 1):
+        if as_periods and each_phi:
+            phi[:, :] = 0.0
+            for i in range(4):
+                phi[i, i] = 1.0
+        j = 0
+        while j < n_steps:
+            if partial > 0.0:  # one step of its own length: no screening
+                length, k = 1, 0
+                hw = 0.5 * partial
+                e_hw, v_mid = EB[0], VB[0]
+                expm_taylor_into(T[mode], hw / hh, e_hw)
+                _matvec_into(e_hw, v, v_mid)  # the step's midpoint state: its coefficients and the step below
+                _needed_coefficients(XR, mode, v_mid, hw / hh, C, ex_fn, n_ex, flags, LF)
+            else:
+                length = min(chunk, n_steps - j)
+                em, es = E[mode], ES[mode]
+                gap_is_exit, load_is_exit = False, False
+                for e in range(n_ex[mode]):
+                    gap_is_exit = gap_is_exit or ex_fn[mode, e] == 0
+                    load_is_exit = load_is_exit or ex_fn[mode, e] == LF
+                n_exits = n_ex[mode]
+                f0 = ex_fn[mode, 0]
+                rm0, sign0, tail0, c_first = XR[mode, f0], ex_sign[mode, 0], tails[mode, 0], C[f0]
+                cheap0 = not _recorded(f0, flags, LF)
+                _matvec_into(em, v, w)  # the state at the first step's midpoint
+                k = length
+                for i in range(length):
+                    if i:  # on to the next step's midpoint
+                        _matvec_into(es, w, w_next)
+                        w[:] = w_next
+                    big = 0.0
+                    for q in range(7):
+                        big = max(big, abs(w[q]))
+                    # The first way out (the paper's car has only it), with its row hoisted out of the loop: no
+                    # array is rebound inside the loop (each rebinding costs numba's reference counting).
+                    free = True
+                    proved = False
+                    if cheap0:
                         head, c0 = 0.0, 0.0
                         for kk in range(_SCREEN):
                             acc = 0.0
                             for q in range(7):
-                                acc += XR[mode, f, kk, q] * w[q]
+                                acc += rm0[kk, q] * w[q]
                             if kk:
                                 head += abs(acc)
                             else:
                                 c0 = acc
-                        if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
+                        proved = sign0 * c0 - (head + tail0 * big) * (1.0 + 1e-12) > 0.0
+                    failed = f0
+                    if not proved:
+                        _matvec_into(rm0, w, c_first)
+                        free = not sign0 * c_first[0] - _spread(c_first) <= 0.0
+                    # The other ways out (suspension parts), indexed in place for the same reason.
+                    for e in range(1, n_exits):
+                        if not free:
+                            break
+                        f, sign = ex_fn[mode, e], ex_sign[mode, e]
+                        if not _recorded(f, flags, LF):
+                            head, c0 = 0.0, 0.0
+                            for kk in range(_SCREEN):
+                                acc = 0.0
+                                for q in range(7):
+                                    acc += XR[mode, f, kk, q] * w[q]
+                                if kk:
+                                    head += abs(acc)
+                                else:
+                                    c0 = acc
+                            if sign * c0 - (head + tails[mode, e] * big) * (1.0 + 1e-12) > 0.0:
+                                continue
+                        for kk in range(_D1):
+                            acc = 0.0
+                            for q in range(7):
+                                acc += XR[mode, f, kk, q] * w[q]
+                            C[f, kk] = acc
+                        spread = 0.0
+                        for kk in range(1, _D1):
+                            spread += abs(C[f, kk])
+                        free = not sign * C[f, 0] - spread <= 0.0
+                        failed = f
+                    if not free:
+                        k = i
+                        break
+                    if flags & POLYS:
+                        if not gap_is_exit:
+                            _matvec_into(R[mode], w, C[0])
+                        if LF and TF[mode] == 0 and not load_is_exit:
+                            _matvec_into(XR[mode, LF], w, C[LF])
+                        add_segment(rec, C[0], _spread(C[0]), 1.0, hh, TF[mode], C[LF], LS)
+                if k:
+                    if flags & STATES:
+                        for i in range(k):
+                            _matvec_into(P[mode, i], v, w_next)
+                            if not _add_state(rec, t + (j + i) * h, w_next, mode):
+                                return mode, OVERFLOW, p
+                    time[TF[mode]] += k * h
+                    pk = P[mode, k]
+                    _matvec_into(pk, v, w_next)
+                    v[:] = w_next
+                    if use_phi:
+                        _mechanical_matmul_into(pk, phi, PH)
+                        phi[:, :] = PH
+                    j += k
+                if k == length:
+                    continue
+                if flags & STATES:
+                    if not _add_state(rec, t + j * h, v, mode):
+                        return mode, OVERFLOW, p
+                for f in range(n_fn):  # the other functions the unproved step reads, from the same midpoint state
+                    if f != failed and _needed(f, mode, ex_fn, n_ex, flags, LF):
+                        _matvec_into(XR[mode, f], w, C[f])
+                hw = hh
+                e_hw, v_mid = E[mode], VB[0]
+                _matvec_into(e_hw, v, v_mid)
+            # The step of half width hw (its half-step exponential e_hw, its midpoint state v_mid, its functions'
+            # coefficients C), from t_start.
+            t_start = t + j * h
+            t_end = t_start + 2 * hw
+            center = t_start + hw
+            AA[0] = C
+            cur = 0
+            # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
+            _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
+            e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
+            # The next segment's midpoint state and exponential go to the slot the current segment does not use.
+            # (the segment starts in slot 0: VB[0], and EB[0] or the system's own E[mode])
+            slot, e_slot = 1, 1
+            v_sw, e_u = VB[2], EB[2]
+            done = False
+            for _ in range(MAX_SWITCHES_PER_STEP):
+                accepted = False
+                A, nbs, ptr, roots, brs = AA[cur], NB[cur, 0], NB[cur, 1], RT[cur], BR[cur]
+                nxt = 1 - cur
+                while True:
+                    best, u = -1, math.inf  # the earliest candidate exit not yet rejected
+                    for e in range(n_ex[mode]):
+                        if ptr[e] < nbs[e]:
+                            if math.isnan(roots[e]):
+                                roots[e] = refine(
+                                    _signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1]
+                                )
+                            if roots[e] < u:
+                                best, u = e, roots[e]
+                    if best < 0:
+                        break
+                    f, new = ex_fn[mode, best], ex_to[mode, best]
+                    t_sw = center + u * hw
+                    expm_taylor_into(T[mode], (u * hw) / hh, e_u)
+                    _matvec_into(e_u, v_mid, v_sw)
+                    hw2 = 0.5 * (t_end - t_sw)
+                    at_end = not hw2 > 1e-15 * h
+                    if not at_end:
+                        e_hw2, v_mid2 = EB[e_slot], VB[slot]
+                        expm_taylor_into(T[new], hw2 / hh, e_hw2)
+                        _matvec_into(e_hw2, v_sw, v_mid2)
+                        _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
+                        if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
+                            ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
+                            roots[best] = math.nan
                             continue
-                    for kk in range(_D1):
-                        acc = 0.0
-                        for q in range(7):
-                            acc += XR[mode, f, kk, q] * w[q]
-                        C[f, kk] = acc
-                    spread = 0.0
-                    for kk in range(1, _D1):
-                        spread += abs(C[f, kk])
-                    free = not sign * C[f, 0] - spread <= 0.0
-                    failed = f
-                if not free:
-                    k = i
+                    # accept the switch
+                    if flags & EVENTS:
+                        i = counts[0]
+                        if i >= ev_t.size:
+                            return mode, OVERFLOW, p
+                        ev_t[i], ev_m[i] = t_sw, mode
+                        counts[0] = i + 1
+                    if flags & POLYS:
+                        add_segment(rec, A[0], _spread(A[0]), u, hw, TF[mode], A[LF], LS)
+                    if flags & STATES:
+                        if not _add_state(rec, t_sw, v_sw, new):
+                            return mode, OVERFLOW, p
+                    time[TF[mode]] += t_sw - (center - hw)
+                    if use_phi:
+                        _mechanical_matmul_into(e_hw, phi, PH)
+                        _mechanical_matmul_into(e_u, PH, phi)
+                        if ex_jump[mode, best]:
+                            _saltation(MB, XN, mode, new, f, v_sw, phi)
+                    mode = new
+                    if at_end:  # the switch is at the end of the step
+                        v[:] = v_sw
+                        done = True
+                        break
+                    hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
+                    slot, e_slot = 1 - slot, 1 - e_slot
+                    cur = nxt
+                    accepted = True
                     break
-                if flags & POLYS:
-                    if not gap_is_exit:
-                        _matvec_into(R[mode], w, C[0])
-                    if LF and TF[mode] == 0 and not load_is_exit:
-                        _matvec_into(XR[mode, LF], w, C[LF])
-                    add_segment(rec, C[0], _spread(C[0]), 1.0, hh, TF[mode], C[LF], LS)
-            if k:
-                if flags & STATES:
-                    for i in range(k):
-                        _matvec_into(P[mode, i], v, w_next)
-                        if not _add_state(rec, t0 + (j + i) * h, w_next, mode):
-                            return mode, OVERFLOW
-                time[TF[mode]] += k * h
-                pk = P[mode, k]
-                _matvec_into(pk, v, w_next)
-                v[:] = w_next
-                if use_phi:
-                    _mechanical_matmul_into(pk, phi, PH)
-                    phi[:, :] = PH
-                j += k
-            if k == length:
-                continue
-            if flags & STATES:
-                if not _add_state(rec, t0 + j * h, v, mode):
-                    return mode, OVERFLOW
-            for f in range(n_fn):  # the other functions the unproved step reads, from the same midpoint state
-                if f != failed and _needed(f, mode, ex_fn, n_ex, flags, LF):
-                    _matvec_into(XR[mode, f], w, C[f])
-            hw = hh
-            e_hw, v_mid = E[mode], VB[0]
-            _matvec_into(e_hw, v, v_mid)
-        # The step of half width hw (its half-step exponential e_hw, its midpoint state v_mid, its functions'
-        # coefficients C), from t_start.
-        t_start = t0 + j * h
-        t_end = t_start + 2 * hw
-        center = t_start + hw
-        AA[0] = C
-        cur = 0
-        # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
-        _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
-        e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
-        # The next segment's midpoint state and exponential go to the slot the current segment does not use.
-        # (the segment starts in slot 0: VB[0], and EB[0] or the system's own E[mode])
-        slot, e_slot = 1, 1
-        v_sw, e_u = VB[2], EB[2]
-        done = False
-        for _ in range(MAX_SWITCHES_PER_STEP):
-            accepted = False
-            A, nbs, ptr, roots, brs = AA[cur], NB[cur, 0], NB[cur, 1], RT[cur], BR[cur]
-            nxt = 1 - cur
-            while True:
-                best, u = -1, math.inf  # the earliest candidate exit not yet rejected
-                for e in range(n_ex[mode]):
-                    if ptr[e] < nbs[e]:
-                        if math.isnan(roots[e]):
-                            roots[e] = refine(
-                                _signed(ex_sign[mode, e], A[ex_fn[mode, e]], RS[_Q, : A.shape[1]]), brs[e, ptr[e], 0], brs[e, ptr[e], 1]
-                            )
-                        if roots[e] < u:
-                            best, u = e, roots[e]
-                if best < 0:
+                if done:
                     break
-                f, new = ex_fn[mode, best], ex_to[mode, best]
-                t_sw = center + u * hw
-                expm_taylor_into(T[mode], (u * hw) / hh, e_u)
-                _matvec_into(e_u, v_mid, v_sw)
-                hw2 = 0.5 * (t_end - t_sw)
-                at_end = not hw2 > 1e-15 * h
-                if not at_end:
-                    e_hw2, v_mid2 = EB[e_slot], VB[slot]
-                    expm_taylor_into(T[new], hw2 / hh, e_hw2)
-                    _matvec_into(e_hw2, v_sw, v_mid2)
-                    _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
-                    if _exits_of(ex_fn, ex_sign, n_ex, AA[nxt], new, f, BR[nxt], NB[nxt, 0], NB[nxt, 1], RT[nxt], RS) == CANCEL:
-                        ptr[best] += 1  # excursion below rounding: stay in this mode, try the next candidate
-                        roots[best] = math.nan
-                        continue
-                # accept the switch
-                if flags & EVENTS:
-                    i = counts[0]
-                    if i >= ev_t.size:
-                        return mode, OVERFLOW
-                    ev_t[i], ev_m[i] = t_sw, mode
-                    counts[0] = i + 1
-                if flags & POLYS:
-                    add_segment(rec, A[0], _spread(A[0]), u, hw, TF[mode], A[LF], LS)
-                if flags & STATES:
-                    if not _add_state(rec, t_sw, v_sw, new):
-                        return mode, OVERFLOW
-                time[TF[mode]] += t_sw - (center - hw)
-                if use_phi:
-                    _mechanical_matmul_into(e_hw, phi, PH)
-                    _mechanical_matmul_into(e_u, PH, phi)
-                    if ex_jump[mode, best]:
-                        _saltation(MB, XN, mode, new, f, v_sw, phi)
-                mode = new
-                if at_end:  # the switch is at the end of the step
-                    v[:] = v_sw
+                if not accepted:
+                    if flags & POLYS:
+                        add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
+                    time[TF[mode]] += 2 * hw
+                    _matvec_into(e_hw, v_mid, w_next)
+                    v[:] = w_next
+                    if use_phi:
+                        _mechanical_matmul_into(e_hw, phi, PH)
+                        _mechanical_matmul_into(e_hw, PH, phi)
                     done = True
                     break
-                hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
-                slot, e_slot = 1 - slot, 1 - e_slot
-                cur = nxt
-                accepted = True
-                break
-            if done:
-                break
-            if not accepted:
-                if flags & POLYS:
-                    add_segment(rec, A[0], _spread(A[0]), 1.0, hw, TF[mode], A[LF], LS)
-                time[TF[mode]] += 2 * hw
-                _matvec_into(e_hw, v_mid, w_next)
-                v[:] = w_next
-                if use_phi:
-                    _mechanical_matmul_into(e_hw, phi, PH)
-                    _mechanical_matmul_into(e_hw, PH, phi)
-                done = True
-                break
-        if not done:
-            return mode, TOO_MANY
-        j += 1
-    return mode, OK
+            if not done:
+                return mode, TOO_MANY, p
+            j += 1
+        if as_periods:  # the period's end: the forcing states reset exactly, the sample and monodromy kept
+            v[4:] = v_start[4:]
+            vs[p, :] = v
+            if each_phi:
+                phis[p] = phi
+            t += period
+    return mode, OK, count if as_periods else 1
+
+
+@_jit
+def run_steps(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial):
+    """Propagate ``n_steps`` full steps from grid time ``t0``; returns (mode, status). ``partial`` > 0:
+    instead one step of that length (<= h) from ``t0`` (any time), switches included (:func:`_propagate`)."""
+    mode, status, _ = _propagate(
+        S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, partial, False, 1, 0.0, False, np.empty((0, 4, 4)), np.empty((0, 7)), v
+    )
+    return mode, status
 
 
 @_jit_inline
@@ -542,23 +567,9 @@ def run_periods(S, v, mode, count, t0, period, n, phi, use_phi, each_phi, phis, 
 
     ``vs[p]`` receives the state after period p; with ``each_phi`` the monodromy starts from the
     identity every period and ``phis[p]`` receives it (else ``phi`` accumulates over the run).
-    Returns (mode, status, periods done).
+    Returns (mode, status, periods done). The loop over the periods is :func:`_propagate`'s.
     """
-    t = t0
-    for p in range(count):
-        if each_phi:
-            phi[:, :] = 0.0
-            for i in range(4):
-                phi[i, i] = 1.0
-        mode, status = run_steps(S, v, mode, n, t, phi, use_phi, rec, flags, h, hh, chunk, 0.0)
-        if status != OK:
-            return mode, status, p
-        v[4:] = v_start[4:]
-        vs[p, :] = v
-        if each_phi:
-            phis[p] = phi
-        t += period
-    return mode, OK, count
+    return _propagate(S, v, mode, n, t0, phi, use_phi, rec, flags, h, hh, chunk, 0.0, True, count, period, each_phi, phis, vs, v_start)
 
 
 @_jit
