@@ -1,8 +1,10 @@
 """Compile qcsep's numba kernels once, into qcsep/switching/__pycache__, so no user waits for it later.
 
 The switching propagator is compiled by numba with ``cache=True``: the first call in a fresh
-checkout compiles every kernel (170 s of CPU measured on a 2-core machine with the one switching engine and its certificates; 110.6 s before them), later processes load the
-compiled code in a fraction of a second. ``make lab``, ``make test`` and Binder's ``postBuild``
+checkout compiles every kernel, later processes load the compiled code in a fraction of a second.
+Measured on a 2-core machine: 110.6 s of CPU before the one switching engine's certificates, 170 s
+with them, 260-380 s with the suspension parts and the step's helpers inlined into the propagator's
+one loop (the machine's speed moves by a third between runs). ``make lab``, ``make test`` and Binder's ``postBuild``
 run this script right after installing, so that wait happens at install time, not in the first
 notebook cell a student runs (or inside a timed test).
 
