@@ -462,9 +462,9 @@ def _propagate(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, 
             # (the table's arrays, not S, go to the helpers: a call copies and reference-counts every array it is given)
             _exits_of(ex_fn, ex_sign, n_ex, AA[0], mode, -1, BR[0], NB[0, 0], NB[0, 1], RT[0], RS)
             e_hw2, v_mid2 = e_hw, v_mid  # (typed before the loop)
-            # The next segment's midpoint state and exponential go to the slot the current segment does not use.
-            # (the segment starts in slot 0: VB[0], and EB[0] or the system's own E[mode])
-            slot, e_slot = 1, 1
+            # The next segment's midpoint state and exponential go to the slot the current segment does not use
+            # (the segment starts in slot 0: VB[0], and EB[0] or the system's own E[mode]).
+            slot = 1
             v_sw, e_u = VB[2], EB[2]
             done = False
             for _ in range(MAX_SWITCHES_PER_STEP):
@@ -490,7 +490,7 @@ def _propagate(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, 
                     hw2 = 0.5 * (t_end - t_sw)
                     at_end = not hw2 > 1e-15 * h
                     if not at_end:
-                        e_hw2, v_mid2 = EB[e_slot], VB[slot]
+                        e_hw2, v_mid2 = EB[slot], VB[slot]
                         expm_taylor_into(T[new], hw2 / hh, e_hw2)
                         _matvec_into(e_hw2, v_sw, v_mid2)
                         _needed_coefficients(XR, new, v_mid2, hw2 / hh, AA[nxt], ex_fn, n_ex, flags, LF)
@@ -522,7 +522,7 @@ def _propagate(S, v, mode, n_steps, t0, phi, use_phi, rec, flags, h, hh, chunk, 
                         done = True
                         break
                     hw, e_hw, v_mid, center = hw2, e_hw2, v_mid2, t_sw + hw2
-                    slot, e_slot = 1 - slot, 1 - e_slot
+                    slot = 1 - slot
                     cur = nxt
                     accepted = True
                     break

@@ -17,9 +17,9 @@ from qcsep.switching.contracts import CANCEL, OK
 
 #: The one jit configuration of the engine (cache: compiled once per checkout, then loaded from __pycache__).
 _jit = numba.njit(cache=True, nogil=True)
-#: The same configuration (the same two options), for helpers called at every possible switch: inlined into
-#: their callers at numba's IR level, because a call of its own counts a reference (atomically) to every
-#: array it is given.
+#: The same configuration (the same two options), for helpers called at every step or every possible switch
+#: (the recorded measures, the exponential into a buffer, the exits and their brackets): inlined into their
+#: callers at numba's IR level, because a call of its own counts a reference (atomically) to every array it is given.
 _jit_inline = numba.njit(cache=True, nogil=True, inline="always")
 
 
