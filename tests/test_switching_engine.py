@@ -191,8 +191,9 @@ def test_a_certified_deviation_stays_in_contact_and_converges_in_the_reference()
 def test_a_certified_hopping_deviation_contracts_in_the_reference(r):
     """hopping_radius's ball: from deviations on its edge the reference's motion contracts as certified.
 
-    Each period the deviation's adapted norm shrinks at least by (1 + lam) / 2 (the certificate's
-    claim, in the independent solve_ivp reference), and the motion converges to the orbit.
+    Each period the deviation's adapted norm shrinks at least by lam + c (1 - lam), c the remainder's
+    share (the certificate's claim, in the independent solve_ivp reference), and the motion converges
+    to the orbit.
     """
     from qcsep.switching import _certificates
     from qcsep.switching._orbit_search import polish
@@ -207,7 +208,7 @@ def test_a_certified_hopping_deviation_contracts_in_the_reference(r):
         sys.stacks, orbit.z, 1, orbit.max_multiplier, sys.scale, sys.v_period_start, sys.n, sys.period, sys.h, sys.hh, _Recorder().arrays, powers
     )
     assert radius > 1e-4 and p0 > 0 and orbit.max_multiplier < lam < 1
-    rate = 0.5 * (1 + lam)
+    rate = lam + _certificates.CERT_REMAINDER_SHARE * (1 - lam)
     rng = np.random.default_rng(11)
     for signs in rng.choice([-1.0, 1.0], size=(3, 4)):
         e_bal = signs * radius / gain  # |e|_* <= gain |e| = radius
@@ -217,6 +218,8 @@ def test_a_certified_hopping_deviation_contracts_in_the_reference(r):
         norms = [_certificates._adapted(powers, p0, lam, (x - orbit.z) / sys.scale[:4]) for x in samples]
         bound = start * rate ** np.arange(1, 31)
         assert np.all(np.array(norms) <= bound * (1 + 1e-6) + 1e-8)  # + the reference's own error
+        # and it converges: from the ball's edge the remainder is small, the deviation falls about as lam^p
+        assert norms[-1] <= 0.1 * start
 
 
 # --------------------------------------------------------------------------- atlas rows are sweeps

@@ -148,7 +148,13 @@ CERT_GAP = 0.1
 CERT_ETAS = (0.03, 0.1, 0.3, 1.0)
 #: The rates ``lam = mmax + share (1 - mmax)`` tried for the adapted norm (a slower rate costs contraction,
 #: a faster one a larger K); the one that certifies the largest ball is kept.
-CERT_RATES = (0.25, 0.5, 0.75)
+CERT_RATES = (0.1, 0.25, 0.5, 0.75)
+#: The share of the adapted norm's contraction ``1 - lam`` that the period map's remainder may take at the
+#: ball's edge: there ``|e1|_* <= (lam + share (1 - lam)) |e0|_*``, a contraction for any share below 1,
+#: and the remainder's share falls with the deviation (``I(eps) / eps`` falls with eps), so the rate
+#: tends to ``lam``. The radius grows in proportion to the share where this bound is the one that binds
+#: (most orbits); 0.9 leaves a tenth of ``1 - lam`` for rounding, far above the bounds' relative error.
+CERT_REMAINDER_SHARE = 0.9
 #: A deviation is accepted when its adapted norm is at most this share of the certified radius: the
 #: bounds are exact-arithmetic ones computed in floating point from the orbit's point (relative errors
 #: ~1e-12, and ~|z - x*| / CERT_GAP from walking z instead of the orbit), so a tenth is ample slack
@@ -194,7 +200,7 @@ def _fits(rho, eta, big_g, big_h, big_b, gain, lam, hj, gj, marg, slope, fine, c
     integral = _remainder_integral(eps, marg, slope, fine, count, length)
     if not big_h * integral <= 0.99 * eta * big_g * rho:
         return False
-    if not gain * big_b * integral <= 0.5 * (1.0 - lam) * rho:
+    if not gain * big_b * integral <= CERT_REMAINDER_SHARE * (1.0 - lam) * rho:
         return False
     for k in range(count):
         if not fine[k] and not gj[k] * rho + hj[k] * integral <= 0.99 * marg[k]:
@@ -242,8 +248,8 @@ def hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, rec, pow
     ``eps = (1 + eta) G rho <= CERT_GAP``, ``H I(eps) < eta G rho`` and ``G_j rho + H_j I(eps) <
     margin_j`` on every step, then ``sup |delta| <= eps`` all period and the period map's remainder is
     ``|R| <= B I(eps)``. In the adapted norm ``|J e|_* <= lam |e|_*`` (``mmax < lam < 1``, :data:`CERT_RATES`;
-    the powers of J are followed until ``|J^p| <= lam^p``), so with also ``K B I(eps) <= (1 - lam) rho / 2``
-    (:func:`_fits`): ``|e1|_* <= (1 + lam) / 2 |e0|_*``. ``I(eps) / eps`` does not decrease with eps, so
+    the powers of J are followed until ``|J^p| <= lam^p``), so with also ``K B I(eps) <= c (1 - lam) rho``
+    (:func:`_fits`, c = :data:`CERT_REMAINDER_SHARE` < 1): ``|e1|_* <= (lam + c (1 - lam)) |e0|_*``. ``I(eps) / eps`` does not decrease with eps, so
     the conditions at rho hold at every smaller deviation: the ball ``|e|_* <= radius`` is invariant and
     the deviation shrinks geometrically in it, i.e. the motion converges to the orbit. The largest such
     rho (bisection, for each ``eta`` of :data:`CERT_ETAS`) is returned. Exact arithmetic; rounding and
@@ -416,13 +422,16 @@ def hopping_radius(S, z, n, mmax, scale, v_start, steps, period, h, hh, rec, pow
     # For each rate lam between mmax and 1: K from the powers of J up to the first with |J^p| <= lam^p,
     # then the largest radius; the rate (and its powers) that certify the largest ball are kept.
     best, best_p0, best_lam, best_gain = 0.0, 0, 1.0, 1.0
-    trial = np.empty_like(powers)
+    trial = np.empty_like(powers)  # J^p, computed once for all rates (the slowest rate needs the most)
     trial[0] = np.eye(4)
+    have = 1
     for share in CERT_RATES:
         lam = mmax + share * (1.0 - mmax)
         gain, p0, f = 1.0, 0, 1.0
         for p in range(1, trial.shape[0]):
-            _mul4(jb, trial[p - 1], trial[p])
+            if p == have:
+                _mul4(jb, trial[p - 1], trial[p])
+                have += 1
             f *= lam
             size = _norm_inf(trial[p], 4) / f
             if size <= 1.0:
