@@ -378,18 +378,26 @@ def sweep_measures(hi: float, lo: float, flight_time: float, duration: float, a2
 
     The least tyre force is alpha^2 (1 - max Xt) for the paper's tyre. A damped tyre's force also has
     its damper's share, -alpha^2 eta_t Xt', which the extremes of Xt do not give: it is 0 where the
-    wheel leaves the road and NaN (not measured) where it stays on it.
+    wheel leaves the road and NaN (not measured) where it stays on it. Floats; the same formula on
+    arrays (many lanes at once) is :func:`sweep_measures_of_lanes`.
     """
+    m = sweep_measures_of_lanes(hi, lo, flight_time, duration, a2, tyre_damping)
+    return {name: float(value) for name, value in m.items()}
+
+
+def sweep_measures_of_lanes(hi, lo, flight_time, duration, a2, tyre_damping: float = 0.0) -> dict:
+    """:func:`sweep_measures` elementwise on arrays (L,) of lanes: a dict of arrays (the formula itself)."""
+    hi, lo, flight_time = np.asarray(hi, dtype=float), np.asarray(lo, dtype=float), np.asarray(flight_time, dtype=float)
     max_xt, min_xt = hi + 1.0, lo + 1.0
     if tyre_damping > 0.0:
-        least = 0.0 if flight_time > 0.0 else math.nan
+        least = np.where(flight_time > 0.0, 0.0, math.nan)
     else:
-        least = a2 * max(0.0, -hi)
+        least = a2 * np.fmax(0.0, -hi)  # fmax / fmin: as Python's max(0.0, x) / min(1.0, x), NaN never wins
     return dict(
         max_xt=max_xt,
         min_xt=min_xt,
         amplitude=0.5 * (max_xt - min_xt),
-        flight_fraction=min(1.0, max(0.0, flight_time / duration)),
+        flight_fraction=np.fmin(1.0, np.fmax(0.0, flight_time / duration)),
         min_tire_force=least,
     )
 

@@ -26,7 +26,7 @@ import numpy as np
 
 from qcsep.switching import _propagation_kernels as _kernels
 from qcsep.switching._shooting_kernels import ATTRACTING, NEUTRAL, REACH_FACTOR, newton, reaches, verify
-from qcsep.switching._orbit_search import _NEWTON_ITER, _SWEEP_START_ADVICE, linear_steady_start, progress_bar, sweep_measures, sweep_window
+from qcsep.switching._orbit_search import _NEWTON_ITER, _SWEEP_START_ADVICE, linear_steady_start, progress_bar, sweep_measures_of_lanes, sweep_window
 from qcsep.switching._propagator import _CHUNK, _MIN_STEPS, _TAU, MAX_STEPS_PER_PERIOD, _System
 from qcsep.switching.attractors import first_look
 from qcsep.switching.attractors import follow_motion as _steady  # the scalar path: the fields of a SteadyState
@@ -270,7 +270,7 @@ def sweep_lanes(
     out.update(converged=np.empty(shape, dtype=bool), kind=np.empty(shape, dtype="<U14"), state=np.empty((lanes, steps, 4)))
     a2 = alpha**2
     eps_l = np.full(lanes, float(eps))
-    gap = gap_row(float(y0))[None, None, :]
+    paper_rows = np.ascontiguousarray(np.broadcast_to(gap_row(float(y0)), (lanes, 1, 7)))  # the paper's car: the gap alone
     exits = _kernels.table_arrays(structure)
     eta = float(parts.get("tyre_damping", 0.0))
     window = sweep_window(xi, max_multiple)
@@ -307,7 +307,7 @@ def sweep_lanes(
             tables = [car_table(car, float(rl)) for car, rl in zip(cars, rk)]
             mats, rows = np.stack([t.mats for t in tables]), np.stack([t.rows for t in tables])
         else:
-            mats, rows = mode_matrices(alpha, eps, xi, y0, rk), np.broadcast_to(gap, (lanes, 1, 7))
+            mats, rows = mode_matrices(alpha, eps, xi, y0, rk), paper_rows
         scale = balancing(mats)
         # The first try of settle follows the motion towards an orbit for at most what follow_motion allows.
         budget = np.array([max(first_look(xi, float(rl), max_periods, window)[1], 8) for rl in rk], dtype=np.int64)
@@ -316,15 +316,17 @@ def sweep_lanes(
         )
         fast = res[:, 0] == ACCEPTED
         n_k = np.where(fast, 1, 0)
-        for lane in np.flatnonzero(fast):
-            z[lane] = res[lane, 1:5]
-            m = sweep_measures(res[lane, 5], res[lane, 6], res[lane, 7], res[lane, 8], a2[lane], eta)
-            for name, value in m.items():
-                out[name][lane, k] = value
-        out["period"][fast, k] = 1.0
-        out["converged"][fast, k] = True
-        out["kind"][fast, k] = "periodic"
-        for lane in np.flatnonzero(~fast):
+        slow = np.flatnonzero(~fast)
+        if slow.size < lanes:
+            at = slice(None) if not slow.size else fast  # every lane accepted (most steps): plain slices
+            done = res[at]
+            z[at] = done[:, 1:5]
+            for name, value in sweep_measures_of_lanes(done[:, 5], done[:, 6], done[:, 7], done[:, 8], a2[at], eta).items():
+                out[name][at, k] = value
+            out["period"][at, k] = 1.0
+            out["converged"][at, k] = True
+            out["kind"][at, k] = "periodic"
+        for lane in slow:
             sys = _System(cars[lane], float(rk[lane]))
             followed = int(res[lane, 10])
             # Where the lane's follow left the motion is where settle's first try would leave it (the same
