@@ -19,8 +19,9 @@ Measured, on this machine, in one process (plus the worker processes it starts):
 7. ``--engine-before TREE``: the one switching engine's lines alone. Per steady state, ``qcsep.atlas``
    (local execution, a process per core) against ``frequency_sweep`` of the engine before it (the
    checkout TREE, e.g. a worktree of main before the engine with its kernels compiled, run in a
-   subprocess), at (eps 4, xi 0.2) and (4, 0.05), goal >= 3x on 2 cores; and the 200 x 200 (alpha, r)
-   atlas at (4, 0.2), both directions, goal < 5 s.
+   subprocess), at (eps 4, xi 0.2) and (4, 0.05), goal >= 3x on 2 cores, in 3 rounds of a baseline and then
+   the atlas (the median ratio counts); and the 200 x 200 (alpha, r) atlas at (4, 0.2), both directions,
+   twice, goal < 5 s.
 
 Times are wall-clock minima (of 2) unless stated; CPU counts every process. The machine is
 shared, so the load average is printed with each result. Nothing here fails on a missed goal.
@@ -293,38 +294,46 @@ print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() -
 """
 
 
-def engine_before(tree: str) -> None:
-    """The one switching engine's lines: the atlas against the frequency_sweep of ``tree`` (before it); the 200 x 200 atlas."""
+def engine_before(tree: str, rounds: int = 3) -> None:
+    """The one switching engine's lines: the atlas against the frequency_sweep of ``tree`` (before it); the 200 x 200 atlas.
+
+    The machine swings between two speeds from one minute to the next, so a baseline measured once and an
+    atlas measured later can differ by the swing alone. Each round measures the baseline and then the atlas,
+    adjacent; the ratio is per round, and the median of the rounds is the line's number.
+    """
     print(f"7. the atlas (local, {os.cpu_count()} processes) vs frequency_sweep of the engine before ({tree}), per steady state")
-    print("   | (eps, xi) | rows x r | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | [load] |")
+    print("   | (eps, xi) | rows x r | round | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | [load] |")
     for eps, xi, n_alpha, n_r in ((4.0, 0.2, 8, 200), (4.0, 0.05, 8, 61)):
         env = dict(os.environ, PYTHONPATH=str(Path(tree).resolve()))
-        out = subprocess.run(
-            [sys.executable, "-c", _ENGINE_BEFORE, str(Path(tree).resolve()), str(eps), str(xi), str(n_alpha), str(n_r)],
-            env=env,
-            cwd=tree,
-            check=True,
-            capture_output=True,
-            text=True,
-        )
-        base = json.loads(out.stdout.strip().splitlines()[-1])
         alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
         states = 2 * n_alpha * n_r
         qcsep.atlas(alpha[:2], r[:4], eps=eps, xi=xi, chunk=1, progress=False)  # start the pool
-        walls = []
-        for _ in range(2):
+        qcsep.atlas(alpha, r, eps=eps, xi=xi, progress=False)  # and every worker's first scalar search (its imports)
+        ratios = []
+        for k in range(rounds):
+            out = subprocess.run(
+                [sys.executable, "-c", _ENGINE_BEFORE, str(Path(tree).resolve()), str(eps), str(xi), str(n_alpha), str(n_r)],
+                env=env,
+                cwd=tree,
+                check=True,
+                capture_output=True,
+                text=True,
+            )
+            base = json.loads(out.stdout.strip().splitlines()[-1])
             t = time.perf_counter()
             qcsep.atlas(alpha, r, eps=eps, xi=xi, progress=False)
-            walls.append(time.perf_counter() - t)
-        now = min(walls)
-        print(
-            f"   | ({eps:g}, {xi:g}) | {n_alpha} x {n_r} | {1e6 * base['wall'] / states:.0f} us ({1e6 * base['cpu'] / states:.0f} us) "
-            f"| {1e6 * now / states:.0f} us | {base['wall'] / now:.1f}x | [{load()}] |"
-        )
+            now = time.perf_counter() - t
+            ratios.append(base["wall"] / now)
+            print(
+                f"   | ({eps:g}, {xi:g}) | {n_alpha} x {n_r} | {k + 1} | {1e6 * base['wall'] / states:.0f} us ({1e6 * base['cpu'] / states:.0f} us) "
+                f"| {1e6 * now / states:.0f} us | {ratios[-1]:.1f}x | [{load()}] |"
+            )
+        print(f"   ({eps:g}, {xi:g}): median of {rounds} rounds {float(np.median(ratios)):.1f}x (goal >= 3x)")
     alpha, r = np.linspace(1.0, 10.0, 200), np.linspace(0.1, 10.0, 200)
-    t = time.perf_counter()
-    qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False)
-    print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s  [{load()}]")
+    for _ in range(2):
+        t = time.perf_counter()
+        qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False)
+        print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s (goal < 5 s)  [{load()}]")
 
 
 def main() -> None:
