@@ -20,7 +20,9 @@ Measured, on this machine, in one process (plus the worker processes it starts):
    (local execution, a process per core) against ``frequency_sweep`` of the engine before it (the
    checkout TREE, e.g. a worktree of main before the engine with its kernels compiled, run in a
    subprocess), at (eps 4, xi 0.2) and (4, 0.05), goal >= 3x on 2 cores, in 3 rounds of a baseline and then
-   the atlas (the median ratio counts); and the 200 x 200 (alpha, r) atlas at (4, 0.2), both directions,
+   the atlas (the median ratio counts); with each line, the CPU the atlas's blocks spend inside the
+   compiled kernels (run in this process under cProfile), and the ratio that floor would allow with no
+   Python at all on 2 busy cores; and the 200 x 200 (alpha, r) atlas at (4, 0.2), both directions,
    twice, goal < 5 s.
 
 Times are wall-clock minima (of 2) unless stated; CPU counts every process. The machine is
@@ -294,6 +296,41 @@ print(json.dumps(dict(wall=time.perf_counter() - wall, cpu=time.process_time() -
 """
 
 
+def kernel_floor(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray) -> tuple[float, float]:
+    """(CPU, CPU inside the compiled kernels) of the atlas's blocks run one after another in this process.
+
+    The second number is the floor that no trimming of Python can go below: the compiled work the
+    orbit rules ask for (Newton, verification, the follows, the classification windows). Measured with
+    cProfile, which sees each call of a numba dispatcher as one function of the module that defines it;
+    a kernel's own calls to other kernels stay inside it.
+    """
+    import cProfile
+    import pstats
+
+    compute = importlib.import_module("qcsep.atlas.compute")
+    grid = compute._grid(alpha, r, eps, xi, 1.0, None)
+    blocks = [grid.payload(task) for task in grid.tasks()]
+    for payload in blocks[:1]:
+        compute._compute_block(*payload)  # first use: the kernels loaded, the classification's imports made
+    kernels = {
+        (obj.py_func.__code__.co_filename, name)
+        for module_name, module in list(sys.modules.items())
+        if module_name.startswith("qcsep.switching")
+        for name, obj in vars(module).items()
+        if hasattr(obj, "py_func") and hasattr(obj, "signatures")
+    }
+    profile = cProfile.Profile()
+    cpu = time.process_time()
+    profile.enable()
+    for payload in blocks:
+        compute._compute_block(*payload)
+    profile.disable()
+    cpu = time.process_time() - cpu
+    stats = pstats.Stats(profile).stats  # (file, line, name) -> (calls, primitive calls, own time, cumulative, callers)
+    compiled = sum(own for (file, _, name), (_, _, own, _, _) in stats.items() if (file, name) in kernels)
+    return cpu, compiled
+
+
 def engine_before(tree: str, rounds: int = 3) -> None:
     """The one switching engine's lines: the atlas against the frequency_sweep of ``tree`` (before it); the 200 x 200 atlas.
 
@@ -302,14 +339,18 @@ def engine_before(tree: str, rounds: int = 3) -> None:
     adjacent; the ratio is per round, and the median of the rounds is the line's number.
     """
     print(f"7. the atlas (local, {os.cpu_count()} processes) vs frequency_sweep of the engine before ({tree}), per steady state")
-    print("   | (eps, xi) | rows x r | round | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | [load] |")
+    print("   bound: 2 x the baseline's CPU / the CPU the atlas's blocks spend in compiled kernels (in this process, right after):")
+    print("   the ratio with no Python at all and both cores always busy")
+    print(
+        "   | (eps, xi) | rows x r | round | frequency_sweep before, wall (CPU) | atlas now, wall | ratio | kernels of the blocks (all CPU) | bound | [load] |"
+    )
     for eps, xi, n_alpha, n_r in ((4.0, 0.2, 8, 200), (4.0, 0.05, 8, 61)):
         env = dict(os.environ, PYTHONPATH=str(Path(tree).resolve()))
         alpha, r = np.linspace(1.0, 10.0, n_alpha), np.linspace(0.1, 10.0, n_r)
         states = 2 * n_alpha * n_r
         qcsep.atlas(alpha[:2], r[:4], eps=eps, xi=xi, chunk=1, progress=False)  # start the pool
         qcsep.atlas(alpha, r, eps=eps, xi=xi, progress=False)  # and every worker's first scalar search (its imports)
-        ratios = []
+        ratios, bounds = [], []
         for k in range(rounds):
             out = subprocess.run(
                 [sys.executable, "-c", _ENGINE_BEFORE, str(Path(tree).resolve()), str(eps), str(xi), str(n_alpha), str(n_r)],
@@ -323,17 +364,27 @@ def engine_before(tree: str, rounds: int = 3) -> None:
             t = time.perf_counter()
             qcsep.atlas(alpha, r, eps=eps, xi=xi, progress=False)
             now = time.perf_counter() - t
+            cpu, compiled = kernel_floor(eps, xi, alpha, r)
             ratios.append(base["wall"] / now)
+            bounds.append(2 * base["cpu"] / compiled)
             print(
                 f"   | ({eps:g}, {xi:g}) | {n_alpha} x {n_r} | {k + 1} | {1e6 * base['wall'] / states:.0f} us ({1e6 * base['cpu'] / states:.0f} us) "
-                f"| {1e6 * now / states:.0f} us | {ratios[-1]:.1f}x | [{load()}] |"
+                f"| {1e6 * now / states:.0f} us | {ratios[-1]:.1f}x | {compiled:.2f} s ({cpu:.2f} s) | {bounds[-1]:.1f}x | [{load()}] |"
             )
-        print(f"   ({eps:g}, {xi:g}): median of {rounds} rounds {float(np.median(ratios)):.1f}x (goal >= 3x)")
+        print(
+            f"   ({eps:g}, {xi:g}): median of {rounds} rounds {float(np.median(ratios)):.1f}x (goal >= 3x); "
+            f"bound with no Python {float(np.median(bounds)):.1f}x"
+        )
     alpha, r = np.linspace(1.0, 10.0, 200), np.linspace(0.1, 10.0, 200)
     for _ in range(2):
         t = time.perf_counter()
         qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False)
         print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s (goal < 5 s)  [{load()}]")
+    cpu, compiled = kernel_floor(EPS, XI, alpha, r)
+    print(
+        f"   its blocks in this process: {cpu:.1f} s CPU, {compiled:.1f} s in compiled kernels: "
+        f"with no Python at all, at least {compiled / 2:.1f} s on 2 cores  [{load()}]"
+    )
 
 
 def main() -> None:
