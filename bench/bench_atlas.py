@@ -376,14 +376,17 @@ def engine_before(tree: str, rounds: int = 3) -> None:
             f"bound with no Python {float(np.median(bounds)):.1f}x"
         )
     alpha, r = np.linspace(1.0, 10.0, 200), np.linspace(0.1, 10.0, 200)
+    walls = []
     for _ in range(2):
         t = time.perf_counter()
         qcsep.atlas(alpha, r, eps=EPS, xi=XI, progress=False)
-        print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {time.perf_counter() - t:.2f} s (goal < 5 s)  [{load()}]")
+        walls.append(time.perf_counter() - t)
+        print(f"   200 x 200 (alpha, r) atlas at ({EPS:g}, {XI:g}), both directions: {walls[-1]:.2f} s (goal < 5 s)  [{load()}]")
+    # A share, not seconds: the in-process run may meet the machine at another speed than the atlas did.
     cpu, compiled = kernel_floor(EPS, XI, alpha, r)
     print(
-        f"   its blocks in this process: {cpu:.1f} s CPU, {compiled:.1f} s in compiled kernels: "
-        f"with no Python at all, at least {compiled / 2:.1f} s on 2 cores  [{load()}]"
+        f"   its blocks in this process: {cpu:.1f} s CPU, {compiled:.1f} s ({compiled / cpu:.0%}) in compiled kernels: "
+        f"with no Python at all, at least {compiled / cpu * min(walls):.1f} s at the faster run's speed  [{load()}]"
     )
 
 
