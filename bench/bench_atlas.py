@@ -386,7 +386,7 @@ def engine_before(tree: str, rounds: int = 3) -> None:
     cpu, compiled = kernel_floor(EPS, XI, alpha, r)
     print(
         f"   its blocks in this process: {cpu:.1f} s CPU, {compiled:.1f} s ({compiled / cpu:.0%}) in compiled kernels: "
-        f"with no Python at all, at least {compiled / cpu * min(walls):.1f} s at the faster run's speed  [{load()}]"
+        f"with no Python at all, about {compiled / cpu * min(walls):.1f} s at the faster run's speed  [{load()}]"
     )
 
 
