@@ -310,8 +310,7 @@ def kernel_floor(eps: float, xi: float, alpha: np.ndarray, r: np.ndarray) -> tup
     compute = importlib.import_module("qcsep.atlas.compute")
     grid = compute._grid(alpha, r, eps, xi, 1.0, None)
     blocks = [grid.payload(task) for task in grid.tasks()]
-    for payload in blocks[:1]:
-        compute._compute_block(*payload)  # first use: the kernels loaded, the classification's imports made
+    compute._compute_block(*blocks[0])  # first use: the kernels loaded, the classification's imports made
     kernels = {
         (obj.py_func.__code__.co_filename, name)
         for module_name, module in list(sys.modules.items())
